@@ -2,4 +2,4 @@
 # simulator, the reports or any ground truth.
 file(GLOB engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 glassbench_module(engine SOURCES ${engine_sources} PUBLIC_DEPS glassbench::datasets
-                  PRIVATE_DEPS Ceres::ceres opencv_imgproc opencv_calib3d nanoflann::nanoflann)
+                  PRIVATE_DEPS Ceres::ceres opencv_imgproc opencv_calib3d nanoflann::nanoflann TBB::tbb)

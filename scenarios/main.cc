@@ -155,8 +155,52 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("--scene-id", render_options.scene_id, "BOP scene id of the output folder")
       ->capture_default_str();
+  render
+      ->add_option("--spp", render_options.samples_per_pixel,
+                   "RGB samples per pixel (stratified; depth and ground truth take one ray each)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   render->add_flag("--preview", render_options.preview,
                    "Write a contact sheet per frame into OUT/preview/");
+
+  // ---- estimate ----
+  CLI::App* estimate = app.add_subcommand(
+      "estimate",
+      "Run a pose-estimation variant (see `glassbench list variants`) over every image of a BOP "
+      "dataset: writes BOP results (per-image wall time) and a .stages.csv side file with the "
+      "per-stage times, optionally overlay PNGs of the fitted silhouettes and edges");
+  gs::EstimateCommandOptions estimate_options;
+  estimate->add_option("--dataset", estimate_options.dataset, "BOP dataset root")->required();
+  estimate->add_option("--split", estimate_options.split, "Split folder")->capture_default_str();
+  estimate->add_option("--variant", estimate_options.variant, "Variant name")
+      ->capture_default_str();
+  estimate->add_option("--models", estimate_options.models,
+                       "Models to train and look for, by name or obj_id (default: all of the "
+                       "dataset's models/)");
+  estimate
+      ->add_option("--out", estimate_options.out,
+                   "Results CSV to write (name it VARIANT_DATASET-SPLIT.csv, '/' in the variant "
+                   "replaced, e.g. lysenkov2012-no-plane_sim-test.csv)")
+      ->required();
+  estimate->add_option("--overlays", estimate_options.overlays,
+                       "Folder for one overlay PNG per image (segments yellow, fitted silhouette "
+                       "green, surface edges red)");
+  estimate
+      ->add_option("--threads", estimate_options.threads,
+                   "Threads (0: all cores; the results never depend on it)")
+      ->capture_default_str();
+  estimate->add_flag("--every-model", estimate_options.every_model,
+                     "Write every model's fit of each kept segment, not only the recognised one "
+                     "(scores keep the recognised first: pose accuracy per model and recognition "
+                     "from one run)");
+  bool estimate_quiet = false;
+  estimate->add_flag("--quiet", estimate_quiet, "No progress bar");
+
+  // ---- list ----
+  CLI::App* list = app.add_subcommand("list", "List what the program knows");
+  list->require_subcommand(1);
+  CLI::App* list_variants =
+      list->add_subcommand("variants", "The pose-estimation variants, one per line");
 
   try {
     app.parse(argc, argv);
@@ -172,6 +216,11 @@ int main(int argc, char** argv) {
     if (*evaluate) return gs::EvaluateCommand(evaluate_options, std::cout);
     if (*report) return gs::ReportCommand(report_options, std::cout);
     if (*oracle) return gs::OracleCommand(oracle_options, std::cout);
+    if (*estimate) {
+      estimate_options.progress = !estimate_quiet;
+      return gs::EstimateCommand(estimate_options, std::cout, std::cerr);
+    }
+    if (*list_variants) return gs::ListVariantsCommand(std::cout);
     if (*render) {
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);

@@ -17,6 +17,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
+#include "glassbench/scenarios/progress.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/renderer.h"
 #include "glassbench/simulator/sampler.h"
@@ -116,24 +117,6 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
   return sheet;
 }
 
-std::string FormatDuration(double seconds) {
-  const long s = std::lround(std::max(0.0, seconds));
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buffer;
-}
-
-void Progress(std::ostream& progress, int done, int total, double elapsed_s) {
-  constexpr int kWidth = 30;
-  const int filled = total > 0 ? done * kWidth / total : kWidth;
-  const double eta = done > 0 ? elapsed_s / done * (total - done) : 0.0;
-  progress << "\rrender [" << std::string(static_cast<std::size_t>(filled), '#')
-           << std::string(static_cast<std::size_t>(kWidth - filled), ' ') << "] " << done << "/"
-           << total << " frames, elapsed " << FormatDuration(elapsed_s) << ", ETA "
-           << (done > 0 ? FormatDuration(eta) : std::string("?")) << std::flush;
-  if (done == total) progress << "\n";
-}
-
 }  // namespace
 
 int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::ostream& progress) {
@@ -166,7 +149,19 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   camera.intrinsics = description.sensor.camera;
   // 0.1 mm steps when the sensor's far limit fits 16 bits (6.5 m), else 1 mm.
   camera.depth_scale = description.sensor.depth.z_max * 1e4 < 65000.0 ? 0.1 : 1.0;
-  datasets::WriteModels(options.out, models);
+  // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
+  std::vector<datasets::ObjectModel> all_models = models;
+  if (std::filesystem::exists(options.out / "models" / "models_info.json")) {
+    for (datasets::ObjectModel& m : datasets::LoadBopModels(options.out)) {
+      const bool have = std::any_of(models.begin(), models.end(),
+                                    [&](const datasets::ObjectModel& n) { return n.id == m.id; });
+      if (!have) all_models.push_back(std::move(m));
+    }
+    std::sort(
+        all_models.begin(), all_models.end(),
+        [](const datasets::ObjectModel& a, const datasets::ObjectModel& b) { return a.id < b.id; });
+  }
+  datasets::WriteModels(options.out, all_models);
   datasets::DatasetWriter writer(options.out, camera);
   datasets::SceneMeta meta;
   meta.sensor = description.sensor.name;
@@ -176,11 +171,7 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   const std::filesystem::path preview_dir = options.out / "preview";
   if (options.preview) std::filesystem::create_directories(preview_dir);
 
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  if (options.progress) Progress(progress, 0, description.frames, 0.0);
+  ProgressBar bar(progress, "render", description.frames, options.progress);
   for (int f = 0; f < description.frames; ++f) {
     const sim::Scene scene = f == 0 ? first : sampler.Sample(f);
     const sim::RenderedFrame frame = renderer.Render(scene, options.scene_id, f, description.seed);
@@ -191,11 +182,12 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
       if (!cv::imwrite(path.string(), ContactSheet(frame)))
         throw Error(path.string(), "cannot write the preview");
     }
-    if (options.progress) Progress(progress, f + 1, description.frames, elapsed());
+    bar.Update(f + 1);
   }
   out << "rendered " << description.frames << " frames of " << options.scene_file.string() << " ("
       << description.sensor.name << ", " << description.objects.size() << " objects) to "
-      << writer.SceneDir(options.scene_id).string() << " in " << FormatDuration(elapsed()) << "\n";
+      << writer.SceneDir(options.scene_id).string() << " in "
+      << FormatDuration(bar.ElapsedSeconds()) << "\n";
   return 0;
 }
 

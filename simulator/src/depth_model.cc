@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -117,10 +118,12 @@ struct Rig {
 // How the second viewpoint sees P (step 2 of depth_model.h).
 struct SecondView {
   bool sees = false;
-  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // image coordinate in the second view
-  double transmittance = 1.0;                    // IR losses along its path
-  double cos_incidence = 0.0;                    // at P, of the arriving projector light
-  double length = 0.0;                           // metres along its path
+  bool through_glass = false;                     // its path to P crosses glass
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();   // image coordinate in the second view
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();  // where its path ends (P within the tolerance)
+  double transmittance = 1.0;                     // IR losses along its path
+  double cos_incidence = 0.0;                     // at P, of the arriving projector light
+  double length = 0.0;                            // metres along its path
 };
 
 SecondView SolveSecondView(const RayTracer& tracer, const Rig& rig, const DominantPath& camera_path,
@@ -146,10 +149,12 @@ SecondView SolveSecondView(const RayTracer& tracer, const Rig& rig, const Domina
     if (view.cos_incidence <= 0.0) return view;  // P faces away from the projector
     view.sees = true;
     view.uv = *target;
+    view.end = p;
     view.length = distance;
     return view;
   }
   if (!IsDielectric(blocker)) return view;
+  view.through_glass = true;
 
   // Through glass: find the second view's image point whose refracted path ends at P. Broyden's
   // method from the identity (glass mostly shifts the image without magnifying it), with a
@@ -196,6 +201,7 @@ SecondView SolveSecondView(const RayTracer& tracer, const Rig& rig, const Domina
       if (view.cos_incidence <= 0.0) return view;
       view.sees = true;
       view.uv = uv;
+      view.end = path.end.point;
       view.transmittance = path.transmittance;
       view.length = path.length;
       return view;
@@ -298,36 +304,178 @@ bool InScatterSpot(const Scene& scene, const SurfaceHit& hit, const DepthSensorO
   return false;
 }
 
-// Pattern distortion behind glass (decorrelation): probe rays a fraction of a pixel away.
-bool Decorrelated(const RayTracer& tracer, const Rig& rig, const DominantPath& path, double u,
-                  double v, const DepthSensorOptions& sensor, const DepthModelOptions& options) {
+// How the camera's path through glass moves under a step of probe_px along x and along y of the
+// image: probe rays a fraction of a pixel away (the pattern distortion behind glass).
+struct CameraProbes {
+  bool topology_changed = false;   // a probe crossed a glass edge or changed the path's topology
+  double stretch[2] = {1.0, 1.0};  // footprint on P's surface per step, over the same without glass
+  Eigen::Vector3d step[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // end moves, m/px
+  double first_curvature = 0.0;  // 1/m: the first interface's normal curvature of larger size
+};
+
+CameraProbes ProbeCameraPath(const RayTracer& tracer, const Rig& rig, const DominantPath& path,
+                             double u, double v, const DepthSensorOptions& sensor,
+                             const DepthModelOptions& options) {
+  CameraProbes probes;
   const Eigen::Vector3d direction = CameraRayDirection(rig.camera, rig.world_from_cam, u, v);
   const Eigen::Vector3d origin = rig.world_from_cam.translation;
   const double offsets[2][2] = {{options.probe_px, 0.0}, {0.0, options.probe_px}};
-  for (const auto& offset : offsets) {
+  DominantPath probe;
+  for (int k = 0; k < 2; ++k) {
     const Eigen::Vector3d probe_direction =
-        CameraRayDirection(rig.camera, rig.world_from_cam, u + offset[0], v + offset[1]);
-    const DominantPath probe = TraceDominantPath(tracer, origin, probe_direction,
-                                                 sensor.max_glass_interfaces, options.ray_epsilon);
+        CameraRayDirection(rig.camera, rig.world_from_cam, u + offsets[k][0], v + offsets[k][1]);
+    TracePath(tracer, origin, probe_direction, sensor.max_glass_interfaces, options.ray_epsilon,
+              true, probe);
     if (!probe.reached_surface || probe.interfaces != path.interfaces ||
         !SameSurface(probe.end, path.end)) {
-      return true;  // the window straddles a glass edge or a change of the path's topology
+      probes.topology_changed = true;  // the window straddles a glass edge
+      return probes;
     }
-    for (int i = 0; i < path.interfaces; ++i) {
-      const double dx = (probe.interface_points[i] - path.interface_points[i]).norm();
-      if (dx <= 1e-12) continue;
-      const double curvature = (probe.interface_normals[i] - path.interface_normals[i]).norm() / dx;
-      if (curvature > sensor.decorrelation_curvature) return true;
+    if (path.interfaces > 0) {
+      // Normal curvature of the first interface along the probe's step, signed: > 0 where it
+      // bulges toward the camera (its normal faces the camera and turns along the step).
+      const Eigen::Vector3d dx = probe.interface_points[0] - path.interface_points[0];
+      const double dx2 = dx.squaredNorm();
+      if (dx2 > 1e-24) {
+        const double curvature =
+            (probe.interface_normals[0] - path.interface_normals[0]).dot(dx) / dx2;
+        if (std::abs(curvature) > std::abs(probes.first_curvature))
+          probes.first_curvature = curvature;
+      }
     }
+    probes.step[k] = (probe.end.point - path.end.point) / options.probe_px;
     const Eigen::Vector3d& l = path.end_direction;
     Eigen::Vector3d moved = probe.end.point - path.end.point;
     moved -= moved.dot(l) * l;
     Eigen::Vector3d turned = probe_direction - direction;
     turned -= turned.dot(direction) * direction;
     const double expected = turned.norm() * path.length;
-    if (expected <= 0.0) continue;
-    const double stretch = moved.norm() / expected;
+    if (expected > 0.0) probes.stretch[k] = moved.norm() / expected;
+  }
+  return probes;
+}
+
+bool Stretched(const CameraProbes& probes, const DepthModelOptions& options) {
+  for (const double stretch : probes.stretch) {
     if (stretch > options.max_pattern_stretch || stretch < 1.0 / options.max_pattern_stretch)
+      return true;
+  }
+  return false;
+}
+
+// An orthonormal basis of the plane through P with normal n.
+struct TangentPlane {
+  Eigen::Vector3d e1, e2;
+  explicit TangentPlane(const Eigen::Vector3d& n) {
+    const Eigen::Vector3d helper =
+        std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    e1 = n.cross(helper).normalized();
+    e2 = n.cross(e1);
+  }
+  Eigen::Vector2d Coordinates(const Eigen::Vector3d& w) const {
+    return Eigen::Vector2d(w.dot(e1), w.dot(e2));
+  }
+};
+
+// The pinhole projection's Jacobian (image px per metre along e1, e2) of a view at `p`.
+Eigen::Matrix2d ProjectionJacobian(const CameraIntrinsics& camera, const Rigid3d& world_from_view,
+                                   const TangentPlane& plane, const Eigen::Vector3d& p) {
+  const Eigen::Matrix3d rt = world_from_view.rotation.transpose();
+  const Eigen::Vector3d q = rt * (p - world_from_view.translation);
+  Eigen::Matrix2d jacobian;
+  const Eigen::Vector3d axes[2] = {plane.e1, plane.e2};
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d dq = rt * axes[k];
+    jacobian(0, k) = camera.fx * (dq.x() * q.z() - q.x() * dq.z()) / (q.z() * q.z());
+    jacobian(1, k) = camera.fy * (dq.y() * q.z() - q.y() * dq.z()) / (q.z() * q.z());
+  }
+  return jacobian;
+}
+
+double LargestSingularValue(const Eigen::Matrix2d& m) {
+  const double s = 0.5 * m.squaredNorm();
+  const double det = m.determinant();
+  return std::sqrt(s + std::sqrt(std::max(s * s - det * det, 0.0)));
+}
+
+// Left-right consistency of the pattern (active stereo: left and right windows; structured light:
+// the camera's window and the projector's pattern). Each view's window lands on P's surface
+// through its own path; glass makes the two footprints differ (lensing, in one view only near the
+// glass's edges). The correspondence map W (second-view px per camera px) is compared with the
+// one without glass, W0 (a pinhole pair looking at the same plane): the misalignment it causes at
+// the border of the correlation window, window_px / 2 from its centre, in px. Infinite when a
+// probe of the second view leaves P's surface (its window straddles a glass edge).
+double WindowWarpPx(const RayTracer& tracer, const Rig& rig, const DominantPath& path,
+                    const CameraProbes& probes, const SecondView& second,
+                    const DepthSensorOptions& sensor, const DepthModelOptions& options) {
+  const Eigen::Vector3d& p = path.end.point;
+  const TangentPlane plane(FacingNormal(path.end, path.end_direction));
+  const Eigen::Matrix2d m_cam = ProjectionJacobian(rig.camera, rig.world_from_cam, plane, p);
+  const Eigen::Matrix2d m_second = ProjectionJacobian(rig.camera, rig.world_from_second, plane, p);
+  if (std::abs(m_cam.determinant()) < 1e-12 || std::abs(m_second.determinant()) < 1e-12)
+    return 0.0;                                // seen edge-on: the grazing-angle rule's business
+  Eigen::Matrix2d foot_cam = m_cam.inverse();  // metres on the plane per camera px
+  if (path.interfaces > 0) {
+    foot_cam.col(0) = plane.Coordinates(probes.step[0]);
+    foot_cam.col(1) = plane.Coordinates(probes.step[1]);
+  }
+  Eigen::Matrix2d foot_second = m_second.inverse();
+  if (second.through_glass) {
+    const Eigen::Vector3d c2 = rig.world_from_second.translation;
+    const double offsets[2][2] = {{options.probe_px, 0.0}, {0.0, options.probe_px}};
+    DominantPath probe;
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector3d direction =
+          CameraRayDirection(rig.camera, rig.world_from_second, second.uv.x() + offsets[k][0],
+                             second.uv.y() + offsets[k][1]);
+      TracePath(tracer, c2, direction, sensor.max_glass_interfaces, options.ray_epsilon, false,
+                probe);
+      if (!probe.reached_surface || !SameSurface(probe.end, path.end))
+        return std::numeric_limits<double>::infinity();
+      foot_second.col(k) = plane.Coordinates((probe.end.point - second.end) / options.probe_px);
+    }
+  }
+  if (std::abs(foot_second.determinant()) < 1e-18) return std::numeric_limits<double>::infinity();
+  const Eigen::Matrix2d warp = foot_second.inverse() * foot_cam;
+  const Eigen::Matrix2d without_glass = m_second * m_cam.inverse();
+  return 0.5 * sensor.window_px * LargestSingularValue(warp - without_glass);
+}
+
+// The disparity gap, px, between the glass's own image and the background seen through it. A
+// curved glass surface is not invisible to the sensor: it mirrors its lit surroundings and the
+// projector's dots (Fresnel, 4 % per interface at normal incidence, tens of per cent toward its
+// silhouette) into a virtual image within half its radius of curvature behind it (a convex
+// mirror's focal length), so nearly at its own disparity, while the pattern seen through it has
+// the background's. A flat pane's mirror image lies as far behind it as what it mirrors: its gap is
+// never positive here.
+double LayerGapPx(const Rig& rig, const DominantPath& path, const CameraProbes& probes,
+                  const Eigen::Vector3d& direction, double u, double background_disparity) {
+  if (probes.first_curvature == 0.0) return 0.0;
+  // Convex: a virtual image half the radius behind the surface; concave: a real one half the
+  // radius in front of it (both for surroundings far compared with the radius).
+  const Eigen::Vector3d layer = path.first.point + (0.5 / probes.first_curvature) * direction;
+  const std::optional<Eigen::Vector2d> seen = rig.ProjectSecond(layer);
+  if (!seen) return 0.0;
+  return (u - seen->x()) - background_disparity;
+}
+
+// The decorrelation rules of a path through glass (either view's): the second view's match leaves
+// the row, the camera's window straddles a glass edge or is stretched, the two views' windows warp
+// apart, or the background lies too far behind the glass's own image.
+bool PatternLost(const RayTracer& tracer, const Rig& rig, const DominantPath& path,
+                 const SecondView& second, double u, double v, double disparity,
+                 const DepthSensorOptions& sensor, const DepthModelOptions& options) {
+  if (std::abs(second.uv.y() - v) > options.max_vertical_disparity_px) return true;
+  CameraProbes probes;
+  if (path.interfaces > 0) {
+    probes = ProbeCameraPath(tracer, rig, path, u, v, sensor, options);
+    if (probes.topology_changed || Stretched(probes, options)) return true;
+  }
+  if (WindowWarpPx(tracer, rig, path, probes, second, sensor, options) > sensor.max_window_warp_px)
+    return true;
+  if (path.interfaces > 0 && IsDielectric(path.first)) {
+    const Eigen::Vector3d direction = CameraRayDirection(rig.camera, rig.world_from_cam, u, v);
+    if (LayerGapPx(rig, path, probes, direction, u, disparity) > sensor.max_layer_gap_px)
       return true;
   }
   return false;
@@ -366,9 +514,8 @@ PixelRecord BackgroundPass(const RayTracer& tracer, const Rig& rig, const Domina
 
   if (record.theta > sensor.max_incidence_deg * std::numbers::pi / 180.0) {
     record.reason = DepthFailReason::kGrazingAngle;
-  } else if (path.interfaces > 0 &&
-             (std::abs(second.uv.y() - v) > options.max_vertical_disparity_px ||
-              Decorrelated(tracer, rig, path, u, v, sensor, options))) {
+  } else if ((path.interfaces > 0 || second.through_glass) &&
+             PatternLost(tracer, rig, path, second, u, v, record.disparity, sensor, options)) {
     record.reason = DepthFailReason::kDecorrelation;
   } else if (signal < sensor.min_ir_signal) {
     record.reason = DepthFailReason::kWeakSignal;
@@ -519,9 +666,10 @@ void ThrowIfInvalid(const DepthSensorOptions& sensor, const CameraIntrinsics& ca
     what << "max_incidence_deg must lie in (0, 90] (got " << sensor.max_incidence_deg << ")";
   } else if (!(sensor.glint_cos > -1.0 && sensor.glint_cos <= 1.0)) {
     what << "glint_cos must lie in (-1, 1] (got " << sensor.glint_cos << ")";
-  } else if (!(sensor.decorrelation_curvature > 0.0)) {
-    what << "decorrelation_curvature must be > 0 1/m (got " << sensor.decorrelation_curvature
-         << ")";
+  } else if (!(sensor.max_window_warp_px > 0.0)) {
+    what << "max_window_warp_px must be > 0 px (got " << sensor.max_window_warp_px << ")";
+  } else if (!(sensor.max_layer_gap_px > 0.0)) {
+    what << "max_layer_gap_px must be > 0 px (got " << sensor.max_layer_gap_px << ")";
   } else if (sensor.max_glass_interfaces < 0) {
     what << "max_glass_interfaces must be >= 0 (got " << sensor.max_glass_interfaces << ")";
   } else if (!(sensor.surface_return_cos > -1.0 && sensor.surface_return_cos <= 1.0)) {

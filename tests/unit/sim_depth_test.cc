@@ -311,6 +311,71 @@ TEST(RenderSensorDepth, GlassSphereShowsMissingAndBackgroundDepth) {
       << "the projector's glint";
 }
 
+// A thin glass shell (a hollow ball, 0.5 mm wall) about the origin: the outer sphere and the inner
+// one turned inside out.
+TriangleMesh ShellMesh(double radius, double wall) {
+  TriangleMesh mesh = SphereMesh(radius);
+  TriangleMesh inner = SphereMesh(radius - wall);
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (std::size_t i = 0; i < inner.vertices.size(); ++i) {
+    mesh.vertices.push_back(inner.vertices[i]);
+    mesh.normals.push_back(-inner.normals[i]);
+    mesh.uvs.push_back(inner.uvs[i]);
+  }
+  for (const Eigen::Vector3i& f : inner.faces)
+    mesh.faces.emplace_back(base + f.x(), base + f.z(), base + f.y());
+  return mesh;
+}
+
+TEST(RenderSensorDepth, ThinShellShowsTheBackgroundCloseBehindAndLosesItFarBehind) {
+  // A D435 0.5 m above the table looks down at a 25 mm hollow glass ball with a 0.5 mm wall (about
+  // 1 dioptre): the shell lenses the pattern little, so what decides is how far behind the ball's
+  // own image (a convex mirror's, R / 2 behind its top) the table lies, in disparity: 3.8 px when
+  // the ball rests on the table (kept: less than max_layer_gap_px, 4.5), 16 px when it is held
+  // 0.35 m from the camera (lost; without the rule most of it reads the table).
+  const double radius = 0.025, height = 0.5;
+  const std::vector<ObjectModel> models = {Model(1, ShellMesh(radius, 0.0005), Glass())};
+  RayScene rays(models);
+  struct Case {
+    double centre_z;  // of the ball above the table
+    bool layer_rule;
+    bool background_kept;
+  };
+  for (const Case c : {Case{radius + 0.003, true, true}, Case{height - 0.35 - radius, true, false},
+                       Case{height - 0.35 - radius, false, true}}) {
+    Scene scene = TopDownScene("realsense_d435", height, 400, 200);
+    scene.sensor.depth.surface_return_cos = scene.sensor.depth.glint_cos;
+    scene.sensor.depth.scatter_coverage = 0.0;
+    if (!c.layer_rule) scene.sensor.depth.max_layer_gap_px = 1e9;
+    scene.objects = {
+        PlacedObject{1, Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, c.centre_z))}};
+    rays.SetScene(scene);
+    const SensorDepthImages images = RenderSensorDepth(rays, 0);
+    const CameraIntrinsics& k = scene.sensor.camera;
+    const double image_radius = k.fx * radius / (height - c.centre_z);
+    const double top = height - c.centre_z - radius;  // the ball's top, from the camera
+    int inner = 0, background = 0, decorrelated = 0;
+    for (int y = 0; y < k.height; ++y) {
+      for (int x = 0; x < k.width; ++x) {
+        if (std::hypot(x - k.cx, y - k.cy) > 0.5 * image_radius) continue;
+        ++inner;
+        const float d = images.depth.at<float>(y, x);
+        if (d > top + radius) ++background;  // the table seen through the ball
+        if (images.fail_reason.at<unsigned char>(y, x) ==
+            static_cast<unsigned char>(DepthFailReason::kDecorrelation))
+          ++decorrelated;
+      }
+    }
+    ASSERT_GT(inner, 300) << c.centre_z;
+    if (c.background_kept) {
+      EXPECT_GT(background, 0.8 * inner) << c.centre_z << " layer rule " << c.layer_rule;
+    } else {
+      EXPECT_EQ(background, 0) << c.centre_z;
+      EXPECT_GT(decorrelated, 0.9 * inner) << c.centre_z;
+    }
+  }
+}
+
 TEST(RenderSensorDepth, IsIndependentOfThreadCount) {
   const std::vector<ObjectModel> models = {Model(1, SphereMesh(0.05), Glass())};
   RayScene rays(models);
@@ -342,6 +407,13 @@ TEST(RenderSensorDepth, RejectsInvalidOptions) {
   options.max_pattern_stretch = 0.5;
   GB_EXPECT_ERROR(RenderSensorDepth(rays, 0, options), "DepthModelOptions", "max_pattern_stretch",
                   "0.5");
+  scene.sensor.depth.max_layer_gap_px = -1.0;
+  rays.SetScene(scene);
+  GB_EXPECT_ERROR(RenderSensorDepth(rays, 0), "DepthSensorOptions", "max_layer_gap_px", "-1");
+  scene.sensor.depth.max_layer_gap_px = 4.5;
+  scene.sensor.depth.max_window_warp_px = 0.0;
+  rays.SetScene(scene);
+  GB_EXPECT_ERROR(RenderSensorDepth(rays, 0), "DepthSensorOptions", "max_window_warp_px", "0");
 }
 
 TEST(KinectAxialSigma, FollowsNguyenEtAl) {

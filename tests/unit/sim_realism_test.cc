@@ -5,7 +5,8 @@
 //  - D435 (cleargrasp_real_val_d435, frames 80, 123, 130, 153): over the transparent-object mask
 //    pixels where the opaque replica's depth exists, the fraction whose raw depth is missing or
 //    more than 1 cm wrong, the fraction missing, the median error where depth exists and the
-//    fraction of those behind the true surface. The simulated frames of
+//    fraction of those behind the true surface, and the median disparity gap (the error in the
+//    sensor's own units, free of the viewing distance). The simulated frames of
 //    scenarios/scenes/d435_bottles.yaml must fall in the range of the four real frames (at native
 //    848x480: window, occlusion band and probe rays are in pixels, so the statistic depends on
 //    resolution).
@@ -48,6 +49,11 @@ namespace {
 namespace fs = std::filesystem;
 using datasets::DepthFailReason;
 
+// The D435 preset's focal length times baseline (px m): the unit in which disparity gaps are
+// compared, whatever the camera that took the frame (the real frames are registered to a 1280x720
+// colour camera).
+constexpr double kD435FocalBaseline = 425.0 * 0.050;
+
 // SENSORS.md's statistic over a set of pixels: depth (0 or NaN = missing) against ideal depth.
 struct GlassStatistic {
   int pixels = 0;
@@ -55,11 +61,15 @@ struct GlassStatistic {
   double missing = 0.0;
   double median_error_m = 0.0;  // where depth exists
   double behind = 0.0;          // of those, depth > ideal
+  // Where depth exists: the median of f b (1 / ideal - 1 / depth) at the D435 preset's f b, px.
+  // Free of the viewing distance (an error in metres grows with z^2 at the same gap), this is the
+  // quantity the sensor's matching works in.
+  double median_gap_px = 0.0;
 };
 
 GlassStatistic Measure(const cv::Mat& depth, const cv::Mat& ideal, const cv::Mat& mask) {
   GlassStatistic s;
-  std::vector<double> errors;
+  std::vector<double> errors, gaps;
   int missing = 0, wrong = 0, behind = 0;
   for (int y = 0; y < depth.rows; ++y) {
     for (int x = 0; x < depth.cols; ++x) {
@@ -73,6 +83,7 @@ GlassStatistic Measure(const cv::Mat& depth, const cv::Mat& ideal, const cv::Mat
       }
       const double error = std::abs(static_cast<double>(measured) - truth);
       errors.push_back(error);
+      gaps.push_back(kD435FocalBaseline * (1.0 / truth - 1.0 / measured));
       wrong += error > 0.01;
       behind += measured > truth;
     }
@@ -84,15 +95,18 @@ GlassStatistic Measure(const cv::Mat& depth, const cv::Mat& ideal, const cv::Mat
     std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
     s.median_error_m = errors[errors.size() / 2];
     s.behind = static_cast<double>(behind) / errors.size();
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    s.median_gap_px = gaps[gaps.size() / 2];
   }
   return s;
 }
 
 void Print(const std::string& what, const GlassStatistic& s) {
   std::printf(
-      "%-34s pixels %6d  missing_or_>1cm_wrong %.3f  missing %.3f  median_error %.2f cm  "
-      "behind %.3f\n",
-      what.c_str(), s.pixels, s.missing_or_wrong, s.missing, s.median_error_m * 100.0, s.behind);
+      "%-26s pixels %6d  missing_or_>1cm_wrong %.3f  missing %.3f  median_error %.2f cm  "
+      "behind %.3f  median_gap %.2f px\n",
+      what.c_str(), s.pixels, s.missing_or_wrong, s.missing, s.median_error_m * 100.0, s.behind,
+      s.median_gap_px);
 }
 
 // The ranges of the four real D435 frames (SENSORS.md, checked by
@@ -100,6 +114,17 @@ void Print(const std::string& what, const GlassStatistic& s) {
 constexpr double kRealMissingOrWrongMin = 0.64, kRealMissingOrWrongMax = 0.95;
 constexpr double kRealMedianErrorMin = 0.011, kRealMedianErrorMax = 0.049;
 constexpr double kRealMissingMin = 0.22, kRealMissingMax = 0.75;
+constexpr double kRealBehindMin = 0.80, kRealBehindMax = 0.99;
+constexpr double kRealMedianGapMin = 0.49, kRealMedianGapMax = 3.62;  // px, see GlassStatistic
+
+void PrintRealRange() {
+  std::printf(
+      "%-26s               missing_or_>1cm_wrong %.2f-%.2f  missing %.2f-%.2f  median_error "
+      "%.1f-%.1f cm  behind %.2f-%.2f  median_gap %.2f-%.2f px\n",
+      "real D435 range", kRealMissingOrWrongMin, kRealMissingOrWrongMax, kRealMissingMin,
+      kRealMissingMax, kRealMedianErrorMin * 100.0, kRealMedianErrorMax * 100.0, kRealBehindMin,
+      kRealBehindMax, kRealMedianGapMin, kRealMedianGapMax);
+}
 
 fs::path ClearGraspDir() { return testing::RealDataDir() / "cleargrasp_real_val_d435"; }
 fs::path WgDir() { return testing::RealDataDir() / "wg_transparent_objects_kinect_sample"; }
@@ -127,13 +152,13 @@ RealD435Frame LoadRealD435(const std::string& id) {
 TEST(SimRealism, RealD435FramesHaveTheReadmeNumbers) {
   struct Expected {
     const char* id;
-    double missing_or_wrong, missing, median_cm, behind;
+    double missing_or_wrong, missing, median_cm, behind, median_gap_px;
   };
-  // cleargrasp_real_val_d435/README.md.
-  for (const Expected e :
-       {Expected{"000000080", 0.92, 0.45, 4.8, 0.97}, Expected{"000000123", 0.64, 0.22, 1.1, 0.85},
-        Expected{"000000130", 0.92, 0.75, 1.9, 0.80},
-        Expected{"000000153", 0.95, 0.58, 4.9, 0.99}}) {
+  // cleargrasp_real_val_d435/README.md; the median gaps measured here (kRealMedianGap*).
+  for (const Expected e : {Expected{"000000080", 0.92, 0.45, 4.8, 0.97, 3.62},
+                           Expected{"000000123", 0.64, 0.22, 1.1, 0.85, 0.49},
+                           Expected{"000000130", 0.92, 0.75, 1.9, 0.80, 0.83},
+                           Expected{"000000153", 0.95, 0.58, 4.9, 0.99, 2.53}}) {
     const RealD435Frame f = LoadRealD435(e.id);
     const GlassStatistic s = Measure(f.depth, f.ideal, f.mask);
     Print(std::string("real D435 ") + e.id, s);
@@ -141,6 +166,7 @@ TEST(SimRealism, RealD435FramesHaveTheReadmeNumbers) {
     EXPECT_NEAR(s.missing, e.missing, 0.006) << e.id;
     EXPECT_NEAR(s.median_error_m * 100.0, e.median_cm, 0.06) << e.id;
     EXPECT_NEAR(s.behind, e.behind, 0.006) << e.id;
+    EXPECT_NEAR(s.median_gap_px, e.median_gap_px, 0.01) << e.id;
   }
 }
 
@@ -318,11 +344,14 @@ void WriteSheet(const std::string& name, const cv::Mat& real, const cv::Mat& sim
               static_cast<std::uintmax_t>(fs::file_size(path)));
 }
 
-// Statistics of the simulated D435 frames (printed; docs/realism.md). What holds today is asserted
-// here; the full requirement (every frame inside the real ranges) is DISABLED_ below until the
-// model gets there (docs/realism.md, "Open gaps").
+// Statistics of the simulated D435 frames, printed under the real range (docs/realism.md). Asserted
+// here: what holds today, the missing and behind fractions inside the real range, the median gap
+// in disparity too. The full requirement in metres, every frame inside the real ranges, is
+// DISABLED_ below (docs/realism.md, "Open gaps": frame 1 lies at 0.72 m, beyond the real frames'
+// 0.51-0.68 m, and its median gap of 2.7 px is 7 cm there).
 TEST(SimRealism, D435BottlesStatistics) {
   const SimulatedFrames sim = RenderScene("scenarios/scenes/d435_bottles.yaml", 2);
+  PrintRealRange();
   for (std::size_t f = 0; f < sim.frames.size(); ++f) {
     const RenderedFrame& frame = sim.frames[f];
     const cv::Mat object_mask = TransparentMask(sim, frame);
@@ -333,9 +362,13 @@ TEST(SimRealism, D435BottlesStatistics) {
     ASSERT_GT(s.pixels, 1000);
     EXPECT_GE(s.missing_or_wrong, kRealMissingOrWrongMin) << f;
     EXPECT_GE(s.missing, kRealMissingMin) << f;
+    EXPECT_LE(s.missing, kRealMissingMax) << f;
+    EXPECT_GE(s.behind, kRealBehindMin) << f;
+    EXPECT_GE(s.median_gap_px, kRealMedianGapMin) << f;
+    EXPECT_LE(s.median_gap_px, kRealMedianGapMax) << f;
     // Surface returns exist: some transparent pixels read within 1 cm, and not all lie behind.
     EXPECT_LT(s.missing_or_wrong, 0.99) << f;
-    EXPECT_LT(s.behind, 0.99) << f;
+    EXPECT_LT(s.behind, kRealBehindMax) << f;
     if (f == 0) {
       const RealD435Frame real = LoadRealD435("000000080");
       WriteSheet("realism_d435.png", Overlay(real.rgb, real.depth, real.ideal, real.mask),
@@ -352,10 +385,12 @@ TEST(SimRealism, D435BottlesStatistics) {
 
 TEST(SimRealism, DISABLED_D435BottlesFallInTheRealRange) {
   const SimulatedFrames sim = RenderScene("scenarios/scenes/d435_bottles.yaml", 2);
+  PrintRealRange();
   for (std::size_t f = 0; f < sim.frames.size(); ++f) {
     const RenderedFrame& frame = sim.frames[f];
     const GlassStatistic s = Measure(frame.observation.depth, frame.ground_truth.depth_ideal,
                                      TransparentMask(sim, frame));
+    Print("sim D435 frame " + std::to_string(f), s);
     EXPECT_GE(s.missing_or_wrong, kRealMissingOrWrongMin) << f;
     EXPECT_LE(s.missing_or_wrong, kRealMissingOrWrongMax) << f;
     EXPECT_GE(s.missing, kRealMissingMin) << f;

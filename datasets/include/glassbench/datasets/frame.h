@@ -25,6 +25,10 @@ struct Observation {
   CameraIntrinsics intrinsics;            // of rgb and depth (registered)
   std::optional<Rigid3d> world_from_cam;  // known camera pose (multi-view sequences), if any
   std::string sensor;                     // "kinect_v1", "realsense_d435", or what the dataset says
+  // Optional CV_8UC1, 255 where the depth is missing only because of RGB-depth registration (the
+  // sensor's, not the scene's fault); estimators that read missing depth as a cue ignore those
+  // pixels.
+  cv::Mat depth_ignore_mask;
 };
 
 // An axis-aligned box in pixels, BOP's [x, y, w, h]; all -1 when nothing is visible.

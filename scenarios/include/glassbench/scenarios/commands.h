@@ -125,4 +125,37 @@ struct ReportCommandOptions {
 };
 int ReportCommand(const ReportCommandOptions& options, std::ostream& out);
 
+// `glassbench list variants`: one line per pose-estimation variant (name, tab, description).
+int ListVariantsCommand(std::ostream& out);
+
+// `glassbench estimate --dataset D --variant NAME [--models M...] --out R.csv [--overlays DIR]`:
+// trains the variant on the models (default: every model of the dataset) for the dataset's camera
+// and estimates every image that has image files. Writes R.csv (BOP results; time = the image's
+// wall seconds of Estimate, training excluded) and R.stages.csv (SideFileOf: per-image stage
+// times), both atomically once all images are done; with `overlays`, one PNG per image: segments
+// yellow, fitted silhouettes green, surface-edge points red. Images run in parallel (`threads`, 0 =
+// all cores); the files are in (scene, image) order whatever the thread count. Oracle variants read
+// the ground-truth visible masks of the selected models.
+struct EstimateCommandOptions {
+  std::filesystem::path dataset;
+  std::string split = "test";
+  std::string variant = "lysenkov2012";
+  std::vector<std::string> models;  // library names or obj ids; empty = all of the dataset's
+  std::filesystem::path out;
+  std::filesystem::path overlays;  // empty: none
+  int threads = 0;
+  bool every_model = false;  // LysenkovOptions::report_every_model
+  bool progress = true;
+};
+int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
+                    std::ostream& progress);
+
+// One row of a stages side file, and the file's text (header scene_id,im_id,stage,seconds).
+struct StageTimeRow {
+  int scene_id = 0, im_id = 0;
+  std::string stage;
+  double seconds = 0.0;
+};
+std::string StageTimesCsv(const std::vector<StageTimeRow>& rows);
+
 }  // namespace glassbench::scenarios

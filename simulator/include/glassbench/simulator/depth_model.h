@@ -24,11 +24,18 @@
 //     projector's mirror reflection on the first glass or specular surface reaches the camera
 //     within glint_cos: saturation), kDecorrelation (more than max_glass_interfaces),
 //     kProjectorShadow, kGrazingAngle (camera incidence at P beyond max_incidence_deg),
-//     kDecorrelation (the pattern behind glass is stretched beyond `max_pattern_stretch` or the
-//     glass is curved beyond decorrelation_curvature, or the second view's match leaves the row by
-//     more than max_vertical_disparity_px), kWeakSignal (ir_albedo * transmittance * cos(projector
-//     incidence) / r^2 below min_ir_signal, r in metres from the projector along its path, so 1.0 =
-//     white card at 1 m), kOcclusionBand (half a window, window_px / 2, lost on the far side of a
+//     kDecorrelation where either view's path crosses glass: the second view's match leaves the
+//     row by more than max_vertical_disparity_px; a probe ray probe_px away changes the path's
+//     topology (the window straddles a glass edge) or the camera's footprint is stretched beyond
+//     `max_pattern_stretch`; the left-right check: the correspondence map between the two views'
+//     windows, from probe rays of both, differs from a glass-free pinhole pair's by more than
+//     max_window_warp_px at the window's border; the two-layer rule: the background lies more
+//     than max_layer_gap_px of disparity behind the image the first (curved) glass surface makes
+//     of its surroundings, half its radius of curvature behind it (scene.h). The glass's optical
+//     power thus acts through the distortion it causes, a thin shell's little, a ball lens's much.
+//     kWeakSignal (ir_albedo * transmittance * cos(projector incidence) / r^2 below
+//     min_ir_signal, r in metres from the projector along its path, so 1.0 = white card at 1 m),
+//     kOcclusionBand (half a window, window_px / 2, lost on the far side of a
 //     disparity jump larger than `jump_px`: horizontally on the side away from the projector (-x),
 //     also across a projector-shadow run; vertically on the farther surface), kOutOfRange (the
 //     measured Z outside [z_min, z_max]).

@@ -93,8 +93,33 @@ struct DepthSensorOptions {
   double max_incidence_deg = 80.0;  // above: grazing angle
   double glint_cos =
       0.995;  // projector mirror reflection within this cosine of the camera ray: glint
-  double decorrelation_curvature =
-      30.0;                      // 1/m: pattern seen behind glass more curved than this is lost
+  // Pattern seen through glass (depth_model.h step 4, docs/realism.md). What decorrelates it is
+  // the distortion the glass's optical power actually causes, measured on the traced paths, not
+  // the curvature of its surfaces: a 0.5 mm PET shell of 32 mm radius has a power of about
+  // (n - 1) t / (n R^2) = 0.2 dioptres per wall and lets the pattern through nearly undistorted,
+  // a solid ball lens of the same radius about 20.
+  // Left-right consistency: each view's correlation window lands on P's surface through its own
+  // path; where glass bends the two paths differently, the second view's window is warped against
+  // the camera's. The rule compares the correspondence map between the two views with the one of
+  // a glass-free pinhole pair looking at the same plane and loses the pattern when the difference
+  // moves the border of the window (window_px / 2 from its centre) by more than this, px. 2.25 px
+  // is the tolerance the single-view stretch rule (DepthModelOptions::max_pattern_stretch, 1.5)
+  // grants over half the 9 px window: 0.5 x 4.5 px. A flat pane warps both views alike (< 0.05 px
+  // for a 2 cm slab).
+  double max_window_warp_px = 2.25;
+  // Two layers: a curved glass surface shows its own image (its Fresnel reflections, 4 % per
+  // interface at normal incidence and tens of per cent toward the silhouette, of the lit
+  // surroundings and of the projector's dots, and its highlights) within half its radius of
+  // curvature of the surface (a curved mirror's focal length), so at about the glass's own
+  // disparity, on top of the pattern seen through it at the background's. The matcher's cost then
+  // has two minima; while they are less than half a correlation window apart they merge into the
+  // background's, beyond it the pixel is lost (the D435 preset's second-peak and left-right
+  // tests). This is that distance, px of disparity between the glass's image and the background:
+  // half the 9 px window of both presets, as the occlusion band. On the four real D435 frames
+  // (SENSORS.md) the background seen through the objects lies at most 4.2-5.0 px behind their
+  // surface on three (at the preset's f b), 99 % within 8.7 px on the fourth. A flat pane's mirror
+  // image lies as far behind it as what it mirrors: the rule never fires on flat glass.
+  double max_layer_gap_px = 4.5;
   int max_glass_interfaces = 8;  // refracted paths with more interfaces than this: no depth
   // Surface returns on glass (depth_model.h step 4b, docs/realism.md): real sensors measure some
   // glass surfaces themselves, where the pattern on the surface outshines the one seen through it.
@@ -110,8 +135,10 @@ struct DepthSensorOptions {
   // albedo scatter_albedo. Where the pattern seen through the glass is lost (or weaker), a spot
   // whose signal passes min_ir_signal is measured on the surface. A spot must fill about a
   // correlation window to be matched: 15 mm is 9-13 px at 0.5-0.7 m for the D435. The coverage is
-  // calibrated on the ClearGrasp D435 frames (docs/realism.md); 0 switches the spots off.
-  double scatter_coverage = 0.3;
+  // calibrated on the ClearGrasp D435 frames (docs/realism.md: 5-8 % of the transparent pixels
+  // read within 1 cm on frames 80, 130, 153; 0.5 gives 3-9 %, mean 5.7 %, on the four frames of
+  // scenarios/scenes/d435_bottles.yaml); 0 switches the spots off.
+  double scatter_coverage = 0.5;
   double scatter_albedo = 0.1;
   double scatter_spot_size = 0.015;  // metres
 };

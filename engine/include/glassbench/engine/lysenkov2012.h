@@ -1,0 +1,117 @@
+#pragma once
+// Lysenkov, Eruhimov, Bradski, "Recognition and Pose Estimation of Rigid Transparent Objects with a
+// Kinect Sensor", RSS 2012 (papers/000): the whole pipeline of sections IV-V, built from the
+// engine's blocks.
+//
+// Per observation:
+//  1. segmentation from invalid depth, refined by GrabCut (V-A; segmentation.h);
+//  2. the support plane (table) by RANSAC; segments whose centroid lies off the table are dropped
+//     (support_plane.h);
+//  3. per segment and trained model, initial poses from the silhouette templates: Procrustes + 2D
+//     ICP, the weak-perspective pose of eq. 3-5, Chamfer score, rejection and non-maximum
+//     suppression (V-B; initial_pose.h);
+//  4. LM-ICP refinement of each hypothesis against the segment's contour and the Canny edges
+//     near it (V-C; refinement.h);
+//  5. the support-plane constraint: the QP of eq. 6-8, the closed-form alignment with the table
+//     and LM over the in-plane degrees of freedom (V-D; plane_constraint.h, RefinePoseOnPlane); the
+//     final pose of a (segment, model) is its hypothesis of minimum cost;
+//  6. recognition (V-E): a segment's label is the model of minimum final cost; a segment whose
+//     best cost exceeds max_cost_px is explained by no model (an opaque object that lost its
+//     depth) and yields no estimate. glassbench extends this to segments holding several objects
+//     (min_iou_gain) and adds hypotheses from a sweep over the table (use_plane_sweep).
+//
+// Frames: poses are cam_from_obj (camera frame of the observation, metres).
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "glassbench/engine/initial_pose.h"
+#include "glassbench/engine/plane_sweep.h"
+#include "glassbench/engine/pose_estimator.h"
+#include "glassbench/engine/refinement.h"
+#include "glassbench/engine/segmentation.h"
+#include "glassbench/engine/support_plane.h"
+#include "glassbench/engine/training.h"
+
+namespace glassbench::engine {
+
+struct LysenkovOptions {
+  SegmentationOptions segmentation;  // use_grabcut = false for "/no-grabcut"
+  SupportPlaneOptions support_plane;
+  TrainingOptions training;
+  InitialPoseOptions initial_poses;
+  EdgeMapOptions edge_maps;
+  RefinementOptions refinement;  // use_surface_edges = false for "/no-surface-edges"
+  // glassbench's addition (plane_sweep.h): with the support plane, hypotheses from a sweep over
+  // the object's position on the table are refined beside the template ones, so that a segment
+  // holding two overlapping objects still yields a start near each. Off: the paper's V-B only.
+  bool use_plane_sweep = true;
+  PlaneSweepOptions plane_sweep;
+
+  // Find the table, drop segments off it and constrain poses to it (V-D). False for "/no-plane":
+  // every segment is kept and the poses are those of unconstrained LM-ICP (with the ambiguity of
+  // Fig. 5-6 unresolved).
+  bool use_support_plane = true;
+  // Refine the initial poses (V-C, V-D). False for "/no-refine": the best initial pose (lowest
+  // Chamfer distance) is the result and its PoseCost the cost.
+  bool refine = true;
+  // Segment from the ground-truth mask passed in OracleInputs instead of the depth: an upper bound
+  // of the pose stages ("/oracle-mask"). Estimate throws Error when the mask is missing.
+  bool use_oracle_mask = false;
+  // Hypotheses per (segment, model) that are refined, best Chamfer first. The paper keeps "usually
+  // 1-3" after non-maximum suppression; 3 bounds the cost of the rare segment that keeps more.
+  int max_refined_hypotheses = 3;
+  // Recognition threshold, px (in the units of PoseCost): a segment whose best model cost is above
+  // it is explained by no model and gives no estimate. 6 px is about twice the cost of a correct
+  // fit on simulated Kinect frames (a mean contour distance of 1-3 px; see docs/engine.md) and
+  // below that of a glass model forced onto an opaque object's invalid region.
+  double max_cost_px = 6.0;
+  // A further model fitted to a segment whose best model is recognised is recognised too (a second
+  // object in the segment, e.g. two glasses overlapping in the image) when its fitted silhouette
+  // raises the IoU of the recognised silhouettes' union with the segment by at least this much and
+  // lies at least min_inside_fraction inside the segment. 0.1: a second model fitted over the same
+  // object adds a rim of a few pixels (IoU gain well under 0.05); a second object adds its own
+  // part.
+  double min_iou_gain = 0.1;
+  double min_inside_fraction = 0.7;
+  // Write an estimate for every model fitted to a kept segment, not only the recognised one. The
+  // scores keep the order (the recognised model scores highest), so recognition (the top-scoring
+  // estimate of the image) and the pose accuracy of each model given its identity (papers/000
+  // Fig. 8 and Fig. 9, one run) can both be scored. False: one estimate per recognised segment.
+  bool report_every_model = false;
+
+  bool IsValid(std::string* error) const;
+};
+
+// score = 1 / (1 + cost): in (0, 1], decreasing with the fit cost, as BOP results need.
+double ScoreFromCost(double cost_px);
+
+class Lysenkov2012Estimator final : public PoseEstimator {
+ public:
+  // Throws Error naming the field for invalid options.
+  Lysenkov2012Estimator(std::string name, const LysenkovOptions& options);
+
+  std::string_view Name() const override { return name_; }
+  bool UsesOracleMask() const override { return options_.use_oracle_mask; }
+  void Train(const std::vector<datasets::ObjectModel>& models,
+             const datasets::CameraIntrinsics& camera) override;
+  EstimationResult Estimate(const datasets::Observation& observation,
+                            const OracleInputs& oracle = {}) const override;
+
+  const std::vector<TrainedObject>& trained() const { return trained_; }
+  const LysenkovOptions& options() const { return options_; }
+
+ private:
+  // The best (minimum-cost) pose of one model on one segment; nullopt when no hypothesis survives.
+  std::optional<Detection> FitModel(const TrainedObject& object, const Segment& segment,
+                                    const EdgeMaps& maps, const datasets::CameraIntrinsics& camera,
+                                    const Plane3d* plane, std::vector<StageTime>* times) const;
+
+  std::string name_;
+  LysenkovOptions options_;
+  std::vector<TrainedObject> trained_;
+};
+
+}  // namespace glassbench::engine

@@ -1,0 +1,338 @@
+#include "glassbench/engine/lysenkov2012.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <tuple>
+
+#include <tbb/parallel_for.h>
+#include <opencv2/imgproc.hpp>
+
+#include "glassbench/datasets/error.h"
+
+namespace glassbench::engine {
+namespace {
+
+void AddStageTime(std::vector<StageTime>* times, const StageTime& time) {
+  for (StageTime& t : *times) {
+    if (t.stage == time.stage) {
+      t.seconds += time.seconds;
+      return;
+    }
+  }
+  times->push_back(time);
+}
+
+// Adds the wall time of a scope to a stage of the result.
+class StageTimer {
+ public:
+  StageTimer(std::vector<StageTime>* times, std::string stage)
+      : times_(times), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    AddStageTime(
+        times_,
+        {stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()});
+  }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  std::vector<StageTime>* times_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+struct Fit {
+  datasets::Rigid3d cam_from_obj;
+  double cost = std::numeric_limits<double>::infinity();
+  bool found = false;
+};
+
+// Removes the raw (8-connected) invalid regions whose centroid lies off the table before the
+// morphology: the invalid band beyond the table's far edge (no surface, or a wall out of range) is
+// otherwise joined by the closings to an object standing near that edge, and the joined segment's
+// centroid falls off the table, losing the object (the authors' refineGlassMaskByTableHull tests
+// the segments only afterwards).
+void DropInvalidRegionsOffTable(const SupportPlane& support, cv::Mat* invalid) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(*invalid, labels, stats, centroids, 8, CV_32S);
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
+  for (int i = 1; i < n; ++i) {
+    const cv::Point2f c(static_cast<float>(centroids.at<double>(i, 0)),
+                        static_cast<float>(centroids.at<double>(i, 1)));
+    keep[static_cast<std::size_t>(i)] = cv::pointPolygonTest(support.hull_px, c, false) >= 0;
+  }
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* row = labels.ptr<int>(y);
+    std::uint8_t* out = invalid->ptr<std::uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (out[x] != 0 && !keep[static_cast<std::size_t>(row[x])]) out[x] = 0;
+    }
+  }
+}
+
+bool CheckSub(bool valid, const std::string& prefix, const std::string& sub_error,
+              std::string* error) {
+  if (!valid && error != nullptr) *error = prefix + "." + sub_error;
+  return valid;
+}
+
+}  // namespace
+
+bool LysenkovOptions::IsValid(std::string* error) const {
+  std::string sub;
+  if (!CheckSub(segmentation.IsValid(&sub), "segmentation", sub, error)) return false;
+  if (!CheckSub(support_plane.IsValid(&sub), "support_plane", sub, error)) return false;
+  if (!CheckSub(training.IsValid(&sub), "training", sub, error)) return false;
+  if (!CheckSub(initial_poses.IsValid(&sub), "initial_poses", sub, error)) return false;
+  if (!CheckSub(edge_maps.IsValid(&sub), "edge_maps", sub, error)) return false;
+  if (!CheckSub(refinement.IsValid(&sub), "refinement", sub, error)) return false;
+  if (!CheckSub(plane_sweep.IsValid(&sub), "plane_sweep", sub, error)) return false;
+  if (max_refined_hypotheses < 1) {
+    if (error) {
+      *error = "max_refined_hypotheses must be >= 1 (got " +
+               std::to_string(max_refined_hypotheses) + ")";
+    }
+    return false;
+  }
+  if (!(max_cost_px > 0.0) || !std::isfinite(max_cost_px)) {
+    if (error)
+      *error = "max_cost_px must be a finite number > 0 (got " + std::to_string(max_cost_px) + ")";
+    return false;
+  }
+  if (!(min_iou_gain >= 0.0 && min_iou_gain <= 1.0)) {
+    if (error)
+      *error = "min_iou_gain must lie in [0, 1] (got " + std::to_string(min_iou_gain) + ")";
+    return false;
+  }
+  if (!(min_inside_fraction >= 0.0 && min_inside_fraction <= 1.0)) {
+    if (error) {
+      *error = "min_inside_fraction must lie in [0, 1] (got " +
+               std::to_string(min_inside_fraction) + ")";
+    }
+    return false;
+  }
+  return true;
+}
+
+double ScoreFromCost(double cost_px) { return 1.0 / (1.0 + std::max(0.0, cost_px)); }
+
+Lysenkov2012Estimator::Lysenkov2012Estimator(std::string name, const LysenkovOptions& options)
+    : name_(std::move(name)), options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+}
+
+void Lysenkov2012Estimator::Train(const std::vector<datasets::ObjectModel>& models,
+                                  const datasets::CameraIntrinsics& camera) {
+  std::string error;
+  if (!camera.IsValid(&error)) throw Error(name_ + " training camera", error);
+  if (models.empty()) throw Error(name_, "no models to train (got an empty model list)");
+  std::vector<TrainedObject> trained;
+  trained.reserve(models.size());
+  for (const datasets::ObjectModel& model : models) {
+    if (model.mesh.vertices.empty()) {
+      throw Error("model " + std::to_string(model.id) + " (" + model.name + ")",
+                  "has no points to train on");
+    }
+    trained.push_back(TrainObject(model, camera, options_.training));
+  }
+  trained_ = std::move(trained);
+}
+
+std::optional<Detection> Lysenkov2012Estimator::FitModel(const TrainedObject& object,
+                                                         const Segment& segment,
+                                                         const EdgeMaps& maps,
+                                                         const datasets::CameraIntrinsics& camera,
+                                                         const Plane3d* plane,
+                                                         std::vector<StageTime>* times) const {
+  std::vector<PoseHypothesis> hypotheses;
+  {
+    StageTimer timer(times, "initial_poses");
+    hypotheses = EstimateInitialPoses(object, segment.contour, maps.silhouette_distance,
+                                      options_.initial_poses);
+  }
+  if (hypotheses.size() > static_cast<std::size_t>(options_.max_refined_hypotheses)) {
+    hypotheses.resize(static_cast<std::size_t>(options_.max_refined_hypotheses));
+  }
+  if (plane != nullptr && options_.use_plane_sweep) {
+    StageTimer timer(times, "plane_sweep");
+    for (const PoseHypothesis& h :
+         PlaneSweepPoses(object, segment, maps, *plane, options_.plane_sweep)) {
+      hypotheses.push_back(h);
+    }
+  }
+  Fit best;
+  for (const PoseHypothesis& h : hypotheses) {
+    Fit fit;
+    if (!options_.refine) {
+      StageTimer timer(times, "scoring");
+      fit = {h.cam_from_obj,
+             PoseCost(object.model, h.cam_from_obj, maps, camera, options_.refinement), true};
+    } else {
+      RefinementResult refined;
+      {
+        StageTimer timer(times, "refinement");
+        refined = RefinePose(object.model, h.cam_from_obj, maps, camera, options_.refinement);
+      }
+      if (plane != nullptr) {
+        StageTimer timer(times, "plane_constraint");
+        refined = RefinePoseOnPlane(object.model, refined.cam_from_obj, *plane, maps, camera,
+                                    options_.refinement);
+      }
+      fit = {refined.cam_from_obj, refined.cost, true};
+    }
+    // Minimum cost; ties keep the better initial hypothesis (the earlier one).
+    if (fit.cost < best.cost) best = fit;
+  }
+  if (!best.found || !std::isfinite(best.cost)) return std::nullopt;
+  Detection d;
+  d.obj_id = object.model.obj_id;
+  d.cost = best.cost;
+  d.cam_from_obj = best.cam_from_obj;
+  d.segment_contour = segment.contour;
+  return d;
+}
+
+EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& obs,
+                                                 const OracleInputs& oracle) const {
+  if (trained_.empty()) throw Error(name_, "Estimate called before Train");
+  const datasets::CameraIntrinsics& camera = trained_.front().camera;
+  if (!(obs.intrinsics == camera)) {
+    throw Error(
+        name_ + " scene " + std::to_string(obs.scene_id) + " image " + std::to_string(obs.im_id),
+        "intrinsics differ from those the models were trained for (train again per camera)");
+  }
+  EstimationResult result;
+
+  // 1. The support plane first: segments off the table are dropped before GrabCut, whose cost
+  // grows with the region (the invalid depth beyond the table's edge or on a far wall can cover a
+  // third of the frame).
+  std::optional<SupportPlane> support;
+  if (options_.use_support_plane) {
+    StageTimer timer(&result.stage_times, "support_plane");
+    support = FindSupportPlane(obs.depth, camera, options_.support_plane);
+    if (!support) {
+      result.status = EstimationStatus::kNoSupportPlane;
+      return result;
+    }
+  }
+  auto off_table = [&](const Segment& s) { return support && !SegmentOnTable(s, *support); };
+
+  // 2. Segments (V-A).
+  std::vector<Segment> segments;
+  {
+    StageTimer timer(&result.stage_times, "segmentation");
+    if (options_.use_oracle_mask) {
+      if (oracle.object_mask.empty()) {
+        throw Error(name_, "needs the oracle object mask (OracleInputs::object_mask), got none");
+      }
+      // The oracle mask is the objects' own: the table test would only repeat what it knows.
+      segments = SegmentsFromMask(oracle.object_mask, options_.segmentation.min_area_px);
+    } else {
+      cv::Mat invalid = InvalidDepthMask(obs.depth, obs.depth_ignore_mask);
+      if (support) DropInvalidRegionsOffTable(*support, &invalid);
+      const cv::Mat regions = CleanInvalidMask(invalid, options_.segmentation);
+      segments = SegmentsFromMask(regions, options_.segmentation.min_area_px);
+      std::erase_if(segments, off_table);
+      if (options_.segmentation.use_grabcut && !segments.empty()) {
+        cv::Mat kept = cv::Mat::zeros(regions.size(), CV_8UC1);
+        for (const Segment& s : segments) kept |= s.mask;
+        segments = SegmentsFromMask(RefineWithGrabCut(obs.rgb, kept, options_.segmentation),
+                                    options_.segmentation.min_area_px);
+        std::erase_if(segments, off_table);
+      }
+    }
+  }
+
+  // 3-5. Every model on every segment.
+  for (std::size_t si = 0; si < segments.size(); ++si) {
+    const Segment& segment = segments[si];
+    EdgeMaps maps;
+    {
+      StageTimer timer(&result.stage_times, "edge_maps");
+      maps = BuildEdgeMaps(obs.rgb, segment.mask, segment.contour, options_.edge_maps);
+    }
+    // The models are fitted in parallel (each fit reads only shared const data); each writes its
+    // own slot and stage times, merged in model order, so the result never depends on threads.
+    std::vector<std::optional<Detection>> slots(trained_.size());
+    std::vector<std::vector<StageTime>> slot_times(trained_.size());
+    tbb::parallel_for(std::size_t{0}, trained_.size(), [&](std::size_t mi) {
+      slots[mi] = FitModel(trained_[mi], segment, maps, camera, support ? &support->plane : nullptr,
+                           &slot_times[mi]);
+      if (slots[mi]) slots[mi]->segment_index = static_cast<int>(si);
+    });
+    std::vector<Detection> fits;
+    for (std::size_t mi = 0; mi < trained_.size(); ++mi) {
+      for (const StageTime& t : slot_times[mi]) AddStageTime(&result.stage_times, t);
+      if (slots[mi]) fits.push_back(std::move(*slots[mi]));
+    }
+    if (fits.empty()) continue;
+
+    // 6. Recognition (V-E): the model of minimum cost explains the segment, if any does. A segment
+    // may hold more than one object (overlapping glasses form one invalid region): further fits,
+    // in cost order, are recognised too when they explain a part of the segment the accepted ones
+    // do not (the union's IoU with the segment grows by min_iou_gain) while lying mostly inside it.
+    std::sort(fits.begin(), fits.end(), [](const Detection& a, const Detection& b) {
+      return std::tie(a.cost, a.obj_id) < std::tie(b.cost, b.obj_id);
+    });
+    cv::Mat explained = cv::Mat::zeros(segment.mask.size(), CV_8UC1);
+    double explained_iou = 0.0;
+    const double segment_area = std::max(1, cv::countNonZero(segment.mask));
+    bool any = false;
+    for (Detection& d : fits) {
+      const TrainedObject& object =
+          *std::find_if(trained_.begin(), trained_.end(),
+                        [&](const TrainedObject& t) { return t.model.obj_id == d.obj_id; });
+      const Silhouette silhouette =
+          RenderSilhouette(object.model, d.cam_from_obj, camera, options_.refinement.silhouette);
+      d.fitted_contour = silhouette.contour;
+      for (const Eigen::Vector3d& p : object.model.surface_edge_points_in_obj) {
+        const Eigen::Vector3d p_in_cam = d.cam_from_obj * p;
+        if (p_in_cam.z() <= 0.0) continue;
+        const Eigen::Vector2d uv = camera.Project(p_in_cam);
+        d.surface_edge_points.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+      }
+      if (d.cost > options_.max_cost_px || silhouette.empty()) continue;
+      cv::Mat mask = cv::Mat::zeros(segment.mask.size(), CV_8UC1);
+      const cv::Rect inside = silhouette.roi & cv::Rect(0, 0, mask.cols, mask.rows);
+      if (inside.empty()) continue;
+      silhouette.mask(cv::Rect(inside.tl() - silhouette.roi.tl(), inside.size()))
+          .copyTo(mask(inside));
+      const double area = std::max(1, cv::countNonZero(mask));
+      const double in_segment = cv::countNonZero(mask & segment.mask) / area;
+      const cv::Mat with = explained | mask;
+      const double iou =
+          cv::countNonZero(with & segment.mask) /
+          (segment_area + cv::countNonZero(with) - cv::countNonZero(with & segment.mask));
+      if (any && (iou < explained_iou + options_.min_iou_gain ||
+                  in_segment < options_.min_inside_fraction)) {
+        continue;
+      }
+      d.recognised = true;
+      any = true;
+      explained = with;
+      explained_iou = iou;
+    }
+    for (Detection& d : fits) {
+      if (any && (d.recognised || options_.report_every_model)) {
+        result.estimates.push_back(
+            {obs.scene_id, obs.im_id, d.obj_id, ScoreFromCost(d.cost), d.cam_from_obj, -1.0});
+      }
+      result.detections.push_back(std::move(d));
+    }
+  }
+
+  std::stable_sort(result.estimates.begin(), result.estimates.end(),
+                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
+                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
+                   });
+  result.status =
+      result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
+  return result;
+}
+
+}  // namespace glassbench::engine

@@ -1,0 +1,232 @@
+// `glassbench estimate`: a variant of the pose engine over every image of a BOP dataset -> a BOP
+// results file, its stage-time side file and optional overlays.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <opencv2/imgproc.hpp>
+
+#include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/error.h"
+#include "glassbench/engine/variants.h"
+#include "glassbench/scenarios/commands.h"
+#include "glassbench/scenarios/progress.h"
+
+namespace glassbench::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ImageKey {
+  int scene_id = 0, im_id = 0;
+};
+
+struct ImageOutcome {
+  engine::EstimationResult result;
+  double seconds = 0.0;
+};
+
+// The models --models names (library names or obj ids), or all of the dataset's.
+std::vector<datasets::ObjectModel> SelectModels(const datasets::BopDataset& dataset,
+                                                const std::vector<std::string>& wanted) {
+  std::vector<datasets::ObjectModel> all = dataset.LoadModels();
+  if (all.empty()) throw Error(dataset.root().string(), "the dataset has no models/ folder");
+  if (wanted.empty()) return all;
+  std::vector<datasets::ObjectModel> chosen;
+  std::set<int> ids;
+  for (const std::string& w : wanted) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const datasets::ObjectModel& m) {
+      return m.name == w || std::to_string(m.id) == w;
+    });
+    if (it == all.end()) {
+      std::string known;
+      for (const auto& m : all) known += (known.empty() ? "" : ", ") + m.name;
+      throw Error("--models", "no model '" + w + "' in the dataset (known: " + known + ")");
+    }
+    if (ids.insert(it->id).second) chosen.push_back(*it);
+  }
+  return chosen;
+}
+
+cv::Mat OracleMask(const datasets::BopDataset& dataset, int scene_id, int im_id,
+                   const std::set<int>& obj_ids, cv::Size size) {
+  datasets::GroundTruthLoadOptions load;
+  load.extras = false;
+  const datasets::GroundTruth gt = dataset.LoadGroundTruth(scene_id, im_id, load);
+  cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
+  for (const datasets::GtInstance& inst : gt.instances) {
+    if (!obj_ids.count(inst.obj_id)) continue;
+    if (inst.mask_visib.empty()) {
+      throw Error(dataset.root().string(), "the oracle mask needs mask_visib/ of scene " +
+                                               std::to_string(scene_id) + " image " +
+                                               std::to_string(im_id));
+    }
+    mask |= inst.mask_visib;
+  }
+  return mask;
+}
+
+cv::Mat DrawOverlay(const datasets::Observation& obs, const engine::EstimationResult& result) {
+  cv::Mat canvas = obs.rgb.empty() ? cv::Mat(obs.intrinsics.height, obs.intrinsics.width, CV_8UC3,
+                                             cv::Scalar(0, 0, 0))
+                                   : obs.rgb.clone();
+  for (const engine::Detection& d : result.detections) {
+    std::vector<std::vector<cv::Point>> contours = {d.segment_contour};
+    cv::drawContours(canvas, contours, 0, cv::Scalar(0, 255, 255), 1, cv::LINE_AA);  // yellow
+  }
+  for (const engine::Detection& d : result.detections) {
+    if (!d.recognised) continue;
+    std::vector<std::vector<cv::Point>> contours = {d.fitted_contour};
+    if (!d.fitted_contour.empty()) {
+      cv::drawContours(canvas, contours, 0, cv::Scalar(0, 220, 0), 2, cv::LINE_AA);  // green
+    }
+    for (const cv::Point2f& p : d.surface_edge_points) {
+      cv::circle(canvas, p, 1, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);  // red
+    }
+    if (!d.fitted_contour.empty()) {
+      const cv::Rect box = cv::boundingRect(d.fitted_contour);
+      std::ostringstream label;
+      label << "obj " << d.obj_id << "  cost " << std::fixed;
+      label.precision(2);
+      label << d.cost;
+      cv::putText(canvas, label.str(), cv::Point(box.x, std::max(12, box.y - 4)),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 220, 0), 1, cv::LINE_AA);
+    }
+  }
+  return canvas;
+}
+
+}  // namespace
+
+std::string StageTimesCsv(const std::vector<StageTimeRow>& rows) {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "scene_id,im_id,stage,seconds\n";
+  for (const StageTimeRow& r : rows) {
+    csv << r.scene_id << "," << r.im_id << "," << r.stage << "," << r.seconds << "\n";
+  }
+  return csv.str();
+}
+
+int ListVariantsCommand(std::ostream& out) {
+  for (const engine::VariantInfo& v : engine::ListVariants()) {
+    out << v.name << "\t" << v.description << "\n";
+  }
+  return 0;
+}
+
+int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
+                    std::ostream& progress) {
+  if (options.threads < 0) {
+    throw Error("--threads", "must be >= 0 (got " + std::to_string(options.threads) + ")");
+  }
+  if (options.out.empty()) throw Error("--out", "a results CSV path is required");
+  const datasets::BopDataset dataset = datasets::BopDataset::Open(options.dataset, options.split);
+  engine::EstimatorOptions estimator_options;
+  estimator_options.lysenkov.report_every_model = options.every_model;
+  std::unique_ptr<engine::PoseEstimator> estimator =
+      engine::CreatePoseEstimator(options.variant, estimator_options);
+  const std::vector<datasets::ObjectModel> models = SelectModels(dataset, options.models);
+  std::set<int> obj_ids;
+  for (const auto& m : models) obj_ids.insert(m.id);
+
+  std::vector<ImageKey> images;
+  for (const auto& [scene_id, scene] : dataset.scenes()) {
+    for (int im_id : scene.image_ids) {
+      if (dataset.HasImageFiles(scene_id, im_id)) images.push_back({scene_id, im_id});
+    }
+  }
+  if (images.empty()) throw Error(options.dataset.string(), "no images with image files");
+
+  // One training per distinct camera (BOP scenes may differ in intrinsics); the estimator is
+  // trained on the first image's camera and trained again only when another camera comes up, so
+  // images are grouped by camera.
+  std::vector<ImageOutcome> outcomes(images.size());
+  std::vector<datasets::CameraIntrinsics> cameras(images.size());
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const datasets::BopScene& scene = dataset.scene(images[i].scene_id);
+    cameras[i] = scene.camera.at(images[i].im_id).intrinsics;
+  }
+  const fs::path overlay_dir = options.overlays;
+  if (!overlay_dir.empty()) fs::create_directories(overlay_dir);
+
+  std::unique_ptr<tbb::global_control> limit;
+  if (options.threads > 0) {
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  static_cast<std::size_t>(options.threads));
+  }
+  ProgressBar bar(progress, "estimate " + options.variant, static_cast<int>(images.size()),
+                  options.progress, "images");
+  std::mutex progress_mutex;
+  int done = 0;
+  double train_seconds = 0.0;
+  std::size_t begin = 0;
+  while (begin < images.size()) {
+    std::size_t end = begin + 1;
+    while (end < images.size() && cameras[end] == cameras[begin]) ++end;
+    const auto train_start = std::chrono::steady_clock::now();
+    estimator->Train(models, cameras[begin]);
+    train_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - train_start).count();
+    tbb::parallel_for(begin, end, [&](std::size_t i) {
+      const ImageKey key = images[i];
+      const datasets::Observation obs = dataset.LoadObservation(key.scene_id, key.im_id);
+      engine::OracleInputs oracle;
+      if (estimator->UsesOracleMask()) {
+        oracle.object_mask = OracleMask(dataset, key.scene_id, key.im_id, obj_ids, obs.rgb.size());
+      }
+      const auto start = std::chrono::steady_clock::now();
+      ImageOutcome outcome;
+      outcome.result = estimator->Estimate(obs, oracle);
+      outcome.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!overlay_dir.empty()) {
+        datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(key.scene_id) + "_" +
+                                                      datasets::FormatId(key.im_id) + ".png"),
+                                       DrawOverlay(obs, outcome.result));
+      }
+      outcomes[i] = std::move(outcome);
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      bar.Update(++done);
+    });
+    begin = end;
+  }
+
+  std::vector<datasets::Estimate> estimates;
+  std::vector<StageTimeRow> stages;
+  int found_images = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const ImageOutcome& o = outcomes[i];
+    if (!o.result.estimates.empty()) ++found_images;
+    for (datasets::Estimate e : o.result.estimates) {
+      e.time_s = o.seconds;
+      estimates.push_back(e);
+    }
+    for (const engine::StageTime& t : o.result.stage_times) {
+      stages.push_back({images[i].scene_id, images[i].im_id, t.stage, t.seconds});
+    }
+  }
+  datasets::WriteBopResults(options.out, estimates);
+  datasets::WriteFileAtomically(SideFileOf(options.out, "stages"), StageTimesCsv(stages));
+  double total = 0.0;
+  for (const ImageOutcome& o : outcomes) total += o.seconds;
+  out << options.variant << ": " << estimates.size() << " estimates in " << found_images << " of "
+      << images.size() << " images, " << models.size() << " models (training "
+      << FormatDuration(train_seconds) << ", " << (total / static_cast<double>(images.size()))
+      << " s per image) -> " << options.out.string() << "\n";
+  return 0;
+}
+
+}  // namespace glassbench::scenarios

@@ -1,0 +1,86 @@
+// Silhouettes of the edge model (papers/000 section IV) against the analytic silhouette of a
+// sphere.
+#include "glassbench/engine/edge_model.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "glassbench/datasets/mesh_ops.h"
+
+namespace glassbench::engine {
+namespace {
+
+datasets::CameraIntrinsics Kinect() { return {525.0, 525.0, 319.5, 239.5, 640, 480}; }
+
+EdgeModel SphereModel(double radius, bool as_point_cloud) {
+  const datasets::TriangleMesh mesh = datasets::MakeGeodesicSphere(radius, 4);
+  EdgeModel model;
+  model.points_in_obj = mesh.vertices;
+  if (as_point_cloud) {
+    model.splat_radius = 0.004;
+  } else {
+    model.faces = mesh.faces;
+  }
+  model.diameter = 2 * radius;
+  return model;
+}
+
+// A sphere of radius r whose centre lies on the optical axis at distance z projects to a disc of
+// radius f r / sqrt(z^2 - r^2) around the principal point.
+TEST(RenderSilhouette, SphereMeshGivesTheAnalyticDisc) {
+  const double r = 0.05, z = 0.8;
+  const EdgeModel model = SphereModel(r, false);
+  const datasets::Rigid3d cam_from_obj(Eigen::Matrix3d::Identity(), {0, 0, z});
+  const Silhouette s = RenderSilhouette(model, cam_from_obj, Kinect());
+  ASSERT_FALSE(s.empty());
+  const double expected_radius = 525.0 * r / std::sqrt(z * z - r * r);
+  const double area = cv::countNonZero(s.mask);
+  EXPECT_NEAR(std::sqrt(area / M_PI), expected_radius, 0.7);
+  for (const cv::Point& p : s.contour) {
+    EXPECT_NEAR(std::hypot(p.x - 319.5, p.y - 239.5), expected_radius, 1.5);
+  }
+}
+
+TEST(RenderSilhouette, PointCloudSplatsJoinIntoOneBlob) {
+  const double r = 0.05, z = 0.8;
+  const EdgeModel model = SphereModel(r, true);
+  const datasets::Rigid3d cam_from_obj(Eigen::Matrix3d::Identity(), {0, 0, z});
+  const Silhouette s = RenderSilhouette(model, cam_from_obj, Kinect());
+  ASSERT_FALSE(s.empty());
+  // The splats widen the disc by about their radius (525 * 0.004 / 0.8 = 2.6 px).
+  const double expected_radius = 525.0 * r / std::sqrt(z * z - r * r) + 525.0 * 0.004 / z;
+  EXPECT_NEAR(std::sqrt(cv::countNonZero(s.mask) / M_PI), expected_radius, 1.5);
+  std::vector<std::vector<cv::Point>> blobs;
+  cv::findContours(s.mask.clone(), blobs, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  EXPECT_EQ(blobs.size(), 1u);  // one blob, no holes
+}
+
+TEST(RenderSilhouette, BehindTheCameraIsEmpty) {
+  const EdgeModel model = SphereModel(0.05, false);
+  const datasets::Rigid3d cam_from_obj(Eigen::Matrix3d::Identity(), {0, 0, -1.0});
+  EXPECT_TRUE(RenderSilhouette(model, cam_from_obj, Kinect()).empty());
+}
+
+// The points that generate the silhouette of a sphere seen on axis lie on its rim: the circle of
+// tangency, where the view ray is perpendicular to the normal.
+TEST(SilhouettePointIndices, SpherePointsLieOnTheRimOfTangency) {
+  const double r = 0.05, z = 0.8;
+  const EdgeModel model = SphereModel(r, false);
+  const datasets::Rigid3d cam_from_obj(Eigen::Matrix3d::Identity(), {0, 0, z});
+  const Silhouette s = RenderSilhouette(model, cam_from_obj, Kinect());
+  const std::vector<int> indices = SilhouettePointIndices(model, cam_from_obj, Kinect(), s, 1.0);
+  ASSERT_GT(indices.size(), 20u);
+  for (int i : indices) {
+    const Eigen::Vector3d p_in_cam = cam_from_obj * model.points_in_obj[i];
+    const Eigen::Vector3d normal = model.points_in_obj[i].normalized();
+    // cos of the angle between the view ray and the normal: 0 on the rim. A point theta off the rim
+    // projects f r cos(theta) / z from the centre, so within 1 px of the 33 px contour (plus half a
+    // pixel of contour rounding) means sin(theta) <= 0.35.
+    EXPECT_LT(std::abs(normal.dot(p_in_cam.normalized())), 0.35);
+  }
+}
+
+}  // namespace
+}  // namespace glassbench::engine

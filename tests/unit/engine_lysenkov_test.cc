@@ -1,0 +1,86 @@
+// The whole Lysenkov et al. pipeline (papers/000) on the real Kinect frame of its authors' sample,
+// and the variant table.
+#include "glassbench/engine/lysenkov2012.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "glassbench/datasets/error.h"
+#include "glassbench/engine/variants.h"
+#include "test_support.h"
+#include "wg_sample.h"
+
+namespace glassbench::engine {
+namespace {
+
+using testing::LoadWgModels;
+using testing::LoadWgObservation;
+
+// What the authors' implementation finds on this frame (the sample's README): the bottom centres
+// of the glass and of the middle cup in the camera frame, metres. Not ground truth, but the
+// reference the issue sets: within 1.5 cm.
+const Eigen::Vector3d kGlassAt(0.007, -0.064, 0.869);
+const Eigen::Vector3d kCupAt(-0.030, 0.007, 0.829);
+
+TEST(Lysenkov2012, FindsBothGlassesOfTheRealKinectFrame) {
+  EstimatorOptions options;
+  options.lysenkov.report_every_model = true;
+  const std::unique_ptr<PoseEstimator> estimator = CreatePoseEstimator("lysenkov2012", options);
+  const datasets::Observation obs = LoadWgObservation();
+  estimator->Train(LoadWgModels(), obs.intrinsics);
+  const EstimationResult result = estimator->Estimate(obs);
+  for (const Detection& d : result.detections) {
+    std::cout << "segment " << d.segment_index << " obj " << d.obj_id << " cost " << d.cost
+              << (d.recognised ? " recognised" : "") << " at "
+              << d.cam_from_obj.translation.transpose() << "\n";
+  }
+  ASSERT_EQ(result.status, EstimationStatus::kOk);
+
+  // The recognised detection nearest each reference position, and its label.
+  for (const auto& [obj_id, at] : {std::pair{1, kGlassAt}, std::pair{2, kCupAt}}) {
+    const Detection* nearest = nullptr;
+    for (const Detection& d : result.detections) {
+      if (!d.recognised) continue;
+      if (!nearest || (d.cam_from_obj.translation - at).norm() <
+                          (nearest->cam_from_obj.translation - at).norm()) {
+        nearest = &d;
+      }
+    }
+    ASSERT_NE(nearest, nullptr);
+    std::cout << "obj " << obj_id << ": recognised as " << nearest->obj_id << " at "
+              << nearest->cam_from_obj.translation.transpose() << " (cost " << nearest->cost << ", "
+              << (nearest->cam_from_obj.translation - at).norm() * 100 << " cm off)\n";
+    EXPECT_EQ(nearest->obj_id, obj_id);
+    EXPECT_LT((nearest->cam_from_obj.translation - at).norm(), 0.015);
+  }
+}
+
+TEST(Lysenkov2012, EveryVariantOfTheTableIsMadeAndUnknownNamesAreErrors) {
+  for (const VariantInfo& v : ListVariants()) {
+    const std::unique_ptr<PoseEstimator> e = CreatePoseEstimator(v.name);
+    EXPECT_EQ(e->Name(), v.name);
+    EXPECT_EQ(e->UsesOracleMask(), v.uses_oracle) << v.name;
+    EXPECT_EQ(v.uses_oracle, v.name.find("oracle") != std::string::npos) << v.name;
+  }
+  GB_EXPECT_ERROR(CreatePoseEstimator("lysenkov2013"), "lysenkov2013", "lysenkov2012/no-plane");
+  EstimatorOptions bad;
+  bad.lysenkov.max_refined_hypotheses = 0;
+  GB_EXPECT_ERROR(CreatePoseEstimator("lysenkov2012", bad), "max_refined_hypotheses");
+}
+
+TEST(Lysenkov2012, EstimateBeforeTrainOrWithoutTheOracleMaskIsAnError) {
+  const datasets::Observation obs = LoadWgObservation();
+  GB_EXPECT_ERROR(CreatePoseEstimator("lysenkov2012")->Estimate(obs), "before Train");
+  const std::unique_ptr<PoseEstimator> oracle = CreatePoseEstimator("lysenkov2012/oracle-mask");
+  oracle->Train(LoadWgModels(), obs.intrinsics);
+  GB_EXPECT_ERROR(oracle->Estimate(obs), "oracle object mask");
+  datasets::Observation other = obs;
+  other.intrinsics.fx = 580.0;
+  GB_EXPECT_ERROR(oracle->Estimate(other), "intrinsics differ");
+}
+
+}  // namespace
+}  // namespace glassbench::engine
