@@ -10,28 +10,17 @@
 #include <utility>
 
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/kd_tree.h"
 
 namespace glassbench::engine {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct Points2dAdaptor {
-  const std::vector<Eigen::Vector2d>* points = nullptr;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][dim]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-
-using KdTree2d =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Points2dAdaptor>,
-                                        Points2dAdaptor, 2, std::uint32_t>;
+using Points2dAdaptor = datasets::PointsAdaptor<2>;
+using KdTree2d = datasets::KdTree<2>;
 
 Eigen::Vector2d ClosestOnSegment(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
                                  const Eigen::Vector2d& b) {

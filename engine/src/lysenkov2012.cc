@@ -103,6 +103,13 @@ bool LysenkovOptions::IsValid(std::string* error) const {
       *error = "max_cost_px must be a finite number > 0 (got " + std::to_string(max_cost_px) + ")";
     return false;
   }
+  if (!(max_segment_area_fraction > 0.0 && max_segment_area_fraction <= 1.0)) {
+    if (error) {
+      *error = "max_segment_area_fraction must lie in (0, 1] (got " +
+               std::to_string(max_segment_area_fraction) + ")";
+    }
+    return false;
+  }
   if (!(min_iou_gain >= 0.0 && min_iou_gain <= 1.0)) {
     if (error)
       *error = "min_iou_gain must lie in [0, 1] (got " + std::to_string(min_iou_gain) + ")";
@@ -131,15 +138,17 @@ void Lysenkov2012Estimator::Train(const std::vector<datasets::ObjectModel>& mode
   std::string error;
   if (!camera.IsValid(&error)) throw Error(name_ + " training camera", error);
   if (models.empty()) throw Error(name_, "no models to train (got an empty model list)");
-  std::vector<TrainedObject> trained;
-  trained.reserve(models.size());
   for (const datasets::ObjectModel& model : models) {
     if (model.mesh.vertices.empty()) {
       throw Error("model " + std::to_string(model.id) + " (" + model.name + ")",
                   "has no points to train on");
     }
-    trained.push_back(TrainObject(model, camera, options_.training));
   }
+  // Models train independently, in parallel, each into its own slot (the order stays the models').
+  std::vector<TrainedObject> trained(models.size());
+  tbb::parallel_for(std::size_t{0}, models.size(), [&](std::size_t i) {
+    trained[i] = TrainObject(models[i], camera, options_.training);
+  });
   trained_ = std::move(trained);
 }
 
@@ -158,35 +167,43 @@ std::optional<Detection> Lysenkov2012Estimator::FitModel(const TrainedObject& ob
   if (hypotheses.size() > static_cast<std::size_t>(options_.max_refined_hypotheses)) {
     hypotheses.resize(static_cast<std::size_t>(options_.max_refined_hypotheses));
   }
-  if (plane != nullptr && options_.use_plane_sweep) {
-    StageTimer timer(times, "plane_sweep");
-    for (const PoseHypothesis& h :
-         PlaneSweepPoses(object, segment, maps, *plane, options_.plane_sweep)) {
-      hypotheses.push_back(h);
-    }
-  }
-  Fit best;
-  for (const PoseHypothesis& h : hypotheses) {
-    Fit fit;
+  auto refine = [&](const PoseHypothesis& h) -> Fit {
     if (!options_.refine) {
       StageTimer timer(times, "scoring");
-      fit = {h.cam_from_obj,
-             PoseCost(object.model, h.cam_from_obj, maps, camera, options_.refinement), true};
-    } else {
-      RefinementResult refined;
-      {
-        StageTimer timer(times, "refinement");
-        refined = RefinePose(object.model, h.cam_from_obj, maps, camera, options_.refinement);
-      }
-      if (plane != nullptr) {
-        StageTimer timer(times, "plane_constraint");
-        refined = RefinePoseOnPlane(object.model, refined.cam_from_obj, *plane, maps, camera,
-                                    options_.refinement);
-      }
-      fit = {refined.cam_from_obj, refined.cost, true};
+      return {h.cam_from_obj,
+              PoseCost(object.model, h.cam_from_obj, maps, camera, options_.refinement), true};
     }
-    // Minimum cost; ties keep the better initial hypothesis (the earlier one).
+    RefinementResult refined;
+    {
+      StageTimer timer(times, "refinement");
+      refined = RefinePose(object.model, h.cam_from_obj, maps, camera, options_.refinement);
+    }
+    if (plane != nullptr) {
+      StageTimer timer(times, "plane_constraint");
+      refined = RefinePoseOnPlane(object.model, refined.cam_from_obj, *plane, maps, camera,
+                                  options_.refinement);
+    }
+    return {refined.cam_from_obj, refined.cost, true};
+  };
+  // Minimum cost; ties keep the better initial hypothesis (the earlier one).
+  Fit best;
+  for (const PoseHypothesis& h : hypotheses) {
+    const Fit fit = refine(h);
     if (fit.cost < best.cost) best = fit;
+  }
+  // The plane sweep only where the templates found no good fit: a segment the model explains
+  // needs no other starts, and the sweep's hypotheses cost as much to refine as the templates'.
+  if (plane != nullptr && options_.use_plane_sweep &&
+      !(best.cost <= options_.plane_sweep_below_cost_px)) {
+    std::vector<PoseHypothesis> sweep;
+    {
+      StageTimer timer(times, "plane_sweep");
+      sweep = PlaneSweepPoses(object, segment, maps, *plane, options_.plane_sweep);
+    }
+    for (const PoseHypothesis& h : sweep) {
+      const Fit fit = refine(h);
+      if (fit.cost < best.cost) best = fit;
+    }
   }
   if (!best.found || !std::isfinite(best.cost)) return std::nullopt;
   Detection d;
@@ -220,7 +237,10 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
       return result;
     }
   }
-  auto off_table = [&](const Segment& s) { return support && !SegmentOnTable(s, *support); };
+  const double max_area_px = options_.max_segment_area_fraction * camera.width * camera.height;
+  auto off_table = [&](const Segment& s) {
+    return s.area_px > max_area_px || (support && !SegmentOnTable(s, *support));
+  };
 
   // 2. Segments (V-A).
   std::vector<Segment> segments;

@@ -19,6 +19,8 @@ namespace {
 
 constexpr double kMinDepth = 1e-3;  // metres; as RenderSilhouette, nearer points do not project
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxSilhouetteToSegment = 9.0;
+constexpr int kReverseMarginPx = 16;
 
 using Grid = ceres::Grid2D<float, 1>;
 using Interpolator = ceres::BiCubicInterpolator<Grid>;
@@ -230,12 +232,30 @@ Selection SelectPoints(const EdgeModel& model, const datasets::Rigid3d& cam_from
   Selection s;
   s.silhouette = RenderSilhouette(model, cam_from_obj, camera, options.silhouette);
   if (s.silhouette.empty()) return s;
+  // A silhouette more than kMaxSilhouetteToSegment times the segment's box (in area) explains no
+  // part of it: a hypothesis that slid towards the camera. Scoring it would cost distance
+  // transforms of up to several megapixels per iteration, so it counts as not projecting.
+  if (!maps.contour.empty()) {
+    const double segment_area = std::max(1, cv::boundingRect(maps.contour).area());
+    if (s.silhouette.roi.area() > kMaxSilhouetteToSegment * segment_area) {
+      s.silhouette = Silhouette{};
+      return s;
+    }
+  }
   const std::vector<int> indices =
       Subsample(SilhouettePointIndices(model, cam_from_obj, camera, s.silhouette,
                                        options.silhouette_tolerance_px),
                 options.max_silhouette_points);
+  // The model's distance map covers its silhouette plus a margin, not the union with the segment's
+  // box: a hypothesis far from the segment would otherwise cost a distance transform of most of
+  // the image per call. Test-contour points outside it read the distance to the window plus the
+  // value at its border (an upper bound of the true distance, exact when the nearest contour
+  // point faces them), which the robust loss turns into nearly the same cost.
   s.window = s.silhouette.roi;
-  if (!maps.contour.empty()) s.window |= cv::boundingRect(maps.contour);
+  s.window.x -= kReverseMarginPx;
+  s.window.y -= kReverseMarginPx;
+  s.window.width += 2 * kReverseMarginPx;
+  s.window.height += 2 * kReverseMarginPx;
   s.to_model = ContourDistance(s.silhouette.contour, s.window.size(), s.window.tl());
   cv::Mat inside = cv::Mat::zeros(s.window.size(), CV_8UC1);
   s.silhouette.mask.copyTo(
@@ -307,7 +327,10 @@ double SelectionCost(const Selection& sel, const datasets::Rigid3d& cam_from_obj
     const std::vector<cv::Point> test = Subsample(maps.contour, options.max_contour_points);
     for (const cv::Point& p : test) {
       const cv::Point q = p - sel.window.tl();
-      reverse += Psi(sel.to_model.at<float>(q.y, q.x), options);
+      const cv::Point c(std::clamp(q.x, 0, sel.to_model.cols - 1),
+                        std::clamp(q.y, 0, sel.to_model.rows - 1));
+      const double outside = std::hypot(q.x - c.x, q.y - c.y);
+      reverse += Psi(outside + sel.to_model.at<float>(c.y, c.x), options);
     }
     reverse /= static_cast<double>(test.size());
   }

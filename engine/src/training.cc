@@ -11,9 +11,9 @@
 #include <utility>
 
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/kd_tree.h"
 #include "glassbench/datasets/mesh_ops.h"
 #include "glassbench/datasets/random.h"
 
@@ -22,19 +22,8 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-struct Points3dAdaptor {
-  const std::vector<Eigen::Vector3d>* points = nullptr;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][dim]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-
-using KdTree3d =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Points3dAdaptor>,
-                                        Points3dAdaptor, 3, std::uint32_t>;
+using Points3dAdaptor = datasets::PointsAdaptor<3>;
+using KdTree3d = datasets::KdTree<3>;
 
 // A k-d tree over points that the caller keeps alive.
 class PointIndex {

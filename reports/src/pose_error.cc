@@ -10,9 +10,9 @@
 #include <utility>
 
 #include <Eigen/LU>
-#include <nanoflann.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/kd_tree.h"
 
 namespace glassbench::reports {
 namespace {
@@ -25,19 +25,8 @@ constexpr double kOrthonormalTolerance = 1e-12;
 // nanoflann reads the points through this adaptor; the points live in ErrorModel::Index, whose
 // address never changes (it is heap-allocated), so the tree stays valid when the ErrorModel is
 // moved.
-struct PointsAdaptor {
-  const std::vector<Eigen::Vector3d>* points = nullptr;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][dim]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-
-using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
-                                        PointsAdaptor, 3, std::uint32_t>;
+using PointsAdaptor = datasets::PointsAdaptor<3>;
+using KdTree = datasets::KdTree<3>;
 
 // Points evaluated first by MSSD / MSPD (farthest-point samples): their maximum is a lower bound of
 // the maximum over M, which orders the symmetries and skips most of them without changing the

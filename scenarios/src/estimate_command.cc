@@ -78,7 +78,10 @@ cv::Mat OracleMask(const datasets::BopDataset& dataset, int scene_id, int im_id,
   return mask;
 }
 
-cv::Mat DrawOverlay(const datasets::Observation& obs, const engine::EstimationResult& result) {
+}  // namespace
+
+cv::Mat DrawEstimationOverlay(const datasets::Observation& obs,
+                              const engine::EstimationResult& result) {
   cv::Mat canvas = obs.rgb.empty() ? cv::Mat(obs.intrinsics.height, obs.intrinsics.width, CV_8UC3,
                                              cv::Scalar(0, 0, 0))
                                    : obs.rgb.clone();
@@ -107,8 +110,6 @@ cv::Mat DrawOverlay(const datasets::Observation& obs, const engine::EstimationRe
   }
   return canvas;
 }
-
-}  // namespace
 
 std::string StageTimesCsv(const std::vector<StageTimeRow>& rows) {
   std::ostringstream csv;
@@ -195,7 +196,7 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
       if (!overlay_dir.empty()) {
         datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(key.scene_id) + "_" +
                                                       datasets::FormatId(key.im_id) + ".png"),
-                                       DrawOverlay(obs, outcome.result));
+                                       DrawEstimationOverlay(obs, outcome.result));
       }
       outcomes[i] = std::move(outcome);
       const std::lock_guard<std::mutex> lock(progress_mutex);

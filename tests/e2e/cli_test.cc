@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -164,6 +165,75 @@ TEST(Cli, OracleWritesTheGroundTruthAndSeededNoise) {
                           (dir / "x.csv").string())
                 .exit_code,
             2);
+}
+
+}  // namespace
+}  // namespace glassbench
+
+namespace glassbench {
+namespace {
+
+// The results without the time column (wall seconds differ between runs).
+std::string ResultsWithoutTimes(const fs::path& csv) {
+  std::istringstream in(datasets::ReadFileToString(csv));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// render -> estimate (1 and 2 threads: the same results) -> evaluate: lysenkov2012 on two simulated
+// Kinect frames of a glass finds it within 2 cm; a bad variant or model name is bad input (2).
+TEST(Cli, EstimateRunsThePoseEngineOnARenderedDataset) {
+  testing::ScratchDir dir("gb_estimate");
+  const std::string scene =
+      (testing::SourceDir() / "scenarios/scenes/lysenkov2012/pose_glass.yaml").string();
+  ASSERT_EQ(
+      RunGlassbench("render " + scene + " --out " + (dir / "ds").string() + " --frames 2 --spp 1")
+          .exit_code,
+      0);
+  const RunResult one = RunGlassbench("estimate --dataset " + (dir / "ds").string() + " --out " +
+                                      (dir / "lysenkov2012_a-test.csv").string() +
+                                      " --threads 1 --quiet --overlays " + (dir / "ov").string());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const RunResult two =
+      RunGlassbench("estimate --dataset " + (dir / "ds").string() + " --out " +
+                    (dir / "lysenkov2012_b-test.csv").string() + " --threads 2 --quiet");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_EQ(ResultsWithoutTimes(dir / "lysenkov2012_a-test.csv"),
+            ResultsWithoutTimes(dir / "lysenkov2012_b-test.csv"));
+  EXPECT_TRUE(fs::exists(dir / "lysenkov2012_a-test.stages.csv"));
+  EXPECT_TRUE(fs::exists(dir / "ov" / "000001_000000.png"));
+
+  const datasets::BopDataset ds = datasets::BopDataset::Open(dir / "ds");
+  const std::vector<datasets::Estimate> estimates =
+      datasets::ReadBopResults(dir / "lysenkov2012_a-test.csv");
+  ASSERT_EQ(estimates.size(), 2u);
+  for (const datasets::Estimate& e : estimates) {
+    const datasets::GroundTruth gt = ds.LoadGroundTruth(e.scene_id, e.im_id, {false, false});
+    ASSERT_EQ(gt.instances.size(), 1u);
+    EXPECT_EQ(e.obj_id, gt.instances[0].obj_id);
+    EXPECT_LT((e.cam_from_obj.translation - gt.instances[0].cam_from_obj.translation).norm(), 0.02);
+    EXPECT_GT(e.time_s, 0.0);
+  }
+  EXPECT_EQ(
+      RunGlassbench("evaluate --dataset " + (dir / "ds").string() + " --results " +
+                    (dir / "lysenkov2012_a-test.csv").string() + " --out " + (dir / "ev").string())
+          .exit_code,
+      0);
+
+  const RunResult bad_variant =
+      RunGlassbench("estimate --dataset " + (dir / "ds").string() +
+                    " --variant lysenkov2013 --out " + (dir / "x.csv").string());
+  EXPECT_EQ(bad_variant.exit_code, 2);
+  EXPECT_NE(bad_variant.output.find("lysenkov2012/no-plane"), std::string::npos)
+      << bad_variant.output;
+  const RunResult bad_model = RunGlassbench("estimate --dataset " + (dir / "ds").string() +
+                                            " --models teapot --out " + (dir / "x.csv").string());
+  EXPECT_EQ(bad_model.exit_code, 2);
+  EXPECT_NE(bad_model.output.find("teapot"), std::string::npos) << bad_model.output;
+  const RunResult list = RunGlassbench("list variants");
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.output.find("lysenkov2012/oracle-mask"), std::string::npos);
 }
 
 }  // namespace

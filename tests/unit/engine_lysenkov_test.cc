@@ -3,13 +3,16 @@
 #include "glassbench/engine/lysenkov2012.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
 #include <gtest/gtest.h>
 
+#include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/engine/variants.h"
+#include "glassbench/scenarios/commands.h"
 #include "test_support.h"
 #include "wg_sample.h"
 
@@ -38,6 +41,11 @@ TEST(Lysenkov2012, FindsBothGlassesOfTheRealKinectFrame) {
               << d.cam_from_obj.translation.transpose() << "\n";
   }
   ASSERT_EQ(result.status, EstimationStatus::kOk);
+  // GLASSBENCH_WRITE_DOC_IMAGES=1 regenerates the overlay docs/engine.md shows.
+  if (std::getenv("GLASSBENCH_WRITE_DOC_IMAGES") != nullptr) {
+    datasets::WriteImageAtomically(testing::SourceDir() / "docs/images/engine_wg_overlay.png",
+                                   scenarios::DrawEstimationOverlay(obs, result));
+  }
 
   // The recognised detection nearest each reference position, and its label.
   for (const auto& [obj_id, at] : {std::pair{1, kGlassAt}, std::pair{2, kCupAt}}) {

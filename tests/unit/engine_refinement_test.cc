@@ -18,6 +18,9 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
+#include "glassbench/engine/plane_sweep.h"
+#include "glassbench/engine/segmentation.h"
+#include "glassbench/engine/training.h"
 #include "test_support.h"
 
 namespace glassbench::engine {
@@ -502,6 +505,60 @@ TEST_F(RefinementScene, RejectsMapsOfAnotherSize) {
   not_unit.normal *= 2.0;
   GB_EXPECT_ERROR(RefinePoseOnPlane(model_, truth_, not_unit, maps_, camera_, options_),
                   "RefinePoseOnPlane", "plane.normal", "2");
+}
+
+}  // namespace
+}  // namespace glassbench::engine
+
+namespace glassbench::engine {
+namespace {
+
+// Two upright objects overlapping in the image make one segment: the template search of eq. 1-5
+// matches neither, the plane sweep (plane_sweep.h) starts near each.
+TEST(PlaneSweepPoses, StartsNearEachOfTwoObjectsInOneSegment) {
+  const datasets::CameraIntrinsics camera = Kinect();
+  const Eigen::Vector3d base_glass(0.01, 0.08, 0.85), base_bucket(-0.05, 0.095, 0.80);
+  const Plane3d table = Table(base_glass);
+  // The bucket's base on the same table: slide it along the normal onto the plane.
+  const Eigen::Vector3d bucket_on_table = table.Project(base_bucket);
+  const std::vector<std::pair<std::string, Eigen::Vector3d>> objects = {
+      {"glass", base_glass}, {"bucket", bucket_on_table}};
+  SyntheticView both;
+  for (const auto& [name, base] : objects) {
+    const SyntheticView view = Render(LibraryEdgeModel(name), Standing(table, base, 0.0), camera);
+    if (both.mask.empty()) {
+      both = view;
+    } else {
+      both.mask |= view.mask;
+      both.bgr.setTo(cv::Scalar(150, 155, 160), view.mask);
+    }
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(both.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  ASSERT_EQ(contours.size(), 1u);  // one merged segment
+  std::vector<Segment> segments = SegmentsFromMask(both.mask, 10.0);
+  ASSERT_EQ(segments.size(), 1u);
+  const EdgeMaps maps = BuildEdgeMaps(both.bgr, segments[0].mask, segments[0].contour, {});
+  for (const auto& [name, base] : objects) {
+    const TrainedObject trained = TrainObject(datasets::MakeLibraryObject(name), camera);
+    const std::vector<PoseHypothesis> starts = PlaneSweepPoses(trained, segments[0], maps, table);
+    ASSERT_FALSE(starts.empty()) << name;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const PoseHypothesis& h : starts) {
+      // Every start stands on the table, upright.
+      EXPECT_NEAR(table.SignedDistance(h.cam_from_obj * trained.model.base_point_in_obj), 0.0,
+                  1e-9);
+      EXPECT_NEAR((h.cam_from_obj.rotation * trained.model.up_axis_in_obj).dot(table.normal), 1.0,
+                  1e-9);
+      nearest = std::min(nearest, (h.cam_from_obj * trained.model.base_point_in_obj - base).norm());
+    }
+    EXPECT_LT(nearest, 0.015) << name;
+  }
+  PlaneSweepOptions bad;
+  bad.step_px = 0;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("step_px"), std::string::npos);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 name: lysenkov2012_pose_bucket
 objects: [bucket]
 frames: 100
-seed: 2012
+seed: 2014
 table: {size: [1.4, 1.0], texture: uniform, color: [0.62, 0.60, 0.56]}
 background: {wall: true, distance: 0.5, texture: uniform, color: [0.75, 0.75, 0.72]}
 lighting: {preset: office}

@@ -49,6 +49,10 @@ struct LysenkovOptions {
   // holding two overlapping objects still yields a start near each. Off: the paper's V-B only.
   bool use_plane_sweep = true;
   PlaneSweepOptions plane_sweep;
+  // The sweep runs only when the best refined template hypothesis costs more than this, px: a
+  // correct single-object fit on a simulated Kinect frame costs 1-2 px, one to a part of a merged
+  // segment 3-4 px (the real frame of tests/unit/engine_lysenkov_test.cc).
+  double plane_sweep_below_cost_px = 2.5;
 
   // Find the table, drop segments off it and constrain poses to it (V-D). False for "/no-plane":
   // every segment is kept and the poses are those of unconstrained LM-ICP (with the ambiguity of
@@ -60,6 +64,11 @@ struct LysenkovOptions {
   // Segment from the ground-truth mask passed in OracleInputs instead of the depth: an upper bound
   // of the pose stages ("/oracle-mask"). Estimate throws Error when the mask is missing.
   bool use_oracle_mask = false;
+  // Segments larger than this fraction of the image are dropped before GrabCut: a tabletop object
+  // seen from the Kinect's 0.8 m minimum range covers at most about 13k px of 640x480 (a 30 cm
+  // bottle), while the sensor also fails on walls beyond its range, the floor beyond a table's
+  // edge and monitors, whose regions reach 45-65k px. 0.1 = 30.7k px at 640x480.
+  double max_segment_area_fraction = 0.1;
   // Hypotheses per (segment, model) that are refined, best Chamfer first. The paper keeps "usually
   // 1-3" after non-maximum suppression; 3 bounds the cost of the rare segment that keeps more.
   int max_refined_hypotheses = 3;

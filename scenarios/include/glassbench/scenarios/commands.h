@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "glassbench/engine/pose_estimator.h"
+
 namespace glassbench::scenarios {
 
 // `glassbench models list`: one line per library object (id, name, paper, class, diameter,
@@ -149,6 +151,12 @@ struct EstimateCommandOptions {
 };
 int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
                     std::ostream& progress);
+
+// The overlay `estimate --overlays` writes: the RGB image with every segment's contour (yellow),
+// each recognised fit's silhouette (green, labelled with obj_id and cost) and its projected
+// surface-edge points (red).
+cv::Mat DrawEstimationOverlay(const datasets::Observation& observation,
+                              const engine::EstimationResult& result);
 
 // One row of a stages side file, and the file's text (header scene_id,im_id,stage,seconds).
 struct StageTimeRow {

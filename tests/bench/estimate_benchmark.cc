@@ -1,0 +1,101 @@
+// Cost of the lysenkov2012 pipeline (papers/000) on one simulated 640x480 Kinect v1 frame: a glass
+// on a uniform table, as the pose-accuracy scenes (scenarios/scenes/lysenkov2012/). Per frame with
+// one candidate model (the glass) and with the five of papers/000 Fig. 8 (bank, bottle, bucket,
+// glass, wine_glass), on 1 and 2 threads (the models of a segment are fitted in parallel). For
+// comparison, the authors' implementation takes 14-18 s to estimate two models on one frame
+// (issue 5); the target is under 0.3 s per model per frame. Training is in training_benchmark.cc.
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <string>
+#include <vector>
+
+#include "glassbench/datasets/object_library.h"
+#include "glassbench/engine/variants.h"
+#include "glassbench/simulator/renderer.h"
+#include "glassbench/simulator/sampler.h"
+
+namespace {
+
+namespace sim = glassbench::sim;
+namespace engine = glassbench::engine;
+using glassbench::datasets::ObjectModel;
+
+std::vector<ObjectModel> Models(bool five) {
+  std::vector<ObjectModel> models;
+  const std::vector<std::string> names =
+      five ? std::vector<std::string>{"bank", "bottle", "bucket", "glass", "wine_glass"}
+           : std::vector<std::string>{"glass"};
+  for (const std::string& name : names)
+    models.push_back(glassbench::datasets::MakeLibraryObject(name));
+  return models;
+}
+
+const glassbench::datasets::Observation& Frame() {
+  static const glassbench::datasets::Observation observation = [] {
+    const std::vector<ObjectModel> glass = Models(false);
+    sim::SceneDescription d;
+    d.objects = {"glass"};
+    d.seed = 2015;
+    d.table.texture.kind = sim::TextureKind::kUniform;
+    d.table.texture.color = Eigen::Vector3d(0.62, 0.60, 0.56);
+    d.camera.distance = Eigen::Vector2d(0.95, 0.95);
+    d.sensor = sim::MakeSensorPreset("kinect_v1");
+    sim::RenderOptions options;
+    options.samples_per_pixel = 2;
+    return sim::Renderer(glass, options)
+        .Render(sim::SceneSampler(glass, d).Sample(0), 1, 0, 7)
+        .observation;
+  }();
+  return observation;
+}
+
+// range(0): threads; range(1): 1 or 5 candidate models.
+void BM_EstimateFrame(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(state.range(0)));
+  const std::vector<ObjectModel> models = Models(state.range(1) == 5);
+  const std::unique_ptr<engine::PoseEstimator> estimator =
+      engine::CreatePoseEstimator("lysenkov2012");
+  estimator->Train(models, Frame().intrinsics);
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const engine::EstimationResult result = estimator->Estimate(Frame());
+    found = result.estimates.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["estimates"] = static_cast<double>(found);
+  state.counters["s_per_model"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * models.size()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_EstimateFrame)
+    ->ArgsProduct({{1, 2}, {1, 5}})
+    ->ArgNames({"threads", "models"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Training of the five models (templates, edge models) on 1 and 2 threads (models train in
+// parallel); per model is the time divided by 5.
+void BM_TrainFiveModels(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(state.range(0)));
+  const std::vector<ObjectModel> models = Models(true);
+  const std::unique_ptr<engine::PoseEstimator> estimator =
+      engine::CreatePoseEstimator("lysenkov2012");
+  for (auto _ : state) estimator->Train(models, Frame().intrinsics);
+  state.counters["s_per_model"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * models.size()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TrainFiveModels)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
