@@ -304,6 +304,26 @@ datasets::Rigid3d TruePose(const TrainedObject& trained, const PoseCase& c) {
   return {r, c.centre_in_cam - r * t.center_in_obj};
 }
 
+// Renders the segment of `trained` at the pose of `c`, estimates the initial poses and checks the
+// best one of a model symmetric about its up axis: small Chamfer, the up axis within 6 deg and the
+// centre within 3 cm (what the pose determines for such a model). Returns the hypotheses.
+std::vector<PoseHypothesis> ExpectSymmetricPoseFound(const TrainedObject& trained,
+                                                     const PoseCase& c) {
+  const datasets::Rigid3d truth = TruePose(trained, c);
+  const RenderedSegment segment = Render(trained.model, truth, trained.camera);
+  const std::vector<PoseHypothesis> hypotheses =
+      EstimateInitialPoses(trained, segment.contour, segment.distance);
+  EXPECT_FALSE(hypotheses.empty());
+  if (hypotheses.empty()) return hypotheses;
+  const PoseHypothesis& best = hypotheses.front();
+  EXPECT_LT(best.chamfer_px, 1.5);
+  const Eigen::Vector3d up = trained.model.up_axis_in_obj;
+  EXPECT_LT(AngleBetween(best.cam_from_obj.rotation * up, truth.rotation * up), 6 * kDeg);
+  const Eigen::Vector3d centre = trained.templates.front().center_in_obj;
+  EXPECT_LT((best.cam_from_obj * centre - truth * centre).norm(), 0.03);
+  return hypotheses;
+}
+
 // A symmetric glass rendered at true poses (a template's tilt or one between two, a rotation about
 // the optical axis, 0.7-1.0 m away, off the optical axis): the best hypothesis lies within a few cm
 // and degrees (weak perspective and the 10 deg tilt steps bound the error) and matches well.
@@ -315,21 +335,10 @@ TEST(EstimateInitialPoses, FindsTheGlassPoseUnderWeakPerspective) {
         PoseCase{60, 0, -15, {-0.08, 0.05, 0.7}}, PoseCase{35, 0, 5, {0.02, 0.06, 1.0}},
         PoseCase{10, 0, 20, {0.0, 0.1, 0.85}}}) {
     SCOPED_TRACE(::testing::Message() << "tilt " << c.tilt_deg << " rz " << c.rz_deg);
-    const datasets::Rigid3d truth = TruePose(trained, c);
-    const RenderedSegment segment = Render(trained.model, truth, trained.camera);
-    const std::vector<PoseHypothesis> hypotheses =
-        EstimateInitialPoses(trained, segment.contour, segment.distance);
-    ASSERT_FALSE(hypotheses.empty());
+    const std::vector<PoseHypothesis> hypotheses = ExpectSymmetricPoseFound(trained, c);
     EXPECT_LE(hypotheses.size(), 3u);
     for (std::size_t i = 1; i < hypotheses.size(); ++i)
       EXPECT_LE(hypotheses[i - 1].chamfer_px, hypotheses[i].chamfer_px);
-    const PoseHypothesis& best = hypotheses.front();
-    EXPECT_LT(best.chamfer_px, 1.5);
-    // Symmetric about up: the up axis and the position are what the pose determines.
-    const Eigen::Vector3d up = trained.model.up_axis_in_obj;
-    EXPECT_LT(AngleBetween(best.cam_from_obj.rotation * up, truth.rotation * up), 6 * kDeg);
-    const Eigen::Vector3d centre = trained.templates.front().center_in_obj;
-    EXPECT_LT((best.cam_from_obj * centre - truth * centre).norm(), 0.03);
   }
 }
 
@@ -346,17 +355,7 @@ TEST(EstimateInitialPoses, FindsTheCapturedGlassPose) {
   for (const PoseCase& c :
        {PoseCase{40, 0, 3, {0.007, -0.03, 0.87}}, PoseCase{25, 0, -6, {-0.05, 0.04, 0.8}}}) {
     SCOPED_TRACE(::testing::Message() << "tilt " << c.tilt_deg << " rz " << c.rz_deg);
-    const datasets::Rigid3d truth = TruePose(trained, c);
-    const RenderedSegment segment = Render(trained.model, truth, trained.camera);
-    const std::vector<PoseHypothesis> hypotheses =
-        EstimateInitialPoses(trained, segment.contour, segment.distance);
-    ASSERT_FALSE(hypotheses.empty());
-    const PoseHypothesis& best = hypotheses.front();
-    EXPECT_LT(best.chamfer_px, 1.5);
-    const Eigen::Vector3d up = trained.model.up_axis_in_obj;
-    EXPECT_LT(AngleBetween(best.cam_from_obj.rotation * up, truth.rotation * up), 6 * kDeg);
-    const Eigen::Vector3d centre = trained.templates.front().center_in_obj;
-    EXPECT_LT((best.cam_from_obj * centre - truth * centre).norm(), 0.03);
+    ExpectSymmetricPoseFound(trained, c);
   }
 }
 
