@@ -61,9 +61,8 @@ void DropInvalidRegionsOffTable(const SupportPlane& support, cv::Mat* invalid) {
   const int n = cv::connectedComponentsWithStats(*invalid, labels, stats, centroids, 8, CV_32S);
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
   for (int i = 1; i < n; ++i) {
-    const cv::Point2f c(static_cast<float>(centroids.at<double>(i, 0)),
-                        static_cast<float>(centroids.at<double>(i, 1)));
-    keep[static_cast<std::size_t>(i)] = cv::pointPolygonTest(support.hull_px, c, false) >= 0;
+    keep[static_cast<std::size_t>(i)] =
+        PointOnTable({centroids.at<double>(i, 0), centroids.at<double>(i, 1)}, support);
   }
   for (int y = 0; y < labels.rows; ++y) {
     const int* row = labels.ptr<int>(y);
@@ -325,9 +324,8 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
       const double area = std::max(1, cv::countNonZero(mask));
       const double in_segment = cv::countNonZero(mask & segment.mask) / area;
       const cv::Mat with = explained | mask;
-      const double iou =
-          cv::countNonZero(with & segment.mask) /
-          (segment_area + cv::countNonZero(with) - cv::countNonZero(with & segment.mask));
+      const double overlap = cv::countNonZero(with & segment.mask);
+      const double iou = overlap / (segment_area + cv::countNonZero(with) - overlap);
       if (any && (iou < explained_iou + options_.min_iou_gain ||
                   in_segment < options_.min_inside_fraction)) {
         continue;

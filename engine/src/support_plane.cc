@@ -264,11 +264,14 @@ std::optional<SupportPlane> FindSupportPlane(const cv::Mat& depth,
   return std::nullopt;
 }
 
-bool SegmentOnTable(const Segment& segment, const SupportPlane& support) {
+bool PointOnTable(const cv::Point2d& point_px, const SupportPlane& support) {
   if (support.hull_px.size() < 3) return false;
-  const cv::Point2f centroid(static_cast<float>(segment.centroid_px.x),
-                             static_cast<float>(segment.centroid_px.y));
-  return cv::pointPolygonTest(support.hull_px, centroid, false) >= 0.0;
+  const cv::Point2f p(static_cast<float>(point_px.x), static_cast<float>(point_px.y));
+  return cv::pointPolygonTest(support.hull_px, p, false) >= 0.0;
+}
+
+bool SegmentOnTable(const Segment& segment, const SupportPlane& support) {
+  return PointOnTable(segment.centroid_px, support);
 }
 
 }  // namespace glassbench::engine

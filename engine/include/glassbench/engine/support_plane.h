@@ -104,5 +104,8 @@ std::optional<SupportPlane> FindSupportPlane(const cv::Mat& depth,
 // (SupportPlane::hull_px). The pipeline drops segments off the table, as the authors'
 // refineGlassMaskByTableHull (which tests the contour's centroid the same way).
 bool SegmentOnTable(const Segment& segment, const SupportPlane& support);
+// The same test for any image point (px): inside or on the hull; false when the hull has fewer than
+// 3 points.
+bool PointOnTable(const cv::Point2d& point_px, const SupportPlane& support);
 
 }  // namespace glassbench::engine
