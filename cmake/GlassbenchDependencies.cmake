@@ -13,6 +13,7 @@ find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(TBB 2021 REQUIRED)
 find_package(nanoflann 1.4 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 content hashes of the suite runner
 if(GLASSBENCH_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -3,7 +3,9 @@ file(GLOB scenarios_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 glassbench_module(scenarios
   SOURCES ${scenarios_sources}
   PUBLIC_DEPS glassbench::datasets glassbench::simulator glassbench::engine glassbench::reports
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs TBB::tbb)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs TBB::tbb
+               OpenSSL::Crypto)
+target_compile_definitions(glassbench_scenarios PRIVATE GLASSBENCH_VERSION="${PROJECT_VERSION}")
 
 # The executable: CLI11 is confined to main.cc (it costs ~15 s to compile a file that includes it).
 add_executable(glassbench ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "glassbench/datasets/error.h"
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/scene_yaml.h"
+#include "glassbench/scenarios/suite.h"
+#include "glassbench/scenarios/suite_runner.h"
 
 namespace {
 
@@ -75,23 +78,26 @@ int main(int argc, char** argv) {
       "(one row per estimate and ground-truth instance, every metric), estimates/, extras/ (the "
       "methods' material labels, fitness values and stage times from the side files)");
   gs::EvaluateCommandOptions evaluate_options;
-  evaluate
-      ->add_option("--dataset", evaluate_options.dataset,
-                   "BOP dataset root (the folder holding camera.json)")
-      ->required();
+  std::string evaluate_suite;
+  evaluate->add_option("SUITE", evaluate_suite,
+                       "A suite file: evaluate the suite's run folder --out (then --dataset and "
+                       "--results are not given) and check its expectations");
+  evaluate->add_option("--dataset", evaluate_options.dataset,
+                       "BOP dataset root (the folder holding camera.json)");
   evaluate->add_option("--split", evaluate_options.split, "Split folder of the dataset")
       ->capture_default_str();
+  evaluate->add_option(
+      "--results", evaluate_options.results,
+      "BOP results CSV files (scene_id,im_id,obj_id,score,R,t,time), one per method, named "
+      "METHOD_DATASET-SPLIT.csv. Optional side files beside each are read when present: "
+      "METHOD_DATASET-SPLIT.labels.csv (scene_id,im_id,obj_id,material_class[,fitness_mm]; "
+      "class opaque, transparent or partly_transparent; applies to every estimate of that "
+      "object in that image) and METHOD_DATASET-SPLIT.stages.csv "
+      "(scene_id,im_id,stage,seconds; any number of stages per image); see docs/reports.md");
   evaluate
-      ->add_option(
-          "--results", evaluate_options.results,
-          "BOP results CSV files (scene_id,im_id,obj_id,score,R,t,time), one per method, named "
-          "METHOD_DATASET-SPLIT.csv. Optional side files beside each are read when present: "
-          "METHOD_DATASET-SPLIT.labels.csv (scene_id,im_id,obj_id,material_class[,fitness_mm]; "
-          "class opaque, transparent or partly_transparent; applies to every estimate of that "
-          "object in that image) and METHOD_DATASET-SPLIT.stages.csv "
-          "(scene_id,im_id,stage,seconds; any number of stages per image); see docs/reports.md")
+      ->add_option("--out", evaluate_options.out,
+                   "Evaluation folder to write (suite: the run folder)")
       ->required();
-  evaluate->add_option("--out", evaluate_options.out, "Evaluation folder to write")->required();
   evaluate
       ->add_option("--threads", evaluate_options.threads,
                    "Threads (0: all cores; results never depend on it)")
@@ -106,7 +112,8 @@ int main(int argc, char** argv) {
   gs::ReportCommandOptions report_options;
   report
       ->add_option("EVALUATION", report_options.evaluation,
-                   "Evaluation folder written by `glassbench evaluate`")
+                   "Evaluation folder written by `glassbench evaluate`, or a suite file (then "
+                   "--out is the suite's run folder)")
       ->required();
   report
       ->add_option("--format", report_options.formats, "Comma-separated: md, tex, csv, json, html")
@@ -162,6 +169,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   render->add_flag("--preview", render_options.preview,
                    "Write a contact sheet per frame into OUT/preview/");
+  bool render_quiet = false;
+  render->add_flag("--quiet", render_quiet, "No progress bar");
+  std::string render_shard;
+  render->add_option("--shard", render_shard,
+                     "Suite files only: render shard INDEX/COUNT of the frames (see `run`)");
 
   // ---- estimate ----
   CLI::App* estimate = app.add_subcommand(
@@ -170,7 +182,14 @@ int main(int argc, char** argv) {
       "dataset: writes BOP results (per-image wall time) and a .stages.csv side file with the "
       "per-stage times, optionally overlay PNGs of the fitted silhouettes and edges");
   gs::EstimateCommandOptions estimate_options;
-  estimate->add_option("--dataset", estimate_options.dataset, "BOP dataset root")->required();
+  std::string estimate_suite;
+  estimate->add_option("SUITE", estimate_suite,
+                       "A suite file: estimate every variant of the suite in its run folder --out "
+                       "(rendered before; --dataset, --variant and --models are then the suite's)");
+  estimate->add_option("--dataset", estimate_options.dataset, "BOP dataset root");
+  std::string estimate_shard;
+  estimate->add_option("--shard", estimate_shard,
+                       "Suite files only: estimate shard INDEX/COUNT of the frames (see `run`)");
   estimate->add_option("--split", estimate_options.split, "Split folder")->capture_default_str();
   estimate->add_option("--variant", estimate_options.variant, "Variant name")
       ->capture_default_str();
@@ -180,7 +199,7 @@ int main(int argc, char** argv) {
   estimate
       ->add_option("--out", estimate_options.out,
                    "Results CSV to write (name it VARIANT_DATASET-SPLIT.csv, '/' in the variant "
-                   "replaced, e.g. lysenkov2012-no-plane_sim-test.csv)")
+                   "replaced, e.g. lysenkov2012-no-plane_sim-test.csv); suite: the run folder")
       ->required();
   estimate->add_option("--overlays", estimate_options.overlays,
                        "Folder for one overlay PNG per image (segments yellow, fitted silhouette "
@@ -195,6 +214,54 @@ int main(int argc, char** argv) {
                      "from one run)");
   bool estimate_quiet = false;
   estimate->add_flag("--quiet", estimate_quiet, "No progress bar");
+
+  // ---- validate / run / merge ----
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Check a suite file without running it (every key, type and range; errors name file, "
+      "line and key) and print what a run would do");
+  std::string validate_suite;
+  validate->add_option("SUITE", validate_suite, "Suite file (YAML, docs/suites.md)")->required();
+
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run a suite: render its scenes, estimate every variant, evaluate, report and check the "
+      "expectations (exit 1 when one fails). Stages whose inputs, options and program are "
+      "unchanged are skipped; an interrupted run resumes where it stopped");
+  std::string run_suite;
+  gs::SuiteRunOptions run_options;
+  std::string run_shard;
+  bool run_quiet = false;
+  run->add_option("SUITE", run_suite, "Suite file (YAML, docs/suites.md)")->required();
+  run->add_option("--out", run_options.out, "Run folder (created or resumed)")->required();
+  run->add_option("--jobs", run_options.jobs,
+                  "Threads (0: all cores; the results never depend on it)")
+      ->capture_default_str();
+  run->add_flag("--quiet", run_quiet, "No progress bars (CI logs)");
+  run->add_option("--shard", run_shard,
+                  "Render and estimate only shard INDEX/COUNT (0 <= INDEX < COUNT) of the frames "
+                  "(frame k of the suite goes to shard k mod COUNT); combine the shards' folders "
+                  "with `glassbench merge`");
+  run->add_option("--baseline", run_options.baseline,
+                  "results.json of an earlier run: a value worse than the baseline's beyond its "
+                  "95 % interval is a regression (exit 1)");
+  run->add_option("--junit", run_options.junit, "JUnit XML file to write (default OUT/junit.xml)");
+
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "Combine the run folders of a suite's shards (`run --shard i/N`, every i once) into one "
+      "run folder, then evaluate, report and check it as `run` would");
+  std::string merge_suite;
+  std::vector<std::string> merge_dirs;
+  gs::SuiteRunOptions merge_options;
+  bool merge_quiet = false;
+  merge->add_option("SUITE", merge_suite, "Suite file the shards ran")->required();
+  merge->add_option("SHARDS", merge_dirs, "The shards' run folders")->required();
+  merge->add_option("--out", merge_options.out, "Run folder to write")->required();
+  merge->add_option("--jobs", merge_options.jobs, "Threads (0: all cores)")->capture_default_str();
+  merge->add_flag("--quiet", merge_quiet, "No progress bars");
+  merge->add_option("--baseline", merge_options.baseline, "As for `run`");
+  merge->add_option("--junit", merge_options.junit, "As for `run`");
 
   // ---- list ----
   CLI::App* list = app.add_subcommand("list", "List what the program knows");
@@ -213,15 +280,67 @@ int main(int argc, char** argv) {
     if (*models_list) return gs::ModelsList(std::cout);
     if (*models_export) return gs::ModelsExport(export_dir, export_names, std::cout);
     if (*inspect) return gs::Inspect(inspect_root, inspect_options, inspect_json, std::cout);
-    if (*evaluate) return gs::EvaluateCommand(evaluate_options, std::cout);
-    if (*report) return gs::ReportCommand(report_options, std::cout);
+    // A stage of a suite alone: `render|estimate|evaluate|report SUITE --out RUN`.
+    const auto suite_stage = [&](const std::string& file, gs::SuiteStage stage,
+                                 const std::filesystem::path& out, int jobs, bool quiet,
+                                 const std::string& shard) {
+      gs::SuiteRunOptions o;
+      o.out = out;
+      o.jobs = jobs;
+      o.progress = !quiet;
+      o.stages = {stage};
+      if (!shard.empty()) o.shard = gs::ParseShard(shard);
+      return gs::RunSuite(gs::LoadSuiteFile(file), o, std::cout, std::cerr);
+    };
+    if (*validate) return gs::ValidateSuite(gs::LoadSuiteFile(validate_suite), std::cout);
+    if (*run) {
+      run_options.progress = !run_quiet;
+      if (!run_shard.empty()) run_options.shard = gs::ParseShard(run_shard);
+      return gs::RunSuite(gs::LoadSuiteFile(run_suite), run_options, std::cout, std::cerr);
+    }
+    if (*merge) {
+      merge_options.progress = !merge_quiet;
+      std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
+      return gs::MergeShards(gs::LoadSuiteFile(merge_suite), dirs, merge_options, std::cout,
+                             std::cerr);
+    }
+    if (*evaluate) {
+      if (!evaluate_suite.empty()) {
+        return suite_stage(evaluate_suite, gs::SuiteStage::kEvaluate, evaluate_options.out,
+                           evaluate_options.threads, false, "");
+      }
+      if (evaluate_options.dataset.empty())
+        throw glassbench::Error("--dataset", "required (or give a suite file)");
+      return gs::EvaluateCommand(evaluate_options, std::cout);
+    }
+    if (*report) {
+      if (std::filesystem::is_regular_file(report_options.evaluation) &&
+          gs::IsSuiteFile(report_options.evaluation)) {
+        if (report_options.out.empty())
+          throw glassbench::Error("--out", "required with a suite file (the run folder)");
+        return suite_stage(report_options.evaluation.string(), gs::SuiteStage::kReport,
+                           report_options.out, 0, false, "");
+      }
+      return gs::ReportCommand(report_options, std::cout);
+    }
     if (*oracle) return gs::OracleCommand(oracle_options, std::cout);
     if (*estimate) {
+      if (!estimate_suite.empty()) {
+        return suite_stage(estimate_suite, gs::SuiteStage::kEstimate, estimate_options.out,
+                           estimate_options.threads, estimate_quiet, estimate_shard);
+      }
+      if (estimate_options.dataset.empty())
+        throw glassbench::Error("--dataset", "required (or give a suite file)");
       estimate_options.progress = !estimate_quiet;
       return gs::EstimateCommand(estimate_options, std::cout, std::cerr);
     }
     if (*list_variants) return gs::ListVariantsCommand(std::cout);
     if (*render) {
+      if (gs::IsSuiteFile(render_options.scene_file)) {
+        return suite_stage(render_options.scene_file.string(), gs::SuiteStage::kRender,
+                           render_options.out, render_options.threads, render_quiet, render_shard);
+      }
+      render_options.progress = !render_quiet;
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);
     }

@@ -288,6 +288,9 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   }
   for (const std::string& key : keys) {
     if (key == "grid_row" || key == "grid_col") continue;
+    // The built-in factors (FactorValue) have their charts already; a scene factor of the same
+    // name (a suite's for_each_object writes "object") is the same grouping.
+    if (key == "object" || key == "method" || key == "scene" || key == "distance") continue;
     factors.bar_charts.push_back(FactorBarChart(judged, key, options.factors, "success_by_" + key,
                                                 "Success rate by " + key));
   }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <ostream>
 #include <set>
@@ -28,15 +29,6 @@ namespace glassbench::scenarios {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ImageKey {
-  int scene_id = 0, im_id = 0;
-};
-
-struct ImageOutcome {
-  engine::EstimationResult result;
-  double seconds = 0.0;
-};
 
 // The models --models names (library names or obj ids), or all of the dataset's.
 std::vector<datasets::ObjectModel> SelectModels(const datasets::BopDataset& dataset,
@@ -128,37 +120,26 @@ int ListVariantsCommand(std::ostream& out) {
   return 0;
 }
 
-int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
-                    std::ostream& progress) {
+void EstimateImages(const datasets::BopDataset& dataset,
+                    const std::vector<std::pair<int, int>>& images,
+                    const EstimateImagesOptions& options, std::ostream& progress,
+                    const std::function<void(std::vector<ImageEstimates>)>& on_batch) {
   if (options.threads < 0) {
     throw Error("--threads", "must be >= 0 (got " + std::to_string(options.threads) + ")");
   }
-  if (options.out.empty()) throw Error("--out", "a results CSV path is required");
-  const datasets::BopDataset dataset = datasets::BopDataset::Open(options.dataset, options.split);
-  engine::EstimatorOptions estimator_options;
-  estimator_options.lysenkov.report_every_model = options.every_model;
   std::unique_ptr<engine::PoseEstimator> estimator =
-      engine::CreatePoseEstimator(options.variant, estimator_options);
+      engine::CreatePoseEstimator(options.variant, options.estimator);
   const std::vector<datasets::ObjectModel> models = SelectModels(dataset, options.models);
   std::set<int> obj_ids;
   for (const auto& m : models) obj_ids.insert(m.id);
-
-  std::vector<ImageKey> images;
-  for (const auto& [scene_id, scene] : dataset.scenes()) {
-    for (int im_id : scene.image_ids) {
-      if (dataset.HasImageFiles(scene_id, im_id)) images.push_back({scene_id, im_id});
-    }
-  }
-  if (images.empty()) throw Error(options.dataset.string(), "no images with image files");
+  if (images.empty()) return;
 
   // One training per distinct camera (BOP scenes may differ in intrinsics); the estimator is
   // trained on the first image's camera and trained again only when another camera comes up, so
   // images are grouped by camera.
-  std::vector<ImageOutcome> outcomes(images.size());
   std::vector<datasets::CameraIntrinsics> cameras(images.size());
   for (std::size_t i = 0; i < images.size(); ++i) {
-    const datasets::BopScene& scene = dataset.scene(images[i].scene_id);
-    cameras[i] = scene.camera.at(images[i].im_id).intrinsics;
+    cameras[i] = dataset.scene(images[i].first).camera.at(images[i].second).intrinsics;
   }
   const fs::path overlay_dir = options.overlays;
   if (!overlay_dir.empty()) fs::create_directories(overlay_dir);
@@ -168,65 +149,102 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(options.threads));
   }
-  ProgressBar bar(progress, "estimate " + options.variant, static_cast<int>(images.size()),
-                  options.progress, "images");
+  ProgressBar bar(
+      progress,
+      options.progress_label.empty() ? "estimate " + options.variant : options.progress_label,
+      static_cast<int>(images.size()), options.progress, "images");
   std::mutex progress_mutex;
   int done = 0;
-  double train_seconds = 0.0;
   std::size_t begin = 0;
+  const std::size_t batch =
+      options.batch > 0 ? static_cast<std::size_t>(options.batch) : images.size();
   while (begin < images.size()) {
-    std::size_t end = begin + 1;
-    while (end < images.size() && cameras[end] == cameras[begin]) ++end;
-    const auto train_start = std::chrono::steady_clock::now();
+    std::size_t group_end = begin + 1;
+    while (group_end < images.size() && cameras[group_end] == cameras[begin]) ++group_end;
     estimator->Train(models, cameras[begin]);
-    train_seconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - train_start).count();
-    tbb::parallel_for(begin, end, [&](std::size_t i) {
-      const ImageKey key = images[i];
-      const datasets::Observation obs = dataset.LoadObservation(key.scene_id, key.im_id);
-      engine::OracleInputs oracle;
-      if (estimator->UsesOracleMask()) {
-        oracle.object_mask = OracleMask(dataset, key.scene_id, key.im_id, obj_ids, obs.rgb.size());
-      }
-      const auto start = std::chrono::steady_clock::now();
-      ImageOutcome outcome;
-      outcome.result = estimator->Estimate(obs, oracle);
-      outcome.seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (!overlay_dir.empty()) {
-        datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(key.scene_id) + "_" +
-                                                      datasets::FormatId(key.im_id) + ".png"),
-                                       DrawEstimationOverlay(obs, outcome.result));
-      }
-      outcomes[i] = std::move(outcome);
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      bar.Update(++done);
-    });
-    begin = end;
+    for (std::size_t b = begin; b < group_end; b += batch) {
+      const std::size_t e = std::min(group_end, b + batch);
+      std::vector<ImageEstimates> outcomes(e - b);
+      tbb::parallel_for(b, e, [&](std::size_t i) {
+        const auto [scene_id, im_id] = images[i];
+        const datasets::Observation obs = dataset.LoadObservation(scene_id, im_id);
+        engine::OracleInputs oracle;
+        if (estimator->UsesOracleMask()) {
+          oracle.object_mask = OracleMask(dataset, scene_id, im_id, obj_ids, obs.rgb.size());
+        }
+        const auto start = std::chrono::steady_clock::now();
+        const engine::EstimationResult result = estimator->Estimate(obs, oracle);
+        ImageEstimates& o = outcomes[i - b];
+        o.scene_id = scene_id;
+        o.im_id = im_id;
+        o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        o.estimates = result.estimates;
+        for (datasets::Estimate& est : o.estimates) est.time_s = o.seconds;
+        o.stage_times = result.stage_times;
+        if (!overlay_dir.empty()) {
+          datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(scene_id) + "_" +
+                                                        datasets::FormatId(im_id) + ".png"),
+                                         DrawEstimationOverlay(obs, result));
+        }
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        bar.Update(++done);
+      });
+      on_batch(std::move(outcomes));
+    }
+    begin = group_end;
   }
+}
 
+void WriteResultsFiles(const std::filesystem::path& results,
+                       const std::vector<ImageEstimates>& images) {
   std::vector<datasets::Estimate> estimates;
   std::vector<StageTimeRow> stages;
-  int found_images = 0;
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    const ImageOutcome& o = outcomes[i];
-    if (!o.result.estimates.empty()) ++found_images;
-    for (datasets::Estimate e : o.result.estimates) {
-      e.time_s = o.seconds;
-      estimates.push_back(e);
-    }
-    for (const engine::StageTime& t : o.result.stage_times) {
-      stages.push_back({images[i].scene_id, images[i].im_id, t.stage, t.seconds});
+  for (const ImageEstimates& o : images) {
+    estimates.insert(estimates.end(), o.estimates.begin(), o.estimates.end());
+    for (const engine::StageTime& t : o.stage_times)
+      stages.push_back({o.scene_id, o.im_id, t.stage, t.seconds});
+  }
+  datasets::WriteBopResults(results, estimates);
+  datasets::WriteFileAtomically(SideFileOf(results, "stages"), StageTimesCsv(stages));
+}
+
+int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
+                    std::ostream& progress) {
+  if (options.out.empty()) throw Error("--out", "a results CSV path is required");
+  const datasets::BopDataset dataset = datasets::BopDataset::Open(options.dataset, options.split);
+  std::vector<std::pair<int, int>> images;
+  for (const auto& [scene_id, scene] : dataset.scenes()) {
+    for (int im_id : scene.image_ids) {
+      if (dataset.HasImageFiles(scene_id, im_id)) images.emplace_back(scene_id, im_id);
     }
   }
-  datasets::WriteBopResults(options.out, estimates);
-  datasets::WriteFileAtomically(SideFileOf(options.out, "stages"), StageTimesCsv(stages));
+  if (images.empty()) throw Error(options.dataset.string(), "no images with image files");
+  EstimateImagesOptions run;
+  run.variant = options.variant;
+  run.estimator.lysenkov.report_every_model = options.every_model;
+  run.models = options.models;
+  run.threads = options.threads;
+  run.overlays = options.overlays;
+  run.progress = options.progress;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<ImageEstimates> outcomes;
+  EstimateImages(dataset, images, run, progress, [&](std::vector<ImageEstimates> batch) {
+    for (ImageEstimates& o : batch) outcomes.push_back(std::move(o));
+  });
+  WriteResultsFiles(options.out, outcomes);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double total = 0.0;
-  for (const ImageOutcome& o : outcomes) total += o.seconds;
-  out << options.variant << ": " << estimates.size() << " estimates in " << found_images << " of "
-      << images.size() << " images, " << models.size() << " models (training "
-      << FormatDuration(train_seconds) << ", " << (total / static_cast<double>(images.size()))
-      << " s per image) -> " << options.out.string() << "\n";
+  int found_images = 0, estimates = 0;
+  for (const ImageEstimates& o : outcomes) {
+    total += o.seconds;
+    found_images += o.estimates.empty() ? 0 : 1;
+    estimates += static_cast<int>(o.estimates.size());
+  }
+  out << options.variant << ": " << estimates << " estimates in " << found_images << " of "
+      << outcomes.size() << " images (" << (total / static_cast<double>(outcomes.size()))
+      << " s per image, " << FormatDuration(wall) << " with training) -> " << options.out.string()
+      << "\n";
   return 0;
 }
 

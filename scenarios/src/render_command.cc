@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
@@ -119,6 +121,75 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
 
 }  // namespace
 
+std::vector<datasets::ObjectModel> LibraryModels(const std::vector<std::string>& names) {
+  std::vector<datasets::ObjectModel> models;
+  for (const std::string& name : names) {
+    const bool seen = std::any_of(models.begin(), models.end(),
+                                  [&](const datasets::ObjectModel& m) { return m.name == name; });
+    if (!seen) models.push_back(datasets::MakeLibraryObject(name));
+  }
+  std::sort(
+      models.begin(), models.end(),
+      [](const datasets::ObjectModel& a, const datasets::ObjectModel& b) { return a.id < b.id; });
+  return models;
+}
+
+datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description) {
+  datasets::BopCamera camera;
+  camera.intrinsics = description.sensor.camera;
+  // 0.1 mm steps when the sensor's far limit fits 16 bits (6.5 m), else 1 mm.
+  camera.depth_scale = description.sensor.depth.z_max * 1e4 < 65000.0 ? 0.1 : 1.0;
+  return camera;
+}
+
+std::string ResolvedSceneJson(const sim::SceneDescription& description) {
+  const std::vector<datasets::ObjectModel> models = LibraryModels(description.objects);
+  const sim::SceneSampler sampler(models, description);
+  return SceneDescriptionToJson(description, sampler.Sample(0));
+}
+
+int RenderSceneFrames(const sim::SceneDescription& description, const std::filesystem::path& root,
+                      const RenderSceneOptions& options, std::ostream& progress) {
+  if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
+  const std::vector<datasets::ObjectModel> models = LibraryModels(description.objects);
+  const sim::SceneSampler sampler(models, description);
+  const sim::Scene first = sampler.Sample(0);
+  sim::RenderOptions render_options;
+  render_options.threads = options.threads;
+  render_options.samples_per_pixel = options.samples_per_pixel;
+  const sim::Renderer renderer(models, render_options);
+
+  datasets::DatasetWriter writer(root, DatasetCameraOf(description));
+  datasets::SceneMeta meta;
+  meta.sensor = description.sensor.name;
+  for (const datasets::ObjectModel& m : models) meta.material_classes[m.id] = m.material_class;
+  meta.scene_description_json = SceneDescriptionToJson(description, first);
+  meta.factors = options.factors;
+  writer.SetSceneMeta(options.scene_id, meta);
+  const std::filesystem::path preview_dir = root / "preview";
+  if (options.preview) std::filesystem::create_directories(preview_dir);
+
+  std::vector<int> frames = options.frames;
+  if (frames.empty()) {
+    for (int f = 0; f < description.frames; ++f) frames.push_back(f);
+  }
+  ProgressBar bar(progress, options.progress_label.empty() ? "render" : options.progress_label,
+                  static_cast<int>(frames.size()), options.progress);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const int f = frames[i];
+    const sim::Scene scene = f == 0 ? first : sampler.Sample(f);
+    const sim::RenderedFrame frame = renderer.Render(scene, options.scene_id, f, description.seed);
+    writer.AddFrame(frame.observation, frame.ground_truth);
+    if (options.preview) {
+      const std::filesystem::path path = preview_dir / (datasets::FormatId(options.scene_id) + "_" +
+                                                        datasets::FormatId(f) + ".png");
+      datasets::WriteImageAtomically(path, ContactSheet(frame));
+    }
+    bar.Update(static_cast<int>(i) + 1);
+  }
+  return static_cast<int>(frames.size());
+}
+
 int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::ostream& progress) {
   sim::SceneDescription description = LoadSceneFile(options.scene_file);
   if (options.frames < 0)
@@ -127,29 +198,8 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   if (options.seed) description.seed = *options.seed;
   if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
 
-  // One model per distinct name, with its library obj_id.
-  std::vector<datasets::ObjectModel> models;
-  for (const std::string& name : description.objects) {
-    const bool seen = std::any_of(models.begin(), models.end(),
-                                  [&](const datasets::ObjectModel& m) { return m.name == name; });
-    if (!seen) models.push_back(datasets::MakeLibraryObject(name));
-  }
-  std::sort(
-      models.begin(), models.end(),
-      [](const datasets::ObjectModel& a, const datasets::ObjectModel& b) { return a.id < b.id; });
-  const sim::SceneSampler sampler(models, description);
-  const sim::Scene first = sampler.Sample(0);
-
-  sim::RenderOptions render_options;
-  render_options.threads = options.threads;
-  render_options.samples_per_pixel = options.samples_per_pixel;
-  const sim::Renderer renderer(models, render_options);
-
-  datasets::BopCamera camera;
-  camera.intrinsics = description.sensor.camera;
-  // 0.1 mm steps when the sensor's far limit fits 16 bits (6.5 m), else 1 mm.
-  camera.depth_scale = description.sensor.depth.z_max * 1e4 < 65000.0 ? 0.1 : 1.0;
   // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
+  const std::vector<datasets::ObjectModel> models = LibraryModels(description.objects);
   std::vector<datasets::ObjectModel> all_models = models;
   if (std::filesystem::exists(options.out / "models" / "models_info.json")) {
     for (datasets::ObjectModel& m : datasets::LoadBopModels(options.out)) {
@@ -162,32 +212,20 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
         [](const datasets::ObjectModel& a, const datasets::ObjectModel& b) { return a.id < b.id; });
   }
   datasets::WriteModels(options.out, all_models);
-  datasets::DatasetWriter writer(options.out, camera);
-  datasets::SceneMeta meta;
-  meta.sensor = description.sensor.name;
-  for (const datasets::ObjectModel& m : models) meta.material_classes[m.id] = m.material_class;
-  meta.scene_description_json = SceneDescriptionToJson(description, first);
-  writer.SetSceneMeta(options.scene_id, meta);
-  const std::filesystem::path preview_dir = options.out / "preview";
-  if (options.preview) std::filesystem::create_directories(preview_dir);
-
-  ProgressBar bar(progress, "render", description.frames, options.progress);
-  for (int f = 0; f < description.frames; ++f) {
-    const sim::Scene scene = f == 0 ? first : sampler.Sample(f);
-    const sim::RenderedFrame frame = renderer.Render(scene, options.scene_id, f, description.seed);
-    writer.AddFrame(frame.observation, frame.ground_truth);
-    if (options.preview) {
-      const std::filesystem::path path = preview_dir / (datasets::FormatId(options.scene_id) + "_" +
-                                                        datasets::FormatId(f) + ".png");
-      if (!cv::imwrite(path.string(), ContactSheet(frame)))
-        throw Error(path.string(), "cannot write the preview");
-    }
-    bar.Update(f + 1);
-  }
+  RenderSceneOptions scene_options;
+  scene_options.scene_id = options.scene_id;
+  scene_options.samples_per_pixel = options.samples_per_pixel;
+  scene_options.threads = options.threads;
+  scene_options.preview = options.preview;
+  scene_options.progress = options.progress;
+  const auto start = std::chrono::steady_clock::now();
+  RenderSceneFrames(description, options.out, scene_options, progress);
   out << "rendered " << description.frames << " frames of " << options.scene_file.string() << " ("
       << description.sensor.name << ", " << description.objects.size() << " objects) to "
-      << writer.SceneDir(options.scene_id).string() << " in "
-      << FormatDuration(bar.ElapsedSeconds()) << "\n";
+      << (options.out / "test" / datasets::FormatId(options.scene_id)).string() << " in "
+      << FormatDuration(
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+      << "\n";
   return 0;
 }
 

@@ -11,145 +11,14 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
+#include "yaml_map.h"
 
 namespace glassbench::scenarios {
 namespace {
 
-// Where a node is: "FILE:LINE: key.path" (yaml-cpp marks are 0-based, messages 1-based).
-class Context {
- public:
-  explicit Context(std::string file) : file_(std::move(file)) {}
-  std::string Where(const YAML::Node& node, const std::string& key) const {
-    std::string w = file_;
-    if (node.IsDefined() && node.Mark().line >= 0) w += ":" + std::to_string(node.Mark().line + 1);
-    return w + ": " + key;
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
-std::string Show(const YAML::Node& node) {
-  if (node.IsScalar()) return "\"" + node.Scalar() + "\"";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a map";
-  return "null";
-}
-
-// A mapping whose keys are all checked: Get* marks a key as read; Finish() rejects the others.
-class Map {
- public:
-  Map(const Context& ctx, const YAML::Node& node, std::string path)
-      : ctx_(ctx), node_(node), path_(std::move(path)) {
-    if (!node.IsMap())
-      throw Error(ctx.Where(node, path_.empty() ? "(top)" : path_),
-                  "expected a map (got " + Show(node) + ")");
-  }
-  ~Map() = default;
-
-  std::string Key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  bool Has(const std::string& key) {
-    known_.insert(key);
-    return node_[key].IsDefined() && !node_[key].IsNull();
-  }
-  YAML::Node Node(const std::string& key) {
-    known_.insert(key);
-    return node_[key];
-  }
-  std::string Where(const std::string& key) const { return ctx_.Where(node_[key], Key(key)); }
-
-  template <typename T>
-  T Scalar(const std::string& key, const char* type_name) {
-    const YAML::Node n = Node(key);
-    if (!n.IsScalar())
-      throw Error(Where(key), std::string("expected ") + type_name + " (got " + Show(n) + ")");
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      throw Error(Where(key), std::string("expected ") + type_name + " (got " + Show(n) + ")");
-    }
-  }
-  double Number(const std::string& key, double lo, double hi, double fallback) {
-    if (!Has(key)) return fallback;
-    const double v = Scalar<double>(key, "a number");
-    if (!(v >= lo && v <= hi)) {
-      std::ostringstream s;
-      s << "must lie in [" << lo << ", " << hi << "] (got " << v << ")";
-      throw Error(Where(key), s.str());
-    }
-    return v;
-  }
-  int Integer(const std::string& key, int lo, int hi, int fallback) {
-    if (!Has(key)) return fallback;
-    const int v = Scalar<int>(key, "an integer");
-    if (v < lo || v > hi) {
-      throw Error(Where(key), "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                  "] (got " + std::to_string(v) + ")");
-    }
-    return v;
-  }
-  bool Bool(const std::string& key, bool fallback) {
-    if (!Has(key)) return fallback;
-    return Scalar<bool>(key, "true or false");
-  }
-  std::string String(const std::string& key, const std::string& fallback) {
-    if (!Has(key)) return fallback;
-    return Scalar<std::string>(key, "a string");
-  }
-  // A list of exactly `n` numbers, each in [lo, hi].
-  std::vector<double> Numbers(const std::string& key, std::size_t n, double lo, double hi) {
-    const YAML::Node list = Node(key);
-    if (!list.IsSequence() || list.size() != n) {
-      throw Error(Where(key),
-                  "expected a list of " + std::to_string(n) + " numbers (got " + Show(list) + ")");
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n; ++i) {
-      double v = 0.0;
-      try {
-        v = list[i].as<double>();
-      } catch (const YAML::Exception&) {
-        throw Error(ctx_.Where(list[i], Key(key) + "[" + std::to_string(i) + "]"),
-                    "expected a number (got " + Show(list[i]) + ")");
-      }
-      if (!(v >= lo && v <= hi)) {
-        std::ostringstream s;
-        s << "must lie in [" << lo << ", " << hi << "] (got " << v << ")";
-        throw Error(ctx_.Where(list[i], Key(key) + "[" + std::to_string(i) + "]"), s.str());
-      }
-      out.push_back(v);
-    }
-    return out;
-  }
-  // [min, max] with lo <= min <= max <= hi.
-  Eigen::Vector2d Range(const std::string& key, double lo, double hi,
-                        const Eigen::Vector2d& fallback) {
-    if (!Has(key)) return fallback;
-    const std::vector<double> v = Numbers(key, 2, lo, hi);
-    if (v[0] > v[1])
-      throw Error(Where(key), "min must not exceed max (got [" + std::to_string(v[0]) + ", " +
-                                  std::to_string(v[1]) + "])");
-    return {v[0], v[1]};
-  }
-  // Rejects keys nobody read (Mitsuba's rule: a key nobody reads is a typo).
-  void Finish() const {
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
-      if (!known_.count(key)) {
-        std::string list;
-        for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
-        throw Error(ctx_.Where(it->first, Key(key)), "unknown key (known: " + list + ")");
-      }
-    }
-  }
-
- private:
-  const Context& ctx_;
-  YAML::Node node_;
-  std::string path_;
-  std::set<std::string> known_;
-};
+using yaml::Context;
+using yaml::Map;
+using yaml::Show;
 
 void ParseTexture(Map& m, sim::SurfaceTexture* t) {
   if (m.Has("texture")) {
@@ -181,13 +50,21 @@ Enum ParseEnum(Map& m, const std::string& key, Enum fallback, Parse parse) {
   }
 }
 
-sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
-  sim::SceneDescription d;
-  Map top(ctx, root, "");
+}  // namespace
+
+namespace yaml {
+
+sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
+                                    const std::string& path, const sim::SceneDescription* base) {
+  sim::SceneDescription d = base ? *base : sim::SceneDescription{};
+  Map top(ctx, root, path);
   d.name = top.String("name", d.name);
-  if (!top.Has("objects"))
-    throw Error(ctx.file() + ": objects", "missing (a list of library object names)");
-  {
+  if (base && !top.Has("objects")) {
+    // objects come from the base
+  } else if (!top.Has("objects"))
+    throw Error(ctx.Where(root, top.Key("objects")), "missing (a list of library object names)");
+  else {
+    d.objects.clear();
     const YAML::Node list = top.Node("objects");
     if (!list.IsSequence() || list.size() == 0) {
       throw Error(top.Where("objects"),
@@ -197,7 +74,8 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
     for (const datasets::ObjectLibraryEntry& e : datasets::ListLibraryObjects())
       known.insert(e.name);
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string where = ctx.Where(list[i], "objects[" + std::to_string(i) + "]");
+      const std::string where =
+          ctx.Where(list[i], top.Key("objects") + "[" + std::to_string(i) + "]");
       if (!list[i].IsScalar())
         throw Error(where, "expected an object name (got " + Show(list[i]) + ")");
       const std::string name = list[i].Scalar();
@@ -213,7 +91,7 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
   if (top.Has("seed")) d.seed = top.Scalar<std::uint64_t>("seed", "a non-negative integer");
 
   if (top.Has("table")) {
-    Map m(ctx, top.Node("table"), "table");
+    Map m(ctx, top.Node("table"), top.Key("table"));
     if (m.Has("size")) {
       const std::vector<double> s = m.Numbers("size", 2, 0.01, 100.0);
       d.table.size = Eigen::Vector2d(s[0], s[1]);
@@ -222,8 +100,8 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
     m.Finish();
   }
   if (top.Has("background")) {
-    Map m(ctx, top.Node("background"), "background");
-    d.wall.enabled = m.Bool("wall", true);
+    Map m(ctx, top.Node("background"), top.Key("background"));
+    d.wall.enabled = m.Bool("wall", base ? d.wall.enabled : true);
     d.wall.distance = m.Number("distance", 0.01, 100.0, d.wall.distance);
     d.wall.height = m.Number("height", 0.01, 100.0, d.wall.height);
     d.wall.width = m.Number("width", 0.01, 100.0, d.wall.width);
@@ -231,7 +109,7 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
     m.Finish();
   }
   if (top.Has("lighting")) {
-    Map m(ctx, top.Node("lighting"), "lighting");
+    Map m(ctx, top.Node("lighting"), top.Key("lighting"));
     d.lighting.preset = ParseEnum(m, "preset", d.lighting.preset, sim::ParseLightingPreset);
     d.lighting.intensity_scale =
         m.Number("intensity_scale", 0.0, 1000.0, d.lighting.intensity_scale);
@@ -239,7 +117,7 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
     m.Finish();
   }
   if (top.Has("placement")) {
-    Map m(ctx, top.Node("placement"), "placement");
+    Map m(ctx, top.Node("placement"), top.Key("placement"));
     sim::PlacementOptions& p = d.placement;
     p.pose = ParseEnum(m, "pose", p.pose, sim::ParsePlacementPose);
     p.lying_probability = m.Number("lying_probability", 0.0, 1.0, p.lying_probability);
@@ -281,7 +159,7 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
     m.Finish();
   }
   if (top.Has("camera")) {
-    Map m(ctx, top.Node("camera"), "camera");
+    Map m(ctx, top.Node("camera"), top.Key("camera"));
     sim::CameraSamplingOptions& c = d.camera;
     c.distance = m.Range("distance", 0.05, 50.0, c.distance);
     c.elevation_deg = m.Range("elevation_deg", 0.0, 89.0, c.elevation_deg);
@@ -291,7 +169,7 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
     m.Finish();
   }
   if (top.Has("sensor")) {
-    Map m(ctx, top.Node("sensor"), "sensor");
+    Map m(ctx, top.Node("sensor"), top.Key("sensor"));
     if (m.Has("preset")) {
       const std::string preset = m.String("preset", "kinect_v1");
       try {
@@ -336,6 +214,10 @@ sim::SceneDescription ParseRoot(const Context& ctx, const YAML::Node& root) {
   return d;
 }
 
+}  // namespace yaml
+
+namespace {
+
 nlohmann::ordered_json Vec(const Eigen::VectorXd& v) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
@@ -352,14 +234,20 @@ nlohmann::ordered_json TextureJson(const sim::SurfaceTexture& t) {
 
 }  // namespace
 
-sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string& file_name) {
-  YAML::Node root;
+namespace yaml {
+
+YAML::Node LoadYaml(const std::string& text, const std::string& file_name) {
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw Error(file_name + ":" + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
-  return ParseRoot(Context(file_name), root);
+}
+
+}  // namespace yaml
+
+sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string& file_name) {
+  return yaml::ParseSceneMap(Context(file_name), yaml::LoadYaml(text, file_name), "", nullptr);
 }
 
 sim::SceneDescription LoadSceneFile(const std::filesystem::path& path) {

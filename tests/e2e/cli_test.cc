@@ -23,27 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult RunGlassbench(const std::string& args, const fs::path& stdout_file = {}) {
-  const std::string command =
-      (testing::BinaryDir() / "glassbench").string() + " " + args +
-      (stdout_file.empty() ? " 2>&1" : " > " + stdout_file.string() + " 2>&1");
-  RunResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (!stdout_file.empty()) result.output = datasets::ReadFileToString(stdout_file);
-  return result;
-}
+using testing::RunGlassbench;
+using RunResult = testing::CommandResult;
 
 TEST(Cli, HelpExplainsEveryCommand) {
   const RunResult top = RunGlassbench("--help");

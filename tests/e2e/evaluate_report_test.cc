@@ -26,16 +26,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// (exit code, output) for std::tie.
 std::pair<int, std::string> Glassbench(const std::string& args) {
-  const std::string command = (testing::BinaryDir() / "glassbench").string() + " " + args + " 2>&1";
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  testing::CommandResult r = testing::RunGlassbench(args);
+  return {r.exit_code, std::move(r.output)};
 }
 
 // The cell of `table` (from report.json) in the row whose columns match `keys`, at `column`.

@@ -1,7 +1,12 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "glassbench/datasets/error.h"
 
@@ -11,6 +16,28 @@ std::filesystem::path SharedDir() { return std::filesystem::path(GLASSBENCH_SHAR
 std::filesystem::path RealDataDir() { return SharedDir() / "data" / "real"; }
 std::filesystem::path SourceDir() { return std::filesystem::path(GLASSBENCH_SOURCE_DIR); }
 std::filesystem::path BinaryDir() { return std::filesystem::path(GLASSBENCH_BINARY_DIR); }
+
+CommandResult RunGlassbench(const std::string& args, const std::filesystem::path& stdout_file) {
+  const std::string command =
+      (BinaryDir() / "glassbench").string() + " " + args +
+      (stdout_file.empty() ? " 2>&1" : " > " + stdout_file.string() + " 2>/dev/null");
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer;
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (!stdout_file.empty()) {
+    std::ifstream in(stdout_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    result.output = text.str();
+  }
+  return result;
+}
 
 ScratchDir::ScratchDir(const std::string& tag) {
   std::random_device rd;

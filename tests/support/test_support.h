@@ -33,6 +33,15 @@ class ScratchDir {
 // Writes `content` to `path` (creating folders), for malformed-input fixtures.
 void WriteText(const std::filesystem::path& path, const std::string& content);
 
+// Runs the glassbench executable of this build with `args` (a shell command line's arguments).
+// `output` is stdout and stderr together; with `stdout_file`, stdout goes to that file and
+// `output` is its content (stderr is dropped).
+struct CommandResult {
+  int exit_code = -1;  // -1 when the process did not exit normally (e.g. killed)
+  std::string output;
+};
+CommandResult RunGlassbench(const std::string& args, const std::filesystem::path& stdout_file = {});
+
 // Max abs difference of rotation entries and translation norm, for EXPECT_LE checks.
 double RotationDistance(const datasets::Rigid3d& a, const datasets::Rigid3d& b);
 double TranslationDistance(const datasets::Rigid3d& a, const datasets::Rigid3d& b);

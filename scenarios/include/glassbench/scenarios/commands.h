@@ -6,12 +6,16 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/engine/pose_estimator.h"
+#include "glassbench/engine/variants.h"
 
 namespace glassbench::scenarios {
 
@@ -124,6 +128,7 @@ struct ReportCommandOptions {
   std::vector<std::string>
       references;    // published tables to print beside ours, e.g. papers/000/fig8
   int overlays = 4;  // overlay figures (needs the dataset's RGB images)
+  std::string title = "glassbench evaluation";
 };
 int ReportCommand(const ReportCommandOptions& options, std::ostream& out);
 
@@ -151,6 +156,34 @@ struct EstimateCommandOptions {
 };
 int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
                     std::ostream& progress);
+
+// The estimates of one image.
+struct ImageEstimates {
+  int scene_id = 0, im_id = 0;
+  double seconds = 0.0;                       // wall time of Estimate (training excluded)
+  std::vector<datasets::Estimate> estimates;  // time_s = seconds
+  std::vector<engine::StageTime> stage_times;
+};
+struct EstimateImagesOptions {
+  std::string variant = "lysenkov2012";
+  engine::EstimatorOptions estimator;
+  std::vector<std::string> models;  // library names or obj ids; empty = all of the dataset's
+  int threads = 0;
+  std::filesystem::path overlays;  // empty: none
+  bool progress = true;
+  std::string progress_label;  // default "estimate VARIANT"
+  int batch = 0;               // images per on_batch call (checkpoints); 0 = all at once
+};
+// The core of `estimate`: trains the variant (once per distinct camera) and estimates `images`
+// ((scene_id, im_id), in this order), each batch in parallel; `on_batch` receives every batch's
+// results in image order once the batch is done. Results never depend on threads or batch.
+void EstimateImages(const datasets::BopDataset& dataset,
+                    const std::vector<std::pair<int, int>>& images,
+                    const EstimateImagesOptions& options, std::ostream& progress,
+                    const std::function<void(std::vector<ImageEstimates>)>& on_batch);
+// Writes `results` (BOP results CSV) and its stages side file, atomically, in the given order.
+void WriteResultsFiles(const std::filesystem::path& results,
+                       const std::vector<ImageEstimates>& images);
 
 // The overlay `estimate --overlays` writes: the RGB image with every segment's contour (yellow),
 // each recognised fit's silhouette (green, labelled with obj_id and cost) and its projected

@@ -7,9 +7,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/object_model.h"
 #include "glassbench/simulator/sampler.h"
 #include "glassbench/simulator/scene.h"
 
@@ -25,6 +29,30 @@ sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string&
 // environment, table and wall with resolved texture seeds, sensor).
 std::string SceneDescriptionToJson(const sim::SceneDescription& description,
                                    const sim::Scene& first_frame);
+
+// The library objects `names` as models (each once), in obj_id order.
+std::vector<datasets::ObjectModel> LibraryModels(const std::vector<std::string>& names);
+// The camera.json of a dataset of `description`'s sensor (intrinsics, depth scale 0.1 mm when
+// z_max fits 16 bits, else 1 mm).
+datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description);
+// SceneDescriptionToJson with the description's first frame.
+std::string ResolvedSceneJson(const sim::SceneDescription& description);
+
+struct RenderSceneOptions {
+  int scene_id = 1;
+  int samples_per_pixel = 4;
+  int threads = 0;
+  bool preview = false;
+  bool progress = true;
+  std::string progress_label;                  // default "render"
+  std::vector<int> frames;                     // frame indices to render; empty = 0 .. frames - 1
+  std::map<std::string, std::string> factors;  // scene_meta.json factors
+};
+// Renders frames of `description` into the scene folder scene_id of the dataset at `root`
+// (camera.json created or checked; the models folder is the caller's), each frame written before
+// the next starts, and writes its scene_meta.json. Returns the number of frames rendered.
+int RenderSceneFrames(const sim::SceneDescription& description, const std::filesystem::path& root,
+                      const RenderSceneOptions& options, std::ostream& progress);
 
 // `glassbench render SCENE.yaml --out DIR [--frames N] [--seed S] [--threads T] [--preview]`.
 struct RenderCommandOptions {

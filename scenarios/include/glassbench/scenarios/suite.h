@@ -1,0 +1,76 @@
+#pragma once
+// Suite files (YAML, docs/suites.md): the scenes to render, the variants to run on them, the report
+// to write and the expectations that decide pass or fail, parsed into a Suite whose scenes are
+// already expanded (one SuiteScene per BOP scene folder: `for_each_object` and `sweep` multiply an
+// entry). Every key is checked: unknown keys, wrong types and out-of-range values throw
+// glassbench::Error naming the file, the line and the key path ("suite.yaml:12:
+// scenes[0].camera.distance: ...").
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "glassbench/engine/variants.h"
+#include "glassbench/reports/gates.h"
+#include "glassbench/simulator/sampler.h"
+
+namespace glassbench::scenarios {
+
+// One BOP scene of a suite: a scene description and the factors it stands for.
+struct SuiteScene {
+  int scene_id = 1;   // BOP scene folder, 1, 2, ... in file order
+  std::string name;   // entry name, plus "/VALUE" per expansion, e.g. "single_object/glass"
+  std::string where;  // "suite.yaml:14" (the entry), for messages
+  sim::SceneDescription description;  // seed resolved (the entry's, else derived from the suite's)
+  // Scenario factors written to scene_meta.json and grouped by in the reports: "object" for
+  // for_each_object, the sweep's factor name, and the entry's `factors`.
+  std::map<std::string, std::string> factors;
+};
+
+struct SuiteVariant {
+  std::string name;   // a variant of `glassbench list variants`
+  std::string label;  // method name in results and tables: letters, digits, '-', '.'; unique
+  std::map<std::string, double> options;  // engine::ListVariantOptions names -> values
+  engine::EstimatorOptions estimator;     // the options applied
+  std::string where;
+};
+
+struct SuiteReport {
+  std::string title;  // default: the suite's name
+  std::vector<std::string> formats = {"md", "tex", "csv", "json", "html"};
+  std::vector<std::string> references;  // e.g. papers/000/fig8
+  int overlays = 4;
+};
+
+struct Suite {
+  std::filesystem::path file;
+  std::string name;  // `suite:`
+  std::string description;
+  std::uint64_t seed = 0;
+  int samples_per_pixel = 4;        // render.samples_per_pixel
+  std::vector<std::string> models;  // estimate.models: names the estimators look for; empty = all
+                                    // objects of the suite's scenes
+  bool every_model = false;         // estimate.every_model (LysenkovOptions::report_every_model)
+  std::vector<SuiteScene> scenes;
+  std::vector<SuiteVariant> variants;
+  SuiteReport report;
+  std::vector<reports::Expectation> expectations;
+
+  int TotalFrames() const;
+  // The distinct library objects of all scenes, in obj_id order.
+  std::vector<std::string> ObjectNames() const;
+};
+
+// Parses a suite file; `text` is its content and `file_name` what messages call it.
+Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_name);
+Suite LoadSuiteFile(const std::filesystem::path& path);
+// True when the YAML file's top level has the key `suite` (a suite, not a scene file).
+bool IsSuiteFile(const std::filesystem::path& path);
+
+// The resolved suite as JSON (every scene's resolved description, the variants with every option
+// value, the report and the expectations): stored beside the run and part of the stage hashes.
+std::string SuiteToJson(const Suite& suite);
+
+}  // namespace glassbench::scenarios

@@ -1,0 +1,505 @@
+#include "glassbench/scenarios/suite.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/error.h"
+#include "glassbench/datasets/object_library.h"
+#include "glassbench/reports/references.h"
+#include "glassbench/reports/report_writers.h"
+#include "glassbench/scenarios/scene_yaml.h"
+#include "yaml_map.h"
+
+namespace glassbench::scenarios {
+namespace {
+
+using yaml::Context;
+using yaml::Map;
+using yaml::Show;
+
+// The keys of a scene entry that go to the scene description (docs/simulator.md); the entry's
+// other keys (name, for_each_object, sweep, factors, seed) are the suite's.
+const std::vector<std::string> kSceneKeys = {"objects",  "frames",    "table", "background",
+                                             "lighting", "placement", "camera"};
+
+std::string LineOf(const Context& ctx, const YAML::Node& node) {
+  std::string w = ctx.file();
+  if (node.Mark().line >= 0) w += ":" + std::to_string(node.Mark().line + 1);
+  return w;
+}
+
+std::vector<std::string> StringList(const Context& ctx, const YAML::Node& list,
+                                    const std::string& key, bool allow_empty = false) {
+  if (!list.IsSequence() || (!allow_empty && list.size() == 0)) {
+    throw Error(ctx.Where(list, key), std::string("expected a ") +
+                                          (allow_empty ? "" : "non-empty ") +
+                                          "list of names (got " + Show(list) + ")");
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].IsScalar()) {
+      throw Error(ctx.Where(list[i], key + "[" + std::to_string(i) + "]"),
+                  "expected a name (got " + Show(list[i]) + ")");
+    }
+    out.push_back(list[i].Scalar());
+  }
+  return out;
+}
+
+// "0.8-1.0" for [0.8, 1.0], the text of a scalar: the factor value a sweep value stands for.
+std::string FactorText(const YAML::Node& value) {
+  if (value.IsScalar()) return value.Scalar();
+  std::string out;
+  if (value.IsSequence()) {
+    for (std::size_t i = 0; i < value.size(); ++i) out += (i ? "-" : "") + FactorText(value[i]);
+  }
+  return out;
+}
+
+bool ValidLabel(const std::string& label) {
+  return !label.empty() && std::all_of(label.begin(), label.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+           c == '.';
+  });
+}
+
+struct Expansion {
+  YAML::Node node;  // the scene description's map
+  std::string name_suffix;
+  std::map<std::string, std::string> factors;
+  int seed_index = 0;  // the for_each_object index: a sweep keeps it (same viewpoints)
+};
+
+// The scene entries of `scenes`, expanded by for_each_object and sweep.
+void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
+  if (!top.Has("scenes")) throw Error(ctx.file() + ": scenes", "missing (a list of scene entries)");
+  const YAML::Node list = top.Node("scenes");
+  if (!list.IsSequence() || list.size() == 0)
+    throw Error(top.Where("scenes"),
+                "expected a non-empty list of scenes (got " + Show(list) + ")");
+  std::set<std::string> names;
+  // Scenes without a seed of their own take the suite's seed + 0, 1, 2, ... in file order (one
+  // number per for_each_object object; the values of a sweep share their scene's seed, so that
+  // they differ in the swept factor only).
+  std::uint64_t seed_offset = 0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "scenes[" + std::to_string(i) + "]";
+    const YAML::Node entry = list[i];
+    Map m(ctx, entry, path);
+    const std::string name = m.String("name", "scene" + std::to_string(i + 1));
+    if (!ValidLabel(name)) {
+      throw Error(m.Where("name"), "use letters, digits, '-' and '.' only (got \"" + name + "\")");
+    }
+    if (!names.insert(name).second)
+      throw Error(m.Where("name"), "name \"" + name + "\" is used twice");
+    if (m.Has("sensor")) {
+      throw Error(m.Where("sensor"),
+                  "set the sensor once, at the top of the suite (a suite is one BOP dataset with "
+                  "one camera.json)");
+    }
+    std::map<std::string, std::string> factors;
+    if (m.Has("factors")) {
+      Map f(ctx, m.Node("factors"), m.Key("factors"));
+      const YAML::Node node = m.Node("factors");
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const std::string key = it->first.as<std::string>();
+        if (!it->second.IsScalar()) {
+          throw Error(ctx.Where(it->second, m.Key("factors") + "." + key),
+                      "expected a value (got " + Show(it->second) + ")");
+        }
+        factors[key] = it->second.Scalar();
+        f.Node(key);
+      }
+      f.Finish();
+    }
+    std::optional<std::uint64_t> seed;
+    if (m.Has("seed")) seed = m.Scalar<std::uint64_t>("seed", "a non-negative integer");
+
+    // The scene description's map: the entry's scene keys (the nodes themselves, so that errors
+    // keep their lines) and the suite's sensor.
+    YAML::Node base(YAML::NodeType::Map);
+    for (const std::string& k : kSceneKeys) {
+      if (m.Has(k)) base[k] = m.Node(k);
+    }
+    if (suite_sensor.IsDefined() && !suite_sensor.IsNull()) base["sensor"] = suite_sensor;
+    std::vector<Expansion> expansions;
+    if (m.Has("for_each_object")) {
+      if (base["objects"].IsDefined()) {
+        throw Error(m.Where("for_each_object"),
+                    "give either objects (all in every frame) or for_each_object (one scene "
+                    "each), not both");
+      }
+      const YAML::Node objects = m.Node("for_each_object");
+      const std::vector<std::string> each = StringList(ctx, objects, m.Key("for_each_object"));
+      const auto& library = datasets::ListLibraryObjects();
+      for (std::size_t k = 0; k < each.size(); ++k) {
+        if (std::none_of(library.begin(), library.end(),
+                         [&](const auto& e) { return e.name == each[k]; })) {
+          std::string names;
+          for (const auto& e : library) names += (names.empty() ? "" : ", ") + e.name;
+          throw Error(
+              ctx.Where(objects[k], m.Key("for_each_object") + "[" + std::to_string(k) + "]"),
+              "unknown object \"" + each[k] + "\" (library: " + names + ")");
+        }
+      }
+      for (std::size_t k = 0; k < each.size(); ++k) {
+        YAML::Node node(YAML::NodeType::Map);
+        for (auto it = base.begin(); it != base.end(); ++it) node[it->first.Scalar()] = it->second;
+        YAML::Node one(YAML::NodeType::Sequence);
+        one.push_back(objects[k]);
+        node["objects"] = one;
+        Expansion e{node, "/" + each[k], factors, static_cast<int>(k)};
+        e.factors["object"] = each[k];
+        expansions.push_back(std::move(e));
+      }
+    } else if (base["objects"].IsDefined()) {
+      expansions.push_back({base, "", factors, 0});
+    } else {
+      throw Error(ctx.Where(entry, path + ".objects"),
+                  "missing (give objects: [...] or for_each_object: [...])");
+    }
+    std::vector<sim::SceneDescription> descriptions;
+    for (const Expansion& e : expansions)
+      descriptions.push_back(yaml::ParseSceneMap(ctx, e.node, path, nullptr));
+    if (m.Has("sweep")) {
+      // Each value changes a copy of every description so far: the value's node is parsed as
+      // {HEAD: {TAIL: value}} over it, so its errors name the value's line.
+      Map s(ctx, m.Node("sweep"), m.Key("sweep"));
+      const std::string key = s.String("key", "");
+      if (key.empty()) throw Error(s.Where("key"), "missing (e.g. camera.distance)");
+      const std::string factor = s.String("factor", key);
+      const YAML::Node values = s.Node("values");
+      if (!values.IsSequence() || values.size() == 0) {
+        throw Error(s.Where("values"),
+                    "expected a non-empty list of values (got " + Show(values) + ")");
+      }
+      s.Finish();
+      const auto dot = key.find('.');
+      if (dot == std::string::npos ||
+          std::find(kSceneKeys.begin(), kSceneKeys.end(), key.substr(0, dot)) == kSceneKeys.end()) {
+        throw Error(s.Where("key"),
+                    "expected SECTION.KEY with SECTION one of table, background, lighting, "
+                    "placement, camera (got \"" +
+                        key + "\")");
+      }
+      std::vector<Expansion> swept_expansions;
+      std::vector<sim::SceneDescription> swept;
+      for (std::size_t e = 0; e < expansions.size(); ++e) {
+        for (std::size_t k = 0; k < values.size(); ++k) {
+          YAML::Node inner(YAML::NodeType::Map);
+          inner[key.substr(dot + 1)] = values[k];
+          YAML::Node outer(YAML::NodeType::Map);
+          outer[key.substr(0, dot)] = inner;
+          swept.push_back(yaml::ParseSceneMap(ctx, outer, path, &descriptions[e]));
+          Expansion x{outer, expansions[e].name_suffix + "/" + FactorText(values[k]),
+                      expansions[e].factors, expansions[e].seed_index};
+          x.factors[factor] = FactorText(values[k]);
+          swept_expansions.push_back(std::move(x));
+        }
+      }
+      expansions = std::move(swept_expansions);
+      descriptions = std::move(swept);
+    }
+    m.Finish();
+    for (std::size_t k = 0; k < expansions.size(); ++k) {
+      SuiteScene scene;
+      scene.scene_id = static_cast<int>(suite->scenes.size()) + 1;
+      scene.name = name + expansions[k].name_suffix;
+      scene.where = LineOf(ctx, entry);
+      scene.description = descriptions[k];
+      scene.description.name = scene.name;
+      const auto index = static_cast<std::uint64_t>(expansions[k].seed_index);
+      scene.description.seed = seed ? *seed + index : suite->seed + seed_offset + index;
+      scene.factors = expansions[k].factors;
+      suite->scenes.push_back(std::move(scene));
+    }
+    if (!seed) seed_offset += static_cast<std::uint64_t>(expansions.back().seed_index) + 1;
+  }
+  // One camera for the dataset: every scene has the suite's sensor, so this holds unless a sweep
+  // changed it.
+  for (const SuiteScene& s : suite->scenes) {
+    if (!(s.description.sensor.camera == suite->scenes.front().description.sensor.camera)) {
+      throw Error(s.where + ": scenes", "scene \"" + s.name + "\" has another camera than \"" +
+                                            suite->scenes.front().name +
+                                            "\" (a suite is one dataset with one camera)");
+    }
+  }
+}
+
+void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
+  if (!top.Has("variants"))
+    throw Error(ctx.file() + ": variants", "missing (a list of variant names or entries)");
+  const YAML::Node list = top.Node("variants");
+  if (!list.IsSequence() || list.size() == 0) {
+    throw Error(top.Where("variants"),
+                "expected a non-empty list of variants (got " + Show(list) + ")");
+  }
+  std::set<std::string> known;
+  for (const engine::VariantInfo& v : engine::ListVariants()) known.insert(v.name);
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "variants[" + std::to_string(i) + "]";
+    SuiteVariant v;
+    v.where = LineOf(ctx, list[i]);
+    std::string name_where = ctx.Where(list[i], path);
+    std::optional<Map> m;
+    if (list[i].IsScalar()) {
+      v.name = list[i].Scalar();
+    } else {
+      m.emplace(ctx, list[i], path);
+      if (!m->Has("name")) throw Error(ctx.Where(list[i], path + ".name"), "missing");
+      v.name = m->String("name", "");
+      name_where = m->Where("name");
+    }
+    if (!known.count(v.name)) {
+      std::string names;
+      for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+      throw Error(name_where, "unknown variant \"" + v.name + "\" (known: " + names + ")");
+    }
+    v.label = v.name;
+    std::replace(v.label.begin(), v.label.end(), '/', '-');
+    v.estimator.lysenkov.report_every_model = suite->every_model;
+    if (m) {
+      v.label = m->String("label", v.label);
+      if (!ValidLabel(v.label)) {
+        throw Error(m->Where("label"),
+                    "use letters, digits, '-' and '.' only: it names the results file (got \"" +
+                        v.label + "\")");
+      }
+      if (m->Has("options")) {
+        const YAML::Node options = m->Node("options");
+        Map o(ctx, options, m->Key("options"));
+        for (auto it = options.begin(); it != options.end(); ++it) {
+          const std::string key = it->first.as<std::string>();
+          const std::string where = o.Where(key);
+          double value = 0.0;
+          const YAML::Node n = o.Node(key);
+          if (!n.IsScalar())
+            throw Error(where, "expected a number or true/false (got " + Show(n) + ")");
+          if (n.Scalar() == "true" || n.Scalar() == "false") {
+            value = n.Scalar() == "true" ? 1.0 : 0.0;
+          } else {
+            try {
+              value = n.as<double>();
+            } catch (const YAML::Exception&) {
+              throw Error(where, "expected a number or true/false (got " + Show(n) + ")");
+            }
+          }
+          try {
+            engine::SetVariantOption(&v.estimator, key, value);
+          } catch (const Error& e) {
+            throw Error(where, e.what());
+          }
+          v.options[key] = value;
+        }
+        o.Finish();
+      }
+      m->Finish();
+    }
+    if (!labels.insert(v.label).second) {
+      throw Error(name_where,
+                  "label \"" + v.label + "\" is used twice (give the entries distinct `label`s)");
+    }
+    suite->variants.push_back(std::move(v));
+  }
+}
+
+void ParseReports(const Context& ctx, Map& top, Suite* suite) {
+  suite->report.title = suite->name;
+  if (!top.Has("reports")) return;
+  Map m(ctx, top.Node("reports"), "reports");
+  suite->report.title = m.String("title", suite->report.title);
+  if (m.Has("formats")) {
+    suite->report.formats = StringList(ctx, m.Node("formats"), "reports.formats");
+    for (std::size_t i = 0; i < suite->report.formats.size(); ++i) {
+      try {
+        reports::ParseReportFormat(suite->report.formats[i]);
+      } catch (const Error& e) {
+        throw Error(ctx.Where(m.Node("formats")[i], "reports.formats[" + std::to_string(i) + "]"),
+                    e.what());
+      }
+    }
+  }
+  if (m.Has("references")) {
+    suite->report.references = StringList(ctx, m.Node("references"), "reports.references", true);
+    for (std::size_t i = 0; i < suite->report.references.size(); ++i) {
+      try {
+        reports::LoadReferenceTable(suite->report.references[i]);
+      } catch (const Error& e) {
+        throw Error(
+            ctx.Where(m.Node("references")[i], "reports.references[" + std::to_string(i) + "]"),
+            e.what());
+      }
+    }
+  }
+  suite->report.overlays = m.Integer("overlays", 0, 1000, suite->report.overlays);
+  m.Finish();
+}
+
+void ParseExpectations(const Context& ctx, Map& top, Suite* suite) {
+  if (!top.Has("expectations")) return;
+  const YAML::Node list = top.Node("expectations");
+  if (!list.IsSequence())
+    throw Error(top.Where("expectations"), "expected a list (got " + Show(list) + ")");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "expectations[" + std::to_string(i) + "]";
+    Map m(ctx, list[i], path);
+    reports::Expectation e;
+    e.where = LineOf(ctx, list[i]);
+    if (!m.Has("variant")) throw Error(ctx.Where(list[i], path + ".variant"), "missing");
+    e.method = m.String("variant", "");
+    const bool known = std::any_of(suite->variants.begin(), suite->variants.end(),
+                                   [&](const SuiteVariant& v) { return v.label == e.method; });
+    if (!known) {
+      std::string labels;
+      for (const SuiteVariant& v : suite->variants)
+        labels += (labels.empty() ? "" : ", ") + v.label;
+      throw Error(m.Where("variant"), "no variant labelled \"" + e.method +
+                                          "\" in this suite (labels: " + labels + ")");
+    }
+    if (!m.Has("metric")) throw Error(ctx.Where(list[i], path + ".metric"), "missing");
+    try {
+      e.metric = reports::ParseSuiteMetric(m.String("metric", ""));
+    } catch (const Error& err) {
+      throw Error(m.Where("metric"), err.what());
+    }
+    const std::string per = m.String("per", "all");
+    if (per != "all" && per != "object")
+      throw Error(m.Where("per"), "expected \"all\" or \"object\" (got \"" + per + "\")");
+    e.per_object = per == "object";
+    if (m.Has("at_least")) e.at_least = m.Number("at_least", -1e12, 1e12, 0.0);
+    if (m.Has("at_most")) e.at_most = m.Number("at_most", -1e12, 1e12, 0.0);
+    if (!e.at_least && !e.at_most)
+      throw Error(ctx.Where(list[i], path), "give at_least or at_most (or both)");
+    m.Finish();
+    suite->expectations.push_back(std::move(e));
+  }
+}
+
+}  // namespace
+
+int Suite::TotalFrames() const {
+  int n = 0;
+  for (const SuiteScene& s : scenes) n += s.description.frames;
+  return n;
+}
+
+std::vector<std::string> Suite::ObjectNames() const {
+  std::vector<std::pair<int, std::string>> ids;
+  for (const SuiteScene& s : scenes) {
+    for (const std::string& object : s.description.objects) {
+      const auto& library = datasets::ListLibraryObjects();
+      const int id =
+          1 + static_cast<int>(std::find_if(library.begin(), library.end(),
+                                            [&](const auto& e) { return e.name == object; }) -
+                               library.begin());  // obj_ids: 1 + the list index
+      if (std::find(ids.begin(), ids.end(), std::pair(id, object)) == ids.end())
+        ids.emplace_back(id, object);
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  std::vector<std::string> out;
+  for (const auto& [id, object] : ids) out.push_back(object);
+  return out;
+}
+
+Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_name) {
+  const Context ctx(file_name.string());
+  const YAML::Node root = yaml::LoadYaml(text, file_name.string());
+  Suite suite;
+  suite.file = file_name;
+  Map top(ctx, root, "");
+  if (!top.Has("suite")) throw Error(ctx.file() + ": suite", "missing (the suite's name)");
+  suite.name = top.String("suite", "");
+  suite.description = top.String("description", "");
+  if (top.Has("seed")) suite.seed = top.Scalar<std::uint64_t>("seed", "a non-negative integer");
+  if (top.Has("render")) {
+    Map m(ctx, top.Node("render"), "render");
+    suite.samples_per_pixel = m.Integer("samples_per_pixel", 1, 1024, suite.samples_per_pixel);
+    m.Finish();
+  }
+  if (top.Has("estimate")) {
+    Map m(ctx, top.Node("estimate"), "estimate");
+    if (m.Has("models")) {
+      const YAML::Node models = m.Node("models");
+      if (!(models.IsScalar() && models.Scalar() == "all"))
+        suite.models = StringList(ctx, models, "estimate.models");
+    }
+    suite.every_model = m.Bool("every_model", suite.every_model);
+    m.Finish();
+  }
+  const YAML::Node sensor = top.Has("sensor") ? top.Node("sensor") : YAML::Node();
+  ParseScenes(ctx, top, sensor, &suite);
+  // estimate.models must name objects of the suite's scenes (they are the dataset's models).
+  const std::vector<std::string> objects = suite.ObjectNames();
+  for (std::size_t i = 0; i < suite.models.size(); ++i) {
+    if (std::find(objects.begin(), objects.end(), suite.models[i]) == objects.end()) {
+      std::string names;
+      for (const std::string& o : objects) names += (names.empty() ? "" : ", ") + o;
+      throw Error(
+          ctx.Where(top.Node("estimate")["models"][i],
+                    "estimate.models[" + std::to_string(i) + "]"),
+          "\"" + suite.models[i] + "\" is in none of the suite's scenes (objects: " + names + ")");
+    }
+  }
+  ParseVariants(ctx, top, &suite);
+  ParseReports(ctx, top, &suite);
+  ParseExpectations(ctx, top, &suite);
+  top.Finish();
+  return suite;
+}
+
+Suite LoadSuiteFile(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw Error(path.string(), "no such suite file");
+  return ParseSuiteYaml(datasets::ReadFileToString(path), path);
+}
+
+bool IsSuiteFile(const std::filesystem::path& path) {
+  const YAML::Node root = yaml::LoadYaml(datasets::ReadFileToString(path), path.string());
+  return root.IsMap() && root["suite"].IsDefined();
+}
+
+std::string SuiteToJson(const Suite& suite) {
+  using J = nlohmann::ordered_json;
+  J j;
+  j["suite"] = suite.name;
+  j["description"] = suite.description;
+  j["seed"] = suite.seed;
+  j["render"] = {{"samples_per_pixel", suite.samples_per_pixel}};
+  j["estimate"] = {{"models", suite.models}, {"every_model", suite.every_model}};
+  J scenes = J::array();
+  for (const SuiteScene& s : suite.scenes) {
+    scenes.push_back({{"scene_id", s.scene_id},
+                      {"name", s.name},
+                      {"factors", s.factors},
+                      {"frames", s.description.frames},
+                      {"seed", s.description.seed}});
+  }
+  j["scenes"] = scenes;
+  J variants = J::array();
+  for (const SuiteVariant& v : suite.variants) {
+    J options = J::object();
+    for (const engine::VariantOptionInfo& o : engine::ListVariantOptions())
+      options[o.name] = engine::GetVariantOption(v.estimator, o.name);
+    variants.push_back({{"name", v.name}, {"label", v.label}, {"options", options}});
+  }
+  j["variants"] = variants;
+  j["reports"] = {{"title", suite.report.title},
+                  {"formats", suite.report.formats},
+                  {"references", suite.report.references},
+                  {"overlays", suite.report.overlays}};
+  J expectations = J::array();
+  for (const reports::Expectation& e : suite.expectations)
+    expectations.push_back(reports::Describe(e));
+  j["expectations"] = expectations;
+  return j.dump(2);
+}
+
+}  // namespace glassbench::scenarios

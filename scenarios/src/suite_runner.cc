@@ -1,0 +1,782 @@
+#include "glassbench/scenarios/suite_runner.h"
+
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/error.h"
+#include "glassbench/reports/evaluation.h"
+#include "glassbench/reports/gates.h"
+#include "glassbench/scenarios/commands.h"
+#include "glassbench/scenarios/progress.h"
+#include "glassbench/scenarios/scene_yaml.h"
+
+namespace glassbench::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// ---- content hashes -----------------------------------------------------------------------------
+
+// SHA-256 (OpenSSL) of everything added, as hex.
+class Hasher {
+ public:
+  Hasher() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
+    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
+      throw Error("sha256", "OpenSSL cannot start a digest");
+  }
+  Hasher& Add(std::string_view text) {
+    // Length first, so that ("ab", "c") and ("a", "bc") differ.
+    const std::string length = std::to_string(text.size()) + ":";
+    EVP_DigestUpdate(ctx_.get(), length.data(), length.size());
+    EVP_DigestUpdate(ctx_.get(), text.data(), text.size());
+    return *this;
+  }
+  std::string Hex() {
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int size = 0;
+    EVP_DigestFinal_ex(ctx_.get(), digest, &size);
+    static const char* kHex = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < size; ++i) {
+      out += kHex[digest[i] >> 4];
+      out += kHex[digest[i] & 15];
+    }
+    return out;
+  }
+
+ private:
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx_;
+};
+
+// The program's version: its release number and the hash of its own executable, so that any
+// rebuilt program (another commit, other compiler flags) counts as a change of every stage.
+const std::string& ProgramHash() {
+  static const std::string hash = [] {
+    Hasher h;
+    h.Add(GLASSBENCH_VERSION);
+    std::error_code error;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+    if (!error) h.Add(datasets::ReadFileToString(exe));
+    return h.Hex();
+  }();
+  return hash;
+}
+
+// ---- stamps -------------------------------------------------------------------------------------
+
+struct Stamp {
+  std::string hash;
+  bool complete = false;
+};
+
+fs::path StampPath(const fs::path& out, const std::string& key) {
+  return out / ".stages" / (key + ".json");
+}
+
+std::optional<Stamp> ReadStamp(const fs::path& out, const std::string& key) {
+  const fs::path path = StampPath(out, key);
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    const Json j = Json::parse(datasets::ReadFileToString(path));
+    return Stamp{j.at("hash").get<std::string>(), j.at("complete").get<bool>()};
+  } catch (const Json::exception&) {
+    return std::nullopt;  // a stamp that cannot be read counts as none: the stage runs again
+  }
+}
+
+void WriteStamp(const fs::path& out, const std::string& key, const Stamp& stamp) {
+  const Json j = {{"stage", key}, {"hash", stamp.hash}, {"complete", stamp.complete}};
+  datasets::WriteFileAtomically(StampPath(out, key), j.dump(2) + "\n");
+}
+
+bool IsCurrent(const fs::path& out, const std::string& key, const std::string& hash) {
+  const std::optional<Stamp> s = ReadStamp(out, key);
+  return s && s->complete && s->hash == hash;
+}
+
+// ---- the plan of a run --------------------------------------------------------------------------
+
+const std::string kDatasetName = "glassbench";
+const std::string kSplit = "test";
+
+std::string StageName(SuiteStage s) {
+  switch (s) {
+    case SuiteStage::kRender:
+      return "render";
+    case SuiteStage::kEstimate:
+      return "estimate";
+    case SuiteStage::kEvaluate:
+      return "evaluate";
+    case SuiteStage::kReport:
+      return "report";
+  }
+  return "?";
+}
+
+struct ScenePlan {
+  const SuiteScene* scene = nullptr;
+  std::vector<int> frames;  // this run's frames (a shard's part, or all)
+  std::string render_key, render_hash;
+};
+
+struct VariantPlan {
+  const SuiteVariant* variant = nullptr;
+  std::vector<std::string> estimate_keys, estimate_hashes;  // per scene
+};
+
+struct Plan {
+  const Suite* suite = nullptr;
+  fs::path out, dataset, results_dir, evaluation, report;
+  std::string suite_json;
+  std::string dataset_hash;
+  std::vector<ScenePlan> scenes;
+  std::vector<VariantPlan> variants;
+  std::string evaluate_hash, report_hash;
+};
+
+fs::path ResultsFile(const Plan& plan, const SuiteVariant& v) {
+  return plan.results_dir / (v.label + "_" + kDatasetName + "-" + kSplit + ".csv");
+}
+
+fs::path JournalPath(const fs::path& out, const SuiteVariant& v, int scene_id) {
+  return out / "estimates" / v.label / (datasets::FormatId(scene_id) + ".jsonl");
+}
+
+std::string ShardText(const std::optional<Shard>& shard) {
+  return shard ? std::to_string(shard->index) + "/" + std::to_string(shard->count) : "all";
+}
+
+Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard>& shard) {
+  Plan plan;
+  plan.suite = &suite;
+  plan.out = out;
+  plan.dataset = out / "dataset";
+  plan.results_dir = out / "results";
+  plan.evaluation = out / "evaluation";
+  plan.report = out / "report";
+  plan.suite_json = SuiteToJson(suite);
+  const std::string program = ProgramHash();
+  {
+    Hasher h;
+    h.Add(program).Add("dataset");
+    for (const std::string& name : suite.ObjectNames()) h.Add(name);
+    const datasets::BopCamera camera = DatasetCameraOf(suite.scenes.front().description);
+    h.Add(std::to_string(camera.depth_scale));
+    h.Add(ResolvedSceneJson(suite.scenes.front().description));  // the sensor's intrinsics
+    plan.dataset_hash = h.Hex();
+  }
+  int global = 0;
+  for (const SuiteScene& s : suite.scenes) {
+    ScenePlan sp;
+    sp.scene = &s;
+    for (int f = 0; f < s.description.frames; ++f, ++global) {
+      if (!shard || global % shard->count == shard->index) sp.frames.push_back(f);
+    }
+    sp.render_key = "render-" + datasets::FormatId(s.scene_id);
+    Hasher h;
+    h.Add(program).Add("render").Add(plan.dataset_hash).Add(ResolvedSceneJson(s.description));
+    for (const auto& [k, v] : s.factors) h.Add(k).Add(v);
+    h.Add(std::to_string(suite.samples_per_pixel)).Add(ShardText(shard));
+    sp.render_hash = h.Hex();
+    plan.scenes.push_back(std::move(sp));
+  }
+  Hasher evaluate;
+  evaluate.Add(program).Add("evaluate");
+  for (const ScenePlan& sp : plan.scenes) evaluate.Add(sp.render_hash);
+  for (const SuiteVariant& v : suite.variants) {
+    VariantPlan vp;
+    vp.variant = &v;
+    std::string options;
+    for (const engine::VariantOptionInfo& o : engine::ListVariantOptions())
+      options += o.name + "=" + std::to_string(engine::GetVariantOption(v.estimator, o.name)) + ";";
+    for (const ScenePlan& sp : plan.scenes) {
+      vp.estimate_keys.push_back("estimate-" + v.label + "-" +
+                                 datasets::FormatId(sp.scene->scene_id));
+      Hasher h;
+      h.Add(program).Add("estimate").Add(sp.render_hash).Add(v.name).Add(v.label).Add(options);
+      for (const std::string& m : suite.models) h.Add(m);
+      vp.estimate_hashes.push_back(h.Hex());
+      evaluate.Add(vp.estimate_hashes.back());
+    }
+    plan.variants.push_back(std::move(vp));
+  }
+  plan.evaluate_hash = evaluate.Hex();
+  Hasher report;
+  report.Add(program).Add("report").Add(plan.evaluate_hash).Add(suite.report.title);
+  for (const std::string& f : suite.report.formats) report.Add(f);
+  for (const std::string& r : suite.report.references) report.Add(r);
+  report.Add(std::to_string(suite.report.overlays));
+  plan.report_hash = report.Hex();
+  return plan;
+}
+
+// ---- render -------------------------------------------------------------------------------------
+
+// The frames of a scene folder that are complete: AddFrame writes the images first and
+// scene_gt_info.json last, so an image listed there has all its files.
+std::set<int> RenderedFrames(const fs::path& scene_dir) {
+  std::set<int> done;
+  const fs::path info = scene_dir / "scene_gt_info.json";
+  if (!fs::exists(info)) return done;
+  for (const auto& [im_id, entries] : datasets::ReadSceneGtInfo(info)) done.insert(im_id);
+  return done;
+}
+
+// Returns true when it rendered anything.
+bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
+                 std::ostream& progress) {
+  bool ran = false;
+  const Suite& suite = *plan.suite;
+  if (!IsCurrent(plan.out, "dataset", plan.dataset_hash)) {
+    // The models and camera of the whole dataset; a changed one invalidates every scene.
+    if (fs::exists(plan.dataset)) fs::remove_all(plan.dataset);
+    for (const ScenePlan& sp : plan.scenes) fs::remove(StampPath(plan.out, sp.render_key));
+    ran = true;
+    datasets::WriteModels(plan.dataset, LibraryModels(suite.ObjectNames()));
+    datasets::DatasetWriter(plan.dataset, DatasetCameraOf(suite.scenes.front().description));
+    WriteStamp(plan.out, "dataset", {plan.dataset_hash, true});
+  }
+  for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
+    const ScenePlan& sp = plan.scenes[i];
+    const fs::path scene_dir = plan.dataset / kSplit / datasets::FormatId(sp.scene->scene_id);
+    const std::optional<Stamp> stamp = ReadStamp(plan.out, sp.render_key);
+    if (stamp && stamp->complete && stamp->hash == sp.render_hash) continue;
+    RenderSceneOptions r;
+    r.scene_id = sp.scene->scene_id;
+    r.samples_per_pixel = suite.samples_per_pixel;
+    r.threads = options.jobs;
+    r.progress = options.progress;
+    r.factors = sp.scene->factors;
+    r.progress_label = "render " + std::to_string(i + 1) + "/" +
+                       std::to_string(plan.scenes.size()) + " " + sp.scene->name;
+    std::set<int> done;
+    if (stamp && stamp->hash == sp.render_hash) {
+      done = RenderedFrames(scene_dir);  // resume
+    } else {
+      if (fs::exists(scene_dir)) fs::remove_all(scene_dir);
+      WriteStamp(plan.out, sp.render_key, {sp.render_hash, false});
+    }
+    for (int f : sp.frames) {
+      if (!done.count(f)) r.frames.push_back(f);
+    }
+    ran = true;
+    if (!r.frames.empty()) {
+      const auto start = std::chrono::steady_clock::now();
+      RenderSceneFrames(sp.scene->description, plan.dataset, r, progress);
+      out << "rendered " << r.frames.size() << " frames of " << sp.scene->name
+          << (done.empty() ? "" : " (resumed)") << " in "
+          << FormatDuration(
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+          << "\n";
+    }
+    WriteStamp(plan.out, sp.render_key, {sp.render_hash, true});
+  }
+  return ran;
+}
+
+// ---- estimate -----------------------------------------------------------------------------------
+
+Json ImageToJson(const ImageEstimates& image) {
+  Json estimates = Json::array();
+  for (const datasets::Estimate& e : image.estimates) {
+    Json r = Json::array(), t = Json::array();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) r.push_back(e.cam_from_obj.rotation(i, j));
+      t.push_back(e.cam_from_obj.translation[i]);
+    }
+    estimates.push_back({{"obj_id", e.obj_id}, {"score", e.score}, {"R", r}, {"t", t}});
+  }
+  Json stages = Json::array();
+  for (const engine::StageTime& s : image.stage_times)
+    stages.push_back({{"stage", s.stage}, {"seconds", s.seconds}});
+  return {{"scene_id", image.scene_id},
+          {"im_id", image.im_id},
+          {"seconds", image.seconds},
+          {"estimates", estimates},
+          {"stages", stages}};
+}
+
+ImageEstimates ImageFromJson(const Json& j) {
+  ImageEstimates image;
+  image.scene_id = j.at("scene_id").get<int>();
+  image.im_id = j.at("im_id").get<int>();
+  image.seconds = j.at("seconds").get<double>();
+  for (const Json& e : j.at("estimates")) {
+    datasets::Estimate est;
+    est.scene_id = image.scene_id;
+    est.im_id = image.im_id;
+    est.obj_id = e.at("obj_id").get<int>();
+    est.score = e.at("score").get<double>();
+    est.time_s = image.seconds;
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) est.cam_from_obj.rotation(i, k) = e.at("R").at(3 * i + k);
+      est.cam_from_obj.translation[i] = e.at("t").at(i).get<double>();
+    }
+    image.estimates.push_back(est);
+  }
+  for (const Json& s : j.at("stages"))
+    image.stage_times.push_back({s.at("stage").get<std::string>(), s.at("seconds").get<double>()});
+  return image;
+}
+
+// The images of a journal. A line cut short by a kill (no newline, or not JSON) ends the journal:
+// it and anything after it are dropped, and the file is rewritten without them so that appending
+// goes on from a whole line.
+std::vector<ImageEstimates> ReadJournal(const fs::path& path) {
+  std::vector<ImageEstimates> images;
+  if (!fs::exists(path)) return images;
+  const std::string text = datasets::ReadFileToString(path);
+  std::size_t begin = 0, good_end = 0;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) break;
+    try {
+      images.push_back(ImageFromJson(Json::parse(text.substr(begin, end - begin))));
+    } catch (const Json::exception&) {
+      break;
+    }
+    begin = end + 1;
+    good_end = begin;
+  }
+  if (good_end != text.size()) datasets::WriteFileAtomically(path, text.substr(0, good_end));
+  return images;
+}
+
+// Returns true when it estimated anything.
+bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
+                   std::ostream& progress) {
+  const Suite& suite = *plan.suite;
+  bool ran = false;
+  std::optional<datasets::BopDataset> dataset;
+  for (const VariantPlan& vp : plan.variants) {
+    for (std::size_t s = 0; s < plan.scenes.size(); ++s) {
+      const ScenePlan& sp = plan.scenes[s];
+      const std::string& key = vp.estimate_keys[s];
+      const std::string& hash = vp.estimate_hashes[s];
+      const std::optional<Stamp> stamp = ReadStamp(plan.out, key);
+      if (stamp && stamp->complete && stamp->hash == hash) continue;
+      const fs::path journal = JournalPath(plan.out, *vp.variant, sp.scene->scene_id);
+      std::set<int> done;
+      if (stamp && stamp->hash == hash) {
+        for (const ImageEstimates& image : ReadJournal(journal)) done.insert(image.im_id);
+      } else {
+        fs::remove(journal);
+        WriteStamp(plan.out, key, {hash, false});
+      }
+      ran = true;
+      if (!dataset) dataset = datasets::BopDataset::Open(plan.dataset, kSplit);
+      std::vector<std::pair<int, int>> images;
+      for (int f : sp.frames) {
+        if (!done.count(f)) images.emplace_back(sp.scene->scene_id, f);
+      }
+      if (!images.empty()) {
+        EstimateImagesOptions e;
+        e.variant = vp.variant->name;
+        e.estimator = vp.variant->estimator;
+        e.models = suite.models;
+        e.threads = options.jobs;
+        e.progress = options.progress;
+        e.progress_label = "estimate " + vp.variant->label + " " + sp.scene->name;
+        const int threads = options.jobs > 0 ? options.jobs : 2;
+        e.batch = options.estimate_batch > 0 ? options.estimate_batch : std::max(4, 2 * threads);
+        fs::create_directories(journal.parent_path());
+        std::ofstream append(journal, std::ios::app | std::ios::binary);
+        if (!append) throw Error(journal.string(), "cannot open the journal for writing");
+        const auto start = std::chrono::steady_clock::now();
+        EstimateImages(*dataset, images, e, progress, [&](std::vector<ImageEstimates> batch) {
+          for (const ImageEstimates& image : batch) append << ImageToJson(image).dump() << "\n";
+          append.flush();
+          if (!append) throw Error(journal.string(), "cannot write the journal");
+        });
+        out << "estimated " << images.size() << " images of " << sp.scene->name << " with "
+            << vp.variant->label << (done.empty() ? "" : " (resumed)") << " in "
+            << FormatDuration(
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+            << "\n";
+      }
+      WriteStamp(plan.out, key, {hash, true});
+    }
+  }
+  return ran;
+}
+
+// ---- evaluate, report, gates --------------------------------------------------------------------
+
+// Every image of a variant over the suite's scenes, in (scene, image) order.
+std::vector<ImageEstimates> CollectJournals(const Plan& plan, const SuiteVariant& v) {
+  std::vector<ImageEstimates> all;
+  for (const ScenePlan& sp : plan.scenes) {
+    std::vector<ImageEstimates> images = ReadJournal(JournalPath(plan.out, v, sp.scene->scene_id));
+    std::sort(images.begin(), images.end(),
+              [](const ImageEstimates& a, const ImageEstimates& b) { return a.im_id < b.im_id; });
+    // A resumed batch may repeat an image written just before a kill; keep one.
+    images.erase(std::unique(images.begin(), images.end(),
+                             [](const ImageEstimates& a, const ImageEstimates& b) {
+                               return a.im_id == b.im_id;
+                             }),
+                 images.end());
+    for (ImageEstimates& image : images) all.push_back(std::move(image));
+  }
+  return all;
+}
+
+void EvaluateStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out) {
+  EvaluateCommandOptions e;
+  e.dataset = plan.dataset;
+  e.split = kSplit;
+  e.out = plan.evaluation;
+  e.threads = options.jobs;
+  for (const VariantPlan& vp : plan.variants) {
+    const fs::path results = ResultsFile(plan, *vp.variant);
+    WriteResultsFiles(results, CollectJournals(plan, *vp.variant));
+    e.results.push_back(results);
+  }
+  std::ostringstream log;  // the per-file lines of `evaluate` are noise in a suite's log
+  EvaluateCommand(e, log);
+  out << "evaluated " << plan.variants.size() << " variant(s) -> " << plan.evaluation.string()
+      << "\n";
+  WriteStamp(plan.out, "evaluate", {plan.evaluate_hash, true});
+}
+
+void ReportStage(const Plan& plan, std::ostream& out) {
+  ReportCommandOptions r;
+  r.evaluation = plan.evaluation;
+  r.out = plan.report;
+  r.formats.clear();
+  for (const std::string& f : plan.suite->report.formats)
+    r.formats += (r.formats.empty() ? "" : ",") + f;
+  r.references = plan.suite->report.references;
+  r.overlays = plan.suite->report.overlays;
+  r.title = plan.suite->report.title;
+  ReportCommand(r, out);
+  WriteStamp(plan.out, "report", {plan.report_hash, true});
+}
+
+int Gates(const Plan& plan, const SuiteRunOptions& options, std::ostream& out) {
+  const Suite& suite = *plan.suite;
+  const reports::EvaluationData data = reports::ReadEvaluation(plan.evaluation);
+  const bool timing =
+      std::any_of(suite.expectations.begin(), suite.expectations.end(),
+                  [](const reports::Expectation& e) { return reports::IsTimingMetric(e.metric); });
+  reports::SuiteResults results;
+  results.suite = suite.name;
+  results.version = GLASSBENCH_VERSION;
+  results.metrics = reports::ComputeSuiteMetrics(data, timing);
+  results.expectations = reports::CheckExpectations(results.metrics, suite.expectations);
+  if (!options.baseline.empty()) {
+    results.baseline =
+        reports::CompareToBaseline(reports::ReadSuiteMetrics(options.baseline), results.metrics);
+  }
+  datasets::WriteFileAtomically(plan.out / "results.json", reports::SuiteResultsJson(results));
+  const fs::path junit = options.junit.empty() ? plan.out / "junit.xml" : options.junit;
+  datasets::WriteFileAtomically(junit, reports::JUnitXml(results));
+  for (const reports::ExpectationOutcome& o : results.expectations) out << o.summary << "\n";
+  int regressions = 0;
+  for (const reports::BaselineComparison& c : results.baseline) {
+    if (c.regressed) {
+      out << c.summary << "\n";
+      ++regressions;
+    }
+  }
+  if (!options.baseline.empty()) {
+    out << "baseline " << options.baseline.string() << ": " << results.baseline.size()
+        << " values compared, " << regressions << " regressed\n";
+  }
+  const bool passed = results.Passed();
+  out << suite.name << ": " << (passed ? "PASSED" : "FAILED") << " (" << results.expectations.size()
+      << " expectations) -> " << (plan.out / "results.json").string() << ", " << junit.string()
+      << "\n";
+  return passed ? 0 : 1;
+}
+
+// Error when a stage that is not run is not up to date.
+void RequireCurrent(const Plan& plan, SuiteStage stage) {
+  bool current = true;
+  switch (stage) {
+    case SuiteStage::kRender:
+      current = IsCurrent(plan.out, "dataset", plan.dataset_hash);
+      for (const ScenePlan& sp : plan.scenes)
+        current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash);
+      break;
+    case SuiteStage::kEstimate:
+      for (const VariantPlan& vp : plan.variants) {
+        for (std::size_t s = 0; s < vp.estimate_keys.size(); ++s)
+          current = current && IsCurrent(plan.out, vp.estimate_keys[s], vp.estimate_hashes[s]);
+      }
+      break;
+    case SuiteStage::kEvaluate:
+      current = IsCurrent(plan.out, "evaluate", plan.evaluate_hash);
+      break;
+    case SuiteStage::kReport:
+      current = true;  // nothing comes after it
+      break;
+  }
+  if (!current) {
+    throw Error(plan.out.string(), "the " + StageName(stage) +
+                                       " stage is missing or out of date for this suite: run "
+                                       "`glassbench " +
+                                       StageName(stage) + " " + plan.suite->file.string() +
+                                       " --out " + plan.out.string() +
+                                       "` (or `glassbench run`) first");
+  }
+}
+
+void WriteSuiteJson(const Plan& plan, const std::optional<Shard>& shard) {
+  Json j = Json::parse(plan.suite_json);
+  j["shard"] = ShardText(shard);
+  j["file"] = plan.suite->file.string();
+  datasets::WriteFileAtomically(plan.out / "suite.json", j.dump(2) + "\n");
+}
+
+int RunPlan(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
+            std::ostream& progress) {
+  const auto wants = [&](SuiteStage s) {
+    return options.stages.empty() || options.stages.count(s) > 0;
+  };
+  const std::vector<SuiteStage> order = {SuiteStage::kRender, SuiteStage::kEstimate,
+                                         SuiteStage::kEvaluate, SuiteStage::kReport};
+  // A stage alone needs the stages before it.
+  if (!options.stages.empty()) {
+    const SuiteStage first = *options.stages.begin();
+    for (SuiteStage s : order) {
+      if (s >= first) break;
+      RequireCurrent(plan, s);
+    }
+  }
+  // A stage that ran (even to finish an interrupted one of the same hash) makes the later ones run.
+  bool changed = false;
+  if (wants(SuiteStage::kRender)) changed = RenderStage(plan, options, out, progress);
+  if (wants(SuiteStage::kEstimate))
+    changed = EstimateStage(plan, options, out, progress) || changed;
+  if (options.shard) {
+    out << "shard " << ShardText(options.shard) << " of " << plan.suite->name
+        << " rendered and estimated in " << plan.out.string()
+        << "; combine the shards with `glassbench merge`\n";
+    return 0;
+  }
+  bool evaluated = false;
+  if (wants(SuiteStage::kEvaluate)) {
+    if (!changed && IsCurrent(plan.out, "evaluate", plan.evaluate_hash)) {
+      out << "evaluation up to date\n";
+    } else {
+      EvaluateStage(plan, options, out);
+      changed = true;
+    }
+    evaluated = true;
+  }
+  if (wants(SuiteStage::kReport)) {
+    if (!wants(SuiteStage::kEvaluate)) RequireCurrent(plan, SuiteStage::kEvaluate);
+    if (!changed && IsCurrent(plan.out, "report", plan.report_hash)) {
+      out << "report up to date: " << plan.report.string() << "\n";
+    } else {
+      ReportStage(plan, out);
+    }
+  }
+  if (evaluated) return Gates(plan, options, out);
+  return 0;
+}
+
+}  // namespace
+
+Shard ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  Shard s;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(text);
+    std::size_t used = 0;
+    s.index = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument(text);
+    const std::string count = text.substr(slash + 1);
+    s.count = std::stoi(count, &used);
+    if (used != count.size()) throw std::invalid_argument(text);
+  } catch (const std::logic_error&) {
+    throw Error("--shard", "expected INDEX/COUNT, e.g. 0/4 (got \"" + text + "\")");
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count) {
+    throw Error("--shard", "expected 0 <= INDEX < COUNT (got \"" + text + "\")");
+  }
+  return s;
+}
+
+int RunSuite(const Suite& suite, const SuiteRunOptions& options, std::ostream& out,
+             std::ostream& progress) {
+  if (options.out.empty()) throw Error("--out", "a run folder is required");
+  if (options.jobs < 0) throw Error("--jobs", "must be >= 0");
+  const Plan plan = MakePlan(suite, options.out, options.shard);
+  // A folder of another suite or shard is not reused: its stages would be thrown away one by one.
+  const fs::path suite_json = options.out / "suite.json";
+  if (fs::exists(suite_json)) {
+    const Json old = Json::parse(datasets::ReadFileToString(suite_json), nullptr, false);
+    if (old.is_object() && old.value("suite", std::string()) != suite.name) {
+      throw Error(
+          options.out.string(),
+          "holds a run of suite \"" + old.value("suite", std::string()) + "\"; give another --out");
+    }
+    if (old.is_object() && old.value("shard", std::string("all")) != ShardText(options.shard)) {
+      throw Error(options.out.string(), "holds shard " + old.value("shard", std::string("all")) +
+                                            " of this suite; give each shard its own --out");
+    }
+  }
+  fs::create_directories(options.out);
+  WriteSuiteJson(plan, options.shard);
+  return RunPlan(plan, options, out, progress);
+}
+
+int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
+                const SuiteRunOptions& options, std::ostream& out, std::ostream& progress) {
+  if (shard_dirs.empty()) throw Error("merge", "give the shard folders to merge");
+  if (options.out.empty()) throw Error("--out", "a run folder is required");
+  // Every shard of one N exactly once, each a complete render + estimate of this suite.
+  std::vector<int> seen;
+  int count = 0;
+  std::vector<Plan> shard_plans;
+  std::vector<Shard> shards;
+  for (const fs::path& dir : shard_dirs) {
+    const fs::path sj = dir / "suite.json";
+    if (!fs::exists(sj)) throw Error(dir.string(), "is not a run folder (no suite.json)");
+    const Json j = Json::parse(datasets::ReadFileToString(sj));
+    const Shard shard =
+        ParseShard(j.value("shard", std::string("all")) == "all" ? std::string("0/1")
+                                                                 : j.value("shard", std::string()));
+    if (count == 0) count = shard.count;
+    if (shard.count != count) {
+      throw Error(dir.string(), "is shard " + std::to_string(shard.index) + "/" +
+                                    std::to_string(shard.count) + ", the others are of " +
+                                    std::to_string(count));
+    }
+    if (std::find(seen.begin(), seen.end(), shard.index) != seen.end())
+      throw Error(dir.string(), "shard " + std::to_string(shard.index) + " is given twice");
+    seen.push_back(shard.index);
+    shards.push_back(shard);
+    Plan p = MakePlan(suite, dir, shard);
+    for (SuiteStage s : {SuiteStage::kRender, SuiteStage::kEstimate}) {
+      try {
+        RequireCurrent(p, s);
+      } catch (const Error&) {
+        throw Error(dir.string(), "shard " + ShardText(shard) +
+                                      " is not complete or is of another "
+                                      "suite or program (its " +
+                                      StageName(s) +
+                                      " stage does not match); run it again with --shard " +
+                                      ShardText(shard));
+      }
+    }
+    shard_plans.push_back(std::move(p));
+  }
+  for (int i = 0; i < count; ++i) {
+    if (std::find(seen.begin(), seen.end(), i) == seen.end())
+      throw Error("merge",
+                  "shard " + std::to_string(i) + "/" + std::to_string(count) + " is missing");
+  }
+
+  const Plan plan = MakePlan(suite, options.out, std::nullopt);
+  fs::create_directories(options.out);
+  WriteSuiteJson(plan, std::nullopt);
+  // The dataset: models and camera once, each scene's images from the shards and the union of
+  // their annotation files.
+  if (fs::exists(plan.dataset)) fs::remove_all(plan.dataset);
+  fs::create_directories(plan.dataset);
+  const fs::path first = shard_plans.front().dataset;
+  fs::copy(first / "models", plan.dataset / "models", fs::copy_options::recursive);
+  if (fs::exists(first / "models_eval"))
+    fs::copy(first / "models_eval", plan.dataset / "models_eval", fs::copy_options::recursive);
+  fs::copy_file(first / "camera.json", plan.dataset / "camera.json");
+  WriteStamp(plan.out, "dataset", {plan.dataset_hash, true});
+  const datasets::BopCamera camera = DatasetCameraOf(suite.scenes.front().description);
+  for (const ScenePlan& sp : plan.scenes) {
+    const std::string id = datasets::FormatId(sp.scene->scene_id);
+    const fs::path target = plan.dataset / kSplit / id;
+    datasets::SceneCamera scene_camera;
+    datasets::SceneGt scene_gt;
+    datasets::SceneGtInfo scene_gt_info;
+    for (const Plan& p : shard_plans) {
+      const fs::path source = p.dataset / kSplit / id;
+      if (!fs::exists(source / "scene_gt_info.json")) continue;  // a shard without its frames
+      for (const auto& entry : fs::recursive_directory_iterator(source)) {
+        if (!entry.is_regular_file()) continue;
+        const fs::path rel = fs::relative(entry.path(), source);
+        if (rel.parent_path().empty()) continue;  // the scene's JSON files are merged below
+        fs::create_directories((target / rel).parent_path());
+        fs::copy_file(entry.path(), target / rel, fs::copy_options::overwrite_existing);
+      }
+      for (auto& [k, v] : datasets::ReadSceneCamera(
+               source / "scene_camera.json", camera.intrinsics.width, camera.intrinsics.height))
+        scene_camera[k] = v;
+      for (auto& [k, v] : datasets::ReadSceneGt(source / "scene_gt.json")) scene_gt[k] = v;
+      for (auto& [k, v] : datasets::ReadSceneGtInfo(source / "scene_gt_info.json"))
+        scene_gt_info[k] = v;
+      if (!fs::exists(target / "scene_meta.json"))
+        fs::copy_file(source / "scene_meta.json", target / "scene_meta.json");
+    }
+    datasets::WriteSceneCamera(target / "scene_camera.json", scene_camera);
+    datasets::WriteSceneGt(target / "scene_gt.json", scene_gt);
+    datasets::WriteSceneGtInfo(target / "scene_gt_info.json", scene_gt_info);
+    WriteStamp(plan.out, sp.render_key, {sp.render_hash, true});
+  }
+  // The journals, image by image in order.
+  for (const VariantPlan& vp : plan.variants) {
+    for (std::size_t s = 0; s < plan.scenes.size(); ++s) {
+      const int scene_id = plan.scenes[s].scene->scene_id;
+      std::vector<ImageEstimates> images;
+      for (const Plan& p : shard_plans) {
+        for (ImageEstimates& image : ReadJournal(JournalPath(p.out, *vp.variant, scene_id)))
+          images.push_back(std::move(image));
+      }
+      std::sort(images.begin(), images.end(),
+                [](const ImageEstimates& a, const ImageEstimates& b) { return a.im_id < b.im_id; });
+      std::string text;
+      for (const ImageEstimates& image : images) text += ImageToJson(image).dump() + "\n";
+      datasets::WriteFileAtomically(JournalPath(plan.out, *vp.variant, scene_id), text);
+      WriteStamp(plan.out, vp.estimate_keys[s], {vp.estimate_hashes[s], true});
+    }
+  }
+  out << "merged " << shard_dirs.size() << " shards of " << suite.name << " into "
+      << options.out.string() << "\n";
+  SuiteRunOptions rest = options;
+  rest.stages = {SuiteStage::kEvaluate, SuiteStage::kReport};
+  rest.shard.reset();
+  return RunPlan(plan, rest, out, progress);
+}
+
+int ValidateSuite(const Suite& suite, std::ostream& out) {
+  out << suite.file.string() << ": suite " << suite.name << " is valid\n";
+  out << "  " << suite.scenes.size() << " scene(s), " << suite.TotalFrames() << " frames ("
+      << suite.scenes.front().description.sensor.name << ", " << suite.samples_per_pixel
+      << " samples per pixel):\n";
+  for (const SuiteScene& s : suite.scenes) {
+    out << "    " << s.scene_id << "  " << s.name << ": " << s.description.frames
+        << " frames, seed " << s.description.seed << ", objects";
+    for (const std::string& o : s.description.objects) out << " " << o;
+    for (const auto& [k, v] : s.factors) out << ", " << k << "=" << v;
+    out << "\n";
+  }
+  out << "  " << suite.variants.size() << " variant(s):";
+  for (const SuiteVariant& v : suite.variants) {
+    out << " " << v.label;
+    if (v.label != v.name || !v.options.empty()) {
+      out << " (" << v.name;
+      for (const auto& [k, value] : v.options) out << ", " << k << "=" << value;
+      out << ")";
+    }
+  }
+  out << "\n  " << suite.expectations.size() << " expectation(s)";
+  for (const reports::Expectation& e : suite.expectations) out << "\n    " << reports::Describe(e);
+  out << "\n";
+  return 0;
+}
+
+}  // namespace glassbench::scenarios

@@ -1,0 +1,516 @@
+#include "glassbench/reports/gates.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "evaluation_builder.h"
+#include "glassbench/datasets/error.h"
+#include "glassbench/reports/criteria.h"
+#include "test_support.h"
+
+namespace glassbench::reports {
+namespace {
+
+using datasets::MaterialClass;
+using testing::ScratchDir;
+using testing::WriteText;
+
+constexpr double kZ = 1.959964;
+
+PoseErrors Errors(double te, double adds) {
+  PoseErrors e;
+  e.te = te;
+  e.adds = e.add = e.mssd = adds;
+  return e;
+}
+
+// Two objects with known errors, one method "m" (GatesFixture::WithSecondMethod adds "n"):
+//  - 1 "bank" (d = 0.1 m): images 0-9; te = ADD-S = 1..8 mm (successes of both criteria), 50 mm
+//    (a failure of both), one missing: success 8/10, recognition 9/10, ADD-S 8/10;
+//  - 2 "glass" (d = 0.2 m): images 10-14; te = ADD-S = 10, 12, 14, 16, 18 mm: every criterion
+//    5/5. Every image takes 0.1 s, but image 0 takes 0.3 s.
+// No camera poses: the relative error is undefined everywhere.
+class GatesFixture : public testing::EvaluationBuilder {
+ public:
+  GatesFixture() {
+    data.objects[1] = ObjectInfo{"bank", 0.1, MaterialClass::kTransparent, true};
+    data.objects[2] = ObjectInfo{"glass", 0.2, MaterialClass::kTransparent, true};
+    int im = 0;
+    for (int k = 1; k <= 8; ++k) Instance(im++, 1, 0.001 * k);
+    Instance(im++, 1, 0.05);
+    AddGt(1, im++, 0, 1);  // missing
+    for (int k = 0; k < 5; ++k) Instance(im++, 2, 0.010 + 0.002 * k);
+  }
+  void Instance(int im_id, int obj_id, double error) {
+    AddGt(1, im_id, 0, obj_id).cam_from_obj.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+    const int est = Estimate(1, im_id, obj_id, 1.0, im_id == 0 ? 0.3 : 0.1);
+    Error(est, 0, Errors(error, error));
+  }
+  void WithSecondMethod() {
+    // Names copied, not assigned from a literal (GCC 12 warns falsely on the latter, -Wrestrict).
+    const std::string name("n");
+    MethodResults second = data.methods[0];
+    second.name = name;
+    data.methods.push_back(second);
+    const size_t count = data.errors.size();
+    for (size_t i = 0; i < count; ++i) {
+      ErrorRecord r = data.errors[i];
+      r.method = name;
+      data.errors.push_back(r);
+    }
+  }
+};
+
+const MetricValue& Find(const std::vector<MetricValue>& metrics, const std::string& method,
+                        const std::string& object, SuiteMetric metric) {
+  for (const MetricValue& v : metrics) {
+    if (v.method == method && v.object == object && v.metric == metric) return v;
+  }
+  ADD_FAILURE() << "no " << ToString(metric) << " for " << method << " " << object;
+  static const MetricValue none{};
+  return none;
+}
+
+void ExpectSameRate(const MetricValue& v, int successes, int trials) {
+  const Rate r = MakeRate(successes, trials);
+  EXPECT_EQ(v.value, r.value);
+  EXPECT_EQ(v.ci_low, r.ci.lo);
+  EXPECT_EQ(v.ci_high, r.ci.hi);
+  EXPECT_EQ(v.n, trials);
+}
+
+bool SameDouble(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+// ---- names --------------------------------------------------------------------------------------
+
+TEST(GatesSuiteMetric, NamesRoundTripAndUnknownListsTheKnown) {
+  ASSERT_EQ(AllSuiteMetrics().size(), 8u);
+  for (const SuiteMetric m : AllSuiteMetrics()) EXPECT_EQ(ParseSuiteMetric(ToString(m)), m);
+  EXPECT_EQ(ToString(SuiteMetric::kMeanAbsTranslationErrorFoundM),
+            "mean_abs_translation_error_found_m");
+  GB_EXPECT_ERROR(ParseSuiteMetric("succes_rate"), "succes_rate", "success_rate", "adds_auc",
+                  "mean_image_time_s");
+  EXPECT_TRUE(HigherIsBetter(SuiteMetric::kAddsAuc));
+  EXPECT_FALSE(HigherIsBetter(SuiteMetric::kMeanAbsTranslationErrorM));
+  EXPECT_FALSE(HigherIsBetter(SuiteMetric::kMeanImageTimeS));
+  int timing = 0;
+  for (const SuiteMetric m : AllSuiteMetrics()) timing += IsTimingMetric(m) ? 1 : 0;
+  EXPECT_EQ(timing, 1);
+  EXPECT_TRUE(IsTimingMetric(SuiteMetric::kMeanImageTimeS));
+}
+
+// ---- metrics ------------------------------------------------------------------------------------
+
+TEST(GatesComputeSuiteMetrics, RatesAreTheScorersRatesWithWilsonIntervals) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  ExpectSameRate(Find(m, "m", "all", SuiteMetric::kSuccessRate), 13, 15);
+  ExpectSameRate(Find(m, "m", "bank", SuiteMetric::kSuccessRate), 8, 10);
+  ExpectSameRate(Find(m, "m", "glass", SuiteMetric::kSuccessRate), 5, 5);
+  ExpectSameRate(Find(m, "m", "all", SuiteMetric::kRecognitionRate), 14, 15);
+  ExpectSameRate(Find(m, "m", "bank", SuiteMetric::kRecognitionRate), 9, 10);
+  ExpectSameRate(Find(m, "m", "glass", SuiteMetric::kRecognitionRate), 5, 5);
+  ExpectSameRate(Find(m, "m", "all", SuiteMetric::kAddsAccuracy), 13, 15);
+  ExpectSameRate(Find(m, "m", "bank", SuiteMetric::kAddsAccuracy), 8, 10);
+}
+
+TEST(GatesComputeSuiteMetrics, MeanIntervalIsNormalWithSampleDeviation) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  // Successes of bank: 1..8 mm, mean 4.5 mm, sample variance 6 mm^2.
+  const MetricValue& bank = Find(m, "m", "bank", SuiteMetric::kMeanAbsTranslationErrorM);
+  EXPECT_EQ(bank.n, 8);
+  EXPECT_NEAR(bank.value, 0.0045, 1e-15);
+  const double half = kZ * std::sqrt(6.0) * 1e-3 / std::sqrt(8.0);
+  EXPECT_NEAR(bank.ci_low, 0.0045 - half, 1e-15);
+  EXPECT_NEAR(bank.ci_high, 0.0045 + half, 1e-15);
+  // Found: the 50 mm failure too.
+  const std::vector<double> found_values = {0.001, 0.002, 0.003, 0.004, 0.005,
+                                            0.006, 0.007, 0.008, 0.05};
+  const MetricValue& found = Find(m, "m", "bank", SuiteMetric::kMeanAbsTranslationErrorFoundM);
+  EXPECT_EQ(found.n, 9);
+  const double found_mean = 0.086 / 9.0;
+  EXPECT_NEAR(found.value, found_mean, 1e-15);
+  double squares = 0.0;
+  for (double v : found_values) squares += (v - found_mean) * (v - found_mean);
+  EXPECT_NEAR(found.ci_high - found.value, kZ * std::sqrt(squares / 8.0) / 3.0, 1e-15);
+  EXPECT_NEAR(found.value - found.ci_low, kZ * std::sqrt(squares / 8.0) / 3.0, 1e-15);
+  // The value is the scorer's own.
+  const LysenkovResult lysenkov = ScoreLysenkov(f.data, "m");
+  EXPECT_EQ(Find(m, "m", "all", SuiteMetric::kMeanAbsTranslationErrorM).value,
+            lysenkov.overall.mean_abs_te_successes);
+  // No camera poses: the relative error is undefined, and so is its interval.
+  const MetricValue& rel = Find(m, "m", "all", SuiteMetric::kMeanRelTranslationErrorM);
+  EXPECT_TRUE(std::isnan(rel.value));
+  EXPECT_TRUE(std::isnan(rel.ci_low) && std::isnan(rel.ci_high));
+  EXPECT_EQ(rel.n, 0);
+}
+
+TEST(GatesComputeSuiteMetrics, OneValueHasNoMeanInterval) {
+  GatesFixture f;
+  f.data.objects[3] = ObjectInfo{"cup", 0.1, MaterialClass::kOpaque, false};
+  f.Instance(20, 3, 0.004);
+  const MetricValue& cup =
+      Find(ComputeSuiteMetrics(f.data), "m", "cup", SuiteMetric::kMeanAbsTranslationErrorM);
+  EXPECT_EQ(cup.n, 1);
+  EXPECT_DOUBLE_EQ(cup.value, 0.004);
+  EXPECT_TRUE(std::isnan(cup.ci_low) && std::isnan(cup.ci_high));
+}
+
+TEST(GatesComputeSuiteMetrics, AucIsTheCurvesWithADeterministicBootstrapInterval) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  const AddSResult adds = ScoreAddS(f.data, "m");
+  const MetricValue& all = Find(m, "m", "all", SuiteMetric::kAddsAuc);
+  EXPECT_EQ(all.value, adds.overall_curve.auc);
+  EXPECT_EQ(all.n, 15);
+  EXPECT_LT(all.ci_low, all.value);
+  EXPECT_GT(all.ci_high, all.value);
+  EXPECT_GE(all.ci_low, 0.0);
+  EXPECT_LE(all.ci_high, 1.0);
+  EXPECT_EQ(Find(m, "m", "glass", SuiteMetric::kAddsAuc).value, adds.per_object_curve.at(2).auc);
+  const MetricValue& again = Find(ComputeSuiteMetrics(f.data), "m", "all", SuiteMetric::kAddsAuc);
+  EXPECT_EQ(again.ci_low, all.ci_low);
+  EXPECT_EQ(again.ci_high, all.ci_high);
+}
+
+TEST(GatesComputeSuiteMetrics, FixedOrderAndTimingOnlyWhenAsked) {
+  GatesFixture f;
+  f.WithSecondMethod();
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  const size_t metrics = AllSuiteMetrics().size() - 1;  // no timing
+  ASSERT_EQ(m.size(), 2 * metrics * 3);
+  for (size_t i = 0; i < m.size(); ++i) {
+    EXPECT_EQ(m[i].method, i < metrics * 3 ? "m" : "n");
+    const std::string expected_object[] = {"all", "bank", "glass"};
+    EXPECT_EQ(m[i].object, expected_object[i % 3]);
+    EXPECT_EQ(m[i].metric, AllSuiteMetrics()[(i / 3) % metrics]);
+  }
+  for (const MetricValue& v : m) EXPECT_FALSE(IsTimingMetric(v.metric));
+
+  const std::vector<MetricValue> timed = ComputeSuiteMetrics(f.data, true);
+  ASSERT_EQ(timed.size(), m.size() + 2);
+  const MetricValue& t = timed[metrics * 3];  // after m's other metrics, "all" only
+  EXPECT_EQ(t.method, "m");
+  EXPECT_EQ(t.metric, SuiteMetric::kMeanImageTimeS);
+  EXPECT_EQ(t.object, "all");
+  // 14 timed images: 13 x 0.1 s and one 0.3 s (the missing image has no estimate, no time).
+  EXPECT_EQ(t.n, 14);
+  const double mean = 1.6 / 14.0;
+  EXPECT_NEAR(t.value, mean, 1e-15);
+  const double squares = 13.0 * (0.1 - mean) * (0.1 - mean) + (0.3 - mean) * (0.3 - mean);
+  EXPECT_NEAR(t.ci_high - t.value, kZ * std::sqrt(squares / 13.0) / std::sqrt(14.0), 1e-15);
+}
+
+TEST(GatesComputeSuiteMetrics, SameDataGivesIdenticalJson) {
+  GatesFixture f;
+  f.WithSecondMethod();
+  SuiteResults a{"s", "1.0", ComputeSuiteMetrics(f.data, true), {}, {}};
+  SuiteResults b{"s", "1.0", ComputeSuiteMetrics(f.data, true), {}, {}};
+  EXPECT_EQ(SuiteResultsJson(a), SuiteResultsJson(b));
+}
+
+// ---- expectations -------------------------------------------------------------------------------
+
+Expectation Expect(const std::string& method, SuiteMetric metric, bool per_object,
+                   std::optional<double> at_least, std::optional<double> at_most = std::nullopt) {
+  return Expectation{method, metric, per_object, at_least, at_most, "suite.yaml:7"};
+}
+
+TEST(GatesExpectations, BoundIsInclusive) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  const double rate = 13.0 / 15.0;
+  // glass: mean of 10..18 mm, the larger of the two objects' means.
+  const double glass = Find(m, "m", "glass", SuiteMetric::kMeanAbsTranslationErrorM).value;
+  EXPECT_NEAR(glass, 0.014, 1e-15);
+  const std::vector<ExpectationOutcome> o = CheckExpectations(
+      m, {Expect("m", SuiteMetric::kSuccessRate, false, rate),
+          Expect("m", SuiteMetric::kSuccessRate, false, std::nextafter(rate, 1.0)),
+          Expect("m", SuiteMetric::kMeanAbsTranslationErrorM, true, std::nullopt, glass),
+          Expect("m", SuiteMetric::kMeanAbsTranslationErrorM, true, std::nullopt,
+                 std::nextafter(glass, 0.0))});
+  ASSERT_EQ(o.size(), 4u);
+  EXPECT_TRUE(o[0].passed) << o[0].summary;
+  EXPECT_EQ(o[0].summary.rfind("PASS m success_rate >= ", 0), 0u) << o[0].summary;
+  EXPECT_FALSE(o[1].passed) << o[1].summary;
+  EXPECT_EQ(o[1].summary.rfind("FAIL ", 0), 0u) << o[1].summary;
+  EXPECT_TRUE(o[2].passed) << o[2].summary;
+  EXPECT_NE(o[2].summary.find("(max 0.014 glass)"), std::string::npos) << o[2].summary;
+  EXPECT_FALSE(o[3].passed) << o[3].summary;
+  EXPECT_NE(o[3].summary.find(": glass "), std::string::npos) << o[3].summary;
+  EXPECT_EQ(o[3].summary.find("bank"), std::string::npos) << o[3].summary;
+  // Printed so that the failing value does not look equal to its bound.
+  EXPECT_EQ(o[3].summary.find("0.014 > 0.014"), std::string::npos) << o[3].summary;
+  for (const ExpectationOutcome& e : o) EXPECT_EQ(e.summary.find('\n'), std::string::npos);
+}
+
+TEST(GatesExpectations, PerObjectFailureNamesOnlyTheBadObject) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  const Expectation e = Expect("m", SuiteMetric::kSuccessRate, true, 0.95);
+  EXPECT_EQ(Describe(e), "m success_rate >= 0.95 per object");
+  const ExpectationOutcome o = CheckExpectations(m, {e})[0];
+  EXPECT_FALSE(o.passed);
+  ASSERT_EQ(o.checked.size(), 2u);
+  EXPECT_EQ(o.checked[0].object, "bank");
+  EXPECT_EQ(o.checked[1].object, "glass");
+  const Rate bank = MakeRate(8, 10);
+  char interval[64];
+  std::snprintf(interval, sizeof(interval), "[%.6g, %.6g]", bank.ci.lo, bank.ci.hi);
+  EXPECT_EQ(o.summary, "FAIL m success_rate >= 0.95 per object: bank 0.8 " + std::string(interval) +
+                           " < 0.95");
+  EXPECT_EQ(o.summary.find("glass"), std::string::npos);
+
+  const ExpectationOutcome pass =
+      CheckExpectations(m, {Expect("m", SuiteMetric::kSuccessRate, true, 0.8)})[0];
+  EXPECT_TRUE(pass.passed);
+  EXPECT_EQ(pass.summary, "PASS m success_rate >= 0.8 per object (min 0.8 bank)");
+  // Overall only looks at "all".
+  const ExpectationOutcome overall =
+      CheckExpectations(m, {Expect("m", SuiteMetric::kSuccessRate, false, 0.8)})[0];
+  ASSERT_EQ(overall.checked.size(), 1u);
+  EXPECT_EQ(overall.checked[0].object, "all");
+}
+
+TEST(GatesExpectations, NanUnknownMethodMissingMetricAndNoBoundFail) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);  // no timing
+  Expectation both = Expect("m", SuiteMetric::kAddsAuc, false, 0.0, 1.0);
+  const std::vector<ExpectationOutcome> o = CheckExpectations(
+      m, {Expect("m", SuiteMetric::kMeanRelTranslationErrorM, false, std::nullopt, 1.0),
+          Expect("lysenkov2012", SuiteMetric::kSuccessRate, false, 0.5),
+          Expect("m", SuiteMetric::kMeanImageTimeS, false, std::nullopt, 1.0),
+          Expect("m", SuiteMetric::kSuccessRate, false, std::nullopt), both});
+  ASSERT_EQ(o.size(), 5u);
+  EXPECT_FALSE(o[0].passed);
+  EXPECT_NE(o[0].summary.find("undefined"), std::string::npos) << o[0].summary;
+  EXPECT_FALSE(o[1].passed);
+  EXPECT_NE(o[1].summary.find("'lysenkov2012'"), std::string::npos) << o[1].summary;
+  EXPECT_NE(o[1].summary.find("methods: m"), std::string::npos) << o[1].summary;
+  EXPECT_TRUE(o[1].checked.empty());
+  EXPECT_FALSE(o[2].passed);
+  EXPECT_NE(o[2].summary.find("mean_image_time_s"), std::string::npos) << o[2].summary;
+  EXPECT_FALSE(o[3].passed);
+  EXPECT_EQ(Describe(o[3].expectation), "m success_rate (no bound)");
+  EXPECT_TRUE(o[4].passed) << o[4].summary;
+  EXPECT_EQ(Describe(both), "m adds_auc >= 0 and <= 1");
+}
+
+// ---- baseline -----------------------------------------------------------------------------------
+
+MetricValue Value(const std::string& object, SuiteMetric metric, double value, double lo,
+                  double hi) {
+  return MetricValue{"m", object, metric, value, lo, hi, 10};
+}
+
+TEST(GatesCompareToBaseline, RegressionOnlyOutsideTheIntervalInTheWorseDirection) {
+  const SuiteMetric rate = SuiteMetric::kSuccessRate;             // higher is better
+  const SuiteMetric te = SuiteMetric::kMeanAbsTranslationErrorM;  // lower is better
+  const std::vector<MetricValue> baseline = {
+      Value("a", rate, 0.9, 0.8, 0.95),   Value("b", rate, 0.9, 0.8, 0.95),
+      Value("c", rate, 0.9, 0.8, 0.95),   Value("a", te, 0.01, 0.008, 0.012),
+      Value("b", te, 0.01, 0.008, 0.012), Value("c", te, 0.01, 0.008, 0.012)};
+  const std::vector<MetricValue> current = {
+      Value("a", rate, 0.81, 0, 1), Value("b", rate, 0.79, 0, 1), Value("c", rate, 0.99, 0, 1),
+      Value("a", te, 0.0119, 0, 1), Value("b", te, 0.0121, 0, 1), Value("c", te, 0.001, 0, 1)};
+  const std::vector<BaselineComparison> c = CompareToBaseline(baseline, current);
+  ASSERT_EQ(c.size(), 6u);
+  const bool expected[] = {false, true, false, false, true, false};
+  for (size_t i = 0; i < c.size(); ++i) {
+    EXPECT_EQ(c[i].regressed, expected[i]) << c[i].summary;
+    EXPECT_EQ(c[i].current.object, current[i].object);
+    EXPECT_EQ(c[i].summary.rfind(expected[i] ? "REGRESSED " : "OK ", 0), 0u) << c[i].summary;
+  }
+  EXPECT_NE(c[1].summary.find("m success_rate b"), std::string::npos) << c[1].summary;
+}
+
+TEST(GatesCompareToBaseline, WithoutIntervalAnyWorseningBeyondRelativeTolerance) {
+  const SuiteMetric rate = SuiteMetric::kSuccessRate;
+  const SuiteMetric te = SuiteMetric::kMeanAbsTranslationErrorM;
+  const std::vector<MetricValue> baseline = {
+      Value("a", rate, 0.5, kNaN, kNaN), Value("b", rate, 0.5, kNaN, kNaN),
+      Value("a", te, 0.5, kNaN, kNaN),   Value("b", te, 0.5, kNaN, kNaN),
+      Value("c", te, 0.5, 0.4, 0.6),     Value("d", te, kNaN, kNaN, kNaN)};
+  const std::vector<MetricValue> current = {
+      Value("a", rate, 0.5 - 1e-12, 0, 1), Value("b", rate, 0.4999, 0, 1),
+      Value("a", te, 0.5 + 1e-12, 0, 1),   Value("b", te, 0.5001, 0, 1),
+      Value("c", te, kNaN, kNaN, kNaN),    Value("d", te, 3.0, 0, 1)};
+  const std::vector<BaselineComparison> c = CompareToBaseline(baseline, current);
+  ASSERT_EQ(c.size(), 6u);
+  EXPECT_FALSE(c[0].regressed) << c[0].summary;
+  EXPECT_TRUE(c[1].regressed) << c[1].summary;
+  EXPECT_FALSE(c[2].regressed) << c[2].summary;
+  EXPECT_TRUE(c[3].regressed) << c[3].summary;
+  EXPECT_TRUE(c[4].regressed) << c[4].summary;   // became undefined
+  EXPECT_FALSE(c[5].regressed) << c[5].summary;  // nothing to regress from
+}
+
+TEST(GatesCompareToBaseline, MissingEntriesAndTimingAreLeftOut) {
+  const std::vector<MetricValue> baseline = {
+      Value("only_baseline", SuiteMetric::kSuccessRate, 0.9, 0.8, 0.95),
+      Value("all", SuiteMetric::kMeanImageTimeS, 0.1, 0.09, 0.11),
+      Value("all", SuiteMetric::kAddsAuc, 0.9, 0.8, 0.95)};
+  const std::vector<MetricValue> current = {
+      Value("all", SuiteMetric::kMeanImageTimeS, 9.0, 8.0, 10.0),
+      Value("only_current", SuiteMetric::kSuccessRate, 0.0, 0.0, 0.1),
+      Value("all", SuiteMetric::kAddsAuc, 0.0, 0.0, 0.1)};
+  const std::vector<BaselineComparison> c = CompareToBaseline(baseline, current);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].current.metric, SuiteMetric::kAddsAuc);
+  EXPECT_TRUE(c[0].regressed);
+}
+
+TEST(GatesCompareToBaseline, ARunNeverRegressesAgainstItself) {
+  GatesFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data, true);
+  const std::vector<BaselineComparison> c = CompareToBaseline(m, m);
+  EXPECT_EQ(c.size(), m.size() - 1);  // timing left out
+  for (const BaselineComparison& comparison : c) EXPECT_FALSE(comparison.regressed);
+  SuiteResults results{"s", "v", m, {}, c};
+  EXPECT_TRUE(results.Passed());
+  results.baseline[0].regressed = true;
+  EXPECT_FALSE(results.Passed());
+}
+
+// ---- results.json -------------------------------------------------------------------------------
+
+TEST(GatesResultsJson, MetricsRoundTripExactlyWithNanAsNull) {
+  GatesFixture f;
+  SuiteResults results;
+  results.suite = "smoke";
+  results.version = "0.1.0";
+  results.metrics = ComputeSuiteMetrics(f.data, true);
+  results.metrics.push_back(MetricValue{"m", "odd", SuiteMetric::kAddsAuc, 0.1 + 0.2, 1.0 / 3.0,
+                                        std::nextafter(1.0, 0.0), 3});
+  results.expectations =
+      CheckExpectations(results.metrics, {Expect("m", SuiteMetric::kSuccessRate, true, 0.95)});
+  results.baseline = CompareToBaseline(results.metrics, results.metrics);
+  const std::string json = SuiteResultsJson(results);
+  EXPECT_NE(json.find("\"value\": null"), std::string::npos);
+  EXPECT_NE(json.find("\"passed\": false"), std::string::npos);
+  EXPECT_NE(json.find("\"where\": \"suite.yaml:7\""), std::string::npos);
+  EXPECT_NE(json.find("\"baseline\": ["), std::string::npos);
+
+  const ScratchDir dir("gates");
+  WriteText(dir / "results.json", json);
+  const std::vector<MetricValue> back = ReadSuiteMetrics(dir / "results.json");
+  ASSERT_EQ(back.size(), results.metrics.size());
+  int nan_values = 0;
+  for (size_t i = 0; i < back.size(); ++i) {
+    const MetricValue& a = results.metrics[i];
+    const MetricValue& b = back[i];
+    EXPECT_EQ(a.method, b.method);
+    EXPECT_EQ(a.object, b.object);
+    EXPECT_EQ(a.metric, b.metric);
+    EXPECT_TRUE(SameDouble(a.value, b.value)) << i << ": " << a.value << " vs " << b.value;
+    EXPECT_TRUE(SameDouble(a.ci_low, b.ci_low)) << i;
+    EXPECT_TRUE(SameDouble(a.ci_high, b.ci_high)) << i;
+    EXPECT_EQ(a.n, b.n);
+    nan_values += std::isnan(b.value) ? 1 : 0;
+  }
+  EXPECT_GT(nan_values, 0);
+}
+
+TEST(GatesResultsJson, BaselineSectionOnlyWhenCompared) {
+  GatesFixture f;
+  const SuiteResults results{"s", "v", ComputeSuiteMetrics(f.data), {}, {}};
+  const std::string json = SuiteResultsJson(results);
+  EXPECT_EQ(json.find("\"baseline\""), std::string::npos);
+  EXPECT_NE(json.find("\"passed\": true"), std::string::npos);
+}
+
+TEST(GatesReadSuiteMetrics, MalformedFilesNameTheFileAndEntry) {
+  const ScratchDir dir("gates-bad");
+  const auto write = [&](const std::string& name, const std::string& content) {
+    WriteText(dir / name, content);
+    return dir / name;
+  };
+  const std::string good_entry =
+      R"({"method": "m", "object": "all", "metric": "success_rate", "value": 0.5, "ci": [0.1, 0.9], "n": 4})";
+  EXPECT_EQ(ReadSuiteMetrics(write("good.json", "{\"metrics\": [" + good_entry + "]}")).size(), 1u);
+
+  const auto path = write("not_json.json", "{\"metrics\": [");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(path), path.string(), "not valid JSON");
+  const auto no_metrics = write("no_metrics.json", R"({"suite": "s"})");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(no_metrics), no_metrics.string(), "'metrics'");
+  const auto not_array = write("not_array.json", R"({"metrics": {}})");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(not_array), not_array.string(), "'metrics'");
+  std::string unknown_entry = good_entry;
+  unknown_entry.replace(unknown_entry.find("success_rate"), 12, "sucess_rate");
+  const auto unknown =
+      write("unknown.json", "{\"metrics\": [" + good_entry + ", " + unknown_entry + "]}");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(unknown), unknown.string(), "metrics[1]", "sucess_rate",
+                  "success_rate");
+  const auto missing_n = write(
+      "missing_n.json",
+      R"({"metrics": [{"method": "m", "object": "all", "metric": "adds_auc", "value": 0.5, "ci": [0.1, 0.9]}]})");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(missing_n), missing_n.string(), "metrics[0]", "'n'");
+  const auto string_value = write(
+      "string_value.json",
+      R"({"metrics": [{"method": "m", "object": "all", "metric": "adds_auc", "value": "0.5", "ci": [0.1, 0.9], "n": 2}]})");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(string_value), string_value.string(), "metrics[0]", "'value'");
+  const auto short_ci = write(
+      "short_ci.json",
+      R"({"metrics": [{"method": "m", "object": "all", "metric": "adds_auc", "value": 0.5, "ci": [0.1], "n": 2}]})");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(short_ci), short_ci.string(), "metrics[0]", "'ci'");
+  const auto entry_not_object = write("entry.json", R"({"metrics": [3]})");
+  GB_EXPECT_ERROR(ReadSuiteMetrics(entry_not_object), entry_not_object.string(), "metrics[0]");
+  const auto absent = dir / "absent.json";
+  GB_EXPECT_ERROR(ReadSuiteMetrics(absent), absent.string());
+}
+
+// ---- JUnit --------------------------------------------------------------------------------------
+
+size_t Count(const std::string& text, const std::string& part) {
+  size_t count = 0;
+  for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++count;
+  return count;
+}
+
+TEST(GatesJUnitXml, CountsFailuresAndEscapesNames) {
+  GatesFixture f;
+  SuiteResults results;
+  results.suite = "glass<&suite";
+  results.version = "v";
+  results.metrics = ComputeSuiteMetrics(f.data);
+  for (MetricValue& v : results.metrics) v.method = "m<1>&\"q'";
+  const std::string method = "m<1>&\"q'";
+  results.expectations =
+      CheckExpectations(results.metrics, {Expect(method, SuiteMetric::kSuccessRate, true, 0.95),
+                                          Expect(method, SuiteMetric::kSuccessRate, false, 0.5),
+                                          Expect("nobody", SuiteMetric::kAddsAuc, false, 0.5)});
+  std::vector<MetricValue> worse = results.metrics;
+  worse[0].value = 0.0;  // success_rate all regressed
+  results.baseline = CompareToBaseline({results.metrics[0], results.metrics[1]}, worse);
+  ASSERT_EQ(results.baseline.size(), 2u);
+  const std::string xml = JUnitXml(results);
+
+  EXPECT_EQ(xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0), 0u);
+  EXPECT_EQ(Count(xml, "<testsuite "), 1u);
+  EXPECT_NE(xml.find("<testsuite name=\"glass&lt;&amp;suite\" tests=\"5\" failures=\"3\""),
+            std::string::npos)
+      << xml;
+  EXPECT_EQ(Count(xml, "<testcase "), 5u);
+  EXPECT_EQ(Count(xml, "<failure "), 3u);
+  EXPECT_EQ(Count(xml, "classname=\"glass&lt;&amp;suite.expectations\""), 3u);
+  EXPECT_EQ(Count(xml, "classname=\"glass&lt;&amp;suite.baseline\""), 2u);
+  EXPECT_NE(xml.find("name=\"m&lt;1&gt;&amp;&quot;q&apos; success_rate &gt;= 0.95 per object\""),
+            std::string::npos)
+      << xml;
+  // No raw special character survives outside the markup itself.
+  EXPECT_EQ(xml.find("glass<"), std::string::npos);
+  EXPECT_EQ(xml.find("m<1"), std::string::npos);
+  EXPECT_EQ(xml.find("&\""), std::string::npos);
+  EXPECT_EQ(xml.find("&s"), std::string::npos);
+  // The failure body says where the expectation was written.
+  EXPECT_NE(xml.find("at suite.yaml:7</failure>"), std::string::npos) << xml;
+}
+
+}  // namespace
+}  // namespace glassbench::reports

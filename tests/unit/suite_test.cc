@@ -1,0 +1,192 @@
+// Suite files: the shipped suites parse, entries expand as documented (for_each_object, sweep,
+// seeds, factors, variant options), and every kind of malformed suite is its own error naming the
+// file, the line and the key.
+#include "glassbench/scenarios/suite.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "glassbench/datasets/error.h"
+#include "glassbench/scenarios/suite_runner.h"
+#include "test_support.h"
+
+namespace glassbench::scenarios {
+namespace {
+
+// A valid suite; the bad-suite tests change one line of it.
+const char* kSuite = R"(suite: test
+seed: 100
+sensor: {preset: kinect_v1}
+scenes:
+  - name: single
+    for_each_object: [glass, bank]
+    frames: 2
+    camera: {distance: [0.9, 1.0]}
+    sweep: {key: table.texture, factor: background, values: [uniform, painting]}
+  - name: pair
+    objects: [glass, bottle]
+    frames: 3
+variants:
+  - lysenkov2012
+  - name: lysenkov2012
+    label: lysenkov2012-strict
+    options: {max_cost_px: 4, use_grabcut: false}
+reports:
+  references: [papers/000/fig8]
+expectations:
+  - variant: lysenkov2012
+    metric: success_rate
+    per: object
+    at_least: 0.9
+)";
+
+Suite Parse(const std::string& text) { return ParseSuiteYaml(text, "suite.yaml"); }
+
+// kSuite with the first occurrence of `from` replaced by `to`.
+std::string With(const std::string& from, const std::string& to) {
+  std::string s = kSuite;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+TEST(Suite, EntriesExpandByObjectAndSweepWithSharedSeeds) {
+  const Suite suite = Parse(kSuite);
+  EXPECT_EQ(suite.name, "test");
+  ASSERT_EQ(suite.scenes.size(), 5u);  // 2 objects x 2 backgrounds + 1
+  const std::vector<std::string> names = {"single/glass/uniform", "single/glass/painting",
+                                          "single/bank/uniform", "single/bank/painting", "pair"};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(suite.scenes[i].name, names[i]);
+    EXPECT_EQ(suite.scenes[i].scene_id, static_cast<int>(i) + 1);
+  }
+  // A sweep changes its factor only: the same seed (viewpoints), another texture.
+  EXPECT_EQ(suite.scenes[0].description.seed, 100u);
+  EXPECT_EQ(suite.scenes[1].description.seed, 100u);
+  EXPECT_EQ(suite.scenes[2].description.seed, 101u);
+  EXPECT_EQ(suite.scenes[4].description.seed, 102u);
+  EXPECT_EQ(suite.scenes[0].description.table.texture.kind, sim::TextureKind::kUniform);
+  EXPECT_EQ(suite.scenes[1].description.table.texture.kind, sim::TextureKind::kPainting);
+  EXPECT_EQ(suite.scenes[1].description.camera.distance,
+            suite.scenes[0].description.camera.distance);
+  EXPECT_EQ(suite.scenes[0].description.camera.distance, Eigen::Vector2d(0.9, 1.0));
+  EXPECT_EQ(suite.scenes[3].factors.at("object"), "bank");
+  EXPECT_EQ(suite.scenes[3].factors.at("background"), "painting");
+  EXPECT_EQ(suite.scenes[4].description.objects, (std::vector<std::string>{"glass", "bottle"}));
+  EXPECT_EQ(suite.TotalFrames(), 4 * 2 + 3);
+  EXPECT_EQ(suite.ObjectNames(), (std::vector<std::string>{"bank", "bottle", "glass"}));
+  // The suite's sensor reaches every scene.
+  for (const SuiteScene& s : suite.scenes) EXPECT_EQ(s.description.sensor.name, "kinect_v1");
+}
+
+TEST(Suite, VariantsCarryLabelsAndOptions) {
+  const Suite suite = Parse(kSuite);
+  ASSERT_EQ(suite.variants.size(), 2u);
+  EXPECT_EQ(suite.variants[0].label, "lysenkov2012");
+  EXPECT_EQ(suite.variants[1].label, "lysenkov2012-strict");
+  EXPECT_EQ(suite.variants[1].estimator.lysenkov.max_cost_px, 4.0);
+  EXPECT_FALSE(suite.variants[1].estimator.lysenkov.segmentation.use_grabcut);
+  EXPECT_TRUE(suite.variants[0].estimator.lysenkov.segmentation.use_grabcut);
+  ASSERT_EQ(suite.expectations.size(), 1u);
+  EXPECT_TRUE(suite.expectations[0].per_object);
+  EXPECT_EQ(*suite.expectations[0].at_least, 0.9);
+  EXPECT_EQ(suite.expectations[0].where, "suite.yaml:21");
+  // The resolved JSON is a function of the file: the same text twice gives the same JSON, and an
+  // option value is in it.
+  EXPECT_EQ(SuiteToJson(suite), SuiteToJson(Parse(kSuite)));
+  EXPECT_NE(SuiteToJson(suite).find("\"max_cost_px\": 4.0"), std::string::npos);
+  EXPECT_NE(SuiteToJson(suite), SuiteToJson(Parse(With("max_cost_px: 4", "max_cost_px: 5"))));
+}
+
+TEST(Suite, TheShippedSuitesAreValid) {
+  for (const char* name : {"smoke", "default", "lysenkov2012/pose_accuracy", "lysenkov2012/clutter",
+                           "lysenkov2012/ablations"}) {
+    const std::filesystem::path file =
+        testing::SourceDir() / "scenarios/suites" / (std::string(name) + ".yaml");
+    SCOPED_TRACE(file.string());
+    const Suite suite = LoadSuiteFile(file);
+    EXPECT_EQ(suite.name, name);
+    EXPECT_TRUE(IsSuiteFile(file));
+    EXPECT_FALSE(suite.expectations.empty());
+  }
+  EXPECT_FALSE(IsSuiteFile(testing::SourceDir() / "scenarios/scenes/kinect_glasses.yaml"));
+  // papers/000 VI-A: five objects, 100 frames each (70-120 in the paper), seeds 2012-2016.
+  const Suite pose =
+      LoadSuiteFile(testing::SourceDir() / "scenarios/suites/lysenkov2012/pose_accuracy.yaml");
+  ASSERT_EQ(pose.scenes.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(pose.scenes[i].description.frames, 100);
+    EXPECT_EQ(pose.scenes[i].description.seed, 2012u + i);
+  }
+}
+
+TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\ncolour: red")), "suite.yaml:3: colour",
+                  "unknown key");
+  GB_EXPECT_ERROR(Parse(With("frames: 2", "frames: two")), "suite.yaml:7: scenes[0].frames",
+                  "an integer");
+  GB_EXPECT_ERROR(Parse(With("frames: 3", "frames: 0")), "suite.yaml:12: scenes[1].frames",
+                  "[1, 1000000]");
+  GB_EXPECT_ERROR(Parse(With("frames: 3", "frame: 3")), "suite.yaml:12: scenes[1].frame",
+                  "unknown key");
+  GB_EXPECT_ERROR(Parse(With("distance: [0.9, 1.0]", "distance: [1.0, 0.9]")),
+                  "suite.yaml:8: scenes[0].camera.distance", "min must not exceed max");
+  GB_EXPECT_ERROR(Parse(With("distance: [0.9, 1.0]", "distanse: [0.9, 1.0]")),
+                  "suite.yaml:8: scenes[0].camera.distanse", "unknown key");
+  GB_EXPECT_ERROR(Parse(With("[glass, bank]", "[glass, banc]")),
+                  "suite.yaml:6: scenes[0].for_each_object[1]", "unknown object \"banc\"");
+  GB_EXPECT_ERROR(Parse(With("values: [uniform, painting]", "values: [uniform, marble]")),
+                  "suite.yaml:9: scenes[0].table.texture", "marble");
+  GB_EXPECT_ERROR(Parse(With("key: table.texture", "key: texture")), "suite.yaml:9",
+                  "scenes[0].sweep.key", "SECTION.KEY");
+  GB_EXPECT_ERROR(Parse(With("    objects: [glass, bottle]\n", "")), "scenes[1].objects",
+                  "missing");
+  GB_EXPECT_ERROR(Parse(With("    objects: [glass, bottle]",
+                             "    objects: [glass]\n    for_each_object: [glass]")),
+                  "scenes[1].for_each_object", "not both");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {preset: kinect_v1}")),
+                  "suite.yaml:13: scenes[1].sensor", "once, at the top");
+  GB_EXPECT_ERROR(Parse(With("name: pair", "name: single")), "suite.yaml:10: scenes[1].name",
+                  "used twice");
+  GB_EXPECT_ERROR(Parse(With("  - lysenkov2012\n", "  - lysenkov2013\n")),
+                  "suite.yaml:14: variants[0]", "unknown variant \"lysenkov2013\"",
+                  "lysenkov2012/no-plane");
+  GB_EXPECT_ERROR(Parse(With("label: lysenkov2012-strict", "label: lysenkov2012")), "suite.yaml:15",
+                  "used twice");
+  GB_EXPECT_ERROR(Parse(With("label: lysenkov2012-strict", "label: strict_one")),
+                  "suite.yaml:16: variants[1].label", "letters, digits");
+  GB_EXPECT_ERROR(Parse(With("max_cost_px: 4", "max_cost: 4")),
+                  "suite.yaml:17: variants[1].options.max_cost", "unknown variant option");
+  GB_EXPECT_ERROR(Parse(With("max_cost_px: 4", "max_cost_px: -4")),
+                  "suite.yaml:17: variants[1].options.max_cost_px", "[0, 1000]");
+  GB_EXPECT_ERROR(Parse(With("use_grabcut: false", "use_grabcut: maybe")),
+                  "variants[1].options.use_grabcut", "a number or true/false");
+  GB_EXPECT_ERROR(Parse(With("papers/000/fig8", "papers/000/fig99")),
+                  "suite.yaml:19: reports.references[0]", "fig99");
+  GB_EXPECT_ERROR(Parse(With("  - variant: lysenkov2012\n", "  - variant: lysenkov2012-loose\n")),
+                  "suite.yaml:21: expectations[0].variant", "no variant labelled",
+                  "lysenkov2012-strict");
+  GB_EXPECT_ERROR(Parse(With("metric: success_rate", "metric: sucess_rate")),
+                  "suite.yaml:22: expectations[0].metric", "sucess_rate", "success_rate");
+  GB_EXPECT_ERROR(Parse(With("per: object", "per: scene")), "suite.yaml:23: expectations[0].per",
+                  "\"all\" or \"object\"");
+  GB_EXPECT_ERROR(Parse(With("    at_least: 0.9\n", "")), "expectations[0]", "at_least or at_most");
+  GB_EXPECT_ERROR(Parse(With("suite: test", "name: test")), "suite.yaml: suite", "missing");
+  GB_EXPECT_ERROR(Parse(With("scenes:", "scenes: 3\nx:")), "suite.yaml:4: scenes",
+                  "non-empty list");
+  GB_EXPECT_ERROR(Parse(With("frames: 2", "frames: [2")), "suite.yaml", "YAML syntax error");
+  GB_EXPECT_ERROR(LoadSuiteFile("/nonexistent/suite.yaml"), "/nonexistent/suite.yaml", "no such");
+}
+
+TEST(Suite, ShardsParseAndBadOnesAreErrors) {
+  EXPECT_EQ(ParseShard("0/1").count, 1);
+  EXPECT_EQ(ParseShard("3/8").index, 3);
+  EXPECT_EQ(ParseShard("3/8").count, 8);
+  for (const char* bad : {"8/8", "-1/4", "1", "a/b", "1/0", "1/4x", ""})
+    GB_EXPECT_ERROR(ParseShard(bad), "--shard");
+}
+
+}  // namespace
+}  // namespace glassbench::scenarios
