@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # The README's second command: builds (incrementally) and runs every test.
 #   1. the Release build: ctest runs the unit, io, e2e and format tests;
-#   2. the io tests again, built with AddressSanitizer + UBSan (any report fails the run).
-# GLASSBENCH_SKIP_SANITIZERS=1 skips step 2 (for a quick local loop; CI always runs it).
+#   2. the smoke suite end to end (scenarios/suites/smoke.yaml: render, estimate, evaluate, report, gates);
+#   3. the io tests again, built with AddressSanitizer + UBSan (any report fails the run).
+# GLASSBENCH_SKIP_SANITIZERS=1 skips step 3 (for a quick local loop; CI always runs it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${GLASSBENCH_JOBS:-$(nproc)}
 ./scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$jobs"
+rm -rf build/smoke_run
+./build/glassbench run scenarios/suites/smoke.yaml --out build/smoke_run --quiet
 
 if [ "${GLASSBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
   generator=()

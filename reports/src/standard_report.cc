@@ -293,6 +293,9 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
     if (key == "object" || key == "method" || key == "scene" || key == "distance") continue;
     factors.bar_charts.push_back(FactorBarChart(judged, key, options.factors, "success_by_" + key,
                                                 "Success rate by " + key));
+    factors.tables.push_back(ObjectFactorTable(judged, key, options.factors,
+                                               "success_by_object_and_" + key,
+                                               "Success rate by object and " + key));
   }
   if (keys.contains("grid_row") && keys.contains("grid_col")) {
     for (const std::string& method : MethodNames(data)) {

@@ -307,6 +307,42 @@ Table TimingTable(const std::vector<TimingSummary>& results) {
   return table;
 }
 
+Table ObjectFactorTable(const std::vector<JudgedInstance>& instances, const std::string& key,
+                        const FactorOptions& options, std::string id, std::string title) {
+  Table table;
+  table.id = std::move(id);
+  table.title = std::move(title);
+  table.caption = "Success rate (te < 2 cm) per object and " + key +
+                  ", with Wilson 95 % intervals; 'all' pools every " + key + ".";
+  std::set<std::string> values;
+  for (const JudgedInstance& j : instances) values.insert(FactorValue(j.outcome, key, options));
+  std::vector<std::string> columns(values.begin(), values.end());
+  std::stable_sort(columns.begin(), columns.end(), NaturalLess);
+  table.columns = {"method", "object"};
+  for (const std::string& c : columns) table.columns.push_back(key + " = " + c);
+  table.columns.push_back("all");
+  for (const auto& by_method :
+       GroupBy(instances, [](const JudgedInstance& j) { return j.outcome.method; })) {
+    for (const auto& by_object : GroupBy(by_method.items, [](const JudgedInstance& j) {
+           return std::to_string(j.outcome.gt.obj_id);
+         })) {
+      std::vector<Cell> row = {Cell::Text(by_method.key),
+                               Cell::Text(by_object.items.front().outcome.object_name)};
+      const std::vector<FactorRate> rates = SuccessRateBy(by_object.items, key, options);
+      for (const std::string& c : columns) {
+        const auto it = std::find_if(rates.begin(), rates.end(),
+                                     [&](const FactorRate& r) { return r.value == c; });
+        row.push_back(it == rates.end() ? Cell::Text("") : RateCell(it->rate));
+      }
+      int successes = 0;
+      for (const JudgedInstance& j : by_object.items) successes += j.success ? 1 : 0;
+      row.push_back(RateCell(MakeRate(successes, static_cast<int>(by_object.items.size()))));
+      table.rows.push_back(std::move(row));
+    }
+  }
+  return table;
+}
+
 BarChart FactorBarChart(const std::vector<JudgedInstance>& instances, const std::string& key,
                         const FactorOptions& options, std::string id, std::string title) {
   BarChart chart;

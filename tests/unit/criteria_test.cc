@@ -409,6 +409,37 @@ TEST(GridSuccessHeatmap, ThreeByThreeGrid) {
   EXPECT_TRUE(std::isnan(h.values[8]));
 }
 
+TEST(ObjectFactorTable, OneRowPerMethodAndObjectOneColumnPerValue) {
+  // papers/000 Fig. 12's layout: objects x background. Object 1: 3/4 on uniform, 1/4 on
+  // painting; object 2 only on uniform, 2/2.
+  std::vector<JudgedInstance> instances;
+  const auto add = [&](int obj_id, const std::string& name, const std::string& background,
+                       bool success) {
+    JudgedInstance j;
+    j.outcome.method = "m";
+    j.outcome.gt.obj_id = obj_id;
+    j.outcome.object_name = name;
+    j.outcome.gt.factors["background"] = background;
+    j.success = success;
+    instances.push_back(j);
+  };
+  for (int k = 0; k < 4; ++k) add(1, "bank", "uniform", k < 3);
+  for (int k = 0; k < 4; ++k) add(1, "bank", "painting", k < 1);
+  for (int k = 0; k < 2; ++k) add(2, "glass", "uniform", true);
+  const Table t = ObjectFactorTable(instances, "background", {}, "id", "title");
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"method", "object", "background = painting",
+                                                 "background = uniform", "all"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0][1].text, "bank");
+  EXPECT_DOUBLE_EQ(*t.rows[0][2].value, 0.25);
+  EXPECT_DOUBLE_EQ(*t.rows[0][3].value, 0.75);
+  EXPECT_DOUBLE_EQ(*t.rows[0][4].value, 0.5);
+  EXPECT_EQ(t.rows[0][3].interval->lo, MakeRate(3, 4).ci.lo);
+  EXPECT_EQ(t.rows[1][1].text, "glass");
+  EXPECT_FALSE(t.rows[1][2].value.has_value());  // no glass on the painting: an empty cell
+  EXPECT_DOUBLE_EQ(*t.rows[1][3].value, 1.0);
+}
+
 TEST(ConfusionHeatmap, CountsAndNormalised) {
   ConfusionMatrix m;
   m.row_labels = {"a", "b"};

@@ -70,6 +70,12 @@ Table TimingTable(const std::vector<TimingSummary>& results);
 BarChart FactorBarChart(const std::vector<JudgedInstance>& instances, const std::string& key,
                         const FactorOptions& options, std::string id, std::string title);
 
+// Success rate per object (rows, per method) and value of factor `key` (columns, NaturalLess
+// order), with Wilson intervals, a last column pooling every value; papers/000 Fig. 12's layout
+// (object x background). An object without instances at a value has an empty cell.
+Table ObjectFactorTable(const std::vector<JudgedInstance>& instances, const std::string& key,
+                        const FactorOptions& options, std::string id, std::string title);
+
 // papers/003 Fig. 12: success rate per grid cell from the factors "grid_row" (rows) and "grid_col"
 // (columns), values as found in the data (NaturalLess order), NaN for a cell without instances;
 // colour scale [0, 1]. Instances without both factors are left out; only `method`'s when it is not
