@@ -22,14 +22,6 @@ const MethodResults& FindMethod(const EvaluationData& data, const std::string& m
   throw Error(where, "unknown method (got '" + method + "')");
 }
 
-std::string ObjectLabel(const EvaluationData& data, int obj_id) {
-  const auto it = data.objects.find(obj_id);
-  if (it != data.objects.end() && !it->second.name.empty()) return it->second.name;
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "obj_%06d", obj_id);
-  return buffer;
-}
-
 double ObjectDiameter(const EvaluationData& data, int obj_id) {
   const auto it = data.objects.find(obj_id);
   return it == data.objects.end() ? 0.0 : it->second.diameter;
@@ -578,6 +570,14 @@ TimingSummary ScoreTiming(const EvaluationData& data, const std::string& method,
   for (const auto& [stage, values] : stage_seconds)
     summary.per_stage[stage] = SummarizeTimes(values);
   return summary;
+}
+
+std::string ObjectLabel(const EvaluationData& data, int obj_id) {
+  const auto it = data.objects.find(obj_id);
+  if (it != data.objects.end() && !it->second.name.empty()) return it->second.name;
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "obj_%06d", obj_id);
+  return buffer;
 }
 
 }  // namespace glassbench::reports

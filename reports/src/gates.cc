@@ -17,6 +17,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/criteria.h"
+#include "svg_plots.h"
 
 namespace glassbench::reports {
 namespace {
@@ -88,14 +89,6 @@ std::string IntervalText(double lo, double hi) {
 std::string ValueText(const MetricValue& v) {
   if (std::isnan(v.value)) return "undefined (n " + std::to_string(v.n) + ")";
   return Short(v.value) + IntervalText(v.ci_low, v.ci_high);
-}
-
-std::string ObjectLabel(const EvaluationData& data, int obj_id) {
-  const auto it = data.objects.find(obj_id);
-  if (it != data.objects.end() && !it->second.name.empty()) return it->second.name;
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "obj_%06d", obj_id);
-  return buffer;
 }
 
 // ---- intervals ----------------------------------------------------------------------------------
@@ -365,52 +358,15 @@ double NumberOrNull(const Json& v, const std::string& where, const std::string& 
 
 // ---- XML ----------------------------------------------------------------------------------------
 
-std::string XmlEscape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;  // kept in attributes, which normalise raw newlines
-      case '\r':
-        out += "&#13;";
-        break;
-      case '\t':
-        out += "&#9;";
-        break;
-      default:
-        // XML 1.0 has no way to write the other control characters, not even escaped.
-        out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
-    }
-  }
-  return out;
-}
-
 void TestCase(std::string& xml, const std::string& classname, const std::string& name,
               const std::optional<std::string>& failure, const std::string& body) {
-  xml +=
-      "    <testcase classname=\"" + XmlEscape(classname) + "\" name=\"" + XmlEscape(name) + "\"";
+  xml += "    <testcase classname=\"" + svg::EscapeXml(classname) + "\" name=\"" +
+         svg::EscapeXml(name) + "\"";
   if (!failure) {
     xml += "/>\n";
     return;
   }
-  xml += ">\n      <failure message=\"" + XmlEscape(*failure) + "\">" + XmlEscape(body) +
+  xml += ">\n      <failure message=\"" + svg::EscapeXml(*failure) + "\">" + svg::EscapeXml(body) +
          "</failure>\n    </testcase>\n";
 }
 
@@ -696,8 +652,8 @@ std::string JUnitXml(const SuiteResults& results) {
   const std::string counts =
       " tests=\"" + std::to_string(tests) + "\" failures=\"" + std::to_string(failures) + "\"";
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  xml += "<testsuites name=\"" + XmlEscape(results.suite) + "\"" + counts + ">\n";
-  xml += "  <testsuite name=\"" + XmlEscape(results.suite) + "\"" + counts +
+  xml += "<testsuites name=\"" + svg::EscapeXml(results.suite) + "\"" + counts + ">\n";
+  xml += "  <testsuite name=\"" + svg::EscapeXml(results.suite) + "\"" + counts +
          " errors=\"0\" skipped=\"0\">\n";
   for (const ExpectationOutcome& o : results.expectations) {
     std::string body = o.summary;

@@ -222,7 +222,7 @@ double CategoryLabels(const std::vector<std::string>& labels, const std::vector<
 std::string EscapeXml(std::string_view text) {
   std::string out;
   out.reserve(text.size());
-  for (char c : text) {
+  for (const char c : text) {
     switch (c) {
       case '&':
         out += "&amp;";
@@ -237,10 +237,20 @@ std::string EscapeXml(std::string_view text) {
         out += "&quot;";
         break;
       case '\'':
-        out += "&#39;";
+        out += "&apos;";
+        break;
+      case '\n':
+        out += "&#10;";
+        break;  // kept in attributes, which normalise raw newlines
+      case '\r':
+        out += "&#13;";
+        break;
+      case '\t':
+        out += "&#9;";
         break;
       default:
-        out += c;
+        // XML 1.0 has no way to write the other control characters, not even escaped.
+        out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
     }
   }
   return out;

@@ -48,6 +48,9 @@ struct Rate {
 };
 Rate MakeRate(int successes, int trials);
 
+// The name reports give object `obj_id`: ObjectInfo::name, or "obj_000001" when it has none.
+std::string ObjectLabel(const EvaluationData& data, int obj_id);
+
 // ---- per-instance outcomes ----------------------------------------------------------------------
 
 // The estimate a ground-truth instance was given.
