@@ -137,6 +137,17 @@ double HashUniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::ui
   return static_cast<double>(HashKeys(seed, a, b, c, d) >> 11) * 0x1.0p-53;
 }
 
+std::uint64_t HashPrefix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
+  std::uint64_t h = Mix(seed);
+  h = Mix(h ^ a);
+  return Mix(h ^ b);
+}
+
+double HashUniformAfter(std::uint64_t prefix, std::uint64_t c, std::uint64_t d) {
+  const std::uint64_t h = Mix(Mix(prefix ^ c) ^ d);
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
 double HashGaussian(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
                     std::uint64_t d) {
   const std::uint64_t h = HashKeys(seed, a, b, c, d);

@@ -124,6 +124,58 @@ struct RayScene::Impl {
     return g;
   }
 
+  // Whether the surface of a hit (Embree's ids) is a dielectric one: only object faces can be.
+  bool IsDielectric(unsigned inst_id, unsigned prim_id) const {
+    if (inst_id == RTC_INVALID_GEOMETRY_ID) return false;
+    const datasets::ObjectModel& model = (*models)[instance_model[inst_id]];
+    return model.materials[model.mesh.MaterialOfFace(prim_id)].kind ==
+           datasets::SurfaceKind::kDielectric;
+  }
+
+  // The query state of VisitDielectricHits; `context` first, so that the filter finds the rest
+  // behind the context pointer Embree passes it.
+  struct CollectedHit {
+    unsigned inst_id, geom_id, prim_id;
+    float t, u, v;
+  };
+  struct CollectContext {
+    RTCIntersectContext context;
+    const Impl* impl = nullptr;
+    int max_hits = 0;
+    int count = 0;
+    CollectedHit hits[kMaxDielectricHits];
+  };
+
+  // Context filter of VisitDielectricHits: a glass hit is recorded (once) and rejected, so that
+  // the traversal goes on; an opaque hit, or one glass hit too many, is kept and ends the query.
+  static void CollectDielectricHits(const RTCFilterFunctionNArguments* args) {
+    auto* c = reinterpret_cast<CollectContext*>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+      if (args->valid[i] == 0) continue;
+      const unsigned inst = RTCHitN_instID(args->hit, args->N, i, 0);
+      const unsigned geom = RTCHitN_geomID(args->hit, args->N, i);
+      const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+      if (!c->impl->IsDielectric(inst, prim)) continue;
+      bool seen = false;
+      for (int k = 0; k < c->count && !seen; ++k) {
+        seen = c->hits[k].inst_id == inst && c->hits[k].prim_id == prim;
+      }
+      if (!seen) {
+        if (c->count == c->max_hits) {
+          c->count = c->max_hits + 1;  // too many: keep the hit, the ray counts as blocked
+          continue;
+        }
+        c->hits[c->count++] = CollectedHit{inst,
+                                           geom,
+                                           prim,
+                                           RTCRayN_tfar(args->ray, args->N, i),
+                                           RTCHitN_u(args->hit, args->N, i),
+                                           RTCHitN_v(args->hit, args->N, i)};
+      }
+      args->valid[i] = 0;
+    }
+  }
+
   void FillHit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, unsigned inst_id,
                unsigned geom_id, unsigned prim_id, float t_embree, float u_embree, float v_embree,
                SurfaceHit* hit) const {
@@ -222,8 +274,10 @@ RayScene::RayScene(const std::vector<datasets::ObjectModel>& models, const RayOp
     }
     m.model_index_of_id[model.id] = static_cast<int>(i);
     RTCScene s = rtcNewScene(m.device);
-    // LIBRARIES.md: without ROBUST, rays along shared edges slip through closed meshes.
-    rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+    // LIBRARIES.md: without ROBUST, rays along shared edges slip through closed meshes. The
+    // context filter (VisitDielectricHits) must be enabled in instanced scenes too.
+    rtcSetSceneFlags(s, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST |
+                                                   RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
     rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
     if (!model.mesh.faces.empty()) {
       RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -271,7 +325,8 @@ void RayScene::SetScene(const Scene& scene) {
   }
   if (m.top) rtcReleaseScene(m.top);
   m.top = rtcNewScene(m.device);
-  rtcSetSceneFlags(m.top, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneFlags(m.top, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST |
+                                                     RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
   m.scene = scene;
   m.instance_model = std::move(instance_model);
   m.obj_from_world.clear();
@@ -418,6 +473,36 @@ void RayScene::Occluded16(const Eigen::Vector3d origins[16], const Eigen::Vector
   for (int i = 0; i < 16; ++i) {
     occluded[i] = valid[i] && ray.tfar[i] == -std::numeric_limits<float>::infinity();
   }
+}
+
+bool RayScene::VisitDielectricHits(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                   double t_min, double t_max, int max_hits, HitVisitor visit,
+                                   void* user) const {
+  GB_CHECK_MSG(impl_->top != nullptr, "RayScene::SetScene was not called");
+  GB_CHECK(max_hits >= 0 && max_hits <= kMaxDielectricHits);
+  Impl::CollectContext c;
+  rtcInitIntersectContext(&c.context);
+  c.context.filter = &Impl::CollectDielectricHits;
+  c.impl = impl_.get();
+  c.max_hits = max_hits;
+  RTCRay ray;
+  InitRay(origin, direction, t_min, t_max, &ray);
+  rtcOccluded1(impl_->top, &c.context, &ray);
+  if (ray.tfar == -std::numeric_limits<float>::infinity()) return false;
+  // Embree reports the hits in traversal order: visit them along the ray instead (Embree's t,
+  // then ids break ties), so that products over them do not depend on the BVH.
+  std::sort(c.hits, c.hits + c.count, [](const Impl::CollectedHit& a, const Impl::CollectedHit& b) {
+    if (a.t != b.t) return a.t < b.t;
+    if (a.inst_id != b.inst_id) return a.inst_id < b.inst_id;
+    return a.prim_id < b.prim_id;
+  });
+  SurfaceHit hit;
+  for (int k = 0; k < c.count; ++k) {
+    const Impl::CollectedHit& h = c.hits[k];
+    impl_->FillHit(origin, direction, h.inst_id, h.geom_id, h.prim_id, h.t, h.u, h.v, &hit);
+    visit(hit, user);
+  }
+  return true;
 }
 
 const Scene& RayScene::scene() const { return impl_->scene; }

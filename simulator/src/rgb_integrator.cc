@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -71,11 +72,49 @@ struct LightQuery {
   Eigen::Vector3d shadow = Eigen::Vector3d::Ones();
 };
 
+// The transmittance of a shadow ray over the glass surfaces along it, in order: the arithmetic
+// of Whitted::ShadowTransmittance's hit-by-hit walk, each absorption over the path from the
+// previous surface.
+struct ShadowWalk {
+  const Eigen::Vector3d& direction;
+  Eigen::Vector3d transmittance;
+  double previous_t;
+
+  static void Visit(const SurfaceHit& hit, void* user) {
+    auto& walk = *static_cast<ShadowWalk*>(user);
+    walk.transmittance *=
+        1.0 - InterfaceReflectance(hit, walk.direction, hit.material->ior_visible);
+    if (!hit.front_face) {
+      walk.transmittance = walk.transmittance.cwiseProduct(
+          BeerLambert(hit.material->absorption_per_m, hit.t - walk.previous_t));
+    }
+    walk.previous_t = hit.t;
+  }
+};
+
+// x^e for x in (0, 1] by repeated squaring when e is a whole number up to 64 (the Phong exponents
+// of the materials are), else std::pow; the two agree to a few units in the last place.
+double PowUnit(double x, double e, int whole_e) {
+  if (whole_e < 0) return std::pow(x, e);
+  double result = 1.0;
+  for (int n = whole_e; n > 0; n >>= 1) {
+    if (n & 1) result *= x;
+    x *= x;
+  }
+  return result;
+}
+
+// `e` as a whole number in [0, 64] for PowUnit, or -1.
+int WholeExponent(double e) {
+  return (e >= 0.0 && e <= 64.0 && e == std::floor(e)) ? static_cast<int>(e) : -1;
+}
+
 // The state of an opaque shading point between its setup (which draws the area-light samples and
 // lists the shadow rays) and its finish (which sums the lights once the shadows are known).
 struct OpaquePoint {
   Eigen::Vector3d view, normal, albedo, radiance;
   double ks = 0.0, shininess = 0.0, phong_norm = 0.0, pow_zero = 0.0;
+  int whole_shininess = -1;  // WholeExponent(shininess)
 };
 
 // One pixel sample's recursion; `dimension` counts the random numbers drawn along the sample's ray
@@ -94,6 +133,7 @@ class Whitted {
         seed_(seed),
         pixel_key_(pixel_key),
         sample_(sample),
+        hash_prefix_(HashPrefix(seed, pixel_key, static_cast<std::uint64_t>(sample))),
         queries_(*queries) {}
 
   Eigen::Vector3d Radiance(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -104,11 +144,26 @@ class Whitted {
       return radiance;
     }
     OpaquePoint point;
-    OpaqueSetup(hit, direction, &point);
+    OpaqueSetup(hit, direction, depth, &point);
     // Ray by ray: behind glass most of these shadow rays are blocked (measured: an occlusion
     // pre-test as for the camera-ray packets makes the frame 40 % slower).
     for (LightQuery& q : queries_) q.shadow = ShadowTransmittance(q.origin, q.wi, q.r);
     return OpaqueFinish(hit, direction, depth, weight, &point);
+  }
+
+  // The radiance of a ray that sees an area light or leaves the scene with no surface on the way
+  // (one occlusion query); false when it ends on a surface.
+  bool UnblockedEmission(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                         Eigen::Vector3d* radiance) const {
+    double best = 1e30;
+    const AreaLight* seen = nullptr;
+    for (const AreaLight& light : scene_.area_lights) {
+      const double t = IntersectAreaLight(light, origin, direction, 0.0, best);
+      if (t > 0.0) best = t, seen = &light;
+    }
+    if (tracer_.Occluded(origin, direction, 0.0, best)) return false;
+    *radiance = seen != nullptr ? seen->radiance : scene_.environment.sky_color;
+    return true;
   }
 
   // Everything but an opaque surface: a visible area light, the sky, glass. False (and nothing
@@ -147,6 +202,19 @@ class Whitted {
   // refracted).
   Eigen::Vector3d ShadowTransmittance(Eigen::Vector3d origin, const Eigen::Vector3d& direction,
                                       double distance) const {
+    if constexpr (std::is_same_v<Tracer, RayScene>) {
+      // All glass surfaces of the segment in one traversal instead of one per interface (the
+      // same factors, in the same order along the ray).
+      if (options_.max_shadow_interfaces <= RayScene::kMaxDielectricHits) {
+        ShadowWalk walk{direction, Eigen::Vector3d::Ones(), 0.0};
+        if (!tracer_.VisitDielectricHits(origin, direction, 0.0, distance,
+                                         options_.max_shadow_interfaces, &ShadowWalk::Visit,
+                                         &walk)) {
+          return Eigen::Vector3d::Zero();
+        }
+        return walk.transmittance.maxCoeff() <= 0.0 ? Eigen::Vector3d::Zero() : walk.transmittance;
+      }
+    }
     Eigen::Vector3d transmittance = Eigen::Vector3d::Ones();
     for (int crossings = 0; crossings <= options_.max_shadow_interfaces; ++crossings) {
       const SurfaceHit hit = tracer_.Intersect(origin, direction, 0.0, distance);
@@ -167,7 +235,8 @@ class Whitted {
 
   // First half of an opaque shading point: the ambient term, the random area-light samples (in
   // the order of the draws) and the list of shadow rays in queries_ (each with shadow = 1).
-  void OpaqueSetup(const SurfaceHit& hit, const Eigen::Vector3d& direction, OpaquePoint* point) {
+  void OpaqueSetup(const SurfaceHit& hit, const Eigen::Vector3d& direction, int depth,
+                   OpaquePoint* point) {
     const datasets::Material& material = *hit.material;
     point->view = -direction;
     const Eigen::Vector3d geometric = hit.front_face ? hit.normal : Eigen::Vector3d(-hit.normal);
@@ -179,6 +248,7 @@ class Whitted {
     point->shininess = material.shininess;
     point->phong_norm = (point->shininess + 2.0) / (2.0 * std::numbers::pi);
     point->pow_zero = std::pow(0.0, point->shininess);
+    point->whole_shininess = WholeExponent(point->shininess);
     point->radiance = point->albedo.cwiseProduct(scene_.environment.ambient);
     queries_.clear();
     int slot = 0;
@@ -208,7 +278,12 @@ class Whitted {
       const double area = light_normal.norm();
       if (area <= 0.0) continue;
       const Eigen::Vector3d light_dir = light_normal / area;
-      for (int k = 0; k < n; ++k) {
+      // After the first bounce fewer rays, which take turns over the strata by sample.
+      const int rays = depth > 0 && options_.secondary_area_light_samples > 0
+                           ? std::min(n, options_.secondary_area_light_samples)
+                           : n;
+      for (int j = 0; j < rays; ++j) {
+        const int k = rays == n ? j : static_cast<int>((static_cast<long>(sample_) * rays + j) % n);
         const double a = ((k % columns) + Uniform(kAreaU)) / columns;
         const double b = ((k / columns) + Uniform(kAreaV)) / rows;
         Eigen::Vector3d wi = light.corner + a * light.edge_u + b * light.edge_v - hit.point;
@@ -224,7 +299,7 @@ class Whitted {
         q.origin = OffsetRayOrigin(hit.point, hit.normal, wi, options_.ray_epsilon);
         q.wi = wi;
         q.r = r;
-        q.scale = cos_x * cos_l * area / (r * r * n);
+        q.scale = cos_x * cos_l * area / (r * r * rays);
         q.emitted = &light.radiance;
       }
     }
@@ -239,7 +314,8 @@ class Whitted {
     // evaluated where the lobe is not zero).
     auto brdf = [&](const Eigen::Vector3d& wi) -> Eigen::Vector3d {
       const double r_dot_v = std::max(0.0, Reflect(-wi, p.normal).dot(p.view));
-      const double lobe = r_dot_v > 0.0 ? std::pow(r_dot_v, p.shininess) : p.pow_zero;
+      const double lobe =
+          r_dot_v > 0.0 ? PowUnit(r_dot_v, p.shininess, p.whole_shininess) : p.pow_zero;
       return p.albedo / std::numbers::pi + Eigen::Vector3d::Constant(p.ks * p.phong_norm * lobe);
     };
     Eigen::Vector3d radiance = p.radiance;
@@ -264,8 +340,8 @@ class Whitted {
 
  private:
   double Uniform(std::uint64_t purpose) {
-    return HashUniform(seed_, pixel_key_, static_cast<std::uint64_t>(sample_),
-                       static_cast<std::uint64_t>(dimension_++), purpose);
+    // HashUniform(seed_, pixel_key_, sample_, dimension_++, purpose).
+    return HashUniformAfter(hash_prefix_, static_cast<std::uint64_t>(dimension_++), purpose);
   }
 
   Eigen::Vector3d Dielectric(const SurfaceHit& hit, const Eigen::Vector3d& direction, int depth,
@@ -277,7 +353,37 @@ class Whitted {
         hit.front_face ? Eigen::Vector3d::Ones() : BeerLambert(material.absorption_per_m, hit.t);
     const double absorbed_max = absorbed.maxCoeff();
     Eigen::Vector3d radiance = Eigen::Vector3d::Zero();
-    if (depth < options_.max_bounces) {
+    // The share of the weaker branch (none under total internal reflection).
+    const double minor_fraction = event.total_internal_reflection
+                                      ? 0.0
+                                      : std::min(event.reflectance, 1.0 - event.reflectance);
+    const bool split = depth < options_.split_depth ||
+                       weight * minor_fraction * absorbed_max >= options_.split_min_weight;
+    if (depth < options_.max_bounces && !split) {
+      // One branch traced on, the stronger (RgbOptions::split_depth). The weaker one looks one
+      // ray far: the sky or an area light seen there (the highlights of glass) is added exactly;
+      // a surface there is not shaded, and the stronger branch carries its weight instead.
+      const bool reflect = event.total_internal_reflection || event.reflectance > 0.5;
+      double major_fraction = 1.0 - minor_fraction;
+      if (weight * minor_fraction * absorbed_max > options_.min_weight) {
+        const Eigen::Vector3d& minor = reflect ? event.refracted : event.reflected;
+        const Eigen::Vector3d minor_origin =
+            OffsetRayOrigin(hit.point, hit.normal, minor, options_.ray_epsilon);
+        Eigen::Vector3d emitted;
+        if (UnblockedEmission(minor_origin, minor, &emitted)) {
+          radiance += minor_fraction * emitted;
+        } else {
+          major_fraction = 1.0;
+        }
+      }
+      const Eigen::Vector3d& major = reflect ? event.reflected : event.refracted;
+      const double major_weight = weight * major_fraction * absorbed_max;
+      if (major_weight > options_.min_weight) {
+        radiance += major_fraction *
+                    Radiance(OffsetRayOrigin(hit.point, hit.normal, major, options_.ray_epsilon),
+                             major, depth + 1, major_weight, true);
+      }
+    } else if (depth < options_.max_bounces) {
       const double reflected_weight = weight * event.reflectance * absorbed_max;
       if (reflected_weight > options_.min_weight) {
         radiance +=
@@ -330,6 +436,7 @@ class Whitted {
   std::uint64_t seed_;
   std::uint64_t pixel_key_;
   int sample_;
+  std::uint64_t hash_prefix_;  // HashPrefix(seed_, pixel_key_, sample_)
   std::vector<LightQuery>& queries_;
   int dimension_ = 0;
 };
@@ -379,6 +486,13 @@ bool RgbOptions::IsValid(std::string* error) const {
     message << "ray_epsilon must lie in (0, 0.01) m (got " << ray_epsilon << ")";
   } else if (max_shadow_interfaces < 0) {
     message << "max_shadow_interfaces must be >= 0 (got " << max_shadow_interfaces << ")";
+  } else if (split_depth < 0) {
+    message << "split_depth must be >= 0 (got " << split_depth << ")";
+  } else if (!(split_min_weight >= 0.0)) {
+    message << "split_min_weight must be >= 0 (got " << split_min_weight << ")";
+  } else if (secondary_area_light_samples < 0) {
+    message << "secondary_area_light_samples must be >= 0 (got " << secondary_area_light_samples
+            << ")";
   } else {
     return true;
   }
@@ -482,7 +596,7 @@ cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::ui
                     continue;
                   }
                   opaque[i] = true;
-                  whitted[i]->OpaqueSetup(hits[i], directions[i], &points[i]);
+                  whitted[i]->OpaqueSetup(hits[i], directions[i], 0, &points[i]);
                   for (std::size_t q = 0; q < queries[i].size(); ++q) {
                     query_of_slot[static_cast<std::size_t>(queries[i][q].slot * 16 + i)] =
                         static_cast<int>(q);

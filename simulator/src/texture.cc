@@ -10,17 +10,22 @@ namespace glassbench::sim {
 namespace {
 
 // Smooth value noise in [0, 1] on the unit lattice: hashed corner values, smoothstep interpolation.
+// A corner's value is ToUnit(HashValues({key, ix, iy})); the chain of mixes is unrolled here so
+// that the four corners share its first steps (the same bits, a third of the mixes).
 double ValueNoise(std::uint64_t key, double x, double y) {
   const double fx = std::floor(x), fy = std::floor(y);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  auto corner = [&](std::int64_t dx, std::int64_t dy) {
-    return ToUnit(HashValues(
-        {key, static_cast<std::uint64_t>(ix + dx), static_cast<std::uint64_t>(iy + dy)}));
-  };
+  const std::uint64_t h_key = Mix64(HashValues({}) ^ Mix64(key));
+  const std::uint64_t h_x0 = Mix64(h_key ^ Mix64(static_cast<std::uint64_t>(ix)));
+  const std::uint64_t h_x1 = Mix64(h_key ^ Mix64(static_cast<std::uint64_t>(ix + 1)));
+  const std::uint64_t m_y0 = Mix64(static_cast<std::uint64_t>(iy));
+  const std::uint64_t m_y1 = Mix64(static_cast<std::uint64_t>(iy + 1));
+  const double c00 = ToUnit(Mix64(h_x0 ^ m_y0)), c10 = ToUnit(Mix64(h_x1 ^ m_y0));
+  const double c01 = ToUnit(Mix64(h_x0 ^ m_y1)), c11 = ToUnit(Mix64(h_x1 ^ m_y1));
   const double tx = x - fx, ty = y - fy;
   const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
-  const double a = corner(0, 0) + sx * (corner(1, 0) - corner(0, 0));
-  const double b = corner(0, 1) + sx * (corner(1, 1) - corner(0, 1));
+  const double a = c00 + sx * (c10 - c00);
+  const double b = c01 + sx * (c11 - c01);
   return a + sy * (b - a);
 }
 

@@ -2,6 +2,9 @@
 // a wood-textured table. BM_RenderFullFrame: RGB (4 spp Whitted) + sensor depth (model A) + all
 // ground truth through Renderer, on 1 and 2 threads. BM_EmbreePrimaryRays16: the raw rtcIntersect16
 // rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core).
+// BM_PrimaryPass16: the same rays through RayScene::Intersect16, the primary pass of the RGB
+// image (packets plus the double-precision hits the integrator shades), to compare with the raw
+// rate (the target of issue 3: at least half of it).
 
 #include <embree3/rtcore.h>
 
@@ -132,6 +135,48 @@ void BM_EmbreePrimaryRays16(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(rays) * 1e-6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EmbreePrimaryRays16)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PrimaryPass16(benchmark::State& state) {
+  sim::RenderOptions options;
+  options.threads = 1;
+  options.render_rgb = options.render_depth = options.render_ground_truth = false;
+  const sim::Renderer renderer(Models(), options);
+  const sim::Scene scene = BenchScene();
+  renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
+  const sim::RayScene& rays = renderer.ray_scene();
+  const sim::CameraIntrinsics& k = scene.sensor.camera;
+  const Eigen::Matrix3d& r = scene.world_from_cam.rotation;
+  const Eigen::Vector3d& c = scene.world_from_cam.translation;
+  std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(k.width * k.height));
+  for (int y = 0; y < k.height; ++y) {
+    for (int x = 0; x < k.width; ++x) {
+      dirs[static_cast<std::size_t>(y * k.width + x)] =
+          r * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0).normalized();
+    }
+  }
+  Eigen::Vector3d origins[16], directions[16];
+  bool valid[16];
+  sim::SurfaceHit hits[16];
+  for (int i = 0; i < 16; ++i) origins[i] = c, valid[i] = true;
+  std::int64_t rays_traced = 0;
+  std::int64_t hit_count = 0;
+  for (auto _ : state) {
+    for (int py = 0; py < k.height; py += 4) {
+      for (int px = 0; px < k.width; px += 4) {
+        for (int i = 0; i < 16; ++i) {
+          directions[i] = dirs[static_cast<std::size_t>((py + i / 4) * k.width + px + i % 4)];
+        }
+        rays.Intersect16(origins, directions, valid, hits);
+        for (int i = 0; i < 16; ++i) hit_count += hits[i].hit();
+        rays_traced += 16;
+      }
+    }
+  }
+  benchmark::DoNotOptimize(hit_count);
+  state.counters["Mrays/s"] =
+      benchmark::Counter(static_cast<double>(rays_traced) * 1e-6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PrimaryPass16)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -101,6 +101,11 @@ double HashUniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b = 0, std
                    std::uint64_t d = 0);
 double HashGaussian(std::uint64_t seed, std::uint64_t a, std::uint64_t b = 0, std::uint64_t c = 0,
                     std::uint64_t d = 0);
+// HashUniform in two steps for the many draws that share (seed, a, b), such as the random numbers
+// of one pixel sample: HashUniformAfter(HashPrefix(seed, a, b), c, d) == HashUniform(seed, a, b, c,
+// d), bit for bit, at two mixes per draw instead of five.
+std::uint64_t HashPrefix(std::uint64_t seed, std::uint64_t a, std::uint64_t b);
+double HashUniformAfter(std::uint64_t prefix, std::uint64_t c, std::uint64_t d);
 
 // ---------------------------------------------------------------------------------------------------------
 // Colour

@@ -95,6 +95,21 @@ class RayScene {
   // The Embree scene of the current SetScene (an RTCScene), for benchmarks that time raw Embree
   // calls; nullptr before the first SetScene.
   void* RawEmbreeScene() const;
+  // ---- additions of the glass-path speed work ----
+  // The most surfaces VisitDielectricHits collects.
+  static constexpr int kMaxDielectricHits = 64;
+  using HitVisitor = void (*)(const SurfaceHit& hit, void* user);
+  // Shadow rays through glass in one BVH traversal (an Embree context filter that collects the
+  // glass surfaces and stops at the first opaque one) instead of one Intersect per interface.
+  // When every surface along origin + t * direction with t in (t_min, t_max) is a dielectric one
+  // and there are at most `max_hits` (<= kMaxDielectricHits) of them, calls visit(hit, user) for
+  // each in order of increasing t (t and the hit measured from `origin`, as Intersect would give
+  // it) and returns true; returns false, without visiting, when an opaque surface lies on the
+  // segment or more than max_hits glass ones do. A triangle that Embree reports twice (it sits in
+  // two BVH leaves) counts once.
+  bool VisitDielectricHits(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                           double t_min, double t_max, int max_hits, HitVisitor visit,
+                           void* user) const;
 
  private:
   struct Impl;

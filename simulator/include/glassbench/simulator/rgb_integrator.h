@@ -7,6 +7,9 @@
 // (shadow rays are not refracted, as usual for Whitted). Rays that leave the scene see the sky
 // colour; area lights are visible in reflections and through glass (they are the highlights of
 // glass), point lights give a Blinn-Phong highlight weighted by the Fresnel reflectance on glass.
+// Beyond the first glass hits the tree is pruned deterministically to its stronger branches
+// (RgbOptions::split_depth), and surfaces seen through glass get fewer area-light samples
+// (RgbOptions::secondary_area_light_samples).
 //
 // Every random number (sub-pixel jitter, area-light samples, sensor noise) is a pure function of
 // (seed, pixel, sample, dimension): the same seed gives the same image whatever the number of
@@ -49,6 +52,30 @@ struct RgbOptions {
   double ray_epsilon = 1e-5;
   // Glass interfaces a shadow ray passes before it counts as blocked.
   int max_shadow_interfaces = 16;
+  // The ray tree of glass (Whitted's full tree made the glass pixels 87 % of a frame's cost).
+  // Dielectric hits at a depth below `split_depth` (the camera ray's hit is depth 0) trace both the
+  // Fresnel-weighted reflected and refracted ray, and so do deeper ones whose weaker branch keeps a
+  // path weight of at least `split_min_weight`; other deep hits trace on only the stronger branch
+  // (the reflection under total internal reflection), while the weaker one looks one ray far: the
+  // sky or an area light it sees unblocked is added exactly (the highlights of glass), and when it
+  // would end on a surface the stronger branch carries its share instead (a deterministic stand-in
+  // for Russian roulette). The defaults keep what makes glass look like glass: the reflections on
+  // its outside, the background refracted through it, the reflections of the bright lights off
+  // its inner walls (even the 4 % ones of the first two hits), the dark rims of total internal
+  // reflection. On the benchmark frame of render_benchmark.cc they cut the secondary ray queries
+  // from 2.15 M to 1.30 M and leave 92 of 307200 pixels more than 10 (at most 27) of 255 levels
+  // off the full tree's image; split_min_weight 0.05 instead made 2400 pixels, up to 94 levels,
+  // darker (lost reflections of the area light). split_depth = max_bounces or split_min_weight = 0
+  // trace the full tree.
+  int split_depth = 2;
+  double split_min_weight = 0.02;
+  // Area-light shadow rays of a shading point after the first bounce (a surface seen through
+  // glass or in a mirror), instead of AreaLight::samples; 0 = AreaLight::samples. The samples of a
+  // pixel take turns over the light's strata (sample s takes the strata s * n, ..., s * n + n - 1
+  // modulo AreaLight::samples), so that 4 samples per pixel with 1 ray each still see all 4
+  // strata of a 4-sample light: the soft shadows seen through glass keep their mean and get a
+  // little noisier (at most 14 levels on the benchmark frame), at a quarter of the shadow rays.
+  int secondary_area_light_samples = 1;
 
   // False with a message naming the field, its value and the rule when an option is unusable.
   bool IsValid(std::string* error) const;
@@ -78,10 +105,12 @@ cv::Mat RenderRgb(const RayTracer& tracer, const Scene& scene, const RgbOptions&
 // The same linear image of rays.scene() (its camera, pose, lights and environment) traced on the
 // Embree scene directly, without the virtual RayTracer: the camera rays of each 4x4 pixel block
 // and sample go out as one rtcIntersect16 packet, and the shadow rays of their opaque hits as one
-// rtcOccluded16 packet per light sample (only a blocked one then walks through glass hit by hit);
-// glass paths and everything after the first bounce are traced ray by ray. Same random numbers,
-// same arithmetic, same order of sums as RenderRgbLinear(RaySceneTracer(rays), ...): the images
-// agree bit for bit unless a packet and a single ray resolve an edge differently.
+// rtcOccluded16 packet per light sample; a shadow ray through glass collects all its glass
+// surfaces in one traversal (RayScene::VisitDielectricHits) where the RayTracer version walks
+// through them hit by hit; glass paths and everything after the first bounce are traced ray by
+// ray. Same random numbers and the same arithmetic as RenderRgbLinear(RaySceneTracer(rays), ...):
+// the images agree except where a packet and a single ray resolve an edge differently or a shadow
+// ray's hit-by-hit walk, restarting just off each surface, sees a surface differently.
 cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed);
 
 // What the Renderer calls: EncodeRgb(RenderRgbLinear(rays, ...)).
