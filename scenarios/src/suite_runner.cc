@@ -281,7 +281,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
           << (done.empty() ? "" : " (resumed)") << " in "
           << FormatDuration(
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
-          << "\n";
+          << std::endl;  // a line per stage as it ends (CI logs)
     }
     WriteStamp(plan.out, sp.render_key, {sp.render_hash, true});
   }
@@ -406,7 +406,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
             << vp.variant->label << (done.empty() ? "" : " (resumed)") << " in "
             << FormatDuration(
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
-            << "\n";
+            << std::endl;  // a line per stage as it ends (CI logs)
       }
       WriteStamp(plan.out, key, {hash, true});
     }
@@ -448,7 +448,7 @@ void EvaluateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
   std::ostringstream log;  // the per-file lines of `evaluate` are noise in a suite's log
   EvaluateCommand(e, log);
   out << "evaluated " << plan.variants.size() << " variant(s) -> " << plan.evaluation.string()
-      << "\n";
+      << std::endl;  // a line per stage as it ends (CI logs)
   WriteStamp(plan.out, "evaluate", {plan.evaluate_hash, true});
 }
 
