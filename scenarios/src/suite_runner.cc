@@ -9,6 +9,7 @@
 #include <memory>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -142,7 +143,7 @@ struct Plan {
   const Suite* suite = nullptr;
   fs::path out, dataset, results_dir, evaluation, report;
   std::string suite_json;
-  std::string dataset_hash;
+  std::string dataset_hash, models_hash;
   std::vector<ScenePlan> scenes;
   std::vector<VariantPlan> variants;
   std::string evaluate_hash, report_hash;
@@ -170,15 +171,22 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   plan.report = out / "report";
   plan.suite_json = SuiteToJson(suite);
   const std::string program = ProgramHash();
+  // The dataset's camera.json: a change of it invalidates every scene.
+  const datasets::BopCamera camera = DatasetCameraOf(suite.scenes.front().description);
   {
-    Hasher h;
-    h.Add(program).Add("dataset");
-    for (const std::string& name : suite.ObjectNames()) h.Add(name);
-    const datasets::BopCamera camera = DatasetCameraOf(suite.scenes.front().description);
-    h.Add(std::to_string(camera.depth_scale));
-    h.Add(ResolvedSceneJson(suite.scenes.front().description));  // the sensor's intrinsics
-    plan.dataset_hash = h.Hex();
+    const datasets::CameraIntrinsics& k = camera.intrinsics;
+    std::ostringstream text;
+    text.precision(17);
+    text << k.fx << " " << k.fy << " " << k.cx << " " << k.cy << " " << k.width << " " << k.height
+         << " " << camera.depth_scale;
+    plan.dataset_hash = Hasher().Add(program).Add("dataset").Add(text.str()).Hex();
   }
+  // The models folder holds every object of the suite; it changes with them without touching
+  // the scenes (each scene renders its own objects), but what is estimated and evaluated does.
+  Hasher models;
+  models.Add(program).Add("models");
+  for (const std::string& name : suite.ObjectNames()) models.Add(name);
+  plan.models_hash = models.Hex();
   int global = 0;
   for (const SuiteScene& s : suite.scenes) {
     ScenePlan sp;
@@ -195,7 +203,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     plan.scenes.push_back(std::move(sp));
   }
   Hasher evaluate;
-  evaluate.Add(program).Add("evaluate");
+  evaluate.Add(program).Add("evaluate").Add(plan.models_hash);
   for (const ScenePlan& sp : plan.scenes) evaluate.Add(sp.render_hash);
   for (const SuiteVariant& v : suite.variants) {
     VariantPlan vp;
@@ -208,6 +216,8 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
                                  datasets::FormatId(sp.scene->scene_id));
       Hasher h;
       h.Add(program).Add("estimate").Add(sp.render_hash).Add(v.name).Add(v.label).Add(options);
+      // The models it trains: the named ones, or all of the dataset's.
+      if (suite.models.empty()) h.Add(plan.models_hash);
       for (const std::string& m : suite.models) h.Add(m);
       vp.estimate_hashes.push_back(h.Hex());
       evaluate.Add(vp.estimate_hashes.back());
@@ -242,13 +252,18 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
   bool ran = false;
   const Suite& suite = *plan.suite;
   if (!IsCurrent(plan.out, "dataset", plan.dataset_hash)) {
-    // The models and camera of the whole dataset; a changed one invalidates every scene.
+    // Another camera (or program): nothing rendered before is valid.
     if (fs::exists(plan.dataset)) fs::remove_all(plan.dataset);
     for (const ScenePlan& sp : plan.scenes) fs::remove(StampPath(plan.out, sp.render_key));
+    fs::remove(StampPath(plan.out, "models"));
     ran = true;
-    datasets::WriteModels(plan.dataset, LibraryModels(suite.ObjectNames()));
     datasets::DatasetWriter(plan.dataset, DatasetCameraOf(suite.scenes.front().description));
     WriteStamp(plan.out, "dataset", {plan.dataset_hash, true});
+  }
+  if (!IsCurrent(plan.out, "models", plan.models_hash)) {
+    ran = true;
+    datasets::WriteModels(plan.dataset, LibraryModels(suite.ObjectNames()));
+    WriteStamp(plan.out, "models", {plan.models_hash, true});
   }
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
     const ScenePlan& sp = plan.scenes[i];
@@ -391,7 +406,9 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
         e.threads = options.jobs;
         e.progress = options.progress;
         e.progress_label = "estimate " + vp.variant->label + " " + sp.scene->name;
-        const int threads = options.jobs > 0 ? options.jobs : 2;
+        const int threads =
+            options.jobs > 0 ? options.jobs
+                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
         e.batch = options.estimate_batch > 0 ? options.estimate_batch : std::max(4, 2 * threads);
         fs::create_directories(journal.parent_path());
         std::ofstream append(journal, std::ios::app | std::ios::binary);
@@ -508,7 +525,8 @@ void RequireCurrent(const Plan& plan, SuiteStage stage) {
   bool current = true;
   switch (stage) {
     case SuiteStage::kRender:
-      current = IsCurrent(plan.out, "dataset", plan.dataset_hash);
+      current = IsCurrent(plan.out, "dataset", plan.dataset_hash) &&
+                IsCurrent(plan.out, "models", plan.models_hash);
       for (const ScenePlan& sp : plan.scenes)
         current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash);
       break;
@@ -696,6 +714,7 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
     fs::copy(first / "models_eval", plan.dataset / "models_eval", fs::copy_options::recursive);
   fs::copy_file(first / "camera.json", plan.dataset / "camera.json");
   WriteStamp(plan.out, "dataset", {plan.dataset_hash, true});
+  WriteStamp(plan.out, "models", {plan.models_hash, true});
   const datasets::BopCamera camera = DatasetCameraOf(suite.scenes.front().description);
   for (const ScenePlan& sp : plan.scenes) {
     const std::string id = datasets::FormatId(sp.scene->scene_id);

@@ -115,6 +115,16 @@ TEST(SuiteRun, SameResultsWithOneAndTwoJobsAndCurrentStagesAreSkipped) {
   EXPECT_TRUE(Contains(report.output, "evaluation up to date")) << report.output;
   EXPECT_TRUE(Contains(report.output, "wrote the report")) << report.output;
 
+  // A variant added: only it is estimated.
+  const fs::path more = EditedSuite(dir / "more.yaml", "  - lysenkov2012\n",
+                                    "  - lysenkov2012\n  - lysenkov2012/no-refine\n");
+  const testing::CommandResult added = RunGlassbench(RunArgs(more, dir / "one"));
+  ASSERT_EQ(added.exit_code, 0) << added.output;
+  EXPECT_FALSE(Contains(added.output, "rendered")) << added.output;
+  EXPECT_TRUE(Contains(added.output, "with lysenkov2012-no-refine")) << added.output;
+  EXPECT_FALSE(Contains(added.output, "with lysenkov2012 in")) << added.output;
+  EXPECT_TRUE(Contains(added.output, "evaluated 2 variant(s)")) << added.output;
+
   // A failing expectation: exit 1, one line naming it, a JUnit failure; nothing re-runs.
   const fs::path strict = EditedSuite(dir / "strict.yaml", "at_least: 0.5", "at_least: 1.01");
   const testing::CommandResult fail = RunGlassbench(RunArgs(strict, dir / "one"));
