@@ -35,6 +35,54 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer("Exit codes: 0 success, 1 an expectation failed, 2 bad input or configuration.");
 
+  // ---- validate / run / merge ----
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Check a suite file without running it (every key, type and range; errors name file, "
+      "line and key) and print what a run would do");
+  std::string validate_suite;
+  validate->add_option("SUITE", validate_suite, "Suite file (YAML, docs/suites.md)")->required();
+
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run a suite: render its scenes, estimate every variant, evaluate, report and check the "
+      "expectations (exit 1 when one fails). Stages whose inputs, options and program are "
+      "unchanged are skipped; an interrupted run resumes where it stopped");
+  std::string run_suite;
+  gs::SuiteRunOptions run_options;
+  std::string run_shard;
+  bool run_quiet = false;
+  run->add_option("SUITE", run_suite, "Suite file (YAML, docs/suites.md)")->required();
+  run->add_option("--out", run_options.out, "Run folder (created or resumed)")->required();
+  run->add_option("--jobs", run_options.jobs,
+                  "Threads (0: all cores; the results never depend on it)")
+      ->capture_default_str();
+  run->add_flag("--quiet", run_quiet, "No progress bars (CI logs)");
+  run->add_option("--shard", run_shard,
+                  "Render and estimate only shard INDEX/COUNT (0 <= INDEX < COUNT) of the frames "
+                  "(frame k of the suite goes to shard k mod COUNT); combine the shards' folders "
+                  "with `glassbench merge`");
+  run->add_option("--baseline", run_options.baseline,
+                  "results.json of an earlier run: a value worse than the baseline's beyond its "
+                  "95 % interval is a regression (exit 1)");
+  run->add_option("--junit", run_options.junit, "JUnit XML file to write (default OUT/junit.xml)");
+
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "Combine the run folders of a suite's shards (`run --shard i/N`, every i once) into one "
+      "run folder, then evaluate, report and check it as `run` would");
+  std::string merge_suite;
+  std::vector<std::string> merge_dirs;
+  gs::SuiteRunOptions merge_options;
+  bool merge_quiet = false;
+  merge->add_option("SUITE", merge_suite, "Suite file the shards ran")->required();
+  merge->add_option("SHARDS", merge_dirs, "The shards' run folders")->required();
+  merge->add_option("--out", merge_options.out, "Run folder to write")->required();
+  merge->add_option("--jobs", merge_options.jobs, "Threads (0: all cores)")->capture_default_str();
+  merge->add_flag("--quiet", merge_quiet, "No progress bars");
+  merge->add_option("--baseline", merge_options.baseline, "As for `run`");
+  merge->add_option("--junit", merge_options.junit, "As for `run`");
+
   // ---- models ----
   CLI::App* models =
       app.add_subcommand("models", "The built-in object library (procedural glassware and boxes)");
@@ -214,54 +262,6 @@ int main(int argc, char** argv) {
                      "from one run)");
   bool estimate_quiet = false;
   estimate->add_flag("--quiet", estimate_quiet, "No progress bar");
-
-  // ---- validate / run / merge ----
-  CLI::App* validate = app.add_subcommand(
-      "validate",
-      "Check a suite file without running it (every key, type and range; errors name file, "
-      "line and key) and print what a run would do");
-  std::string validate_suite;
-  validate->add_option("SUITE", validate_suite, "Suite file (YAML, docs/suites.md)")->required();
-
-  CLI::App* run = app.add_subcommand(
-      "run",
-      "Run a suite: render its scenes, estimate every variant, evaluate, report and check the "
-      "expectations (exit 1 when one fails). Stages whose inputs, options and program are "
-      "unchanged are skipped; an interrupted run resumes where it stopped");
-  std::string run_suite;
-  gs::SuiteRunOptions run_options;
-  std::string run_shard;
-  bool run_quiet = false;
-  run->add_option("SUITE", run_suite, "Suite file (YAML, docs/suites.md)")->required();
-  run->add_option("--out", run_options.out, "Run folder (created or resumed)")->required();
-  run->add_option("--jobs", run_options.jobs,
-                  "Threads (0: all cores; the results never depend on it)")
-      ->capture_default_str();
-  run->add_flag("--quiet", run_quiet, "No progress bars (CI logs)");
-  run->add_option("--shard", run_shard,
-                  "Render and estimate only shard INDEX/COUNT (0 <= INDEX < COUNT) of the frames "
-                  "(frame k of the suite goes to shard k mod COUNT); combine the shards' folders "
-                  "with `glassbench merge`");
-  run->add_option("--baseline", run_options.baseline,
-                  "results.json of an earlier run: a value worse than the baseline's beyond its "
-                  "95 % interval is a regression (exit 1)");
-  run->add_option("--junit", run_options.junit, "JUnit XML file to write (default OUT/junit.xml)");
-
-  CLI::App* merge = app.add_subcommand(
-      "merge",
-      "Combine the run folders of a suite's shards (`run --shard i/N`, every i once) into one "
-      "run folder, then evaluate, report and check it as `run` would");
-  std::string merge_suite;
-  std::vector<std::string> merge_dirs;
-  gs::SuiteRunOptions merge_options;
-  bool merge_quiet = false;
-  merge->add_option("SUITE", merge_suite, "Suite file the shards ran")->required();
-  merge->add_option("SHARDS", merge_dirs, "The shards' run folders")->required();
-  merge->add_option("--out", merge_options.out, "Run folder to write")->required();
-  merge->add_option("--jobs", merge_options.jobs, "Threads (0: all cores)")->capture_default_str();
-  merge->add_flag("--quiet", merge_quiet, "No progress bars");
-  merge->add_option("--baseline", merge_options.baseline, "As for `run`");
-  merge->add_option("--junit", merge_options.junit, "As for `run`");
 
   // ---- list ----
   CLI::App* list = app.add_subcommand("list", "List what the program knows");
