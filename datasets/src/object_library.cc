@@ -917,15 +917,71 @@ Built MakeWoodenCube() {
 }
 
 Built MakePlasticBottle() {
-  // A 0.5 l water bottle: two grip grooves, a shoulder to the 27 mm neck; PET wall 0.5 mm, base 1
-  // mm.
-  auto radius = [](double z) {
+  // A 0.5 l PET water bottle, open (no cap, as the bottles of the ClearGrasp D435 frames): two grip
+  // grooves, a shoulder to the neck, and the moulded parts a real D435 measures on the real frames
+  // (docs/realism.md: 80-90 % of the within-1 cm pixels of upright bottles lie on the top fifth,
+  // neck and shoulder). Blow moulding stretches the preform's body about tenfold (0.5 mm wall
+  // here, as before) but hardly the shoulder near the neck and not the injection-moulded neck
+  // finish at all: the wall grows from 0.5 mm at 150 mm to 1.95 mm at 186 mm. Finish: PCO 1881
+  // (28 mm) nominal dimensions (approx.): bore 21.7 mm, thread root 25.1 mm, thread crest
+  // 27.4 mm at a 2.7 mm pitch (2.7 turns, as rings: a surface of revolution cannot hold the
+  // helix), tamper-evidence bead 28 mm, support ring 33 mm x 1.5 mm; moulded edges rounded to
+  // 0.3-0.4 mm. Base 1 mm, the injection gate in its centre 2.5 mm.
+  auto body = [](double z) {
     const double zm = z / kMm;
     auto groove = [&](double center) { return 2.0 * std::exp(-std::pow((zm - center) / 5.0, 2)); };
-    const double body = 32.0 - groove(70.0) - groove(100.0);
-    return (13.5 + (body - 13.5) * (1.0 - SmoothStep((zm - 150.0) / 40.0))) * kMm;
+    const double r = 32.0 - groove(70.0) - groove(100.0);
+    return (12.8 + (r - 12.8) * (1.0 - SmoothStep((zm - 150.0) / 36.0))) * kMm;
   };
-  return RevolvedGlass(CurvedVesselProfile(radius, 210 * kMm, 0.5 * kMm, 1 * kMm, 2 * kMm), Pet());
+  auto wall = [](double z) { return (0.5 + 1.45 * SmoothStep((z / kMm - 150.0) / 36.0)) * kMm; };
+  const double neck_top = 186 * kMm;
+  const std::vector<Point2> outer_body = SampleRadius(body, 0.0, neck_top);
+  // Inner wall: the outer one offset inward by the local wall thickness, cut at the base.
+  std::vector<Point2> inner_body;
+  for (std::size_t i = 0; i < outer_body.size(); ++i) {
+    const Point2 d =
+        outer_body[std::min(i + 1, outer_body.size() - 1)] - outer_body[i == 0 ? 0 : i - 1];
+    const Point2 n = Point2(d.y(), -d.x()).normalized();
+    inner_body.push_back(outer_body[i] - wall(outer_body[i].y()) * n);
+  }
+  inner_body = ClipZ(inner_body, 1 * kMm, neck_top);
+  const double bore = 10.85 * kMm;
+  GB_CHECK(inner_body.size() >= 2 && std::abs(inner_body.back().x() - bore) < 0.05 * kMm);
+
+  // The finish above the shoulder, outer side, bottom to top; its corners rounded below.
+  Profile finish;
+  finish.Add(12.8 * kMm, neck_top);
+  finish.LineTo(12.8 * kMm, 188 * kMm);
+  finish.LineTo(16.5 * kMm, 188 * kMm);  // support ring
+  finish.LineTo(16.5 * kMm, 189.5 * kMm);
+  finish.LineTo(12.8 * kMm, 189.5 * kMm);
+  finish.LineTo(12.8 * kMm, 191.5 * kMm);
+  finish.LineTo(14.0 * kMm, 192.2 * kMm);  // tamper-evidence bead
+  finish.LineTo(14.0 * kMm, 193.3 * kMm);
+  finish.LineTo(12.55 * kMm, 194.0 * kMm);
+  // Thread: three turns of a rounded 2.7 mm-pitch ridge, root to crest as a cosine (crest and root
+  // radii about 0.3 mm, as moulded), sampled every 0.135 mm.
+  for (int i = 0; i <= 54; ++i) {
+    const double t = i / 20.0;  // turns
+    finish.Add((12.55 + 0.575 * (1.0 - std::cos(2.0 * kPi * t))) * kMm, (196.0 + 2.7 * t) * kMm);
+  }
+  finish.LineTo(12.55 * kMm, 210 * kMm);  // lip
+  finish.LineTo(bore, 210 * kMm);
+  finish.LineTo(bore, neck_top);
+
+  Profile profile;
+  profile.Add(0.0, 0.0);
+  profile.LineTo(outer_body.front().x(), 0.0);
+  profile.Append(Simplify(outer_body));
+  std::vector<Point2> top = RoundCorners(finish.points(), 0.35 * kMm);
+  top.erase(top.begin());  // the shoulder's last point
+  profile.Append(top);
+  std::vector<Point2> inner = Reversed(Simplify(inner_body));
+  inner.erase(inner.begin());  // the bore's bottom, already in `top`
+  profile.Append(inner);
+  profile.LineTo(8 * kMm, 1 * kMm);
+  profile.LineTo(0.0, 2.5 * kMm);  // the gate: the base thickens toward the axis
+  return RevolvedGlass(RoundCorners(profile.points(), 2 * kMm), Pet());
 }
 
 Built MakeLabelledBottle() {
@@ -1118,7 +1174,8 @@ const std::vector<Recipe>& Recipes() {
         "graduated cylinder on a round foot, 250 mm tall, 28 mm tube, 80 mm foot, 1.5 mm wall"},
        MakeGraduatedCylinder},
       {{"wooden_cube", "papers/003", "opaque wooden cube, 50 mm, uniform colour"}, MakeWoodenCube},
-      {{"plastic_bottle", "papers/003", "PET water bottle, 210 mm tall, 64 mm wide, 0.5 mm wall"},
+      {{"plastic_bottle", "papers/003",
+        "PET water bottle, 210 mm tall, 64 mm wide, 0.5 mm wall, 28 mm threaded finish"},
        MakePlasticBottle},
       {{"labelled_bottle", "papers/003",
         "glass bottle with paper label band and opaque cap, 222 mm tall, 66 mm wide, 3 mm wall"},

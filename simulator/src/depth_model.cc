@@ -602,6 +602,80 @@ PixelRecord GeometricPass(const RayTracer& tracer, const Rig& rig, const Scene& 
   return surface;
 }
 
+// The instance whose glass the camera ray at (u, v) hits first, and whether that surface is relief
+// there (step 4c): its normal curvature along a probe step, either way, exceeds 1 / radius. -1 when
+// the first hit is no object glass.
+struct ReliefSample {
+  int instance = -1;
+  bool relief = false;
+};
+
+ReliefSample SampleRelief(const RayTracer& tracer, const Rig& rig, double u, double v,
+                          const DepthModelOptions& options) {
+  ReliefSample sample;
+  const Eigen::Vector3d origin = rig.world_from_cam.translation;
+  const Eigen::Vector3d direction = CameraRayDirection(rig.camera, rig.world_from_cam, u, v);
+  const SurfaceHit first = tracer.Intersect(origin, direction, 0.0, 1e30);
+  if (!first.hit() || !IsDielectric(first) || first.kind != HitKind::kObject) return sample;
+  sample.instance = first.instance;
+  const Eigen::Vector3d n = FacingNormal(first, direction);
+  const double offsets[2][2] = {{options.probe_px, 0.0}, {0.0, options.probe_px}};
+  for (const auto& offset : offsets) {
+    const Eigen::Vector3d probe_direction =
+        CameraRayDirection(rig.camera, rig.world_from_cam, u + offset[0], v + offset[1]);
+    const SurfaceHit probe = tracer.Intersect(origin, probe_direction, 0.0, 1e30);
+    // A probe off the object or onto another surface of it: an edge within a pixel, relief too.
+    if (!probe.hit() || probe.instance != first.instance || !IsDielectric(probe) ||
+        probe.front_face != first.front_face) {
+      sample.relief = true;
+      return sample;
+    }
+    const Eigen::Vector3d dx = probe.point - first.point;
+    const double dx2 = dx.squaredNorm();
+    if (dx2 <= 1e-24) continue;
+    const double curvature = (FacingNormal(probe, probe_direction) - n).dot(dx) / dx2;
+    if (std::abs(curvature) * options.relief_max_radius > 1.0) {
+      sample.relief = true;
+      return sample;
+    }
+  }
+  return sample;
+}
+
+// Step 4c: surface returns where relief fills enough of the correlation window. Reads `samples`,
+// writes only the records of qualifying pixels (deterministic whatever the threads).
+void MeasureRelief(const RayTracer& tracer, const Rig& rig,
+                   const std::vector<ReliefSample>& samples, int width, int height,
+                   const DepthSensorOptions& sensor, const DepthModelOptions& options,
+                   std::vector<PixelRecord>& records) {
+  const int half = sensor.window_px / 2;
+  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    SetFlushToZero();
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      for (int x = 0; x < width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * width + x;
+        const int instance = samples[i].instance;
+        if (instance < 0 || records[i].reason == DepthFailReason::kSpecularGlint) continue;
+        int window = 0, relief = 0;
+        for (int wy = std::max(0, y - half); wy <= std::min(height - 1, y + half); ++wy) {
+          for (int wx = std::max(0, x - half); wx <= std::min(width - 1, x + half); ++wx) {
+            const ReliefSample& s = samples[static_cast<std::size_t>(wy) * width + wx];
+            ++window;
+            relief += s.relief && s.instance == instance;
+          }
+        }
+        if (relief < options.relief_min_fraction * window) continue;
+        const Eigen::Vector3d direction = CameraRayDirection(rig.camera, rig.world_from_cam, x, y);
+        const SurfaceHit first =
+            tracer.Intersect(rig.world_from_cam.translation, direction, 0.0, 1e30);
+        PixelRecord surface = records[i];
+        if (SurfaceReturn(tracer, rig, first, direction, x, sensor, options, surface))
+          records[i] = surface;
+      }
+    }
+  });
+}
+
 // Half a correlation window lost beside disparity jumps (step 4, kOcclusionBand).
 void MarkOcclusionBands(std::vector<PixelRecord>& records, int width, int height, int half,
                         double jump_px) {
@@ -712,6 +786,10 @@ bool DepthModelOptions::IsValid(std::string* error) const {
     message << "glint_ir must be >= 0 (got " << glint_ir << ")";
   } else if (!(ray_epsilon > 0.0 && ray_epsilon < 1e-2)) {
     message << "ray_epsilon must lie in (0, 0.01) m (got " << ray_epsilon << ")";
+  } else if (!(relief_max_radius >= 0.0)) {
+    message << "relief_max_radius must be >= 0 m (got " << relief_max_radius << ")";
+  } else if (!(relief_min_fraction > 0.0 && relief_min_fraction <= 1.0)) {
+    message << "relief_min_fraction must lie in (0, 1] (got " << relief_min_fraction << ")";
   } else {
     return true;
   }
@@ -771,6 +849,18 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
       }
     }
   });
+  if (sensor.kind == DepthSensorKind::kActiveStereo && options.relief_max_radius > 0.0) {
+    std::vector<ReliefSample> samples(records.size());
+    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+      SetFlushToZero();
+      for (int y = rows.begin(); y < rows.end(); ++y) {
+        for (int x = 0; x < width; ++x)
+          samples[static_cast<std::size_t>(y) * width + x] =
+              SampleRelief(tracer, rig, x, y, options);
+      }
+    });
+    MeasureRelief(tracer, rig, samples, width, height, sensor, options, records);
+  }
   MarkOcclusionBands(records, width, height, sensor.window_px / 2, options.jump_px);
 
   SensorDepthImages images;
