@@ -602,48 +602,70 @@ PixelRecord GeometricPass(const RayTracer& tracer, const Rig& rig, const Scene& 
   return surface;
 }
 
-// The instance whose glass the camera ray at (u, v) hits first, and whether that surface is relief
-// there (step 4c): its normal curvature along a probe step, either way, exceeds 1 / radius. -1 when
-// the first hit is no object glass.
+// The first glass surface the camera ray at (u, v) hits (step 4c): its instance (-1 when the first
+// hit is no object glass), point and normal facing the camera, world frame.
 struct ReliefSample {
   int instance = -1;
-  bool relief = false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 
-ReliefSample SampleRelief(const RayTracer& tracer, const Rig& rig, double u, double v,
-                          const DepthModelOptions& options) {
+ReliefSample SampleRelief(const RayTracer& tracer, const Rig& rig, double u, double v) {
   ReliefSample sample;
   const Eigen::Vector3d origin = rig.world_from_cam.translation;
   const Eigen::Vector3d direction = CameraRayDirection(rig.camera, rig.world_from_cam, u, v);
   const SurfaceHit first = tracer.Intersect(origin, direction, 0.0, 1e30);
   if (!first.hit() || !IsDielectric(first) || first.kind != HitKind::kObject) return sample;
   sample.instance = first.instance;
-  const Eigen::Vector3d n = FacingNormal(first, direction);
-  const double offsets[2][2] = {{options.probe_px, 0.0}, {0.0, options.probe_px}};
-  for (const auto& offset : offsets) {
-    const Eigen::Vector3d probe_direction =
-        CameraRayDirection(rig.camera, rig.world_from_cam, u + offset[0], v + offset[1]);
-    const SurfaceHit probe = tracer.Intersect(origin, probe_direction, 0.0, 1e30);
-    // A probe off the object or onto another surface of it: an edge within a pixel, relief too.
-    if (!probe.hit() || probe.instance != first.instance || !IsDielectric(probe) ||
-        probe.front_face != first.front_face) {
-      sample.relief = true;
-      return sample;
-    }
-    const Eigen::Vector3d dx = probe.point - first.point;
-    const double dx2 = dx.squaredNorm();
-    if (dx2 <= 1e-24) continue;
-    const double curvature = (FacingNormal(probe, probe_direction) - n).dot(dx) / dx2;
-    if (std::abs(curvature) * options.relief_max_radius > 1.0) {
-      sample.relief = true;
-      return sample;
-    }
-  }
+  sample.point = first.point;
+  sample.normal = FacingNormal(first, direction);
   return sample;
 }
 
-// Step 4c: surface returns where relief fills enough of the correlation window. Reads `samples`,
-// writes only the records of qualifying pixels (deterministic whatever the threads).
+// The relief's scatter of the first-hit normals over the window of `centre` (the samples of its
+// instance, at least `min_samples` of them; else 0): the RMS, in radians, of what is left of the
+// normals after the best affine fit n(p) = a + B (x, y, h), with (x, y, h) the window points'
+// offsets from the centre along its tangent plane and its normal. Any wall of constant curvature
+// (plane, cylinder, sphere: n = (p - centre of curvature) / R) fits exactly, whatever its radius
+// and however obliquely it is seen; what is left is relief at the window's own scale (threads,
+// rings, rounded rims, a sharp change of curvature), seen at the pixels' sampling.
+double NormalScatter(const std::vector<ReliefSample>& samples, int width, int height, int x, int y,
+                     int half, int min_samples) {
+  const ReliefSample& centre = samples[static_cast<std::size_t>(y) * width + x];
+  const TangentPlane plane(centre.normal);
+  // Least squares by normal equations, accumulated in one pass (no allocation per pixel).
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 3> atb = Eigen::Matrix<double, 4, 3>::Zero();
+  double btb = 0.0;
+  int count = 0;
+  for (int wy = std::max(0, y - half); wy <= std::min(height - 1, y + half); ++wy) {
+    for (int wx = std::max(0, x - half); wx <= std::min(width - 1, x + half); ++wx) {
+      const ReliefSample& s = samples[static_cast<std::size_t>(wy) * width + wx];
+      if (s.instance != centre.instance) continue;
+      const Eigen::Vector3d dp = s.point - centre.point;
+      const Eigen::Vector4d a(1.0, dp.dot(plane.e1), dp.dot(plane.e2), dp.dot(centre.normal));
+      ata += a * a.transpose();
+      atb += a * s.normal.transpose();
+      btb += s.normal.squaredNorm();
+      ++count;
+    }
+  }
+  if (count < min_samples) return 0.0;
+  // Columns scaled to unit norm, with a small ridge: a plane's h column is zero, a window across
+  // a thin rim nearly so.
+  Eigen::Vector4d scale;
+  for (int k = 0; k < 4; ++k) scale[k] = ata(k, k) > 1e-30 ? 1.0 / std::sqrt(ata(k, k)) : 0.0;
+  const Eigen::Matrix4d scaled = scale.asDiagonal() * ata * scale.asDiagonal();
+  const Eigen::Matrix<double, 4, 3> rhs = scale.asDiagonal() * atb;
+  const Eigen::Matrix<double, 4, 3> fit =
+      (scaled + 1e-9 * Eigen::Matrix4d::Identity()).ldlt().solve(rhs);
+  const double residual =
+      btb - 2.0 * (fit.transpose() * rhs).trace() + (fit.transpose() * scaled * fit).trace();
+  return std::sqrt(std::max(residual, 0.0) / count);
+}
+
+// Step 4c: surface returns where the window holds moulded relief. Reads `samples`, writes only the
+// records of qualifying pixels (deterministic whatever the threads).
 void MeasureRelief(const RayTracer& tracer, const Rig& rig,
                    const std::vector<ReliefSample>& samples, int width, int height,
                    const DepthSensorOptions& sensor, const DepthModelOptions& options,
@@ -654,17 +676,15 @@ void MeasureRelief(const RayTracer& tracer, const Rig& rig,
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * width + x;
-        const int instance = samples[i].instance;
-        if (instance < 0 || records[i].reason == DepthFailReason::kSpecularGlint) continue;
-        int window = 0, relief = 0;
-        for (int wy = std::max(0, y - half); wy <= std::min(height - 1, y + half); ++wy) {
-          for (int wx = std::max(0, x - half); wx <= std::min(width - 1, x + half); ++wx) {
-            const ReliefSample& s = samples[static_cast<std::size_t>(wy) * width + wx];
-            ++window;
-            relief += s.relief && s.instance == instance;
-          }
-        }
-        if (relief < options.relief_min_fraction * window) continue;
+        if (samples[i].instance < 0 || records[i].reason == DepthFailReason::kSpecularGlint)
+          continue;
+        const int window = (std::min(height - 1, y + half) - std::max(0, y - half) + 1) *
+                           (std::min(width - 1, x + half) - std::max(0, x - half) + 1);
+        const int min_samples =
+            static_cast<int>(std::ceil(options.relief_min_fraction * window - 1e-9));
+        if (NormalScatter(samples, width, height, x, y, half, std::max(min_samples, 5)) <
+            options.relief_min_normal_scatter)
+          continue;
         const Eigen::Vector3d direction = CameraRayDirection(rig.camera, rig.world_from_cam, x, y);
         const SurfaceHit first =
             tracer.Intersect(rig.world_from_cam.translation, direction, 0.0, 1e30);
@@ -786,8 +806,9 @@ bool DepthModelOptions::IsValid(std::string* error) const {
     message << "glint_ir must be >= 0 (got " << glint_ir << ")";
   } else if (!(ray_epsilon > 0.0 && ray_epsilon < 1e-2)) {
     message << "ray_epsilon must lie in (0, 0.01) m (got " << ray_epsilon << ")";
-  } else if (!(relief_max_radius >= 0.0)) {
-    message << "relief_max_radius must be >= 0 m (got " << relief_max_radius << ")";
+  } else if (!(relief_min_normal_scatter >= 0.0)) {
+    message << "relief_min_normal_scatter must be >= 0 rad (got " << relief_min_normal_scatter
+            << ")";
   } else if (!(relief_min_fraction > 0.0 && relief_min_fraction <= 1.0)) {
     message << "relief_min_fraction must lie in (0, 1] (got " << relief_min_fraction << ")";
   } else {
@@ -849,14 +870,13 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
       }
     }
   });
-  if (sensor.kind == DepthSensorKind::kActiveStereo && options.relief_max_radius > 0.0) {
+  if (sensor.kind == DepthSensorKind::kActiveStereo && options.relief_min_normal_scatter > 0.0) {
     std::vector<ReliefSample> samples(records.size());
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
       SetFlushToZero();
       for (int y = rows.begin(); y < rows.end(); ++y) {
         for (int x = 0; x < width; ++x)
-          samples[static_cast<std::size_t>(y) * width + x] =
-              SampleRelief(tracer, rig, x, y, options);
+          samples[static_cast<std::size_t>(y) * width + x] = SampleRelief(tracer, rig, x, y);
       }
     });
     MeasureRelief(tracer, rig, samples, width, height, sensor, options, records);

@@ -344,11 +344,55 @@ void WriteSheet(const std::string& name, const cv::Mat& real, const cv::Mat& sim
               static_cast<std::uintmax_t>(fs::file_size(path)));
 }
 
+// Where on the upright plastic bottles the transparent pixels read within 1 cm: the top fifth of
+// the bottle's height (neck finish and upper shoulder) against the rest. Real D435 frames 80 and
+// 153 (docs/realism.md): the top two tenths read within 1 cm on 0.33-0.98 of their pixels, the
+// lower eight tenths on almost none, and 80-90 % of the within-1 cm pixels lie on the top fifth.
+struct UprightBottleRegions {
+  int top = 0, top_good = 0, rest = 0, rest_good = 0;
+};
+
+void CountUprightBottleRegions(const SimulatedFrames& sim, const RenderedFrame& frame,
+                               const Rigid3d& world_from_cam, const CameraIntrinsics& camera,
+                               UprightBottleRegions& regions) {
+  const cv::Mat& depth = frame.observation.depth;
+  const cv::Mat& ideal = frame.ground_truth.depth_ideal;
+  for (const datasets::GtInstance& inst : frame.ground_truth.instances) {
+    const auto model = std::find_if(sim.models.begin(), sim.models.end(),
+                                    [&](const auto& m) { return m.id == inst.obj_id; });
+    if (model == sim.models.end() || model->name != "plastic_bottle") continue;
+    const Eigen::Vector3d up_in_world = world_from_cam.rotation * inst.cam_from_obj.rotation.col(2);
+    if (up_in_world.z() < 0.9) continue;  // lying or tilted
+    double height = 0.0;
+    for (const auto& v : model->mesh.vertices)
+      height = std::max(height, static_cast<double>(v.z()));
+    for (int y = 0; y < depth.rows; ++y) {
+      for (int x = 0; x < depth.cols; ++x) {
+        const float truth = ideal.at<float>(y, x);
+        if (!inst.mask_visib.at<std::uint8_t>(y, x) || !(truth > 0.0f)) continue;
+        const Eigen::Vector3d p_in_cam((x - camera.cx) * truth / camera.fx,
+                                       (y - camera.cy) * truth / camera.fy, truth);
+        const Eigen::Vector3d p_in_obj =
+            inst.cam_from_obj.rotation.transpose() * (p_in_cam - inst.cam_from_obj.translation);
+        const float measured = depth.at<float>(y, x);
+        const bool good = measured > 0.0f && std::abs(measured - truth) <= 0.01f;
+        if (p_in_obj.z() > 0.8 * height) {
+          ++regions.top;
+          regions.top_good += good;
+        } else {
+          ++regions.rest;
+          regions.rest_good += good;
+        }
+      }
+    }
+  }
+}
+
 // Statistics of the simulated D435 frames, printed under the real range (docs/realism.md). Asserted
-// here: what holds today, the missing and behind fractions inside the real range, the median gap
-// in disparity too. The full requirement in metres, every frame inside the real ranges, is
-// DISABLED_ below (docs/realism.md, "Open gaps": frame 1 lies at 0.72 m, beyond the real frames'
-// 0.51-0.68 m, and its median gap of 2.7 px is 7 cm there).
+// here: what holds on both frames, the missing and behind fractions and the median gap inside the
+// real range. The full requirement in metres is DISABLED_ below (docs/realism.md, "Open gaps":
+// frame 0 meets it; frame 1's objects lie at 0.70 m, beyond the real frames' 0.51-0.68 m, where
+// its median gap of 2.1 px, below both real bottle frames', is 5.7 cm).
 TEST(SimRealism, D435BottlesStatistics) {
   const SimulatedFrames sim = RenderScene("scenarios/scenes/d435_bottles.yaml", 2);
   PrintRealRange();
@@ -381,6 +425,35 @@ TEST(SimRealism, D435BottlesStatistics) {
   }
   std::printf("Render (depth + ground truth, 2 threads) %.3f s per frame; depth alone %.3f s\n",
               sim.render_seconds / sim.frames.size(), sim.depth_seconds);
+}
+
+// Moulded relief (depth_model.h, step 4c): upright bottles read within 1 cm on their neck finish
+// and shoulder, like the real frames, and hardly on their body.
+TEST(SimRealism, D435UprightBottlesReadTheirTopFifth) {
+  const std::string file = "scenarios/scenes/d435_bottles.yaml";
+  const SimulatedFrames sim = RenderScene(file, 2);
+  const SceneDescription description = scenarios::LoadSceneFile(testing::SourceDir() / file);
+  const SceneSampler sampler(sim.models, description);
+  UprightBottleRegions regions;
+  for (std::size_t f = 0; f < sim.frames.size(); ++f) {
+    const Scene scene = sampler.Sample(static_cast<int>(f));
+    CountUprightBottleRegions(sim, sim.frames[f], scene.world_from_cam, scene.sensor.camera,
+                              regions);
+  }
+  ASSERT_GT(regions.top, 500);
+  ASSERT_GT(regions.rest, 2000);
+  const double top = static_cast<double>(regions.top_good) / regions.top;
+  const double rest = static_cast<double>(regions.rest_good) / regions.rest;
+  const double share =
+      static_cast<double>(regions.top_good) / std::max(regions.top_good + regions.rest_good, 1);
+  std::printf(
+      "upright plastic bottles: within 1 cm on the top fifth %.3f (%d px), below it %.3f (%d px); "
+      "share of the within-1 cm pixels on the top fifth %.2f\n",
+      top, regions.top, rest, regions.rest, share);
+  EXPECT_GE(top, 0.33);  // real: 0.33-0.98 on the top two tenths
+  EXPECT_LE(top, 0.98);
+  EXPECT_LT(rest, 0.10);  // real: about 0 below
+  EXPECT_GT(share, 0.4);  // real: 0.8-0.9 (the simulated bodies keep their scattering spots)
 }
 
 TEST(SimRealism, DISABLED_D435BottlesFallInTheRealRange) {

@@ -46,9 +46,10 @@
 //     scatter_spot_size) it is measured where the background's match is lost or weaker than the
 //     spot's scatter_albedo * cos / r^2 (and that passes min_ir_signal).
 //  4c. Moulded relief (active stereo only): where at least relief_min_fraction of the correlation
-//     window lies on glass of one object whose surface curves with a radius below
-//     relief_max_radius (threads, rings, rounded rims), the first glass surface is measured
-//     (straight line of sight to the second view, facing it, not grazing), whatever lies behind.
+//     window lies on the first glass of the pixel's object and its normals there scatter by more
+//     than relief_min_normal_scatter around the fit of a constant-curvature wall (threads, rings,
+//     rounded rims), the first glass surface is measured (straight line of sight to the second
+//     view, facing it, not grazing), whatever lies behind.
 //  5. Noise in disparity space from a Gaussian hashed on (seed, pixel): Kinect, Nguyen, Izadi,
 //  Lovell 2012
 //     axial sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 m plus (0.0001 / sqrt(z)) theta^2 / (pi/2 -
@@ -104,23 +105,30 @@ struct DepthModelOptions {
   double glint_ir = 4.0;
   // Metres a secondary ray starts off its surface.
   double ray_epsilon = 1e-5;
-  // Moulded relief (step 4c; active stereo only): where the first glass surface curves with a
-  // radius below this, metres, it is relief (a bottle's threads, support ring and lip, a glass's
-  // rounded rim), not a smooth wall. A curved mirror images its surroundings within half its
-  // radius of itself: 1 mm here, about the D435's depth noise at 0.5 m (3.8 mm x 0.5^2), while a
-  // smooth wall's image lies far behind it (16 mm for a 32 mm bottle body, the two-layer rule's
-  // business). The reflections of the lit room and of the projector's dots on the relief's many
-  // facets are a texture fixed on the surface, and its facets scramble the pattern seen through
-  // it. A stereo pair matches any texture both imagers see (the D4xx also works without its
-  // projector), so it measures the surface there; a Kinect correlates against its memorised
-  // projector pattern and does not (the rule does not apply to structured light). Real D435
-  // frames: docs/realism.md (80-90 % of the within-1 cm pixels of upright bottles lie on their
-  // neck finishes and shoulders). 0 switches the rule off.
-  double relief_max_radius = 2e-3;
-  // The surface is measured where at least this fraction of the correlation window
-  // (window_px x window_px around the pixel) lies on relief of the same object: half the window,
-  // the share at which its texture, not the pattern seen through the rest, sets the cost minimum
-  // (the same half-window scale as the occlusion band and the two-layer rule).
+  // Moulded relief (step 4c; active stereo only): the window's first-hit glass normals scatter by
+  // more than this, radians RMS, around the best affine fit n(p) = a + B p over the window (see
+  // NormalScatter in depth_model.cc). Any wall of constant curvature fits exactly, however tightly
+  // curved and however obliquely seen: a smooth wall mirrors the lit room as one smooth, stretched
+  // image half its radius behind it (16 mm for a 32 mm bottle body), which moves with the viewpoint
+  // (the two-layer rule's business). Relief at the window's own scale (a bottle's threads, tamper
+  // bead, support ring and lip, a rounded rim, the kink where shoulder meets neck) turns its
+  // facets' mirror directions over the window by twice this, so it holds facets that mirror the
+  // lights and the projector's dots into the camera beside facets that mirror dark surroundings:
+  // a high-contrast texture of glints fixed on the surface, each within its facet's radius
+  // (tenths of a mm) of it. A stereo pair matches any texture both imagers see (the D4xx also
+  // works without its projector), so it measures the surface there; a Kinect correlates against
+  // its memorised projector pattern and does not (the rule does not apply to structured light).
+  // Default 0.20 rad = acos(0.98), the half-width of the highlight lobe (surface_return_cos,
+  // scene.h): the facets' mirror directions then spread over more than the whole lobe. Measured
+  // on d435_bottles.yaml (docs/realism.md): above 0.2 rad lie 93-96 % of the bottles' neck-finish
+  // pixels, 0-1 % of their body and base pixels (grip grooves included: 0.10-0.15) and 6 % of
+  // the shoulder's (its joint with the neck). Real D435 frames: 80-90 % of the within-1 cm
+  // pixels of upright bottles lie on their top fifth (docs/realism.md). 0 switches the rule off.
+  double relief_min_normal_scatter = 0.20;
+  // The scatter is measured where at least this fraction of the correlation window
+  // (window_px x window_px around the pixel) lies on the first glass of the pixel's own object:
+  // half the window, the share at which its texture, not what the rest shows, sets the cost
+  // minimum (the same half-window scale as the occlusion band and the two-layer rule).
   double relief_min_fraction = 0.5;
 
   // False with a message naming the field, its value and the rule when an option is unusable.
