@@ -121,12 +121,20 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
 
 }  // namespace
 
-std::vector<datasets::ObjectModel> LibraryModels(const std::vector<std::string>& names) {
+std::vector<datasets::ObjectModel> SceneModels(const std::vector<std::string>& names,
+                                               const std::vector<datasets::ObjectModel>* user) {
   std::vector<datasets::ObjectModel> models;
   for (const std::string& name : names) {
     const bool seen = std::any_of(models.begin(), models.end(),
                                   [&](const datasets::ObjectModel& m) { return m.name == name; });
-    if (!seen) models.push_back(datasets::MakeLibraryObject(name));
+    if (seen) continue;
+    const auto it =
+        user == nullptr
+            ? models.end()
+            : std::find_if(user->begin(), user->end(),
+                           [&](const datasets::ObjectModel& m) { return m.name == name; });
+    models.push_back(user != nullptr && it != user->end() ? *it
+                                                          : datasets::MakeLibraryObject(name));
   }
   std::sort(
       models.begin(), models.end(),
@@ -142,8 +150,9 @@ datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description) {
   return camera;
 }
 
-std::string ResolvedSceneJson(const sim::SceneDescription& description) {
-  const std::vector<datasets::ObjectModel> models = LibraryModels(description.objects);
+std::string ResolvedSceneJson(const sim::SceneDescription& description,
+                              const std::vector<datasets::ObjectModel>* user_models) {
+  const std::vector<datasets::ObjectModel> models = SceneModels(description.objects, user_models);
   const sim::SceneSampler sampler(models, description);
   return SceneDescriptionToJson(description, sampler.Sample(0));
 }
@@ -151,7 +160,8 @@ std::string ResolvedSceneJson(const sim::SceneDescription& description) {
 int RenderSceneFrames(const sim::SceneDescription& description, const std::filesystem::path& root,
                       const RenderSceneOptions& options, std::ostream& progress) {
   if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
-  const std::vector<datasets::ObjectModel> models = LibraryModels(description.objects);
+  const std::vector<datasets::ObjectModel> models =
+      SceneModels(description.objects, options.user_models);
   const sim::SceneSampler sampler(models, description);
   const sim::Scene first = sampler.Sample(0);
   sim::RenderOptions render_options;
@@ -199,7 +209,7 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
 
   // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
-  const std::vector<datasets::ObjectModel> models = LibraryModels(description.objects);
+  const std::vector<datasets::ObjectModel> models = SceneModels(description.objects);
   std::vector<datasets::ObjectModel> all_models = models;
   if (std::filesystem::exists(options.out / "models" / "models_info.json")) {
     for (datasets::ObjectModel& m : datasets::LoadBopModels(options.out)) {

@@ -55,7 +55,8 @@ Enum ParseEnum(Map& m, const std::string& key, Enum fallback, Parse parse) {
 namespace yaml {
 
 sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
-                                    const std::string& path, const sim::SceneDescription* base) {
+                                    const std::string& path, const sim::SceneDescription* base,
+                                    const std::set<std::string>* extra_objects) {
   sim::SceneDescription d = base ? *base : sim::SceneDescription{};
   Map top(ctx, root, path);
   d.name = top.String("name", d.name);
@@ -73,6 +74,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     std::set<std::string> known;
     for (const datasets::ObjectLibraryEntry& e : datasets::ListLibraryObjects())
       known.insert(e.name);
+    if (extra_objects != nullptr) known.insert(extra_objects->begin(), extra_objects->end());
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where =
           ctx.Where(list[i], top.Key("objects") + "[" + std::to_string(i) + "]");

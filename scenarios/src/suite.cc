@@ -11,6 +11,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/reports/references.h"
 #include "glassbench/reports/report_writers.h"
@@ -77,6 +78,65 @@ struct Expansion {
   int seed_index = 0;  // the for_each_object index: a sweep keeps it (same viewpoints)
 };
 
+// `models`: user models from files, relative to the suite file.
+void ParseModels(const Context& ctx, Map& top, Suite* suite) {
+  if (!top.Has("models")) return;
+  const YAML::Node list = top.Node("models");
+  if (!list.IsSequence())
+    throw Error(top.Where("models"), "expected a list of model entries (got " + Show(list) + ")");
+  const auto& library = datasets::ListLibraryObjects();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "models[" + std::to_string(i) + "]";
+    Map m(ctx, list[i], path);
+    datasets::ModelFileOptions options;
+    options.id = kFirstFileModelId + static_cast<int>(i);
+    if (!m.Has("name")) throw Error(ctx.Where(list[i], path + ".name"), "missing");
+    options.name = m.String("name", "");
+    if (!ValidLabel(options.name) || options.name.find('.') != std::string::npos) {
+      throw Error(m.Where("name"),
+                  "use letters, digits and '-' only (got \"" + options.name + "\")");
+    }
+    const bool clash = std::any_of(library.begin(), library.end(),
+                                   [&](const auto& e) { return e.name == options.name; }) ||
+                       std::any_of(suite->user_models.begin(), suite->user_models.end(),
+                                   [&](const auto& u) { return u.name == options.name; });
+    if (clash) throw Error(m.Where("name"), "\"" + options.name + "\" is already a model's name");
+    if (!m.Has("file")) throw Error(ctx.Where(list[i], path + ".file"), "missing");
+    std::filesystem::path file = m.String("file", "");
+    if (file.is_relative()) file = suite->file.parent_path() / file;
+    if (!std::filesystem::exists(file))
+      throw Error(m.Where("file"), "no such file: " + file.string());
+    options.scale = m.Number("scale", 1e-6, 1e6, 1.0);
+    const std::string material = m.String("material", "");
+    if (material == "glass") {
+      datasets::Material glass;
+      glass.name = "glass";
+      glass.kind = datasets::SurfaceKind::kDielectric;  // soda-lime glass, n = 1.517 / 1.510
+      options.material = glass;
+    } else if (material == "opaque") {
+      options.material = datasets::Material{};
+    } else if (!material.empty()) {
+      throw Error(m.Where("material"),
+                  "expected glass or opaque (the material of a file without its own, e.g. "
+                  "PLY; got \"" +
+                      material + "\")");
+    }
+    const std::string symmetry = m.String("symmetry", "none");
+    if (symmetry == "continuous_z") {
+      options.symmetry.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+    } else if (symmetry != "none") {
+      throw Error(m.Where("symmetry"), "expected none or continuous_z (got \"" + symmetry + "\")");
+    }
+    m.Finish();
+    try {
+      suite->user_models.push_back(datasets::LoadModelFile(file, options));
+    } catch (const Error& e) {
+      throw Error(m.Where("file"), e.what());
+    }
+    suite->user_model_files.push_back(file);
+  }
+}
+
 // The scene entries of `scenes`, expanded by for_each_object and sweep.
 void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
   if (!top.Has("scenes")) throw Error(ctx.file() + ": scenes", "missing (a list of scene entries)");
@@ -84,6 +144,8 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
   if (!list.IsSequence() || list.size() == 0)
     throw Error(top.Where("scenes"),
                 "expected a non-empty list of scenes (got " + Show(list) + ")");
+  std::set<std::string> extra;  // the models from files
+  for (const datasets::ObjectModel& m : suite->user_models) extra.insert(m.name);
   std::set<std::string> names;
   // Scenes without a seed of their own take the suite's seed + 0, 1, 2, ... in file order (one
   // number per for_each_object object; the values of a sweep share their scene's seed, so that
@@ -141,12 +203,14 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
       const auto& library = datasets::ListLibraryObjects();
       for (std::size_t k = 0; k < each.size(); ++k) {
         if (std::none_of(library.begin(), library.end(),
-                         [&](const auto& e) { return e.name == each[k]; })) {
-          std::string names;
-          for (const auto& e : library) names += (names.empty() ? "" : ", ") + e.name;
+                         [&](const auto& e) { return e.name == each[k]; }) &&
+            !extra.count(each[k])) {
+          std::string known;
+          for (const auto& e : library) known += (known.empty() ? "" : ", ") + e.name;
+          for (const std::string& e : extra) known += ", " + e;
           throw Error(
               ctx.Where(objects[k], m.Key("for_each_object") + "[" + std::to_string(k) + "]"),
-              "unknown object \"" + each[k] + "\" (library: " + names + ")");
+              "unknown object \"" + each[k] + "\" (library: " + known + ")");
         }
       }
       for (std::size_t k = 0; k < each.size(); ++k) {
@@ -167,7 +231,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
     }
     std::vector<sim::SceneDescription> descriptions;
     for (const Expansion& e : expansions)
-      descriptions.push_back(yaml::ParseSceneMap(ctx, e.node, path, nullptr));
+      descriptions.push_back(yaml::ParseSceneMap(ctx, e.node, path, nullptr, &extra));
     if (m.Has("sweep")) {
       // Each value changes a copy of every description so far: the value's node is parsed as
       // {HEAD: {TAIL: value}} over it, so its errors name the value's line.
@@ -197,7 +261,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
           inner[key.substr(dot + 1)] = values[k];
           YAML::Node outer(YAML::NodeType::Map);
           outer[key.substr(0, dot)] = inner;
-          swept.push_back(yaml::ParseSceneMap(ctx, outer, path, &descriptions[e]));
+          swept.push_back(yaml::ParseSceneMap(ctx, outer, path, &descriptions[e], &extra));
           Expansion x{outer, expansions[e].name_suffix + "/" + FactorText(values[k]),
                       expansions[e].factors, expansions[e].seed_index};
           x.factors[factor] = FactorText(values[k]);
@@ -435,6 +499,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
     suite.every_model = m.Bool("every_model", suite.every_model);
     m.Finish();
   }
+  ParseModels(ctx, top, &suite);
   const YAML::Node sensor = top.Has("sensor") ? top.Node("sensor") : YAML::Node();
   ParseScenes(ctx, top, sensor, &suite);
   // estimate.models must name objects of the suite's scenes (they are the dataset's models).
@@ -474,6 +539,13 @@ std::string SuiteToJson(const Suite& suite) {
   j["seed"] = suite.seed;
   j["render"] = {{"samples_per_pixel", suite.samples_per_pixel}};
   j["estimate"] = {{"models", suite.models}, {"every_model", suite.every_model}};
+  J files = J::array();
+  for (std::size_t i = 0; i < suite.user_models.size(); ++i) {
+    files.push_back({{"name", suite.user_models[i].name},
+                     {"obj_id", suite.user_models[i].id},
+                     {"file", suite.user_model_files[i].string()}});
+  }
+  j["models"] = files;
   J scenes = J::array();
   for (const SuiteScene& s : suite.scenes) {
     scenes.push_back({{"scene_id", s.scene_id},

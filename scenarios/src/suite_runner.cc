@@ -183,8 +183,14 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   }
   // The models folder holds every object of the suite; it changes with them without touching
   // the scenes (each scene renders its own objects), but what is estimated and evaluated does.
+  // Models from files count with their content (an edited file renders again).
+  std::string file_models;
+  for (std::size_t i = 0; i < suite.user_models.size(); ++i) {
+    file_models += suite.user_models[i].name + "=" +
+                   Hasher().Add(datasets::ReadFileToString(suite.user_model_files[i])).Hex() + ";";
+  }
   Hasher models;
-  models.Add(program).Add("models");
+  models.Add(program).Add("models").Add(file_models);
   for (const std::string& name : suite.ObjectNames()) models.Add(name);
   plan.models_hash = models.Hex();
   int global = 0;
@@ -196,7 +202,8 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     }
     sp.render_key = "render-" + datasets::FormatId(s.scene_id);
     Hasher h;
-    h.Add(program).Add("render").Add(plan.dataset_hash).Add(ResolvedSceneJson(s.description));
+    h.Add(program).Add("render").Add(plan.dataset_hash).Add(file_models);
+    h.Add(ResolvedSceneJson(s.description, &suite.user_models));
     for (const auto& [k, v] : s.factors) h.Add(k).Add(v);
     h.Add(std::to_string(suite.samples_per_pixel)).Add(ShardText(shard));
     sp.render_hash = h.Hex();
@@ -262,7 +269,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
   }
   if (!IsCurrent(plan.out, "models", plan.models_hash)) {
     ran = true;
-    datasets::WriteModels(plan.dataset, LibraryModels(suite.ObjectNames()));
+    datasets::WriteModels(plan.dataset, SceneModels(suite.ObjectNames(), &suite.user_models));
     WriteStamp(plan.out, "models", {plan.models_hash, true});
   }
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
@@ -276,6 +283,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     r.threads = options.jobs;
     r.progress = options.progress;
     r.factors = sp.scene->factors;
+    r.user_models = &suite.user_models;
     r.progress_label = "render " + std::to_string(i + 1) + "/" +
                        std::to_string(plan.scenes.size()) + " " + sp.scene->name;
     std::set<int> done;

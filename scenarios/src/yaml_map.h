@@ -163,8 +163,10 @@ class Map {
 // A scene description from the map `node` whose key path is `path` ("" at the top of a scene file,
 // "scenes[2]" in a suite): the keys of docs/simulator.md, each checked. With `base`, the keys of
 // `node` change a copy of it (objects may then be left out); without, they change the defaults.
+// `extra_objects`: names valid beside the library's (a suite's models from files).
 sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& node,
-                                    const std::string& path, const sim::SceneDescription* base);
+                                    const std::string& path, const sim::SceneDescription* base,
+                                    const std::set<std::string>* extra_objects = nullptr);
 
 // Parses YAML text; a syntax error becomes an Error naming the file and line.
 YAML::Node LoadYaml(const std::string& text, const std::string& file_name);

@@ -3,11 +3,16 @@
 // file, the line and the key.
 #include "glassbench/scenarios/suite.h"
 
+#include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/object_library.h"
 #include "glassbench/scenarios/suite_runner.h"
 #include "test_support.h"
 
@@ -178,6 +183,60 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
                   "non-empty list");
   GB_EXPECT_ERROR(Parse(With("frames: 2", "frames: [2")), "suite.yaml", "YAML syntax error");
   GB_EXPECT_ERROR(LoadSuiteFile("/nonexistent/suite.yaml"), "/nonexistent/suite.yaml", "no such");
+}
+
+TEST(Suite, ModelsFromFilesAreObjectsOfTheScenesAndRunEndToEnd) {
+  testing::ScratchDir dir("suite-models");
+  // A user model: the library glass written as a BOP PLY (millimetres).
+  datasets::WriteModels(dir.path(), {datasets::MakeLibraryObject("glass")});
+  const std::string suite_text = R"(suite: files
+models:
+  - name: my-glass
+    file: models/obj_000004.ply
+    scale: 0.001
+    material: glass
+    symmetry: continuous_z
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+render: {samples_per_pixel: 1}
+scenes:
+  - name: mine
+    objects: [my-glass, bank]
+    frames: 1
+variants: [lysenkov2012]
+)";
+  testing::WriteText(dir / "suite.yaml", suite_text);
+  const Suite suite = LoadSuiteFile(dir / "suite.yaml");
+  ASSERT_EQ(suite.user_models.size(), 1u);
+  const datasets::ObjectModel& mine = suite.user_models[0];
+  EXPECT_EQ(mine.id, kFirstFileModelId);
+  EXPECT_EQ(mine.material_class, datasets::MaterialClass::kTransparent);
+  EXPECT_NEAR(mine.diameter, datasets::MakeLibraryObject("glass").diameter, 1e-3);
+  EXPECT_EQ(suite.ObjectNames(), (std::vector<std::string>{"bank", "my-glass"}));
+
+  SuiteRunOptions options;
+  options.out = dir / "run";
+  options.progress = false;
+  std::ostringstream out, progress;
+  EXPECT_EQ(RunSuite(suite, options, out, progress), 0) << out.str();
+  EXPECT_TRUE(std::filesystem::exists(dir / "run/dataset/models/obj_001000.ply"));
+  const std::string gt = datasets::ReadFileToString(dir / "run/dataset/test/000001/scene_gt.json");
+  EXPECT_NE(gt.find("1000"), std::string::npos) << gt;
+
+  // Bad entries name the key.
+  const auto bad = [&](const std::string& from, const std::string& to) {
+    std::string text = suite_text;
+    text.replace(text.find(from), from.size(), to);
+    testing::WriteText(dir / "bad.yaml", text);
+    return dir / "bad.yaml";
+  };
+  GB_EXPECT_ERROR(LoadSuiteFile(bad("models/obj_000004.ply", "models/none.ply")),
+                  "bad.yaml:4: models[0].file", "no such file");
+  GB_EXPECT_ERROR(LoadSuiteFile(bad("name: my-glass", "name: glass")), "bad.yaml:3: models[0].name",
+                  "already a model's name");
+  GB_EXPECT_ERROR(LoadSuiteFile(bad("material: glass", "material: crystal")),
+                  "bad.yaml:6: models[0].material", "glass or opaque");
+  GB_EXPECT_ERROR(LoadSuiteFile(bad("[my-glass, bank]", "[my-glas, bank]")), "scenes[0].objects[0]",
+                  "my-glass");
 }
 
 TEST(Suite, ShardsParseAndBadOnesAreErrors) {

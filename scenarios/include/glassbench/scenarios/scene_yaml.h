@@ -30,13 +30,17 @@ sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string&
 std::string SceneDescriptionToJson(const sim::SceneDescription& description,
                                    const sim::Scene& first_frame);
 
-// The library objects `names` as models (each once), in obj_id order.
-std::vector<datasets::ObjectModel> LibraryModels(const std::vector<std::string>& names);
+// The models of the objects `names` (each once), in obj_id order: the model of `user_models` of
+// that name (a suite's models from files), else the library object.
+std::vector<datasets::ObjectModel> SceneModels(
+    const std::vector<std::string>& names,
+    const std::vector<datasets::ObjectModel>* user_models = nullptr);
 // The camera.json of a dataset of `description`'s sensor (intrinsics, depth scale 0.1 mm when
 // z_max fits 16 bits, else 1 mm).
 datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description);
 // SceneDescriptionToJson with the description's first frame.
-std::string ResolvedSceneJson(const sim::SceneDescription& description);
+std::string ResolvedSceneJson(const sim::SceneDescription& description,
+                              const std::vector<datasets::ObjectModel>* user_models = nullptr);
 
 struct RenderSceneOptions {
   int scene_id = 1;
@@ -47,6 +51,7 @@ struct RenderSceneOptions {
   std::string progress_label;                  // default "render"
   std::vector<int> frames;                     // frame indices to render; empty = 0 .. frames - 1
   std::map<std::string, std::string> factors;  // scene_meta.json factors
+  const std::vector<datasets::ObjectModel>* user_models = nullptr;  // see SceneModels
 };
 // Renders frames of `description` into the scene folder scene_id of the dataset at `root`
 // (camera.json created or checked; the models folder is the caller's), each frame written before

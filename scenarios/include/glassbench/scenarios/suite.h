@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "glassbench/datasets/object_model.h"
 #include "glassbench/engine/variants.h"
 #include "glassbench/reports/gates.h"
 #include "glassbench/simulator/sampler.h"
@@ -53,6 +54,10 @@ struct Suite {
   std::vector<std::string> models;  // estimate.models: names the estimators look for; empty = all
                                     // objects of the suite's scenes
   bool every_model = false;         // estimate.every_model (LysenkovOptions::report_every_model)
+  // Models from files (`models:`), usable by name in the scenes beside the library's; obj_ids
+  // kFirstFileModelId, +1, ... in file order. `user_model_files` is parallel to `user_models`.
+  std::vector<datasets::ObjectModel> user_models;
+  std::vector<std::filesystem::path> user_model_files;
   std::vector<SuiteScene> scenes;
   std::vector<SuiteVariant> variants;
   SuiteReport report;
@@ -62,6 +67,9 @@ struct Suite {
   // The distinct library objects of all scenes, in obj_id order.
   std::vector<std::string> ObjectNames() const;
 };
+
+// The obj_id of a suite's first model from a file (library objects are 1-28).
+constexpr int kFirstFileModelId = 1000;
 
 // Parses a suite file; `text` is its content and `file_name` what messages call it.
 Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_name);
