@@ -110,13 +110,41 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
   }
 }
 
+// The key (StandardReportSections) of a section by its title.
+std::string SectionKey(const std::string& title) {
+  static const std::vector<std::pair<std::string, std::string>> prefixes = {
+      {"Overview", "overview"},       {"BOP scores", "bop"},    {"Pose accuracy", "pose_accuracy"},
+      {"Recognition", "recognition"}, {"Material", "material"}, {"ADD-S", "adds"},
+      {"Detection", "detection"},     {"Timing", "timing"},     {"By factor", "factors"},
+      {"Examples", "examples"}};
+  for (const auto& [prefix, key] : prefixes) {
+    if (title.starts_with(prefix)) return key;
+  }
+  return title;
+}
+
 }  // namespace
+
+const std::vector<std::string>& StandardReportSections() {
+  static const std::vector<std::string> keys = {
+      "overview", "bop",       "pose_accuracy", "recognition", "material",
+      "adds",     "detection", "timing",        "factors",     "examples"};
+  return keys;
+}
 
 ReportDocument BuildStandardReport(const EvaluationData& data,
                                    const StandardReportOptions& options) {
   // Load the references first: an unknown id is an error before any work.
   std::vector<ReferenceTable> references;
   for (const std::string& id : options.references) references.push_back(LoadReferenceTable(id));
+  for (const std::string& key : options.sections) {
+    const auto& known = StandardReportSections();
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw Error("sections", "unknown report section \"" + key + "\" (known: " + list + ")");
+    }
+  }
 
   ReportDocument doc;
   doc.title = options.title;
@@ -314,6 +342,12 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
         {}};
     AddOverlays(data, options, examples);
     doc.sections.push_back(std::move(examples));
+  }
+  if (!options.sections.empty()) {
+    std::erase_if(doc.sections, [&](const Section& section) {
+      return std::find(options.sections.begin(), options.sections.end(),
+                       SectionKey(section.title)) == options.sections.end();
+    });
   }
   return doc;
 }

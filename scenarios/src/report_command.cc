@@ -18,6 +18,7 @@ int ReportCommand(const ReportCommandOptions& options, std::ostream& out) {
   report_options.references = options.references;
   report_options.overlays = options.overlays;
   report_options.title = options.title;
+  report_options.sections = options.sections;
   const reports::ReportDocument document = reports::BuildStandardReport(data, report_options);
   const std::filesystem::path dir =
       options.out.empty() ? options.evaluation / "report" : options.out;

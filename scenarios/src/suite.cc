@@ -15,6 +15,7 @@
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/reports/references.h"
 #include "glassbench/reports/report_writers.h"
+#include "glassbench/reports/standard_report.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "yaml_map.h"
 
@@ -404,6 +405,18 @@ void ParseReports(const Context& ctx, Map& top, Suite* suite) {
     }
   }
   suite->report.overlays = m.Integer("overlays", 0, 1000, suite->report.overlays);
+  if (m.Has("sections")) {
+    suite->report.sections = StringList(ctx, m.Node("sections"), "reports.sections");
+    const auto& known = reports::StandardReportSections();
+    for (std::size_t i = 0; i < suite->report.sections.size(); ++i) {
+      if (std::find(known.begin(), known.end(), suite->report.sections[i]) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw Error(ctx.Where(m.Node("sections")[i], "reports.sections[" + std::to_string(i) + "]"),
+                    "unknown section \"" + suite->report.sections[i] + "\" (known: " + list + ")");
+      }
+    }
+  }
   m.Finish();
 }
 
@@ -566,7 +579,8 @@ std::string SuiteToJson(const Suite& suite) {
   j["reports"] = {{"title", suite.report.title},
                   {"formats", suite.report.formats},
                   {"references", suite.report.references},
-                  {"overlays", suite.report.overlays}};
+                  {"overlays", suite.report.overlays},
+                  {"sections", suite.report.sections}};
   J expectations = J::array();
   for (const reports::Expectation& e : suite.expectations)
     expectations.push_back(reports::Describe(e));

@@ -237,6 +237,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   for (const std::string& f : suite.report.formats) report.Add(f);
   for (const std::string& r : suite.report.references) report.Add(r);
   report.Add(std::to_string(suite.report.overlays));
+  for (const std::string& k : suite.report.sections) report.Add(k);
   plan.report_hash = report.Hex();
   return plan;
 }
@@ -487,6 +488,7 @@ void ReportStage(const Plan& plan, std::ostream& out) {
   r.references = plan.suite->report.references;
   r.overlays = plan.suite->report.overlays;
   r.title = plan.suite->report.title;
+  r.sections = plan.suite->report.sections;
   ReportCommand(r, out);
   WriteStamp(plan.out, "report", {plan.report_hash, true});
 }

@@ -203,6 +203,7 @@ scenes:
     objects: [my-glass, bank]
     frames: 1
 variants: [lysenkov2012]
+reports: {formats: [md], sections: [pose_accuracy, timing], overlays: 0}
 )";
   testing::WriteText(dir / "suite.yaml", suite_text);
   const Suite suite = LoadSuiteFile(dir / "suite.yaml");
@@ -221,6 +222,12 @@ variants: [lysenkov2012]
   EXPECT_TRUE(std::filesystem::exists(dir / "run/dataset/models/obj_001000.ply"));
   const std::string gt = datasets::ReadFileToString(dir / "run/dataset/test/000001/scene_gt.json");
   EXPECT_NE(gt.find("1000"), std::string::npos) << gt;
+  // Only the sections asked for.
+  const std::string report = datasets::ReadFileToString(dir / "run/report/report.md");
+  EXPECT_NE(report.find("## Pose accuracy"), std::string::npos);
+  EXPECT_NE(report.find("## Timing"), std::string::npos);
+  EXPECT_EQ(report.find("## BOP scores"), std::string::npos);
+  EXPECT_EQ(report.find("## Overview"), std::string::npos);
 
   // Bad entries name the key.
   const auto bad = [&](const std::string& from, const std::string& to) {
@@ -235,6 +242,8 @@ variants: [lysenkov2012]
                   "already a model's name");
   GB_EXPECT_ERROR(LoadSuiteFile(bad("material: glass", "material: crystal")),
                   "bad.yaml:6: models[0].material", "glass or opaque");
+  GB_EXPECT_ERROR(LoadSuiteFile(bad("sections: [pose_accuracy,", "sections: [pose,")),
+                  "bad.yaml:15: reports.sections[0]", "unknown section \"pose\"", "pose_accuracy");
   GB_EXPECT_ERROR(LoadSuiteFile(bad("[my-glass, bank]", "[my-glas, bank]")), "scenes[0].objects[0]",
                   "my-glass");
 }

@@ -28,7 +28,13 @@ struct StandardReportOptions {
   int overlays = 4;
   std::filesystem::path dataset_root;
   FactorOptions factors;  // distance bins of the per-factor charts
+  // The sections to keep, by key (StandardReportSections); empty = all. An unknown key is an Error.
+  std::vector<std::string> sections;
 };
+
+// The keys of the report's sections, in report order: overview, bop, pose_accuracy, recognition,
+// material, adds, detection, timing, factors, examples.
+const std::vector<std::string>& StandardReportSections();
 
 // Throws Error for an unknown reference id. A dataset folder that cannot be opened only drops the
 // overlays (an evaluation folder stays reportable when the dataset has moved); the report says so.

@@ -129,6 +129,7 @@ struct ReportCommandOptions {
       references;    // published tables to print beside ours, e.g. papers/000/fig8
   int overlays = 4;  // overlay figures (needs the dataset's RGB images)
   std::string title = "glassbench evaluation";
+  std::vector<std::string> sections;  // StandardReportOptions::sections; empty = all
 };
 int ReportCommand(const ReportCommandOptions& options, std::ostream& out);
 

@@ -43,6 +43,7 @@ struct SuiteReport {
   std::vector<std::string> formats = {"md", "tex", "csv", "json", "html"};
   std::vector<std::string> references;  // e.g. papers/000/fig8
   int overlays = 4;
+  std::vector<std::string> sections;  // reports::StandardReportSections keys; empty = all
 };
 
 struct Suite {
