@@ -57,15 +57,19 @@ Eigen::Vector3d FacingNormal(const SurfaceHit& hit, const Eigen::Vector3d& direc
 }
 
 // The dominant path (step 1); `record` false skips the interface lists (the solver's probes do not
-// need them, and they are the only allocations of a path).
+// need them, and they are the only allocations of a path). The lists keep the capacity `path`
+// had, and get some only at a path's first interface: most camera rays meet no glass, and a probe
+// path reused for the next probe allocates nothing.
 void TracePath(const RayTracer& tracer, const Eigen::Vector3d& origin,
                const Eigen::Vector3d& direction, int max_interfaces, double ray_epsilon,
                bool record, DominantPath& path) {
+  std::vector<Eigen::Vector3d> points = std::move(path.interface_points);
+  std::vector<Eigen::Vector3d> normals = std::move(path.interface_normals);
+  points.clear();
+  normals.clear();
   path = DominantPath{};
-  if (record) {
-    path.interface_points.reserve(static_cast<std::size_t>(std::min(max_interfaces, 8)));
-    path.interface_normals.reserve(static_cast<std::size_t>(std::min(max_interfaces, 8)));
-  }
+  path.interface_points = std::move(points);
+  path.interface_normals = std::move(normals);
   Eigen::Vector3d o = origin, d = direction;
   for (;;) {
     const SurfaceHit hit = tracer.Intersect(o, d, 0.0, 1e30);
@@ -89,6 +93,10 @@ void TracePath(const RayTracer& tracer, const Eigen::Vector3d& origin,
     path.transmittance *= event.total_internal_reflection ? 1.0 : 1.0 - event.reflectance;
     ++path.interfaces;
     if (record) {
+      if (path.interface_points.capacity() == 0) {
+        path.interface_points.reserve(static_cast<std::size_t>(std::min(max_interfaces, 8)));
+        path.interface_normals.reserve(static_cast<std::size_t>(std::min(max_interfaces, 8)));
+      }
       path.interface_points.push_back(hit.point);
       path.interface_normals.push_back(event.normal);
     }
@@ -782,6 +790,14 @@ void ThrowIfInvalid(const DepthSensorOptions& sensor, const CameraIntrinsics& ca
 
 }  // namespace
 
+struct DepthWorkspace::Buffers {
+  std::vector<PixelRecord> records;
+  std::vector<ReliefSample> samples;
+};
+
+DepthWorkspace::DepthWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+DepthWorkspace::~DepthWorkspace() = default;
+
 bool DepthModelOptions::IsValid(std::string* error) const {
   std::ostringstream message;
   if (!(jump_px > 0.0)) {
@@ -847,7 +863,7 @@ double QuantiseDepth(double z, double focal_px, double baseline, double subpixel
 }
 
 SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene, std::uint64_t seed,
-                                    const DepthModelOptions& options) {
+                                    const DepthModelOptions& options, DepthWorkspace* workspace) {
   const DepthSensorOptions& sensor = scene.sensor.depth;
   const CameraIntrinsics& camera = scene.sensor.camera;
   ThrowIfInvalid(sensor, camera, options);
@@ -860,7 +876,12 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
   rig.baseline = sensor.baseline;
   const int width = camera.width, height = camera.height;
 
-  std::vector<PixelRecord> records(static_cast<std::size_t>(width) * height);
+  std::optional<DepthWorkspace> temporary;
+  if (workspace == nullptr) workspace = &temporary.emplace();
+  // Every record is assigned by the geometric pass, every relief sample by its pass: what a
+  // previous frame left in the workspace is never read.
+  std::vector<PixelRecord>& records = workspace->buffers().records;
+  records.resize(static_cast<std::size_t>(width) * height);
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
     SetFlushToZero();
     for (int y = rows.begin(); y < rows.end(); ++y) {
@@ -871,7 +892,8 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
     }
   });
   if (sensor.kind == DepthSensorKind::kActiveStereo && options.relief_min_normal_scatter > 0.0) {
-    std::vector<ReliefSample> samples(records.size());
+    std::vector<ReliefSample>& samples = workspace->buffers().samples;
+    samples.resize(records.size());
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
       SetFlushToZero();
       for (int y = rows.begin(); y < rows.end(); ++y) {

@@ -112,12 +112,13 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
   gt.scene_id = scene_id;
   gt.im_id = im_id;
 
-  // Primary pass: first hit per pixel centre.
-  cv::Mat instance_map(height, width, CV_32SC1, cv::Scalar(-1));
+  // Primary pass: first hit per pixel centre. The pass writes every pixel of these images (the
+  // tiles cover the image), so they are not cleared first: a serial pass over 7 MB less.
+  cv::Mat instance_map(height, width, CV_32SC1);
   if (options.per_pixel) {
-    gt.depth_ideal = cv::Mat(height, width, CV_32FC1, cv::Scalar(0.0f));
-    gt.normals = cv::Mat(height, width, CV_32FC3, cv::Scalar(0.0f, 0.0f, 0.0f));
-    gt.material_class = cv::Mat(height, width, CV_8UC1, cv::Scalar(kMaterialBackground));
+    gt.depth_ideal = cv::Mat(height, width, CV_32FC1);
+    gt.normals = cv::Mat(height, width, CV_32FC3);
+    gt.material_class = cv::Mat(height, width, CV_8UC1);
   }
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   tbb::parallel_for(
@@ -138,23 +139,28 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
               }
               rays.Intersect16(origins, dirs, valid, hits);
               for (int i = 0; i < 16; ++i) {
-                if (!valid[i] || !hits[i].hit()) continue;
+                if (!valid[i]) continue;
                 const int x = px + i % 4, y = py + i / 4;
                 const SurfaceHit& h = hits[i];
-                if (h.kind == HitKind::kObject) instance_map.at<std::int32_t>(y, x) = h.instance;
+                instance_map.at<std::int32_t>(y, x) = h.kind == HitKind::kObject ? h.instance : -1;
                 if (!options.per_pixel) continue;
+                if (!h.hit()) {
+                  gt.depth_ideal.at<float>(y, x) = 0.0f;
+                  gt.normals.at<cv::Vec3f>(y, x) = cv::Vec3f(0.0f, 0.0f, 0.0f);
+                  gt.material_class.at<std::uint8_t>(y, x) = kMaterialBackground;
+                  continue;
+                }
                 const Eigen::Vector3d p_in_cam = cam_from_world * h.point;
                 gt.depth_ideal.at<float>(y, x) = static_cast<float>(p_in_cam.z());
                 const Eigen::Vector3d n_in_cam = cam_from_world.rotation * h.shading_normal;
                 gt.normals.at<cv::Vec3f>(y, x) =
                     cv::Vec3f(static_cast<float>(n_in_cam.x()), static_cast<float>(n_in_cam.y()),
                               static_cast<float>(n_in_cam.z()));
-                if (h.kind == HitKind::kObject) {
-                  gt.material_class.at<std::uint8_t>(y, x) =
-                      h.material->IsTransparent()
-                          ? static_cast<std::uint8_t>(datasets::MaterialClass::kTransparent)
-                          : static_cast<std::uint8_t>(datasets::MaterialClass::kOpaque);
-                }
+                gt.material_class.at<std::uint8_t>(y, x) =
+                    h.kind != HitKind::kObject ? kMaterialBackground
+                    : h.material->IsTransparent()
+                        ? static_cast<std::uint8_t>(datasets::MaterialClass::kTransparent)
+                        : static_cast<std::uint8_t>(datasets::MaterialClass::kOpaque);
               }
             }
           }
@@ -197,12 +203,13 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
     if (x0 < x1 && y0 < y1) all = Silhouette(rays, cam, i, x0, y0, x1, y1, &inst.mask);
     inst.px_count_all = static_cast<int>(all.count);
     inst.bbox_obj = all.Box();
-    inst.mask_visib = cv::Mat(height, width, CV_8UC1, cv::Scalar(0));
+    inst.mask_visib = cv::Mat(height, width, CV_8UC1);  // every pixel written below
     BoxAccumulator visib;
     for (int y = 0; y < height; ++y) {
       const auto* row = instance_map.ptr<std::int32_t>(y);
       auto* out = inst.mask_visib.ptr<std::uint8_t>(y);
       for (int x = 0; x < width; ++x) {
+        out[x] = 0;
         if (row[x] == i) {
           out[x] = 255;
           visib.Add(x, y);

@@ -23,10 +23,10 @@ void EmbreeError(void* user, RTCError code, const char* text) {
 // Moller-Trumbore in double precision: Embree finds the triangle in float, this gives t and the
 // barycentrics of that triangle to double precision (an exact plane depth for analytic tests, and
 // hit points that do not wobble with the float rounding of the BVH traversal).
+// `e1` = b - a and `e2` = c - a, the triangle's edges from its first vertex a.
 bool RefineTriangle(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
-                    const Eigen::Vector3d& b, const Eigen::Vector3d& c, double* t, double* u,
+                    const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double* t, double* u,
                     double* v) {
-  const Eigen::Vector3d e1 = b - a, e2 = c - a;
   const Eigen::Vector3d p = d.cross(e2);
   const double det = e1.dot(p);
   if (std::abs(det) < 1e-300) return false;
@@ -93,6 +93,15 @@ struct RayScene::Impl {
   RTCDevice device = nullptr;
   std::string last_error;
   std::vector<RTCScene> model_scenes;  // by index into *models
+  // Per model and face, computed once: the unit object-frame normal of FillHit (the same
+  // expression, so the same bits), the material and whether it is a dielectric one.
+  struct FaceData {
+    Eigen::Vector3d e1, e2;  // b - a, c - a of the face's vertices a, b, c
+    Eigen::Vector3d normal;
+    const datasets::Material* material;
+    bool dielectric;
+  };
+  std::vector<std::vector<FaceData>> faces;  // by index into *models
   std::map<int, int> model_index_of_id;
   RTCScene top = nullptr;
   Scene scene;
@@ -100,6 +109,7 @@ struct RayScene::Impl {
   std::vector<Rigid3d> obj_from_world;  // per instance
   unsigned table_geom = RTC_INVALID_GEOMETRY_ID, wall_geom = RTC_INVALID_GEOMETRY_ID;
   datasets::Material table_material, wall_material;
+  TextureSampler table_texture{SurfaceTexture{}}, wall_texture{SurfaceTexture{}};
 
   void Check(const std::string& what) {
     if (!last_error.empty()) {
@@ -127,9 +137,7 @@ struct RayScene::Impl {
   // Whether the surface of a hit (Embree's ids) is a dielectric one: only object faces can be.
   bool IsDielectric(unsigned inst_id, unsigned prim_id) const {
     if (inst_id == RTC_INVALID_GEOMETRY_ID) return false;
-    const datasets::ObjectModel& model = (*models)[instance_model[inst_id]];
-    return model.materials[model.mesh.MaterialOfFace(prim_id)].kind ==
-           datasets::SurfaceKind::kDielectric;
+    return faces[instance_model[inst_id]][prim_id].dielectric;
   }
 
   // The query state of VisitDielectricHits; `context` first, so that the filter finds the rest
@@ -187,11 +195,10 @@ struct RayScene::Impl {
       const Rigid3d& ofw = obj_from_world[instance];
       const Eigen::Vector3d o_obj = ofw * o, d_obj = ofw.rotation * d;
       const Eigen::Vector3i f = model.mesh.faces[prim_id];
+      const FaceData& face = faces[instance_model[instance]][prim_id];
       const Eigen::Vector3d& a = model.mesh.vertices[f[0]];
-      const Eigen::Vector3d& b = model.mesh.vertices[f[1]];
-      const Eigen::Vector3d& c = model.mesh.vertices[f[2]];
       double t = t_embree, u = u_embree, v = v_embree;
-      if (!RefineTriangle(o_obj, d_obj, a, b, c, &t, &u, &v)) {
+      if (!RefineTriangle(o_obj, d_obj, a, face.e1, face.e2, &t, &u, &v)) {
         t = t_embree;
         u = u_embree;
         v = v_embree;
@@ -200,7 +207,7 @@ struct RayScene::Impl {
       hit->kind = HitKind::kObject;
       hit->t = t;
       hit->point = o + t * d;
-      const Eigen::Vector3d n_obj = (b - a).cross(c - a).normalized();
+      const Eigen::Vector3d& n_obj = face.normal;
       hit->normal = r_wo * n_obj;
       Eigen::Vector3d sn_obj = n_obj;
       if (model.mesh.normals.size() == model.mesh.vertices.size()) {
@@ -211,7 +218,7 @@ struct RayScene::Impl {
       hit->shading_normal = r_wo * sn_obj;
       hit->instance = instance;
       hit->primitive = static_cast<int>(prim_id);
-      hit->material = &model.materials[model.mesh.MaterialOfFace(prim_id)];
+      hit->material = face.material;
       if (model.mesh.uvs.size() == model.mesh.vertices.size()) {
         const Eigen::Vector2f uv =
             (1.0f - static_cast<float>(u) - static_cast<float>(v)) * model.mesh.uvs[f[0]] +
@@ -267,8 +274,23 @@ RayScene::RayScene(const std::vector<datasets::ObjectModel>& models, const RayOp
   }
   rtcSetDeviceErrorFunction(m.device, EmbreeError, &m.last_error);
   m.model_scenes.assign(models.size(), nullptr);
+  m.faces.resize(models.size());
   for (std::size_t i = 0; i < models.size(); ++i) {
     const datasets::ObjectModel& model = models[i];
+    std::vector<Impl::FaceData>& faces = m.faces[i];
+    faces.reserve(model.mesh.faces.size());
+    for (std::size_t f = 0; f < model.mesh.faces.size(); ++f) {
+      const Eigen::Vector3i& face = model.mesh.faces[f];
+      const Eigen::Vector3d& a = model.mesh.vertices[face[0]];
+      const Eigen::Vector3d& b = model.mesh.vertices[face[1]];
+      const Eigen::Vector3d& c = model.mesh.vertices[face[2]];
+      const auto m_index = static_cast<std::size_t>(model.mesh.MaterialOfFace(f));
+      const datasets::Material* material =
+          m_index < model.materials.size() ? &model.materials[m_index] : nullptr;
+      faces.push_back(Impl::FaceData{
+          b - a, c - a, (b - a).cross(c - a).normalized(), material,
+          material != nullptr && material->kind == datasets::SurfaceKind::kDielectric});
+    }
     if (m.model_index_of_id.count(model.id)) {
       throw Error("models", "two models have obj_id " + std::to_string(model.id));
     }
@@ -366,6 +388,8 @@ void RayScene::SetScene(const Scene& scene) {
   }
   m.table_material = SurfaceMaterial("table", scene.table.texture);
   m.wall_material = SurfaceMaterial("wall", scene.wall.texture);
+  m.table_texture = TextureSampler(scene.table.texture);
+  m.wall_texture = TextureSampler(scene.wall.texture);
   rtcCommitScene(m.top);
   m.Check("committing the scene");
 }
@@ -519,9 +543,9 @@ void* RayScene::RawEmbreeScene() const { return impl_->top; }
 Eigen::Vector3d RayScene::Albedo(const SurfaceHit& hit) const {
   switch (hit.kind) {
     case HitKind::kTable:
-      return TextureAlbedo(impl_->scene.table.texture, hit.uv);
+      return impl_->table_texture.Albedo(hit.uv);
     case HitKind::kWall:
-      return TextureAlbedo(impl_->scene.wall.texture, hit.uv);
+      return impl_->wall_texture.Albedo(hit.uv);
     case HitKind::kObject: {
       const datasets::Material& mat = *hit.material;
       if (mat.texture.empty() || mat.texture.type() != CV_8UC3) return mat.albedo;
@@ -553,9 +577,9 @@ Eigen::Vector3d RayScene::Albedo(const SurfaceHit& hit) const {
 double RayScene::IrAlbedo(const SurfaceHit& hit) const {
   switch (hit.kind) {
     case HitKind::kTable:
-      return TextureIrAlbedo(impl_->scene.table.texture, hit.uv);
+      return impl_->table_texture.IrAlbedo(hit.uv);
     case HitKind::kWall:
-      return TextureIrAlbedo(impl_->scene.wall.texture, hit.uv);
+      return impl_->wall_texture.IrAlbedo(hit.uv);
     case HitKind::kObject:
       return hit.material->ir_albedo;
     case HitKind::kNone:

@@ -1,5 +1,6 @@
 #include "glassbench/simulator/renderer.h"
 
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <string>
@@ -71,15 +72,31 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
   obs.sensor = scene.sensor.name;
   arena_->arena.execute([&] {
     rays_->SetScene(scene);
-    if (options_.render_rgb) {
-      obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}));
-    }
-    if (options_.render_ground_truth) {
-      frame.ground_truth = ComputeGroundTruth(*rays_, scene_id, im_id, options_.ground_truth);
-    }
+    // The three stages read the scene only and write their own images: run them side by side, so
+    // that one stage's serial parts and the tail of its last parallel loop overlap the others'
+    // work (each image is the same whatever runs where: its numbers are pure functions of the
+    // pixel).
+    datasets::GroundTruth ground_truth;
+    SensorDepthImages depth;
+    tbb::parallel_invoke(
+        [&] {
+          if (options_.render_rgb) {
+            obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}));
+          }
+        },
+        [&] {
+          if (options_.render_ground_truth) {
+            ground_truth = ComputeGroundTruth(*rays_, scene_id, im_id, options_.ground_truth);
+          }
+        },
+        [&] {
+          if (options_.render_depth) {
+            depth = RenderSensorDepth(*rays_, HashValues({frame_seed, HashTag("depth")}),
+                                      options_.depth, &depth_workspace_);
+          }
+        });
+    if (options_.render_ground_truth) frame.ground_truth = std::move(ground_truth);
     if (options_.render_depth) {
-      SensorDepthImages depth =
-          RenderSensorDepth(*rays_, HashValues({frame_seed, HashTag("depth")}), options_.depth);
       obs.depth = std::move(depth.depth);
       obs.ir = std::move(depth.ir);
       frame.ground_truth.fail_reason = std::move(depth.fail_reason);

@@ -26,21 +26,46 @@ constexpr std::uint64_t kJitterX = 1, kJitterY = 2, kAreaU = 3, kAreaV = 4, kNoi
 // balance the two cores (glass pixels cost ten times the others) at negligible overhead.
 constexpr int kTile = 16;
 
+// What the integrator computes of an area light alone, once per image instead of once per ray or
+// shading point (the same expressions, so the same bits).
+struct AreaLightGeometry {
+  Eigen::Vector3d normal;      // edge_u x edge_v
+  double uu, uv, vv, det;      // the parallelogram's Gram matrix and its determinant
+  double area;                 // |normal|
+  Eigen::Vector3d direction;   // normal / area
+  int samples, columns, rows;  // stratified samples on a columns x rows grid
+};
+
+std::vector<AreaLightGeometry> AreaLightGeometries(const Scene& scene) {
+  std::vector<AreaLightGeometry> geometries;
+  for (const AreaLight& light : scene.area_lights) {
+    AreaLightGeometry& g = geometries.emplace_back();
+    g.normal = light.edge_u.cross(light.edge_v);
+    g.uu = light.edge_u.squaredNorm();
+    g.uv = light.edge_u.dot(light.edge_v);
+    g.vv = light.edge_v.squaredNorm();
+    g.det = g.uu * g.vv - g.uv * g.uv;
+    g.area = g.normal.norm();
+    g.direction = g.normal / g.area;  // used only where area > 0
+    g.samples = std::max(1, light.samples);
+    g.columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(g.samples))));
+    g.rows = (g.samples + g.columns - 1) / g.columns;
+  }
+  return geometries;
+}
+
 // Ray parameter of the hit of origin + t direction with the parallelogram of `light`, or a negative
 // value.
-double IntersectAreaLight(const AreaLight& light, const Eigen::Vector3d& origin,
-                          const Eigen::Vector3d& direction, double t_min, double t_max) {
-  const Eigen::Vector3d n = light.edge_u.cross(light.edge_v);
-  const double denom = direction.dot(n);
+double IntersectAreaLight(const AreaLight& light, const AreaLightGeometry& g,
+                          const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                          double t_min, double t_max) {
+  const double denom = direction.dot(g.normal);
   if (std::abs(denom) < 1e-15) return -1.0;
-  const double t = (light.corner - origin).dot(n) / denom;
+  const double t = (light.corner - origin).dot(g.normal) / denom;
   if (!(t > t_min && t < t_max)) return -1.0;
   const Eigen::Vector3d p = origin + t * direction - light.corner;
-  const double uu = light.edge_u.squaredNorm(), uv = light.edge_u.dot(light.edge_v),
-               vv = light.edge_v.squaredNorm();
   const double pu = p.dot(light.edge_u), pv = p.dot(light.edge_v);
-  const double det = uu * vv - uv * uv;
-  const double a = (pu * vv - pv * uv) / det, b = (pv * uu - pu * uv) / det;
+  const double a = (pu * g.vv - pv * g.uv) / g.det, b = (pv * g.uu - pu * g.uv) / g.det;
   return (a >= 0.0 && a <= 1.0 && b >= 0.0 && b <= 1.0) ? t : -1.0;
 }
 
@@ -113,7 +138,11 @@ int WholeExponent(double e) {
 // lists the shadow rays) and its finish (which sums the lights once the shadows are known).
 struct OpaquePoint {
   Eigen::Vector3d view, normal, albedo, radiance;
-  double ks = 0.0, shininess = 0.0, phong_norm = 0.0, pow_zero = 0.0;
+  double ks = 0.0, shininess = 0.0, phong_norm = 0.0;
+  // Per point instead of per light (the same operands, so the same bits): albedo / pi and
+  // ks * phong_norm.
+  Eigen::Vector3d diffuse;
+  double ks_phong_norm = 0.0;
   int whole_shininess = -1;  // WholeExponent(shininess)
 };
 
@@ -125,15 +154,18 @@ struct OpaquePoint {
 template <class Tracer>
 class Whitted {
  public:
-  Whitted(const Tracer& tracer, const Scene& scene, const RgbOptions& options, std::uint64_t seed,
-          std::uint64_t pixel_key, int sample, std::vector<LightQuery>* queries)
+  Whitted(const Tracer& tracer, const Scene& scene,
+          const std::vector<AreaLightGeometry>& area_geometry, const RgbOptions& options,
+          std::uint64_t seed, std::uint64_t pixel_key, int sample, std::uint64_t hash_prefix,
+          std::vector<LightQuery>* queries)
       : tracer_(tracer),
         scene_(scene),
+        area_geometry_(area_geometry),
         options_(options),
         seed_(seed),
         pixel_key_(pixel_key),
         sample_(sample),
-        hash_prefix_(HashPrefix(seed, pixel_key, static_cast<std::uint64_t>(sample))),
+        hash_prefix_(hash_prefix),
         queries_(*queries) {}
 
   Eigen::Vector3d Radiance(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -157,8 +189,9 @@ class Whitted {
                          Eigen::Vector3d* radiance) const {
     double best = 1e30;
     const AreaLight* seen = nullptr;
-    for (const AreaLight& light : scene_.area_lights) {
-      const double t = IntersectAreaLight(light, origin, direction, 0.0, best);
+    for (std::size_t l = 0; l < scene_.area_lights.size(); ++l) {
+      const AreaLight& light = scene_.area_lights[l];
+      const double t = IntersectAreaLight(light, area_geometry_[l], origin, direction, 0.0, best);
       if (t > 0.0) best = t, seen = &light;
     }
     if (tracer_.Occluded(origin, direction, 0.0, best)) return false;
@@ -176,8 +209,9 @@ class Whitted {
       // The nearest area light in front of the surface (lights are not geometry of the RayScene).
       double best = t_hit;
       const AreaLight* seen = nullptr;
-      for (const AreaLight& light : scene_.area_lights) {
-        const double t = IntersectAreaLight(light, origin, direction, 0.0, best);
+      for (std::size_t l = 0; l < scene_.area_lights.size(); ++l) {
+        const AreaLight& light = scene_.area_lights[l];
+        const double t = IntersectAreaLight(light, area_geometry_[l], origin, direction, 0.0, best);
         if (t > 0.0) best = t, seen = &light;
       }
       if (seen != nullptr) {
@@ -247,7 +281,8 @@ class Whitted {
     point->ks = material.specular;
     point->shininess = material.shininess;
     point->phong_norm = (point->shininess + 2.0) / (2.0 * std::numbers::pi);
-    point->pow_zero = std::pow(0.0, point->shininess);
+    point->diffuse = point->albedo / std::numbers::pi;
+    point->ks_phong_norm = point->ks * point->phong_norm;
     point->whole_shininess = WholeExponent(point->shininess);
     point->radiance = point->albedo.cwiseProduct(scene_.environment.ambient);
     queries_.clear();
@@ -268,16 +303,16 @@ class Whitted {
       q.scale = cos_x / (r * r);
       q.emitted = &light.intensity;
     }
-    for (const AreaLight& light : scene_.area_lights) {
-      const int n = std::max(1, light.samples);
+    for (std::size_t l = 0; l < scene_.area_lights.size(); ++l) {
+      const AreaLight& light = scene_.area_lights[l];
+      const AreaLightGeometry& g = area_geometry_[l];
+      const int n = g.samples;
       const int first_slot = slot;
       slot += n;
-      const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-      const int rows = (n + columns - 1) / columns;
-      const Eigen::Vector3d light_normal = light.edge_u.cross(light.edge_v);
-      const double area = light_normal.norm();
+      const int columns = g.columns, rows = g.rows;
+      const double area = g.area;
       if (area <= 0.0) continue;
-      const Eigen::Vector3d light_dir = light_normal / area;
+      const Eigen::Vector3d& light_dir = g.direction;
       // After the first bounce fewer rays, which take turns over the strata by sample.
       const int rays = depth > 0 && options_.secondary_area_light_samples > 0
                            ? std::min(n, options_.secondary_area_light_samples)
@@ -314,9 +349,9 @@ class Whitted {
     // evaluated where the lobe is not zero).
     auto brdf = [&](const Eigen::Vector3d& wi) -> Eigen::Vector3d {
       const double r_dot_v = std::max(0.0, Reflect(-wi, p.normal).dot(p.view));
-      const double lobe =
-          r_dot_v > 0.0 ? PowUnit(r_dot_v, p.shininess, p.whole_shininess) : p.pow_zero;
-      return p.albedo / std::numbers::pi + Eigen::Vector3d::Constant(p.ks * p.phong_norm * lobe);
+      const double lobe = r_dot_v > 0.0 ? PowUnit(r_dot_v, p.shininess, p.whole_shininess)
+                                        : std::pow(0.0, p.shininess);
+      return p.diffuse + Eigen::Vector3d::Constant(p.ks_phong_norm * lobe);
     };
     Eigen::Vector3d radiance = p.radiance;
     for (const LightQuery& q : queries_) {
@@ -432,6 +467,7 @@ class Whitted {
 
   const Tracer& tracer_;
   const Scene& scene_;
+  const std::vector<AreaLightGeometry>& area_geometry_;  // of scene_.area_lights
   const RgbOptions& options_;
   std::uint64_t seed_;
   std::uint64_t pixel_key_;
@@ -448,15 +484,34 @@ int NumLightSlots(const Scene& scene) {
   return slots;
 }
 
-// The camera-ray direction of sample s of pixel (x, y): jittered in its cell of the grid.
+// The random numbers of sample s of a pixel: HashUniform(seed, pixel_key, s, ...), whose first
+// mixes are this prefix (shared by the jitter and by the sample's Whitted draws).
+std::uint64_t SamplePrefix(std::uint64_t seed, std::uint64_t pixel_key, int s) {
+  return HashPrefix(seed, pixel_key, static_cast<std::uint64_t>(s));
+}
+
+// The camera-ray direction of sample s of pixel (x, y): jittered in its cell of the grid;
+// `prefix` is SamplePrefix(seed, pixel_key, s).
 Eigen::Vector3d SampleDirection(const CameraIntrinsics& camera, const Rigid3d& world_from_cam,
-                                std::uint64_t seed, int x, int y, int s, int spp, int grid) {
-  const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * camera.width + x;
+                                std::uint64_t prefix, int x, int y, int s, int spp, int grid) {
   // Samples spread over the grid's cells (all of them when spp is a square), jittered in each.
   const int cell = static_cast<int>(static_cast<long>(s) * grid * grid / spp);
-  const double jx = ((cell % grid) + HashUniform(seed, pixel_key, s, 0, kJitterX)) / grid;
-  const double jy = ((cell / grid) + HashUniform(seed, pixel_key, s, 0, kJitterY)) / grid;
+  // HashUniform(seed, pixel_key, s, 0, kJitterX) and kJitterY.
+  const double jx = ((cell % grid) + HashUniformAfter(prefix, 0, kJitterX)) / grid;
+  const double jy = ((cell / grid) + HashUniformAfter(prefix, 0, kJitterY)) / grid;
   return CameraRayDirection(camera, world_from_cam, x - 0.5 + jx, y - 0.5 + jy);
+}
+
+// EncodeRgb of one pixel: `in` its linear BGR value.
+cv::Vec3b EncodePixel(const cv::Vec3f& in, const RgbOptions& options, std::uint64_t seed,
+                      std::uint64_t pixel_key) {
+  cv::Vec3b out;
+  for (int c = 0; c < 3; ++c) {
+    double value = LinearToSrgb(options.exposure * in[c]);
+    if (options.noise) value += options.noise_sigma * HashGaussian(seed, pixel_key, c, 0, kNoise);
+    out[c] = static_cast<unsigned char>(std::clamp(std::lround(255.0 * value), 0L, 255L));
+  }
+  return out;
 }
 
 void ThrowIfInvalid(const RgbOptions& options, const CameraIntrinsics& camera) {
@@ -505,7 +560,9 @@ Eigen::Vector3d TraceRadiance(const RayTracer& tracer, const Scene& scene,
                               const Eigen::Vector3d& direction, std::uint64_t seed,
                               std::uint64_t pixel_key, int sample) {
   std::vector<LightQuery> queries;
-  Whitted<RayTracer> whitted(tracer, scene, options, seed, pixel_key, sample, &queries);
+  const std::vector<AreaLightGeometry> area_geometry = AreaLightGeometries(scene);
+  Whitted<RayTracer> whitted(tracer, scene, area_geometry, options, seed, pixel_key, sample,
+                             SamplePrefix(seed, pixel_key, sample), &queries);
   return whitted.Radiance(origin, direction, 0, 1.0, true);
 }
 
@@ -517,6 +574,7 @@ cv::Mat RenderRgbLinear(const RayTracer& tracer, const Scene& scene, const RgbOp
   const int spp = options.samples_per_pixel;
   const int grid = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp))));
   const Eigen::Vector3d origin = scene.world_from_cam.translation;
+  const std::vector<AreaLightGeometry> area_geometry = AreaLightGeometries(scene);
   tbb::parallel_for(
       tbb::blocked_range<int>(0, camera.height), [&](const tbb::blocked_range<int>& rows) {
         internal::ScopedFlushToZero ftz;
@@ -527,9 +585,11 @@ cv::Mat RenderRgbLinear(const RayTracer& tracer, const Scene& scene, const RgbOp
             const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * camera.width + x;
             Eigen::Vector3d sum = Eigen::Vector3d::Zero();
             for (int s = 0; s < spp; ++s) {
+              const std::uint64_t prefix = SamplePrefix(seed, pixel_key, s);
               const Eigen::Vector3d direction =
-                  SampleDirection(camera, scene.world_from_cam, seed, x, y, s, spp, grid);
-              Whitted<RayTracer> whitted(tracer, scene, options, seed, pixel_key, s, &queries);
+                  SampleDirection(camera, scene.world_from_cam, prefix, x, y, s, spp, grid);
+              Whitted<RayTracer> whitted(tracer, scene, area_geometry, options, seed, pixel_key, s,
+                                         prefix, &queries);
               sum += whitted.Radiance(origin, direction, 0, 1.0, true);
             }
             sum /= spp;
@@ -541,17 +601,22 @@ cv::Mat RenderRgbLinear(const RayTracer& tracer, const Scene& scene, const RgbOp
   return image;
 }
 
-cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed) {
+namespace {
+
+// The Embree path of RenderRgbLinear; `store(x, y, linear_bgr)` receives each pixel's value once
+// (from any thread).
+template <class Store>
+void TraceRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+              const Store& store) {
   const Scene& scene = rays.scene();
   const CameraIntrinsics& camera = scene.sensor.camera;
-  ThrowIfInvalid(options, camera);
-  cv::Mat image(camera.height, camera.width, CV_32FC3, cv::Scalar::all(0.0));
   const int width = camera.width, height = camera.height;
   const int spp = options.samples_per_pixel;
   const int grid = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp))));
   const int slots = NumLightSlots(scene);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   const Eigen::Vector3d camera_centre = scene.world_from_cam.translation;
+  const std::vector<AreaLightGeometry> area_geometry = AreaLightGeometries(scene);
   tbb::parallel_for(
       tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
       [&](const tbb::blocked_range<int>& range) {
@@ -562,6 +627,7 @@ cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::ui
         Eigen::Vector3d origins[16], directions[16], sums[16], radiance[16];
         Eigen::Vector3d shadow_origins[16], shadow_dirs[16];
         double shadow_t[16];
+        std::uint64_t prefixes[16];  // SamplePrefix of each ray's sample
         bool valid[16], opaque[16], shadow_valid[16], occluded[16];
         SurfaceHit hits[16];
         OpaquePoint points[16];
@@ -578,8 +644,9 @@ cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::ui
                   const int x = px + i % 4, y = py + i / 4;
                   valid[i] = x < width && y < height;
                   if (valid[i]) {
-                    directions[i] =
-                        SampleDirection(camera, scene.world_from_cam, seed, x, y, s, spp, grid);
+                    prefixes[i] = SamplePrefix(seed, static_cast<std::uint64_t>(y) * width + x, s);
+                    directions[i] = SampleDirection(camera, scene.world_from_cam, prefixes[i], x, y,
+                                                    s, spp, grid);
                   }
                 }
                 rays.Intersect16(origins, directions, valid, hits);
@@ -590,7 +657,8 @@ cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::ui
                   if (!valid[i]) continue;
                   const std::uint64_t pixel_key =
                       static_cast<std::uint64_t>(py + i / 4) * width + (px + i % 4);
-                  whitted[i].emplace(rays, scene, options, seed, pixel_key, s, &queries[i]);
+                  whitted[i].emplace(rays, scene, area_geometry, options, seed, pixel_key, s,
+                                     prefixes[i], &queries[i]);
                   if (whitted[i]->ShadeUnlessOpaque(hits[i], origins[i], directions[i], 0, 1.0,
                                                     true, &radiance[i])) {
                     continue;
@@ -636,15 +704,25 @@ cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::ui
               for (int i = 0; i < 16; ++i) {
                 if (!valid[i]) continue;
                 const Eigen::Vector3d sum = sums[i] / spp;
-                image.at<cv::Vec3f>(py + i / 4, px + i % 4) =
-                    cv::Vec3f(static_cast<float>(sum.z()), static_cast<float>(sum.y()),
-                              static_cast<float>(sum.x()));
+                store(px + i % 4, py + i / 4,
+                      cv::Vec3f(static_cast<float>(sum.z()), static_cast<float>(sum.y()),
+                                static_cast<float>(sum.x())));
               }
             }
           }
         }
       },
       tbb::simple_partitioner());
+}
+
+}  // namespace
+
+cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed) {
+  const CameraIntrinsics& camera = rays.scene().sensor.camera;
+  ThrowIfInvalid(options, camera);
+  cv::Mat image(camera.height, camera.width, CV_32FC3, cv::Scalar::all(0.0));
+  TraceRgb(rays, options, seed,
+           [&](int x, int y, const cv::Vec3f& linear) { image.at<cv::Vec3f>(y, x) = linear; });
   return image;
 }
 
@@ -663,13 +741,7 @@ cv::Mat EncodeRgb(const cv::Mat& linear_bgr, const RgbOptions& options, std::uin
           cv::Vec3b* row = out.ptr<cv::Vec3b>(y);
           for (int x = 0; x < linear_bgr.cols; ++x) {
             const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * linear_bgr.cols + x;
-            for (int c = 0; c < 3; ++c) {
-              double value = LinearToSrgb(options.exposure * in[x][c]);
-              if (options.noise)
-                value += options.noise_sigma * HashGaussian(seed, pixel_key, c, 0, kNoise);
-              row[x][c] =
-                  static_cast<unsigned char>(std::clamp(std::lround(255.0 * value), 0L, 255L));
-            }
+            row[x] = EncodePixel(in[x], options, seed, pixel_key);
           }
         }
       });
@@ -682,7 +754,17 @@ cv::Mat RenderRgb(const RayTracer& tracer, const Scene& scene, const RgbOptions&
 }
 
 cv::Mat RenderRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed) {
-  return EncodeRgb(RenderRgbLinear(rays, options, seed), options, seed);
+  // EncodeRgb(RenderRgbLinear(rays, ...)) pixel by pixel as the tiles finish, without the linear
+  // image (3.7 MB a VGA frame to allocate, page in and read back).
+  const CameraIntrinsics& camera = rays.scene().sensor.camera;
+  ThrowIfInvalid(options, camera);
+  cv::Mat out(camera.height, camera.width, CV_8UC3);  // every pixel stored once
+  const auto width = static_cast<std::uint64_t>(camera.width);
+  TraceRgb(rays, options, seed, [&](int x, int y, const cv::Vec3f& linear) {
+    out.at<cv::Vec3b>(y, x) =
+        EncodePixel(linear, options, seed, static_cast<std::uint64_t>(y) * width + x);
+  });
+  return out;
 }
 
 }  // namespace glassbench::sim

@@ -9,19 +9,47 @@
 namespace glassbench::sim {
 namespace {
 
+// The first step of ValueNoise's chain of mixes for `key`, the same for every lattice point: a
+// TextureSampler computes it once per key.
+std::uint64_t NoiseHead(std::uint64_t key) { return Mix64(HashValues({}) ^ Mix64(key)); }
+
+// The corner values of one lattice cell of one noise (`head`).
+struct NoiseCell {
+  std::uint64_t head = 0;
+  std::int64_t ix = 0, iy = 0;
+  bool filled = false;
+  double c00 = 0.0, c10 = 0.0, c01 = 0.0, c11 = 0.0;
+};
+
+// The cell each noise of a texture (slot: the index of its head in TextureSampler) used last, per
+// thread: neighbouring shading points mostly fall in the same cell of the coarser octaves, whose
+// corners are then not hashed again. The values are pure functions of (head, ix, iy), so a hit
+// returns exactly what hashing would.
+thread_local NoiseCell last_cell[9];
+
 // Smooth value noise in [0, 1] on the unit lattice: hashed corner values, smoothstep interpolation.
-// A corner's value is ToUnit(HashValues({key, ix, iy})); the chain of mixes is unrolled here so
-// that the four corners share its first steps (the same bits, a third of the mixes).
-double ValueNoise(std::uint64_t key, double x, double y) {
+// A corner's value is ToUnit(HashValues({key, ix, iy})), `head` being NoiseHead(key); the chain of
+// mixes is unrolled here so that the four corners share its first steps (the same bits, a third of
+// the mixes).
+double ValueNoise(std::uint64_t head, int slot, double x, double y) {
   const double fx = std::floor(x), fy = std::floor(y);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  const std::uint64_t h_key = Mix64(HashValues({}) ^ Mix64(key));
-  const std::uint64_t h_x0 = Mix64(h_key ^ Mix64(static_cast<std::uint64_t>(ix)));
-  const std::uint64_t h_x1 = Mix64(h_key ^ Mix64(static_cast<std::uint64_t>(ix + 1)));
-  const std::uint64_t m_y0 = Mix64(static_cast<std::uint64_t>(iy));
-  const std::uint64_t m_y1 = Mix64(static_cast<std::uint64_t>(iy + 1));
-  const double c00 = ToUnit(Mix64(h_x0 ^ m_y0)), c10 = ToUnit(Mix64(h_x1 ^ m_y0));
-  const double c01 = ToUnit(Mix64(h_x0 ^ m_y1)), c11 = ToUnit(Mix64(h_x1 ^ m_y1));
+  NoiseCell& cell = last_cell[slot];
+  if (!cell.filled || cell.head != head || cell.ix != ix || cell.iy != iy) {
+    const std::uint64_t h_x0 = Mix64(head ^ Mix64(static_cast<std::uint64_t>(ix)));
+    const std::uint64_t h_x1 = Mix64(head ^ Mix64(static_cast<std::uint64_t>(ix + 1)));
+    const std::uint64_t m_y0 = Mix64(static_cast<std::uint64_t>(iy));
+    const std::uint64_t m_y1 = Mix64(static_cast<std::uint64_t>(iy + 1));
+    cell.head = head;
+    cell.ix = ix;
+    cell.iy = iy;
+    cell.filled = true;
+    cell.c00 = ToUnit(Mix64(h_x0 ^ m_y0));
+    cell.c10 = ToUnit(Mix64(h_x1 ^ m_y0));
+    cell.c01 = ToUnit(Mix64(h_x0 ^ m_y1));
+    cell.c11 = ToUnit(Mix64(h_x1 ^ m_y1));
+  }
+  const double c00 = cell.c00, c10 = cell.c10, c01 = cell.c01, c11 = cell.c11;
   const double tx = x - fx, ty = y - fy;
   const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
   const double a = c00 + sx * (c10 - c00);
@@ -29,59 +57,94 @@ double ValueNoise(std::uint64_t key, double x, double y) {
   return a + sy * (b - a);
 }
 
-// Three octaves, normalised back to [0, 1].
-double Fractal(std::uint64_t key, double x, double y) {
-  return (4.0 * ValueNoise(key, x, y) + 2.0 * ValueNoise(Mix64(key ^ 1), 2.0 * x, 2.0 * y) +
-          ValueNoise(Mix64(key ^ 2), 4.0 * x, 4.0 * y)) /
+// Three octaves of the noise of `key`, normalised back to [0, 1]; `heads` are the NoiseHead of
+// key, Mix64(key ^ 1) and Mix64(key ^ 2), from slot `slot` of TextureSampler's heads on.
+double Fractal(const std::uint64_t heads[3], int slot, double x, double y) {
+  return (4.0 * ValueNoise(heads[0], slot, x, y) +
+          2.0 * ValueNoise(heads[1], slot + 1, 2.0 * x, 2.0 * y) +
+          ValueNoise(heads[2], slot + 2, 4.0 * x, 4.0 * y)) /
          7.0;
 }
 
-// Multiplicative brightness of the wood grain, mean about 1.
-double WoodFactor(const SurfaceTexture& t, const Eigen::Vector2d& p) {
-  const double s = std::max(t.feature_size, 1e-4);
-  const std::uint64_t key = HashValues({t.seed, HashTag("wood")});
-  // Grain lines run along x; the noise bends them and varies their spacing.
-  const double warp = 1.5 * Fractal(key, p.x() / (6.0 * s), p.y() / s);
-  const double phase = p.y() / s + warp;
-  const double band = 0.5 + 0.5 * std::sin(2.0 * std::numbers::pi * phase);
-  const double fine = ValueNoise(Mix64(key ^ 7), p.x() / (0.1 * s), p.y() / (0.02 * s));
-  return 0.75 + 0.4 * std::pow(band, 3.0) + 0.15 * (fine - 0.5);
-}
-
-Eigen::Vector3d PaintingColor(const SurfaceTexture& t, const Eigen::Vector2d& p) {
-  const double s = std::max(t.feature_size, 1e-4);
-  const std::uint64_t key = HashValues({t.seed, HashTag("painting")});
-  Eigen::Vector3d c;
-  for (int k = 0; k < 3; ++k) {
-    const double n = Fractal(Mix64(key + static_cast<std::uint64_t>(k)), p.x() / s, p.y() / s);
-    // Contrast stretch: value noise clusters around 0.5.
-    c[k] = std::clamp(0.5 + 2.2 * (n - 0.5), 0.0, 1.0);
-  }
-  return (t.color.array() * (0.3 + 1.4 * c.array())).matrix();
+void FractalHeads(std::uint64_t key, std::uint64_t heads[3]) {
+  heads[0] = NoiseHead(key);
+  heads[1] = NoiseHead(Mix64(key ^ 1));
+  heads[2] = NoiseHead(Mix64(key ^ 2));
 }
 
 }  // namespace
 
-Eigen::Vector3d TextureAlbedo(const SurfaceTexture& texture, const Eigen::Vector2d& p) {
-  Eigen::Vector3d a = texture.color;
+TextureSampler::TextureSampler(const SurfaceTexture& texture)
+    : texture_(texture), mean_(std::max(texture.color.mean(), 1e-6)) {
   switch (texture.kind) {
     case TextureKind::kUniform:
       break;
+    case TextureKind::kWood: {
+      // Wood: the grain warp's fractal, then the fine noise.
+      const std::uint64_t key = HashValues({texture.seed, HashTag("wood")});
+      FractalHeads(key, heads_);
+      heads_[3] = NoiseHead(Mix64(key ^ 7));
+      break;
+    }
+    case TextureKind::kPainting: {
+      // Painting: one fractal per channel.
+      const std::uint64_t key = HashValues({texture.seed, HashTag("painting")});
+      for (int k = 0; k < 3; ++k)
+        FractalHeads(Mix64(key + static_cast<std::uint64_t>(k)), &heads_[3 * k]);
+      break;
+    }
+  }
+}
+
+// Multiplicative brightness of the wood grain, mean about 1.
+double TextureSampler::WoodFactor(const Eigen::Vector2d& p) const {
+  const double s = std::max(texture_.feature_size, 1e-4);
+  // Grain lines run along x; the noise bends them and varies their spacing.
+  const double warp = 1.5 * Fractal(heads_, 0, p.x() / (6.0 * s), p.y() / s);
+  const double phase = p.y() / s + warp;
+  const double band = 0.5 + 0.5 * std::sin(2.0 * std::numbers::pi * phase);
+  const double fine = ValueNoise(heads_[3], 3, p.x() / (0.1 * s), p.y() / (0.02 * s));
+  return 0.75 + 0.4 * std::pow(band, 3.0) + 0.15 * (fine - 0.5);
+}
+
+Eigen::Vector3d TextureSampler::PaintingColor(const Eigen::Vector2d& p) const {
+  const double s = std::max(texture_.feature_size, 1e-4);
+  Eigen::Vector3d c;
+  for (int k = 0; k < 3; ++k) {
+    const double n = Fractal(&heads_[3 * k], 3 * k, p.x() / s, p.y() / s);
+    // Contrast stretch: value noise clusters around 0.5.
+    c[k] = std::clamp(0.5 + 2.2 * (n - 0.5), 0.0, 1.0);
+  }
+  return (texture_.color.array() * (0.3 + 1.4 * c.array())).matrix();
+}
+
+Eigen::Vector3d TextureSampler::Albedo(const Eigen::Vector2d& p) const {
+  Eigen::Vector3d a = texture_.color;
+  switch (texture_.kind) {
+    case TextureKind::kUniform:
+      break;
     case TextureKind::kWood:
-      a = texture.color * WoodFactor(texture, p);
+      a = texture_.color * WoodFactor(p);
       break;
     case TextureKind::kPainting:
-      a = PaintingColor(texture, p);
+      a = PaintingColor(p);
       break;
   }
   return a.cwiseMax(0.0).cwiseMin(1.0);
 }
 
+double TextureSampler::IrAlbedo(const Eigen::Vector2d& p) const {
+  if (texture_.kind == TextureKind::kUniform) return std::clamp(texture_.ir_albedo, 0.0, 1.0);
+  const double factor = Albedo(p).mean() / mean_;
+  return std::clamp(texture_.ir_albedo * factor, 0.0, 1.0);
+}
+
+Eigen::Vector3d TextureAlbedo(const SurfaceTexture& texture, const Eigen::Vector2d& p) {
+  return TextureSampler(texture).Albedo(p);
+}
+
 double TextureIrAlbedo(const SurfaceTexture& texture, const Eigen::Vector2d& p) {
-  if (texture.kind == TextureKind::kUniform) return std::clamp(texture.ir_albedo, 0.0, 1.0);
-  const double mean = std::max(texture.color.mean(), 1e-6);
-  const double factor = TextureAlbedo(texture, p).mean() / mean;
-  return std::clamp(texture.ir_albedo * factor, 0.0, 1.0);
+  return TextureSampler(texture).IrAlbedo(p);
 }
 
 }  // namespace glassbench::sim

@@ -1,7 +1,8 @@
 // Rendering cost of one 640x480 Kinect v1 frame: three glass objects (glass, wine_glass, bottle) on
 // a wood-textured table. BM_RenderFullFrame: RGB (4 spp Whitted) + sensor depth (model A) + all
 // ground truth through Renderer, on 1 and 2 threads. BM_EmbreePrimaryRays16: the raw rtcIntersect16
-// rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core).
+// rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core);
+// BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
 // BM_PrimaryPass16: the same rays through RayScene::Intersect16, the primary pass of the RGB
 // image (packets plus the double-precision hits the integrator shades), to compare with the raw
 // rate (the target of issue 3: at least half of it).
@@ -135,6 +136,59 @@ void BM_EmbreePrimaryRays16(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(rays) * 1e-6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EmbreePrimaryRays16)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same rays one at a time (rtcIntersect1), as the depth model and the glass paths of the RGB
+// image trace theirs: what packets would gain there.
+void BM_EmbreePrimaryRays1(benchmark::State& state) {
+  sim::RenderOptions options;
+  options.threads = 1;
+  options.render_rgb = options.render_depth = options.render_ground_truth = false;
+  const sim::Renderer renderer(Models(), options);
+  const sim::Scene scene = BenchScene();
+  renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
+  auto* embree_scene = static_cast<RTCScene>(renderer.ray_scene().RawEmbreeScene());
+  const sim::CameraIntrinsics& k = scene.sensor.camera;
+  const Eigen::Matrix3d& r = scene.world_from_cam.rotation;
+  const Eigen::Vector3d& c = scene.world_from_cam.translation;
+  std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(k.width * k.height));
+  for (int y = 0; y < k.height; ++y) {
+    for (int x = 0; x < k.width; ++x) {
+      dirs[static_cast<std::size_t>(y * k.width + x)] =
+          (r * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0).normalized())
+              .cast<float>();
+    }
+  }
+  std::int64_t rays = 0;
+  std::int64_t hits = 0;
+  for (auto _ : state) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (const Eigen::Vector3f& d : dirs) {
+      RTCRayHit rh;
+      rh.ray.org_x = static_cast<float>(c.x());
+      rh.ray.org_y = static_cast<float>(c.y());
+      rh.ray.org_z = static_cast<float>(c.z());
+      rh.ray.dir_x = d.x();
+      rh.ray.dir_y = d.y();
+      rh.ray.dir_z = d.z();
+      rh.ray.tnear = 0.0f;
+      rh.ray.tfar = 1e30f;
+      rh.ray.time = 0.0f;
+      rh.ray.mask = ~0u;
+      rh.ray.id = 0;
+      rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(embree_scene, &context, &rh);
+      hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      ++rays;
+    }
+  }
+  benchmark::DoNotOptimize(hits);
+  state.counters["Mrays/s"] =
+      benchmark::Counter(static_cast<double>(rays) * 1e-6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EmbreePrimaryRays1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PrimaryPass16(benchmark::State& state) {
   sim::RenderOptions options;

@@ -61,6 +61,7 @@
 // projector shadow and where no surface is hit; `glint_ir` at glints).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -172,15 +173,35 @@ double DepthQuantisationStep(double z, double focal_px, double baseline, double 
 // f b / d rounded to the nearest multiple of `subpixel` in disparity (0 for d <= 0).
 double QuantiseDepth(double z, double focal_px, double baseline, double subpixel);
 
+// Scratch memory of RenderSensorDepth that a caller rendering many frames keeps between them (the
+// Renderer does): its per-pixel records (32 bytes a pixel, 88 for active stereo) are then neither
+// allocated nor paged in again every frame. The images never depend on it. One workspace per
+// concurrent call.
+class DepthWorkspace {
+ public:
+  DepthWorkspace();
+  ~DepthWorkspace();
+  DepthWorkspace(const DepthWorkspace&) = delete;
+  DepthWorkspace& operator=(const DepthWorkspace&) = delete;
+
+  struct Buffers;  // depth_model.cc
+  Buffers& buffers() { return *buffers_; }
+
+ private:
+  std::unique_ptr<Buffers> buffers_;
+};
+
 // The sensor's depth, fail reasons and IR of `scene` (scene.sensor: camera and DepthSensorOptions).
-// Throws Error for invalid options or intrinsics.
+// Throws Error for invalid options or intrinsics. `workspace` may be null (a temporary one).
 SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene, std::uint64_t seed,
-                                    const DepthModelOptions& options = {});
+                                    const DepthModelOptions& options = {},
+                                    DepthWorkspace* workspace = nullptr);
 
 // What the Renderer calls.
 inline SensorDepthImages RenderSensorDepth(const RayScene& rays, std::uint64_t seed,
-                                           const DepthModelOptions& options = {}) {
-  return RenderSensorDepth(RaySceneTracer(rays), rays.scene(), seed, options);
+                                           const DepthModelOptions& options = {},
+                                           DepthWorkspace* workspace = nullptr) {
+  return RenderSensorDepth(RaySceneTracer(rays), rays.scene(), seed, options, workspace);
 }
 
 }  // namespace glassbench::sim

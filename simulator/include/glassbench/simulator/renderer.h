@@ -76,6 +76,8 @@ class Renderer {
   struct Arena;  // the tbb::task_arena of `threads` (TBB stays out of this header)
   std::unique_ptr<Arena> arena_;
   mutable std::mutex mutex_;
+  // Scratch of the sensor depth kept from frame to frame (guarded by mutex_).
+  mutable DepthWorkspace depth_workspace_;
 };
 
 }  // namespace glassbench::sim

@@ -3,6 +3,8 @@
 // that a texture is the same in every frame and on every thread. Positions are in the surface's own
 // plane, metres (table: world x, y; wall: world x, z).
 
+#include <cstdint>
+
 #include <Eigen/Core>
 
 #include "glassbench/simulator/scene.h"
@@ -18,5 +20,23 @@ Eigen::Vector3d TextureAlbedo(const SurfaceTexture& texture, const Eigen::Vector
 // Near-infrared albedo at `p`: `ir_albedo` modulated by the texture's brightness relative to its
 // mean (a darker grain line is darker in IR too), in [0, 1].
 double TextureIrAlbedo(const SurfaceTexture& texture, const Eigen::Vector2d& p);
+
+// TextureAlbedo and TextureIrAlbedo of one texture at many points (the same values, bit for bit):
+// the hashed keys of its noise, which depend on the texture alone, computed once. What RayScene
+// shades the table and the wall with.
+class TextureSampler {
+ public:
+  explicit TextureSampler(const SurfaceTexture& texture);
+  Eigen::Vector3d Albedo(const Eigen::Vector2d& p) const;  // TextureAlbedo(texture, p)
+  double IrAlbedo(const Eigen::Vector2d& p) const;         // TextureIrAlbedo(texture, p)
+
+ private:
+  double WoodFactor(const Eigen::Vector2d& p) const;
+  Eigen::Vector3d PaintingColor(const Eigen::Vector2d& p) const;
+
+  SurfaceTexture texture_;
+  double mean_;                  // max(color.mean(), 1e-6), IrAlbedo's reference
+  std::uint64_t heads_[9] = {};  // the noise keys' first mixes (texture.cc)
+};
 
 }  // namespace glassbench::sim
