@@ -78,25 +78,37 @@ BENCHMARK(BM_RenderStage)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-void BM_EmbreePrimaryRays16(benchmark::State& state) {
-  sim::RenderOptions options;
-  options.threads = 1;
-  options.render_rgb = options.render_depth = options.render_ground_truth = false;
-  const sim::Renderer renderer(Models(), options);
+// The benchmark scene set in a Renderer (nothing rendered) and its camera rays, row by row.
+struct PrimaryRays {
+  static sim::RenderOptions NothingToRender() {
+    sim::RenderOptions options;
+    options.threads = 1;
+    options.render_rgb = options.render_depth = options.render_ground_truth = false;
+    return options;
+  }
+  const sim::Renderer renderer{Models(), NothingToRender()};
   const sim::Scene scene = BenchScene();
-  renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
-  auto* embree_scene = static_cast<RTCScene>(renderer.ray_scene().RawEmbreeScene());
-  const sim::CameraIntrinsics& k = scene.sensor.camera;
-  const Eigen::Matrix3d& r = scene.world_from_cam.rotation;
-  const Eigen::Vector3d& c = scene.world_from_cam.translation;
-  std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(k.width * k.height));
-  for (int y = 0; y < k.height; ++y) {
-    for (int x = 0; x < k.width; ++x) {
-      dirs[static_cast<std::size_t>(y * k.width + x)] =
-          (r * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0).normalized())
-              .cast<float>();
+  std::vector<Eigen::Vector3d> directions;
+
+  PrimaryRays() {
+    renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
+    const sim::CameraIntrinsics& k = scene.sensor.camera;
+    const Eigen::Matrix3d& r = scene.world_from_cam.rotation;
+    for (int y = 0; y < k.height; ++y) {
+      for (int x = 0; x < k.width; ++x)
+        directions.push_back(
+            r * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0).normalized());
     }
   }
+};
+
+void BM_EmbreePrimaryRays16(benchmark::State& state) {
+  const PrimaryRays primary;
+  auto* embree_scene = static_cast<RTCScene>(primary.renderer.ray_scene().RawEmbreeScene());
+  const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
+  const Eigen::Vector3d& c = primary.scene.world_from_cam.translation;
+  std::vector<Eigen::Vector3f> dirs;
+  for (const Eigen::Vector3d& d : primary.directions) dirs.push_back(d.cast<float>());
   std::int64_t rays = 0;
   std::int64_t hits = 0;
   for (auto _ : state) {
@@ -140,24 +152,12 @@ BENCHMARK(BM_EmbreePrimaryRays16)->Unit(benchmark::kMillisecond)->UseRealTime();
 // The same rays one at a time (rtcIntersect1), as the depth model and the glass paths of the RGB
 // image trace theirs: what packets would gain there.
 void BM_EmbreePrimaryRays1(benchmark::State& state) {
-  sim::RenderOptions options;
-  options.threads = 1;
-  options.render_rgb = options.render_depth = options.render_ground_truth = false;
-  const sim::Renderer renderer(Models(), options);
-  const sim::Scene scene = BenchScene();
-  renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
-  auto* embree_scene = static_cast<RTCScene>(renderer.ray_scene().RawEmbreeScene());
-  const sim::CameraIntrinsics& k = scene.sensor.camera;
-  const Eigen::Matrix3d& r = scene.world_from_cam.rotation;
-  const Eigen::Vector3d& c = scene.world_from_cam.translation;
-  std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(k.width * k.height));
-  for (int y = 0; y < k.height; ++y) {
-    for (int x = 0; x < k.width; ++x) {
-      dirs[static_cast<std::size_t>(y * k.width + x)] =
-          (r * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0).normalized())
-              .cast<float>();
-    }
-  }
+  const PrimaryRays primary;
+  auto* embree_scene = static_cast<RTCScene>(primary.renderer.ray_scene().RawEmbreeScene());
+  const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
+  const Eigen::Vector3d& c = primary.scene.world_from_cam.translation;
+  std::vector<Eigen::Vector3f> dirs;
+  for (const Eigen::Vector3d& d : primary.directions) dirs.push_back(d.cast<float>());
   std::int64_t rays = 0;
   std::int64_t hits = 0;
   for (auto _ : state) {
@@ -191,23 +191,11 @@ void BM_EmbreePrimaryRays1(benchmark::State& state) {
 BENCHMARK(BM_EmbreePrimaryRays1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PrimaryPass16(benchmark::State& state) {
-  sim::RenderOptions options;
-  options.threads = 1;
-  options.render_rgb = options.render_depth = options.render_ground_truth = false;
-  const sim::Renderer renderer(Models(), options);
-  const sim::Scene scene = BenchScene();
-  renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
-  const sim::RayScene& rays = renderer.ray_scene();
-  const sim::CameraIntrinsics& k = scene.sensor.camera;
-  const Eigen::Matrix3d& r = scene.world_from_cam.rotation;
-  const Eigen::Vector3d& c = scene.world_from_cam.translation;
-  std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(k.width * k.height));
-  for (int y = 0; y < k.height; ++y) {
-    for (int x = 0; x < k.width; ++x) {
-      dirs[static_cast<std::size_t>(y * k.width + x)] =
-          r * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0).normalized();
-    }
-  }
+  const PrimaryRays primary;
+  const sim::RayScene& rays = primary.renderer.ray_scene();
+  const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
+  const Eigen::Vector3d& c = primary.scene.world_from_cam.translation;
+  const std::vector<Eigen::Vector3d>& dirs = primary.directions;
   Eigen::Vector3d origins[16], directions[16];
   bool valid[16];
   sim::SurfaceHit hits[16];

@@ -18,6 +18,7 @@
 #include "glassbench/simulator/ray_scene.h"
 #include "glassbench/simulator/rgb_integrator.h"
 #include "sim_meshes.h"
+#include "sim_scenes.h"
 #include "test_support.h"
 
 namespace glassbench::sim {
@@ -29,29 +30,10 @@ using datasets::SurfaceKind;
 using datasets::TriangleMesh;
 using testing::BoxMesh;
 using testing::Model;
+using testing::Pixel;
 using testing::SphereMesh;
-
-Material Glass() {
-  Material m;
-  m.name = "glass";
-  m.kind = SurfaceKind::kDielectric;
-  return m;
-}
-
-Scene TopDownScene(double height, int width, int rows) {
-  Scene scene;
-  scene.sensor.camera =
-      CameraIntrinsics{580.0, 580.0, 0.5 * (width - 1), 0.5 * (rows - 1), width, rows};
-  scene.world_from_cam = Rigid3d(datasets::AxisAngle(Eigen::Vector3d::UnitX(), std::numbers::pi),
-                                 Eigen::Vector3d(0, 0, height));
-  scene.area_lights.clear();
-  return scene;
-}
-
-Eigen::Vector3d Pixel(const cv::Mat& linear_bgr, int x, int y) {
-  const cv::Vec3f p = linear_bgr.at<cv::Vec3f>(y, x);
-  return {p[2], p[1], p[0]};  // RGB
-}
+using testing::TopDownScene;
+Material Glass() { return testing::GlassMaterial(); }
 
 TEST(RenderRgb, DiffusePlaneUnderOnePointLightHasTheAnalyticRadiance) {
   const std::vector<ObjectModel> models;
@@ -111,40 +93,14 @@ TEST(RenderRgb, ShadowThroughGlassIsAttenuatedByItsTransmittance) {
   EXPECT_NEAR(shadowed / open, (1.0 - r) * (1.0 - r), 2e-3);
 }
 
+// The shared glass-ball scene (sim_scenes.h).
 class GlassBall : public ::testing::Test {
  protected:
-  void SetUp() override {
-    texture_ = cv::Mat(64, 64, CV_8UC3);
-    for (int y = 0; y < 64; ++y) {
-      for (int x = 0; x < 64; ++x)
-        texture_.at<cv::Vec3b>(y, x) = x < 32 ? cv::Vec3b(20, 20, 230) : cv::Vec3b(230, 20, 20);
-    }
-    Material panel;
-    panel.name = "panel";
-    panel.albedo = Eigen::Vector3d::Ones();
-    panel.specular = 0.0;
-    panel.texture = texture_;
-    models_ = {Model(1, SphereMesh(kRadius), Glass()),
-               Model(2, BoxMesh(Eigen::Vector3d(-0.2, -0.2, 0.0), Eigen::Vector3d(0.2, 0.2, 0.002)),
-                     panel)};
-    rays_ = std::make_unique<RayScene>(models_);
-    scene_ = TopDownScene(1.0, 160, 120);
-    scene_.table.texture.color = Eigen::Vector3d::Constant(0.03);
-    scene_.environment.sky_color = Eigen::Vector3d::Constant(0.02);
-    scene_.environment.ambient = Eigen::Vector3d::Zero();
-    scene_.point_lights = {
-        PointLight{Eigen::Vector3d(0.6, 0.4, 1.2), Eigen::Vector3d::Constant(3.0)}};
-    scene_.objects = {
-        PlacedObject{1, Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, kCentreZ))},
-        PlacedObject{2, Rigid3d::Identity()}};
-    rays_->SetScene(scene_);
-  }
-
-  static constexpr double kRadius = 0.05, kCentreZ = 0.3;
-  cv::Mat texture_;
-  std::vector<ObjectModel> models_;
-  std::unique_ptr<RayScene> rays_;
-  Scene scene_;
+  static constexpr double kRadius = testing::GlassBallScene::kRadius;
+  static constexpr double kCentreZ = testing::GlassBallScene::kCentreZ;
+  testing::GlassBallScene ball_{false};
+  std::unique_ptr<RayScene>& rays_ = ball_.rays;
+  Scene& scene_ = ball_.scene;
 };
 
 TEST_F(GlassBall, ShowsTheBackgroundFlippedAndARimDarkerThanItsCentre) {
