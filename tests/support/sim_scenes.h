@@ -3,10 +3,12 @@
 // at the table, pixel access, and the glass-ball scene (a 5 cm glass sphere 30 cm above a panel
 // textured red | blue, seen from 1 m).
 
+#include <cmath>
 #include <memory>
 #include <numbers>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
@@ -82,5 +84,32 @@ struct GlassBallScene {
     rays->SetScene(scene);
   }
 };
+
+// What makes the glass ball of a linear image look like glass: through the ball (a lens focusing
+// well before the panel) the panel is inverted, and the rim, which bends the rays past the panel
+// (deviation near 90 deg) and reflects more, is darker than the centre.
+inline void ExpectGlassBallLooksLikeGlass(const cv::Mat& linear, const sim::Scene& scene) {
+  const sim::CameraIntrinsics& k = scene.sensor.camera;
+  const double radius_px =
+      k.fx * GlassBallScene::kRadius / (1.0 - GlassBallScene::kCentreZ);  // about 41 px
+  const int cy = static_cast<int>(k.cy);
+  auto at = [&](double dx) { return Pixel(linear, static_cast<int>(std::round(k.cx + dx)), cy); };
+  for (double f : {0.2, 0.35, 0.5}) {
+    EXPECT_GT(at(-f * radius_px).z(), 2.0 * at(-f * radius_px).x()) << f;
+    EXPECT_GT(at(f * radius_px).x(), 2.0 * at(f * radius_px).z()) << f;
+  }
+  double centre = 0.0, rim = 0.0;
+  int n_centre = 0, n_rim = 0;
+  for (int y = 0; y < k.height; ++y) {
+    for (int x = 0; x < k.width; ++x) {
+      const double r = std::hypot(x - k.cx, y - k.cy) / radius_px;
+      const double luminance = Pixel(linear, x, y).sum();
+      if (r < 0.4) centre += luminance, ++n_centre;
+      if (r > 0.88 && r < 0.96) rim += luminance, ++n_rim;
+    }
+  }
+  ASSERT_GT(n_rim, 50);
+  EXPECT_LT(rim / n_rim, 0.5 * centre / n_centre);
+}
 
 }  // namespace glassbench::testing

@@ -195,26 +195,7 @@ TEST_F(PrunedGlassBall, LooksLikeTheFullWhittedTree) {
 
 TEST_F(PrunedGlassBall, StillShowsTheBackgroundFlippedAndARimDarkerThanItsCentre) {
   const cv::Mat linear = RenderRgbLinear(*rays_, RgbOptions{}, 1);
-  const CameraIntrinsics& k = scene_.sensor.camera;
-  const double radius_px = k.fx * kRadius / (1.0 - kCentreZ);
-  const int cy = static_cast<int>(k.cy);
-  auto at = [&](double dx) { return Pixel(linear, static_cast<int>(std::round(k.cx + dx)), cy); };
-  for (double f : {0.2, 0.35, 0.5}) {
-    EXPECT_GT(at(-f * radius_px).z(), 2.0 * at(-f * radius_px).x()) << f;
-    EXPECT_GT(at(f * radius_px).x(), 2.0 * at(f * radius_px).z()) << f;
-  }
-  double centre = 0.0, rim = 0.0;
-  int n_centre = 0, n_rim = 0;
-  for (int y = 0; y < k.height; ++y) {
-    for (int x = 0; x < k.width; ++x) {
-      const double r = std::hypot(x - k.cx, y - k.cy) / radius_px;
-      const double luminance = Pixel(linear, x, y).sum();
-      if (r < 0.4) centre += luminance, ++n_centre;
-      if (r > 0.88 && r < 0.96) rim += luminance, ++n_rim;
-    }
-  }
-  ASSERT_GT(n_rim, 50);
-  EXPECT_LT(rim / n_rim, 0.5 * centre / n_centre);
+  testing::ExpectGlassBallLooksLikeGlass(linear, scene_);
 }
 
 TEST(RgbOptions, RejectsNegativeSplitDepthAndSecondaryAreaLightSamples) {

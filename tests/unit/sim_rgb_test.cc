@@ -113,24 +113,7 @@ TEST_F(GlassBall, ShowsTheBackgroundFlippedAndARimDarkerThanItsCentre) {
   // Beside the ball the panel is seen directly: red on the left, blue on the right.
   EXPECT_GT(at(-1.4 * radius_px).x(), 3.0 * at(-1.4 * radius_px).z());
   EXPECT_GT(at(1.4 * radius_px).z(), 3.0 * at(1.4 * radius_px).x());
-  // Through the ball (a lens focusing well before the panel) the panel is inverted.
-  for (double f : {0.2, 0.35, 0.5}) {
-    EXPECT_GT(at(-f * radius_px).z(), 2.0 * at(-f * radius_px).x()) << f;
-    EXPECT_GT(at(f * radius_px).x(), 2.0 * at(f * radius_px).z()) << f;
-  }
-  // The rim bends the rays past the panel (deviation near 90 deg) and reflects more: darker.
-  double centre = 0.0, rim = 0.0;
-  int n_centre = 0, n_rim = 0;
-  for (int y = 0; y < k.height; ++y) {
-    for (int x = 0; x < k.width; ++x) {
-      const double r = std::hypot(x - k.cx, y - k.cy) / radius_px;
-      const double luminance = Pixel(linear, x, y).sum();
-      if (r < 0.4) centre += luminance, ++n_centre;
-      if (r > 0.88 && r < 0.96) rim += luminance, ++n_rim;
-    }
-  }
-  ASSERT_GT(n_rim, 50);
-  EXPECT_LT(rim / n_rim, 0.5 * centre / n_centre);
+  testing::ExpectGlassBallLooksLikeGlass(linear, scene_);
 }
 
 TEST_F(GlassBall, HasASpecularHighlight) {
