@@ -201,7 +201,8 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
 }
 
 int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::ostream& progress) {
-  sim::SceneDescription description = LoadSceneFile(options.scene_file);
+  const SceneFile scene_file = LoadScene(options.scene_file);
+  sim::SceneDescription description = scene_file.description;
   if (options.frames < 0)
     throw Error("--frames", "must be >= 0 (got " + std::to_string(options.frames) + ")");
   if (options.frames > 0) description.frames = options.frames;
@@ -209,7 +210,8 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
 
   // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
-  const std::vector<datasets::ObjectModel> models = SceneModels(description.objects);
+  const std::vector<datasets::ObjectModel> models =
+      SceneModels(description.objects, &scene_file.models);
   std::vector<datasets::ObjectModel> all_models = models;
   if (std::filesystem::exists(options.out / "models" / "models_info.json")) {
     for (datasets::ObjectModel& m : datasets::LoadBopModels(options.out)) {
@@ -228,6 +230,7 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   scene_options.threads = options.threads;
   scene_options.preview = options.preview;
   scene_options.progress = options.progress;
+  scene_options.user_models = &scene_file.models;
   const auto start = std::chrono::steady_clock::now();
   RenderSceneFrames(description, options.out, scene_options, progress);
   out << "rendered " << description.frames << " frames of " << options.scene_file.string() << " ("

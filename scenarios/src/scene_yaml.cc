@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
 #include "yaml_map.h"
 
@@ -54,11 +56,86 @@ Enum ParseEnum(Map& m, const std::string& key, Enum fallback, Parse parse) {
 
 namespace yaml {
 
+// `models`: models from files, relative to `base_dir`, obj_ids first_id, first_id + 1, ...
+void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::string& path,
+                     const std::filesystem::path& base_dir, int first_id,
+                     std::vector<datasets::ObjectModel>* models,
+                     std::vector<std::filesystem::path>* files) {
+  if (!list.IsSequence())
+    throw Error(ctx.Where(list, path), "expected a list of model entries (got " + Show(list) + ")");
+  const auto& library = datasets::ListLibraryObjects();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = path + "[" + std::to_string(i) + "]";
+    Map m(ctx, list[i], key);
+    datasets::ModelFileOptions options;
+    options.id = first_id + static_cast<int>(i);
+    if (!m.Has("name")) throw Error(ctx.Where(list[i], key + ".name"), "missing");
+    options.name = m.String("name", "");
+    const bool valid =
+        !options.name.empty() && std::all_of(options.name.begin(), options.name.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                 c == '-';
+        });
+    if (!valid) {
+      throw Error(m.Where("name"),
+                  "use letters, digits and '-' only (got \"" + options.name + "\")");
+    }
+    const bool clash = std::any_of(library.begin(), library.end(),
+                                   [&](const auto& e) { return e.name == options.name; }) ||
+                       std::any_of(models->begin(), models->end(),
+                                   [&](const auto& u) { return u.name == options.name; });
+    if (clash) throw Error(m.Where("name"), "\"" + options.name + "\" is already a model's name");
+    if (!m.Has("file")) throw Error(ctx.Where(list[i], key + ".file"), "missing");
+    std::filesystem::path file = m.String("file", "");
+    if (file.is_relative()) file = base_dir / file;
+    if (!std::filesystem::exists(file))
+      throw Error(m.Where("file"), "no such file: " + file.string());
+    options.scale = m.Number("scale", 1e-6, 1e6, 1.0);
+    const std::string material = m.String("material", "");
+    if (material == "glass") {
+      datasets::Material glass;
+      glass.name = "glass";
+      glass.kind = datasets::SurfaceKind::kDielectric;  // soda-lime glass, n = 1.517 / 1.510
+      options.material = glass;
+    } else if (material == "opaque") {
+      options.material = datasets::Material{};
+    } else if (!material.empty()) {
+      throw Error(m.Where("material"),
+                  "expected glass or opaque (the material of a file without its own, e.g. "
+                  "PLY; got \"" +
+                      material + "\")");
+    }
+    const std::string symmetry = m.String("symmetry", "none");
+    if (symmetry == "continuous_z") {
+      options.symmetry.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+    } else if (symmetry != "none") {
+      throw Error(m.Where("symmetry"), "expected none or continuous_z (got \"" + symmetry + "\")");
+    }
+    m.Finish();
+    try {
+      models->push_back(datasets::LoadModelFile(file, options));
+    } catch (const Error& e) {
+      throw Error(m.Where("file"), e.what());
+    }
+    files->push_back(file);
+  }
+}
+
 sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
                                     const std::string& path, const sim::SceneDescription* base,
-                                    const std::set<std::string>* extra_objects) {
+                                    const std::set<std::string>* extra_objects,
+                                    std::vector<datasets::ObjectModel>* file_models) {
   sim::SceneDescription d = base ? *base : sim::SceneDescription{};
   Map top(ctx, root, path);
+  std::set<std::string> extra;
+  if (extra_objects != nullptr) extra = *extra_objects;
+  if (file_models != nullptr && top.Has("models")) {
+    std::vector<std::filesystem::path> files;
+    ParseModelFiles(ctx, top.Node("models"), top.Key("models"),
+                    std::filesystem::path(ctx.file()).parent_path(), kFirstFileModelId, file_models,
+                    &files);
+    for (const datasets::ObjectModel& m : *file_models) extra.insert(m.name);
+  }
   d.name = top.String("name", d.name);
   if (base && !top.Has("objects")) {
     // objects come from the base
@@ -74,7 +151,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     std::set<std::string> known;
     for (const datasets::ObjectLibraryEntry& e : datasets::ListLibraryObjects())
       known.insert(e.name);
-    if (extra_objects != nullptr) known.insert(extra_objects->begin(), extra_objects->end());
+    known.insert(extra.begin(), extra.end());
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where =
           ctx.Where(list[i], top.Key("objects") + "[" + std::to_string(i) + "]");
@@ -248,16 +325,41 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file_name) {
 
 }  // namespace yaml
 
-sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string& file_name) {
-  return yaml::ParseSceneMap(Context(file_name), yaml::LoadYaml(text, file_name), "", nullptr);
+SceneFile ParseSceneFileYaml(const std::string& text, const std::string& file_name) {
+  SceneFile scene;
+  scene.description = yaml::ParseSceneMap(Context(file_name), yaml::LoadYaml(text, file_name), "",
+                                          nullptr, nullptr, &scene.models);
+  return scene;
 }
 
-sim::SceneDescription LoadSceneFile(const std::filesystem::path& path) {
+sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string& file_name) {
+  SceneFile scene = ParseSceneFileYaml(text, file_name);
+  if (!scene.models.empty()) {
+    throw Error(
+        file_name + ": models",
+        "this scene has models from files; load it with LoadScene (glassbench render does)");
+  }
+  return std::move(scene.description);
+}
+
+namespace {
+
+std::string ReadSceneFile(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw Error(path.string(), "cannot open the scene file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return ParseSceneYaml(buffer.str(), path.string());
+  return buffer.str();
+}
+
+}  // namespace
+
+sim::SceneDescription LoadSceneFile(const std::filesystem::path& path) {
+  return ParseSceneYaml(ReadSceneFile(path), path.string());
+}
+
+SceneFile LoadScene(const std::filesystem::path& path) {
+  return ParseSceneFileYaml(ReadSceneFile(path), path.string());
 }
 
 std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Scene& first) {

@@ -79,65 +79,6 @@ struct Expansion {
   int seed_index = 0;  // the for_each_object index: a sweep keeps it (same viewpoints)
 };
 
-// `models`: user models from files, relative to the suite file.
-void ParseModels(const Context& ctx, Map& top, Suite* suite) {
-  if (!top.Has("models")) return;
-  const YAML::Node list = top.Node("models");
-  if (!list.IsSequence())
-    throw Error(top.Where("models"), "expected a list of model entries (got " + Show(list) + ")");
-  const auto& library = datasets::ListLibraryObjects();
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = "models[" + std::to_string(i) + "]";
-    Map m(ctx, list[i], path);
-    datasets::ModelFileOptions options;
-    options.id = kFirstFileModelId + static_cast<int>(i);
-    if (!m.Has("name")) throw Error(ctx.Where(list[i], path + ".name"), "missing");
-    options.name = m.String("name", "");
-    if (!ValidLabel(options.name) || options.name.find('.') != std::string::npos) {
-      throw Error(m.Where("name"),
-                  "use letters, digits and '-' only (got \"" + options.name + "\")");
-    }
-    const bool clash = std::any_of(library.begin(), library.end(),
-                                   [&](const auto& e) { return e.name == options.name; }) ||
-                       std::any_of(suite->user_models.begin(), suite->user_models.end(),
-                                   [&](const auto& u) { return u.name == options.name; });
-    if (clash) throw Error(m.Where("name"), "\"" + options.name + "\" is already a model's name");
-    if (!m.Has("file")) throw Error(ctx.Where(list[i], path + ".file"), "missing");
-    std::filesystem::path file = m.String("file", "");
-    if (file.is_relative()) file = suite->file.parent_path() / file;
-    if (!std::filesystem::exists(file))
-      throw Error(m.Where("file"), "no such file: " + file.string());
-    options.scale = m.Number("scale", 1e-6, 1e6, 1.0);
-    const std::string material = m.String("material", "");
-    if (material == "glass") {
-      datasets::Material glass;
-      glass.name = "glass";
-      glass.kind = datasets::SurfaceKind::kDielectric;  // soda-lime glass, n = 1.517 / 1.510
-      options.material = glass;
-    } else if (material == "opaque") {
-      options.material = datasets::Material{};
-    } else if (!material.empty()) {
-      throw Error(m.Where("material"),
-                  "expected glass or opaque (the material of a file without its own, e.g. "
-                  "PLY; got \"" +
-                      material + "\")");
-    }
-    const std::string symmetry = m.String("symmetry", "none");
-    if (symmetry == "continuous_z") {
-      options.symmetry.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
-    } else if (symmetry != "none") {
-      throw Error(m.Where("symmetry"), "expected none or continuous_z (got \"" + symmetry + "\")");
-    }
-    m.Finish();
-    try {
-      suite->user_models.push_back(datasets::LoadModelFile(file, options));
-    } catch (const Error& e) {
-      throw Error(m.Where("file"), e.what());
-    }
-    suite->user_model_files.push_back(file);
-  }
-}
-
 // The scene entries of `scenes`, expanded by for_each_object and sweep.
 void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
   if (!top.Has("scenes")) throw Error(ctx.file() + ": scenes", "missing (a list of scene entries)");
@@ -512,7 +453,10 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
     suite.every_model = m.Bool("every_model", suite.every_model);
     m.Finish();
   }
-  ParseModels(ctx, top, &suite);
+  if (top.Has("models")) {
+    yaml::ParseModelFiles(ctx, top.Node("models"), "models", file_name.parent_path(),
+                          kFirstFileModelId, &suite.user_models, &suite.user_model_files);
+  }
   const YAML::Node sensor = top.Has("sensor") ? top.Node("sensor") : YAML::Node();
   ParseScenes(ctx, top, sensor, &suite);
   // estimate.models must name objects of the suite's scenes (they are the dataset's models).

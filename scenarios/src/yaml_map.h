@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <string>
@@ -14,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/object_model.h"
 #include "glassbench/simulator/scene.h"
 
 namespace glassbench::scenarios::yaml {
@@ -160,13 +162,24 @@ class Map {
   std::set<std::string> known_;
 };
 
+// A list of models from files (docs/suites.md `models`), paths relative to `base_dir`, obj_ids
+// first_id, first_id + 1, ...; appended to `models` (names must differ from the library's and
+// from those already there) and `files`.
+void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::string& path,
+                     const std::filesystem::path& base_dir, int first_id,
+                     std::vector<datasets::ObjectModel>* models,
+                     std::vector<std::filesystem::path>* files);
+
 // A scene description from the map `node` whose key path is `path` ("" at the top of a scene file,
 // "scenes[2]" in a suite): the keys of docs/simulator.md, each checked. With `base`, the keys of
 // `node` change a copy of it (objects may then be left out); without, they change the defaults.
-// `extra_objects`: names valid beside the library's (a suite's models from files).
+// `extra_objects`: names valid beside the library's (a suite's models from files). With
+// `file_models` (scene files), a `models` key is read into it (ParseModelFiles, relative to the
+// file's folder, obj_ids from 1000) and its names are valid objects; without, it is an unknown key.
 sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& node,
                                     const std::string& path, const sim::SceneDescription* base,
-                                    const std::set<std::string>* extra_objects = nullptr);
+                                    const std::set<std::string>* extra_objects = nullptr,
+                                    std::vector<datasets::ObjectModel>* file_models = nullptr);
 
 // Parses YAML text; a syntax error becomes an Error naming the file and line.
 YAML::Node LoadYaml(const std::string& text, const std::string& file_name);

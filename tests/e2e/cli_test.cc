@@ -26,6 +26,32 @@ namespace fs = std::filesystem;
 using testing::RunGlassbench;
 using RunResult = testing::CommandResult;
 
+TEST(Cli, RendersASceneWithAModelFromAFile) {
+  testing::ScratchDir dir("cli-file-model");
+  // The library's bank exported as a BOP PLY (millimetres), used as a model from a file.
+  ASSERT_EQ(RunGlassbench("models export " + dir.path().string() + " bank").exit_code, 0);
+  testing::WriteText(dir / "scene.yaml", R"(models:
+  - {name: my-bank, file: models/obj_000001.ply, scale: 0.001, material: glass, symmetry: continuous_z}
+objects: [my-bank, glass]
+frames: 1
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+)");
+  const RunResult r = RunGlassbench("render " + (dir / "scene.yaml").string() + " --out " +
+                                    (dir / "out").string() + " --spp 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out/models/obj_001000.ply"));
+  EXPECT_TRUE(fs::exists(dir / "out/models/obj_000004.ply"));
+  const std::string gt = datasets::ReadFileToString(dir / "out/test/000001/scene_gt.json");
+  EXPECT_NE(gt.find("\"obj_id\": 1000"), std::string::npos) << gt;
+  // A model entry with a missing file names the line and key.
+  testing::WriteText(dir / "bad.yaml", "models:\n  - {name: x, file: none.ply}\nobjects: [x]\n");
+  const RunResult bad =
+      RunGlassbench("render " + (dir / "bad.yaml").string() + " --out " + (dir / "out2").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("bad.yaml:2: models[0].file"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("no such file"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, HelpExplainsEveryCommand) {
   const RunResult top = RunGlassbench("--help");
   EXPECT_EQ(top.exit_code, 0);

@@ -19,9 +19,22 @@
 
 namespace glassbench::scenarios {
 
-// Parses a scene file. Object names must be library objects (datasets/object_library.h).
+// The obj_id of the first model from a file, in scene and suite files (library objects are 1-28).
+constexpr int kFirstFileModelId = 1000;
+
+// A scene file: the description and the models from files its `models` key names (docs/
+// simulator.md; obj_ids from kFirstFileModelId), usable by name in `objects` beside the library's.
+struct SceneFile {
+  sim::SceneDescription description;
+  std::vector<datasets::ObjectModel> models;
+};
+SceneFile LoadScene(const std::filesystem::path& path);
+// The same from text; `file_name` is what error messages call the file (and the folder that
+// relative model paths start from).
+SceneFile ParseSceneFileYaml(const std::string& text, const std::string& file_name);
+
+// A scene file of library objects only (a `models` key is an Error naming LoadScene).
 sim::SceneDescription LoadSceneFile(const std::filesystem::path& path);
-// The same from text; `file_name` is what error messages call the file.
 sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string& file_name);
 
 // The resolved scene description as a JSON object (scene_meta.json's "scene"): every option with

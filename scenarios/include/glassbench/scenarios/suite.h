@@ -15,6 +15,7 @@
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/engine/variants.h"
 #include "glassbench/reports/gates.h"
+#include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/sampler.h"
 
 namespace glassbench::scenarios {
@@ -68,9 +69,6 @@ struct Suite {
   // The distinct library objects of all scenes, in obj_id order.
   std::vector<std::string> ObjectNames() const;
 };
-
-// The obj_id of a suite's first model from a file (library objects are 1-28).
-constexpr int kFirstFileModelId = 1000;
 
 // Parses a suite file; `text` is its content and `file_name` what messages call it.
 Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_name);
