@@ -56,6 +56,21 @@ Enum ParseEnum(Map& m, const std::string& key, Enum fallback, Parse parse) {
 
 namespace yaml {
 
+std::string ObjectName(const Context& ctx, const YAML::Node& node, const std::string& key,
+                       const std::set<std::string>& extra) {
+  if (!node.IsScalar())
+    throw Error(ctx.Where(node, key), "expected an object name (got " + Show(node) + ")");
+  const std::string name = node.Scalar();
+  std::set<std::string> known = extra;
+  for (const datasets::ObjectLibraryEntry& e : datasets::ListLibraryObjects()) known.insert(e.name);
+  if (!known.count(name)) {
+    std::string names;
+    for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+    throw Error(ctx.Where(node, key), "unknown object \"" + name + "\" (library: " + names + ")");
+  }
+  return name;
+}
+
 // `models`: models from files, relative to `base_dir`, obj_ids first_id, first_id + 1, ...
 void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::string& path,
                      const std::filesystem::path& base_dir, int first_id,
@@ -71,12 +86,7 @@ void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::stri
     options.id = first_id + static_cast<int>(i);
     if (!m.Has("name")) throw Error(ctx.Where(list[i], key + ".name"), "missing");
     options.name = m.String("name", "");
-    const bool valid =
-        !options.name.empty() && std::all_of(options.name.begin(), options.name.end(), [](char c) {
-          return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '-';
-        });
-    if (!valid) {
+    if (!IsSimpleName(options.name, false)) {
       throw Error(m.Where("name"),
                   "use letters, digits and '-' only (got \"" + options.name + "\")");
     }
@@ -148,22 +158,9 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
       throw Error(top.Where("objects"),
                   "expected a non-empty list of object names (got " + Show(list) + ")");
     }
-    std::set<std::string> known;
-    for (const datasets::ObjectLibraryEntry& e : datasets::ListLibraryObjects())
-      known.insert(e.name);
-    known.insert(extra.begin(), extra.end());
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string where =
-          ctx.Where(list[i], top.Key("objects") + "[" + std::to_string(i) + "]");
-      if (!list[i].IsScalar())
-        throw Error(where, "expected an object name (got " + Show(list[i]) + ")");
-      const std::string name = list[i].Scalar();
-      if (!known.count(name)) {
-        std::string names;
-        for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
-        throw Error(where, "unknown object \"" + name + "\" (library: " + names + ")");
-      }
-      d.objects.push_back(name);
+      d.objects.push_back(
+          ObjectName(ctx, list[i], top.Key("objects") + "[" + std::to_string(i) + "]", extra));
     }
   }
   d.frames = top.Integer("frames", 1, 1000000, d.frames);

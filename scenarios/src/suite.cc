@@ -11,7 +11,6 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
-#include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/reports/references.h"
 #include "glassbench/reports/report_writers.h"
@@ -65,12 +64,7 @@ std::string FactorText(const YAML::Node& value) {
   return out;
 }
 
-bool ValidLabel(const std::string& label) {
-  return !label.empty() && std::all_of(label.begin(), label.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-           c == '.';
-  });
-}
+bool ValidLabel(const std::string& label) { return yaml::IsSimpleName(label, true); }
 
 struct Expansion {
   YAML::Node node;  // the scene description's map
@@ -141,19 +135,10 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
                     "each), not both");
       }
       const YAML::Node objects = m.Node("for_each_object");
-      const std::vector<std::string> each = StringList(ctx, objects, m.Key("for_each_object"));
-      const auto& library = datasets::ListLibraryObjects();
+      std::vector<std::string> each = StringList(ctx, objects, m.Key("for_each_object"));
       for (std::size_t k = 0; k < each.size(); ++k) {
-        if (std::none_of(library.begin(), library.end(),
-                         [&](const auto& e) { return e.name == each[k]; }) &&
-            !extra.count(each[k])) {
-          std::string known;
-          for (const auto& e : library) known += (known.empty() ? "" : ", ") + e.name;
-          for (const std::string& e : extra) known += ", " + e;
-          throw Error(
-              ctx.Where(objects[k], m.Key("for_each_object") + "[" + std::to_string(k) + "]"),
-              "unknown object \"" + each[k] + "\" (library: " + known + ")");
-        }
+        each[k] = yaml::ObjectName(ctx, objects[k],
+                                   m.Key("for_each_object") + "[" + std::to_string(k) + "]", extra);
       }
       for (std::size_t k = 0; k < each.size(); ++k) {
         YAML::Node node(YAML::NodeType::Map);

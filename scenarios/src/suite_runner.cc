@@ -109,6 +109,16 @@ bool IsCurrent(const fs::path& out, const std::string& key, const std::string& h
   return s && s->complete && s->hash == hash;
 }
 
+// How a stage starts: skipped (its stamp is complete with this hash), resumed (the same hash,
+// interrupted), or fresh (no stamp or another hash: the caller removes the old outputs; the stamp
+// is then marked incomplete with the new hash).
+enum class StageStart { kSkip, kResume, kFresh };
+StageStart BeginStage(const fs::path& out, const std::string& key, const std::string& hash) {
+  const std::optional<Stamp> s = ReadStamp(out, key);
+  if (s && s->hash == hash) return s->complete ? StageStart::kSkip : StageStart::kResume;
+  return StageStart::kFresh;
+}
+
 // ---- the plan of a run --------------------------------------------------------------------------
 
 const std::string kDatasetName = "glassbench";
@@ -276,8 +286,8 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
     const ScenePlan& sp = plan.scenes[i];
     const fs::path scene_dir = plan.dataset / kSplit / datasets::FormatId(sp.scene->scene_id);
-    const std::optional<Stamp> stamp = ReadStamp(plan.out, sp.render_key);
-    if (stamp && stamp->complete && stamp->hash == sp.render_hash) continue;
+    const StageStart stage_start = BeginStage(plan.out, sp.render_key, sp.render_hash);
+    if (stage_start == StageStart::kSkip) continue;
     RenderSceneOptions r;
     r.scene_id = sp.scene->scene_id;
     r.samples_per_pixel = suite.samples_per_pixel;
@@ -288,8 +298,8 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     r.progress_label = "render " + std::to_string(i + 1) + "/" +
                        std::to_string(plan.scenes.size()) + " " + sp.scene->name;
     std::set<int> done;
-    if (stamp && stamp->hash == sp.render_hash) {
-      done = RenderedFrames(scene_dir);  // resume
+    if (stage_start == StageStart::kResume) {
+      done = RenderedFrames(scene_dir);
     } else {
       if (fs::exists(scene_dir)) fs::remove_all(scene_dir);
       WriteStamp(plan.out, sp.render_key, {sp.render_hash, false});
@@ -391,11 +401,11 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
       const ScenePlan& sp = plan.scenes[s];
       const std::string& key = vp.estimate_keys[s];
       const std::string& hash = vp.estimate_hashes[s];
-      const std::optional<Stamp> stamp = ReadStamp(plan.out, key);
-      if (stamp && stamp->complete && stamp->hash == hash) continue;
+      const StageStart stage_start = BeginStage(plan.out, key, hash);
+      if (stage_start == StageStart::kSkip) continue;
       const fs::path journal = JournalPath(plan.out, *vp.variant, sp.scene->scene_id);
       std::set<int> done;
-      if (stamp && stamp->hash == hash) {
+      if (stage_start == StageStart::kResume) {
         for (const ImageEstimates& image : ReadJournal(journal)) done.insert(image.im_id);
       } else {
         fs::remove(journal);
@@ -672,7 +682,6 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
   std::vector<int> seen;
   int count = 0;
   std::vector<Plan> shard_plans;
-  std::vector<Shard> shards;
   for (const fs::path& dir : shard_dirs) {
     const fs::path sj = dir / "suite.json";
     if (!fs::exists(sj)) throw Error(dir.string(), "is not a run folder (no suite.json)");
@@ -689,7 +698,6 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
     if (std::find(seen.begin(), seen.end(), shard.index) != seen.end())
       throw Error(dir.string(), "shard " + std::to_string(shard.index) + " is given twice");
     seen.push_back(shard.index);
-    shards.push_back(shard);
     Plan p = MakePlan(suite, dir, shard);
     for (SuiteStage s : {SuiteStage::kRender, SuiteStage::kEstimate}) {
       try {

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -161,6 +162,20 @@ class Map {
   std::string path_;
   std::set<std::string> known_;
 };
+
+// Letters, digits and '-' (and '.' when `allow_dot`), not empty: names that end up in file and
+// method names.
+inline bool IsSimpleName(const std::string& text, bool allow_dot) {
+  return !text.empty() && std::all_of(text.begin(), text.end(), [&](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+           (allow_dot && c == '.');
+  });
+}
+
+// The object name `node` (at key path `key`) gives: a scalar naming a library object or one of
+// `extra` (models from files); an Error listing the known names otherwise.
+std::string ObjectName(const Context& ctx, const YAML::Node& node, const std::string& key,
+                       const std::set<std::string>& extra);
 
 // A list of models from files (docs/suites.md `models`), paths relative to `base_dir`, obj_ids
 // first_id, first_id + 1, ...; appended to `models` (names must differ from the library's and

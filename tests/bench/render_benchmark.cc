@@ -90,6 +90,15 @@ struct PrimaryRays {
   const sim::Scene scene = BenchScene();
   std::vector<Eigen::Vector3d> directions;
 
+  RTCScene EmbreeScene() const {
+    return static_cast<RTCScene>(renderer.ray_scene().RawEmbreeScene());
+  }
+  std::vector<Eigen::Vector3f> FloatDirections() const {
+    std::vector<Eigen::Vector3f> out;
+    for (const Eigen::Vector3d& d : directions) out.push_back(d.cast<float>());
+    return out;
+  }
+
   PrimaryRays() {
     renderer.Render(scene, 1, 0, 7);  // sets the Embree scene
     const sim::CameraIntrinsics& k = scene.sensor.camera;
@@ -104,11 +113,10 @@ struct PrimaryRays {
 
 void BM_EmbreePrimaryRays16(benchmark::State& state) {
   const PrimaryRays primary;
-  auto* embree_scene = static_cast<RTCScene>(primary.renderer.ray_scene().RawEmbreeScene());
+  const RTCScene embree_scene = primary.EmbreeScene();
   const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
   const Eigen::Vector3d& c = primary.scene.world_from_cam.translation;
-  std::vector<Eigen::Vector3f> dirs;
-  for (const Eigen::Vector3d& d : primary.directions) dirs.push_back(d.cast<float>());
+  const std::vector<Eigen::Vector3f> dirs = primary.FloatDirections();
   std::int64_t rays = 0;
   std::int64_t hits = 0;
   for (auto _ : state) {
@@ -153,11 +161,10 @@ BENCHMARK(BM_EmbreePrimaryRays16)->Unit(benchmark::kMillisecond)->UseRealTime();
 // image trace theirs: what packets would gain there.
 void BM_EmbreePrimaryRays1(benchmark::State& state) {
   const PrimaryRays primary;
-  auto* embree_scene = static_cast<RTCScene>(primary.renderer.ray_scene().RawEmbreeScene());
+  const RTCScene embree_scene = primary.EmbreeScene();
   const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
   const Eigen::Vector3d& c = primary.scene.world_from_cam.translation;
-  std::vector<Eigen::Vector3f> dirs;
-  for (const Eigen::Vector3d& d : primary.directions) dirs.push_back(d.cast<float>());
+  const std::vector<Eigen::Vector3f> dirs = primary.FloatDirections();
   std::int64_t rays = 0;
   std::int64_t hits = 0;
   for (auto _ : state) {
