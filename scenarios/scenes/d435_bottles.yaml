@@ -2,7 +2,8 @@
 # the real frames of ../shared/data/real/cleargrasp_real_val_d435 (papers/002's setting): there the
 # mean ground-truth depth over the objects is 0.51-0.68 m, the camera looks down at about 35-55 deg,
 # more than half of the bottles and glasses lie on their side, they stand 5-15 cm apart, and a wall
-# closes the table on one side.
+# closes the table on one side. tests/unit/sim_realism_test.cc compares its 4 frames, pooled, with the
+# four real frames (docs/realism.md).
 name: d435_bottles
 objects: [plastic_bottle, plastic_bottle, plastic_bottle, cup]
 frames: 4
