@@ -13,14 +13,10 @@
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
-#if defined(__SSE2__)
-#include <pmmintrin.h>
-#include <xmmintrin.h>
-#endif
-
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/frame.h"
 #include "glassbench/simulator/random.h"
+#include "threading.h"
 
 namespace glassbench::sim {
 namespace {
@@ -29,13 +25,6 @@ using datasets::DepthFailReason;
 using datasets::SurfaceKind;
 
 constexpr std::uint64_t kDepthNoise = 0x6465707468ULL;  // "depth"
-
-void SetFlushToZero() {
-#if defined(__SSE2__)
-  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-#endif
-}
 
 bool IsDielectric(const SurfaceHit& hit) {
   return hit.material != nullptr && hit.material->kind == SurfaceKind::kDielectric;
@@ -680,7 +669,7 @@ void MeasureRelief(const RayTracer& tracer, const Rig& rig,
                    std::vector<PixelRecord>& records) {
   const int half = sensor.window_px / 2;
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    SetFlushToZero();
+    internal::ScopedFlushToZero ftz;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * width + x;
@@ -883,7 +872,7 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
   std::vector<PixelRecord>& records = workspace->buffers().records;
   records.resize(static_cast<std::size_t>(width) * height);
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    SetFlushToZero();
+    internal::ScopedFlushToZero ftz;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
         records[static_cast<std::size_t>(y) * width + x] =
@@ -895,7 +884,7 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
     std::vector<ReliefSample>& samples = workspace->buffers().samples;
     samples.resize(records.size());
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-      SetFlushToZero();
+      internal::ScopedFlushToZero ftz;
       for (int y = rows.begin(); y < rows.end(); ++y) {
         for (int x = 0; x < width; ++x)
           samples[static_cast<std::size_t>(y) * width + x] = SampleRelief(tracer, rig, x, y);
@@ -913,6 +902,7 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
   const double fb = rig.focal * rig.baseline;
   const double nguyen_angle = options.nguyen_angle_deg * std::numbers::pi / 180.0;
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    internal::ScopedFlushToZero ftz;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width; ++x) {
         PixelRecord& record = records[static_cast<std::size_t>(y) * width + x];

@@ -313,10 +313,10 @@ class Whitted {
       const double area = g.area;
       if (area <= 0.0) continue;
       const Eigen::Vector3d& light_dir = g.direction;
-      // After the first bounce fewer rays, which take turns over the strata by sample.
-      const int rays = depth > 0 && options_.secondary_area_light_samples > 0
-                           ? std::min(n, options_.secondary_area_light_samples)
-                           : n;
+      // Fewer rays than strata take turns over the strata by sample.
+      const int wanted =
+          depth > 0 ? options_.secondary_area_light_samples : options_.primary_area_light_samples;
+      const int rays = wanted > 0 ? std::min(n, wanted) : n;
       for (int j = 0; j < rays; ++j) {
         const int k = rays == n ? j : static_cast<int>((static_cast<long>(sample_) * rays + j) % n);
         const double a = ((k % columns) + Uniform(kAreaU)) / columns;
@@ -548,6 +548,8 @@ bool RgbOptions::IsValid(std::string* error) const {
   } else if (secondary_area_light_samples < 0) {
     message << "secondary_area_light_samples must be >= 0 (got " << secondary_area_light_samples
             << ")";
+  } else if (primary_area_light_samples < 0) {
+    message << "primary_area_light_samples must be >= 0 (got " << primary_area_light_samples << ")";
   } else {
     return true;
   }

@@ -55,25 +55,27 @@ void BM_RenderFullFrame(benchmark::State& state) {
 BENCHMARK(BM_RenderFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One stage of the frame alone (range(0): threads, range(1): 0 RGB, 1 ground truth, 2 sensor
-// depth), each including the per-frame SetScene (instance BVH commit), to see where the time goes.
+// depth, 3 RGB with one area-light ray per pixel sample, RgbOptions::primary_area_light_samples
+// = 1), each including the per-frame SetScene (instance BVH commit), to see where the time goes.
 void BM_RenderStage(benchmark::State& state) {
   sim::RenderOptions options;
   options.threads = static_cast<int>(state.range(0));
   const int stage = static_cast<int>(state.range(1));
-  options.render_rgb = stage == 0;
+  options.render_rgb = stage == 0 || stage == 3;
   options.render_ground_truth = stage == 1;
   options.render_depth = stage == 2;
+  if (stage == 3) options.rgb.primary_area_light_samples = 1;
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
   for (auto _ : state) {
     sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
     benchmark::DoNotOptimize(frame.observation.rgb.data);
   }
-  static const char* const kNames[] = {"rgb", "ground_truth", "depth"};
+  static const char* const kNames[] = {"rgb", "ground_truth", "depth", "rgb_one_area_ray"};
   state.SetLabel(kNames[stage]);
 }
 BENCHMARK(BM_RenderStage)
-    ->ArgsProduct({{1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2, 3}})
     ->ArgNames({"threads", "stage"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

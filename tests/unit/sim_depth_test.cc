@@ -9,6 +9,8 @@
 #include <set>
 #include <vector>
 
+#include <xmmintrin.h>
+
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 #include <opencv2/core.hpp>
@@ -95,6 +97,27 @@ TEST(RenderSensorDepth, PlaneAtKnownDistanceReadsItsQuantisedDepth) {
   const double r = std::hypot(1.5, b);
   EXPECT_NEAR(images.ir.at<float>(24, 32), scene.table.texture.ir_albedo * (1.5 / r) / (r * r),
               0.01);
+}
+
+// Flush-to-zero is the rendering threads' mode for the task bodies only: the thread that calls
+// the depth model (it joins the TBB arena and runs tasks itself) gets its floating-point mode back,
+// so that what it computes afterwards (an estimator in the same process) is unchanged.
+TEST(RenderSensorDepth, LeavesTheCallersFloatingPointModeAlone) {
+  const std::vector<ObjectModel> models = {Model(1, SphereMesh(0.05), datasets::Material{})};
+  RayScene rays(models);
+  Scene scene = TopDownScene("realsense_d435", 0.5, 64, 48);  // active stereo: the relief pass too
+  scene.sensor.depth.noise = true;
+  scene.objects = {
+      PlacedObject{1, Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 0.1))}};
+  rays.SetScene(scene);
+  for (const int threads : {1, 2}) {
+    tbb::task_arena(threads).execute([&] {
+      const unsigned before = _mm_getcsr();
+      ASSERT_EQ(before & _MM_FLUSH_ZERO_MASK, 0u);
+      (void)RenderSensorDepth(rays, 3);
+      EXPECT_EQ(_mm_getcsr(), before) << threads << " threads";
+    });
+  }
 }
 
 TEST(RenderSensorDepth, NoisyPlaneStaysWithinQuantisationPlusThreeSigma) {

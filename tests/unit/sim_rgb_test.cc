@@ -4,7 +4,9 @@
 // gives the same image on 1 and 2 threads. Scenes are traced by the Embree RayScene; the camera
 // looks straight down at the table.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -146,6 +148,63 @@ TEST_F(GlassBall, SameSeedGivesTheSameImageOnOneAndTwoThreads) {
   EXPECT_GT(cv::norm(one, other, cv::NORM_INF), 0.0);
 }
 
+// RgbOptions::primary_area_light_samples = 1: one shadow ray per pixel sample to a 4-sample area
+// light, the 4 samples of a pixel on its 4 strata, against the default 4 rays of every sample. The
+// soft shadow of a box keeps its mean (the same stratified estimator with one ray per stratum
+// instead of four) and gets noisier; the lit table is the same within its noise.
+TEST(RenderRgb, OneAreaLightRayPerSampleKeepsTheSoftShadow) {
+  Material grey;
+  grey.name = "grey";
+  grey.albedo = Eigen::Vector3d::Constant(0.5);
+  grey.specular = 0.0;
+  // A 10 cm x 10 cm x 20 cm box: its penumbra reaches 9.4 cm from its centre, the image 13 cm to
+  // the left and right.
+  const std::vector<ObjectModel> models = {Model(
+      1, BoxMesh(Eigen::Vector3d(-0.05, -0.05, 0.0), Eigen::Vector3d(0.05, 0.05, 0.2)), grey)};
+  RayScene rays(models);
+  Scene scene = TopDownScene(1.0, 160, 120);
+  scene.objects = {PlacedObject{1, Rigid3d::Identity()}};
+  scene.point_lights.clear();
+  scene.area_lights = {AreaLight{}};  // 0.6 m square, 1.8 m up, 4 samples
+  scene.environment.ambient = Eigen::Vector3d::Zero();
+  scene.table.texture.color = Eigen::Vector3d::Constant(0.5);
+  rays.SetScene(scene);
+  const RgbOptions every;  // the default: 4 rays per sample
+  ASSERT_EQ(every.primary_area_light_samples, 0);
+  RgbOptions one;
+  one.primary_area_light_samples = 1;
+  const cv::Mat a = RenderRgbLinear(rays, every, 5);
+  const cv::Mat b = RenderRgbLinear(rays, one, 5);
+  // The open table, lit by the whole light: the left edge's middle.
+  const double open = Pixel(a, 2, 60).x();
+  ASSERT_GT(open, 0.0);
+  EXPECT_NEAR(Pixel(b, 2, 60).x() / open, 1.0, 0.02);
+  double sum_a = 0.0, sum_b = 0.0, worst = 0.0, penumbra_difference = 0.0;
+  int penumbra = 0;
+  for (int y = 0; y < a.rows; ++y) {
+    for (int x = 0; x < a.cols; ++x) {
+      const double la = Pixel(a, x, y).x(), lb = Pixel(b, x, y).x();
+      sum_a += la, sum_b += lb;
+      worst = std::max(worst, std::abs(la - lb));
+      if (la > 0.1 * open && la < 0.9 * open) {
+        ++penumbra;
+        penumbra_difference += std::abs(la - lb);
+      }
+    }
+  }
+  ASSERT_GT(penumbra, 1000);
+  EXPECT_NEAR(sum_b / sum_a, 1.0, 0.005);
+  // Fewer rays: another estimate of the same shadow. A pixel's 4 rays instead of 16 each see their
+  // stratum or not: measured 0.135 of the open table on average over the penumbra (binary strata
+  // half hidden give 0.1-0.2), and at the box's silhouette, where only some of a pixel's samples
+  // reach the table, 0.54.
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(penumbra_difference / penumbra, 0.2 * open);
+  EXPECT_LT(worst, 0.6 * open);
+  std::printf("penumbra %d px: mean |difference| %.4f, worst %.4f of the open table\n", penumbra,
+              penumbra_difference / penumbra / open, worst / open);
+}
+
 TEST(RenderRgb, RejectsInvalidOptions) {
   const std::vector<ObjectModel> models;
   RayScene rays(models);
@@ -156,6 +215,9 @@ TEST(RenderRgb, RejectsInvalidOptions) {
   options = RgbOptions{};
   options.exposure = -1.0;
   GB_EXPECT_ERROR(RenderRgb(rays, options, 0), "RgbOptions", "exposure", "-1");
+  options = RgbOptions{};
+  options.primary_area_light_samples = -1;
+  GB_EXPECT_ERROR(RenderRgb(rays, options, 0), "RgbOptions", "primary_area_light_samples", "-1");
 }
 
 }  // namespace

@@ -8,8 +8,10 @@
 // colour; area lights are visible in reflections and through glass (they are the highlights of
 // glass), point lights give a Blinn-Phong highlight weighted by the Fresnel reflectance on glass.
 // Beyond the first glass hits the tree is pruned deterministically to its stronger branches
-// (RgbOptions::split_depth), and surfaces seen through glass get fewer area-light samples
-// (RgbOptions::secondary_area_light_samples).
+// (RgbOptions::split_depth), and surfaces seen through glass get one shadow ray to an area light
+// per pixel sample, the samples of a pixel taking turns over its strata
+// (RgbOptions::secondary_area_light_samples; primary_area_light_samples does the same for the
+// surfaces the camera sees).
 //
 // Every random number (sub-pixel jitter, area-light samples, sensor noise) is a pure function of
 // (seed, pixel, sample, dimension): the same seed gives the same image whatever the number of
@@ -76,6 +78,14 @@ struct RgbOptions {
   // strata of a 4-sample light: the soft shadows seen through glass keep their mean and get a
   // little noisier (at most 14 levels on the benchmark frame), at a quarter of the shadow rays.
   int secondary_area_light_samples = 1;
+  // The same for the surfaces the camera rays hit (depth 0); 0 (the default) = AreaLight::samples
+  // rays per pixel sample. 1 sends one ray per pixel sample, the 4 samples of a pixel on the 4
+  // strata of a 4-sample light: the usual one light sample per camera sample of path tracers. The
+  // soft shadows keep their mean and get noisier (4 rays a pixel instead of 16: on the benchmark
+  // frame of render_benchmark.cc 3221 of 921600 channel values move by more than 5 levels, at
+  // most 22, all in the penumbrae), for a fifth less RGB time (BM_RenderStage rgb, 1 thread,
+  // measured 0.78 of the default).
+  int primary_area_light_samples = 0;
 
   // False with a message naming the field, its value and the rule when an option is unusable.
   bool IsValid(std::string* error) const;
