@@ -215,6 +215,13 @@ int main(int argc, char** argv) {
                    "RGB samples per pixel (stratified; depth and ground truth take one ray each)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
+  render
+      ->add_option("--area-light-rays", render_options.area_light_rays,
+                   "Shadow rays to each area light per RGB sample on the surfaces the camera sees "
+                   "(0: the light's own sample count; 1: one per sample, the samples of a pixel "
+                   "taking turns over the light's strata: faster, noisier soft shadows)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
   render->add_flag("--preview", render_options.preview,
                    "Write a contact sheet per frame into OUT/preview/");
   bool render_quiet = false;

@@ -167,6 +167,7 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   sim::RenderOptions render_options;
   render_options.threads = options.threads;
   render_options.samples_per_pixel = options.samples_per_pixel;
+  render_options.rgb.primary_area_light_samples = options.area_light_rays;
   const sim::Renderer renderer(models, render_options);
 
   datasets::DatasetWriter writer(root, DatasetCameraOf(description));
@@ -227,6 +228,7 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   RenderSceneOptions scene_options;
   scene_options.scene_id = options.scene_id;
   scene_options.samples_per_pixel = options.samples_per_pixel;
+  scene_options.area_light_rays = options.area_light_rays;
   scene_options.threads = options.threads;
   scene_options.preview = options.preview;
   scene_options.progress = options.progress;

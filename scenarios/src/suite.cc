@@ -426,6 +426,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
   if (top.Has("render")) {
     Map m(ctx, top.Node("render"), "render");
     suite.samples_per_pixel = m.Integer("samples_per_pixel", 1, 1024, suite.samples_per_pixel);
+    suite.area_light_rays = m.Integer("area_light_rays", 0, 1024, suite.area_light_rays);
     m.Finish();
   }
   if (top.Has("estimate")) {
@@ -479,7 +480,8 @@ std::string SuiteToJson(const Suite& suite) {
   j["suite"] = suite.name;
   j["description"] = suite.description;
   j["seed"] = suite.seed;
-  j["render"] = {{"samples_per_pixel", suite.samples_per_pixel}};
+  j["render"] = {{"samples_per_pixel", suite.samples_per_pixel},
+                 {"area_light_rays", suite.area_light_rays}};
   j["estimate"] = {{"models", suite.models}, {"every_model", suite.every_model}};
   J files = J::array();
   for (std::size_t i = 0; i < suite.user_models.size(); ++i) {

@@ -215,7 +215,8 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     h.Add(program).Add("render").Add(plan.dataset_hash).Add(file_models);
     h.Add(ResolvedSceneJson(s.description, &suite.user_models));
     for (const auto& [k, v] : s.factors) h.Add(k).Add(v);
-    h.Add(std::to_string(suite.samples_per_pixel)).Add(ShardText(shard));
+    h.Add(std::to_string(suite.samples_per_pixel)).Add(std::to_string(suite.area_light_rays));
+    h.Add(ShardText(shard));
     sp.render_hash = h.Hex();
     plan.scenes.push_back(std::move(sp));
   }
@@ -291,6 +292,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     RenderSceneOptions r;
     r.scene_id = sp.scene->scene_id;
     r.samples_per_pixel = suite.samples_per_pixel;
+    r.area_light_rays = suite.area_light_rays;
     r.threads = options.jobs;
     r.progress = options.progress;
     r.factors = sp.scene->factors;

@@ -60,6 +60,8 @@ std::string With(const std::string& from, const std::string& to) {
 TEST(Suite, EntriesExpandByObjectAndSweepWithSharedSeeds) {
   const Suite suite = Parse(kSuite);
   EXPECT_EQ(suite.name, "test");
+  EXPECT_EQ(suite.samples_per_pixel, 4);  // render: the defaults
+  EXPECT_EQ(suite.area_light_rays, 0);
   ASSERT_EQ(suite.scenes.size(), 5u);  // 2 objects x 2 backgrounds + 1
   const std::vector<std::string> names = {"single/glass/uniform", "single/glass/painting",
                                           "single/bank/uniform", "single/bank/painting", "pair"};
@@ -178,6 +180,8 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
   GB_EXPECT_ERROR(Parse(With("per: object", "per: scene")), "suite.yaml:23: expectations[0].per",
                   "\"all\" or \"object\"");
   GB_EXPECT_ERROR(Parse(With("    at_least: 0.9\n", "")), "expectations[0]", "at_least or at_most");
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nrender: {area_light_rays: -1}")),
+                  "suite.yaml:3: render.area_light_rays", "[0, 1024]");
   GB_EXPECT_ERROR(Parse(With("suite: test", "name: test")), "suite.yaml: suite", "missing");
   GB_EXPECT_ERROR(Parse(With("scenes:", "scenes: 3\nx:")), "suite.yaml:4: scenes",
                   "non-empty list");
@@ -197,7 +201,7 @@ models:
     material: glass
     symmetry: continuous_z
 sensor: {preset: kinect_v1, resolution: [160, 120]}
-render: {samples_per_pixel: 1}
+render: {samples_per_pixel: 1, area_light_rays: 1}
 scenes:
   - name: mine
     objects: [my-glass, bank]
@@ -207,6 +211,8 @@ reports: {formats: [md], sections: [pose_accuracy, timing], overlays: 0}
 )";
   testing::WriteText(dir / "suite.yaml", suite_text);
   const Suite suite = LoadSuiteFile(dir / "suite.yaml");
+  EXPECT_EQ(suite.samples_per_pixel, 1);
+  EXPECT_EQ(suite.area_light_rays, 1);
   ASSERT_EQ(suite.user_models.size(), 1u);
   const datasets::ObjectModel& mine = suite.user_models[0];
   EXPECT_EQ(mine.id, kFirstFileModelId);

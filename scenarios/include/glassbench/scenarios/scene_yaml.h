@@ -58,6 +58,7 @@ std::string ResolvedSceneJson(const sim::SceneDescription& description,
 struct RenderSceneOptions {
   int scene_id = 1;
   int samples_per_pixel = 4;
+  int area_light_rays = 0;  // RgbOptions::primary_area_light_samples (0: the light's own count)
   int threads = 0;
   bool preview = false;
   bool progress = true;
@@ -82,6 +83,7 @@ struct RenderCommandOptions {
   bool preview = false;               // contact sheets in OUT/preview/
   int scene_id = 1;                   // BOP scene folder OUT/test/SCENE_ID
   int samples_per_pixel = 4;          // RGB samples (RenderOptions::samples_per_pixel)
+  int area_light_rays = 0;            // RgbOptions::primary_area_light_samples
   bool progress = true;               // progress bar on the progress stream
 };
 // Writes OUT/models (WriteModels), OUT/camera.json and the scene folder (DatasetWriter) with
