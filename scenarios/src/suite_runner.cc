@@ -79,9 +79,14 @@ const std::string& ProgramHash() {
 
 // ---- stamps -------------------------------------------------------------------------------------
 
+// A stage's stamp: the hash of its inputs and whether it finished. The stages of frames (render
+// and estimate, per scene) also list the frames they cover: the hash leaves the number of frames
+// out (frames are independent), so that a scene given more frames keeps what it has and adds
+// the rest.
 struct Stamp {
   std::string hash;
   bool complete = false;
+  std::vector<int> frames;
 };
 
 fs::path StampPath(const fs::path& out, const std::string& key) {
@@ -93,30 +98,40 @@ std::optional<Stamp> ReadStamp(const fs::path& out, const std::string& key) {
   if (!fs::exists(path)) return std::nullopt;
   try {
     const Json j = Json::parse(datasets::ReadFileToString(path));
-    return Stamp{j.at("hash").get<std::string>(), j.at("complete").get<bool>()};
+    return Stamp{j.at("hash").get<std::string>(), j.at("complete").get<bool>(),
+                 j.value("frames", std::vector<int>{})};
   } catch (const Json::exception&) {
     return std::nullopt;  // a stamp that cannot be read counts as none: the stage runs again
   }
 }
 
 void WriteStamp(const fs::path& out, const std::string& key, const Stamp& stamp) {
-  const Json j = {{"stage", key}, {"hash", stamp.hash}, {"complete", stamp.complete}};
+  Json j = {{"stage", key}, {"hash", stamp.hash}, {"complete", stamp.complete}};
+  if (!stamp.frames.empty()) j["frames"] = stamp.frames;
   datasets::WriteFileAtomically(StampPath(out, key), j.dump(2) + "\n");
 }
 
-bool IsCurrent(const fs::path& out, const std::string& key, const std::string& hash) {
+// `frames`: the frames a stage of frames is to cover (sorted), or empty for the other stages.
+bool IsCurrent(const fs::path& out, const std::string& key, const std::string& hash,
+               const std::vector<int>& frames = {}) {
   const std::optional<Stamp> s = ReadStamp(out, key);
-  return s && s->complete && s->hash == hash;
+  return s && s->complete && s->hash == hash && s->frames == frames;
 }
 
-// How a stage starts: skipped (its stamp is complete with this hash), resumed (the same hash,
-// interrupted), or fresh (no stamp or another hash: the caller removes the old outputs; the stamp
-// is then marked incomplete with the new hash).
+// How a stage starts: skipped (its stamp is complete with this hash and these frames), resumed
+// (the same hash, interrupted, or some of the frames still to do), or fresh (no stamp, another
+// hash, or frames done that are no longer wanted: the caller removes the old outputs). A resumed
+// or fresh stage marks its stamp incomplete with the new frames before it starts.
 enum class StageStart { kSkip, kResume, kFresh };
-StageStart BeginStage(const fs::path& out, const std::string& key, const std::string& hash) {
+StageStart BeginStage(const fs::path& out, const std::string& key, const std::string& hash,
+                      const std::vector<int>& frames = {}) {
   const std::optional<Stamp> s = ReadStamp(out, key);
-  if (s && s->hash == hash) return s->complete ? StageStart::kSkip : StageStart::kResume;
-  return StageStart::kFresh;
+  if (!s || s->hash != hash) return StageStart::kFresh;
+  if (s->frames == frames) return s->complete ? StageStart::kSkip : StageStart::kResume;
+  // More frames than before: the ones done stay (both lists are sorted).
+  return std::includes(frames.begin(), frames.end(), s->frames.begin(), s->frames.end())
+             ? StageStart::kResume
+             : StageStart::kFresh;
 }
 
 // ---- the plan of a run --------------------------------------------------------------------------
@@ -213,7 +228,10 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     sp.render_key = "render-" + datasets::FormatId(s.scene_id);
     Hasher h;
     h.Add(program).Add("render").Add(plan.dataset_hash).Add(file_models);
-    h.Add(ResolvedSceneJson(s.description, &suite.user_models));
+    // Without the number of frames (the stamp lists them): frame f is the same whatever it is.
+    sim::SceneDescription one_frame = s.description;
+    one_frame.frames = 1;
+    h.Add(ResolvedSceneJson(one_frame, &suite.user_models));
     for (const auto& [k, v] : s.factors) h.Add(k).Add(v);
     h.Add(std::to_string(suite.samples_per_pixel)).Add(std::to_string(suite.area_light_rays));
     h.Add(ShardText(shard));
@@ -222,7 +240,10 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   }
   Hasher evaluate;
   evaluate.Add(program).Add("evaluate").Add(plan.models_hash);
-  for (const ScenePlan& sp : plan.scenes) evaluate.Add(sp.render_hash);
+  for (const ScenePlan& sp : plan.scenes) {
+    evaluate.Add(sp.render_hash);
+    for (int f : sp.frames) evaluate.Add(std::to_string(f));
+  }
   for (const SuiteVariant& v : suite.variants) {
     VariantPlan vp;
     vp.variant = &v;
@@ -287,7 +308,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
     const ScenePlan& sp = plan.scenes[i];
     const fs::path scene_dir = plan.dataset / kSplit / datasets::FormatId(sp.scene->scene_id);
-    const StageStart stage_start = BeginStage(plan.out, sp.render_key, sp.render_hash);
+    const StageStart stage_start = BeginStage(plan.out, sp.render_key, sp.render_hash, sp.frames);
     if (stage_start == StageStart::kSkip) continue;
     RenderSceneOptions r;
     r.scene_id = sp.scene->scene_id;
@@ -302,10 +323,10 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     std::set<int> done;
     if (stage_start == StageStart::kResume) {
       done = RenderedFrames(scene_dir);
-    } else {
-      if (fs::exists(scene_dir)) fs::remove_all(scene_dir);
-      WriteStamp(plan.out, sp.render_key, {sp.render_hash, false});
+    } else if (fs::exists(scene_dir)) {
+      fs::remove_all(scene_dir);
     }
+    WriteStamp(plan.out, sp.render_key, {sp.render_hash, false, sp.frames});
     for (int f : sp.frames) {
       if (!done.count(f)) r.frames.push_back(f);
     }
@@ -319,7 +340,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
           << std::endl;  // a line per stage as it ends (CI logs)
     }
-    WriteStamp(plan.out, sp.render_key, {sp.render_hash, true});
+    WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
   }
   return ran;
 }
@@ -403,7 +424,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
       const ScenePlan& sp = plan.scenes[s];
       const std::string& key = vp.estimate_keys[s];
       const std::string& hash = vp.estimate_hashes[s];
-      const StageStart stage_start = BeginStage(plan.out, key, hash);
+      const StageStart stage_start = BeginStage(plan.out, key, hash, sp.frames);
       if (stage_start == StageStart::kSkip) continue;
       const fs::path journal = JournalPath(plan.out, *vp.variant, sp.scene->scene_id);
       std::set<int> done;
@@ -411,8 +432,8 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
         for (const ImageEstimates& image : ReadJournal(journal)) done.insert(image.im_id);
       } else {
         fs::remove(journal);
-        WriteStamp(plan.out, key, {hash, false});
       }
+      WriteStamp(plan.out, key, {hash, false, sp.frames});
       ran = true;
       if (!dataset) dataset = datasets::BopDataset::Open(plan.dataset, kSplit);
       std::vector<std::pair<int, int>> images;
@@ -446,7 +467,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
             << std::endl;  // a line per stage as it ends (CI logs)
       }
-      WriteStamp(plan.out, key, {hash, true});
+      WriteStamp(plan.out, key, {hash, true, sp.frames});
     }
   }
   return ran;
@@ -550,12 +571,13 @@ void RequireCurrent(const Plan& plan, SuiteStage stage) {
       current = IsCurrent(plan.out, "dataset", plan.dataset_hash) &&
                 IsCurrent(plan.out, "models", plan.models_hash);
       for (const ScenePlan& sp : plan.scenes)
-        current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash);
+        current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash, sp.frames);
       break;
     case SuiteStage::kEstimate:
       for (const VariantPlan& vp : plan.variants) {
         for (std::size_t s = 0; s < vp.estimate_keys.size(); ++s)
-          current = current && IsCurrent(plan.out, vp.estimate_keys[s], vp.estimate_hashes[s]);
+          current = current && IsCurrent(plan.out, vp.estimate_keys[s], vp.estimate_hashes[s],
+                                         plan.scenes[s].frames);
       }
       break;
     case SuiteStage::kEvaluate:
@@ -764,7 +786,7 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
     datasets::WriteSceneCamera(target / "scene_camera.json", scene_camera);
     datasets::WriteSceneGt(target / "scene_gt.json", scene_gt);
     datasets::WriteSceneGtInfo(target / "scene_gt_info.json", scene_gt_info);
-    WriteStamp(plan.out, sp.render_key, {sp.render_hash, true});
+    WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
   }
   // The journals, image by image in order.
   for (const VariantPlan& vp : plan.variants) {
@@ -780,7 +802,8 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
       std::string text;
       for (const ImageEstimates& image : images) text += ImageToJson(image).dump() + "\n";
       datasets::WriteFileAtomically(JournalPath(plan.out, *vp.variant, scene_id), text);
-      WriteStamp(plan.out, vp.estimate_keys[s], {vp.estimate_hashes[s], true});
+      WriteStamp(plan.out, vp.estimate_keys[s],
+                 {vp.estimate_hashes[s], true, plan.scenes[s].frames});
     }
   }
   out << "merged " << shard_dirs.size() << " shards of " << suite.name << " into "

@@ -1,7 +1,7 @@
 // `glassbench run` on scenarios/suites/smoke.yaml end to end: the same results with 1 and 2 jobs,
 // stages skipped when current, a run killed with SIGKILL at several points resumes to the same
-// results, shards merge to the results of one machine, the CI gates (exit 1, JUnit, baseline), and
-// bad suites exit 2 naming file, line and key.
+// results, more frames keep the frames done, shards merge to the results of one machine, the CI
+// gates (exit 1, JUnit, baseline), and bad suites exit 2 naming file, line and key.
 
 #include <signal.h>
 #include <sys/types.h>
@@ -198,6 +198,32 @@ TEST(SuiteRun, AKilledRunResumesToTheSameResults) {
       << cut.output;
   EXPECT_TRUE(Contains(cut.output, "evaluated")) << cut.output;  // a stage that ran is evaluated
   EXPECT_EQ(ResultsJson(dir / "killed0"), ResultsJson(dir / "reference"));
+}
+
+// A scene given more frames keeps the frames it has (render and estimate) and gives the results of
+// a fresh run; given fewer, it is rendered again from scratch.
+TEST(SuiteRun, MoreFramesAddToTheFramesDone) {
+  testing::ScratchDir dir("suite-frames");
+  const fs::path two = EditedSuite(dir / "two.yaml", "frames: 3", "frames: 2");
+  const testing::CommandResult small = RunGlassbench(RunArgs(two, dir / "grown"));
+  ASSERT_EQ(small.exit_code, 0) << small.output;
+  const std::string results_of_two = ResultsJson(dir / "grown");
+  const testing::CommandResult grown = RunGlassbench(RunArgs(SmokeSuite(), dir / "grown"));
+  ASSERT_EQ(grown.exit_code, 0) << grown.output;
+  for (const char* part :
+       {"rendered 1 frames of single/glass (resumed)",
+        "rendered 1 frames of single/middle_cup (resumed)",
+        "estimated 1 images of single/glass with lysenkov2012 (resumed)", "evaluated"})
+    EXPECT_TRUE(Contains(grown.output, part)) << part << "\n" << grown.output;
+  const testing::CommandResult fresh = RunGlassbench(RunArgs(SmokeSuite(), dir / "fresh"));
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.output;
+  EXPECT_EQ(ResultsJson(dir / "grown"), ResultsJson(dir / "fresh"));
+  EXPECT_NE(ResultsJson(dir / "grown"), results_of_two);
+  // Fewer frames again: the frames no longer wanted go with a fresh render.
+  const testing::CommandResult shrunk = RunGlassbench(RunArgs(two, dir / "grown"));
+  ASSERT_EQ(shrunk.exit_code, 0) << shrunk.output;
+  EXPECT_TRUE(Contains(shrunk.output, "rendered 2 frames of single/glass in")) << shrunk.output;
+  EXPECT_EQ(ResultsJson(dir / "grown"), results_of_two);
 }
 
 TEST(SuiteRun, ShardsMergeToTheResultsOfOneMachine) {
