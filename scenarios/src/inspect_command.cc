@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/depth_statistics.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/scenarios/commands.h"
 
@@ -15,36 +16,21 @@ namespace glassbench::scenarios {
 
 namespace {
 
-// SENSORS.md's real-D435 statistic on a simulated frame (see ImageSummary).
+// SENSORS.md's real-D435 statistic on a simulated frame (see ImageSummary), over the pixels of
+// transparent material.
 void GlassDepthStatistic(const cv::Mat& depth, const datasets::GroundTruth& gt, ImageSummary& im) {
   if (depth.empty() || gt.material_class.empty() || gt.depth_ideal.empty()) return;
-  std::vector<double> errors;
-  int pixels = 0, missing = 0, wrong = 0, behind = 0;
-  for (int y = 0; y < depth.rows; ++y) {
-    for (int x = 0; x < depth.cols; ++x) {
-      const float ideal = gt.depth_ideal.at<float>(y, x);
-      if (gt.material_class.at<uchar>(y, x) != 1 || !(ideal > 0.0f)) continue;
-      ++pixels;
-      const float measured = depth.at<float>(y, x);
-      if (!(measured > 0.0f)) {
-        ++missing;
-        continue;
-      }
-      const double error = std::abs(static_cast<double>(measured) - ideal);
-      errors.push_back(error);
-      wrong += error > 0.01;
-      behind += measured > ideal;
-    }
-  }
-  if (pixels == 0) return;
-  im.glass_pixels = pixels;
-  im.glass_missing = static_cast<double>(missing) / pixels;
-  im.glass_missing_or_wrong = static_cast<double>(missing + wrong) / pixels;
-  if (!errors.empty()) {
-    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-    im.glass_median_error_m = errors[errors.size() / 2];
-    im.glass_behind = static_cast<double>(behind) / errors.size();
-  }
+  const cv::Mat transparent =
+      gt.material_class == static_cast<int>(datasets::MaterialClass::kTransparent);
+  datasets::DepthErrorPool pool;
+  pool.Add(depth, gt.depth_ideal, transparent);
+  const datasets::DepthErrorStatistic s = pool.Result();
+  if (s.pixels == 0) return;
+  im.glass_pixels = s.pixels;
+  im.glass_missing = s.missing;
+  im.glass_missing_or_wrong = s.missing_or_wrong;
+  im.glass_median_error_m = s.median_error_m;
+  im.glass_behind = s.behind;
 }
 
 ModelSummary Summarize(const datasets::ObjectModel& m) {

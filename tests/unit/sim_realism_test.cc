@@ -36,6 +36,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/depth_statistics.h"
 #include "glassbench/datasets/exr.h"
 #include "glassbench/datasets/frame.h"
 #include "glassbench/datasets/object_library.h"
@@ -55,65 +56,13 @@ using datasets::DepthFailReason;
 // colour camera).
 constexpr double kD435FocalBaseline = 425.0 * 0.050;
 
-// SENSORS.md's statistic over a set of pixels: depth (0 or NaN = missing) against ideal depth.
-struct GlassStatistic {
-  int pixels = 0;
-  double missing_or_wrong = 0.0;  // missing, or |depth - ideal| > 1 cm
-  double missing = 0.0;
-  double median_error_m = 0.0;  // where depth exists
-  double behind = 0.0;          // of those, depth > ideal
-  // Where depth exists: the median of f b (1 / ideal - 1 / depth) at the D435 preset's f b, px.
-  // Free of the viewing distance (an error in metres grows with z^2 at the same gap), this is the
-  // quantity the sensor's matching works in.
-  double median_gap_px = 0.0;
-};
+// SENSORS.md's statistic (datasets/depth_statistics.h), with the median gap at the D435 preset's
+// f b.
+using GlassStatistic = datasets::DepthErrorStatistic;
 
-// The statistic over the pixels of one or more frames, pooled (a scene's statistic: every frame's
-// pixels count alike).
-class GlassStatisticPool {
+class GlassStatisticPool : public datasets::DepthErrorPool {
  public:
-  void Add(const cv::Mat& depth, const cv::Mat& ideal, const cv::Mat& mask) {
-    for (int y = 0; y < depth.rows; ++y) {
-      for (int x = 0; x < depth.cols; ++x) {
-        const float truth = ideal.at<float>(y, x);
-        if (mask.at<std::uint8_t>(y, x) == 0 || !(truth > 0.0f)) continue;
-        ++pixels_;
-        const float measured = depth.at<float>(y, x);
-        if (!(measured > 0.0f)) {
-          ++missing_;
-          continue;
-        }
-        const double error = std::abs(static_cast<double>(measured) - truth);
-        errors_.push_back(error);
-        gaps_.push_back(kD435FocalBaseline * (1.0 / truth - 1.0 / measured));
-        wrong_ += error > 0.01;
-        behind_ += measured > truth;
-      }
-    }
-  }
-
-  GlassStatistic Result() const {
-    GlassStatistic s;
-    s.pixels = pixels_;
-    if (pixels_ == 0) return s;
-    s.missing = static_cast<double>(missing_) / pixels_;
-    s.missing_or_wrong = static_cast<double>(missing_ + wrong_) / pixels_;
-    if (!errors_.empty()) {
-      s.median_error_m = Median(errors_);
-      s.behind = static_cast<double>(behind_) / errors_.size();
-      s.median_gap_px = Median(gaps_);
-    }
-    return s;
-  }
-
- private:
-  static double Median(std::vector<double> values) {
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    return values[values.size() / 2];
-  }
-
-  int pixels_ = 0, missing_ = 0, wrong_ = 0, behind_ = 0;
-  std::vector<double> errors_, gaps_;
+  GlassStatisticPool() : DepthErrorPool(kD435FocalBaseline) {}
 };
 
 GlassStatistic Measure(const cv::Mat& depth, const cv::Mat& ideal, const cv::Mat& mask) {
