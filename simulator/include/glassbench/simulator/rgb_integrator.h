@@ -83,8 +83,8 @@ struct RgbOptions {
   // strata of a 4-sample light: the usual one light sample per camera sample of path tracers. The
   // soft shadows keep their mean and get noisier (4 rays a pixel instead of 16: on the benchmark
   // frame of render_benchmark.cc 3221 of 921600 channel values move by more than 5 levels, at
-  // most 22, all in the penumbrae), for a fifth less RGB time (BM_RenderStage rgb, 1 thread,
-  // measured 0.78 of the default).
+  // most 22, all in the penumbrae), for less RGB time (BM_RenderStage rgb_one_area_ray against
+  // rgb in the same run: 0.70-0.87 of the default's time over four runs, 1 and 2 threads).
   int primary_area_light_samples = 0;
 
   // False with a message naming the field, its value and the rule when an option is unusable.
