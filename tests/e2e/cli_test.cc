@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
@@ -77,6 +78,45 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   const RunResult bad = RunGlassbench(render + (dir / "bad").string() + " --area-light-rays -1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--area-light-rays"), std::string::npos) << bad.output;
+}
+
+// `inspect` on a simulated D435 frame: SENSORS.md's statistic over the pixels of transparent
+// material, against counts made here with OpenCV on the dataset's own files.
+TEST(Cli, InspectMeasuresTheTransparentSurfaceDepth) {
+  testing::ScratchDir dir("cli-inspect-glass");
+  testing::WriteText(dir / "scene.yaml", R"(objects: [plastic_bottle, cup]
+frames: 1
+camera: {distance: [0.5, 0.5]}
+sensor: {preset: realsense_d435, resolution: [212, 120]}
+)");
+  ASSERT_EQ(RunGlassbench("render " + (dir / "scene.yaml").string() + " --spp 1 --quiet --out " +
+                          (dir / "ds").string())
+                .exit_code,
+            0);
+  const RunResult r = RunGlassbench("inspect --json " + (dir / "ds").string(), dir / "out.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json image = nlohmann::json::parse(r.output)["scenes"][0]["image_summaries"][0];
+  ASSERT_TRUE(image.contains("transparent_depth")) << image.dump();
+  const nlohmann::json& t = image["transparent_depth"];
+
+  const datasets::BopDataset ds = datasets::BopDataset::Open(dir / "ds", "test");
+  const datasets::Observation obs = ds.LoadObservation(1, 0);
+  const datasets::GroundTruth gt = ds.LoadGroundTruth(1, 0);
+  const cv::Mat glass = (gt.material_class == 1) & (gt.depth_ideal > 0.0f);
+  const cv::Mat measured = glass & (obs.depth > 0.0f);
+  cv::Mat error;
+  cv::absdiff(obs.depth, gt.depth_ideal, error);
+  const cv::Mat wrong = measured & (error > 0.01f);
+  const cv::Mat behind = measured & (obs.depth > gt.depth_ideal);
+  const int pixels = cv::countNonZero(glass), read = cv::countNonZero(measured);
+  ASSERT_GT(pixels, 100);
+  ASSERT_GT(read, 0);
+  EXPECT_EQ(t["pixels"].get<int>(), pixels);
+  EXPECT_NEAR(t["missing"].get<double>(), 1.0 - static_cast<double>(read) / pixels, 1e-12);
+  EXPECT_NEAR(t["missing_or_wrong_1cm"].get<double>(),
+              1.0 - static_cast<double>(read - cv::countNonZero(wrong)) / pixels, 1e-12);
+  EXPECT_NEAR(t["behind_surface"].get<double>(),
+              static_cast<double>(cv::countNonZero(behind)) / read, 1e-12);
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {
