@@ -270,6 +270,16 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     s.noise_subpixel_rms = m.Number("noise_subpixel_rms", 0.0, 10.0, s.noise_subpixel_rms);
     s.min_ir_signal = m.Number("min_ir_signal", 0.0, 10.0, s.min_ir_signal);
     s.max_incidence_deg = m.Number("max_incidence_deg", 0.0, 90.0, s.max_incidence_deg);
+    // The failure rules on glass (DepthSensorOptions; docs/simulator.md): switch one off or move
+    // its threshold to see what it does to an estimator.
+    s.glint_cos = m.Number("glint_cos", 0.0, 1.0, s.glint_cos);
+    s.surface_return_cos = m.Number("surface_return_cos", 0.0, 1.0, s.surface_return_cos);
+    s.max_window_warp_px = m.Number("max_window_warp_px", 1e-3, 1e3, s.max_window_warp_px);
+    s.max_layer_gap_px = m.Number("max_layer_gap_px", 1e-3, 1e3, s.max_layer_gap_px);
+    s.max_glass_interfaces = m.Integer("max_glass_interfaces", 0, 64, s.max_glass_interfaces);
+    s.scatter_coverage = m.Number("scatter_coverage", 0.0, 1.0, s.scatter_coverage);
+    s.scatter_albedo = m.Number("scatter_albedo", 0.0, 1.0, s.scatter_albedo);
+    s.scatter_spot_size = m.Number("scatter_spot_size", 1e-4, 1.0, s.scatter_spot_size);
     sim::CameraIntrinsics& k = d.sensor.camera;
     k.fx = m.Number("fx", 1.0, 1e5, k.fx);
     k.fy = m.Number("fy", 1.0, 1e5, k.fy);
@@ -428,7 +438,15 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
       {"noise", s.depth.noise},
       {"noise_subpixel_rms", s.depth.noise_subpixel_rms},
       {"min_ir_signal", s.depth.min_ir_signal},
-      {"max_incidence_deg", s.depth.max_incidence_deg}};
+      {"max_incidence_deg", s.depth.max_incidence_deg},
+      {"glint_cos", s.depth.glint_cos},
+      {"surface_return_cos", s.depth.surface_return_cos},
+      {"max_window_warp_px", s.depth.max_window_warp_px},
+      {"max_layer_gap_px", s.depth.max_layer_gap_px},
+      {"max_glass_interfaces", s.depth.max_glass_interfaces},
+      {"scatter_coverage", s.depth.scatter_coverage},
+      {"scatter_albedo", s.depth.scatter_albedo},
+      {"scatter_spot_size", s.depth.scatter_spot_size}};
   return j.dump();
 }
 

@@ -97,11 +97,6 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
     }
     if (!names.insert(name).second)
       throw Error(m.Where("name"), "name \"" + name + "\" is used twice");
-    if (m.Has("sensor")) {
-      throw Error(m.Where("sensor"),
-                  "set the sensor once, at the top of the suite (a suite is one BOP dataset with "
-                  "one camera.json)");
-    }
     std::map<std::string, std::string> factors;
     if (m.Has("factors")) {
       Map f(ctx, m.Node("factors"), m.Key("factors"));
@@ -126,7 +121,33 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
     for (const std::string& k : kSceneKeys) {
       if (m.Has(k)) base[k] = m.Node(k);
     }
-    if (suite_sensor.IsDefined() && !suite_sensor.IsNull()) base["sensor"] = suite_sensor;
+    // The suite's sensor, with the entry's `sensor` keys over it (its depth options; the camera
+    // must stay the suite's, checked below).
+    if (m.Has("sensor")) {
+      const YAML::Node own = m.Node("sensor");
+      if (!own.IsMap()) {
+        throw Error(m.Where("sensor"), "expected a map of sensor keys (got " + Show(own) + ")");
+      }
+      // A new map of the original key and value nodes (they keep their lines for errors).
+      YAML::Node merged(YAML::NodeType::Map);
+      auto put = [&](const YAML::Node& from) {
+        for (auto it = from.begin(); it != from.end(); ++it) {
+          const std::string key = it->first.Scalar();
+          for (auto old = merged.begin(); old != merged.end(); ++old) {
+            if (old->first.Scalar() == key) {
+              merged.remove(old->first);
+              break;
+            }
+          }
+          merged.force_insert(it->first, it->second);
+        }
+      };
+      if (suite_sensor.IsDefined() && suite_sensor.IsMap()) put(suite_sensor);
+      put(own);
+      base["sensor"] = merged;
+    } else if (suite_sensor.IsDefined() && !suite_sensor.IsNull()) {
+      base["sensor"] = suite_sensor;
+    }
     std::vector<Expansion> expansions;
     if (m.Has("for_each_object")) {
       if (base["objects"].IsDefined()) {
@@ -173,11 +194,12 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
       }
       s.Finish();
       const auto dot = key.find('.');
-      if (dot == std::string::npos ||
-          std::find(kSceneKeys.begin(), kSceneKeys.end(), key.substr(0, dot)) == kSceneKeys.end()) {
+      if (dot == std::string::npos || (std::find(kSceneKeys.begin(), kSceneKeys.end(),
+                                                 key.substr(0, dot)) == kSceneKeys.end() &&
+                                       key.substr(0, dot) != "sensor")) {
         throw Error(s.Where("key"),
                     "expected SECTION.KEY with SECTION one of table, background, lighting, "
-                    "placement, camera (got \"" +
+                    "placement, camera, sensor (got \"" +
                         key + "\")");
       }
       std::vector<Expansion> swept_expansions;
@@ -213,8 +235,8 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
     }
     if (!seed) seed_offset += static_cast<std::uint64_t>(expansions.back().seed_index) + 1;
   }
-  // One camera for the dataset: every scene has the suite's sensor, so this holds unless a sweep
-  // changed it.
+  // One camera for the dataset: a scene's `sensor` or a sweep of sensor keys may change the depth
+  // options, not the camera.
   for (const SuiteScene& s : suite->scenes) {
     if (!(s.description.sensor.camera == suite->scenes.front().description.sensor.camera)) {
       throw Error(s.where + ": scenes", "scene \"" + s.name + "\" has another camera than \"" +

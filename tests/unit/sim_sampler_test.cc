@@ -155,7 +155,17 @@ camera:
   elevation_deg: [30, 50]
   azimuth_deg: [-20, 20]
   look_at_jitter: 0.01
-sensor: {preset: realsense_d435, z_max: 3.0}
+sensor:
+  preset: realsense_d435
+  z_max: 3.0
+  glint_cos: 0.99
+  surface_return_cos: 0.97
+  max_window_warp_px: 3
+  max_layer_gap_px: 6
+  max_glass_interfaces: 4
+  scatter_coverage: 0
+  scatter_albedo: 0.2
+  scatter_spot_size: 0.01
 )";
 
 TEST(SceneYaml, ParsesEveryKey) {
@@ -176,10 +186,20 @@ TEST(SceneYaml, ParsesEveryKey) {
   EXPECT_EQ(d.sensor.name, "realsense_d435");
   EXPECT_DOUBLE_EQ(d.sensor.depth.z_max, 3.0);
   EXPECT_DOUBLE_EQ(d.sensor.depth.baseline, 0.05);
+  const DepthSensorOptions& s = d.sensor.depth;
+  EXPECT_DOUBLE_EQ(s.glint_cos, 0.99);
+  EXPECT_DOUBLE_EQ(s.surface_return_cos, 0.97);
+  EXPECT_DOUBLE_EQ(s.max_window_warp_px, 3.0);
+  EXPECT_DOUBLE_EQ(s.max_layer_gap_px, 6.0);
+  EXPECT_EQ(s.max_glass_interfaces, 4);
+  EXPECT_DOUBLE_EQ(s.scatter_coverage, 0.0);
+  EXPECT_DOUBLE_EQ(s.scatter_albedo, 0.2);
+  EXPECT_DOUBLE_EQ(s.scatter_spot_size, 0.01);
   // The resolved description serialises.
   const std::vector<datasets::ObjectModel> models = Models();
   const std::string json = scenarios::SceneDescriptionToJson(d, SceneSampler(models, d).Sample(0));
   EXPECT_NE(json.find("\"preset\":\"studio\""), std::string::npos);
+  EXPECT_NE(json.find("\"max_glass_interfaces\":4"), std::string::npos) << json;
   EXPECT_NE(json.find("\"realsense_d435\""), std::string::npos);
 }
 

@@ -108,8 +108,8 @@ TEST(Suite, VariantsCarryLabelsAndOptions) {
 }
 
 TEST(Suite, TheShippedSuitesAreValid) {
-  for (const char* name : {"smoke", "default", "lysenkov2012/pose_accuracy", "lysenkov2012/clutter",
-                           "lysenkov2012/ablations"}) {
+  for (const char* name : {"smoke", "default", "depth_failures", "lysenkov2012/pose_accuracy",
+                           "lysenkov2012/clutter", "lysenkov2012/ablations"}) {
     const std::filesystem::path file =
         testing::SourceDir() / "scenarios/suites" / (std::string(name) + ".yaml");
     SCOPED_TRACE(file.string());
@@ -119,6 +119,21 @@ TEST(Suite, TheShippedSuitesAreValid) {
     EXPECT_FALSE(suite.expectations.empty());
   }
   EXPECT_FALSE(IsSuiteFile(testing::SourceDir() / "scenarios/scenes/kinect_glasses.yaml"));
+  // depth_failures: five entries of the same five objects and viewpoints, one failure rule off in
+  // each but the first.
+  const Suite failures =
+      LoadSuiteFile(testing::SourceDir() / "scenarios/suites/depth_failures.yaml");
+  ASSERT_EQ(failures.scenes.size(), 25u);
+  for (std::size_t i = 0; i < 25; ++i) {
+    const SuiteScene& s = failures.scenes[i];
+    EXPECT_EQ(s.description.seed, failures.scenes[i % 5].description.seed);
+    EXPECT_EQ(s.description.camera.distance, failures.scenes[0].description.camera.distance);
+  }
+  EXPECT_TRUE(failures.scenes[0].description.sensor.depth.noise);
+  EXPECT_FALSE(failures.scenes[5].description.sensor.depth.noise);
+  EXPECT_EQ(failures.scenes[10].description.sensor.depth.scatter_coverage, 0.0);
+  EXPECT_EQ(failures.scenes[15].description.sensor.depth.glint_cos, 1.0);
+  EXPECT_EQ(failures.scenes[20].description.sensor.depth.max_layer_gap_px, 1000.0);
   // papers/000 VI-A: five objects, 100 frames each (70-120 in the paper), seeds 2012-2016.
   const Suite pose =
       LoadSuiteFile(testing::SourceDir() / "scenarios/suites/lysenkov2012/pose_accuracy.yaml");
@@ -127,6 +142,33 @@ TEST(Suite, TheShippedSuitesAreValid) {
     EXPECT_EQ(pose.scenes[i].description.frames, 100);
     EXPECT_EQ(pose.scenes[i].description.seed, 2012u + i);
   }
+}
+
+// A scene's `sensor` keys and sweeps of sensor keys change the depth model's options over the
+// suite's sensor; the camera stays the suite's.
+TEST(Suite, ScenesMayChangeTheSensorsDepthOptions) {
+  const Suite suite = Parse(With("    frames: 3", R"(    frames: 3
+    sensor: {noise: false}
+    sweep: {key: sensor.scatter_coverage, factor: spots, values: [0, 0.5]})"));
+  ASSERT_EQ(suite.scenes.size(), 6u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(suite.scenes[i].description.sensor.depth.noise);
+    EXPECT_EQ(suite.scenes[i].description.sensor.depth.scatter_coverage, 0.5);
+  }
+  for (std::size_t i = 4; i < 6; ++i) {
+    const sim::SensorRig& rig = suite.scenes[i].description.sensor;
+    EXPECT_EQ(rig.name, "kinect_v1");
+    EXPECT_FALSE(rig.depth.noise);  // the entry's key over the suite's sensor
+    EXPECT_EQ(rig.camera, suite.scenes[0].description.sensor.camera);
+  }
+  EXPECT_EQ(suite.scenes[4].name, "pair/0");
+  EXPECT_EQ(suite.scenes[4].description.sensor.depth.scatter_coverage, 0.0);
+  EXPECT_EQ(suite.scenes[5].description.sensor.depth.scatter_coverage, 0.5);
+  EXPECT_EQ(suite.scenes[4].factors.at("spots"), "0");
+  EXPECT_EQ(suite.scenes[4].description.seed, suite.scenes[5].description.seed);
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", R"(    frames: 3
+    sweep: {key: sensor.resolution, values: [[320, 240]]})")),
+                  "scenes", "another camera");
 }
 
 TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
@@ -153,8 +195,15 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
   GB_EXPECT_ERROR(Parse(With("    objects: [glass, bottle]",
                              "    objects: [glass]\n    for_each_object: [glass]")),
                   "scenes[1].for_each_object", "not both");
-  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {preset: kinect_v1}")),
-                  "suite.yaml:13: scenes[1].sensor", "once, at the top");
+  GB_EXPECT_ERROR(
+      Parse(With("    frames: 3", "    frames: 3\n    sensor: {preset: realsense_d435}")),
+      "suite.yaml:10: scenes", "another camera", "one camera");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {noize: false}")),
+                  "suite.yaml:13: scenes[1].sensor.noize", "unknown key");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: 3")),
+                  "suite.yaml:13: scenes[1].sensor", "a map of sensor keys");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {scatter_coverage: 2}")),
+                  "suite.yaml:13: scenes[1].sensor.scatter_coverage", "[0, 1]");
   GB_EXPECT_ERROR(Parse(With("name: pair", "name: single")), "suite.yaml:10: scenes[1].name",
                   "used twice");
   GB_EXPECT_ERROR(Parse(With("  - lysenkov2012\n", "  - lysenkov2013\n")),
