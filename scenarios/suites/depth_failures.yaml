@@ -78,3 +78,9 @@ reports:
   formats: [md, json, html]
   overlays: 0
   sections: [overview, pose_accuracy, factors, timing]
+
+expectations:
+  - variant: lysenkov2012
+    metric: success_rate
+    per: object
+    at_least: 0.9
