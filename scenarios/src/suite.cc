@@ -235,13 +235,22 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
     }
     if (!seed) seed_offset += static_cast<std::uint64_t>(expansions.back().seed_index) + 1;
   }
-  // One camera for the dataset: a scene's `sensor` or a sweep of sensor keys may change the depth
-  // options, not the camera.
+  // One camera.json for the dataset: a scene's `sensor` or a sweep of sensor keys may change the
+  // depth options, not the camera nor the depth PNGs' scale (z_max beyond 6.5 m makes it 1 mm).
+  const datasets::BopCamera first = DatasetCameraOf(suite->scenes.front().description);
   for (const SuiteScene& s : suite->scenes) {
-    if (!(s.description.sensor.camera == suite->scenes.front().description.sensor.camera)) {
+    const datasets::BopCamera camera = DatasetCameraOf(s.description);
+    if (!(camera.intrinsics == first.intrinsics)) {
       throw Error(s.where + ": scenes", "scene \"" + s.name + "\" has another camera than \"" +
                                             suite->scenes.front().name +
                                             "\" (a suite is one dataset with one camera)");
+    }
+    if (camera.depth_scale != first.depth_scale) {
+      throw Error(s.where + ": scenes",
+                  "scene \"" + s.name + "\" needs another depth scale than \"" +
+                      suite->scenes.front().name +
+                      "\" (sensor.z_max on both sides of 6.5 m; a suite is one dataset with one "
+                      "camera.json)");
     }
   }
 }

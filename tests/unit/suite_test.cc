@@ -169,6 +169,8 @@ TEST(Suite, ScenesMayChangeTheSensorsDepthOptions) {
   GB_EXPECT_ERROR(Parse(With("    frames: 3", R"(    frames: 3
     sweep: {key: sensor.resolution, values: [[320, 240]]})")),
                   "scenes", "another camera");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {z_max: 8}")),
+                  "suite.yaml:10: scenes", "another depth scale", "6.5 m");
 }
 
 TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
