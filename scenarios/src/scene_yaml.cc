@@ -280,6 +280,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     s.scatter_coverage = m.Number("scatter_coverage", 0.0, 1.0, s.scatter_coverage);
     s.scatter_albedo = m.Number("scatter_albedo", 0.0, 1.0, s.scatter_albedo);
     s.scatter_spot_size = m.Number("scatter_spot_size", 1e-4, 1.0, s.scatter_spot_size);
+    s.ideal_depth = m.Bool("ideal_depth", s.ideal_depth);  // an explicit oracle
     sim::CameraIntrinsics& k = d.sensor.camera;
     k.fx = m.Number("fx", 1.0, 1e5, k.fx);
     k.fy = m.Number("fy", 1.0, 1e5, k.fy);
@@ -446,7 +447,8 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
       {"max_glass_interfaces", s.depth.max_glass_interfaces},
       {"scatter_coverage", s.depth.scatter_coverage},
       {"scatter_albedo", s.depth.scatter_albedo},
-      {"scatter_spot_size", s.depth.scatter_spot_size}};
+      {"scatter_spot_size", s.depth.scatter_spot_size},
+      {"ideal_depth", s.depth.ideal_depth}};
   return j.dump();
 }
 

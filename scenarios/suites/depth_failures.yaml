@@ -1,14 +1,16 @@
 # What lysenkov2012 owes to each way the simulated Kinect fails on glass: the five objects of
 # papers/000 section VI-A, one at a time, from the same viewpoints (every entry has the same seed),
-# with the sensor as it is and with one failure rule of depth model A switched off per entry
-# (docs/simulator.md, "Depth sensor options on glass"). The method segments glass where the depth
-# is missing, so it leans on the failures; this suite measures how much. The entries share the
+# with the sensor as it is, with one failure rule of depth model A switched off per entry
+# (docs/simulator.md, "Depth sensor options on glass"), and with an explicit oracle sensor that reads
+# the true depth everywhere. The method segments glass where the depth is missing, so it leans on
+# the failures; this suite measures how much. The entries share the
 # first one's table, background, lighting, placement and camera (YAML anchors and aliases).
 suite: depth_failures
 description: >
   Five transparent objects, one at a time, six Kinect v1 viewpoints each, under five versions of
   the depth-failure model (all rules; no noise; no scattering spots; no glints or highlight
-  returns; the pattern seen through glass never lost to window warp or two layers); lysenkov2012.
+  returns; the pattern seen through glass never lost to window warp or two layers) and an oracle
+  sensor that reads the true depth (no failures at all); lysenkov2012.
 seed: 2012
 
 sensor: {preset: kinect_v1}
@@ -69,6 +71,17 @@ scenes:
     lighting: *lighting
     placement: *placement
     camera: *camera
+  - name: oracle-depth              # an explicit oracle: the true depth everywhere, glass included
+    for_each_object: [bank, bottle, bucket, glass, wine_glass]
+    frames: 6
+    seed: 2012
+    factors: {failures: oracle-depth}
+    sensor: {ideal_depth: true}
+    table: *table
+    background: *background
+    lighting: *lighting
+    placement: *placement
+    camera: *camera
 
 variants:
   - lysenkov2012
@@ -79,8 +92,8 @@ reports:
   overlays: 0
   sections: [overview, pose_accuracy, factors, timing]
 
-expectations:
-  - variant: lysenkov2012
+expectations:                     # measured: 1.0 under the five failure models, 0 with the oracle
+  - variant: lysenkov2012          # sensor (docs/suites.md), so 25 of 30 per object
     metric: success_rate
     per: object
-    at_least: 0.9
+    at_least: 0.8

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
+#include <opencv2/core.hpp>
 
 #include <string>
 
@@ -78,6 +79,8 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     // pixel).
     datasets::GroundTruth ground_truth;
     SensorDepthImages depth;
+    // The oracle sensor (DepthSensorOptions::ideal_depth) reads the ground truth's ideal depth.
+    const bool ideal_depth = options_.render_depth && scene.sensor.depth.ideal_depth;
     tbb::parallel_invoke(
         [&] {
           if (options_.render_rgb) {
@@ -85,7 +88,7 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
           }
         },
         [&] {
-          if (options_.render_ground_truth) {
+          if (options_.render_ground_truth || ideal_depth) {
             ground_truth = ComputeGroundTruth(*rays_, scene_id, im_id, options_.ground_truth);
           }
         },
@@ -95,6 +98,13 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
                                       options_.depth, &depth_workspace_);
           }
         });
+    if (ideal_depth) {
+      depth.depth = ground_truth.depth_ideal.clone();
+      depth.fail_reason = cv::Mat(depth.depth.size(), CV_8UC1,
+                                  cv::Scalar(static_cast<int>(datasets::DepthFailReason::kValid)));
+      depth.fail_reason.setTo(static_cast<int>(datasets::DepthFailReason::kNoSurface),
+                              depth.depth <= 0.0f);
+    }
     if (options_.render_ground_truth) frame.ground_truth = std::move(ground_truth);
     if (options_.render_depth) {
       obs.depth = std::move(depth.depth);

@@ -179,6 +179,43 @@ TEST(Renderer, ByteIdenticalWithOneAndTwoThreads) {
   ASSERT_TRUE(a.observation.world_from_cam.has_value());
 }
 
+// DepthSensorOptions::ideal_depth, the oracle sensor: its depth is the ideal depth, glass included,
+// with every pixel that has a surface valid; the same scene's modelled sensor loses much of the
+// glass. Without ground truth asked for, it still reads the ideal depth.
+TEST(Renderer, IdealDepthSensorReadsTheGroundTruthDepth) {
+  const std::vector<datasets::ObjectModel> models = {datasets::MakeLibraryObject("glass")};
+  SceneDescription d;
+  d.objects = {"glass"};
+  d.seed = 5;
+  d.camera.distance = Eigen::Vector2d(0.8, 0.8);
+  d.sensor.camera = CameraIntrinsics{145.0, 145.0, 79.5, 59.5, 160, 120};
+  Scene scene = SceneSampler(models, d).Sample(0);
+  const Renderer renderer(models, RenderOptions{});
+  const RenderedFrame modelled = renderer.Render(scene, 1, 0, 5);
+  scene.sensor.depth.ideal_depth = true;
+  const RenderedFrame oracle = renderer.Render(scene, 1, 0, 5);
+  const cv::Mat& ideal = oracle.ground_truth.depth_ideal;
+  EXPECT_EQ(cv::norm(oracle.observation.depth, ideal, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(ideal, modelled.ground_truth.depth_ideal, cv::NORM_INF), 0.0);
+  const cv::Mat glass = oracle.ground_truth.material_class == 1;
+  const cv::Mat has_surface = ideal > 0.0f;
+  ASSERT_GT(cv::countNonZero(glass), 100);
+  EXPECT_EQ(cv::countNonZero(oracle.ground_truth.fail_reason == 0), cv::countNonZero(has_surface));
+  EXPECT_EQ(cv::countNonZero(oracle.ground_truth.fail_reason == 1),
+            static_cast<int>(ideal.total()) - cv::countNonZero(has_surface));
+  // The modelled sensor: a good part of the glass without depth.
+  const int glass_lost = cv::countNonZero(glass & (modelled.observation.depth <= 0.0f));
+  EXPECT_GT(glass_lost, cv::countNonZero(glass) / 4);
+  EXPECT_FALSE(oracle.observation.ir.empty());  // the model's IR image
+  // Depth without ground truth.
+  RenderOptions depth_only;
+  depth_only.render_rgb = false;
+  depth_only.render_ground_truth = false;
+  const RenderedFrame alone = Renderer(models, depth_only).Render(scene, 1, 0, 5);
+  EXPECT_EQ(cv::norm(alone.observation.depth, ideal, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(alone.ground_truth.depth_ideal.empty());
+}
+
 TEST(Renderer, InvalidOptionsAreErrors) {
   RenderOptions options;
   options.samples_per_pixel = 0;

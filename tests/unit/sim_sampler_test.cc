@@ -166,6 +166,7 @@ sensor:
   scatter_coverage: 0
   scatter_albedo: 0.2
   scatter_spot_size: 0.01
+  ideal_depth: true
 )";
 
 TEST(SceneYaml, ParsesEveryKey) {
@@ -195,6 +196,7 @@ TEST(SceneYaml, ParsesEveryKey) {
   EXPECT_DOUBLE_EQ(s.scatter_coverage, 0.0);
   EXPECT_DOUBLE_EQ(s.scatter_albedo, 0.2);
   EXPECT_DOUBLE_EQ(s.scatter_spot_size, 0.01);
+  EXPECT_TRUE(s.ideal_depth);
   // The resolved description serialises.
   const std::vector<datasets::ObjectModel> models = Models();
   const std::string json = scenarios::SceneDescriptionToJson(d, SceneSampler(models, d).Sample(0));

@@ -119,12 +119,12 @@ TEST(Suite, TheShippedSuitesAreValid) {
     EXPECT_FALSE(suite.expectations.empty());
   }
   EXPECT_FALSE(IsSuiteFile(testing::SourceDir() / "scenarios/scenes/kinect_glasses.yaml"));
-  // depth_failures: five entries of the same five objects and viewpoints, one failure rule off in
-  // each but the first.
+  // depth_failures: six entries of the same five objects and viewpoints, one failure rule off in
+  // each but the first, the oracle sensor in the last.
   const Suite failures =
       LoadSuiteFile(testing::SourceDir() / "scenarios/suites/depth_failures.yaml");
-  ASSERT_EQ(failures.scenes.size(), 25u);
-  for (std::size_t i = 0; i < 25; ++i) {
+  ASSERT_EQ(failures.scenes.size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) {
     const SuiteScene& s = failures.scenes[i];
     EXPECT_EQ(s.description.seed, failures.scenes[i % 5].description.seed);
     EXPECT_EQ(s.description.camera.distance, failures.scenes[0].description.camera.distance);
@@ -134,6 +134,8 @@ TEST(Suite, TheShippedSuitesAreValid) {
   EXPECT_EQ(failures.scenes[10].description.sensor.depth.scatter_coverage, 0.0);
   EXPECT_EQ(failures.scenes[15].description.sensor.depth.glint_cos, 1.0);
   EXPECT_EQ(failures.scenes[20].description.sensor.depth.max_layer_gap_px, 1000.0);
+  EXPECT_FALSE(failures.scenes[20].description.sensor.depth.ideal_depth);
+  EXPECT_TRUE(failures.scenes[25].description.sensor.depth.ideal_depth);
   // papers/000 VI-A: five objects, 100 frames each (70-120 in the paper), seeds 2012-2016.
   const Suite pose =
       LoadSuiteFile(testing::SourceDir() / "scenarios/suites/lysenkov2012/pose_accuracy.yaml");
