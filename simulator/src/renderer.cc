@@ -81,6 +81,7 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     SensorDepthImages depth;
     // The oracle sensor (DepthSensorOptions::ideal_depth) reads the ground truth's ideal depth.
     const bool ideal_depth = options_.render_depth && scene.sensor.depth.ideal_depth;
+    cv::Mat ideal;  // its depth when the ground truth has none
     tbb::parallel_invoke(
         [&] {
           if (options_.render_rgb) {
@@ -88,8 +89,13 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
           }
         },
         [&] {
-          if (options_.render_ground_truth || ideal_depth) {
+          if (options_.render_ground_truth) {
             ground_truth = ComputeGroundTruth(*rays_, scene_id, im_id, options_.ground_truth);
+          }
+          if (ideal_depth && ground_truth.depth_ideal.empty()) {
+            GroundTruthOptions depth_only;  // per-pixel images only
+            depth_only.instances = false;
+            ideal = ComputeGroundTruth(*rays_, scene_id, im_id, depth_only).depth_ideal;
           }
         },
         [&] {
@@ -99,7 +105,7 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
           }
         });
     if (ideal_depth) {
-      depth.depth = ground_truth.depth_ideal.clone();
+      depth.depth = ideal.empty() ? ground_truth.depth_ideal.clone() : ideal;
       depth.fail_reason = cv::Mat(depth.depth.size(), CV_8UC1,
                                   cv::Scalar(static_cast<int>(datasets::DepthFailReason::kValid)));
       depth.fail_reason.setTo(static_cast<int>(datasets::DepthFailReason::kNoSurface),

@@ -181,7 +181,7 @@ TEST(Renderer, ByteIdenticalWithOneAndTwoThreads) {
 
 // DepthSensorOptions::ideal_depth, the oracle sensor: its depth is the ideal depth, glass included,
 // with every pixel that has a surface valid; the same scene's modelled sensor loses much of the
-// glass. Without ground truth asked for, it still reads the ideal depth.
+// glass. Without ground truth (or its per-pixel images) asked for, it still reads the ideal depth.
 TEST(Renderer, IdealDepthSensorReadsTheGroundTruthDepth) {
   const std::vector<datasets::ObjectModel> models = {datasets::MakeLibraryObject("glass")};
   SceneDescription d;
@@ -214,6 +214,11 @@ TEST(Renderer, IdealDepthSensorReadsTheGroundTruthDepth) {
   const RenderedFrame alone = Renderer(models, depth_only).Render(scene, 1, 0, 5);
   EXPECT_EQ(cv::norm(alone.observation.depth, ideal, cv::NORM_INF), 0.0);
   EXPECT_TRUE(alone.ground_truth.depth_ideal.empty());
+  RenderOptions instances_only;  // ground truth without its per-pixel images
+  instances_only.ground_truth.per_pixel = false;
+  const RenderedFrame masks = Renderer(models, instances_only).Render(scene, 1, 0, 5);
+  EXPECT_EQ(cv::norm(masks.observation.depth, ideal, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(masks.ground_truth.depth_ideal.empty());
 }
 
 TEST(Renderer, InvalidOptionsAreErrors) {
