@@ -108,8 +108,9 @@ TEST(Suite, VariantsCarryLabelsAndOptions) {
 }
 
 TEST(Suite, TheShippedSuitesAreValid) {
-  for (const char* name : {"smoke", "default", "depth_failures", "lysenkov2012/pose_accuracy",
-                           "lysenkov2012/clutter", "lysenkov2012/ablations"}) {
+  for (const char* name :
+       {"smoke", "default", "d435_pose", "depth_failures", "lysenkov2012/pose_accuracy",
+        "lysenkov2012/clutter", "lysenkov2012/ablations"}) {
     const std::filesystem::path file =
         testing::SourceDir() / "scenarios/suites" / (std::string(name) + ".yaml");
     SCOPED_TRACE(file.string());
