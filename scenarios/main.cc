@@ -205,24 +205,25 @@ int main(int argc, char** argv) {
   CLI::Option* render_seed_option =
       render->add_option("--seed", render_seed, "Root seed (default: the scene's)");
   render
-      ->add_option("--threads", render_options.threads,
+      ->add_option("--threads", render_options.scene.threads,
                    "Threads (0: all cores; files never depend on it)")
       ->capture_default_str();
-  render->add_option("--scene-id", render_options.scene_id, "BOP scene id of the output folder")
+  render
+      ->add_option("--scene-id", render_options.scene.scene_id, "BOP scene id of the output folder")
       ->capture_default_str();
   render
-      ->add_option("--spp", render_options.samples_per_pixel,
+      ->add_option("--spp", render_options.scene.samples_per_pixel,
                    "RGB samples per pixel (stratified; depth and ground truth take one ray each)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   render
-      ->add_option("--area-light-rays", render_options.area_light_rays,
+      ->add_option("--area-light-rays", render_options.scene.area_light_rays,
                    "Shadow rays to each area light per RGB sample on the surfaces the camera sees "
                    "(0: the light's own sample count; 1: one per sample, the samples of a pixel "
                    "taking turns over the light's strata: faster, noisier soft shadows)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
-  render->add_flag("--preview", render_options.preview,
+  render->add_flag("--preview", render_options.scene.preview,
                    "Write a contact sheet per frame into OUT/preview/");
   bool render_quiet = false;
   render->add_flag("--quiet", render_quiet, "No progress bar");
@@ -345,9 +346,10 @@ int main(int argc, char** argv) {
     if (*render) {
       if (gs::IsSuiteFile(render_options.scene_file)) {
         return suite_stage(render_options.scene_file.string(), gs::SuiteStage::kRender,
-                           render_options.out, render_options.threads, render_quiet, render_shard);
+                           render_options.out, render_options.scene.threads, render_quiet,
+                           render_shard);
       }
-      render_options.progress = !render_quiet;
+      render_options.scene.progress = !render_quiet;
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);
     }

@@ -208,7 +208,7 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
     throw Error("--frames", "must be >= 0 (got " + std::to_string(options.frames) + ")");
   if (options.frames > 0) description.frames = options.frames;
   if (options.seed) description.seed = *options.seed;
-  if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
+  if (options.scene.scene_id < 0) throw Error("--scene-id", "must be >= 0");
 
   // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
   const std::vector<datasets::ObjectModel> models =
@@ -225,19 +225,14 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
         [](const datasets::ObjectModel& a, const datasets::ObjectModel& b) { return a.id < b.id; });
   }
   datasets::WriteModels(options.out, all_models);
-  RenderSceneOptions scene_options;
-  scene_options.scene_id = options.scene_id;
-  scene_options.samples_per_pixel = options.samples_per_pixel;
-  scene_options.area_light_rays = options.area_light_rays;
-  scene_options.threads = options.threads;
-  scene_options.preview = options.preview;
-  scene_options.progress = options.progress;
+  RenderSceneOptions scene_options = options.scene;
+  scene_options.frames.clear();  // all of `description.frames`
   scene_options.user_models = &scene_file.models;
   const auto start = std::chrono::steady_clock::now();
   RenderSceneFrames(description, options.out, scene_options, progress);
   out << "rendered " << description.frames << " frames of " << options.scene_file.string() << " ("
       << description.sensor.name << ", " << description.objects.size() << " objects) to "
-      << (options.out / "test" / datasets::FormatId(options.scene_id)).string() << " in "
+      << (options.out / "test" / datasets::FormatId(options.scene.scene_id)).string() << " in "
       << FormatDuration(
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
       << "\n";

@@ -56,17 +56,12 @@ using datasets::DepthFailReason;
 // colour camera).
 constexpr double kD435FocalBaseline = 425.0 * 0.050;
 
-// SENSORS.md's statistic (datasets/depth_statistics.h), with the median gap at the D435 preset's
-// f b.
+// SENSORS.md's statistic (datasets/depth_statistics.h), every pool with the median gap at the D435
+// preset's f b.
 using GlassStatistic = datasets::DepthErrorStatistic;
 
-class GlassStatisticPool : public datasets::DepthErrorPool {
- public:
-  GlassStatisticPool() : DepthErrorPool(kD435FocalBaseline) {}
-};
-
 GlassStatistic Measure(const cv::Mat& depth, const cv::Mat& ideal, const cv::Mat& mask) {
-  GlassStatisticPool pool;
+  datasets::DepthErrorPool pool(kD435FocalBaseline);
   pool.Add(depth, ideal, mask);
   return pool.Result();
 }
@@ -143,7 +138,7 @@ TEST(SimRealism, RealD435FramesHaveTheReadmeNumbers) {
 // The four real frames pooled (every pixel alike), the reference of the simulated scene's pooled
 // statistic (D435BottlesSceneFallsInTheRealRange) in docs/realism.md.
 TEST(SimRealism, RealD435FramesPooled) {
-  GlassStatisticPool pool;
+  datasets::DepthErrorPool pool(kD435FocalBaseline);
   for (const char* id : {"000000080", "000000123", "000000130", "000000153"}) {
     const RealD435Frame f = LoadRealD435(id);
     pool.Add(f.depth, f.ideal, f.mask);
@@ -454,7 +449,7 @@ TEST(SimRealism, D435BottlesSceneFallsInTheRealRange) {
   const SimulatedFrames sim = RenderScene("scenarios/scenes/d435_bottles.yaml");
   ASSERT_EQ(sim.frames.size(), 4u);
   PrintRealRange();
-  GlassStatisticPool pool;
+  datasets::DepthErrorPool pool(kD435FocalBaseline);
   for (std::size_t f = 0; f < sim.frames.size(); ++f) {
     const RenderedFrame& frame = sim.frames[f];
     const cv::Mat mask = TransparentMask(sim, frame);

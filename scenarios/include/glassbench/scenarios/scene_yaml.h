@@ -79,12 +79,10 @@ struct RenderCommandOptions {
   std::filesystem::path out;          // dataset root (created or extended)
   int frames = 0;                     // 0: the scene file's `frames`
   std::optional<std::uint64_t> seed;  // replaces the scene file's `seed`
-  int threads = 0;                    // 0: all cores; files never depend on it
-  bool preview = false;               // contact sheets in OUT/preview/
-  int scene_id = 1;                   // BOP scene folder OUT/test/SCENE_ID
-  int samples_per_pixel = 4;          // RGB samples (RenderOptions::samples_per_pixel)
-  int area_light_rays = 0;            // RgbOptions::primary_area_light_samples
-  bool progress = true;               // progress bar on the progress stream
+  // scene_id (BOP scene folder OUT/test/SCENE_ID), samples_per_pixel, area_light_rays, threads
+  // (0: all cores; files never depend on it), preview (contact sheets in OUT/preview/), progress;
+  // its frames and user_models are the command's.
+  RenderSceneOptions scene;
 };
 // Writes OUT/models (WriteModels), OUT/camera.json and the scene folder (DatasetWriter) with
 // scene_meta.json. Returns 0; bad input throws Error.
