@@ -104,7 +104,7 @@ double TextureSampler::WoodFactor(const Eigen::Vector2d& p) const {
   const double phase = p.y() / s + warp;
   const double band = 0.5 + 0.5 * std::sin(2.0 * std::numbers::pi * phase);
   const double fine = ValueNoise(heads_[3], 3, p.x() / (0.1 * s), p.y() / (0.02 * s));
-  return 0.75 + 0.4 * std::pow(band, 3.0) + 0.15 * (fine - 0.5);
+  return 0.75 + 0.4 * (band * band * band) + 0.15 * (fine - 0.5);
 }
 
 Eigen::Vector3d TextureSampler::PaintingColor(const Eigen::Vector2d& p) const {

@@ -55,8 +55,9 @@ void BM_RenderFullFrame(benchmark::State& state) {
 BENCHMARK(BM_RenderFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One stage of the frame alone (range(0): threads, range(1): 0 RGB, 1 ground truth, 2 sensor
-// depth, 3 RGB with one area-light ray per pixel sample, RgbOptions::primary_area_light_samples
-// = 1), each including the per-frame SetScene (instance BVH commit), to see where the time goes.
+// depth, 3 RGB with every area-light stratum on every pixel sample,
+// RgbOptions::primary_area_light_samples = 0, against the default 1), each including the per-frame
+// SetScene (instance BVH commit), to see where the time goes.
 void BM_RenderStage(benchmark::State& state) {
   sim::RenderOptions options;
   options.threads = static_cast<int>(state.range(0));
@@ -64,14 +65,14 @@ void BM_RenderStage(benchmark::State& state) {
   options.render_rgb = stage == 0 || stage == 3;
   options.render_ground_truth = stage == 1;
   options.render_depth = stage == 2;
-  if (stage == 3) options.rgb.primary_area_light_samples = 1;
+  if (stage == 3) options.rgb.primary_area_light_samples = 0;
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
   for (auto _ : state) {
     sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
     benchmark::DoNotOptimize(frame.observation.rgb.data);
   }
-  static const char* const kNames[] = {"rgb", "ground_truth", "depth", "rgb_one_area_ray"};
+  static const char* const kNames[] = {"rgb", "ground_truth", "depth", "rgb_all_area_rays"};
   state.SetLabel(kNames[stage]);
 }
 BENCHMARK(BM_RenderStage)

@@ -53,7 +53,8 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   EXPECT_NE(bad.output.find("no such file"), std::string::npos) << bad.output;
 }
 
-// --area-light-rays 1 changes the RGB image's soft shadows and nothing else of the dataset.
+// --area-light-rays 0 (every area-light stratum on every sample, instead of the default 1) changes
+// the RGB image's soft shadows and nothing else of the dataset.
 TEST(Cli, AreaLightRaysChangeOnlyTheRgbImage) {
   testing::ScratchDir dir("cli-area-light-rays");
   testing::WriteText(dir / "scene.yaml", R"(objects: [glass]
@@ -64,7 +65,7 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
 )");
   const std::string render = "render " + (dir / "scene.yaml").string() + " --spp 2 --quiet --out ";
   ASSERT_EQ(RunGlassbench(render + (dir / "all").string()).exit_code, 0);
-  const RunResult one = RunGlassbench(render + (dir / "one").string() + " --area-light-rays 1");
+  const RunResult one = RunGlassbench(render + (dir / "one").string() + " --area-light-rays 0");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   const fs::path frame = "test/000001";
   for (const char* file : {"depth/000000.png", "mask_visib/000000_000000.png", "scene_gt.json"}) {

@@ -148,10 +148,10 @@ TEST_F(GlassBall, SameSeedGivesTheSameImageOnOneAndTwoThreads) {
   EXPECT_GT(cv::norm(one, other, cv::NORM_INF), 0.0);
 }
 
-// RgbOptions::primary_area_light_samples = 1: one shadow ray per pixel sample to a 4-sample area
-// light, the 4 samples of a pixel on its 4 strata, against the default 4 rays of every sample. The
-// soft shadow of a box keeps its mean (the same stratified estimator with one ray per stratum
-// instead of four) and gets noisier; the lit table is the same within its noise.
+// RgbOptions::primary_area_light_samples = 1 (the default): one shadow ray per pixel sample to a
+// 4-sample area light, the 4 samples of a pixel on its 4 strata, against 0's 4 rays of every
+// sample. The soft shadow of a box keeps its mean (the same stratified estimator with one ray per
+// stratum instead of four) and gets noisier; the lit table is the same within its noise.
 TEST(RenderRgb, OneAreaLightRayPerSampleKeepsTheSoftShadow) {
   Material grey;
   grey.name = "grey";
@@ -169,10 +169,10 @@ TEST(RenderRgb, OneAreaLightRayPerSampleKeepsTheSoftShadow) {
   scene.environment.ambient = Eigen::Vector3d::Zero();
   scene.table.texture.color = Eigen::Vector3d::Constant(0.5);
   rays.SetScene(scene);
-  const RgbOptions every;  // the default: 4 rays per sample
-  ASSERT_EQ(every.primary_area_light_samples, 0);
-  RgbOptions one;
-  one.primary_area_light_samples = 1;
+  RgbOptions every;  // the light's own 4 rays per sample
+  every.primary_area_light_samples = 0;
+  const RgbOptions one;  // the default: 1 ray per sample
+  ASSERT_EQ(one.primary_area_light_samples, 1);
   const cv::Mat a = RenderRgbLinear(rays, every, 5);
   const cv::Mat b = RenderRgbLinear(rays, one, 5);
   // The open table, lit by the whole light: the left edge's middle.

@@ -61,7 +61,7 @@ TEST(Suite, EntriesExpandByObjectAndSweepWithSharedSeeds) {
   const Suite suite = Parse(kSuite);
   EXPECT_EQ(suite.name, "test");
   EXPECT_EQ(suite.samples_per_pixel, 4);  // render: the defaults
-  EXPECT_EQ(suite.area_light_rays, 0);
+  EXPECT_EQ(suite.area_light_rays, 1);
   ASSERT_EQ(suite.scenes.size(), 5u);  // 2 objects x 2 backgrounds + 1
   const std::vector<std::string> names = {"single/glass/uniform", "single/glass/painting",
                                           "single/bank/uniform", "single/bank/painting", "pair"};
@@ -255,7 +255,7 @@ models:
     material: glass
     symmetry: continuous_z
 sensor: {preset: kinect_v1, resolution: [160, 120]}
-render: {samples_per_pixel: 1, area_light_rays: 1}
+render: {samples_per_pixel: 1, area_light_rays: 0}
 scenes:
   - name: mine
     objects: [my-glass, bank]
@@ -266,7 +266,7 @@ reports: {formats: [md], sections: [pose_accuracy, timing], overlays: 0}
   testing::WriteText(dir / "suite.yaml", suite_text);
   const Suite suite = LoadSuiteFile(dir / "suite.yaml");
   EXPECT_EQ(suite.samples_per_pixel, 1);
-  EXPECT_EQ(suite.area_light_rays, 1);
+  EXPECT_EQ(suite.area_light_rays, 0);
   ASSERT_EQ(suite.user_models.size(), 1u);
   const datasets::ObjectModel& mine = suite.user_models[0];
   EXPECT_EQ(mine.id, kFirstFileModelId);

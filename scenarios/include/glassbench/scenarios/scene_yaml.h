@@ -58,7 +58,7 @@ std::string ResolvedSceneJson(const sim::SceneDescription& description,
 struct RenderSceneOptions {
   int scene_id = 1;
   int samples_per_pixel = 4;
-  int area_light_rays = 0;  // RgbOptions::primary_area_light_samples (0: the light's own count)
+  int area_light_rays = 1;  // RgbOptions::primary_area_light_samples (0: the light's own count)
   int threads = 0;
   bool preview = false;
   bool progress = true;

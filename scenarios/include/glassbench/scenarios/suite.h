@@ -53,7 +53,7 @@ struct Suite {
   std::string description;
   std::uint64_t seed = 0;
   int samples_per_pixel = 4;  // render.samples_per_pixel
-  int area_light_rays = 0;    // render.area_light_rays (RgbOptions::primary_area_light_samples)
+  int area_light_rays = 1;    // render.area_light_rays (RgbOptions::primary_area_light_samples)
   std::vector<std::string> models;  // estimate.models: names the estimators look for; empty = all
                                     // objects of the suite's scenes
   bool every_model = false;         // estimate.every_model (LysenkovOptions::report_every_model)

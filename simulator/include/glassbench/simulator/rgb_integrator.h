@@ -78,14 +78,14 @@ struct RgbOptions {
   // strata of a 4-sample light: the soft shadows seen through glass keep their mean and get a
   // little noisier (at most 14 levels on the benchmark frame), at a quarter of the shadow rays.
   int secondary_area_light_samples = 1;
-  // The same for the surfaces the camera rays hit (depth 0); 0 (the default) = AreaLight::samples
-  // rays per pixel sample. 1 sends one ray per pixel sample, the 4 samples of a pixel on the 4
-  // strata of a 4-sample light: the usual one light sample per camera sample of path tracers. The
-  // soft shadows keep their mean and get noisier (4 rays a pixel instead of 16: on the benchmark
-  // frame of render_benchmark.cc 3221 of 921600 channel values move by more than 5 levels, at
-  // most 22, all in the penumbrae), for less RGB time (BM_RenderStage rgb_one_area_ray against
-  // rgb in the same run: 0.70-0.87 of the default's time over four runs, 1 and 2 threads).
-  int primary_area_light_samples = 0;
+  // The same for the surfaces the camera rays hit (depth 0). 1 (the default) sends one ray per
+  // pixel sample, the 4 samples of a pixel on the 4 strata of a 4-sample light: the usual one light
+  // sample per camera sample of path tracers; 0 = AreaLight::samples rays per pixel sample. One ray
+  // keeps the soft shadows' mean and makes them noisier (4 rays a pixel instead of 16: on the
+  // benchmark frame of render_benchmark.cc 3221 of 921600 channel values differ from 0's by more
+  // than 5 levels, at most 22, all in the penumbrae) for less RGB time (BM_RenderStage rgb against
+  // rgb_all_area_rays in the same run: 0.70-0.87 of 0's time over four runs, 1 and 2 threads).
+  int primary_area_light_samples = 1;
 
   // False with a message naming the field, its value and the rule when an option is unusable.
   bool IsValid(std::string* error) const;
