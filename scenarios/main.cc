@@ -219,8 +219,9 @@ int main(int argc, char** argv) {
   render
       ->add_option("--area-light-rays", render_options.scene.area_light_rays,
                    "Shadow rays to each area light per RGB sample on the surfaces the camera sees "
-                   "(0: the light's own sample count; 1: one per sample, the samples of a pixel "
-                   "taking turns over the light's strata: faster, noisier soft shadows)")
+                   "(1: one per sample, the samples of a pixel taking turns over the light's "
+                   "strata; 0: the light's own sample count on every sample, 4 for the presets: "
+                   "smoother soft shadows, slower)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   render->add_flag("--preview", render_options.scene.preview,
