@@ -75,6 +75,9 @@ const MetricValue& Find(const std::vector<MetricValue>& metrics, const std::stri
   static const MetricValue none{};
   return none;
 }
+// The result refers into `metrics`: a temporary vector would leave it dangling.
+const MetricValue& Find(std::vector<MetricValue>&& metrics, const std::string& method,
+                        const std::string& object, SuiteMetric metric) = delete;
 
 void ExpectSameRate(const MetricValue& v, int successes, int trials) {
   const Rate r = MakeRate(successes, trials);
@@ -155,8 +158,8 @@ TEST(GatesComputeSuiteMetrics, OneValueHasNoMeanInterval) {
   GatesFixture f;
   f.data.objects[3] = ObjectInfo{"cup", 0.1, MaterialClass::kOpaque, false};
   f.Instance(20, 3, 0.004);
-  const MetricValue& cup =
-      Find(ComputeSuiteMetrics(f.data), "m", "cup", SuiteMetric::kMeanAbsTranslationErrorM);
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  const MetricValue& cup = Find(m, "m", "cup", SuiteMetric::kMeanAbsTranslationErrorM);
   EXPECT_EQ(cup.n, 1);
   EXPECT_DOUBLE_EQ(cup.value, 0.004);
   EXPECT_TRUE(std::isnan(cup.ci_low) && std::isnan(cup.ci_high));
@@ -174,7 +177,8 @@ TEST(GatesComputeSuiteMetrics, AucIsTheCurvesWithADeterministicBootstrapInterval
   EXPECT_GE(all.ci_low, 0.0);
   EXPECT_LE(all.ci_high, 1.0);
   EXPECT_EQ(Find(m, "m", "glass", SuiteMetric::kAddsAuc).value, adds.per_object_curve.at(2).auc);
-  const MetricValue& again = Find(ComputeSuiteMetrics(f.data), "m", "all", SuiteMetric::kAddsAuc);
+  const std::vector<MetricValue> m_again = ComputeSuiteMetrics(f.data);
+  const MetricValue& again = Find(m_again, "m", "all", SuiteMetric::kAddsAuc);
   EXPECT_EQ(again.ci_low, all.ci_low);
   EXPECT_EQ(again.ci_high, all.ci_high);
 }
