@@ -64,18 +64,18 @@ camera: {distance: [0.5, 0.5]}
 sensor: {preset: kinect_v1, resolution: [160, 120]}
 )");
   const std::string render = "render " + (dir / "scene.yaml").string() + " --spp 2 --quiet --out ";
-  ASSERT_EQ(RunGlassbench(render + (dir / "all").string()).exit_code, 0);
-  const RunResult one = RunGlassbench(render + (dir / "one").string() + " --area-light-rays 0");
-  ASSERT_EQ(one.exit_code, 0) << one.output;
+  ASSERT_EQ(RunGlassbench(render + (dir / "default").string()).exit_code, 0);
+  const RunResult every = RunGlassbench(render + (dir / "every").string() + " --area-light-rays 0");
+  ASSERT_EQ(every.exit_code, 0) << every.output;
   const fs::path frame = "test/000001";
   for (const char* file : {"depth/000000.png", "mask_visib/000000_000000.png", "scene_gt.json"}) {
-    ASSERT_TRUE(fs::exists(dir / "one" / frame / file)) << file;
-    EXPECT_EQ(datasets::ReadFileToString(dir / "all" / frame / file),
-              datasets::ReadFileToString(dir / "one" / frame / file))
+    ASSERT_TRUE(fs::exists(dir / "every" / frame / file)) << file;
+    EXPECT_EQ(datasets::ReadFileToString(dir / "default" / frame / file),
+              datasets::ReadFileToString(dir / "every" / frame / file))
         << file;
   }
-  EXPECT_NE(datasets::ReadFileToString(dir / "all" / frame / "rgb/000000.png"),
-            datasets::ReadFileToString(dir / "one" / frame / "rgb/000000.png"));
+  EXPECT_NE(datasets::ReadFileToString(dir / "default" / frame / "rgb/000000.png"),
+            datasets::ReadFileToString(dir / "every" / frame / "rgb/000000.png"));
   const RunResult bad = RunGlassbench(render + (dir / "bad").string() + " --area-light-rays -1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--area-light-rays"), std::string::npos) << bad.output;
