@@ -194,7 +194,9 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand(
       "render",
       "Render a scene file (docs/simulator.md) as a BOP dataset: RGB, sensor depth, masks, ideal "
-      "depth, normals, material classes, fail reasons and scene_meta.json");
+      "depth, normals, material classes, fail reasons and scene_meta.json. Into a folder that "
+      "holds frames of the same scene, settings and program it renders only the missing ones (an "
+      "interrupted or shorter render resumes); otherwise the scene folder is rendered afresh");
   gs::RenderCommandOptions render_options;
   std::uint64_t render_seed = 0;
   render->add_option("SCENE", render_options.scene_file, "Scene file (YAML)")->required();

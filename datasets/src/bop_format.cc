@@ -456,6 +456,10 @@ SceneMeta ReadSceneMeta(const fs::path& path) {
   }
   if (const Json* d = json_util::OptionalField(root, "scene", ctx))
     meta.scene_description_json = d->dump();
+  if (const Json* r = json_util::OptionalField(root, "render", ctx)) {
+    json_util::ExpectObject(*r, ctx.At("key 'render'"));
+    meta.render_json = r->dump();
+  }
   if (const Json* f = json_util::OptionalField(root, "factors", ctx)) {
     const Context fctx = ctx.At("key 'factors'");
     json_util::ExpectObject(*f, fctx);
@@ -471,17 +475,21 @@ void WriteSceneMeta(const fs::path& path, const SceneMeta& meta) {
   Json classes = Json::object();
   for (const auto& [obj_id, c] : meta.material_classes)
     classes[std::to_string(obj_id)] = std::string(ToString(c));
-  Json scene;
-  try {
-    scene = Json::parse(meta.scene_description_json.empty() ? "{}" : meta.scene_description_json);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(path.string(), std::string("scene description is not valid JSON: ") + e.what());
-  }
+  auto object = [&](const std::string& text, const char* what) {
+    try {
+      return Json::parse(text.empty() ? "{}" : text);
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(path.string(), std::string(what) + " is not valid JSON: " + e.what());
+    }
+  };
+  const Json scene = object(meta.scene_description_json, "scene description");
+  const Json render = object(meta.render_json, "render settings");
   json_util::WriteFile(path, Json{{"format", "glassbench-scene-meta"},
                                   {"version", 1},
                                   {"sensor", meta.sensor},
                                   {"material_classes", classes},
                                   {"factors", meta.factors},
+                                  {"render", render},
                                   {"scene", scene}});
 }
 

@@ -12,17 +12,20 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/scenarios/progress.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/renderer.h"
 #include "glassbench/simulator/sampler.h"
+#include "hashing.h"
 
 namespace glassbench::scenarios {
 namespace {
@@ -119,6 +122,95 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
   return sheet;
 }
 
+// What scene_meta.json records of how a scene's frames were made: the settings that change the
+// images besides the scene description, and the program.
+// `models_hash` covers the meshes (a model file may change under the same name).
+std::string RenderSettingsJson(const RenderSceneOptions& options, const std::string& models_hash) {
+  return nlohmann::ordered_json{{"samples_per_pixel", options.samples_per_pixel},
+                                {"area_light_rays", options.area_light_rays},
+                                {"models", models_hash},
+                                {"program", internal::ProgramHash()}}
+      .dump();
+}
+
+// The hash of the PLY files the dataset at `root` holds for `models` (WriteModels wrote them).
+std::string ModelsHash(const std::filesystem::path& root,
+                       const std::vector<datasets::ObjectModel>& models) {
+  internal::Hasher h;
+  for (const datasets::ObjectModel& m : models) {
+    const std::filesystem::path ply =
+        root / "models" / ("obj_" + datasets::FormatId(m.id) + ".ply");
+    h.Add(std::to_string(m.id)).Add(datasets::ReadFileToString(ply));
+  }
+  return h.Hex();
+}
+
+// Two JSON objects with the same content (key order and the top-level keys `ignored` aside);
+// unreadable ones are never the same.
+bool SameJson(const std::string& a, const std::string& b, const char* ignored = nullptr) {
+  try {
+    nlohmann::json x = nlohmann::json::parse(a), y = nlohmann::json::parse(b);
+    if (ignored != nullptr && x.is_object() && y.is_object()) {
+      x.erase(ignored);
+      y.erase(ignored);
+    }
+    return x == y;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
+// The frames of a scene folder a render may keep: those listed in its scene_camera.json and
+// scene_gt.json (a frame is listed only once all its images are written) when its scene_meta.json
+// has the same scene description and render settings and every listed frame is one of the
+// `frames` wanted. Empty (after removing the folder and its previews) when anything differs; the
+// reason goes to `why`.
+std::vector<int> KeptFrames(const std::filesystem::path& root, int scene_id, int frames,
+                            const std::string& description_json, const std::string& render_json,
+                            std::string* why) {
+  namespace fs = std::filesystem;
+  const fs::path dir = root / "test" / datasets::FormatId(scene_id);
+  if (!fs::exists(dir)) return {};
+  std::vector<int> kept;
+  try {
+    const datasets::SceneMeta meta = datasets::ReadSceneMeta(dir / "scene_meta.json");
+    // The frame count aside: frame f is the same image whatever the count.
+    if (!SameJson(meta.scene_description_json, description_json, "frames")) {
+      *why = "its frames are of another scene description (scene file, --seed or defaults)";
+    } else if (!SameJson(meta.render_json, render_json)) {
+      *why =
+          "its frames were made with other render settings (--spp, --area-light-rays), models or "
+          "program";
+    } else {
+      const datasets::CameraIntrinsics k = datasets::ReadBopCamera(root / "camera.json").intrinsics;
+      const datasets::SceneCamera cameras =
+          datasets::ReadSceneCamera(dir / "scene_camera.json", k.width, k.height);
+      const datasets::SceneGt gt = datasets::ReadSceneGt(dir / "scene_gt.json");
+      for (const auto& [im_id, entry] : cameras) {
+        if (!gt.count(im_id)) continue;
+        if (im_id >= frames) {
+          *why = "it holds frames beyond the " + std::to_string(frames) + " asked for";
+          kept.clear();
+          break;
+        }
+        kept.push_back(im_id);
+      }
+    }
+  } catch (const Error& e) {
+    *why = std::string("its files cannot be read (") + e.what() + ")";
+  }
+  if (why->empty()) return kept;
+  fs::remove_all(dir);
+  const fs::path preview = root / "preview";
+  if (fs::exists(preview)) {
+    const std::string prefix = datasets::FormatId(scene_id) + "_";
+    for (const fs::directory_entry& e : fs::directory_iterator(preview)) {
+      if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove(e.path());
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 std::vector<datasets::ObjectModel> SceneModels(const std::vector<std::string>& names,
@@ -176,6 +268,7 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   for (const datasets::ObjectModel& m : models) meta.material_classes[m.id] = m.material_class;
   meta.scene_description_json = SceneDescriptionToJson(description, first);
   meta.factors = options.factors;
+  meta.render_json = RenderSettingsJson(options, ModelsHash(root, models));
   writer.SetSceneMeta(options.scene_id, meta);
   const std::filesystem::path preview_dir = root / "preview";
   if (options.preview) std::filesystem::create_directories(preview_dir);
@@ -226,16 +319,37 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   }
   datasets::WriteModels(options.out, all_models);
   RenderSceneOptions scene_options = options.scene;
-  scene_options.frames.clear();  // all of `description.frames`
   scene_options.user_models = &scene_file.models;
+  const std::filesystem::path scene_dir =
+      options.out / "test" / datasets::FormatId(options.scene.scene_id);
+  // Resume: frames a previous (interrupted or shorter) render of the same scene, settings and
+  // program wrote are kept (each frame is a pure function of them); anything else starts afresh.
+  std::string why;
+  const std::vector<int> kept =
+      KeptFrames(options.out, options.scene.scene_id, description.frames,
+                 ResolvedSceneJson(description, &scene_file.models),
+                 RenderSettingsJson(scene_options, ModelsHash(options.out, models)), &why);
+  if (!why.empty()) {
+    out << scene_dir.string() << ": " << why << "; rendering all " << description.frames
+        << " frames afresh\n";
+  }
+  scene_options.frames.clear();
+  for (int f = 0; f < description.frames; ++f) {
+    if (!std::binary_search(kept.begin(), kept.end(), f)) scene_options.frames.push_back(f);
+  }
   const auto start = std::chrono::steady_clock::now();
-  RenderSceneFrames(description, options.out, scene_options, progress);
-  out << "rendered " << description.frames << " frames of " << options.scene_file.string() << " ("
-      << description.sensor.name << ", " << description.objects.size() << " objects) to "
-      << (options.out / "test" / datasets::FormatId(options.scene.scene_id)).string() << " in "
+  if (!scene_options.frames.empty())
+    RenderSceneFrames(description, options.out, scene_options, progress);
+  out << "rendered " << scene_options.frames.size() << " frames of " << options.scene_file.string()
+      << " (" << description.sensor.name << ", " << description.objects.size() << " objects) to "
+      << scene_dir.string() << " in "
       << FormatDuration(
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
-      << "\n";
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (!kept.empty()) {
+    out << " (resumed: " << kept.size() << " of " << description.frames
+        << " frames were there already)";
+  }
+  out << "\n";
   return 0;
 }
 

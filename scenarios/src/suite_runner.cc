@@ -1,7 +1,5 @@
 #include "glassbench/scenarios/suite_runner.h"
 
-#include <openssl/evp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -23,6 +21,7 @@
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/progress.h"
 #include "glassbench/scenarios/scene_yaml.h"
+#include "hashing.h"
 
 namespace glassbench::scenarios {
 namespace {
@@ -30,52 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-// ---- content hashes -----------------------------------------------------------------------------
-
-// SHA-256 (OpenSSL) of everything added, as hex.
-class Hasher {
- public:
-  Hasher() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
-    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
-      throw Error("sha256", "OpenSSL cannot start a digest");
-  }
-  Hasher& Add(std::string_view text) {
-    // Length first, so that ("ab", "c") and ("a", "bc") differ.
-    const std::string length = std::to_string(text.size()) + ":";
-    EVP_DigestUpdate(ctx_.get(), length.data(), length.size());
-    EVP_DigestUpdate(ctx_.get(), text.data(), text.size());
-    return *this;
-  }
-  std::string Hex() {
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int size = 0;
-    EVP_DigestFinal_ex(ctx_.get(), digest, &size);
-    static const char* kHex = "0123456789abcdef";
-    std::string out;
-    for (unsigned int i = 0; i < size; ++i) {
-      out += kHex[digest[i] >> 4];
-      out += kHex[digest[i] & 15];
-    }
-    return out;
-  }
-
- private:
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx_;
-};
-
-// The program's version: its release number and the hash of its own executable, so that any
-// rebuilt program (another commit, other compiler flags) counts as a change of every stage.
-const std::string& ProgramHash() {
-  static const std::string hash = [] {
-    Hasher h;
-    h.Add(GLASSBENCH_VERSION);
-    std::error_code error;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", error);
-    if (!error) h.Add(datasets::ReadFileToString(exe));
-    return h.Hex();
-  }();
-  return hash;
-}
+using internal::Hasher;
+using internal::ProgramHash;
 
 // ---- stamps -------------------------------------------------------------------------------------
 

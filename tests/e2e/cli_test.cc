@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -79,6 +80,69 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   const RunResult bad = RunGlassbench(render + (dir / "bad").string() + " --area-light-rays -1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--area-light-rays"), std::string::npos) << bad.output;
+}
+
+// Every file under `root` (relative path -> content).
+std::map<std::string, std::string> FilesUnder(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(root)) {
+    if (e.is_regular_file())
+      files[fs::relative(e.path(), root).string()] = datasets::ReadFileToString(e.path());
+  }
+  return files;
+}
+
+// `render` into a folder that holds frames of the same scene, settings and program keeps them and
+// renders the rest: after an interruption (a frame whose images were written but which
+// scene_gt.json does not list yet), and when more frames are asked for. The result equals a fresh
+// render byte for byte. Another seed, spp, or fewer frames start the scene afresh, with no frame
+// of the old one left.
+TEST(Cli, RenderResumesAnInterruptedOrShorterRender) {
+  testing::ScratchDir dir("cli-render-resume");
+  testing::WriteText(dir / "scene.yaml", R"(objects: [glass]
+frames: 3
+camera: {distance: [0.5, 0.5]}
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+)");
+  const std::string render = "render " + (dir / "scene.yaml").string() + " --spp 1 --out ";
+  ASSERT_EQ(RunGlassbench(render + (dir / "fresh").string()).exit_code, 0);
+  const std::map<std::string, std::string> fresh = FilesUnder(dir / "fresh");
+
+  // Interrupted while writing frame 2: its RGB is there, the JSON files list frames 0 and 1.
+  ASSERT_EQ(RunGlassbench(render + (dir / "cut").string()).exit_code, 0);
+  const fs::path scene = dir / "cut" / "test" / "000001";
+  for (const char* file : {"scene_gt.json", "scene_gt_info.json", "scene_camera.json"}) {
+    nlohmann::ordered_json j =
+        nlohmann::ordered_json::parse(datasets::ReadFileToString(scene / file));
+    j.erase("2");
+    testing::WriteText(scene / file, j.dump(2));
+  }
+  fs::remove(scene / "depth" / "000002.png");
+  const RunResult resumed = RunGlassbench(render + (dir / "cut").string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("rendered 1 frames"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed: 2 of 3 frames"), std::string::npos) << resumed.output;
+  EXPECT_EQ(FilesUnder(dir / "cut"), fresh);
+
+  // Fewer frames, then more: 2 afresh (frame 2 must go), then 3 resumed.
+  const RunResult fewer = RunGlassbench(render + (dir / "cut").string() + " --frames 2");
+  ASSERT_EQ(fewer.exit_code, 0) << fewer.output;
+  EXPECT_NE(fewer.output.find("frames beyond the 2 asked for"), std::string::npos) << fewer.output;
+  EXPECT_FALSE(fs::exists(scene / "rgb" / "000002.png"));
+  const RunResult more = RunGlassbench(render + (dir / "cut").string());
+  EXPECT_NE(more.output.find("rendered 1 frames"), std::string::npos) << more.output;
+  EXPECT_EQ(FilesUnder(dir / "cut"), fresh);
+
+  // Another seed or spp: afresh, and the same files as a fresh render of those.
+  const RunResult seed = RunGlassbench(render + (dir / "cut").string() + " --seed 9");
+  EXPECT_NE(seed.output.find("another scene description"), std::string::npos) << seed.output;
+  EXPECT_NE(seed.output.find("rendered 3 frames"), std::string::npos) << seed.output;
+  ASSERT_EQ(RunGlassbench(render + (dir / "seed9").string() + " --seed 9").exit_code, 0);
+  EXPECT_EQ(FilesUnder(dir / "cut"), FilesUnder(dir / "seed9"));
+  const RunResult spp = RunGlassbench("render " + (dir / "scene.yaml").string() +
+                                      " --spp 2 --seed 9 --out " + (dir / "cut").string());
+  EXPECT_NE(spp.output.find("other render settings"), std::string::npos) << spp.output;
+  EXPECT_NE(spp.output.find("rendered 3 frames"), std::string::npos) << spp.output;
 }
 
 // `inspect` on a simulated D435 frame: SENSORS.md's statistic over the pixels of transparent

@@ -229,8 +229,10 @@ TEST(BopFormat, ModelsInfoTargetsMetaRoundTrip) {
                            {2, MaterialClass::kPartlyTransparent}};
   meta.scene_description_json = R"({"table": {"size": [1.2, 0.8]}, "seed": 7})";
   meta.factors = {{"background", "cluttered"}, {"grid_row", "2"}};
+  meta.render_json = R"({"samples_per_pixel": 4, "program": "abc"})";
   WriteSceneMeta(dir / "scene_meta.json", meta);
   const SceneMeta meta2 = ReadSceneMeta(dir / "scene_meta.json");
+  EXPECT_EQ(nlohmann::json::parse(meta2.render_json), nlohmann::json::parse(meta.render_json));
   EXPECT_EQ(meta2.sensor, "kinect_v1");
   EXPECT_EQ(meta2.material_classes, meta.material_classes);
   EXPECT_EQ(meta2.factors, meta.factors);

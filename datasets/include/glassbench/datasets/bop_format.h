@@ -96,6 +96,9 @@ struct SceneMeta {
   // Scenario factors of the scene (e.g. background=cluttered, grid_row=1): reports group results by
   // them.
   std::map<std::string, std::string> factors;
+  // How the frames were made (a JSON object, "{}" when not recorded): glassbench render writes its
+  // render settings and program version here, and resumes a scene only when they are the same.
+  std::string render_json = "{}";
 };
 SceneMeta ReadSceneMeta(const std::filesystem::path& path);
 void WriteSceneMeta(const std::filesystem::path& path, const SceneMeta& meta);
