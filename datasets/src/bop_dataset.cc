@@ -17,11 +17,11 @@ namespace fs = std::filesystem;
 using json_util::Context;
 using json_util::Json;
 
+std::string ModelFileName(int obj_id) { return "obj_" + FormatId(obj_id) + ".ply"; }
+
 namespace {
 
 constexpr const char* kModelsMetaFile = "models_glassbench.json";
-
-std::string ModelFileName(int obj_id) { return "obj_" + FormatId(obj_id) + ".ply"; }
 
 // rgb/000003.png or rgb/000003.jpg (BOP ships both), or an empty path.
 fs::path FindImage(const fs::path& folder, int im_id,

@@ -122,9 +122,9 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
   return sheet;
 }
 
-// What scene_meta.json records of how a scene's frames were made: the settings that change the
-// images besides the scene description, and the program.
-// `models_hash` covers the meshes (a model file may change under the same name).
+// What scene_meta.json records of how a scene's frames were made besides the scene description:
+// the render settings that change the images, the models' hash (a model file may change under the
+// same name) and the program.
 std::string RenderSettingsJson(const RenderSceneOptions& options, const std::string& models_hash) {
   return nlohmann::ordered_json{{"samples_per_pixel", options.samples_per_pixel},
                                 {"area_light_rays", options.area_light_rays},
@@ -138,9 +138,8 @@ std::string ModelsHash(const std::filesystem::path& root,
                        const std::vector<datasets::ObjectModel>& models) {
   internal::Hasher h;
   for (const datasets::ObjectModel& m : models) {
-    const std::filesystem::path ply =
-        root / "models" / ("obj_" + datasets::FormatId(m.id) + ".ply");
-    h.Add(std::to_string(m.id)).Add(datasets::ReadFileToString(ply));
+    h.Add(std::to_string(m.id))
+        .Add(datasets::ReadFileToString(root / "models" / datasets::ModelFileName(m.id)));
   }
   return h.Hex();
 }

@@ -131,5 +131,7 @@ class DatasetWriter {
 
 // "000003" style names: six digits, zero padded.
 std::string FormatId(int id);
+// "obj_000003.ply": the file of a model in a BOP models folder.
+std::string ModelFileName(int obj_id);
 
 }  // namespace glassbench::datasets
