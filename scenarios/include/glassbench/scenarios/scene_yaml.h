@@ -68,8 +68,9 @@ struct RenderSceneOptions {
   const std::vector<datasets::ObjectModel>* user_models = nullptr;  // see SceneModels
 };
 // Renders frames of `description` into the scene folder scene_id of the dataset at `root`
-// (camera.json created or checked; the models folder is the caller's), each frame written before
-// the next starts, and writes its scene_meta.json. Returns the number of frames rendered.
+// (camera.json created or checked; the models folder is the caller's and must be written first:
+// scene_meta.json's `render` key hashes its PLY files), each frame written before the next starts,
+// and writes its scene_meta.json. Returns the number of frames rendered.
 int RenderSceneFrames(const sim::SceneDescription& description, const std::filesystem::path& root,
                       const RenderSceneOptions& options, std::ostream& progress);
 
@@ -85,7 +86,9 @@ struct RenderCommandOptions {
   RenderSceneOptions scene;
 };
 // Writes OUT/models (WriteModels), OUT/camera.json and the scene folder (DatasetWriter) with
-// scene_meta.json. Returns 0; bad input throws Error.
+// scene_meta.json. Frames the scene folder already holds of the same scene description, render
+// settings, models and program are kept and only the missing ones rendered; any other content of
+// the scene folder (and its previews) is removed first. Returns 0; bad input throws Error.
 int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::ostream& progress);
 
 }  // namespace glassbench::scenarios
