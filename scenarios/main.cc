@@ -2,11 +2,14 @@
 // glassbench/scenarios/commands.h. Exit codes (DESIGN.md): 0 pass, 1 an expectation failed, 2 bad
 // input.
 
+#include <charconv>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
+#include <initializer_list>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +23,46 @@
 namespace {
 
 constexpr int kExitBadInput = 2;
+
+// A whole number in [0, 2^64): CLI11 would wrap "-1" and clamp values beyond the range.
+const CLI::Validator kUnsigned64(
+    [](std::string& text) -> std::string {
+      std::uint64_t value = 0;
+      const char* end = text.data() + text.size();
+      const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+      if (text.empty() || ec != std::errc() || ptr != end)
+        return "expected a whole number in [0, 18446744073709551615] (got \"" + text + "\")";
+      return "";
+    },
+    "UINT64");
+
+// A path that is not empty (an empty --out would write into the current folder).
+const CLI::Validator kNonEmptyPath(
+    [](std::string& text) -> std::string { return text.empty() ? "must not be empty" : ""; },
+    "PATH");
+
+// Threads and jobs: 0 = all cores.
+const CLI::Range kThreads(0, 4096);
+
+// The options of `sub` given on the command line among `names`, which a suite file sets itself:
+// an error naming the first, instead of ignoring it. `instead` says what takes the option.
+void RejectWithSuite(const CLI::App& sub, std::initializer_list<const char*> names,
+                     const std::string& instead) {
+  for (const char* name : names) {
+    if (sub.count(name) > 0) {
+      throw glassbench::Error(name,
+                              "not used with a suite file, which sets it (docs/suites.md); "
+                              "give it with " +
+                                  instead + " instead, or change the suite");
+    }
+  }
+}
+
+// --shard outside suites.
+void RejectShardWithoutSuite(const CLI::App& sub) {
+  if (sub.count("--shard") > 0)
+    throw glassbench::Error("--shard", "applies to suite files only (see `glassbench run`)");
+}
 
 }  // namespace
 
@@ -53,10 +96,13 @@ int main(int argc, char** argv) {
   std::string run_shard;
   bool run_quiet = false;
   run->add_option("SUITE", run_suite, "Suite file (YAML, docs/suites.md)")->required();
-  run->add_option("--out", run_options.out, "Run folder (created or resumed)")->required();
+  run->add_option("--out", run_options.out, "Run folder (created or resumed)")
+      ->required()
+      ->check(kNonEmptyPath);
   run->add_option("--jobs", run_options.jobs,
                   "Threads (0: all cores; the results never depend on it)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kThreads);
   run->add_flag("--quiet", run_quiet, "No progress bars (CI logs)");
   run->add_option("--shard", run_shard,
                   "Render and estimate only shard INDEX/COUNT (0 <= INDEX < COUNT) of the frames "
@@ -77,8 +123,14 @@ int main(int argc, char** argv) {
   bool merge_quiet = false;
   merge->add_option("SUITE", merge_suite, "Suite file the shards ran")->required();
   merge->add_option("SHARDS", merge_dirs, "The shards' run folders")->required();
-  merge->add_option("--out", merge_options.out, "Run folder to write")->required();
-  merge->add_option("--jobs", merge_options.jobs, "Threads (0: all cores)")->capture_default_str();
+  merge
+      ->add_option("--out", merge_options.out,
+                   "Run folder to write (a new folder or an earlier merge's, not a shard's)")
+      ->required()
+      ->check(kNonEmptyPath);
+  merge->add_option("--jobs", merge_options.jobs, "Threads (0: all cores)")
+      ->capture_default_str()
+      ->check(kThreads);
   merge->add_flag("--quiet", merge_quiet, "No progress bars");
   merge->add_option("--baseline", merge_options.baseline, "As for `run`");
   merge->add_option("--junit", merge_options.junit, "As for `run`");
@@ -145,11 +197,13 @@ int main(int argc, char** argv) {
   evaluate
       ->add_option("--out", evaluate_options.out,
                    "Evaluation folder to write (suite: the run folder)")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   evaluate
       ->add_option("--threads", evaluate_options.threads,
                    "Threads (0: all cores; results never depend on it)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kThreads);
 
   // ---- report ----
   CLI::App* report = app.add_subcommand(
@@ -166,12 +220,16 @@ int main(int argc, char** argv) {
   report
       ->add_option("--format", report_options.formats, "Comma-separated: md, tex, csv, json, html")
       ->capture_default_str();
-  report->add_option("--out", report_options.out, "Report folder (default: EVALUATION/report)");
+  report
+      ->add_option("--out", report_options.out,
+                   "Report folder (default: EVALUATION/report; suite: the run folder)")
+      ->check(kNonEmptyPath);
   report->add_option(
       "--reference", report_options.references,
       "Published tables to print beside ours, e.g. papers/000/fig8 (see reports/references/)");
   report->add_option("--overlays", report_options.overlays, "Example overlay figures (0: none)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   // ---- oracle ----
   CLI::App* oracle = app.add_subcommand(
@@ -184,11 +242,15 @@ int main(int argc, char** argv) {
   oracle
       ->add_option("--out", oracle_options.out,
                    "Results CSV to write (name it oracle_DATASET-SPLIT.csv)")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   oracle
       ->add_option("--noise", oracle_options.noise_m, "Gaussian translation noise per axis, metres")
-      ->capture_default_str();
-  oracle->add_option("--seed", oracle_options.seed, "Seed of the noise")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  oracle->add_option("--seed", oracle_options.seed, "Seed of the noise")
+      ->capture_default_str()
+      ->check(kUnsigned64);
 
   // ---- render ----
   CLI::App* render = app.add_subcommand(
@@ -199,20 +261,32 @@ int main(int argc, char** argv) {
       "interrupted or shorter render resumes); otherwise the scene folder is rendered afresh");
   gs::RenderCommandOptions render_options;
   std::uint64_t render_seed = 0;
-  render->add_option("SCENE", render_options.scene_file, "Scene file (YAML)")->required();
-  render->add_option("--out", render_options.out, "Dataset root to write (created or extended)")
+  render
+      ->add_option("SCENE", render_options.scene_file,
+                   "Scene file (YAML, docs/simulator.md), or a suite file: then its scenes into "
+                   "the run folder --out, with the suite's settings (only --threads, --quiet "
+                   "and --shard apply)")
       ->required();
+  render
+      ->add_option("--out", render_options.out,
+                   "Dataset root to write (created or extended; suite: the run folder)")
+      ->required()
+      ->check(kNonEmptyPath);
   render->add_option("--frames", render_options.frames, "Frames to render (0: the scene's)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   CLI::Option* render_seed_option =
-      render->add_option("--seed", render_seed, "Root seed (default: the scene's)");
+      render->add_option("--seed", render_seed, "Root seed (default: the scene's)")
+          ->check(kUnsigned64);
   render
       ->add_option("--threads", render_options.scene.threads,
                    "Threads (0: all cores; files never depend on it)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kThreads);
   render
       ->add_option("--scene-id", render_options.scene.scene_id, "BOP scene id of the output folder")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 999999));
   render
       ->add_option("--spp", render_options.scene.samples_per_pixel,
                    "RGB samples per pixel (stratified; depth and ground truth take one ray each)")
@@ -244,7 +318,8 @@ int main(int argc, char** argv) {
   std::string estimate_suite;
   estimate->add_option("SUITE", estimate_suite,
                        "A suite file: estimate every variant of the suite in its run folder --out "
-                       "(rendered before; --dataset, --variant and --models are then the suite's)");
+                       "(rendered before; --dataset, --split, --variant, --models, --overlays and "
+                       "--every-model are then the suite's and not given)");
   estimate->add_option("--dataset", estimate_options.dataset, "BOP dataset root");
   std::string estimate_shard;
   estimate->add_option("--shard", estimate_shard,
@@ -259,14 +334,16 @@ int main(int argc, char** argv) {
       ->add_option("--out", estimate_options.out,
                    "Results CSV to write (name it VARIANT_DATASET-SPLIT.csv, '/' in the variant "
                    "replaced, e.g. lysenkov2012-no-plane_sim-test.csv); suite: the run folder")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   estimate->add_option("--overlays", estimate_options.overlays,
                        "Folder for one overlay PNG per image (segments yellow, fitted silhouette "
                        "green, surface edges red)");
   estimate
       ->add_option("--threads", estimate_options.threads,
                    "Threads (0: all cores; the results never depend on it)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kThreads);
   estimate->add_flag("--every-model", estimate_options.every_model,
                      "Write every model's fit of each kept segment, not only the recognised one "
                      "(scores keep the recognised first: pose accuracy per model and recognition "
@@ -317,6 +394,8 @@ int main(int argc, char** argv) {
     }
     if (*evaluate) {
       if (!evaluate_suite.empty()) {
+        RejectWithSuite(*evaluate, {"--dataset", "--split", "--results"},
+                        "--results and --dataset");
         return suite_stage(evaluate_suite, gs::SuiteStage::kEvaluate, evaluate_options.out,
                            evaluate_options.threads, false, "");
       }
@@ -327,6 +406,7 @@ int main(int argc, char** argv) {
     if (*report) {
       if (std::filesystem::is_regular_file(report_options.evaluation) &&
           gs::IsSuiteFile(report_options.evaluation)) {
+        RejectWithSuite(*report, {"--format", "--reference", "--overlays"}, "an evaluation folder");
         if (report_options.out.empty())
           throw glassbench::Error("--out", "required with a suite file (the run folder)");
         return suite_stage(report_options.evaluation.string(), gs::SuiteStage::kReport,
@@ -337,9 +417,14 @@ int main(int argc, char** argv) {
     if (*oracle) return gs::OracleCommand(oracle_options, std::cout);
     if (*estimate) {
       if (!estimate_suite.empty()) {
+        RejectWithSuite(
+            *estimate,
+            {"--dataset", "--split", "--variant", "--models", "--overlays", "--every-model"},
+            "--dataset");
         return suite_stage(estimate_suite, gs::SuiteStage::kEstimate, estimate_options.out,
                            estimate_options.threads, estimate_quiet, estimate_shard);
       }
+      RejectShardWithoutSuite(*estimate);
       if (estimate_options.dataset.empty())
         throw glassbench::Error("--dataset", "required (or give a suite file)");
       estimate_options.progress = !estimate_quiet;
@@ -348,16 +433,30 @@ int main(int argc, char** argv) {
     if (*list_variants) return gs::ListVariantsCommand(std::cout);
     if (*render) {
       if (gs::IsSuiteFile(render_options.scene_file)) {
+        RejectWithSuite(
+            *render,
+            {"--frames", "--seed", "--scene-id", "--spp", "--area-light-rays", "--preview"},
+            "a scene file");
         return suite_stage(render_options.scene_file.string(), gs::SuiteStage::kRender,
                            render_options.out, render_options.scene.threads, render_quiet,
                            render_shard);
       }
+      RejectShardWithoutSuite(*render);
       render_options.scene.progress = !render_quiet;
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);
     }
   } catch (const glassbench::Error& e) {
     std::cerr << "glassbench: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // "filesystem error: cannot create directories: Permission denied [P]" -> "P: cannot ...".
+    std::string text = e.what();
+    const std::string prefix = "filesystem error: ";
+    if (text.rfind(prefix, 0) == 0) text = text.substr(prefix.size());
+    const std::size_t paths = text.find(" [");
+    if (paths != std::string::npos) text = text.substr(0, paths);
+    std::cerr << "glassbench: error: " << e.path1().string() << ": " << text << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "glassbench: error: " << e.what() << "\n";

@@ -62,6 +62,8 @@ void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
 }
 
 std::string ReadFileToString(const fs::path& path) {
+  // An ifstream opens a folder and reads nothing from it.
+  if (fs::is_directory(path)) throw Error(path.string(), "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), "cannot open file");
   std::ostringstream ss;

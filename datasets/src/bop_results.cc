@@ -1,5 +1,7 @@
 #include "glassbench/datasets/bop_results.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -84,6 +86,9 @@ std::string Shortest(double v) {
 std::vector<Estimate> ReadBopResults(const std::filesystem::path& path,
                                      const ResultsReadOptions& options) {
   const std::string text = ReadFileToString(path);
+  // A method that found nothing writes the header alone; an empty file is a broken run.
+  if (std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); }))
+    throw Error(path.string(), std::string("empty (expected the header ") + kHeader + ")");
   std::vector<Estimate> estimates;
   std::map<std::pair<int, int>, std::pair<double, int>>
       image_time;  // (scene, im) -> (time, first line)
@@ -112,6 +117,10 @@ std::vector<Estimate> ReadBopResults(const std::filesystem::path& path,
     for (int i = 0; i < 9; ++i) e.cam_from_obj.rotation(i / 3, i % 3) = r[i];
     if (!IsRotation(e.cam_from_obj.rotation, options.rotation_tolerance)) {
       throw Error(where, "field R: not a rotation matrix (R^T R != I or det != 1)");
+    }
+    if (!options.known_images.empty() && !options.known_images.contains({e.scene_id, e.im_id})) {
+      throw Error(where, "scene " + std::to_string(e.scene_id) + " image " +
+                             std::to_string(e.im_id) + " is not in the dataset");
     }
     if (!options.known_obj_ids.empty() && !options.known_obj_ids.contains(e.obj_id)) {
       throw Error(where,

@@ -307,8 +307,11 @@ BaselineComparison Compare(const MetricValue& baseline, const MetricValue& curre
   } else if (std::isnan(x)) {
     c.regressed = true;
   } else {
-    const double edge = higher ? baseline.ci_low : baseline.ci_high;
-    if (!std::isnan(edge)) {
+    // The interval's edge, but never inside the baseline's own value: a run equal to its baseline
+    // does not regress, whatever the rounding of the interval.
+    const double side = higher ? baseline.ci_low : baseline.ci_high;
+    if (!std::isnan(side)) {
+      const double edge = higher ? std::min(side, b) : std::max(side, b);
       c.regressed = higher ? x < edge : x > edge;
     } else {
       const double worsening = higher ? b - x : x - b;

@@ -136,7 +136,13 @@ std::vector<std::string> ListReferenceTables() {
 ReferenceTable LoadReferenceTable(const std::string& id) {
   const fs::path file = ReferencesDir() / FileNameOf(id);
   if (!fs::exists(file)) {
-    throw Error(file.string(), "no reference table \"" + id + "\" (see ListReferenceTables())");
+    std::string known;
+    try {
+      for (const std::string& k : ListReferenceTables()) known += (known.empty() ? "" : ", ") + k;
+    } catch (const Error&) {
+      known = "none";
+    }
+    throw Error(file.string(), "no reference table \"" + id + "\" (known: " + known + ")");
   }
   ReferenceTable table = LoadReferenceTableFile(file);
   if (table.id != id)

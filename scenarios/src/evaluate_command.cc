@@ -44,6 +44,7 @@ int EvaluateCommand(const EvaluateCommandOptions& options, std::ostream& out) {
     datasets::ResultsReadOptions read_options;
     for (const auto& [obj_id, info] : dataset.models_info())
       read_options.known_obj_ids.insert(obj_id);
+    read_options.known_images = images;
     m.estimates = datasets::ReadBopResults(path, read_options);
     out << "read " << m.estimates.size() << " estimates of " << m.name << " from " << path.string()
         << "\n";

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <iomanip>
 #include <ostream>
 
@@ -32,7 +33,11 @@ int ModelsExport(const std::filesystem::path& dir, const std::vector<std::string
   // Build every model before writing any file: a typo in the last name must not leave a partial
   // export.
   std::vector<datasets::ObjectModel> models;
-  for (const std::string& name : chosen) models.push_back(datasets::MakeLibraryObject(name));
+  for (const std::string& name : chosen) {
+    if (std::count(chosen.begin(), chosen.end(), name) > 1)
+      throw Error(name, "given twice (each object is exported once)");
+    models.push_back(datasets::MakeLibraryObject(name));
+  }
   datasets::WriteModels(dir, models);
   out << "exported " << models.size() << " models to " << (dir / "models").string()
       << " (models_info.json, "

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -210,6 +211,15 @@ std::vector<int> KeptFrames(const std::filesystem::path& root, int scene_id, int
   return {};
 }
 
+// "640x480, fx 580, fy 580, cx 319.5, cy 239.5, depth_scale 0.1 mm" for error messages.
+std::string CameraText(const datasets::BopCamera& camera) {
+  const datasets::CameraIntrinsics& k = camera.intrinsics;
+  std::ostringstream text;
+  text << k.width << "x" << k.height << ", fx " << k.fx << ", fy " << k.fy << ", cx " << k.cx
+       << ", cy " << k.cy << ", depth_scale " << camera.depth_scale << " mm";
+  return text.str();
+}
+
 }  // namespace
 
 std::vector<datasets::ObjectModel> SceneModels(const std::vector<std::string>& names,
@@ -293,7 +303,11 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   return static_cast<int>(frames.size());
 }
 
-int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::ostream& progress) {
+namespace {
+
+int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
+                    std::ostream& progress) {
+  namespace fs = std::filesystem;
   const SceneFile scene_file = LoadScene(options.scene_file);
   sim::SceneDescription description = scene_file.description;
   if (options.frames < 0)
@@ -301,6 +315,30 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   if (options.frames > 0) description.frames = options.frames;
   if (options.seed) description.seed = *options.seed;
   if (options.scene.scene_id < 0) throw Error("--scene-id", "must be >= 0");
+  // Everything that could fail is checked before a file is touched (the resume below may remove
+  // a scene folder).
+  if (options.scene.threads < 0)
+    throw Error("--threads", "must be >= 0 (got " + std::to_string(options.scene.threads) + ")");
+  if (options.scene.samples_per_pixel < 1) {
+    throw Error("--spp",
+                "must be >= 1 (got " + std::to_string(options.scene.samples_per_pixel) + ")");
+  }
+  if (options.scene.area_light_rays < 0) {
+    throw Error("--area-light-rays",
+                "must be >= 0 (got " + std::to_string(options.scene.area_light_rays) + ")");
+  }
+  const fs::path camera_path = options.out / "camera.json";
+  if (fs::exists(camera_path)) {
+    const datasets::BopCamera have = datasets::ReadBopCamera(camera_path);
+    const datasets::BopCamera want = DatasetCameraOf(description);
+    if (!(have.intrinsics == want.intrinsics) || have.depth_scale != want.depth_scale) {
+      throw Error(camera_path.string(),
+                  "holds the camera " + CameraText(have) + ", the scene's sensor (" +
+                      description.sensor.name + ") is " + CameraText(want) +
+                      "; a dataset has one camera: render into another folder (nothing "
+                      "was changed)");
+    }
+  }
 
   // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
   const std::vector<datasets::ObjectModel> models =
@@ -350,6 +388,19 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   }
   out << "\n";
   return 0;
+}
+
+}  // namespace
+
+int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::ostream& progress) {
+  try {
+    return RenderSceneFile(options, out, progress);
+  } catch (const Error& e) {
+    // The sampler's errors ("placement: could not place ...") name no file.
+    if (e.where() != "placement") throw;
+    throw Error(options.scene_file.string() + ": " + e.where(),
+                std::string(e.what()).substr(e.where().size() + 2));
+  }
 }
 
 }  // namespace glassbench::scenarios

@@ -149,9 +149,9 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
   d.name = top.String("name", d.name);
   if (base && !top.Has("objects")) {
     // objects come from the base
-  } else if (!top.Has("objects"))
-    throw Error(ctx.Where(root, top.Key("objects")), "missing (a list of library object names)");
-  else {
+  } else if (!top.Has("objects")) {
+    top.ThrowMissing("objects", "a list of library object names");
+  } else {
     d.objects.clear();
     const YAML::Node list = top.Node("objects");
     if (!list.IsSequence() || list.size() == 0) {
@@ -324,11 +324,14 @@ nlohmann::ordered_json TextureJson(const sim::SurfaceTexture& t) {
 namespace yaml {
 
 YAML::Node LoadYaml(const std::string& text, const std::string& file_name) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw Error(file_name + ":" + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
+  if (root.IsNull()) throw Error(file_name, "empty (expected a map of keys)");
+  return root;
 }
 
 }  // namespace yaml

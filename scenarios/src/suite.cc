@@ -75,7 +75,7 @@ struct Expansion {
 
 // The scene entries of `scenes`, expanded by for_each_object and sweep.
 void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
-  if (!top.Has("scenes")) throw Error(ctx.file() + ": scenes", "missing (a list of scene entries)");
+  if (!top.Has("scenes")) top.ThrowMissing("scenes", "a list of scene entries");
   const YAML::Node list = top.Node("scenes");
   if (!list.IsSequence() || list.size() == 0)
     throw Error(top.Where("scenes"),
@@ -187,6 +187,8 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
       const std::string key = s.String("key", "");
       if (key.empty()) throw Error(s.Where("key"), "missing (e.g. camera.distance)");
       const std::string factor = s.String("factor", key);
+      const YAML::Node key_node = s.Node("key");
+      const std::string key_where = ctx.file() + ":" + std::to_string(key_node.Mark().line + 1);
       const YAML::Node values = s.Node("values");
       if (!values.IsSequence() || values.size() == 0) {
         throw Error(s.Where("values"),
@@ -210,7 +212,15 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
           inner[key.substr(dot + 1)] = values[k];
           YAML::Node outer(YAML::NodeType::Map);
           outer[key.substr(0, dot)] = inner;
-          swept.push_back(yaml::ParseSceneMap(ctx, outer, path, &descriptions[e], &extra));
+          try {
+            swept.push_back(yaml::ParseSceneMap(ctx, outer, path, &descriptions[e], &extra));
+          } catch (const Error& err) {
+            // The key nodes made here have no line: name the sweep's `key` line instead.
+            const std::string file = ctx.file() + ": ";
+            if (err.where().rfind(file, 0) != 0) throw;
+            throw Error(key_where + ": " + err.where().substr(file.size()),
+                        std::string(err.what()).substr(err.where().size() + 2));
+          }
           Expansion x{outer, expansions[e].name_suffix + "/" + FactorText(values[k]),
                       expansions[e].factors, expansions[e].seed_index};
           x.factors[factor] = FactorText(values[k]);
@@ -256,8 +266,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
 }
 
 void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
-  if (!top.Has("variants"))
-    throw Error(ctx.file() + ": variants", "missing (a list of variant names or entries)");
+  if (!top.Has("variants")) top.ThrowMissing("variants", "a list of variant names or entries");
   const YAML::Node list = top.Node("variants");
   if (!list.IsSequence() || list.size() == 0) {
     throw Error(top.Where("variants"),
@@ -408,10 +417,22 @@ void ParseExpectations(const Context& ctx, Map& top, Suite* suite) {
     if (per != "all" && per != "object")
       throw Error(m.Where("per"), "expected \"all\" or \"object\" (got \"" + per + "\")");
     e.per_object = per == "object";
-    if (m.Has("at_least")) e.at_least = m.Number("at_least", -1e12, 1e12, 0.0);
-    if (m.Has("at_most")) e.at_most = m.Number("at_most", -1e12, 1e12, 0.0);
+    if (e.per_object && reports::IsTimingMetric(e.metric)) {
+      throw Error(m.Where("per"), std::string(reports::ToString(e.metric)) +
+                                      " is given for \"all\" only (the time of an image is "
+                                      "not split by object)");
+    }
+    // Rates and the AUC lie in [0, 1], errors and times are >= 0: a bound outside can never
+    // hold (or always holds).
+    const bool unit = reports::HigherIsBetter(e.metric);
+    const double hi = unit ? 1.0 : 1e12;
+    if (m.Has("at_least")) e.at_least = m.Number("at_least", 0.0, hi, 0.0);
+    if (m.Has("at_most")) e.at_most = m.Number("at_most", 0.0, hi, 0.0);
     if (!e.at_least && !e.at_most)
       throw Error(ctx.Where(list[i], path), "give at_least or at_most (or both)");
+    if (e.at_least && e.at_most && *e.at_least > *e.at_most) {
+      throw Error(m.Where("at_most"), "is below at_least: the expectation can never hold");
+    }
     m.Finish();
     suite->expectations.push_back(std::move(e));
   }
@@ -450,7 +471,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
   Suite suite;
   suite.file = file_name;
   Map top(ctx, root, "");
-  if (!top.Has("suite")) throw Error(ctx.file() + ": suite", "missing (the suite's name)");
+  if (!top.Has("suite")) top.ThrowMissing("suite", "the suite's name");
   suite.name = top.String("suite", "");
   suite.description = top.String("description", "");
   if (top.Has("seed")) suite.seed = top.Scalar<std::uint64_t>("seed", "a non-negative integer");

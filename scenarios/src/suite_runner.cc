@@ -141,6 +141,18 @@ std::string ShardText(const std::optional<Shard>& shard) {
   return shard ? std::to_string(shard->index) + "/" + std::to_string(shard->count) : "all";
 }
 
+// ResolvedSceneJson of frame 0 of a suite scene (its objects placed: the frame count aside,
+// what the scene renders); a placement that fails names the scene's entry.
+std::string SuiteSceneJson(const Suite& suite, const SuiteScene& scene) {
+  sim::SceneDescription one_frame = scene.description;
+  one_frame.frames = 1;
+  try {
+    return ResolvedSceneJson(one_frame, &suite.user_models);
+  } catch (const Error& e) {
+    throw Error(scene.where + ": scene \"" + scene.name + "\"", e.what());
+  }
+}
+
 Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard>& shard) {
   Plan plan;
   plan.suite = &suite;
@@ -184,9 +196,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     Hasher h;
     h.Add(program).Add("render").Add(plan.dataset_hash).Add(file_models);
     // Without the number of frames (the stamp lists them): frame f is the same whatever it is.
-    sim::SceneDescription one_frame = s.description;
-    one_frame.frames = 1;
-    h.Add(ResolvedSceneJson(one_frame, &suite.user_models));
+    h.Add(SuiteSceneJson(suite, s));
     for (const auto& [k, v] : s.factors) h.Add(k).Add(v);
     h.Add(std::to_string(suite.samples_per_pixel)).Add(std::to_string(suite.area_light_rays));
     h.Add(ShardText(shard));
@@ -629,10 +639,32 @@ Shard ParseShard(const std::string& text) {
   return s;
 }
 
-int RunSuite(const Suite& suite, const SuiteRunOptions& options, std::ostream& out,
-             std::ostream& progress) {
+// What `run` and `merge` would otherwise find wrong only at the end of the run: the --baseline
+// file must be readable results.json, the --junit file's folder must exist.
+void CheckRunOptions(const SuiteRunOptions& options) {
   if (options.out.empty()) throw Error("--out", "a run folder is required");
   if (options.jobs < 0) throw Error("--jobs", "must be >= 0");
+  if (!options.baseline.empty()) {
+    if (fs::is_directory(options.baseline)) {
+      throw Error("--baseline", options.baseline.string() +
+                                    " is a folder (give the results.json of an earlier run)");
+    }
+    reports::ReadSuiteMetrics(options.baseline);
+  }
+  if (!options.junit.empty()) {
+    const fs::path parent = fs::absolute(options.junit).parent_path();
+    if (!fs::is_directory(parent)) {
+      throw Error("--junit",
+                  options.junit.string() + ": the folder " + parent.string() + " does not exist");
+    }
+    if (fs::is_directory(options.junit))
+      throw Error("--junit", options.junit.string() + " is a folder (give a file name)");
+  }
+}
+
+int RunSuite(const Suite& suite, const SuiteRunOptions& options, std::ostream& out,
+             std::ostream& progress) {
+  CheckRunOptions(options);
   const Plan plan = MakePlan(suite, options.out, options.shard);
   // A folder of another suite or shard is not reused: its stages would be thrown away one by one.
   const fs::path suite_json = options.out / "suite.json";
@@ -656,7 +688,15 @@ int RunSuite(const Suite& suite, const SuiteRunOptions& options, std::ostream& o
 int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
                 const SuiteRunOptions& options, std::ostream& out, std::ostream& progress) {
   if (shard_dirs.empty()) throw Error("merge", "give the shard folders to merge");
-  if (options.out.empty()) throw Error("--out", "a run folder is required");
+  CheckRunOptions(options);
+  // The merge replaces OUT's dataset: OUT must not be one of the shards it reads.
+  for (const fs::path& dir : shard_dirs) {
+    if (fs::weakly_canonical(fs::absolute(dir)) ==
+        fs::weakly_canonical(fs::absolute(options.out))) {
+      throw Error("--out", options.out.string() + " is the shard folder " + dir.string() +
+                               "; merge into another folder (nothing was changed)");
+    }
+  }
   // Every shard of one N exactly once, each a complete render + estimate of this suite.
   std::vector<int> seen;
   int count = 0;
@@ -770,6 +810,8 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
 }
 
 int ValidateSuite(const Suite& suite, std::ostream& out) {
+  // The objects of every scene can be placed (frame 0; per-frame placements draw again).
+  for (const SuiteScene& s : suite.scenes) SuiteSceneJson(suite, s);
   out << suite.file.string() << ": suite " << suite.name << " is valid\n";
   out << "  " << suite.scenes.size() << " scene(s), " << suite.TotalFrames() << " frames ("
       << suite.scenes.front().description.sensor.name << ", " << suite.samples_per_pixel

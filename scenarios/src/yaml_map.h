@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +21,22 @@
 #include "glassbench/simulator/scene.h"
 
 namespace glassbench::scenarios::yaml {
+
+// Levenshtein distance of two short keys.
+inline std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
 
 // Where a node is: "FILE:LINE: key.path" (yaml-cpp marks are 0-based, messages 1-based).
 class Context {
@@ -56,6 +73,19 @@ class Map {
     if (!node.IsMap())
       throw Error(ctx.Where(node, path_.empty() ? "(top)" : path_),
                   "expected a map (got " + Show(node) + ")");
+    // yaml-cpp keeps both of a repeated key and reads the first: a likely slip, an error here.
+    std::vector<std::pair<std::string, int>> seen;  // key, 1-based line
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string key = it->first.Scalar();
+      const auto first =
+          std::find_if(seen.begin(), seen.end(), [&](const auto& k) { return k.first == key; });
+      if (first != seen.end()) {
+        throw Error(ctx.Where(it->first, Key(key)),
+                    "given twice (first on line " + std::to_string(first->second) + ")");
+      }
+      seen.emplace_back(key, it->first.Mark().line + 1);
+    }
   }
   ~Map() = default;
 
@@ -143,6 +173,22 @@ class Map {
                                   std::to_string(v[1]) + "])");
     return {v[0], v[1]};
   }
+  // The error for a required `key` that is absent: "FILE: key: missing (what)", naming a key of
+  // the map that looks like a misspelling of it (at most two edits away) with its line.
+  [[noreturn]] void ThrowMissing(const std::string& key, const std::string& what) const {
+    std::string message = "missing (" + what + ")";
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string other = it->first.Scalar();
+      if (other != key && EditDistance(other, key) <= 2) {
+        message += "; is '" + other + "' on line " + std::to_string(it->first.Mark().line + 1) +
+                   " meant to be '" + key + "'?";
+        break;
+      }
+    }
+    throw Error(ctx_.file() + ": " + Key(key), message);
+  }
+
   // Rejects keys nobody read (Mitsuba's rule: a key nobody reads is a typo).
   void Finish() const {
     for (auto it = node_.begin(); it != node_.end(); ++it) {

@@ -126,10 +126,11 @@ TEST(SuiteRun, SameResultsWithOneAndTwoJobsAndCurrentStagesAreSkipped) {
   EXPECT_TRUE(Contains(added.output, "evaluated 2 variant(s)")) << added.output;
 
   // A failing expectation: exit 1, one line naming it, a JUnit failure; nothing re-runs.
-  const fs::path strict = EditedSuite(dir / "strict.yaml", "at_least: 0.5", "at_least: 1.01");
+  // (An impossible bound such as at_least: 1.01 is an error of the suite file, exit 2.)
+  const fs::path strict = EditedSuite(dir / "strict.yaml", "at_least: 0.5", "at_most: 0.01");
   const testing::CommandResult fail = RunGlassbench(RunArgs(strict, dir / "one"));
   EXPECT_EQ(fail.exit_code, 1) << fail.output;
-  EXPECT_TRUE(Contains(fail.output, "FAIL lysenkov2012 success_rate >= 1.01")) << fail.output;
+  EXPECT_TRUE(Contains(fail.output, "FAIL lysenkov2012 success_rate <= 0.01")) << fail.output;
   EXPECT_TRUE(Contains(fail.output, "smoke: FAILED")) << fail.output;
   EXPECT_FALSE(Contains(fail.output, "rendered")) << fail.output;
   EXPECT_TRUE(Contains(datasets::ReadFileToString(dir / "one/junit.xml"), "<failure"));

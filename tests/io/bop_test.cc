@@ -490,6 +490,11 @@ TEST_F(BopMalformed, ResultsErrorsNameTheLine) {
   const std::string good = "2,3,1,0.9,1 0 0 0 1 0 0 0 1,10 20 300,0.5\n";
   EXPECT_EQ(ReadBopResults(Write("ok.csv", header + good)).size(), 1u);
   EXPECT_EQ(ReadBopResults(Write("nohead.csv", good + good)).size(), 2u);
+  EXPECT_TRUE(ReadBopResults(Write("headonly.csv", header)).empty());  // a method found nothing
+  GB_EXPECT_ERROR(ReadBopResults(Write("empty.csv", "")), "empty.csv", "empty", "header");
+  GB_EXPECT_ERROR(ReadBopResults(Write("blank.csv", "\n \n")), "blank.csv", "empty");
+  fs::create_directories(dir_ / "folder.csv");
+  GB_EXPECT_ERROR(ReadBopResults(dir_ / "folder.csv"), "folder.csv", "is a folder");
   GB_EXPECT_ERROR(
       ReadBopResults(Write("cols.csv", header + good + "2,3,1,0.9,1 0 0 0 1 0 0 0 1,10 20 300\n")),
       "cols.csv:3", "7 comma-separated fields", "got 6");
@@ -518,6 +523,13 @@ TEST_F(BopMalformed, ResultsErrorsNameTheLine) {
       ReadBopResults(
           Write("obj.csv", header + good + "2,3,7,0.9,1 0 0 0 1 0 0 0 1,10 20 300,0.5\n"), known),
       "obj.csv:3", "obj_id", "7", "no model");
+  ResultsReadOptions images;
+  images.known_images = {{2, 3}};
+  EXPECT_EQ(ReadBopResults(dir_ / "ok.csv", images).size(), 1u);
+  GB_EXPECT_ERROR(
+      ReadBopResults(Write("im.csv", header + good + "2,4,1,0.9,1 0 0 0 1 0 0 0 1,10 20 300,0.5\n"),
+                     images),
+      "im.csv:3", "scene 2 image 4", "not in the dataset");
 }
 
 }  // namespace

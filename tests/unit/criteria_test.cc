@@ -65,6 +65,20 @@ TEST(Wilson95, KnownValues) {
   EXPECT_EQ(empty.hi, 1.0);
 }
 
+// The bounds at no and at every success are exactly 0 and 1 (analytically they are; the formula
+// rounds to ~1e-18 for some n, e.g. 0 of 150, which made a run regress against itself).
+TEST(Wilson95, EndsAreExact) {
+  for (int n : {1, 7, 10, 150, 1000, 12345}) {
+    SCOPED_TRACE(n);
+    EXPECT_EQ(Wilson95(0, n).lo, 0.0);
+    EXPECT_EQ(Wilson95(n, n).hi, 1.0);
+    EXPECT_GT(Wilson95(1, n).lo, 0.0);
+    if (n > 1) {
+      EXPECT_LT(Wilson95(n - 1, n).hi, 1.0);
+    }
+  }
+}
+
 TEST(MakeRate, ValueAndInterval) {
   const Rate r = MakeRate(8, 10);
   EXPECT_DOUBLE_EQ(r.value, 0.8);

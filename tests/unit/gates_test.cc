@@ -370,6 +370,19 @@ TEST(GatesCompareToBaseline, MissingEntriesAndTimingAreLeftOut) {
   EXPECT_TRUE(c[0].regressed);
 }
 
+// A value on (or rounded just outside) its own interval's edge: 0 successes of 150 against the
+// same.
+TEST(GatesCompareToBaseline, AValueAtItsIntervalsEdgeDoesNotRegressAgainstItself) {
+  MetricValue zero{"m", "all", SuiteMetric::kSuccessRate, 0.0, 1e-18, 0.025, 150};
+  MetricValue full{"m", "all", SuiteMetric::kMeanAbsTranslationErrorM, 0.01, 0.0, 0.01 - 1e-18, 9};
+  const std::vector<BaselineComparison> c = CompareToBaseline({zero, full}, {zero, full});
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_FALSE(c[0].regressed) << c[0].summary;
+  EXPECT_FALSE(c[1].regressed) << c[1].summary;
+  zero.value = -1e-12;  // worse than the baseline's value and its interval
+  EXPECT_TRUE(CompareToBaseline({c[0].baseline}, {zero})[0].regressed);
+}
+
 TEST(GatesCompareToBaseline, ARunNeverRegressesAgainstItself) {
   GatesFixture f;
   const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data, true);

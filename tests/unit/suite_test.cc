@@ -243,6 +243,31 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
   GB_EXPECT_ERROR(LoadSuiteFile("/nonexistent/suite.yaml"), "/nonexistent/suite.yaml", "no such");
 }
 
+// What the CLI audit of session 6 found accepted: repeated keys (yaml-cpp reads the first),
+// misspelled required keys, sweep keys without a line, expectations that can never hold.
+TEST(Suite, RepeatedMisspelledAndImpossibleEntriesAreErrors) {
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nseed: 7")), "suite.yaml:3: seed",
+                  "given twice", "first on line 2");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    frames: 4")),
+                  "suite.yaml:13: scenes[1].frames", "given twice", "line 12");
+  GB_EXPECT_ERROR(Parse(With("variants:", "variants: [lysenkov2012]\nvariants:")),
+                  "suite.yaml:14: variants", "given twice", "line 13");
+  GB_EXPECT_ERROR(Parse(With("suite: test", "suitee: test")), "suite.yaml: suite", "missing",
+                  "'suitee' on line 1");
+  GB_EXPECT_ERROR(Parse(With("key: table.texture", "key: table.texure")), "suite.yaml:9",
+                  "scenes[0].table.texure", "unknown key");
+  GB_EXPECT_ERROR(Parse(With("at_least: 0.9", "at_least: 2.0")),
+                  "suite.yaml:24: expectations[0].at_least", "[0, 1]");
+  GB_EXPECT_ERROR(Parse(With("at_least: 0.9", "at_least: 0.9\n    at_most: 0.1")),
+                  "suite.yaml:25: expectations[0].at_most", "below at_least", "never hold");
+  GB_EXPECT_ERROR(Parse(With("metric: success_rate", "metric: mean_image_time_s")),
+                  "suite.yaml:23: expectations[0].per", "\"all\" only");
+  GB_EXPECT_ERROR(Parse(With("metric: success_rate\n    per: object\n    at_least: 0.9",
+                             "metric: mean_abs_translation_error_m\n    at_most: -0.01")),
+                  "expectations[0].at_most", "[0, ");
+  GB_EXPECT_ERROR(Parse(""), "suite.yaml", "empty");
+}
+
 TEST(Suite, ModelsFromFilesAreObjectsOfTheScenesAndRunEndToEnd) {
   testing::ScratchDir dir("suite-models");
   // A user model: the library glass written as a BOP PLY (millimetres).

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "glassbench/datasets/frame.h"
@@ -18,6 +19,9 @@ struct ResultsReadOptions {
   double rotation_tolerance = 0.05;
   // When not empty: the obj_ids the dataset has models for; any other is an error naming the line.
   std::set<int> known_obj_ids;
+  // When not empty: the (scene_id, im_id) of the dataset's split; any other is an error naming
+  // the line.
+  std::set<std::pair<int, int>> known_images;
 };
 
 // Throws Error naming the file and the line for a wrong column count, a field that does not parse,
