@@ -209,20 +209,35 @@ std::string LatexCell(const Cell& cell) {
   return number;
 }
 
+// Rows beyond which a LaTeX table is a longtable instead of a float (a float taller than the
+// page is lost: "Float too large").
+constexpr std::size_t kLatexFloatRows = 40;
+
 void AppendLatexTable(const Table& table, std::string& out) {
   std::string caption = LatexEscape(table.title.empty() ? table.id : table.title);
   if (!table.caption.empty()) caption += ". " + LatexEscape(table.caption);
   if (HasPublished(table)) caption += " Italic numbers are published, not computed here.";
-  out += "\\begin{table}[tbp]\n  \\centering\n  \\caption{" + caption +
-         "}\n  \\label{tab:" + table.id + "}\n  \\begin{tabular}{";
+  std::string spec;
   for (std::size_t c = 0; c < table.columns.size(); ++c)
-    out += IsNumericColumn(table, c) ? 'r' : 'l';
-  out += "}\n    \\toprule\n    ";
+    spec += IsNumericColumn(table, c) ? 'r' : 'l';
+  std::string head;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
-    if (c > 0) out += " & ";
-    out += LatexEscape(table.columns[c]);
+    if (c > 0) head += " & ";
+    head += LatexEscape(table.columns[c]);
   }
-  out += " \\\\\n    \\midrule\n";
+  head += " \\\\\n";
+  // A table longer than a page (the 101 thresholds of an accuracy curve) breaks across pages.
+  const bool long_table = table.rows.size() > kLatexFloatRows;
+  if (long_table) {
+    out += "\\begin{longtable}{" + spec + "}\n  \\caption{" + caption +
+           "}\n  \\label{tab:" + table.id + "} \\\\\n    \\toprule\n    " + head +
+           "    \\midrule\n  \\endfirsthead\n    \\toprule\n    " + head +
+           "    \\midrule\n  \\endhead\n    \\bottomrule\n  \\endfoot\n";
+  } else {
+    out += "\\begin{table}[tbp]\n  \\centering\n  \\caption{" + caption +
+           "}\n  \\label{tab:" + table.id + "}\n  \\begin{tabular}{" + spec +
+           "}\n    \\toprule\n    " + head + "    \\midrule\n";
+  }
   for (const std::vector<Cell>& row : table.rows) {
     out += "    ";
     for (std::size_t c = 0; c < row.size(); ++c) {
@@ -231,7 +246,8 @@ void AppendLatexTable(const Table& table, std::string& out) {
     }
     out += " \\\\\n";
   }
-  out += "    \\bottomrule\n  \\end{tabular}\n\\end{table}\n\n";
+  out +=
+      long_table ? "\\end{longtable}\n\n" : "    \\bottomrule\n  \\end{tabular}\n\\end{table}\n\n";
 }
 
 // ---- CSV
@@ -594,11 +610,17 @@ std::string RenderMarkdown(const ReportDocument& document) {
 
 std::string RenderLatex(const ReportDocument& document) {
   ValidateReportDocument(document);
-  std::string out = "% " + document.title + "\n";
-  if (!document.subtitle.empty()) out += "% " + document.subtitle + "\n";
+  // Every line of a multi-line title commented, or its later lines would be LaTeX.
+  const auto comment = [](const std::string& text) {
+    std::string lines = "% ";
+    for (char c : text) lines += c == '\n' ? std::string("\n% ") : std::string(1, c);
+    return lines + "\n";
+  };
+  std::string out = comment(document.title);
+  if (!document.subtitle.empty()) out += comment(document.subtitle);
   out +=
-      "% Written by glassbench; \\input this file into a document that loads booktabs and "
-      "graphicx.\n\n";
+      "% Written by glassbench; \\input this file into a document that loads booktabs, "
+      "longtable and graphicx.\n\n";
   for (const Section& section : document.sections) {
     out += "\\section{" + LatexEscape(section.title) + "}\n\n";
     if (!section.text.empty()) out += LatexEscape(section.text) + "\n\n";
@@ -613,14 +635,20 @@ std::string RenderLatex(const ReportDocument& document) {
 }
 
 std::string RenderCsv(const Table& table) {
-  std::vector<bool> has_interval(table.columns.size());
+  // Beside a column: its interval's bounds ("COL lo", "COL hi") when a cell has one, and
+  // "COL published" (1: the paper's number, 0: computed here) when a cell is published.
+  std::vector<bool> has_interval(table.columns.size()), has_published(table.columns.size());
   std::string out;
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     has_interval[c] = HasInterval(table, c);
+    has_published[c] = std::any_of(
+        table.rows.begin(), table.rows.end(),
+        [&](const std::vector<Cell>& row) { return c < row.size() && row[c].published; });
     if (c > 0) out += ',';
     out += CsvField(table.columns[c]);
     if (has_interval[c])
       out += "," + CsvField(table.columns[c] + " lo") + "," + CsvField(table.columns[c] + " hi");
+    if (has_published[c]) out += "," + CsvField(table.columns[c] + " published");
   }
   out += "\r\n";
   for (const std::vector<Cell>& row : table.rows) {
@@ -634,6 +662,7 @@ std::string RenderCsv(const Table& table) {
         out += ',';
         if (cell.interval) out += ExactNumber(cell.interval->hi);
       }
+      if (c < has_published.size() && has_published[c]) out += cell.published ? ",1" : ",0";
     }
     out += "\r\n";
   }
@@ -694,8 +723,9 @@ void WriteReport(const ReportDocument& document, const std::filesystem::path& di
         files[dir / "report.html"] = RenderHtml(document);
         break;
       case ReportFormat::kCsv:
+        // The plots' data too (the tables md and tex print under them), for other plotting tools.
         for (const Section& section : document.sections) {
-          for (const Table& table : section.tables) {
+          for (const Table& table : SectionTables(section)) {
             files[dir / "tables" / (table.id + ".csv")] = RenderCsv(table);
           }
         }

@@ -14,6 +14,17 @@
 namespace glassbench::reports {
 namespace {
 
+// A method name as part of a plot id (ids name files: [A-Za-z0-9_.-]); method names may also hold
+// '+' and other characters results file names allow.
+std::string IdPart(std::string name) {
+  for (char& c : name) {
+    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '_' || c == '-' || c == '.';
+    if (!safe) c = '-';
+  }
+  return name;
+}
+
 // Reference rows name objects as the papers print them ("wine glass"); ours are library names.
 std::map<std::string, double> PublishedColumn(const ReferenceTable& ref,
                                               const std::string& column) {
@@ -227,8 +238,8 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
     for (const std::string& method : MethodNames(data)) {
       const ObjectConfusion confusion = ScoreObjectConfusion(data, method);
       recognition.heatmaps.push_back(
-          ConfusionHeatmap(confusion.matrix, ConfusionValues::kRowNormalized, "confusion_" + method,
-                           "Recognition confusion: " + method));
+          ConfusionHeatmap(confusion.matrix, ConfusionValues::kRowNormalized,
+                           "confusion_" + IdPart(method), "Recognition confusion: " + method));
     }
     doc.sections.push_back(std::move(recognition));
   }
@@ -255,8 +266,8 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
       if (method.labels.empty()) continue;
       const MaterialConfusion confusion = ScoreMaterialConfusion(data, method.name, method.labels);
       material.heatmaps.push_back(ConfusionHeatmap(
-          confusion.matrix, ConfusionValues::kRowNormalized, "material_confusion_" + method.name,
-          "Material confusion: " + method.name));
+          confusion.matrix, ConfusionValues::kRowNormalized,
+          "material_confusion_" + IdPart(method.name), "Material confusion: " + method.name));
       recognition.push_back(ScoreTransparencyRecognition(confusion));
     }
     material.tables.push_back(TransparencyRecognitionTable(recognition));
@@ -328,7 +339,7 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   if (keys.contains("grid_row") && keys.contains("grid_col")) {
     for (const std::string& method : MethodNames(data)) {
       factors.heatmaps.push_back(GridSuccessHeatmap(
-          judged, "grid_" + method, "Success rate per grid cell: " + method, method));
+          judged, "grid_" + IdPart(method), "Success rate per grid cell: " + method, method));
     }
   }
   references_of("papers/003", factors);

@@ -61,7 +61,8 @@ Table PoseAccuracyTable(const std::vector<LysenkovResult>& results, const Object
       "ground truth; relative te: to the mean estimate of the same placement (scenes with camera "
       "poses; undefined otherwise). Fig. 8 does not say whether its means cover the successes "
       "only or every found instance, so both are given. 'all' pools the instances; 'mean' "
-      "averages the object rows, as the paper's 'mean' row does.";
+      "averages the object rows, as the paper's 'mean' row does (over the objects with a value: "
+      "an object with no success has no mean te of successes).";
   table.columns = {"method",
                    "object",
                    "instances",

@@ -95,6 +95,9 @@ void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::stri
                        std::any_of(models->begin(), models->end(),
                                    [&](const auto& u) { return u.name == options.name; });
     if (clash) throw Error(m.Where("name"), "\"" + options.name + "\" is already a model's name");
+    // The reports' pooled rows are named so: an object of that name could not be told from them.
+    if (options.name == "all" || options.name == "mean")
+      throw Error(m.Where("name"), "\"" + options.name + "\" names the reports' pooled rows");
     if (!m.Has("file")) throw Error(ctx.Where(list[i], key + ".file"), "missing");
     std::filesystem::path file = m.String("file", "");
     if (file.is_relative()) file = base_dir / file;

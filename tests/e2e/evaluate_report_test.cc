@@ -75,7 +75,8 @@ class EvaluateReport : public ::testing::Test {
       }
     }
     datasets::WriteBopResults(dir_ / "gt_lmo-test.csv", exact);
-    datasets::WriteBopResults(dir_ / "shifted_lmo-test.csv", shifted);
+    // '+' is allowed in a method name, not in the ids of the plots named after it.
+    datasets::WriteBopResults(dir_ / "shifted+3cm_lmo-test.csv", shifted);
   }
   fs::path lmo_;
   testing::ScratchDir dir_{"e2e-evaluate"};
@@ -84,18 +85,19 @@ class EvaluateReport : public ::testing::Test {
 TEST_F(EvaluateReport, GroundTruthScoresPerfectlyAndAShiftFails) {
   const auto [code, output] = Glassbench(
       "evaluate --dataset " + lmo_.string() + " --results " + (dir_ / "gt_lmo-test.csv").string() +
-      " " + (dir_ / "shifted_lmo-test.csv").string() + " --out " + (dir_ / "eval").string());
+      " " + (dir_ / "shifted+3cm_lmo-test.csv").string() + " --out " + (dir_ / "eval").string());
   ASSERT_EQ(code, 0) << output;
-  for (const char* f :
-       {"evaluation.json", "gt.csv", "errors.csv", "estimates/gt.csv", "estimates/shifted.csv"}) {
+  for (const char* f : {"evaluation.json", "gt.csv", "errors.csv", "estimates/gt.csv",
+                        "estimates/shifted+3cm.csv"}) {
     EXPECT_TRUE(fs::exists(dir_ / "eval" / f)) << f;
   }
   const auto [rcode, routput] =
       Glassbench("report " + (dir_ / "eval").string() +
                  " --format md,tex,csv,json,html --reference papers/000/fig8");
   ASSERT_EQ(rcode, 0) << routput;
-  for (const char* f :
-       {"report.md", "report.tex", "report.json", "report.html", "tables/bop19.csv"}) {
+  // The CSVs: tables and the plots' data.
+  for (const char* f : {"report.md", "report.tex", "report.json", "report.html", "tables/bop19.csv",
+                        "tables/confusion_shifted-3cm.csv", "tables/adds_accuracy_threshold.csv"}) {
     EXPECT_TRUE(fs::exists(dir_ / "eval/report" / f)) << f;
   }
   const nlohmann::json report =
@@ -105,11 +107,13 @@ TEST_F(EvaluateReport, GroundTruthScoresPerfectlyAndAShiftFails) {
   ASSERT_NE(ar, nullptr);
   EXPECT_DOUBLE_EQ((*ar)["value"].get<double>(), 1.0);
   const nlohmann::json* ar_shift =
-      FindCell(report, "bop19", {{"method", "shifted"}, {"object", "all"}}, "AR_MSPD");
+      FindCell(report, "bop19", {{"method", "shifted+3cm"}, {"object", "all"}}, "AR_MSPD");
   ASSERT_NE(ar_shift, nullptr);
   EXPECT_LT((*ar_shift)["value"].get<double>(), 1.0);
   const std::string md = datasets::ReadFileToString(dir_ / "eval/report/report.md");
   EXPECT_NE(md.find("published success rate"), std::string::npos);
+  const std::string csv = datasets::ReadFileToString(dir_ / "eval/report/tables/pose_accuracy.csv");
+  EXPECT_NE(csv.find("published success rate published"), std::string::npos) << csv.substr(0, 400);
   const std::string html = datasets::ReadFileToString(dir_ / "eval/report/report.html");
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);  // the LM-O overlay
@@ -154,12 +158,12 @@ TEST_F(EvaluateReport, SideFilesGiveMaterialConfusionFitnessAndStageTimes) {
 
   const auto [code, output] = Glassbench(
       "evaluate --dataset " + lmo_.string() + " --results " + (dir_ / "gt_lmo-test.csv").string() +
-      " " + (dir_ / "shifted_lmo-test.csv").string() + " --out " + (dir_ / "eval").string());
+      " " + (dir_ / "shifted+3cm_lmo-test.csv").string() + " --out " + (dir_ / "eval").string());
   ASSERT_EQ(code, 0) << output;
   EXPECT_NE(output.find("gt_lmo-test.labels.csv"), std::string::npos) << output;
   EXPECT_NE(output.find("gt_lmo-test.stages.csv"), std::string::npos) << output;
-  for (const char* f : {"extras/gt.labels.csv", "extras/gt.stages.csv", "extras/shifted.labels.csv",
-                        "extras/shifted.stages.csv"}) {
+  for (const char* f : {"extras/gt.labels.csv", "extras/gt.stages.csv",
+                        "extras/shifted+3cm.labels.csv", "extras/shifted+3cm.stages.csv"}) {
     EXPECT_TRUE(fs::exists(dir_ / "eval" / f)) << f;
   }
   // The hand computation needs every object to be opaque in the evaluation.
@@ -206,7 +210,8 @@ TEST_F(EvaluateReport, SideFilesGiveMaterialConfusionFitnessAndStageTimes) {
       FindCell(report, "transparency_recognition", {{"method", "gt"}}, "accuracy");
   ASSERT_NE(accuracy, nullptr);
   EXPECT_FALSE(accuracy->contains("value"));  // no transparent instances: a missing cell
-  EXPECT_EQ(FindCell(report, "transparency_recognition", {{"method", "shifted"}}, "miss"), nullptr);
+  EXPECT_EQ(FindCell(report, "transparency_recognition", {{"method", "shifted+3cm"}}, "miss"),
+            nullptr);
 
   // Every estimate of the exact method is correct and has fitness 1.5 mm; the shifted one none.
   const nlohmann::json* fitness =
@@ -223,7 +228,7 @@ TEST_F(EvaluateReport, SideFilesGiveMaterialConfusionFitnessAndStageTimes) {
   ASSERT_NE(segmentation, nullptr);
   EXPECT_EQ((*segmentation)["value"].get<double>(), images);
   EXPECT_EQ(
-      FindCell(report, "timing", {{"method", "shifted"}, {"quantity", "stage: icp"}}, "count"),
+      FindCell(report, "timing", {{"method", "shifted+3cm"}, {"quantity", "stage: icp"}}, "count"),
       nullptr);
 }
 

@@ -216,6 +216,30 @@ TEST(RenderLatex, UsesBooktabsAndEscapesSpecials) {
   EXPECT_FALSE(Contains(tex, "\\documentclass"));  // a fragment to \input
 }
 
+// A table taller than a page breaks across pages (longtable; a float would be lost), a shorter one
+// stays a float; every line of a multi-line title stays a comment.
+TEST(RenderLatex, LongTablesBreakAcrossPagesAndTitlesStayComments) {
+  ReportDocument document = SmallDocument();
+  document.title = "Line one\n50% of A_B \\end{document}";
+  Table curve;
+  curve.id = "curve_table";
+  curve.columns = {"threshold", "accuracy"};
+  for (int i = 0; i <= 100; ++i)
+    curve.rows.push_back({Cell::Number(i * 0.001, 3), Cell::Number(i / 100.0, 3)});
+  document.sections[0].tables.push_back(curve);
+  const std::string tex = RenderLatex(document);
+  EXPECT_TRUE(Contains(tex, "% Line one\n% 50% of A_B \\end{document}\n")) << tex.substr(0, 200);
+  EXPECT_TRUE(Contains(tex, "\\begin{longtable}{rr}"));
+  EXPECT_TRUE(Contains(tex, "\\label{tab:curve_table} \\\\"));
+  EXPECT_TRUE(Contains(tex, "\\endfirsthead"));
+  EXPECT_TRUE(Contains(tex, "\\end{longtable}"));
+  EXPECT_TRUE(Contains(tex, "\\begin{table}[tbp]"));  // the short tables
+  std::size_t begins = 0, ends = 0;
+  for (std::size_t at = 0; (at = tex.find("\\begin{", at)) != std::string::npos; ++at) ++begins;
+  for (std::size_t at = 0; (at = tex.find("\\end{", at)) != std::string::npos; ++at) ++ends;
+  EXPECT_EQ(begins + 1, ends);  // balanced, plus the commented \end{document} of the title
+}
+
 TEST(RenderCsv, ReadsBackToTheSameNumbers) {
   const Table table = SmallDocument().sections[0].tables[0];
   const std::string csv = RenderCsv(table);
@@ -223,8 +247,8 @@ TEST(RenderCsv, ReadsBackToTheSameNumbers) {
   const auto records = ParseCsv(csv);
   ASSERT_EQ(records.size(), 3u) << csv;
   EXPECT_EQ(records[0], (std::vector<std::string>{"object", "success", "success lo", "success hi",
-                                                  "error [cm]", "paper"}));
-  ASSERT_EQ(records[1].size(), 6u);
+                                                  "error [cm]", "paper", "paper published"}));
+  ASSERT_EQ(records[1].size(), 7u);
   EXPECT_EQ(records[1][0], "bank");
   EXPECT_EQ(std::stod(records[1][1]), 0.97);
   EXPECT_EQ(std::stod(records[1][2]), 0.91);
@@ -234,6 +258,8 @@ TEST(RenderCsv, ReadsBackToTheSameNumbers) {
   EXPECT_EQ(records[2][0], "wine_glass, \"tall\" & co");  // quoted and unquoted again
   EXPECT_EQ(std::stod(records[2][4]), -0.001);
   EXPECT_EQ(records[2][5], "");
+  EXPECT_EQ(records[1][6], "1");  // bank's paper cell is published
+  EXPECT_EQ(records[2][6], "0");
 }
 
 TEST(RenderJson, RoundTripsTheDocument) {
@@ -337,7 +363,9 @@ TEST(WriteReport, IsDeterministic) {
               datasets::ReadFileToString(b.path() / relative))
         << relative;
   }
-  EXPECT_EQ(files, 6);
+  // report.md, .tex, .json, .html, the overlay PNG and a CSV per table and per plot's data.
+  EXPECT_EQ(files, 9);
+  EXPECT_TRUE(fs::exists(a.path() / "tables"));
 }
 
 TEST(ValidateReportDocument, RejectsDocumentsNoWriterCanWrite) {

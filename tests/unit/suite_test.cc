@@ -266,6 +266,8 @@ TEST(Suite, RepeatedMisspelledAndImpossibleEntriesAreErrors) {
                              "metric: mean_abs_translation_error_m\n    at_most: -0.01")),
                   "expectations[0].at_most", "[0, ");
   GB_EXPECT_ERROR(Parse(""), "suite.yaml", "empty");
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nmodels:\n  - name: all\n    file: a.ply")),
+                  "suite.yaml:4: models[0].name", "pooled rows");
 }
 
 TEST(Suite, ModelsFromFilesAreObjectsOfTheScenesAndRunEndToEnd) {
