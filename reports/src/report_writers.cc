@@ -1,6 +1,7 @@
 #include "glassbench/reports/report_writers.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -93,10 +94,16 @@ std::string MarkdownEscape(std::string_view text) {
   std::string out;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    // Pipes end a table cell; the others would start emphasis or code. Brackets only make a link as
-    // "[text](url)" or "[text][ref]", so only a ']' before '(' or '[' is escaped ("error [cm]"
-    // stays legible).
-    if (c == '|' || c == '*' || c == '_' || c == '`' || c == '\\') out += '\\';
+    // Pipes end a table cell; the others would start emphasis, code, an HTML tag or (on GitHub) a
+    // formula. Brackets only make a link as "[text](url)" or "[text][ref]", so only a ']' before
+    // '(' or '[' is escaped ("error [cm]" stays legible).
+    if (c == '|' || c == '*' || c == '_' || c == '`' || c == '\\' || c == '$') out += '\\';
+    // Only a '<' before a letter, '/', '!' or '?' opens a tag ("te < 2 cm" stays as it is).
+    if (c == '<' && i + 1 < text.size() &&
+        (std::isalpha(static_cast<unsigned char>(text[i + 1])) || text[i + 1] == '/' ||
+         text[i + 1] == '!' || text[i + 1] == '?')) {
+      out += '\\';
+    }
     if (c == ']' && i + 1 < text.size() && (text[i + 1] == '(' || text[i + 1] == '[')) out += '\\';
     if (c == '\n') {
       out += ' ';

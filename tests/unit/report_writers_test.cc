@@ -178,6 +178,8 @@ TEST(RenderMarkdown, PrintsGitHubTables) {
   ReportDocument links;
   links.title = "see [1](x) and a_b | *c*";
   EXPECT_EQ(RenderMarkdown(links), "# see [1\\](x) and a\\_b \\| \\*c\\*\n\n");
+  links.title = "<b>stage</b> $x$";  // an HTML tag or a formula on GitHub
+  EXPECT_EQ(RenderMarkdown(links), "# \\<b>stage\\</b> \\$x\\$\n\n");
   // Plots as tables of their data, the figure as an image link to the PNG written beside report.md.
   EXPECT_TRUE(Contains(md,
                        "| threshold [m] | ours | baseline |\n| ---: | ---: | ---: |\n"
