@@ -87,7 +87,15 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
     if (it == models.end()) it = models.emplace(obj_id, dataset->LoadModel(obj_id)).first;
     return &it->second;
   };
-  // The best (highest-score, first in file order) estimate of each method per (image, object).
+  // The best (highest-score, first in file order) estimate per (image, object) of the first
+  // method that has estimates.
+  const auto overlay_method =
+      std::find_if(data.methods.begin(), data.methods.end(),
+                   [](const MethodResults& m) { return !m.estimates.empty(); });
+  if (overlay_method == data.methods.end()) {
+    section.text += " No method has estimates to draw.";
+    return;
+  }
   std::set<std::pair<int, int>> images;
   for (const GtRecord& g : data.gt) images.insert({g.scene_id, g.im_id});
   int drawn = 0;
@@ -100,7 +108,7 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
       if (g.scene_id == scene_id && g.im_id == im_id)
         gt.emplace_back(model(g.obj_id), g.cam_from_obj);
     }
-    const MethodResults& method = data.methods.front();
+    const MethodResults& method = *overlay_method;
     std::map<int, const datasets::Estimate*> best;
     for (const datasets::Estimate& e : method.estimates) {
       if (e.scene_id != scene_id || e.im_id != im_id) continue;
@@ -119,6 +127,8 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
     section.figures.push_back(std::move(figure));
     ++drawn;
   }
+  if (drawn == 0 && options.overlays > 0)
+    section.text += " No image of the dataset has its image files here (" + root.string() + ").";
 }
 
 // The key (StandardReportSections) of a section by its title.
