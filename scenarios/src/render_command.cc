@@ -236,6 +236,10 @@ std::vector<datasets::ObjectModel> SceneModels(const std::vector<std::string>& n
                            [&](const datasets::ObjectModel& m) { return m.name == name; });
     models.push_back(user != nullptr && it != user->end() ? *it
                                                           : datasets::MakeLibraryObject(name));
+    if (models.back().mesh.faces.empty()) {
+      throw Error("objects: " + name,
+                  "the model has no faces (a point cloud): it cannot be rendered; give a mesh");
+    }
   }
   std::sort(
       models.begin(), models.end(),
@@ -396,8 +400,9 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   try {
     return RenderSceneFile(options, out, progress);
   } catch (const Error& e) {
-    // The sampler's errors ("placement: could not place ...") name no file.
-    if (e.where() != "placement") throw;
+    // The sampler's and the models' errors ("placement: could not place ...", "objects: NAME:
+    // ...") name no file.
+    if (e.where() != "placement" && e.where().rfind("objects: ", 0) != 0) throw;
     throw Error(options.scene_file.string() + ": " + e.where(),
                 std::string(e.what()).substr(e.where().size() + 2));
   }

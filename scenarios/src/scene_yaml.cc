@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -266,13 +267,14 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     s.baseline = m.Number("baseline", 1e-3, 1.0, s.baseline);
     s.subpixel = m.Number("subpixel", 1e-3, 1.0, s.subpixel);
     s.z_min = m.Number("z_min", 0.0, 100.0, s.z_min);
-    s.z_max = m.Number("z_max", 0.0, 100.0, s.z_max);
+    // 65 m: the farthest 16-bit depth PNGs hold at 1 mm steps (DatasetCameraOf).
+    s.z_max = m.Number("z_max", 0.0, 65.0, s.z_max);
     if (s.z_min >= s.z_max) throw Error(m.Where("z_max"), "must exceed z_min");
     s.window_px = m.Integer("window_px", 1, 63, s.window_px);
     s.noise = m.Bool("noise", s.noise);
     s.noise_subpixel_rms = m.Number("noise_subpixel_rms", 0.0, 10.0, s.noise_subpixel_rms);
     s.min_ir_signal = m.Number("min_ir_signal", 0.0, 10.0, s.min_ir_signal);
-    s.max_incidence_deg = m.Number("max_incidence_deg", 0.0, 90.0, s.max_incidence_deg);
+    s.max_incidence_deg = m.Number("max_incidence_deg", 0.01, 90.0, s.max_incidence_deg);
     // The failure rules on glass (DepthSensorOptions; docs/simulator.md): switch one off or move
     // its threshold to see what it does to an estimator.
     s.glint_cos = m.Number("glint_cos", 0.0, 1.0, s.glint_cos);
@@ -290,6 +292,8 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     if (m.Has("resolution")) {
       // A scaled sensor (e.g. quick previews): intrinsics scale with the width.
       const std::vector<double> r = m.Numbers("resolution", 2, 8.0, 8192.0);
+      if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]))
+        throw Error(m.Where("resolution"), "expected whole numbers of pixels");
       const double sx = r[0] / k.width, sy = r[1] / k.height;
       k = sim::CameraIntrinsics{k.fx * sx,
                                 k.fy * sy,

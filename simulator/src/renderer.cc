@@ -110,6 +110,11 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
                                   cv::Scalar(static_cast<int>(datasets::DepthFailReason::kValid)));
       depth.fail_reason.setTo(static_cast<int>(datasets::DepthFailReason::kNoSurface),
                               depth.depth <= 0.0f);
+      // Even the oracle measures only up to the sensor's far limit (the depth PNGs' range is
+      // chosen from it).
+      const cv::Mat far = depth.depth > static_cast<float>(scene.sensor.depth.z_max);
+      depth.fail_reason.setTo(static_cast<int>(datasets::DepthFailReason::kOutOfRange), far);
+      depth.depth.setTo(0.0f, far);
     }
     if (options_.render_ground_truth) frame.ground_truth = std::move(ground_truth);
     if (options_.render_depth) {

@@ -1,11 +1,14 @@
 // Rendering cost of one 640x480 Kinect v1 frame: three glass objects (glass, wine_glass, bottle) on
 // a wood-textured table. BM_RenderFullFrame: RGB (4 spp Whitted) + sensor depth (model A) + all
 // ground truth through Renderer, on 1 and 2 threads. BM_EmbreePrimaryRays16: the raw rtcIntersect16
-// rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core);
-// BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
-// BM_PrimaryPass16: the same rays through RayScene::Intersect16, the primary pass of the RGB
-// image (packets plus the double-precision hits the integrator shades), to compare with the raw
-// rate (the target of issue 3: at least half of it).
+// rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core),
+// with Embree's default (incoherent, /0) and its coherent (/1) intersect context, 2-3x faster for
+// camera rays; BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
+// BM_PrimaryPass16: the same rays through RayScene::Intersect16, the primary pass of the RGB image
+// (packets in the default context plus the double-precision hits the integrator shades), to
+// compare with the raw rates (the target of issue 3: at least half; docs/simulator.md says why
+// the renderer does not use the coherent context). "hits" counts the rays of a pass that hit
+// something: the same in all four.
 
 #include <embree3/rtcore.h>
 
@@ -115,6 +118,7 @@ struct PrimaryRays {
 };
 
 void BM_EmbreePrimaryRays16(benchmark::State& state) {
+  const bool coherent = state.range(0) != 0;
   const PrimaryRays primary;
   const RTCScene embree_scene = primary.EmbreeScene();
   const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
@@ -125,6 +129,7 @@ void BM_EmbreePrimaryRays16(benchmark::State& state) {
   for (auto _ : state) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    if (coherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     for (int py = 0; py < k.height; py += 4) {
       for (int px = 0; px < k.width; px += 4) {
         alignas(64) int valid[16];
@@ -157,15 +162,15 @@ void BM_EmbreePrimaryRays16(benchmark::State& state) {
   benchmark::DoNotOptimize(hits);
   state.counters["Mrays/s"] =
       benchmark::Counter(static_cast<double>(rays) * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_EmbreePrimaryRays16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmbreePrimaryRays16)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same rays one at a time (rtcIntersect1), as the depth model and the glass paths of the RGB
 // image trace theirs: what packets would gain there.
 void BM_EmbreePrimaryRays1(benchmark::State& state) {
   const PrimaryRays primary;
   const RTCScene embree_scene = primary.EmbreeScene();
-  const sim::CameraIntrinsics& k = primary.scene.sensor.camera;
   const Eigen::Vector3d& c = primary.scene.world_from_cam.translation;
   const std::vector<Eigen::Vector3f> dirs = primary.FloatDirections();
   std::int64_t rays = 0;
@@ -197,6 +202,7 @@ void BM_EmbreePrimaryRays1(benchmark::State& state) {
   benchmark::DoNotOptimize(hits);
   state.counters["Mrays/s"] =
       benchmark::Counter(static_cast<double>(rays) * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_EmbreePrimaryRays1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -227,6 +233,7 @@ void BM_PrimaryPass16(benchmark::State& state) {
   benchmark::DoNotOptimize(hit_count);
   state.counters["Mrays/s"] =
       benchmark::Counter(static_cast<double>(rays_traced) * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["hits"] = static_cast<double>(hit_count) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PrimaryPass16)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -91,6 +91,33 @@ placement: {region: [[0, 0], [0.01, 0.01]], max_attempts: 10}
   EXPECT_FALSE(fs::exists(dir / "a" / "test"));
   ExpectBadInput("models export " + (dir / "m").string() + " glass glass", {"glass", "twice"});
   EXPECT_FALSE(fs::exists(dir / "m"));
+  // A point cloud (the real sample's PLY) has nothing to render.
+  testing::WriteText(
+      dir / "cloud.yaml",
+      "models: [{name: cloud, file: " +
+          (testing::RealDataDir() / "wg_transparent_objects_kinect_sample" / "trainObject_2.ply")
+              .string() +
+          ", scale: 1.0, material: glass}]\nobjects: [cloud]\n");
+  ExpectBadInput("render " + (dir / "cloud.yaml").string() + " --out " + (dir / "a").string(),
+                 {"cloud.yaml: objects: cloud", "no faces", "point cloud"});
+}
+
+// An annotated image with only one of its two images: the estimate names the missing file first.
+TEST(BadInput, EstimateNamesAMissingImageFile) {
+  testing::ScratchDir dir("bad-input-estimate");
+  testing::WriteText(dir / "scene.yaml", R"(objects: [glass]
+frames: 2
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+)");
+  ASSERT_EQ(RunGlassbench("render " + (dir / "scene.yaml").string() + " --spp 1 --out " +
+                          (dir / "data").string())
+                .exit_code,
+            0);
+  fs::remove(dir / "data/test/000001/depth/000001.png");
+  ExpectBadInput("estimate --dataset " + (dir / "data").string() +
+                     " --variant lysenkov2012 --out " + (dir / "r.csv").string(),
+                 {"depth/000001.png", "missing", "need both"});
+  EXPECT_FALSE(fs::exists(dir / "r.csv"));
 }
 
 TEST(BadInput, SuiteStagesRefuseTheOptionsTheSuiteSets) {

@@ -219,6 +219,21 @@ TEST(Renderer, IdealDepthSensorReadsTheGroundTruthDepth) {
   const RenderedFrame masks = Renderer(models, instances_only).Render(scene, 1, 0, 5);
   EXPECT_EQ(cv::norm(masks.observation.depth, ideal, cv::NORM_INF), 0.0);
   EXPECT_TRUE(masks.ground_truth.depth_ideal.empty());
+  // Up to the sensor's far limit only (the depth PNGs' range is chosen from it): beyond, the
+  // oracle reads nothing, out_of_range.
+  double near = 0.0, far = 0.0;
+  cv::minMaxLoc(ideal, nullptr, &far, nullptr, nullptr, has_surface);
+  cv::minMaxLoc(ideal, &near, nullptr, nullptr, nullptr, has_surface);
+  scene.sensor.depth.z_max = 0.5 * (near + far);
+  const RenderedFrame limited = renderer.Render(scene, 1, 0, 5);
+  const cv::Mat beyond = ideal > static_cast<float>(scene.sensor.depth.z_max);
+  ASSERT_GT(cv::countNonZero(beyond), 0);
+  EXPECT_EQ(cv::countNonZero(beyond & (limited.observation.depth > 0.0f)), 0);
+  EXPECT_EQ(cv::countNonZero(limited.ground_truth.fail_reason ==
+                             static_cast<int>(datasets::DepthFailReason::kOutOfRange)),
+            cv::countNonZero(beyond));
+  const cv::Mat within = has_surface & ~beyond;
+  EXPECT_EQ(cv::norm(limited.observation.depth, ideal, cv::NORM_INF, within), 0.0);
 }
 
 TEST(Renderer, InvalidOptionsAreErrors) {

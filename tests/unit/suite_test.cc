@@ -266,6 +266,14 @@ TEST(Suite, RepeatedMisspelledAndImpossibleEntriesAreErrors) {
                              "metric: mean_abs_translation_error_m\n    at_most: -0.01")),
                   "expectations[0].at_most", "[0, ");
   GB_EXPECT_ERROR(Parse(""), "suite.yaml", "empty");
+  // Sensor values the parser let through and the renderer refused (after files were written).
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {max_incidence_deg: 0}")),
+                  "suite.yaml:13: scenes[1].sensor.max_incidence_deg", "[0.01, 90]");
+  GB_EXPECT_ERROR(Parse(With("    frames: 3", "    frames: 3\n    sensor: {z_max: 100}")),
+                  "suite.yaml:13: scenes[1].sensor.z_max", "[0, 65]");
+  GB_EXPECT_ERROR(Parse(With("sensor: {preset: kinect_v1}",
+                             "sensor: {preset: kinect_v1, resolution: [161.7, 121]}")),
+                  "suite.yaml:3: scenes[0].sensor.resolution", "whole numbers");
   GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nmodels:\n  - name: all\n    file: a.ply")),
                   "suite.yaml:4: models[0].name", "pooled rows");
 }

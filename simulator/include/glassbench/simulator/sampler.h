@@ -48,7 +48,10 @@ struct PlacementOptions {
 
 // Viewpoints on a hemisphere over the objects (SUITE_EXAMPLE.yaml's `camera`).
 struct CameraSamplingOptions {
-  Eigen::Vector2d distance = Eigen::Vector2d(0.6, 1.0);         // metres, camera to look-at point
+  // Metres, camera to look-at point. 0.85-1.15 m keeps the table in front of the objects beyond
+  // the Kinect v1's 0.8 m minimum range (nearer, the strip of table it cannot measure joins the
+  // objects' missing depth); the suites of papers/000 use it.
+  Eigen::Vector2d distance = Eigen::Vector2d(0.85, 1.15);
   Eigen::Vector2d elevation_deg = Eigen::Vector2d(25.0, 60.0);  // above the table plane
   Eigen::Vector2d azimuth_deg = Eigen::Vector2d(-60.0, 60.0);   // 0 = from -y (see above)
   // The look-at point is the centre of the objects' bounding box plus a uniform offset in

@@ -142,9 +142,9 @@ struct DepthSensorOptions {
   double scatter_albedo = 0.1;
   double scatter_spot_size = 0.015;  // metres
   // An explicit oracle for ablations, off in both presets: the sensor reads the true depth of the
-  // first surface at every pixel (glass included), exactly, with no failure, noise or
-  // quantisation; the IR image is the model's. What a method would do with a sensor that saw
-  // glass perfectly.
+  // first surface at every pixel (glass included) up to z_max, exactly, with no other failure,
+  // noise or quantisation; the IR image is the model's. What a method would do with a sensor that
+  // saw glass perfectly.
   bool ideal_depth = false;
 };
 
