@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include "glassbench/datasets/atomic_file.h"
 #include "test_support.h"
 
 namespace glassbench {
@@ -17,16 +16,6 @@ namespace fs = std::filesystem;
 
 using testing::RunGlassbench;
 using RunResult = testing::CommandResult;
-
-// Every file under `root` with its content.
-std::map<std::string, std::string> Snapshot(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file())
-      files[fs::relative(e.path(), root).string()] = datasets::ReadFileToString(e.path());
-  }
-  return files;
-}
 
 // Exit code 2 and every one of `parts` in the output.
 void ExpectBadInput(const std::string& args, std::initializer_list<const char*> parts) {
@@ -51,7 +40,7 @@ sensor: {preset: kinect_v1, resolution: [320, 240]}
   const std::string out = " --out " + (dir / "data").string();
   const std::string render = "render " + (dir / "scene.yaml").string() + " --spp 1" + out;
   ASSERT_EQ(RunGlassbench(render).exit_code, 0);
-  const std::map<std::string, std::string> before = Snapshot(dir / "data");
+  const std::map<std::string, std::string> before = testing::FilesUnder(dir / "data");
 
   // Another camera: refused, the 2 frames stay (the resume would have removed the scene folder).
   ExpectBadInput("render " + (dir / "big.yaml").string() + out,
@@ -63,7 +52,7 @@ sensor: {preset: kinect_v1, resolution: [320, 240]}
   ExpectBadInput(render + " --frames 2000000", {"--frames", "1000000"});
   ExpectBadInput(render + " --scene-id -3", {"--scene-id"});
   ExpectBadInput(render + " --shard 0/2", {"--shard", "suite files only"});
-  EXPECT_EQ(Snapshot(dir / "data"), before);
+  EXPECT_EQ(testing::FilesUnder(dir / "data"), before);
 
   ExpectBadInput("render " + (dir / "scene.yaml").string() + " --out \"\"", {"--out", "empty"});
   EXPECT_FALSE(fs::exists(fs::current_path() / "camera.json"));

@@ -25,6 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using testing::FilesUnder;
 using testing::RunGlassbench;
 using RunResult = testing::CommandResult;
 
@@ -80,16 +81,6 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   const RunResult bad = RunGlassbench(render + (dir / "bad").string() + " --area-light-rays -1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--area-light-rays"), std::string::npos) << bad.output;
-}
-
-// Every file under `root` (relative path -> content).
-std::map<std::string, std::string> FilesUnder(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file())
-      files[fs::relative(e.path(), root).string()] = datasets::ReadFileToString(e.path());
-  }
-  return files;
 }
 
 // `render` into a folder that holds frames of the same scene, settings and program keeps them and

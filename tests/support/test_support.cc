@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 
 namespace glassbench::testing {
@@ -62,6 +63,18 @@ void WriteText(const std::filesystem::path& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary);
   out << content;
   GB_CHECK_MSG(out.good(), "cannot write " << path);
+}
+
+std::map<std::string, std::string> FilesUnder(const std::filesystem::path& root) {
+  std::map<std::string, std::string> files;
+  for (const std::filesystem::directory_entry& e :
+       std::filesystem::recursive_directory_iterator(root)) {
+    if (e.is_regular_file()) {
+      files[std::filesystem::relative(e.path(), root).string()] =
+          datasets::ReadFileToString(e.path());
+    }
+  }
+  return files;
 }
 
 double RotationDistance(const datasets::Rigid3d& a, const datasets::Rigid3d& b) {

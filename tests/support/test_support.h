@@ -2,6 +2,7 @@
 // Helpers shared by the test folders: where the shared data lies, scratch folders, domain matchers.
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,9 @@ CommandResult RunGlassbench(const std::string& args, const std::filesystem::path
 // Max abs difference of rotation entries and translation norm, for EXPECT_LE checks.
 double RotationDistance(const datasets::Rigid3d& a, const datasets::Rigid3d& b);
 double TranslationDistance(const datasets::Rigid3d& a, const datasets::Rigid3d& b);
+
+// Every file under `root`: relative path -> content (to compare folders byte for byte).
+std::map<std::string, std::string> FilesUnder(const std::filesystem::path& root);
 
 }  // namespace glassbench::testing
 
