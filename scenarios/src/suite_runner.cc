@@ -639,6 +639,8 @@ Shard ParseShard(const std::string& text) {
   return s;
 }
 
+namespace {
+
 // What `run` and `merge` would otherwise find wrong only at the end of the run: the --baseline
 // file must be readable results.json, the --junit file's folder must exist.
 void CheckRunOptions(const SuiteRunOptions& options) {
@@ -661,6 +663,8 @@ void CheckRunOptions(const SuiteRunOptions& options) {
       throw Error("--junit", options.junit.string() + " is a folder (give a file name)");
   }
 }
+
+}  // namespace
 
 int RunSuite(const Suite& suite, const SuiteRunOptions& options, std::ostream& out,
              std::ostream& progress) {
