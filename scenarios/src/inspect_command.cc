@@ -193,8 +193,14 @@ void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
       std::ostringstream row;
       row << std::fixed << std::setprecision(3) << "  " << std::left << std::setw(8) << im.im_id
           << std::setw(9) << im.glass_pixels << std::setw(22) << im.glass_missing_or_wrong
-          << std::setw(10) << im.glass_missing << std::setw(18) << im.glass_median_error_m * 100.0
-          << im.glass_behind << "\n";
+          << std::setw(10) << im.glass_missing;
+      // No glass pixel with depth: no error to take a median of.
+      if (im.glass_missing >= 1.0) {
+        row << std::setw(18) << "-"
+            << "-\n";
+      } else {
+        row << std::setw(18) << im.glass_median_error_m * 100.0 << im.glass_behind << "\n";
+      }
       out << row.str();
     }
   }
@@ -248,6 +254,10 @@ void PrintSummaryJson(const DatasetSummary& s, std::ostream& out) {
                                   {"missing", im.glass_missing},
                                   {"median_error_m", im.glass_median_error_m},
                                   {"behind_surface", im.glass_behind}};
+        if (im.glass_missing >= 1.0) {  // no glass pixel with depth: undefined, not 0
+          e["transparent_depth"]["median_error_m"] = nullptr;
+          e["transparent_depth"]["behind_surface"] = nullptr;
+        }
       }
       scene["image_summaries"].push_back(e);
     }

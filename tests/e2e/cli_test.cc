@@ -173,6 +173,27 @@ sensor: {preset: realsense_d435, resolution: [212, 120]}
               1.0 - static_cast<double>(read - cv::countNonZero(wrong)) / pixels, 1e-12);
   EXPECT_NEAR(t["behind_surface"].get<double>(),
               static_cast<double>(cv::countNonZero(behind)) / read, 1e-12);
+
+  // A sensor that reads nothing of the glass (its far limit before the objects): the error
+  // statistics are undefined (null), not 0.
+  testing::WriteText(dir / "blind.yaml", R"(objects: [plastic_bottle, cup]
+frames: 1
+camera: {distance: [0.5, 0.5]}
+sensor: {preset: realsense_d435, resolution: [212, 120], z_min: 0.05, z_max: 0.1}
+)");
+  ASSERT_EQ(RunGlassbench("render " + (dir / "blind.yaml").string() + " --spp 1 --quiet --out " +
+                          (dir / "blind").string())
+                .exit_code,
+            0);
+  const RunResult b = RunGlassbench("inspect --json " + (dir / "blind").string(), dir / "b.json");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const nlohmann::json blind = nlohmann::json::parse(b.output);
+  const nlohmann::json& bt = blind["scenes"][0]["image_summaries"][0]["transparent_depth"];
+  EXPECT_EQ(bt["missing"].get<double>(), 1.0) << bt.dump();
+  EXPECT_TRUE(bt["median_error_m"].is_null()) << bt.dump();
+  EXPECT_TRUE(bt["behind_surface"].is_null()) << bt.dump();
+  const RunResult text = RunGlassbench("inspect " + (dir / "blind").string());
+  EXPECT_EQ(text.output.find("0.000             0.000"), std::string::npos) << text.output;
 }
 
 TEST(Cli, HelpExplainsEveryCommand) {
