@@ -143,10 +143,16 @@ const BopScene& BopDataset::scene(int scene_id) const {
   return it->second;
 }
 
+fs::path BopDataset::RgbFile(int scene_id, int im_id) const {
+  return FindImage(scene(scene_id).dir / "rgb", im_id, {".png", ".jpg"});
+}
+
+fs::path BopDataset::DepthFile(int scene_id, int im_id) const {
+  return FindImage(scene(scene_id).dir / "depth", im_id, {".png"});
+}
+
 bool BopDataset::HasImageFiles(int scene_id, int im_id) const {
-  const BopScene& s = scene(scene_id);
-  return !FindImage(s.dir / "rgb", im_id, {".png", ".jpg"}).empty() ||
-         !FindImage(s.dir / "depth", im_id, {".png"}).empty();
+  return !RgbFile(scene_id, im_id).empty() || !DepthFile(scene_id, im_id).empty();
 }
 
 Observation BopDataset::LoadObservation(int scene_id, int im_id) const {
@@ -161,10 +167,10 @@ Observation BopDataset::LoadObservation(int scene_id, int im_id) const {
   obs.intrinsics = cam->second.intrinsics;
   if (cam->second.cam_from_world) obs.world_from_cam = cam->second.cam_from_world->Inverse();
   if (s.meta) obs.sensor = s.meta->sensor;
-  if (fs::path p = FindImage(s.dir / "rgb", im_id, {".png", ".jpg"}); !p.empty()) {
+  if (fs::path p = RgbFile(scene_id, im_id); !p.empty()) {
     obs.rgb = ReadColorImage(p, &obs.intrinsics);
   }
-  if (fs::path p = FindImage(s.dir / "depth", im_id, {".png"}); !p.empty()) {
+  if (fs::path p = DepthFile(scene_id, im_id); !p.empty()) {
     obs.depth = ReadDepthPng(p, cam->second.depth_scale, &obs.intrinsics);
   }
   if (fs::path p = FindImage(s.dir / "ir", im_id, {".exr"}); !p.empty()) obs.ir = ReadExr(p);

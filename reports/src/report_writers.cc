@@ -35,12 +35,14 @@ std::string ExactNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
+bool IsIdChar(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-' || c == '.';
+}
+
 bool IsSafeId(const std::string& id) {
   if (id.empty() || id.front() == '.') return false;
-  return std::all_of(id.begin(), id.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-' || c == '.';
-  });
+  return std::all_of(id.begin(), id.end(), IsIdChar);
 }
 
 void CheckId(const std::string& kind, const std::string& id, std::set<std::string>& seen) {
@@ -516,6 +518,13 @@ Table BarChartAsTable(const BarChart& chart) {
 
 // ---- Validation
 // ----------------------------------------------------------------------------------------
+
+std::string IdSafe(std::string text) {
+  for (char& c : text) {
+    if (!IsIdChar(c)) c = '-';
+  }
+  return text;
+}
 
 void ValidateReportDocument(const ReportDocument& document) {
   std::set<std::string> table_ids, figure_ids;

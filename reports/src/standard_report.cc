@@ -8,22 +8,12 @@
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/overlay.h"
 #include "glassbench/reports/references.h"
+#include "glassbench/reports/report_writers.h"
 #include "glassbench/reports/scores.h"
 #include "glassbench/reports/tables.h"
 
 namespace glassbench::reports {
 namespace {
-
-// A method name as part of a plot id (ids name files: [A-Za-z0-9_.-]); method names may also hold
-// '+' and other characters results file names allow.
-std::string IdPart(std::string name) {
-  for (char& c : name) {
-    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                      c == '_' || c == '-' || c == '.';
-    if (!safe) c = '-';
-  }
-  return name;
-}
 
 // Reference rows name objects as the papers print them ("wine glass"); ours are library names.
 std::map<std::string, double> PublishedColumn(const ReferenceTable& ref,
@@ -249,7 +239,7 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
       const ObjectConfusion confusion = ScoreObjectConfusion(data, method);
       recognition.heatmaps.push_back(
           ConfusionHeatmap(confusion.matrix, ConfusionValues::kRowNormalized,
-                           "confusion_" + IdPart(method), "Recognition confusion: " + method));
+                           "confusion_" + IdSafe(method), "Recognition confusion: " + method));
     }
     doc.sections.push_back(std::move(recognition));
   }
@@ -277,7 +267,7 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
       const MaterialConfusion confusion = ScoreMaterialConfusion(data, method.name, method.labels);
       material.heatmaps.push_back(ConfusionHeatmap(
           confusion.matrix, ConfusionValues::kRowNormalized,
-          "material_confusion_" + IdPart(method.name), "Material confusion: " + method.name));
+          "material_confusion_" + IdSafe(method.name), "Material confusion: " + method.name));
       recognition.push_back(ScoreTransparencyRecognition(confusion));
     }
     material.tables.push_back(TransparencyRecognitionTable(recognition));
@@ -349,7 +339,7 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   if (keys.contains("grid_row") && keys.contains("grid_col")) {
     for (const std::string& method : MethodNames(data)) {
       factors.heatmaps.push_back(GridSuccessHeatmap(
-          judged, "grid_" + IdPart(method), "Success rate per grid cell: " + method, method));
+          judged, "grid_" + IdSafe(method), "Success rate per grid cell: " + method, method));
     }
   }
   references_of("papers/003", factors);

@@ -222,13 +222,11 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
   // An RGB-D estimator needs both images: one of the two missing is a broken dataset (say which
   // file before estimating anything).
   for (const auto& [scene_id, im_id] : images) {
-    const std::filesystem::path dir = dataset.scene(scene_id).dir;
-    const std::string name = datasets::FormatId(im_id);
-    const bool rgb = std::filesystem::exists(dir / "rgb" / (name + ".png")) ||
-                     std::filesystem::exists(dir / "rgb" / (name + ".jpg"));
-    const bool depth = std::filesystem::exists(dir / "depth" / (name + ".png"));
+    const bool rgb = !dataset.RgbFile(scene_id, im_id).empty();
+    const bool depth = !dataset.DepthFile(scene_id, im_id).empty();
     if (!rgb || !depth) {
-      throw Error((dir / (rgb ? "depth" : "rgb") / (name + ".png")).string(),
+      const std::string name = datasets::FormatId(im_id) + ".png";
+      throw Error((dataset.scene(scene_id).dir / (rgb ? "depth" : "rgb") / name).string(),
                   "missing (image " + std::to_string(im_id) + " of scene " +
                       std::to_string(scene_id) + " has its " + (rgb ? "RGB" : "depth") +
                       " image; the estimators need both)");

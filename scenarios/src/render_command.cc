@@ -403,8 +403,7 @@ int RenderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
     // The sampler's and the models' errors ("placement: could not place ...", "objects: NAME:
     // ...") name no file.
     if (e.where() != "placement" && e.where().rfind("objects: ", 0) != 0) throw;
-    throw Error(options.scene_file.string() + ": " + e.where(),
-                std::string(e.what()).substr(e.where().size() + 2));
+    throw Error(options.scene_file.string() + ": " + e.where(), e.message());
   }
 }
 

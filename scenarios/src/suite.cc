@@ -218,8 +218,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
             // The key nodes made here have no line: name the sweep's `key` line instead.
             const std::string file = ctx.file() + ": ";
             if (err.where().rfind(file, 0) != 0) throw;
-            throw Error(key_where + ": " + err.where().substr(file.size()),
-                        std::string(err.what()).substr(err.where().size() + 2));
+            throw Error(key_where + ": " + err.where().substr(file.size()), err.message());
           }
           Expansion x{outer, expansions[e].name_suffix + "/" + FactorText(values[k]),
                       expansions[e].factors, expansions[e].seed_index};

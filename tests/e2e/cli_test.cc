@@ -138,21 +138,30 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
 
 // `inspect` on a simulated D435 frame: SENSORS.md's statistic over the pixels of transparent
 // material, against counts made here with OpenCV on the dataset's own files.
-TEST(Cli, InspectMeasuresTheTransparentSurfaceDepth) {
-  testing::ScratchDir dir("cli-inspect-glass");
-  testing::WriteText(dir / "scene.yaml", R"(objects: [plastic_bottle, cup]
+// One D435 frame of a PET bottle and a glass cup at 0.5 m, with `sensor_extra` keys added to the
+// sensor, rendered into DIR/NAME; `image` gets `inspect --json`'s summary of it.
+void RenderAndInspect(const fs::path& dir, const std::string& name, const std::string& sensor_extra,
+                      nlohmann::json* image) {
+  testing::WriteText(dir / (name + ".yaml"), R"(objects: [plastic_bottle, cup]
 frames: 1
 camera: {distance: [0.5, 0.5]}
-sensor: {preset: realsense_d435, resolution: [212, 120]}
-)");
-  ASSERT_EQ(RunGlassbench("render " + (dir / "scene.yaml").string() + " --spp 1 --quiet --out " +
-                          (dir / "ds").string())
+sensor: {preset: realsense_d435, resolution: [212, 120])" +
+                                                 sensor_extra + "}\n");
+  ASSERT_EQ(RunGlassbench("render " + (dir / (name + ".yaml")).string() +
+                          " --spp 1 --quiet --out " + (dir / name).string())
                 .exit_code,
             0);
-  const RunResult r = RunGlassbench("inspect --json " + (dir / "ds").string(), dir / "out.json");
+  const RunResult r =
+      RunGlassbench("inspect --json " + (dir / name).string(), dir / (name + ".json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json image = nlohmann::json::parse(r.output)["scenes"][0]["image_summaries"][0];
-  ASSERT_TRUE(image.contains("transparent_depth")) << image.dump();
+  *image = nlohmann::json::parse(r.output)["scenes"][0]["image_summaries"][0];
+  ASSERT_TRUE(image->contains("transparent_depth")) << image->dump();
+}
+
+TEST(Cli, InspectMeasuresTheTransparentSurfaceDepth) {
+  testing::ScratchDir dir("cli-inspect-glass");
+  nlohmann::json image;
+  ASSERT_NO_FATAL_FAILURE(RenderAndInspect(dir.path(), "ds", "", &image));
   const nlohmann::json& t = image["transparent_depth"];
 
   const datasets::BopDataset ds = datasets::BopDataset::Open(dir / "ds", "test");
@@ -176,19 +185,10 @@ sensor: {preset: realsense_d435, resolution: [212, 120]}
 
   // A sensor that reads nothing of the glass (its far limit before the objects): the error
   // statistics are undefined (null), not 0.
-  testing::WriteText(dir / "blind.yaml", R"(objects: [plastic_bottle, cup]
-frames: 1
-camera: {distance: [0.5, 0.5]}
-sensor: {preset: realsense_d435, resolution: [212, 120], z_min: 0.05, z_max: 0.1}
-)");
-  ASSERT_EQ(RunGlassbench("render " + (dir / "blind.yaml").string() + " --spp 1 --quiet --out " +
-                          (dir / "blind").string())
-                .exit_code,
-            0);
-  const RunResult b = RunGlassbench("inspect --json " + (dir / "blind").string(), dir / "b.json");
-  ASSERT_EQ(b.exit_code, 0) << b.output;
-  const nlohmann::json blind = nlohmann::json::parse(b.output);
-  const nlohmann::json& bt = blind["scenes"][0]["image_summaries"][0]["transparent_depth"];
+  nlohmann::json blind;
+  ASSERT_NO_FATAL_FAILURE(
+      RenderAndInspect(dir.path(), "blind", ", z_min: 0.05, z_max: 0.1", &blind));
+  const nlohmann::json& bt = blind["transparent_depth"];
   EXPECT_EQ(bt["missing"].get<double>(), 1.0) << bt.dump();
   EXPECT_TRUE(bt["median_error_m"].is_null()) << bt.dump();
   EXPECT_TRUE(bt["behind_surface"].is_null()) << bt.dump();

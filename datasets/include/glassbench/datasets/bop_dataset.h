@@ -50,6 +50,10 @@ class BopDataset {
   const std::map<int, BopScene>& scenes() const { return scenes_; }
   const BopScene& scene(int scene_id) const;  // throws Error for an unknown scene
 
+  // The image's RGB file (rgb/IM.png or .jpg) and depth file (depth/IM.png), empty paths when
+  // absent.
+  std::filesystem::path RgbFile(int scene_id, int im_id) const;
+  std::filesystem::path DepthFile(int scene_id, int im_id) const;
   // True when the image has an RGB or depth file (a BOP split may annotate images it does not
   // ship).
   bool HasImageFiles(int scene_id, int im_id) const;

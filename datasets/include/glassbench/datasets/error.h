@@ -20,12 +20,17 @@ class Error : public std::runtime_error {
   // `where`: the file (and field, line or key) the problem is in; `what`: what was expected and
   // what was found.
   Error(std::string where, const std::string& what)
-      : std::runtime_error(where.empty() ? what : where + ": " + what), where_(std::move(where)) {}
+      : std::runtime_error(where.empty() ? what : where + ": " + what),
+        where_(std::move(where)),
+        message_(what) {}
 
   const std::string& where() const { return where_; }
+  // `what` as given, without `where` (to rethrow it with more context).
+  const std::string& message() const { return message_; }
 
  private:
   std::string where_;
+  std::string message_;
 };
 
 namespace internal {

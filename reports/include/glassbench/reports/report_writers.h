@@ -49,6 +49,9 @@ Table BarChartAsTable(const BarChart& chart);
 // Checks what every writer needs; throws Error naming the table, plot or figure and the rule broken
 // (see the renderers below). The renderers call it themselves.
 void ValidateReportDocument(const ReportDocument& document);
+// `text` (e.g. a method name) with every character an id may not hold ([A-Za-z0-9_.-]: ids name
+// files) replaced by '-', to build ids from.
+std::string IdSafe(std::string text);
 
 // Renderers, one string per file. Figures are referenced as "figures/<id>.png" (Markdown, LaTeX,
 // JSON) or embedded as PNG data URIs downscaled to at most 640 px wide (HTML). Throw Error on a
