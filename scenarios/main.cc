@@ -313,7 +313,7 @@ int main(int argc, char** argv) {
       "estimate",
       "Run a pose-estimation variant (see `glassbench list variants`) over every image of a BOP "
       "dataset: writes BOP results (per-image wall time) and a .stages.csv side file with the "
-      "per-stage times, optionally overlay PNGs of the fitted silhouettes and edges");
+      "per-stage times, optionally overlay PNGs of what the method found");
   gs::EstimateCommandOptions estimate_options;
   std::string estimate_suite;
   estimate->add_option("SUITE", estimate_suite,
@@ -337,8 +337,11 @@ int main(int argc, char** argv) {
       ->required()
       ->check(kNonEmptyPath);
   estimate->add_option("--overlays", estimate_options.overlays,
-                       "Folder for one overlay PNG per image (segments yellow, fitted silhouette "
-                       "green, surface edges red)");
+                       "Folder for one overlay PNG per image (the method's contours, points and "
+                       "labels drawn on the RGB image)");
+  estimate->add_option("--set", estimate_options.set,
+                       "An option of the variant's method, NAME=VALUE (repeatable; see `glassbench "
+                       "list options METHOD`), e.g. --set lysenkov2012.max_cost_px=8");
   estimate
       ->add_option("--threads", estimate_options.threads,
                    "Threads (0: all cores; the results never depend on it)")
@@ -356,6 +359,12 @@ int main(int argc, char** argv) {
   list->require_subcommand(1);
   CLI::App* list_variants =
       list->add_subcommand("variants", "The pose-estimation variants, one per line");
+  CLI::App* list_options = list->add_subcommand(
+      "options",
+      "Every method's options (full name, type, range, default, help), what it reads and what "
+      "each variant sets");
+  std::string list_options_method;
+  list_options->add_option("METHOD", list_options_method, "Only this method (e.g. lysenkov2012)");
 
   try {
     app.parse(argc, argv);
@@ -417,10 +426,10 @@ int main(int argc, char** argv) {
     if (*oracle) return gs::OracleCommand(oracle_options, std::cout);
     if (*estimate) {
       if (!estimate_suite.empty()) {
-        RejectWithSuite(
-            *estimate,
-            {"--dataset", "--split", "--variant", "--models", "--overlays", "--every-model"},
-            "--dataset");
+        RejectWithSuite(*estimate,
+                        {"--dataset", "--split", "--variant", "--models", "--overlays",
+                         "--every-model", "--set"},
+                        "--dataset");
         return suite_stage(estimate_suite, gs::SuiteStage::kEstimate, estimate_options.out,
                            estimate_options.threads, estimate_quiet, estimate_shard);
       }
@@ -431,6 +440,7 @@ int main(int argc, char** argv) {
       return gs::EstimateCommand(estimate_options, std::cout, std::cerr);
     }
     if (*list_variants) return gs::ListVariantsCommand(std::cout);
+    if (*list_options) return gs::ListOptionsCommand(list_options_method, std::cout);
     if (*render) {
       if (gs::IsSuiteFile(render_options.scene_file)) {
         RejectWithSuite(

@@ -1,6 +1,17 @@
 #include "glassbench/engine/pose_estimator.h"
 
+#include <chrono>
+
+#include <opencv2/core.hpp>
+
 namespace glassbench::engine {
+namespace {
+
+double NowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
 
 std::string_view ToString(EstimationStatus status) {
   switch (status) {
@@ -12,6 +23,40 @@ std::string_view ToString(EstimationStatus status) {
       return "no_support_plane";
   }
   return "unknown";
+}
+
+void AddStageTime(std::vector<StageTime>* times, const StageTime& time) {
+  for (StageTime& t : *times) {
+    if (t.stage == time.stage) {
+      t.seconds += time.seconds;
+      return;
+    }
+  }
+  times->push_back(time);
+}
+
+StageTimer::StageTimer(std::vector<StageTime>* times, std::string stage)
+    : times_(times), stage_(std::move(stage)), start_s_(NowSeconds()) {}
+
+StageTimer::~StageTimer() { AddStageTime(times_, {stage_, NowSeconds() - start_s_}); }
+
+cv::Mat OracleInputs::ObjectMask(cv::Size size) const {
+  cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
+  for (const OracleInstance& i : instances) {
+    if (!i.mask_visib.empty()) mask |= i.mask_visib;
+  }
+  return mask;
+}
+
+std::vector<EstimationResult> PoseEstimator::EstimateSequence(
+    const std::vector<datasets::Observation>& views,
+    const std::vector<OracleInputs>& oracle) const {
+  std::vector<EstimationResult> results;
+  results.reserve(views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    results.push_back(Estimate(views[i], i < oracle.size() ? oracle[i] : OracleInputs{}));
+  }
+  return results;
 }
 
 }  // namespace glassbench::engine

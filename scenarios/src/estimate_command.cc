@@ -21,7 +21,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/error.h"
-#include "glassbench/engine/variants.h"
+#include "glassbench/engine/registry.h"
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/progress.h"
 
@@ -52,22 +52,63 @@ std::vector<datasets::ObjectModel> SelectModels(const datasets::BopDataset& data
   return chosen;
 }
 
-cv::Mat OracleMask(const datasets::BopDataset& dataset, int scene_id, int im_id,
-                   const std::set<int>& obj_ids, cv::Size size) {
+// The oracle inputs a variant reads, from the image's ground truth (only oracle variants get any).
+engine::OracleInputs LoadOracleInputs(const datasets::BopDataset& dataset, int scene_id, int im_id,
+                                      const std::set<int>& obj_ids,
+                                      const engine::OracleNeeds& needs) {
+  engine::OracleInputs oracle;
+  if (!needs.Any()) return oracle;
   datasets::GroundTruthLoadOptions load;
-  load.extras = false;
+  load.masks = needs.masks;
+  load.extras = needs.normals || needs.ideal_depth;
   const datasets::GroundTruth gt = dataset.LoadGroundTruth(scene_id, im_id, load);
-  cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
-  for (const datasets::GtInstance& inst : gt.instances) {
-    if (!obj_ids.count(inst.obj_id)) continue;
-    if (inst.mask_visib.empty()) {
-      throw Error(dataset.root().string(), "the oracle mask needs mask_visib/ of scene " +
-                                               std::to_string(scene_id) + " image " +
-                                               std::to_string(im_id));
+  const std::string image = "scene " + std::to_string(scene_id) + " image " + std::to_string(im_id);
+  if (needs.masks) {
+    for (const datasets::GtInstance& inst : gt.instances) {
+      if (!obj_ids.count(inst.obj_id)) continue;
+      if (inst.mask_visib.empty()) {
+        throw Error(dataset.root().string(), "the oracle masks need mask_visib/ of " + image);
+      }
+      oracle.instances.push_back({inst.obj_id, inst.mask_visib});
     }
-    mask |= inst.mask_visib;
   }
-  return mask;
+  if (needs.normals) {
+    if (gt.normals.empty()) throw Error(dataset.root().string(), "no normals/ for " + image);
+    oracle.normals = gt.normals;
+  }
+  if (needs.ideal_depth) {
+    if (gt.depth_ideal.empty()) throw Error(dataset.root().string(), "no depth_gt/ for " + image);
+    oracle.depth_ideal = gt.depth_ideal;
+  }
+  return oracle;
+}
+
+// The training views of the dataset's train split: every annotated instance of the models in
+// every image that has image files (its observation, pose and visible mask).
+std::vector<engine::TrainingView> LoadTrainingViews(const datasets::BopDataset& test,
+                                                    const std::set<int>& obj_ids) {
+  const fs::path root = test.root();
+  if (!fs::is_directory(root / "train")) {
+    throw Error((root / "train").string(),
+                "missing: the method learns from training views (a train split)");
+  }
+  const datasets::BopDataset train = datasets::BopDataset::Open(root, "train");
+  std::vector<engine::TrainingView> views;
+  for (const auto& [scene_id, scene] : train.scenes()) {
+    for (int im_id : scene.image_ids) {
+      if (!train.HasImageFiles(scene_id, im_id)) continue;
+      const datasets::Observation obs = train.LoadObservation(scene_id, im_id);
+      datasets::GroundTruthLoadOptions load;
+      load.extras = false;
+      for (const datasets::GtInstance& inst :
+           train.LoadGroundTruth(scene_id, im_id, load).instances) {
+        if (obj_ids.count(inst.obj_id))
+          views.push_back({obs, inst.obj_id, inst.cam_from_obj, inst.mask_visib});
+      }
+    }
+  }
+  if (views.empty()) throw Error((root / "train").string(), "holds no view of the models");
+  return views;
 }
 
 }  // namespace
@@ -77,27 +118,25 @@ cv::Mat DrawEstimationOverlay(const datasets::Observation& obs,
   cv::Mat canvas = obs.rgb.empty() ? cv::Mat(obs.intrinsics.height, obs.intrinsics.width, CV_8UC3,
                                              cv::Scalar(0, 0, 0))
                                    : obs.rgb.clone();
-  for (const engine::Detection& d : result.detections) {
-    std::vector<std::vector<cv::Point>> contours = {d.segment_contour};
-    cv::drawContours(canvas, contours, 0, cv::Scalar(0, 255, 255), 1, cv::LINE_AA);  // yellow
-  }
-  for (const engine::Detection& d : result.detections) {
-    if (!d.recognised) continue;
-    std::vector<std::vector<cv::Point>> contours = {d.fitted_contour};
-    if (!d.fitted_contour.empty()) {
-      cv::drawContours(canvas, contours, 0, cv::Scalar(0, 220, 0), 2, cv::LINE_AA);  // green
-    }
-    for (const cv::Point2f& p : d.surface_edge_points) {
-      cv::circle(canvas, p, 1, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);  // red
-    }
-    if (!d.fitted_contour.empty()) {
-      const cv::Rect box = cv::boundingRect(d.fitted_contour);
-      std::ostringstream label;
-      label << "obj " << d.obj_id << "  cost " << std::fixed;
-      label.precision(2);
-      label << d.cost;
-      cv::putText(canvas, label.str(), cv::Point(box.x, std::max(12, box.y - 4)),
-                  cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 220, 0), 1, cv::LINE_AA);
+  for (const engine::DebugPrimitive& p : result.debug) {
+    switch (p.kind) {
+      case engine::DebugPrimitive::Kind::kContour: {
+        if (p.points.empty()) break;
+        std::vector<std::vector<cv::Point>> contours(1);
+        for (const cv::Point2f& q : p.points) contours[0].emplace_back(cvRound(q.x), cvRound(q.y));
+        cv::drawContours(canvas, contours, 0, p.colour, p.thickness, cv::LINE_AA);
+        break;
+      }
+      case engine::DebugPrimitive::Kind::kPoints:
+        for (const cv::Point2f& q : p.points) {
+          cv::circle(canvas, q, p.thickness, p.colour, cv::FILLED, cv::LINE_AA);
+        }
+        break;
+      case engine::DebugPrimitive::Kind::kText:
+        if (p.points.empty()) break;
+        cv::putText(canvas, p.text, p.points.front(), cv::FONT_HERSHEY_SIMPLEX, 0.4, p.colour,
+                    p.thickness, cv::LINE_AA);
+        break;
     }
   }
   return canvas;
@@ -114,8 +153,53 @@ std::string StageTimesCsv(const std::vector<StageTimeRow>& rows) {
 }
 
 int ListVariantsCommand(std::ostream& out) {
-  for (const engine::VariantInfo& v : engine::ListVariants()) {
+  for (const engine::VariantInfo& v : engine::Registry::Default().ListVariants()) {
     out << v.name << "\t" << v.description << "\n";
+  }
+  return 0;
+}
+
+int ListOptionsCommand(const std::string& method, std::ostream& out) {
+  const engine::Registry& registry = engine::Registry::Default();
+  std::vector<engine::MethodInfo> methods;
+  if (method.empty()) {
+    methods = registry.ListMethods();
+  } else {
+    methods.push_back(registry.Method(method).info);
+  }
+  for (const engine::MethodInfo& m : methods) {
+    const engine::MethodEntry& entry = registry.Method(m.name);
+    out << m.name << (m.paper.empty() ? "" : " (" + m.paper + ")") << ": " << m.description
+        << "\n  reads:";
+    if (m.needs.rgb) out << " rgb";
+    if (m.needs.depth) out << " depth";
+    if (m.needs.ir) out << " ir";
+    if (m.needs.sequence) out << " sequence";
+    if (m.needs.training_views) out << " training-views";
+    out << "\n";
+    for (const engine::OptionSpec& o : entry.options) {
+      out << "  " << m.name << "." << o.name << "\t" << engine::ToString(o.type);
+      if (o.type == engine::OptionType::kInt || o.type == engine::OptionType::kDouble) {
+        out << " ["
+            << engine::OptionValueText(o.type == engine::OptionType::kInt
+                                           ? engine::OptionValue(static_cast<std::int64_t>(o.min))
+                                           : engine::OptionValue(o.min))
+            << ", "
+            << engine::OptionValueText(o.type == engine::OptionType::kInt
+                                           ? engine::OptionValue(static_cast<std::int64_t>(o.max))
+                                           : engine::OptionValue(o.max))
+            << "]";
+      }
+      out << "\tdefault " << engine::OptionValueText(o.default_value) << "\t" << o.help << "\n";
+    }
+    for (const engine::VariantSpec& v : entry.variants) {
+      if (v.row.empty()) continue;
+      out << "  variant " << m.name << "/" << v.row << ":";
+      for (const auto& [name, value] : v.set)
+        out << " " << name << "=" << engine::OptionValueText(value);
+      if (v.oracle.Any()) out << " (oracle)";
+      out << "\n";
+    }
   }
   return 0;
 }
@@ -127,12 +211,18 @@ void EstimateImages(const datasets::BopDataset& dataset,
   if (options.threads < 0) {
     throw Error("--threads", "must be >= 0 (got " + std::to_string(options.threads) + ")");
   }
+  const engine::Registry& registry = engine::Registry::Default();
+  const engine::VariantInfo variant = registry.Variant(options.variant);
+  const engine::MethodOptions method_options =
+      options.options.method().empty() ? registry.DefaultOptions(options.variant) : options.options;
   std::unique_ptr<engine::PoseEstimator> estimator =
-      engine::CreatePoseEstimator(options.variant, options.estimator);
+      registry.Create(options.variant, method_options);
   const std::vector<datasets::ObjectModel> models = SelectModels(dataset, options.models);
   std::set<int> obj_ids;
   for (const auto& m : models) obj_ids.insert(m.id);
   if (images.empty()) return;
+  std::vector<engine::TrainingView> views;
+  if (variant.needs.training_views) views = LoadTrainingViews(dataset, obj_ids);
 
   // One training per distinct camera (BOP scenes may differ in intrinsics); the estimator is
   // trained on the first image's camera and trained again only when another camera comes up, so
@@ -155,37 +245,79 @@ void EstimateImages(const datasets::BopDataset& dataset,
       static_cast<int>(images.size()), options.progress, "images");
   std::mutex progress_mutex;
   int done = 0;
+  // The outcome of one image from its result (time_s: the wall seconds of the image; a sequence's
+  // time is shared out evenly over its views).
+  auto outcome = [&](const datasets::Observation& obs, const engine::EstimationResult& result,
+                     double seconds) {
+    ImageEstimates o;
+    o.scene_id = obs.scene_id;
+    o.im_id = obs.im_id;
+    o.seconds = seconds;
+    o.estimates = result.estimates;
+    for (datasets::Estimate& est : o.estimates) est.time_s = o.seconds;
+    o.detections = result.detections;
+    o.stage_times = result.stage_times;
+    if (!overlay_dir.empty()) {
+      datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(obs.scene_id) + "_" +
+                                                    datasets::FormatId(obs.im_id) + ".png"),
+                                     DrawEstimationOverlay(obs, result));
+    }
+    return o;
+  };
+  auto seconds_since = [](std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   std::size_t begin = 0;
   const std::size_t batch =
       options.batch > 0 ? static_cast<std::size_t>(options.batch) : images.size();
   while (begin < images.size()) {
     std::size_t group_end = begin + 1;
     while (group_end < images.size() && cameras[group_end] == cameras[begin]) ++group_end;
-    estimator->Train(models, cameras[begin]);
+    estimator->Train({models, cameras[begin], views});
+    if (variant.needs.sequence) {
+      // Whole scenes: the views of one scene in the given (im_id) order, one call each.
+      for (std::size_t b = begin; b < group_end;) {
+        std::size_t e = b + 1;
+        while (e < group_end && images[e].first == images[b].first) ++e;
+        std::vector<datasets::Observation> obs;
+        std::vector<engine::OracleInputs> oracle;
+        for (std::size_t i = b; i < e; ++i) {
+          obs.push_back(dataset.LoadObservation(images[i].first, images[i].second));
+          oracle.push_back(LoadOracleInputs(dataset, images[i].first, images[i].second, obj_ids,
+                                            variant.oracle));
+        }
+        const auto start = std::chrono::steady_clock::now();
+        const std::vector<engine::EstimationResult> results =
+            estimator->EstimateSequence(obs, oracle);
+        const double seconds = seconds_since(start) / static_cast<double>(obs.size());
+        if (results.size() != obs.size()) {
+          throw Error(options.variant, "returned " + std::to_string(results.size()) +
+                                           " results for a sequence of " +
+                                           std::to_string(obs.size()) + " views");
+        }
+        std::vector<ImageEstimates> outcomes;
+        for (std::size_t i = 0; i < obs.size(); ++i) {
+          outcomes.push_back(outcome(obs[i], results[i], seconds));
+        }
+        done += static_cast<int>(obs.size());
+        bar.Update(done);
+        on_batch(std::move(outcomes));
+        b = e;
+      }
+      begin = group_end;
+      continue;
+    }
     for (std::size_t b = begin; b < group_end; b += batch) {
       const std::size_t e = std::min(group_end, b + batch);
       std::vector<ImageEstimates> outcomes(e - b);
       tbb::parallel_for(b, e, [&](std::size_t i) {
         const auto [scene_id, im_id] = images[i];
         const datasets::Observation obs = dataset.LoadObservation(scene_id, im_id);
-        engine::OracleInputs oracle;
-        if (estimator->UsesOracleMask()) {
-          oracle.object_mask = OracleMask(dataset, scene_id, im_id, obj_ids, obs.rgb.size());
-        }
+        const engine::OracleInputs oracle =
+            LoadOracleInputs(dataset, scene_id, im_id, obj_ids, variant.oracle);
         const auto start = std::chrono::steady_clock::now();
         const engine::EstimationResult result = estimator->Estimate(obs, oracle);
-        ImageEstimates& o = outcomes[i - b];
-        o.scene_id = scene_id;
-        o.im_id = im_id;
-        o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        o.estimates = result.estimates;
-        for (datasets::Estimate& est : o.estimates) est.time_s = o.seconds;
-        o.stage_times = result.stage_times;
-        if (!overlay_dir.empty()) {
-          datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(scene_id) + "_" +
-                                                        datasets::FormatId(im_id) + ".png"),
-                                         DrawEstimationOverlay(obs, result));
-        }
+        outcomes[i - b] = outcome(obs, result, seconds_since(start));
         const std::lock_guard<std::mutex> lock(progress_mutex);
         bar.Update(++done);
       });
@@ -234,7 +366,20 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
   }
   EstimateImagesOptions run;
   run.variant = options.variant;
-  run.estimator.lysenkov.report_every_model = options.every_model;
+  run.options = engine::Registry::Default().DefaultOptions(options.variant);
+  if (options.every_model) {
+    if (!run.options.Has("report_every_model")) {
+      throw Error("--every-model", run.options.method() + " has no report_every_model option");
+    }
+    run.options.Set("report_every_model", true);
+  }
+  for (const std::string& assignment : options.set) {
+    const std::size_t eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw Error("--set", "expected NAME=VALUE (got \"" + assignment + "\")");
+    }
+    run.options.SetFromText(assignment.substr(0, eq), assignment.substr(eq + 1));
+  }
   run.models = options.models;
   run.threads = options.threads;
   run.overlays = options.overlays;

@@ -271,8 +271,7 @@ void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
     throw Error(top.Where("variants"),
                 "expected a non-empty list of variants (got " + Show(list) + ")");
   }
-  std::set<std::string> known;
-  for (const engine::VariantInfo& v : engine::ListVariants()) known.insert(v.name);
+  const engine::Registry& registry = engine::Registry::Default();
   std::set<std::string> labels;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "variants[" + std::to_string(i) + "]";
@@ -288,14 +287,20 @@ void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
       v.name = m->String("name", "");
       name_where = m->Where("name");
     }
-    if (!known.count(v.name)) {
-      std::string names;
-      for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
-      throw Error(name_where, "unknown variant \"" + v.name + "\" (known: " + names + ")");
+    try {
+      v.options = registry.DefaultOptions(v.name);
+    } catch (const Error& e) {
+      throw Error(name_where, e.message());
     }
     v.label = v.name;
     std::replace(v.label.begin(), v.label.end(), '/', '-');
-    v.estimator.lysenkov.report_every_model = suite->every_model;
+    if (suite->every_model) {
+      if (!v.options.Has("report_every_model")) {
+        throw Error(name_where, "estimate.every_model is set, but " + v.options.method() +
+                                    " has no report_every_model option");
+      }
+      v.options.Set("report_every_model", true);
+    }
     if (m) {
       v.label = m->String("label", v.label);
       if (!ValidLabel(v.label)) {
@@ -309,25 +314,13 @@ void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
         for (auto it = options.begin(); it != options.end(); ++it) {
           const std::string key = it->first.as<std::string>();
           const std::string where = o.Where(key);
-          double value = 0.0;
           const YAML::Node n = o.Node(key);
-          if (!n.IsScalar())
-            throw Error(where, "expected a number or true/false (got " + Show(n) + ")");
-          if (n.Scalar() == "true" || n.Scalar() == "false") {
-            value = n.Scalar() == "true" ? 1.0 : 0.0;
-          } else {
-            try {
-              value = n.as<double>();
-            } catch (const YAML::Exception&) {
-              throw Error(where, "expected a number or true/false (got " + Show(n) + ")");
-            }
-          }
+          if (!n.IsScalar()) throw Error(where, "expected a value (got " + Show(n) + ")");
           try {
-            engine::SetVariantOption(&v.estimator, key, value);
+            v.options.SetFromText(key, n.Scalar());
           } catch (const Error& e) {
-            throw Error(where, e.what());
+            throw Error(where, e.message());
           }
-          v.options[key] = value;
         }
         o.Finish();
       }
@@ -553,8 +546,9 @@ std::string SuiteToJson(const Suite& suite) {
   J variants = J::array();
   for (const SuiteVariant& v : suite.variants) {
     J options = J::object();
-    for (const engine::VariantOptionInfo& o : engine::ListVariantOptions())
-      options[o.name] = engine::GetVariantOption(v.estimator, o.name);
+    for (const engine::OptionSpec& o : v.options.specs()) {
+      std::visit([&](const auto& value) { options[o.name] = value; }, v.options.Get(o.name));
+    }
     variants.push_back({{"name", v.name}, {"label", v.label}, {"options", options}});
   }
   j["variants"] = variants;

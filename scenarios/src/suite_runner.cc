@@ -212,9 +212,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   for (const SuiteVariant& v : suite.variants) {
     VariantPlan vp;
     vp.variant = &v;
-    std::string options;
-    for (const engine::VariantOptionInfo& o : engine::ListVariantOptions())
-      options += o.name + "=" + std::to_string(engine::GetVariantOption(v.estimator, o.name)) + ";";
+    const std::string options = v.options.CanonicalText();
     for (const ScenePlan& sp : plan.scenes) {
       vp.estimate_keys.push_back("estimate-" + v.label + "-" +
                                  datasets::FormatId(sp.scene->scene_id));
@@ -408,7 +406,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
       if (!images.empty()) {
         EstimateImagesOptions e;
         e.variant = vp.variant->name;
-        e.estimator = vp.variant->estimator;
+        e.options = vp.variant->options;
         e.models = suite.models;
         e.threads = options.jobs;
         e.progress = options.progress;
@@ -830,11 +828,14 @@ int ValidateSuite(const Suite& suite, std::ostream& out) {
   out << "  " << suite.variants.size() << " variant(s):";
   for (const SuiteVariant& v : suite.variants) {
     out << " " << v.label;
-    if (v.label != v.name || !v.options.empty()) {
-      out << " (" << v.name;
-      for (const auto& [k, value] : v.options) out << ", " << k << "=" << value;
-      out << ")";
+    // The options the entry changed from the variant's defaults.
+    const engine::MethodOptions defaults = engine::Registry::Default().DefaultOptions(v.name);
+    std::string changed;
+    for (const engine::OptionSpec& o : v.options.specs()) {
+      if (v.options.Get(o.name) != defaults.Get(o.name))
+        changed += ", " + o.name + "=" + engine::OptionValueText(v.options.Get(o.name));
     }
+    if (v.label != v.name || !changed.empty()) out << " (" << v.name << changed << ")";
   }
   out << "\n  " << suite.expectations.size() << " expectation(s)";
   for (const reports::Expectation& e : suite.expectations) out << "\n    " << reports::Describe(e);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "glassbench/datasets/object_library.h"
-#include "glassbench/engine/variants.h"
+#include "glassbench/engine/registry.h"
 #include "glassbench/simulator/renderer.h"
 #include "glassbench/simulator/sampler.h"
 
@@ -57,8 +57,8 @@ void BM_EstimateFrame(benchmark::State& state) {
                                     static_cast<std::size_t>(state.range(0)));
   const std::vector<ObjectModel> models = Models(state.range(1) == 5);
   const std::unique_ptr<engine::PoseEstimator> estimator =
-      engine::CreatePoseEstimator("lysenkov2012");
-  estimator->Train(models, Frame().intrinsics);
+      engine::Registry::Default().Create("lysenkov2012");
+  estimator->Train({models, Frame().intrinsics, {}});
   std::size_t found = 0;
   for (auto _ : state) {
     const engine::EstimationResult result = estimator->Estimate(Frame());
@@ -83,8 +83,8 @@ void BM_TrainFiveModels(benchmark::State& state) {
                                     static_cast<std::size_t>(state.range(0)));
   const std::vector<ObjectModel> models = Models(true);
   const std::unique_ptr<engine::PoseEstimator> estimator =
-      engine::CreatePoseEstimator("lysenkov2012");
-  for (auto _ : state) estimator->Train(models, Frame().intrinsics);
+      engine::Registry::Default().Create("lysenkov2012");
+  for (auto _ : state) estimator->Train({models, Frame().intrinsics, {}});
   state.counters["s_per_model"] =
       benchmark::Counter(static_cast<double>(state.iterations() * models.size()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

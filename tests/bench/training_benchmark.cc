@@ -19,8 +19,8 @@
 
 #include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
-#include "glassbench/engine/initial_pose.h"
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/initial_pose.h"
+#include "methods/lysenkov2012/training.h"
 
 namespace glassbench::engine {
 namespace {

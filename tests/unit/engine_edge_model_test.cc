@@ -1,6 +1,6 @@
 // Silhouettes of the edge model (papers/000 section IV) against the analytic silhouette of a
 // sphere.
-#include "glassbench/engine/edge_model.h"
+#include "methods/lysenkov2012/edge_model.h"
 
 #include <cmath>
 

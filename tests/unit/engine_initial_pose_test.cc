@@ -1,6 +1,6 @@
 // Initial pose estimation of papers/000 section V-B: Procrustes (eq. 1-2), 2D-2D ICP, the
 // weak-perspective pose (eq. 3-5), the Chamfer score, and the whole per-segment search.
-#include "glassbench/engine/initial_pose.h"
+#include "methods/lysenkov2012/initial_pose.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // The whole Lysenkov et al. pipeline (papers/000) on the real Kinect frame of its authors' sample,
-// and the variant table.
-#include "glassbench/engine/lysenkov2012.h"
+// and its errors.
+#include "methods/lysenkov2012/lysenkov2012.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -11,7 +11,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
-#include "glassbench/engine/variants.h"
+#include "glassbench/engine/registry.h"
 #include "glassbench/scenarios/commands.h"
 #include "test_support.h"
 #include "wg_sample.h"
@@ -29,13 +29,15 @@ const Eigen::Vector3d kGlassAt(0.007, -0.064, 0.869);
 const Eigen::Vector3d kCupAt(-0.030, 0.007, 0.829);
 
 TEST(Lysenkov2012, FindsBothGlassesOfTheRealKinectFrame) {
-  EstimatorOptions options;
-  options.lysenkov.report_every_model = true;
-  const std::unique_ptr<PoseEstimator> estimator = CreatePoseEstimator("lysenkov2012", options);
+  MethodOptions options = Registry::Default().DefaultOptions("lysenkov2012");
+  options.Set("report_every_model", true);
+  const std::unique_ptr<PoseEstimator> made = Registry::Default().Create("lysenkov2012", options);
+  auto& estimator = dynamic_cast<Lysenkov2012Estimator&>(*made);
   const datasets::Observation obs = LoadWgObservation();
-  estimator->Train(LoadWgModels(), obs.intrinsics);
-  const EstimationResult result = estimator->Estimate(obs);
-  for (const Detection& d : result.detections) {
+  estimator.Train({LoadWgModels(), obs.intrinsics, {}});
+  const LysenkovResult fitted = estimator.EstimateWithFits(obs);
+  const EstimationResult& result = fitted.result;
+  for (const SegmentFit& d : fitted.fits) {
     std::cout << "segment " << d.segment_index << " obj " << d.obj_id << " cost " << d.cost
               << (d.recognised ? " recognised" : "") << " at "
               << d.cam_from_obj.translation.transpose() << "\n";
@@ -44,13 +46,13 @@ TEST(Lysenkov2012, FindsBothGlassesOfTheRealKinectFrame) {
   // GLASSBENCH_WRITE_DOC_IMAGES=1 regenerates the overlay docs/engine.md shows.
   if (std::getenv("GLASSBENCH_WRITE_DOC_IMAGES") != nullptr) {
     datasets::WriteImageAtomically(testing::SourceDir() / "docs/images/engine_wg_overlay.png",
-                                   scenarios::DrawEstimationOverlay(obs, result));
+                                   scenarios::DrawEstimationOverlay(obs, estimator.Estimate(obs)));
   }
 
   // The recognised detection nearest each reference position, and its label.
   for (const auto& [obj_id, at] : {std::pair{1, kGlassAt}, std::pair{2, kCupAt}}) {
-    const Detection* nearest = nullptr;
-    for (const Detection& d : result.detections) {
+    const SegmentFit* nearest = nullptr;
+    for (const SegmentFit& d : fitted.fits) {
       if (!d.recognised) continue;
       if (!nearest || (d.cam_from_obj.translation - at).norm() <
                           (nearest->cam_from_obj.translation - at).norm()) {
@@ -66,25 +68,19 @@ TEST(Lysenkov2012, FindsBothGlassesOfTheRealKinectFrame) {
   }
 }
 
-TEST(Lysenkov2012, EveryVariantOfTheTableIsMadeAndUnknownNamesAreErrors) {
-  for (const VariantInfo& v : ListVariants()) {
-    const std::unique_ptr<PoseEstimator> e = CreatePoseEstimator(v.name);
-    EXPECT_EQ(e->Name(), v.name);
-    EXPECT_EQ(e->UsesOracleMask(), v.uses_oracle) << v.name;
-    EXPECT_EQ(v.uses_oracle, v.name.find("oracle") != std::string::npos) << v.name;
-  }
-  GB_EXPECT_ERROR(CreatePoseEstimator("lysenkov2013"), "lysenkov2013", "lysenkov2012/no-plane");
-  EstimatorOptions bad;
-  bad.lysenkov.max_refined_hypotheses = 0;
-  GB_EXPECT_ERROR(CreatePoseEstimator("lysenkov2012", bad), "max_refined_hypotheses");
+TEST(Lysenkov2012, InvalidOptionsAreErrorsNamingTheField) {
+  LysenkovOptions bad;
+  bad.max_refined_hypotheses = 0;
+  GB_EXPECT_ERROR(Lysenkov2012Estimator("lysenkov2012", bad), "max_refined_hypotheses");
 }
 
 TEST(Lysenkov2012, EstimateBeforeTrainOrWithoutTheOracleMaskIsAnError) {
   const datasets::Observation obs = LoadWgObservation();
-  GB_EXPECT_ERROR(CreatePoseEstimator("lysenkov2012")->Estimate(obs), "before Train");
-  const std::unique_ptr<PoseEstimator> oracle = CreatePoseEstimator("lysenkov2012/oracle-mask");
-  oracle->Train(LoadWgModels(), obs.intrinsics);
-  GB_EXPECT_ERROR(oracle->Estimate(obs), "oracle object mask");
+  const Registry& registry = Registry::Default();
+  GB_EXPECT_ERROR(registry.Create("lysenkov2012")->Estimate(obs), "before Train");
+  const std::unique_ptr<PoseEstimator> oracle = registry.Create("lysenkov2012/oracle-mask");
+  oracle->Train({LoadWgModels(), obs.intrinsics, {}});
+  GB_EXPECT_ERROR(oracle->Estimate(obs), "oracle masks");
   datasets::Observation other = obs;
   other.intrinsics.fx = 580.0;
   GB_EXPECT_ERROR(oracle->Estimate(other), "intrinsics differ");

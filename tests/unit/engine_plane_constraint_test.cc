@@ -1,6 +1,6 @@
 // The support-plane constraint of papers/000 section V-D (eq. 6-8): the equality-constrained QP,
 // the linearised constraints and the closed-form alignment onto the plane.
-#include "glassbench/engine/plane_constraint.h"
+#include "methods/lysenkov2012/plane_constraint.h"
 
 #include <cmath>
 #include <random>

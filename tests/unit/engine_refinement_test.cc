@@ -1,6 +1,6 @@
 // LM-ICP pose refinement (papers/000 section V-C), the support-plane constrained refinement (V-D)
 // and the recognition cost (V-E) on synthetic images of library objects whose true pose is known.
-#include "glassbench/engine/refinement.h"
+#include "methods/lysenkov2012/refinement.h"
 
 #include <algorithm>
 #include <chrono>
@@ -18,9 +18,9 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
-#include "glassbench/engine/plane_sweep.h"
 #include "glassbench/engine/segmentation.h"
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/plane_sweep.h"
+#include "methods/lysenkov2012/training.h"
 #include "test_support.h"
 
 namespace glassbench::engine {

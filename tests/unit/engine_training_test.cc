@@ -1,6 +1,6 @@
 // The training stage of papers/000 section IV: the edge model (silhouette model, surface-edge
 // model, symmetry test) and the silhouette templates over the R_x / R_y grid.
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/training.h"
 
 #include <algorithm>
 #include <cmath>

@@ -93,9 +93,9 @@ TEST(Suite, VariantsCarryLabelsAndOptions) {
   ASSERT_EQ(suite.variants.size(), 2u);
   EXPECT_EQ(suite.variants[0].label, "lysenkov2012");
   EXPECT_EQ(suite.variants[1].label, "lysenkov2012-strict");
-  EXPECT_EQ(suite.variants[1].estimator.lysenkov.max_cost_px, 4.0);
-  EXPECT_FALSE(suite.variants[1].estimator.lysenkov.segmentation.use_grabcut);
-  EXPECT_TRUE(suite.variants[0].estimator.lysenkov.segmentation.use_grabcut);
+  EXPECT_EQ(suite.variants[1].options.GetDouble("max_cost_px"), 4.0);
+  EXPECT_FALSE(suite.variants[1].options.GetBool("use_grabcut"));
+  EXPECT_TRUE(suite.variants[0].options.GetBool("use_grabcut"));
   ASSERT_EQ(suite.expectations.size(), 1u);
   EXPECT_TRUE(suite.expectations[0].per_object);
   EXPECT_EQ(*suite.expectations[0].at_least, 0.9);
@@ -219,11 +219,12 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
   GB_EXPECT_ERROR(Parse(With("label: lysenkov2012-strict", "label: strict_one")),
                   "suite.yaml:16: variants[1].label", "letters, digits");
   GB_EXPECT_ERROR(Parse(With("max_cost_px: 4", "max_cost: 4")),
-                  "suite.yaml:17: variants[1].options.max_cost", "unknown variant option");
+                  "suite.yaml:17: variants[1].options.max_cost", "unknown option of lysenkov2012",
+                  "max_cost_px");
   GB_EXPECT_ERROR(Parse(With("max_cost_px: 4", "max_cost_px: -4")),
                   "suite.yaml:17: variants[1].options.max_cost_px", "[0, 1000]");
   GB_EXPECT_ERROR(Parse(With("use_grabcut: false", "use_grabcut: maybe")),
-                  "variants[1].options.use_grabcut", "a number or true/false");
+                  "variants[1].options.use_grabcut", "expected true or false");
   GB_EXPECT_ERROR(Parse(With("papers/000/fig8", "papers/000/fig99")),
                   "suite.yaml:19: reports.references[0]", "fig99");
   GB_EXPECT_ERROR(Parse(With("  - variant: lysenkov2012\n", "  - variant: lysenkov2012-loose\n")),

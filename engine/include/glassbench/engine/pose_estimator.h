@@ -1,14 +1,17 @@
 #pragma once
-// The pose engine's one interface (DESIGN.md "Engine"): an estimator is trained once on object
-// models and a camera, then estimates the poses in observations. It never sees ground truth; an
-// oracle input for an ablation is passed explicitly in OracleInputs and only variants whose name
-// says so
-// (".../oracle-mask") read it.
+// The pose engine's one interface (DESIGN.md "Engine", issue 14): an estimator is trained once on
+// object models, a camera and optionally training views, then estimates what it finds in
+// observations, one at a time or a whole camera sequence at once. It never sees ground truth: this
+// header and everything it includes cannot name datasets::GroundTruth (which lives in a target the
+// engine does not link). Oracle inputs for ablations are passed explicitly in OracleInputs and read
+// only by variants whose name says "oracle".
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
@@ -24,38 +27,93 @@ struct StageTime {
   std::string stage;
   double seconds = 0.0;
 };
+// Adds `time` to the entry of its stage in `times` (appending a new stage at the end).
+void AddStageTime(std::vector<StageTime>* times, const StageTime& time);
 
-// What an estimator found for one segment of the image and one model, with what overlays draw.
-struct Detection {
-  int segment_index = -1;
+// Adds the wall time of a scope to a stage of `times`.
+class StageTimer {
+ public:
+  StageTimer(std::vector<StageTime>* times, std::string stage);
+  ~StageTimer();
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  std::vector<StageTime>* times_;
+  std::string stage_;
+  double start_s_;
+};
+
+// A view of one object a method may learn from (the `train` split of a dataset: its annotations,
+// never those of the test images).
+struct TrainingView {
+  datasets::Observation observation;
   int obj_id = 0;
-  double cost = 0.0;        // the estimator's fit cost (lower is better); see the variant's header
-  bool recognised = false;  // the segment's label: the model of minimum cost, below the threshold
   datasets::Rigid3d cam_from_obj;
-  std::vector<cv::Point> segment_contour;        // the test silhouette, px
-  std::vector<cv::Point> fitted_contour;         // the model's silhouette at the final pose, px
-  std::vector<cv::Point2f> surface_edge_points;  // the projected surface-edge model, px
+  cv::Mat mask;  // CV_8UC1, 255 on the object's visible pixels (may be empty)
+};
+
+// Everything Train receives.
+struct TrainingData {
+  std::vector<datasets::ObjectModel> models;
+  datasets::CameraIntrinsics camera;  // of the observations to come
+  std::vector<TrainingView> views;    // empty unless the method needs training views
+};
+
+// A finding without (or beside) a 6D pose, for methods whose output is a label, a region or a
+// position (papers/001, papers/003): written to the results file's `.detections.csv` side file and
+// scored by the reports (matched to ground-truth instances by mask IoU or by distance).
+struct Detection {
+  int obj_id = 0;      // 0: no object identity
+  std::string label;   // a class ("transparent", "partly_transparent", "opaque") or free text
+  double score = 1.0;  // higher is more confident
+  cv::Rect box;        // px; empty when unknown
+  cv::Mat mask;        // CV_8UC1 of the image size, 255 on the region; empty when unknown
+  std::optional<Eigen::Vector3d> position_in_cam;  // metres, camera frame
+};
+
+// What overlays draw: generic, so that any method can show its intermediate results.
+struct DebugPrimitive {
+  enum class Kind { kContour, kPoints, kText };
+  Kind kind = Kind::kContour;
+  std::vector<cv::Point2f> points;  // px: a closed contour, a point set, or the text's anchor
+  std::string text;                 // kText
+  cv::Scalar colour = cv::Scalar(0, 255, 0);  // BGR
+  int thickness = 1;                          // px (points: radius)
 };
 
 enum class EstimationStatus {
-  kOk,              // at least one estimate
-  kNothingFound,    // no segment, or no model explains any segment: a result, not an error
+  kOk,              // at least one estimate or detection
+  kNothingFound,    // nothing found: a result, not an error
   kNoSupportPlane,  // a variant that needs the table found none
 };
 std::string_view ToString(EstimationStatus status);
 
+// The result of one image.
 struct EstimationResult {
   EstimationStatus status = EstimationStatus::kNothingFound;
-  // BOP results rows (scene_id, im_id, obj_id, score, cam_from_obj); time_s is left -1 for the
-  // caller, who measures the wall time of the whole image. Sorted by (score desc, obj_id).
+  // BOP results rows (scene_id, im_id, obj_id, score, cam_from_obj; several instances of one
+  // object allowed); time_s is left -1 for the caller, who measures the wall time of the whole
+  // image. Sorted by (score desc, obj_id).
   std::vector<datasets::Estimate> estimates;
-  std::vector<Detection> detections;  // every (segment, model) fit, sorted by (segment, obj_id)
+  std::vector<Detection> detections;  // pose-free findings (the .detections.csv side file)
+  std::vector<DebugPrimitive> debug;  // what the overlay draws
   std::vector<StageTime> stage_times;
 };
 
-// Inputs an honest estimator does not have, given to ablations that say so in their name.
+// Inputs an honest estimator does not have, given only to variants that say "oracle" in their
+// name (the registry checks that a variant reading them is named so). Each is filled only when the
+// variant asks for it (VariantSpec::oracle).
+struct OracleInstance {
+  int obj_id = 0;
+  cv::Mat mask_visib;  // CV_8UC1, 255 on the instance's visible pixels
+};
 struct OracleInputs {
-  cv::Mat object_mask;  // CV_8UC1, 255 on the visible pixels of the objects to find (ground truth)
+  std::vector<OracleInstance> instances;  // the instances of the models being looked for
+  cv::Mat normals;                        // CV_32FC3, camera frame, 0 where no surface
+  cv::Mat depth_ideal;                    // CV_32FC1, metres, 0 where no surface
+  // The union of the instances' visible masks (CV_8UC1 of `size`; zeros when there are none).
+  cv::Mat ObjectMask(cv::Size size) const;
 };
 
 class PoseEstimator {
@@ -63,17 +121,23 @@ class PoseEstimator {
   virtual ~PoseEstimator() = default;
 
   virtual std::string_view Name() const = 0;
-  // True when Estimate reads OracleInputs (and throws Error when they are missing).
-  virtual bool UsesOracleMask() const { return false; }
 
-  // Builds the models' templates for images of `camera`. Throws Error on unusable models (no
-  // points, no up axis) naming the model. Must be called before Estimate; may be called again.
-  virtual void Train(const std::vector<datasets::ObjectModel>& models,
-                     const datasets::CameraIntrinsics& camera) = 0;
+  // Trains on the models (and the views, for methods that need them) for images of `camera`.
+  // Throws Error on unusable inputs naming the model. Must be called before Estimate; may be
+  // called again (another camera).
+  virtual void Train(const TrainingData& data) = 0;
 
-  // Thread-safe after Train: several threads may estimate different observations at once.
+  // One observation. Thread-safe after Train: several threads may estimate different
+  // observations at once.
   virtual EstimationResult Estimate(const datasets::Observation& observation,
                                     const OracleInputs& oracle = {}) const = 0;
+
+  // A whole camera sequence (one scene's images in im_id order, each with world_from_cam) for the
+  // methods whose MethodInfo says `sequence`; one result per view, in the views' order. The
+  // default estimates each view alone.
+  virtual std::vector<EstimationResult> EstimateSequence(
+      const std::vector<datasets::Observation>& views,
+      const std::vector<OracleInputs>& oracle) const;
 };
 
 }  // namespace glassbench::engine

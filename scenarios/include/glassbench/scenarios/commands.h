@@ -15,7 +15,7 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/engine/pose_estimator.h"
-#include "glassbench/engine/variants.h"
+#include "glassbench/engine/registry.h"
 
 namespace glassbench::scenarios {
 
@@ -135,15 +135,20 @@ int ReportCommand(const ReportCommandOptions& options, std::ostream& out);
 
 // `glassbench list variants`: one line per pose-estimation variant (name, tab, description).
 int ListVariantsCommand(std::ostream& out);
+// `glassbench list options [METHOD]`: per method (all, or the one named) what it reads, every
+// option (full name, type, range, default, help) and the options each of its variants sets.
+int ListOptionsCommand(const std::string& method, std::ostream& out);
 
 // `glassbench estimate --dataset D --variant NAME [--models M...] --out R.csv [--overlays DIR]`:
 // trains the variant on the models (default: every model of the dataset) for the dataset's camera
 // and estimates every image that has image files. Writes R.csv (BOP results; time = the image's
 // wall seconds of Estimate, training excluded) and R.stages.csv (SideFileOf: per-image stage
-// times), both atomically once all images are done; with `overlays`, one PNG per image: segments
-// yellow, fitted silhouettes green, surface-edge points red. Images run in parallel (`threads`, 0 =
-// all cores); the files are in (scene, image) order whatever the thread count. Oracle variants read
-// the ground-truth visible masks of the selected models.
+// times), both atomically once all images are done; with `overlays`, one PNG per image (the
+// method's debug primitives drawn on the RGB image). Images run in parallel (`threads`, 0 = all
+// cores); a method that reads sequences gets one scene at a time; the files are in (scene, image)
+// order whatever the thread count. Oracle variants read the ground truth they declare
+// (engine::OracleNeeds) of the selected models; methods that learn from training views get the
+// dataset's train split.
 struct EstimateCommandOptions {
   std::filesystem::path dataset;
   std::string split = "test";
@@ -152,7 +157,8 @@ struct EstimateCommandOptions {
   std::filesystem::path out;
   std::filesystem::path overlays;  // empty: none
   int threads = 0;
-  bool every_model = false;  // LysenkovOptions::report_every_model
+  bool every_model = false;  // sets the method's report_every_model option (an error without one)
+  std::vector<std::string> set;  // "NAME=VALUE" option settings (`--set`), after every_model
   bool progress = true;
 };
 int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
@@ -163,11 +169,12 @@ struct ImageEstimates {
   int scene_id = 0, im_id = 0;
   double seconds = 0.0;                       // wall time of Estimate (training excluded)
   std::vector<datasets::Estimate> estimates;  // time_s = seconds
+  std::vector<engine::Detection> detections;
   std::vector<engine::StageTime> stage_times;
 };
 struct EstimateImagesOptions {
   std::string variant = "lysenkov2012";
-  engine::EstimatorOptions estimator;
+  engine::MethodOptions options;    // of the variant's method; default-constructed: its defaults
   std::vector<std::string> models;  // library names or obj ids; empty = all of the dataset's
   int threads = 0;
   std::filesystem::path overlays;  // empty: none
@@ -186,9 +193,8 @@ void EstimateImages(const datasets::BopDataset& dataset,
 void WriteResultsFiles(const std::filesystem::path& results,
                        const std::vector<ImageEstimates>& images);
 
-// The overlay `estimate --overlays` writes: the RGB image with every segment's contour (yellow),
-// each recognised fit's silhouette (green, labelled with obj_id and cost) and its projected
-// surface-edge points (red).
+// The overlay `estimate --overlays` writes: the result's debug primitives (contours, points, text)
+// drawn on the RGB image (black when there is none).
 cv::Mat DrawEstimationOverlay(const datasets::Observation& observation,
                               const engine::EstimationResult& result);
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "glassbench/datasets/object_model.h"
-#include "glassbench/engine/variants.h"
+#include "glassbench/engine/registry.h"
 #include "glassbench/reports/gates.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/sampler.h"
@@ -34,8 +34,7 @@ struct SuiteScene {
 struct SuiteVariant {
   std::string name;   // a variant of `glassbench list variants`
   std::string label;  // method name in results and tables: letters, digits, '-', '.'; unique
-  std::map<std::string, double> options;  // engine::ListVariantOptions names -> values
-  engine::EstimatorOptions estimator;     // the options applied
+  engine::MethodOptions options;  // the variant's defaults with the entry's `options:` applied
   std::string where;
 };
 
@@ -56,7 +55,7 @@ struct Suite {
   int area_light_rays = 1;    // render.area_light_rays (RgbOptions::primary_area_light_samples)
   std::vector<std::string> models;  // estimate.models: names the estimators look for; empty = all
                                     // objects of the suite's scenes
-  bool every_model = false;         // estimate.every_model (LysenkovOptions::report_every_model)
+  bool every_model = false;  // estimate.every_model: sets each variant's report_every_model option
   // Models from files (`models:`), usable by name in the scenes beside the library's; obj_ids
   // kFirstFileModelId, +1, ... in file order. `user_model_files` is parallel to `user_models`.
   std::vector<datasets::ObjectModel> user_models;

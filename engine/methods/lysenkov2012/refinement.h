@@ -24,9 +24,9 @@
 
 #include "glassbench/datasets/camera.h"
 #include "glassbench/datasets/rigid.h"
-#include "glassbench/engine/edge_model.h"
 #include "glassbench/engine/plane.h"
-#include "glassbench/engine/plane_constraint.h"
+#include "methods/lysenkov2012/edge_model.h"
+#include "methods/lysenkov2012/plane_constraint.h"
 
 namespace glassbench::engine {
 

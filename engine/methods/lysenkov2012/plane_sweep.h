@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "glassbench/datasets/camera.h"
-#include "glassbench/engine/initial_pose.h"
 #include "glassbench/engine/plane.h"
-#include "glassbench/engine/refinement.h"
 #include "glassbench/engine/segmentation.h"
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/initial_pose.h"
+#include "methods/lysenkov2012/refinement.h"
+#include "methods/lysenkov2012/training.h"
 
 namespace glassbench::engine {
 

@@ -1,4 +1,4 @@
-#include "glassbench/engine/refinement.h"
+#include "methods/lysenkov2012/refinement.h"
 
 #include <algorithm>
 #include <cmath>

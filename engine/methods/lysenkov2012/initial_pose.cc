@@ -1,4 +1,4 @@
-#include "glassbench/engine/initial_pose.h"
+#include "methods/lysenkov2012/initial_pose.h"
 
 #include <algorithm>
 #include <cmath>

@@ -16,7 +16,7 @@
 
 #include "glassbench/datasets/camera.h"
 #include "glassbench/datasets/rigid.h"
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/training.h"
 
 namespace glassbench::engine {
 

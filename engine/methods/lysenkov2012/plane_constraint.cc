@@ -1,4 +1,4 @@
-#include "glassbench/engine/plane_constraint.h"
+#include "methods/lysenkov2012/plane_constraint.h"
 
 #include <cmath>
 #include <sstream>

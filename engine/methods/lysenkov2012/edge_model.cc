@@ -1,4 +1,4 @@
-#include "glassbench/engine/edge_model.h"
+#include "methods/lysenkov2012/edge_model.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "glassbench/engine/plane_sweep.h"
+#include "methods/lysenkov2012/plane_sweep.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/error.h"
-#include "glassbench/engine/plane_constraint.h"
+#include "methods/lysenkov2012/plane_constraint.h"
 
 namespace glassbench::engine {
 namespace {

@@ -1,4 +1,4 @@
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/training.h"
 
 #include <algorithm>
 #include <array>

@@ -26,7 +26,7 @@
 #include "glassbench/datasets/camera.h"
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/datasets/rigid.h"
-#include "glassbench/engine/edge_model.h"
+#include "methods/lysenkov2012/edge_model.h"
 
 namespace glassbench::engine {
 

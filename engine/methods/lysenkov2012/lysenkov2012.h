@@ -27,13 +27,14 @@
 #include <string_view>
 #include <vector>
 
-#include "glassbench/engine/initial_pose.h"
-#include "glassbench/engine/plane_sweep.h"
 #include "glassbench/engine/pose_estimator.h"
-#include "glassbench/engine/refinement.h"
+#include "glassbench/engine/registry.h"
 #include "glassbench/engine/segmentation.h"
 #include "glassbench/engine/support_plane.h"
-#include "glassbench/engine/training.h"
+#include "methods/lysenkov2012/initial_pose.h"
+#include "methods/lysenkov2012/plane_sweep.h"
+#include "methods/lysenkov2012/refinement.h"
+#include "methods/lysenkov2012/training.h"
 
 namespace glassbench::engine {
 
@@ -97,30 +98,53 @@ struct LysenkovOptions {
 // score = 1 / (1 + cost): in (0, 1], decreasing with the fit cost, as BOP results need.
 double ScoreFromCost(double cost_px);
 
+// The best pose of one model on one segment (Lysenkov2012Estimator::FitModel).
+struct SegmentFit {
+  int segment_index = -1;
+  int obj_id = 0;
+  double cost = 0.0;        // PoseCost of the final pose, px (lower is better)
+  bool recognised = false;  // the segment's label: the model of minimum cost, below the threshold
+  datasets::Rigid3d cam_from_obj;
+  std::vector<cv::Point> segment_contour;        // the test silhouette, px
+  std::vector<cv::Point> fitted_contour;         // the model's silhouette at the final pose, px
+  std::vector<cv::Point2f> surface_edge_points;  // the projected surface-edge model, px
+};
+
+// The result of one image with every (segment, model) fit, for tests and tools that look inside.
+struct LysenkovResult {
+  EstimationResult result;
+  std::vector<SegmentFit> fits;  // sorted by (segment, cost, obj_id)
+};
+
 class Lysenkov2012Estimator final : public PoseEstimator {
  public:
   // Throws Error naming the field for invalid options.
   Lysenkov2012Estimator(std::string name, const LysenkovOptions& options);
 
   std::string_view Name() const override { return name_; }
-  bool UsesOracleMask() const override { return options_.use_oracle_mask; }
-  void Train(const std::vector<datasets::ObjectModel>& models,
-             const datasets::CameraIntrinsics& camera) override;
+  void Train(const TrainingData& data) override;
   EstimationResult Estimate(const datasets::Observation& observation,
                             const OracleInputs& oracle = {}) const override;
+  // Estimate with every fit (the overlay's debug primitives are drawn from them).
+  LysenkovResult EstimateWithFits(const datasets::Observation& observation,
+                                  const OracleInputs& oracle = {}) const;
 
   const std::vector<TrainedObject>& trained() const { return trained_; }
   const LysenkovOptions& options() const { return options_; }
 
  private:
   // The best (minimum-cost) pose of one model on one segment; nullopt when no hypothesis survives.
-  std::optional<Detection> FitModel(const TrainedObject& object, const Segment& segment,
-                                    const EdgeMaps& maps, const datasets::CameraIntrinsics& camera,
-                                    const Plane3d* plane, std::vector<StageTime>* times) const;
+  std::optional<SegmentFit> FitModel(const TrainedObject& object, const Segment& segment,
+                                     const EdgeMaps& maps, const datasets::CameraIntrinsics& camera,
+                                     const Plane3d* plane, std::vector<StageTime>* times) const;
 
   std::string name_;
   LysenkovOptions options_;
   std::vector<TrainedObject> trained_;
 };
+
+// The registry entry of lysenkov2012 and its rows (no-grabcut, no-plane, no-surface-edges,
+// no-refine, oracle-mask) with the options table (engine/src/builtin_methods.cc registers it).
+MethodEntry Lysenkov2012Method();
 
 }  // namespace glassbench::engine

@@ -1,11 +1,11 @@
-#include "glassbench/engine/lysenkov2012.h"
+#include "methods/lysenkov2012/lysenkov2012.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <tuple>
 
 #include <tbb/parallel_for.h>
@@ -15,35 +15,6 @@
 
 namespace glassbench::engine {
 namespace {
-
-void AddStageTime(std::vector<StageTime>* times, const StageTime& time) {
-  for (StageTime& t : *times) {
-    if (t.stage == time.stage) {
-      t.seconds += time.seconds;
-      return;
-    }
-  }
-  times->push_back(time);
-}
-
-// Adds the wall time of a scope to a stage of the result.
-class StageTimer {
- public:
-  StageTimer(std::vector<StageTime>* times, std::string stage)
-      : times_(times), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
-  ~StageTimer() {
-    AddStageTime(
-        times_,
-        {stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()});
-  }
-  StageTimer(const StageTimer&) = delete;
-  StageTimer& operator=(const StageTimer&) = delete;
-
- private:
-  std::vector<StageTime>* times_;
-  std::string stage_;
-  std::chrono::steady_clock::time_point start_;
-};
 
 struct Fit {
   datasets::Rigid3d cam_from_obj;
@@ -132,8 +103,9 @@ Lysenkov2012Estimator::Lysenkov2012Estimator(std::string name, const LysenkovOpt
   if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
 }
 
-void Lysenkov2012Estimator::Train(const std::vector<datasets::ObjectModel>& models,
-                                  const datasets::CameraIntrinsics& camera) {
+void Lysenkov2012Estimator::Train(const TrainingData& data) {
+  const std::vector<datasets::ObjectModel>& models = data.models;
+  const datasets::CameraIntrinsics& camera = data.camera;
   std::string error;
   if (!camera.IsValid(&error)) throw Error(name_ + " training camera", error);
   if (models.empty()) throw Error(name_, "no models to train (got an empty model list)");
@@ -151,12 +123,12 @@ void Lysenkov2012Estimator::Train(const std::vector<datasets::ObjectModel>& mode
   trained_ = std::move(trained);
 }
 
-std::optional<Detection> Lysenkov2012Estimator::FitModel(const TrainedObject& object,
-                                                         const Segment& segment,
-                                                         const EdgeMaps& maps,
-                                                         const datasets::CameraIntrinsics& camera,
-                                                         const Plane3d* plane,
-                                                         std::vector<StageTime>* times) const {
+std::optional<SegmentFit> Lysenkov2012Estimator::FitModel(const TrainedObject& object,
+                                                          const Segment& segment,
+                                                          const EdgeMaps& maps,
+                                                          const datasets::CameraIntrinsics& camera,
+                                                          const Plane3d* plane,
+                                                          std::vector<StageTime>* times) const {
   std::vector<PoseHypothesis> hypotheses;
   {
     StageTimer timer(times, "initial_poses");
@@ -205,7 +177,7 @@ std::optional<Detection> Lysenkov2012Estimator::FitModel(const TrainedObject& ob
     }
   }
   if (!best.found || !std::isfinite(best.cost)) return std::nullopt;
-  Detection d;
+  SegmentFit d;
   d.obj_id = object.model.obj_id;
   d.cost = best.cost;
   d.cam_from_obj = best.cam_from_obj;
@@ -215,6 +187,44 @@ std::optional<Detection> Lysenkov2012Estimator::FitModel(const TrainedObject& ob
 
 EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& obs,
                                                  const OracleInputs& oracle) const {
+  LysenkovResult r = EstimateWithFits(obs, oracle);
+  // What the overlay draws: every segment (yellow); each recognised fit's silhouette (green),
+  // labelled with obj_id and cost, and its projected surface-edge points (red).
+  std::vector<DebugPrimitive>& debug = r.result.debug;
+  auto to_float = [](const std::vector<cv::Point>& c) {
+    return std::vector<cv::Point2f>(c.begin(), c.end());
+  };
+  for (const SegmentFit& d : r.fits) {
+    debug.push_back({DebugPrimitive::Kind::kContour, to_float(d.segment_contour), "",
+                     cv::Scalar(0, 255, 255), 1});
+  }
+  for (const SegmentFit& d : r.fits) {
+    if (!d.recognised) continue;
+    if (!d.fitted_contour.empty()) {
+      debug.push_back({DebugPrimitive::Kind::kContour, to_float(d.fitted_contour), "",
+                       cv::Scalar(0, 220, 0), 2});
+    }
+    debug.push_back(
+        {DebugPrimitive::Kind::kPoints, d.surface_edge_points, "", cv::Scalar(0, 0, 255), 1});
+    if (!d.fitted_contour.empty()) {
+      const cv::Rect box = cv::boundingRect(d.fitted_contour);
+      std::ostringstream label;
+      label << "obj " << d.obj_id << "  cost " << std::fixed;
+      label.precision(2);
+      label << d.cost;
+      debug.push_back(
+          {DebugPrimitive::Kind::kText,
+           {cv::Point2f(static_cast<float>(box.x), static_cast<float>(std::max(12, box.y - 4)))},
+           label.str(),
+           cv::Scalar(0, 220, 0),
+           1});
+    }
+  }
+  return std::move(r.result);
+}
+
+LysenkovResult Lysenkov2012Estimator::EstimateWithFits(const datasets::Observation& obs,
+                                                       const OracleInputs& oracle) const {
   if (trained_.empty()) throw Error(name_, "Estimate called before Train");
   const datasets::CameraIntrinsics& camera = trained_.front().camera;
   if (!(obs.intrinsics == camera)) {
@@ -222,7 +232,8 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
         name_ + " scene " + std::to_string(obs.scene_id) + " image " + std::to_string(obs.im_id),
         "intrinsics differ from those the models were trained for (train again per camera)");
   }
-  EstimationResult result;
+  LysenkovResult out;
+  EstimationResult& result = out.result;
 
   // 1. The support plane first: segments off the table are dropped before GrabCut, whose cost
   // grows with the region (the invalid depth beyond the table's edge or on a far wall can cover a
@@ -233,7 +244,7 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
     support = FindSupportPlane(obs.depth, camera, options_.support_plane);
     if (!support) {
       result.status = EstimationStatus::kNoSupportPlane;
-      return result;
+      return out;
     }
   }
   const double max_area_px = options_.max_segment_area_fraction * camera.width * camera.height;
@@ -246,11 +257,12 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
   {
     StageTimer timer(&result.stage_times, "segmentation");
     if (options_.use_oracle_mask) {
-      if (oracle.object_mask.empty()) {
-        throw Error(name_, "needs the oracle object mask (OracleInputs::object_mask), got none");
+      if (oracle.instances.empty()) {
+        throw Error(name_, "needs the oracle masks (OracleInputs::instances), got none");
       }
       // The oracle mask is the objects' own: the table test would only repeat what it knows.
-      segments = SegmentsFromMask(oracle.object_mask, options_.segmentation.min_area_px);
+      segments =
+          SegmentsFromMask(oracle.ObjectMask(obs.depth.size()), options_.segmentation.min_area_px);
     } else {
       cv::Mat invalid = InvalidDepthMask(obs.depth, obs.depth_ignore_mask);
       if (support) DropInvalidRegionsOffTable(*support, &invalid);
@@ -277,14 +289,14 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
     }
     // The models are fitted in parallel (each fit reads only shared const data); each writes its
     // own slot and stage times, merged in model order, so the result never depends on threads.
-    std::vector<std::optional<Detection>> slots(trained_.size());
+    std::vector<std::optional<SegmentFit>> slots(trained_.size());
     std::vector<std::vector<StageTime>> slot_times(trained_.size());
     tbb::parallel_for(std::size_t{0}, trained_.size(), [&](std::size_t mi) {
       slots[mi] = FitModel(trained_[mi], segment, maps, camera, support ? &support->plane : nullptr,
                            &slot_times[mi]);
       if (slots[mi]) slots[mi]->segment_index = static_cast<int>(si);
     });
-    std::vector<Detection> fits;
+    std::vector<SegmentFit> fits;
     for (std::size_t mi = 0; mi < trained_.size(); ++mi) {
       for (const StageTime& t : slot_times[mi]) AddStageTime(&result.stage_times, t);
       if (slots[mi]) fits.push_back(std::move(*slots[mi]));
@@ -295,14 +307,14 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
     // may hold more than one object (overlapping glasses form one invalid region): further fits,
     // in cost order, are recognised too when they explain a part of the segment the accepted ones
     // do not (the union's IoU with the segment grows by min_iou_gain) while lying mostly inside it.
-    std::sort(fits.begin(), fits.end(), [](const Detection& a, const Detection& b) {
+    std::sort(fits.begin(), fits.end(), [](const SegmentFit& a, const SegmentFit& b) {
       return std::tie(a.cost, a.obj_id) < std::tie(b.cost, b.obj_id);
     });
     cv::Mat explained = cv::Mat::zeros(segment.mask.size(), CV_8UC1);
     double explained_iou = 0.0;
     const double segment_area = std::max(1, cv::countNonZero(segment.mask));
     bool any = false;
-    for (Detection& d : fits) {
+    for (SegmentFit& d : fits) {
       const TrainedObject& object =
           *std::find_if(trained_.begin(), trained_.end(),
                         [&](const TrainedObject& t) { return t.model.obj_id == d.obj_id; });
@@ -335,12 +347,12 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
       explained = with;
       explained_iou = iou;
     }
-    for (Detection& d : fits) {
+    for (SegmentFit& d : fits) {
       if (any && (d.recognised || options_.report_every_model)) {
         result.estimates.push_back(
             {obs.scene_id, obs.im_id, d.obj_id, ScoreFromCost(d.cost), d.cam_from_obj, -1.0});
       }
-      result.detections.push_back(std::move(d));
+      out.fits.push_back(std::move(d));
     }
   }
 
@@ -350,7 +362,96 @@ EstimationResult Lysenkov2012Estimator::Estimate(const datasets::Observation& ob
                    });
   result.status =
       result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
-  return result;
+  return out;
+}
+
+namespace {
+
+// The options a suite or the CLI may set, each bound to one field of LysenkovOptions.
+const OptionBinder<LysenkovOptions>& Binder() {
+  using O = LysenkovOptions;
+  static const OptionBinder<O> binder = [] {
+    OptionBinder<O> b;
+    b.Bool("use_grabcut", "refine the invalid-depth segments with GrabCut on the RGB image",
+           [](O& o) -> bool& { return o.segmentation.use_grabcut; })
+        .Bool("use_support_plane", "find the table, drop segments off it, constrain poses to it",
+              [](O& o) -> bool& { return o.use_support_plane; })
+        .Bool("refine", "refine the initial poses (LM-ICP and the plane QP)",
+              [](O& o) -> bool& { return o.refine; })
+        .Bool("use_surface_edges",
+              "refine against the surface-edge model too, not only silhouettes",
+              [](O& o) -> bool& { return o.refinement.use_surface_edges; })
+        .Bool("use_plane_sweep", "add plane-sweep hypotheses when the template fits are poor",
+              [](O& o) -> bool& { return o.use_plane_sweep; })
+        .Bool("report_every_model", "write every model's fit of a kept segment (Fig. 8 + Fig. 9)",
+              [](O& o) -> bool& { return o.report_every_model; })
+        .Double("max_cost_px", 0.0, 1000.0, "recognition threshold on the fit cost, px",
+                [](O& o) -> double& { return o.max_cost_px; })
+        .Double("plane_sweep_below_cost_px", 0.0, 1000.0,
+                "run the plane sweep when the best template fit costs more than this, px",
+                [](O& o) -> double& { return o.plane_sweep_below_cost_px; })
+        .Double("min_iou_gain", 0.0, 1.0, "IoU gain that recognises a further object in a segment",
+                [](O& o) -> double& { return o.min_iou_gain; })
+        .Double("min_inside_fraction", 0.0, 1.0,
+                "fraction of a further object's silhouette inside its segment",
+                [](O& o) -> double& { return o.min_inside_fraction; })
+        .Double("max_segment_area_fraction", 0.0, 1.0,
+                "segments larger than this fraction of the image are dropped",
+                [](O& o) -> double& { return o.max_segment_area_fraction; })
+        .Int("max_refined_hypotheses", 1, 100, "hypotheses refined per segment and model",
+             [](O& o) -> int& { return o.max_refined_hypotheses; })
+        .Int("num_tilts", 1, 1000, "template tilts R_x over 0-90 deg (10: the paper's)",
+             [](O& o) -> int& { return o.training.num_tilts; })
+        .Int("num_yaws", 1, 1000,
+             "template yaws R_y of non-symmetric objects (10: the paper's 100 templates)",
+             [](O& o) -> int& { return o.training.num_yaws; });
+    return b;
+  }();
+  return binder;
+}
+
+}  // namespace
+
+MethodEntry Lysenkov2012Method() {
+  MethodEntry m;
+  m.info = {"lysenkov2012", "papers/000",
+            "Lysenkov et al. RSS 2012: silhouettes of transparent objects from invalid depth",
+            MethodNeeds{}};
+  m.options = Binder().Specs(LysenkovOptions{});
+  m.variants = {
+      {"",
+       "papers/000 as published: invalid-depth + GrabCut segmentation, templates, LM-ICP, "
+       "support-plane constraint, recognition by minimum cost",
+       {},
+       {}},
+      {"no-grabcut",
+       "lysenkov2012 with the invalid-depth mask as the segmentation",
+       {{"use_grabcut", false}},
+       {}},
+      {"no-plane",
+       "lysenkov2012 without the support plane (no table filter, unconstrained poses)",
+       {{"use_support_plane", false}},
+       {}},
+      {"no-surface-edges",
+       "lysenkov2012 refining against the silhouette only (no surface-edge model)",
+       {{"use_surface_edges", false}},
+       {}},
+      {"no-refine",
+       "lysenkov2012's initial poses only (Procrustes + ICP + eq. 5, best Chamfer)",
+       {{"refine", false}},
+       {}},
+      {"oracle-mask",
+       "ORACLE: lysenkov2012 segmenting from the ground-truth visible masks (an upper bound)",
+       {},
+       OracleNeeds{.masks = true}},
+  };
+  m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
+    LysenkovOptions options;
+    Binder().Apply(config.options, &options);
+    options.use_oracle_mask = config.oracle.masks;
+    return std::make_unique<Lysenkov2012Estimator>(config.variant, options);
+  };
+  return m;
 }
 
 }  // namespace glassbench::engine

@@ -1,0 +1,13 @@
+// The built-in estimation methods: one line per method (issue 14). A new method adds its folder
+// engine/methods/NAME/ (CMake finds its sources) and one line here.
+
+#include "glassbench/engine/registry.h"
+#include "methods/lysenkov2012/lysenkov2012.h"
+
+namespace glassbench::engine {
+
+void RegisterBuiltinMethods(Registry* registry) {
+  registry->Register(Lysenkov2012Method());
+}
+
+}  // namespace glassbench::engine
