@@ -6,8 +6,6 @@
 
 namespace glassbench::engine {
 
-void RegisterBuiltinMethods(Registry* registry) {
-  registry->Register(Lysenkov2012Method());
-}
+void RegisterBuiltinMethods(Registry* registry) { registry->Register(Lysenkov2012Method()); }
 
 }  // namespace glassbench::engine

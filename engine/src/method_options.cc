@@ -161,9 +161,7 @@ bool MethodOptions::GetBool(std::string_view name) const { return std::get<bool>
 std::int64_t MethodOptions::GetInt(std::string_view name) const {
   return std::get<std::int64_t>(Get(name));
 }
-double MethodOptions::GetDouble(std::string_view name) const {
-  return std::get<double>(Get(name));
-}
+double MethodOptions::GetDouble(std::string_view name) const { return std::get<double>(Get(name)); }
 const std::string& MethodOptions::GetString(std::string_view name) const {
   return std::get<std::string>(Get(name));
 }

@@ -34,7 +34,8 @@ Registry& Registry::Default() {
 void Registry::Register(MethodEntry entry) {
   const std::string where = "method " + entry.info.name;
   if (!ValidName(entry.info.name, false)) {
-    throw Error(where, "a method name is letters, digits and '_' (got \"" + entry.info.name + "\")");
+    throw Error(where,
+                "a method name is letters, digits and '_' (got \"" + entry.info.name + "\")");
   }
   if (!entry.factory) throw Error(where, "has no factory");
   if (entry.variants.empty()) entry.variants.push_back({"", entry.info.description, {}, {}});
@@ -54,8 +55,8 @@ void Registry::Register(MethodEntry entry) {
     if (!rows.insert(v.row).second) throw Error(where, "row \"" + v.row + "\" is given twice");
     const std::string full = VariantName(entry, v);
     if (v.oracle.Any() && full.find("oracle") == std::string::npos) {
-      throw Error(where, "variant " + full +
-                             " reads oracle inputs, so its name must say \"oracle\"");
+      throw Error(where,
+                  "variant " + full + " reads oracle inputs, so its name must say \"oracle\"");
     }
     MethodOptions o = defaults;
     for (const auto& [name, value] : v.set) o.Set(name, value);
@@ -86,7 +87,8 @@ std::pair<const MethodEntry*, const VariantSpec*> Registry::FindVariant(
   }
   std::string known;
   for (const auto& m : methods_) {
-    for (const VariantSpec& v : m->variants) known += (known.empty() ? "" : ", ") + VariantName(*m, v);
+    for (const VariantSpec& v : m->variants)
+      known += (known.empty() ? "" : ", ") + VariantName(*m, v);
   }
   throw Error("variant", "unknown variant \"" + std::string(variant) + "\" (known: " + known + ")");
 }

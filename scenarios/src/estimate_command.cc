@@ -255,7 +255,6 @@ void EstimateImages(const datasets::BopDataset& dataset,
     o.seconds = seconds;
     o.estimates = result.estimates;
     for (datasets::Estimate& est : o.estimates) est.time_s = o.seconds;
-    o.detections = result.detections;
     o.stage_times = result.stage_times;
     if (!overlay_dir.empty()) {
       datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(obs.scene_id) + "_" +

@@ -6,9 +6,11 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
+#include "external_method.h"
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
@@ -287,14 +289,42 @@ void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
       v.name = m->String("name", "");
       name_where = m->Where("name");
     }
-    try {
-      v.options = registry.DefaultOptions(v.name);
-    } catch (const Error& e) {
-      throw Error(name_where, e.message());
+    if (m && m->Has("command")) {
+      // An external method: a program of the user's, not a registered variant.
+      const YAML::Node command = m->Node("command");
+      if (!command.IsSequence()) {
+        throw Error(m->Where("command"),
+                    "expected a list [program, arguments...] (got " + Show(command) + ")");
+      }
+      for (std::size_t a = 0; a < command.size(); ++a) {
+        if (!command[a].IsScalar()) {
+          throw Error(ctx.Where(command[a], m->Key("command") + "[" + std::to_string(a) + "]"),
+                      "expected text (got " + Show(command[a]) + ")");
+        }
+        v.command.push_back(command[a].Scalar());
+      }
+      CheckExternalCommand(v.command, m->Where("command"));
+      v.timeout_s = m->Number("timeout_s", 0.001, 1e7, v.timeout_s);
+      if (m->Has("options")) {
+        throw Error(m->Where("options"),
+                    "an external method takes no options (give them in "
+                    "its command)");
+      }
+      if (!ValidLabel(v.name)) {
+        throw Error(
+            name_where,
+            "an external method's name is letters, digits, '-' and '.' (got \"" + v.name + "\")");
+      }
+    } else {
+      try {
+        v.options = registry.DefaultOptions(v.name);
+      } catch (const Error& e) {
+        throw Error(name_where, e.message());
+      }
     }
     v.label = v.name;
     std::replace(v.label.begin(), v.label.end(), '/', '-');
-    if (suite->every_model) {
+    if (suite->every_model && !v.external()) {
       if (!v.options.Has("report_every_model")) {
         throw Error(name_where, "estimate.every_model is set, but " + v.options.method() +
                                     " has no report_every_model option");
@@ -549,7 +579,12 @@ std::string SuiteToJson(const Suite& suite) {
     for (const engine::OptionSpec& o : v.options.specs()) {
       std::visit([&](const auto& value) { options[o.name] = value; }, v.options.Get(o.name));
     }
-    variants.push_back({{"name", v.name}, {"label", v.label}, {"options", options}});
+    J entry = {{"name", v.name}, {"label", v.label}, {"options", options}};
+    if (v.external()) {
+      entry["command"] = v.command;
+      entry["timeout_s"] = v.timeout_s;
+    }
+    variants.push_back(entry);
   }
   j["variants"] = variants;
   j["reports"] = {{"title", suite.report.title},

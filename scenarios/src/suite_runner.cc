@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "external_method.h"
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_format.h"
@@ -153,6 +154,27 @@ std::string SuiteSceneJson(const Suite& suite, const SuiteScene& scene) {
   }
 }
 
+bool ReadsSequences(const SuiteVariant& v) {
+  return !v.external() && engine::Registry::Default().Variant(v.name).needs.sequence;
+}
+
+// Where an external method runs and what it writes.
+fs::path ExternalDir(const fs::path& out, const SuiteVariant& v) {
+  return out / "external" / v.label;
+}
+fs::path ExternalResults(const fs::path& out, const SuiteVariant& v) {
+  return ExternalDir(out, v) / (v.label + "_" + kDatasetName + "-" + kSplit + ".csv");
+}
+std::vector<std::string> ExternalArgv(const Suite& suite, const fs::path& out,
+                                      const SuiteVariant& v, int threads) {
+  return SubstitutePlaceholders(v.command,
+                                {{"dataset", fs::absolute(out / "dataset").string()},
+                                 {"split", kSplit},
+                                 {"out", fs::absolute(ExternalResults(out, v)).string()},
+                                 {"threads", std::to_string(threads)},
+                                 {"suite_dir", fs::absolute(suite.file).parent_path().string()}});
+}
+
 Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard>& shard) {
   Plan plan;
   plan.suite = &suite;
@@ -185,12 +207,17 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   models.Add(program).Add("models").Add(file_models);
   for (const std::string& name : suite.ObjectNames()) models.Add(name);
   plan.models_hash = models.Hex();
+  // Shards take frames in turn; when a variant reads whole sequences, they take whole scenes.
+  const bool by_scene = std::any_of(suite.variants.begin(), suite.variants.end(),
+                                    [](const SuiteVariant& v) { return ReadsSequences(v); });
   int global = 0;
-  for (const SuiteScene& s : suite.scenes) {
+  for (std::size_t si = 0; si < suite.scenes.size(); ++si) {
+    const SuiteScene& s = suite.scenes[si];
     ScenePlan sp;
     sp.scene = &s;
     for (int f = 0; f < s.description.frames; ++f, ++global) {
-      if (!shard || global % shard->count == shard->index) sp.frames.push_back(f);
+      const int unit = by_scene ? static_cast<int>(si) : global;
+      if (!shard || unit % shard->count == shard->index) sp.frames.push_back(f);
     }
     sp.render_key = "render-" + datasets::FormatId(s.scene_id);
     Hasher h;
@@ -212,7 +239,18 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   for (const SuiteVariant& v : suite.variants) {
     VariantPlan vp;
     vp.variant = &v;
-    const std::string options = v.options.CanonicalText();
+    std::string options = v.options.CanonicalText();
+    if (v.external()) {
+      // Run once over the whole dataset: every scene's stage depends on all of it, and on the
+      // command and the bytes of the files it names.
+      Hasher all;
+      for (const ScenePlan& sp : plan.scenes) {
+        all.Add(sp.render_hash);
+        for (int f : sp.frames) all.Add(std::to_string(f));
+      }
+      options = "external:" + ExternalCommandIdentity(v.command, ExternalArgv(suite, out, v, 1)) +
+                ":" + std::to_string(v.timeout_s) + ":" + all.Hex();
+    }
     for (const ScenePlan& sp : plan.scenes) {
       vp.estimate_keys.push_back("estimate-" + v.label + "-" +
                                  datasets::FormatId(sp.scene->scene_id));
@@ -376,6 +414,73 @@ std::vector<ImageEstimates> ReadJournal(const fs::path& path) {
   return images;
 }
 
+// An external method: runs its command once over the dataset when any scene's stage is not
+// current, reads its results (checked against the dataset) and writes them as every scene's
+// journal, so that evaluation treats it as any variant.
+bool ExternalStage(const Plan& plan, const VariantPlan& vp, const SuiteRunOptions& options,
+                   std::ostream& out) {
+  const Suite& suite = *plan.suite;
+  const SuiteVariant& v = *vp.variant;
+  bool current = true;
+  for (std::size_t s = 0; s < plan.scenes.size(); ++s) {
+    current = current && BeginStage(plan.out, vp.estimate_keys[s], vp.estimate_hashes[s],
+                                    plan.scenes[s].frames) == StageStart::kSkip;
+  }
+  if (current) return false;
+  for (std::size_t s = 0; s < plan.scenes.size(); ++s) {
+    WriteStamp(plan.out, vp.estimate_keys[s],
+               {vp.estimate_hashes[s], false, plan.scenes[s].frames});
+  }
+  const int threads = options.jobs > 0
+                          ? options.jobs
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::vector<std::string> argv = ExternalArgv(suite, plan.out, v, threads);
+  const fs::path dir = ExternalDir(plan.out, v);
+  const fs::path results = ExternalResults(plan.out, v);
+  fs::remove_all(dir);
+  const std::string where = v.where + ": variant " + v.label;
+  const auto start = std::chrono::steady_clock::now();
+  RunExternalCommand(argv, dir / "work", dir / "log.txt", v.timeout_s, where);
+  if (!fs::is_regular_file(results)) {
+    throw Error(where, "the external method did not write its results file " + results.string() +
+                           " ({out})");
+  }
+  const datasets::BopDataset dataset = datasets::BopDataset::Open(plan.dataset, kSplit);
+  datasets::ResultsReadOptions read;
+  for (const auto& [scene_id, scene] : dataset.scenes()) {
+    for (int im_id : scene.image_ids) read.known_images.insert({scene_id, im_id});
+  }
+  for (const auto& [obj_id, info] : dataset.models_info()) read.known_obj_ids.insert(obj_id);
+  std::vector<datasets::Estimate> estimates;
+  try {
+    estimates = datasets::ReadBopResults(results, read);
+  } catch (const Error& e) {
+    throw Error(where,
+                "the external method wrote a malformed results file: " + std::string(e.what()));
+  }
+  for (std::size_t s = 0; s < plan.scenes.size(); ++s) {
+    const ScenePlan& sp = plan.scenes[s];
+    std::map<int, ImageEstimates> images;
+    for (int f : sp.frames) images[f] = {sp.scene->scene_id, f, -1.0, {}, {}};
+    for (const datasets::Estimate& e : estimates) {
+      if (e.scene_id != sp.scene->scene_id || !images.count(e.im_id)) continue;
+      images[e.im_id].estimates.push_back(e);
+      images[e.im_id].seconds = e.time_s;
+    }
+    const fs::path journal = JournalPath(plan.out, v, sp.scene->scene_id);
+    fs::create_directories(journal.parent_path());
+    std::string text;
+    for (const auto& [f, image] : images) text += ImageToJson(image).dump() + "\n";
+    datasets::WriteFileAtomically(journal, text);
+    WriteStamp(plan.out, vp.estimate_keys[s], {vp.estimate_hashes[s], true, sp.frames});
+  }
+  out << "ran external method " << v.label << ": " << estimates.size() << " estimates in "
+      << FormatDuration(
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+      << std::endl;
+  return true;
+}
+
 // Returns true when it estimated anything.
 bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
                    std::ostream& progress) {
@@ -383,6 +488,10 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
   bool ran = false;
   std::optional<datasets::BopDataset> dataset;
   for (const VariantPlan& vp : plan.variants) {
+    if (vp.variant->external()) {
+      ran = ExternalStage(plan, vp, options, out) || ran;
+      continue;
+    }
     for (std::size_t s = 0; s < plan.scenes.size(); ++s) {
       const ScenePlan& sp = plan.scenes[s];
       const std::string& key = vp.estimate_keys[s];
@@ -393,7 +502,11 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
       std::set<int> done;
       if (stage_start == StageStart::kResume) {
         for (const ImageEstimates& image : ReadJournal(journal)) done.insert(image.im_id);
-      } else {
+      }
+      // A method that reads whole sequences resumes whole scenes: a part of one is done again.
+      const bool whole_scene = ReadsSequences(*vp.variant) && done.size() != sp.frames.size();
+      if (stage_start != StageStart::kResume || whole_scene) {
+        done.clear();
         fs::remove(journal);
       }
       WriteStamp(plan.out, key, {hash, false, sp.frames});
@@ -828,12 +941,17 @@ int ValidateSuite(const Suite& suite, std::ostream& out) {
   out << "  " << suite.variants.size() << " variant(s):";
   for (const SuiteVariant& v : suite.variants) {
     out << " " << v.label;
-    // The options the entry changed from the variant's defaults.
-    const engine::MethodOptions defaults = engine::Registry::Default().DefaultOptions(v.name);
+    // The options the entry changed from the variant's defaults, or the external command.
     std::string changed;
-    for (const engine::OptionSpec& o : v.options.specs()) {
-      if (v.options.Get(o.name) != defaults.Get(o.name))
-        changed += ", " + o.name + "=" + engine::OptionValueText(v.options.Get(o.name));
+    if (v.external()) {
+      changed = ", external:";
+      for (const std::string& a : v.command) changed += " " + a;
+    } else {
+      const engine::MethodOptions defaults = engine::Registry::Default().DefaultOptions(v.name);
+      for (const engine::OptionSpec& o : v.options.specs()) {
+        if (v.options.Get(o.name) != defaults.Get(o.name))
+          changed += ", " + o.name + "=" + engine::OptionValueText(v.options.Get(o.name));
+      }
     }
     if (v.label != v.name || !changed.empty()) out << " (" << v.name << changed << ")";
   }

@@ -93,9 +93,10 @@ TEST(MethodOptions, TheVariantRowsAndTheUsersValuesReachTheEstimatorsFields) {
   EXPECT_EQ(lysenkov.options().training.num_yaws, 20);
   EXPECT_EQ(lysenkov.options().max_cost_px, 7.5);
   EXPECT_FALSE(lysenkov.options().use_oracle_mask);
-  EXPECT_TRUE(dynamic_cast<const Lysenkov2012Estimator&>(*registry.Create("lysenkov2012/oracle-mask"))
-                  .options()
-                  .use_oracle_mask);
+  EXPECT_TRUE(
+      dynamic_cast<const Lysenkov2012Estimator&>(*registry.Create("lysenkov2012/oracle-mask"))
+          .options()
+          .use_oracle_mask);
   // Options of another method are refused.
   MethodOptions other("toy", {});
   GB_EXPECT_ERROR(registry.Create("lysenkov2012", other), "lysenkov2012", "toy");
@@ -112,8 +113,7 @@ class ToyEstimator final : public PoseEstimator {
   ToyEstimator(std::string name, ToyOptions o) : name_(std::move(name)), options_(o) {}
   std::string_view Name() const override { return name_; }
   void Train(const TrainingData& data) override { obj_id_ = data.models.at(0).id; }
-  EstimationResult Estimate(const datasets::Observation& obs,
-                            const OracleInputs&) const override {
+  EstimationResult Estimate(const datasets::Observation& obs, const OracleInputs&) const override {
     EstimationResult r;
     datasets::Estimate e;
     e.scene_id = obs.scene_id;
@@ -134,9 +134,9 @@ class ToyEstimator final : public PoseEstimator {
 MethodEntry ToyMethod(std::string name) {
   static const OptionBinder<ToyOptions> binder = [] {
     OptionBinder<ToyOptions> b;
-    b.Double("z_m", 0.1, 10.0, "distance of the estimate, m",
-             [](ToyOptions& o) -> double& { return o.z_m; })
-        .Bool("every", "an estimate in every image", [](ToyOptions& o) -> bool& { return o.every; });
+    b.Double("z_m", 0.1, 10.0, "distance of the estimate, m", [](ToyOptions& o) -> double& {
+       return o.z_m;
+     }).Bool("every", "an estimate in every image", [](ToyOptions& o) -> bool& { return o.every; });
     return b;
   }();
   MethodEntry m;

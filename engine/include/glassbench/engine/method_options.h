@@ -103,19 +103,19 @@ class OptionBinder {
   }
   OptionBinder& Double(std::string name, double lo, double hi, std::string help,
                        std::function<double&(T&)> field) {
-    entries_.push_back(
-        {{std::move(name), OptionType::kDouble, lo, hi, std::move(help), 0.0},
-         [field](T& o, const OptionValue& v) { field(o) = std::get<double>(v); },
-         [field](T& o) -> OptionValue { return field(o); }});
+    entries_.push_back({{std::move(name), OptionType::kDouble, lo, hi, std::move(help), 0.0},
+                        [field](T& o, const OptionValue& v) { field(o) = std::get<double>(v); },
+                        [field](T& o) -> OptionValue { return field(o); }});
     return *this;
   }
   // kString, or kPath with `path` true.
   OptionBinder& String(std::string name, std::string help, std::function<std::string&(T&)> field,
                        bool path = false) {
-    entries_.push_back({{std::move(name), path ? OptionType::kPath : OptionType::kString, 0.0,
-                         0.0, std::move(help), std::string()},
-                        [field](T& o, const OptionValue& v) { field(o) = std::get<std::string>(v); },
-                        [field](T& o) -> OptionValue { return field(o); }});
+    entries_.push_back(
+        {{std::move(name), path ? OptionType::kPath : OptionType::kString, 0.0, 0.0,
+          std::move(help), std::string()},
+         [field](T& o, const OptionValue& v) { field(o) = std::get<std::string>(v); },
+         [field](T& o) -> OptionValue { return field(o); }});
     return *this;
   }
 

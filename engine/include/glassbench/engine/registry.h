@@ -48,8 +48,8 @@ struct MethodInfo {
 
 // A named row of a method: the options it sets over the method's defaults.
 struct VariantSpec {
-  std::string row;          // "" for the method itself, else e.g. "no-grabcut"
-  std::string description;  // one line
+  std::string row;                         // "" for the method itself, else e.g. "no-grabcut"
+  std::string description;                 // one line
   std::map<std::string, OptionValue> set;  // option name -> value
   OracleNeeds oracle;                      // a row reading oracle inputs must say "oracle"
 };
@@ -90,7 +90,7 @@ class Registry {
   // name used twice, a row reading oracle inputs without "oracle" in its name, or no factory.
   void Register(MethodEntry entry);
 
-  std::vector<VariantInfo> ListVariants() const;     // methods in registration order, rows in order
+  std::vector<VariantInfo> ListVariants() const;  // methods in registration order, rows in order
   std::vector<MethodInfo> ListMethods() const;
   const MethodEntry& Method(std::string_view method) const;  // throws Error, listing the known ones
   VariantInfo Variant(std::string_view variant) const;       // throws Error, listing the known ones

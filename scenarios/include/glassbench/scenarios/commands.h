@@ -169,7 +169,6 @@ struct ImageEstimates {
   int scene_id = 0, im_id = 0;
   double seconds = 0.0;                       // wall time of Estimate (training excluded)
   std::vector<datasets::Estimate> estimates;  // time_s = seconds
-  std::vector<engine::Detection> detections;
   std::vector<engine::StageTime> stage_times;
 };
 struct EstimateImagesOptions {

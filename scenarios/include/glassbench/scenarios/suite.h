@@ -32,9 +32,15 @@ struct SuiteScene {
 };
 
 struct SuiteVariant {
-  std::string name;   // a variant of `glassbench list variants`
+  // A variant of `glassbench list variants`, or an external method's name (`command` set).
   std::string label;  // method name in results and tables: letters, digits, '-', '.'; unique
+  std::string name;
   engine::MethodOptions options;  // the variant's defaults with the entry's `options:` applied
+  // An external method (`command: [prog, ARGS...]`, placeholders of external_method.h): run once
+  // per dataset, it writes the BOP results; `options` is then empty.
+  std::vector<std::string> command;
+  double timeout_s = 3600.0;  // `timeout_s`: the program is killed after this long
+  bool external() const { return !command.empty(); }
   std::string where;
 };
 

@@ -1,0 +1,194 @@
+#include "external_method.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <thread>
+
+#include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/error.h"
+#include "hashing.h"
+
+extern char** environ;
+
+namespace glassbench::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using internal::Hasher;
+
+std::string Quoted(const std::vector<std::string>& argv) {
+  std::string text;
+  for (const std::string& a : argv) {
+    text += (text.empty() ? "" : " ");
+    text += a.find_first_of(" \t\"'") == std::string::npos ? a : "'" + a + "'";
+  }
+  return text;
+}
+
+// The last `lines` lines of a log file, indented, for error messages.
+std::string LogTail(const fs::path& log, int lines) {
+  std::string text;
+  try {
+    text = datasets::ReadFileToString(log);
+  } catch (const Error&) {
+    return "";
+  }
+  std::size_t begin = text.size();
+  for (int n = 0; n <= lines && begin > 0; ++n) {
+    begin = text.rfind('\n', begin - 1);
+    if (begin == std::string::npos) {
+      begin = 0;
+      break;
+    }
+  }
+  std::string tail = text.substr(begin == 0 ? 0 : begin + 1);
+  if (tail.empty()) return "";
+  std::string out = "\n  its output ends:";
+  std::istringstream in(tail);
+  for (std::string line; std::getline(in, line);) out += "\n    " + line;
+  return out;
+}
+
+// argv[0] as the shell would find it, or empty.
+fs::path FindProgram(const std::string& name) {
+  if (name.find('/') != std::string::npos) return fs::path(name);
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return {};
+}
+
+}  // namespace
+
+const std::vector<std::string>& ExternalPlaceholders() {
+  static const std::vector<std::string> names = {"dataset", "split", "out", "threads",
+                                                 "suite_dir"};
+  return names;
+}
+
+void CheckExternalCommand(const std::vector<std::string>& command, const std::string& where) {
+  if (command.empty()) throw Error(where, "expected a non-empty list [program, arguments...]");
+  for (const std::string& arg : command) {
+    for (std::size_t open = arg.find('{'); open != std::string::npos;
+         open = arg.find('{', open + 1)) {
+      const std::size_t close = arg.find('}', open);
+      const std::string name =
+          arg.substr(open + 1, close == std::string::npos ? std::string::npos : close - open - 1);
+      bool known = false;
+      std::string list;
+      for (const std::string& p : ExternalPlaceholders()) {
+        known = known || p == name;
+        list += (list.empty() ? "{" : ", {") + p + "}";
+      }
+      if (close == std::string::npos || !known) {
+        throw Error(where, "unknown placeholder in \"" + arg + "\" (known: " + list + ")");
+      }
+    }
+  }
+}
+
+std::vector<std::string> SubstitutePlaceholders(const std::vector<std::string>& command,
+                                                const std::map<std::string, std::string>& values) {
+  std::vector<std::string> argv;
+  for (std::string arg : command) {
+    for (const auto& [name, value] : values) {
+      const std::string key = "{" + name + "}";
+      for (std::size_t at = arg.find(key); at != std::string::npos;
+           at = arg.find(key, at + value.size())) {
+        arg.replace(at, key.size(), value);
+      }
+    }
+    argv.push_back(std::move(arg));
+  }
+  return argv;
+}
+
+void RunExternalCommand(const std::vector<std::string>& argv, const fs::path& work_dir,
+                        const fs::path& log, double timeout_s, const std::string& where) {
+  GB_CHECK(!argv.empty());
+  const std::string what = "external method `" + Quoted(argv) + "`";
+  fs::create_directories(work_dir);
+  fs::create_directories(log.parent_path());
+  posix_spawn_file_actions_t actions;
+  posix_spawnattr_t attributes;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawnattr_init(&attributes);
+  posix_spawn_file_actions_addchdir_np(&actions, work_dir.c_str());
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // Its own process group, so that a timeout kills whatever it started too.
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  if (spawned != 0) {
+    throw Error(where, what + " cannot start: " + std::string(std::strerror(spawned)));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  while (true) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0) throw Error(where, what + ": waitpid failed");
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+        timeout_s) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      std::ostringstream t;
+      t << timeout_s;
+      throw Error(where, what + " ran longer than its timeout_s (" + t.str() +
+                             " s) and was killed" + LogTail(log, 5));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Whatever it left running in its group goes too.
+  ::kill(-pid, SIGKILL);
+  if (WIFSIGNALED(status)) {
+    throw Error(where, what + " died of signal " + std::to_string(WTERMSIG(status)) +
+                           LogTail(log, 5));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    const int code = WEXITSTATUS(status);
+    throw Error(where, what + " exited with status " + std::to_string(code) +
+                           (code == 127 ? " (program not found?)" : "") + LogTail(log, 5));
+  }
+}
+
+std::string ExternalCommandIdentity(const std::vector<std::string>& command_as_written,
+                                    const std::vector<std::string>& argv) {
+  Hasher h;
+  for (const std::string& a : command_as_written) h.Add(a);
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    // The dataset and the results are the stage's input and output, hashed by the runner.
+    const std::string& written = command_as_written.at(i);
+    if (written.find("{dataset}") != std::string::npos || written.find("{out}") != std::string::npos)
+      continue;
+    const fs::path file = i == 0 ? FindProgram(argv[0]) : fs::path(argv[i]);
+    std::error_code ec;
+    if (!file.empty() && fs::is_regular_file(file, ec)) {
+      h.Add(argv[i]).Add(datasets::ReadFileToString(file));
+    }
+  }
+  return h.Hex();
+}
+
+}  // namespace glassbench::scenarios
