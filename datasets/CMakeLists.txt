@@ -5,3 +5,4 @@ glassbench_module(datasets
   PUBLIC_DEPS Eigen3::Eigen opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json OpenEXR::OpenEXR Imath::Imath
                TinyGLTF::TinyGLTF nanoflann::nanoflann TBB::tbb)
+add_subdirectory(ground_truth)

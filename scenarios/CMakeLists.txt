@@ -2,7 +2,8 @@
 file(GLOB scenarios_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 glassbench_module(scenarios
   SOURCES ${scenarios_sources}
-  PUBLIC_DEPS glassbench::datasets glassbench::simulator glassbench::engine glassbench::reports
+  PUBLIC_DEPS glassbench::datasets glassbench::ground_truth glassbench::simulator glassbench::engine
+              glassbench::reports
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs TBB::tbb
                OpenSSL::Crypto)
 target_compile_definitions(glassbench_scenarios PRIVATE GLASSBENCH_VERSION="${PROJECT_VERSION}")

@@ -30,11 +30,16 @@ if(GLASSBENCH_BUILD_TESTS)
 
   glassbench_test_folder(unit unit glassbench::scenarios nanoflann::nanoflann opencv_imgproc opencv_imgcodecs
                        nlohmann_json::nlohmann_json TBB::tbb)
-  glassbench_test_folder(io io glassbench::datasets nlohmann_json::nlohmann_json opencv_imgcodecs TinyGLTF::TinyGLTF)
+  glassbench_test_folder(io io glassbench::datasets glassbench::ground_truth nlohmann_json::nlohmann_json opencv_imgcodecs TinyGLTF::TinyGLTF)
   glassbench_test_folder(e2e e2e glassbench::scenarios)
   if(TARGET e2e_tests)
     add_dependencies(e2e_tests glassbench)
   endif()
+
+  # The layer rules of DESIGN.md that links cannot enforce (scripts/check_layers.sh).
+  add_test(NAME layer_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(layer_check PROPERTIES LABELS format)
 
   # One style for the whole tree: clang-format in check mode over every C++ file.
   find_program(GLASSBENCH_CLANG_FORMAT clang-format)

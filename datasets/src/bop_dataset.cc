@@ -177,60 +177,13 @@ Observation BopDataset::LoadObservation(int scene_id, int im_id) const {
   return obs;
 }
 
-GroundTruth BopDataset::LoadGroundTruth(int scene_id, int im_id,
-                                        const GroundTruthLoadOptions& options) const {
-  const BopScene& s = scene(scene_id);
-  auto cam = s.camera.find(im_id);
-  if (cam == s.camera.end()) {
-    throw Error((s.dir / "scene_camera.json").string(), "no image " + std::to_string(im_id));
-  }
-  const CameraIntrinsics& k = cam->second.intrinsics;
-  GroundTruth gt;
-  gt.scene_id = scene_id;
-  gt.im_id = im_id;
-  auto poses = s.gt.find(im_id);
-  if (poses != s.gt.end()) {
-    auto infos = s.gt_info.find(im_id);
-    for (std::size_t i = 0; i < poses->second.size(); ++i) {
-      GtInstance inst;
-      inst.obj_id = poses->second[i].obj_id;
-      inst.cam_from_obj = poses->second[i].cam_from_obj;
-      if (infos != s.gt_info.end()) {
-        const GtInfo& g = infos->second[i];
-        inst.bbox_obj = g.bbox_obj;
-        inst.bbox_visib = g.bbox_visib;
-        inst.px_count_all = g.px_count_all;
-        inst.px_count_valid = g.px_count_valid;
-        inst.px_count_visib = g.px_count_visib;
-        inst.visib_fract = g.visib_fract;
-      }
-      if (options.masks) {
-        if (fs::path p = MaskPath(s.dir, "mask", im_id, i); fs::exists(p))
-          inst.mask = ReadGrayImage(p, &k);
-        if (fs::path p = MaskPath(s.dir, "mask_visib", im_id, i); fs::exists(p))
-          inst.mask_visib = ReadGrayImage(p, &k);
-      }
-      gt.instances.push_back(std::move(inst));
-    }
-  }
-  if (options.extras) {
-    auto exr = [&](const char* folder, int type) {
-      fs::path p = FindImage(s.dir / folder, im_id, {".exr"});
-      if (p.empty()) return cv::Mat();
-      cv::Mat m = ReadExr(p);
-      if (m.type() != type || m.cols != k.width || m.rows != k.height) {
-        throw Error(p.string(), "unexpected channel count or size for " + std::string(folder));
-      }
-      return m;
-    };
-    gt.depth_ideal = exr("depth_gt", CV_32FC1);
-    gt.normals = exr("normals", CV_32FC3);
-    if (fs::path p = FindImage(s.dir / "fail_reason", im_id, {".png"}); !p.empty())
-      gt.fail_reason = ReadGrayImage(p, &k);
-    if (fs::path p = FindImage(s.dir / "material", im_id, {".png"}); !p.empty())
-      gt.material_class = ReadGrayImage(p, &k);
-  }
-  return gt;
+fs::path BopDataset::ImageFile(int scene_id, const std::string& folder, int im_id,
+                               std::initializer_list<const char*> extensions) const {
+  return FindImage(scene(scene_id).dir / folder, im_id, extensions);
+}
+
+fs::path BopDataset::MaskFile(int scene_id, const std::string& folder, int im_id, int gt_id) const {
+  return MaskPath(scene(scene_id).dir, folder.c_str(), im_id, static_cast<std::size_t>(gt_id));
 }
 
 ObjectModel LoadBopModel(const fs::path& root, int obj_id, const ModelInfo& info) {
@@ -353,91 +306,6 @@ void WriteModels(const fs::path& root, const std::vector<ObjectModel>& models) {
   json_util::WriteFile(
       models_dir / kModelsMetaFile,
       Json{{"format", "glassbench-models"}, {"version", 1}, {"models", meta_models}});
-}
-
-// ---- DatasetWriter
-// ----------------------------------------------------------------------------------------
-DatasetWriter::DatasetWriter(const fs::path& root, const BopCamera& camera,
-                             const std::string& split)
-    : root_(root), split_(split), camera_(camera) {
-  std::string why;
-  if (!camera.intrinsics.IsValid(&why)) throw Error("camera", why);
-  const fs::path camera_path = root / "camera.json";
-  if (fs::exists(camera_path)) {
-    const BopCamera existing = ReadBopCamera(camera_path);
-    if (!(existing.intrinsics == camera.intrinsics) || existing.depth_scale != camera.depth_scale) {
-      throw Error(camera_path.string(),
-                  "the dataset's camera differs from the one given; write to a new folder");
-    }
-  } else {
-    WriteBopCamera(camera_path, camera);
-  }
-}
-
-fs::path DatasetWriter::SceneDir(int scene_id) const { return root_ / split_ / FormatId(scene_id); }
-
-DatasetWriter::SceneState& DatasetWriter::LoadScene(int scene_id) {
-  auto it = scenes_.find(scene_id);
-  if (it != scenes_.end()) return it->second;
-  SceneState state;
-  const fs::path dir = SceneDir(scene_id);
-  const CameraIntrinsics& k = camera_.intrinsics;
-  if (fs::exists(dir / "scene_camera.json"))
-    state.camera = ReadSceneCamera(dir / "scene_camera.json", k.width, k.height);
-  if (fs::exists(dir / "scene_gt.json")) state.gt = ReadSceneGt(dir / "scene_gt.json");
-  if (fs::exists(dir / "scene_gt_info.json"))
-    state.gt_info = ReadSceneGtInfo(dir / "scene_gt_info.json");
-  return scenes_.emplace(scene_id, std::move(state)).first->second;
-}
-
-void DatasetWriter::AddFrame(const Observation& obs, const GroundTruth& gt) {
-  GB_CHECK_MSG(obs.scene_id == gt.scene_id && obs.im_id == gt.im_id,
-               "observation and ground truth of different frames");
-  if (!(obs.intrinsics.width == camera_.intrinsics.width &&
-        obs.intrinsics.height == camera_.intrinsics.height)) {
-    throw Error(root_.string(), "frame size differs from camera.json");
-  }
-  SceneState& scene = LoadScene(obs.scene_id);
-  const fs::path dir = SceneDir(obs.scene_id);
-  const std::string name = FormatId(obs.im_id);
-
-  // Image files first: a frame is listed in the JSON files only once all of its images exist.
-  if (!obs.rgb.empty()) WriteImageAtomically(dir / "rgb" / (name + ".png"), obs.rgb);
-  if (!obs.depth.empty())
-    WriteDepthPng(dir / "depth" / (name + ".png"), obs.depth, camera_.depth_scale);
-  if (!obs.ir.empty()) WriteExr(dir / "ir" / (name + ".exr"), obs.ir);
-  for (std::size_t i = 0; i < gt.instances.size(); ++i) {
-    const GtInstance& inst = gt.instances[i];
-    if (!inst.mask.empty()) WriteImageAtomically(MaskPath(dir, "mask", obs.im_id, i), inst.mask);
-    if (!inst.mask_visib.empty())
-      WriteImageAtomically(MaskPath(dir, "mask_visib", obs.im_id, i), inst.mask_visib);
-  }
-  if (!gt.depth_ideal.empty()) WriteExr(dir / "depth_gt" / (name + ".exr"), gt.depth_ideal);
-  if (!gt.normals.empty()) WriteExr(dir / "normals" / (name + ".exr"), gt.normals);
-  if (!gt.fail_reason.empty())
-    WriteImageAtomically(dir / "fail_reason" / (name + ".png"), gt.fail_reason);
-  if (!gt.material_class.empty())
-    WriteImageAtomically(dir / "material" / (name + ".png"), gt.material_class);
-
-  SceneCameraEntry cam{obs.intrinsics, camera_.depth_scale, std::nullopt};
-  if (obs.world_from_cam) cam.cam_from_world = obs.world_from_cam->Inverse();
-  scene.camera[obs.im_id] = cam;
-  std::vector<GtPose>& poses = scene.gt[obs.im_id];
-  std::vector<GtInfo>& infos = scene.gt_info[obs.im_id];
-  poses.clear();
-  infos.clear();
-  for (const GtInstance& inst : gt.instances) {
-    poses.push_back({inst.obj_id, inst.cam_from_obj});
-    infos.push_back({inst.bbox_obj, inst.bbox_visib, inst.px_count_all, inst.px_count_valid,
-                     inst.px_count_visib, inst.visib_fract});
-  }
-  WriteSceneCamera(dir / "scene_camera.json", scene.camera);
-  WriteSceneGt(dir / "scene_gt.json", scene.gt);
-  WriteSceneGtInfo(dir / "scene_gt_info.json", scene.gt_info);
-}
-
-void DatasetWriter::SetSceneMeta(int scene_id, const SceneMeta& meta) {
-  WriteSceneMeta(SceneDir(scene_id) / "scene_meta.json", meta);
 }
 
 }  // namespace glassbench::datasets

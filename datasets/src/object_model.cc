@@ -60,36 +60,6 @@ SurfaceKind ParseSurfaceKind(std::string_view text) {
       "surface kind");
 }
 
-std::string_view ToString(DepthFailReason r) {
-  switch (r) {
-    case DepthFailReason::kValid:
-      return "valid";
-    case DepthFailReason::kNoSurface:
-      return "no_surface";
-    case DepthFailReason::kProjectorShadow:
-      return "projector_shadow";
-    case DepthFailReason::kOcclusionBand:
-      return "occlusion_band";
-    case DepthFailReason::kOutOfRange:
-      return "out_of_range";
-    case DepthFailReason::kWeakSignal:
-      return "weak_signal";
-    case DepthFailReason::kGrazingAngle:
-      return "grazing_angle";
-    case DepthFailReason::kDecorrelation:
-      return "decorrelation";
-    case DepthFailReason::kSpecularGlint:
-      return "specular_glint";
-  }
-  return "?";
-}
-
-DepthFailReason ParseDepthFailReason(std::string_view text) {
-  std::array<DepthFailReason, kNumDepthFailReasons> all{};
-  for (int i = 0; i < kNumDepthFailReasons; ++i) all[i] = static_cast<DepthFailReason>(i);
-  return ParseEnum(text, all, "depth fail reason");
-}
-
 std::vector<Rigid3d> SymmetryTransforms(const Symmetry& symmetry, double max_angle_step) {
   GB_CHECK(max_angle_step > 0.0);
   std::vector<Rigid3d> discrete = {Rigid3d::Identity()};

@@ -21,6 +21,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/engine/registry.h"
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/progress.h"
@@ -61,7 +62,7 @@ engine::OracleInputs LoadOracleInputs(const datasets::BopDataset& dataset, int s
   datasets::GroundTruthLoadOptions load;
   load.masks = needs.masks;
   load.extras = needs.normals || needs.ideal_depth;
-  const datasets::GroundTruth gt = dataset.LoadGroundTruth(scene_id, im_id, load);
+  const datasets::GroundTruth gt = datasets::LoadGroundTruth(dataset, scene_id, im_id, load);
   const std::string image = "scene " + std::to_string(scene_id) + " image " + std::to_string(im_id);
   if (needs.masks) {
     for (const datasets::GtInstance& inst : gt.instances) {
@@ -101,7 +102,7 @@ std::vector<engine::TrainingView> LoadTrainingViews(const datasets::BopDataset& 
       datasets::GroundTruthLoadOptions load;
       load.extras = false;
       for (const datasets::GtInstance& inst :
-           train.LoadGroundTruth(scene_id, im_id, load).instances) {
+           datasets::LoadGroundTruth(train, scene_id, im_id, load).instances) {
         if (obj_ids.count(inst.obj_id))
           views.push_back({obs, inst.obj_id, inst.cam_from_obj, inst.mask_visib});
       }

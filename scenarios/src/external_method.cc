@@ -72,8 +72,7 @@ fs::path FindProgram(const std::string& name) {
 }  // namespace
 
 const std::vector<std::string>& ExternalPlaceholders() {
-  static const std::vector<std::string> names = {"dataset", "split", "out", "threads",
-                                                 "suite_dir"};
+  static const std::vector<std::string> names = {"dataset", "split", "out", "threads", "suite_dir"};
   return names;
 }
 
@@ -136,8 +135,7 @@ void RunExternalCommand(const std::vector<std::string>& argv, const fs::path& wo
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
-  const int spawned =
-      posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
+  const int spawned = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   if (spawned != 0) {
@@ -163,8 +161,8 @@ void RunExternalCommand(const std::vector<std::string>& argv, const fs::path& wo
   // Whatever it left running in its group goes too.
   ::kill(-pid, SIGKILL);
   if (WIFSIGNALED(status)) {
-    throw Error(where, what + " died of signal " + std::to_string(WTERMSIG(status)) +
-                           LogTail(log, 5));
+    throw Error(where,
+                what + " died of signal " + std::to_string(WTERMSIG(status)) + LogTail(log, 5));
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
     const int code = WEXITSTATUS(status);
@@ -180,7 +178,8 @@ std::string ExternalCommandIdentity(const std::vector<std::string>& command_as_w
   for (std::size_t i = 0; i < argv.size(); ++i) {
     // The dataset and the results are the stage's input and output, hashed by the runner.
     const std::string& written = command_as_written.at(i);
-    if (written.find("{dataset}") != std::string::npos || written.find("{out}") != std::string::npos)
+    if (written.find("{dataset}") != std::string::npos ||
+        written.find("{out}") != std::string::npos)
       continue;
     const fs::path file = i == 0 ? FindProgram(argv[0]) : fs::path(argv[i]);
     std::error_code ec;

@@ -10,6 +10,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/depth_statistics.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/scenarios/commands.h"
 
 namespace glassbench::scenarios {
@@ -95,7 +96,7 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
         ++sc.images_with_files;
         const datasets::Observation obs = ds.LoadObservation(scene_id, im_id);
         const datasets::GroundTruth gt =
-            ds.LoadGroundTruth(scene_id, im_id);  // masks, extras load too
+            datasets::LoadGroundTruth(ds, scene_id, im_id);  // masks, extras load too
         GlassDepthStatistic(obs.depth, gt, im);
         im.has_rgb = !obs.rgb.empty();
         im.has_depth = !obs.depth.empty();

@@ -1,4 +1,5 @@
 #include "glassbench/scenarios/suite_runner.h"
+#include "glassbench/datasets/dataset_writer.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,5 @@
 #include "glassbench/simulator/depth_model.h"
+#include "glassbench/datasets/ground_truth.h"
 
 #include <algorithm>
 #include <cmath>

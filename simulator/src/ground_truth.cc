@@ -1,3 +1,4 @@
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/simulator/ground_truth.h"
 
 #include <tbb/blocked_range.h>

@@ -1,4 +1,5 @@
 #include "glassbench/simulator/renderer.h"
+#include "glassbench/datasets/ground_truth.h"
 
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>

@@ -17,6 +17,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/datasets/object_library.h"
 #include "test_support.h"
 
@@ -166,7 +167,7 @@ TEST(Cli, InspectMeasuresTheTransparentSurfaceDepth) {
 
   const datasets::BopDataset ds = datasets::BopDataset::Open(dir / "ds", "test");
   const datasets::Observation obs = ds.LoadObservation(1, 0);
-  const datasets::GroundTruth gt = ds.LoadGroundTruth(1, 0);
+  const datasets::GroundTruth gt = datasets::LoadGroundTruth(ds, 1, 0);
   const cv::Mat glass = (gt.material_class == 1) & (gt.depth_ideal > 0.0f);
   const cv::Mat measured = glass & (obs.depth > 0.0f);
   cv::Mat error;
@@ -360,7 +361,8 @@ TEST(Cli, EstimateRunsThePoseEngineOnARenderedDataset) {
       datasets::ReadBopResults(dir / "lysenkov2012_a-test.csv");
   ASSERT_EQ(estimates.size(), 2u);
   for (const datasets::Estimate& e : estimates) {
-    const datasets::GroundTruth gt = ds.LoadGroundTruth(e.scene_id, e.im_id, {false, false});
+    const datasets::GroundTruth gt =
+        datasets::LoadGroundTruth(ds, e.scene_id, e.im_id, {false, false});
     ASSERT_EQ(gt.instances.size(), 1u);
     EXPECT_EQ(e.obj_id, gt.instances[0].obj_id);
     EXPECT_LT((e.cam_from_obj.translation - gt.instances[0].cam_from_obj.translation).norm(), 0.02);

@@ -19,6 +19,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "test_support.h"
 
 namespace glassbench {

@@ -37,10 +37,11 @@ scenes:
     camera: {distance: [0.9, 1.0], elevation_deg: [35, 50]}
 variants:
   - name: ext
-    command: [sh, "{suite_dir}/method.sh", )" + args +
-                                           R"(]
+    command: [sh, "{suite_dir}/method.sh", )" +
+                                             args +
+                                             R"(]
     timeout_s: )" + std::to_string(timeout_s) +
-                                           R"(
+                                             R"(
 reports:
   formats: [md, json]
   overlays: 0
@@ -74,8 +75,7 @@ TEST(ExternalMethod, RunsThroughASuiteAndIsScoredLikeAnyMethod) {
   ASSERT_EQ(first.exit_code, 0) << first.output;
   EXPECT_TRUE(Contains(first.output, "ran external method ext")) << first.output;
   // Its rows reach the results file and the evaluation like a built-in method's.
-  const std::string csv =
-      datasets::ReadFileToString(run / "results" / "ext_glassbench-test.csv");
+  const std::string csv = datasets::ReadFileToString(run / "results" / "ext_glassbench-test.csv");
   EXPECT_TRUE(Contains(csv, "1,0,4,0.5,")) << csv;
   EXPECT_TRUE(Contains(csv, "1,1,4,0.5,")) << csv;
   const nlohmann::json results =
@@ -85,8 +85,8 @@ TEST(ExternalMethod, RunsThroughASuiteAndIsScoredLikeAnyMethod) {
     scored = scored || m.dump().find("\"ext\"") != std::string::npos;
   }
   EXPECT_TRUE(scored) << results.dump(1);
-  EXPECT_TRUE(Contains(datasets::ReadFileToString(run / "external/ext/log.txt"),
-                       "external method: "));
+  EXPECT_TRUE(
+      Contains(datasets::ReadFileToString(run / "external/ext/log.txt"), "external method: "));
 
   // Nothing changed: skipped. The program's bytes changed: run again.
   const auto again = RunGlassbench("run " + (dir.path() / "suite.yaml").string() + " --out " +
@@ -114,15 +114,23 @@ struct BadMethod {
 
 TEST(ExternalMethod, FailingHangingAndGarbageProgramsAreClearErrors) {
   const std::vector<BadMethod> cases = {
-      {"fails", "#!/bin/sh\necho 'cannot find my weights' >&2\nexit 3\n", 60,
+      {"fails",
+       "#!/bin/sh\necho 'cannot find my weights' >&2\nexit 3\n",
+       60,
        {"suite.yaml:", "variant ext", "external method", "method.sh", "exited with status 3",
         "cannot find my weights"}},
-      {"hangs", "#!/bin/sh\necho started\nsleep 30\n", 1,
+      {"hangs",
+       "#!/bin/sh\necho started\nsleep 30\n",
+       1,
        {"variant ext", "method.sh", "timeout_s (1 s)", "killed", "started"}},
-      {"garbage", "#!/bin/sh\necho 'scene_id,im_id,obj_id\nnot,a,csv' > \"$2\"\n", 60,
+      {"garbage",
+       "#!/bin/sh\necho 'scene_id,im_id,obj_id\nnot,a,csv' > \"$2\"\n",
+       60,
        {"variant ext", "malformed results file", "ext_glassbench-test.csv:"}},
       {"silent", "#!/bin/sh\nexit 0\n", 60, {"variant ext", "did not write its results file"}},
-      {"stranger", "#!/bin/sh\necho '1,77,4,0.5,1 0 0 0 1 0 0 0 1,0 0 1000,0.25' > \"$2\"\n", 60,
+      {"stranger",
+       "#!/bin/sh\necho '1,77,4,0.5,1 0 0 0 1 0 0 0 1,0 0 1000,0.25' > \"$2\"\n",
+       60,
        {"variant ext", "malformed results file", "77"}},
   };
   for (const BadMethod& c : cases) {

@@ -13,7 +13,9 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/dataset_writer.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "test_support.h"
 
 namespace glassbench::datasets {
@@ -40,7 +42,7 @@ TEST(BopDatasetLmo, ReadsImage3Exactly) {
   const BopScene& scene = ds.scene(2);
   EXPECT_EQ(scene.image_ids.size(), 200u);
 
-  const GroundTruth gt = ds.LoadGroundTruth(2, 3);
+  const GroundTruth gt = datasets::LoadGroundTruth(ds, 2, 3);
   ASSERT_EQ(gt.instances.size(), 8u);
   // Independent parse of the same file with nlohmann, mm -> m by division.
   const nlohmann::json raw = ParseJson(LmoRoot() / "test/000002/scene_gt.json")["3"];
@@ -101,7 +103,7 @@ TEST(BopDatasetLmo, ReadsImage3Exactly) {
 TEST(BopDatasetLmo, WriteBackRoundTripsExactly) {
   const BopDataset ds = BopDataset::Open(LmoRoot());
   const Observation obs = ds.LoadObservation(2, 3);
-  const GroundTruth gt = ds.LoadGroundTruth(2, 3);
+  const GroundTruth gt = datasets::LoadGroundTruth(ds, 2, 3);
   const std::vector<ObjectModel> models = ds.LoadModels();
 
   ScratchDir dir("bop-roundtrip");
@@ -112,7 +114,7 @@ TEST(BopDatasetLmo, WriteBackRoundTripsExactly) {
   }
   const BopDataset back = BopDataset::Open(dir.path());
   const Observation obs2 = back.LoadObservation(2, 3);
-  const GroundTruth gt2 = back.LoadGroundTruth(2, 3);
+  const GroundTruth gt2 = datasets::LoadGroundTruth(back, 2, 3);
   EXPECT_EQ(obs2.intrinsics, obs.intrinsics);
   EXPECT_EQ(cv::norm(obs2.rgb, obs.rgb, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(obs2.depth, obs.depth, cv::NORM_INF), 0.0);
@@ -328,7 +330,7 @@ TEST(DatasetWriter, AddsFramesToAnExistingDataset) {
   for (int im_id : {0, 1}) {
     auto [obs, gt] = frame(im_id);
     const Observation o = ds.LoadObservation(1, im_id);
-    const GroundTruth g = ds.LoadGroundTruth(1, im_id);
+    const GroundTruth g = datasets::LoadGroundTruth(ds, 1, im_id);
     EXPECT_EQ(cv::norm(o.rgb, obs.rgb, cv::NORM_INF), 0.0);
     EXPECT_LE(cv::norm(o.depth, obs.depth, cv::NORM_INF), 0.05e-3 + 1e-6);
     EXPECT_EQ(cv::norm(o.ir, obs.ir, cv::NORM_INF), 0.0);

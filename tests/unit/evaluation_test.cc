@@ -1,4 +1,6 @@
 #include "glassbench/reports/evaluation.h"
+#include "glassbench/datasets/dataset_writer.h"
+#include "glassbench/datasets/ground_truth.h"
 
 #include <algorithm>
 #include <cmath>

@@ -17,6 +17,7 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/frame.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/simulator/depth_model.h"
 #include "glassbench/simulator/ray_scene.h"
 #include "sim_meshes.h"

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/datasets/mesh_ops.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/simulator/ground_truth.h"

@@ -39,6 +39,7 @@
 #include "glassbench/datasets/depth_statistics.h"
 #include "glassbench/datasets/exr.h"
 #include "glassbench/datasets/frame.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/renderer.h"

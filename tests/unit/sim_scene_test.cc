@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/datasets/mesh_ops.h"
 #include "glassbench/simulator/ground_truth.h"
 #include "glassbench/simulator/random.h"

@@ -1,7 +1,7 @@
 #pragma once
 // A BOP dataset on disk (METRICS.md), read and written as a whole: BopDataset opens any BOP dataset
-// (one glassbench made, or a real one); DatasetWriter creates one or adds frames to an existing
-// one. Layout:
+// (one glassbench made, or a real one); DatasetWriter (glassbench/datasets/dataset_writer.h, in the
+// ground-truth target) creates one or adds frames to an existing one. Layout:
 //
 //   ROOT/camera.json, ROOT/models/{obj_XXXXXX.ply, models_info.json}, ROOT/models_eval/,
 //   ROOT/SPLIT/SCENE/{scene_camera.json, scene_gt.json, scene_gt_info.json, rgb/, depth/, mask/,
@@ -32,11 +32,6 @@ struct BopScene {
   std::vector<int> image_ids;     // sorted: every im_id of scene_camera.json
 };
 
-struct GroundTruthLoadOptions {
-  bool masks = true;   // mask/ and mask_visib/ when present
-  bool extras = true;  // depth_gt/, normals/, material/, fail_reason/ when present
-};
-
 class BopDataset {
  public:
   // Opens ROOT (reading camera.json and every scene's JSON files of SPLIT). Throws Error for a
@@ -54,6 +49,13 @@ class BopDataset {
   // absent.
   std::filesystem::path RgbFile(int scene_id, int im_id) const;
   std::filesystem::path DepthFile(int scene_id, int im_id) const;
+  // The image's file im_id.EXT in the scene folder's `folder`, the first of `extensions` that
+  // exists, or an empty path.
+  std::filesystem::path ImageFile(int scene_id, const std::string& folder, int im_id,
+                                  std::initializer_list<const char*> extensions) const;
+  // The mask file of instance gt_id ("mask" or "mask_visib"/IM_GT.png), whether it exists or not.
+  std::filesystem::path MaskFile(int scene_id, const std::string& folder, int im_id,
+                                 int gt_id) const;
   // True when the image has an RGB or depth file (a BOP split may annotate images it does not
   // ship).
   bool HasImageFiles(int scene_id, int im_id) const;
@@ -62,10 +64,6 @@ class BopDataset {
   // an image id that the scene does not list, unreadable files or a size different from the
   // intrinsics.
   Observation LoadObservation(int scene_id, int im_id) const;
-  // Poses, boxes, counts and (as the options say) masks and per-pixel extras of one image.
-  GroundTruth LoadGroundTruth(int scene_id, int im_id,
-                              const GroundTruthLoadOptions& options = {}) const;
-
   // models/models_info.json (empty when models/ is absent).
   const ModelsInfo& models_info() const { return models_info_; }
   // LoadBopModel of this dataset's models folder; Error for an obj_id that models_info.json lacks.
@@ -98,40 +96,6 @@ std::vector<ObjectModel> LoadBopModels(const std::filesystem::path& root);
 // material class, materials (textures as PNG beside them), upright axis and base point, and
 // models_eval/obj_XXXXXX.ply holding the eval points. Atomic per file.
 void WriteModels(const std::filesystem::path& root, const std::vector<ObjectModel>& models);
-
-// Adds frames to a dataset, creating it when ROOT has no camera.json. Every file is written
-// atomically and the scene's JSON files are rewritten after each frame, so a killed process loses
-// at most the frame in progress and never leaves a half-written file; a frame written again
-// replaces the old one.
-class DatasetWriter {
- public:
-  // Opens or creates ROOT. An existing camera.json must agree with `camera` (Error otherwise).
-  DatasetWriter(const std::filesystem::path& root, const BopCamera& camera,
-                const std::string& split = "test");
-
-  // Writes rgb/ (PNG), depth/ (16-bit PNG at the camera's depth_scale), mask/ and mask_visib/ when
-  // the instances have them, the extras present in `gt`, and ir/ when `observation` has it; then
-  // updates scene_camera.json, scene_gt.json and scene_gt_info.json of the scene.
-  void AddFrame(const Observation& observation, const GroundTruth& gt);
-  // Writes scene_meta.json of a scene.
-  void SetSceneMeta(int scene_id, const SceneMeta& meta);
-
-  const std::filesystem::path& root() const { return root_; }
-  std::filesystem::path SceneDir(int scene_id) const;
-
- private:
-  struct SceneState {
-    SceneCamera camera;
-    SceneGt gt;
-    SceneGtInfo gt_info;
-  };
-  SceneState& LoadScene(int scene_id);
-
-  std::filesystem::path root_;
-  std::string split_;
-  BopCamera camera_;
-  std::map<int, SceneState> scenes_;
-};
 
 // "000003" style names: six digits, zero padded.
 std::string FormatId(int id);

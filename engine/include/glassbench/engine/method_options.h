@@ -76,11 +76,11 @@ class MethodOptions {
 
 // Ties OptionSpecs to the fields of a method's options struct T:
 //
-//   OptionBinder<LysenkovOptions> b;
+//   OptionBinder<MyOptions> b;
 //   b.Double("max_cost_px", 0, 1000, "recognition threshold, px",
-//            [](LysenkovOptions& o) -> double& { return o.max_cost_px; });
-//   std::vector<OptionSpec> specs = b.Specs(LysenkovOptions{});   // defaults from the struct
-//   LysenkovOptions o; b.Apply(values, &o);                       // values -> fields
+//            [](MyOptions& o) -> double& { return o.max_cost_px; });
+//   std::vector<OptionSpec> specs = b.Specs(MyOptions{});   // defaults from the struct
+//   MyOptions o; b.Apply(values, &o);                       // values -> fields
 template <typename T>
 class OptionBinder {
  public:

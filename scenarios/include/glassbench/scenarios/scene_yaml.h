@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/dataset_writer.h"
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/simulator/sampler.h"
 #include "glassbench/simulator/scene.h"

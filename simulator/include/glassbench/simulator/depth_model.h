@@ -68,6 +68,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/simulator/optics.h"
 #include "glassbench/simulator/ray_scene.h"
 #include "glassbench/simulator/scene.h"

@@ -22,6 +22,7 @@
 // number of threads. Call it inside a tbb::task_arena to bound the threads.
 
 #include "glassbench/datasets/frame.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/simulator/ray_scene.h"
 
 namespace glassbench::sim {

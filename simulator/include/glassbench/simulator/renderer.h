@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "glassbench/datasets/frame.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/simulator/depth_model.h"
 #include "glassbench/simulator/ground_truth.h"

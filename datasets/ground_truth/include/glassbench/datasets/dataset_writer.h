@@ -1,0 +1,48 @@
+#pragma once
+// Writes BOP datasets frame by frame, ground truth included (the simulator's output); part of the
+// glassbench_ground_truth target.
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/ground_truth.h"
+
+namespace glassbench::datasets {
+
+// Adds frames to a dataset, creating it when ROOT has no camera.json. Every file is written
+// atomically and the scene's JSON files are rewritten after each frame, so a killed process loses
+// at most the frame in progress and never leaves a half-written file; a frame written again
+// replaces the old one.
+class DatasetWriter {
+ public:
+  // Opens or creates ROOT. An existing camera.json must agree with `camera` (Error otherwise).
+  DatasetWriter(const std::filesystem::path& root, const BopCamera& camera,
+                const std::string& split = "test");
+
+  // Writes rgb/ (PNG), depth/ (16-bit PNG at the camera's depth_scale), mask/ and mask_visib/ when
+  // the instances have them, the extras present in `gt`, and ir/ when `observation` has it; then
+  // updates scene_camera.json, scene_gt.json and scene_gt_info.json of the scene.
+  void AddFrame(const Observation& observation, const GroundTruth& gt);
+  // Writes scene_meta.json of a scene.
+  void SetSceneMeta(int scene_id, const SceneMeta& meta);
+
+  const std::filesystem::path& root() const { return root_; }
+  std::filesystem::path SceneDir(int scene_id) const;
+
+ private:
+  struct SceneState {
+    SceneCamera camera;
+    SceneGt gt;
+    SceneGtInfo gt_info;
+  };
+  SceneState& LoadScene(int scene_id);
+
+  std::filesystem::path root_;
+  std::string split_;
+  BopCamera camera_;
+  std::map<int, SceneState> scenes_;
+};
+
+}  // namespace glassbench::datasets
