@@ -145,9 +145,7 @@ const std::vector<std::string>& StandardReportSections() {
 
 ReportDocument BuildStandardReport(const EvaluationData& data,
                                    const StandardReportOptions& options) {
-  // Load the references first: an unknown id is an error before any work.
-  std::vector<ReferenceTable> references;
-  for (const std::string& id : options.references) references.push_back(LoadReferenceTable(id));
+  const std::vector<ReferenceTable>& references = options.references;
   for (const std::string& key : options.sections) {
     const auto& known = StandardReportSections();
     if (std::find(known.begin(), known.end(), key) == known.end()) {

@@ -24,52 +24,83 @@ std::filesystem::path SideFileOf(const std::filesystem::path& results, const std
   return side;
 }
 
+std::set<std::pair<int, int>> DatasetImages(const datasets::BopDataset& dataset) {
+  std::set<std::pair<int, int>> images;
+  for (const auto& [scene_id, scene] : dataset.scenes()) {
+    for (const int im_id : scene.image_ids) images.insert({scene_id, im_id});
+  }
+  return images;
+}
+
+void ReadSideFiles(const datasets::BopDataset& dataset, const std::filesystem::path& results,
+                   reports::MethodResults* m, std::ostream* out) {
+  // The side files are found by name, not given as options: they belong to one results file,
+  // and matching lists of options by position is easy to get wrong.
+  if (const std::filesystem::path labels = SideFileOf(results, "labels");
+      std::filesystem::exists(labels)) {
+    reports::MethodLabels read = reports::ReadMethodLabels(labels, m->estimates);
+    m->labels = std::move(read.labels);
+    m->fitness_mm = std::move(read.fitness_mm);
+    if (out) {
+      *out << "read " << m->labels.size() << " material labels and " << m->fitness_mm.size()
+           << " fitness values of " << m->name << " from " << labels.string() << "\n";
+    }
+  }
+  if (const std::filesystem::path stages = SideFileOf(results, "stages");
+      std::filesystem::exists(stages)) {
+    // A stage time of an image the dataset does not have is a typo.
+    m->stage_times = reports::ReadStageTimes(stages, DatasetImages(dataset));
+    if (out) {
+      *out << "read " << m->stage_times.size() << " stage times of " << m->name << " from "
+           << stages.string() << "\n";
+    }
+  }
+}
+
+reports::MethodResults ReadMethodResults(const datasets::BopDataset& dataset,
+                                         const std::filesystem::path& results,
+                                         const std::string& name, std::ostream* out) {
+  reports::MethodResults m;
+  m.name = name;
+  datasets::ResultsReadOptions read_options;
+  for (const auto& [obj_id, info] : dataset.models_info())
+    read_options.known_obj_ids.insert(obj_id);
+  read_options.known_images = DatasetImages(dataset);
+  m.estimates = datasets::ReadBopResults(results, read_options);
+  if (out) {
+    *out << "read " << m.estimates.size() << " estimates of " << m.name << " from "
+         << results.string() << "\n";
+  }
+  ReadSideFiles(dataset, results, &m, out);
+  return m;
+}
+
+reports::EvaluationData EvaluateMethods(const datasets::BopDataset& dataset,
+                                        const std::vector<reports::MethodResults>& methods,
+                                        int threads, const std::filesystem::path& out_dir) {
+  reports::EvaluateOptions eval_options;
+  eval_options.threads = threads;
+  reports::EvaluationData data = reports::Evaluate(dataset, methods, eval_options);
+  reports::WriteEvaluation(out_dir, data);
+  return data;
+}
+
 int EvaluateCommand(const EvaluateCommandOptions& options, std::ostream& out) {
   if (options.results.empty()) throw Error("--results", "give at least one BOP results CSV");
   const auto start = std::chrono::steady_clock::now();
   const datasets::BopDataset dataset = datasets::BopDataset::Open(options.dataset, options.split);
   std::vector<reports::MethodResults> methods;
   std::set<std::string> names;
-  std::set<std::pair<int, int>> images;  // a stage time of any other image is a typo
-  for (const auto& [scene_id, scene] : dataset.scenes()) {
-    for (const int im_id : scene.image_ids) images.insert({scene_id, im_id});
-  }
   for (const std::filesystem::path& path : options.results) {
-    reports::MethodResults m;
-    m.name = MethodNameFromResultsFile(path);
-    if (!names.insert(m.name).second) {
+    const std::string name = MethodNameFromResultsFile(path);
+    if (!names.insert(name).second) {
       throw Error(path.string(),
-                  "method name '" + m.name + "' is given twice (rename one results file)");
+                  "method name '" + name + "' is given twice (rename one results file)");
     }
-    datasets::ResultsReadOptions read_options;
-    for (const auto& [obj_id, info] : dataset.models_info())
-      read_options.known_obj_ids.insert(obj_id);
-    read_options.known_images = images;
-    m.estimates = datasets::ReadBopResults(path, read_options);
-    out << "read " << m.estimates.size() << " estimates of " << m.name << " from " << path.string()
-        << "\n";
-    // The side files are found by name, not given as options: they belong to one results file,
-    // and matching lists of options by position is easy to get wrong.
-    if (const std::filesystem::path labels = SideFileOf(path, "labels");
-        std::filesystem::exists(labels)) {
-      reports::MethodLabels read = reports::ReadMethodLabels(labels, m.estimates);
-      m.labels = std::move(read.labels);
-      m.fitness_mm = std::move(read.fitness_mm);
-      out << "read " << m.labels.size() << " material labels and " << m.fitness_mm.size()
-          << " fitness values of " << m.name << " from " << labels.string() << "\n";
-    }
-    if (const std::filesystem::path stages = SideFileOf(path, "stages");
-        std::filesystem::exists(stages)) {
-      m.stage_times = reports::ReadStageTimes(stages, images);
-      out << "read " << m.stage_times.size() << " stage times of " << m.name << " from "
-          << stages.string() << "\n";
-    }
-    methods.push_back(std::move(m));
+    methods.push_back(ReadMethodResults(dataset, path, name, &out));
   }
-  reports::EvaluateOptions eval_options;
-  eval_options.threads = options.threads;
-  const reports::EvaluationData data = reports::Evaluate(dataset, methods, eval_options);
-  reports::WriteEvaluation(options.out, data);
+  const reports::EvaluationData data =
+      EvaluateMethods(dataset, methods, options.threads, options.out);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out << "evaluated " << data.methods.size() << " method(s) against " << data.gt.size()

@@ -38,6 +38,12 @@ std::string LineOf(const Context& ctx, const YAML::Node& node) {
   return w;
 }
 
+std::vector<std::string> FormatNames(const std::vector<reports::ReportFormat>& formats) {
+  std::vector<std::string> names;
+  for (const reports::ReportFormat f : formats) names.push_back(reports::ToString(f));
+  return names;
+}
+
 std::vector<std::string> StringList(const Context& ctx, const YAML::Node& list,
                                     const std::string& key, bool allow_empty = false) {
   if (!list.IsSequence() || (!allow_empty && list.size() == 0)) {
@@ -370,10 +376,11 @@ void ParseReports(const Context& ctx, Map& top, Suite* suite) {
   Map m(ctx, top.Node("reports"), "reports");
   suite->report.title = m.String("title", suite->report.title);
   if (m.Has("formats")) {
-    suite->report.formats = StringList(ctx, m.Node("formats"), "reports.formats");
-    for (std::size_t i = 0; i < suite->report.formats.size(); ++i) {
+    const std::vector<std::string> names = StringList(ctx, m.Node("formats"), "reports.formats");
+    suite->report.formats.clear();
+    for (std::size_t i = 0; i < names.size(); ++i) {
       try {
-        reports::ParseReportFormat(suite->report.formats[i]);
+        suite->report.formats.push_back(reports::ParseReportFormat(names[i]));
       } catch (const Error& e) {
         throw Error(ctx.Where(m.Node("formats")[i], "reports.formats[" + std::to_string(i) + "]"),
                     e.what());
@@ -384,7 +391,8 @@ void ParseReports(const Context& ctx, Map& top, Suite* suite) {
     suite->report.references = StringList(ctx, m.Node("references"), "reports.references", true);
     for (std::size_t i = 0; i < suite->report.references.size(); ++i) {
       try {
-        reports::LoadReferenceTable(suite->report.references[i]);
+        suite->report.reference_tables.push_back(
+            reports::LoadReferenceTable(suite->report.references[i]));
       } catch (const Error& e) {
         throw Error(
             ctx.Where(m.Node("references")[i], "reports.references[" + std::to_string(i) + "]"),
@@ -588,7 +596,7 @@ std::string SuiteToJson(const Suite& suite) {
   }
   j["variants"] = variants;
   j["reports"] = {{"title", suite.report.title},
-                  {"formats", suite.report.formats},
+                  {"formats", FormatNames(suite.report.formats)},
                   {"references", suite.report.references},
                   {"overlays", suite.report.overlays},
                   {"sections", suite.report.sections}};

@@ -268,7 +268,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   plan.evaluate_hash = evaluate.Hex();
   Hasher report;
   report.Add(program).Add("report").Add(plan.evaluate_hash).Add(suite.report.title);
-  for (const std::string& f : suite.report.formats) report.Add(f);
+  for (const reports::ReportFormat f : suite.report.formats) report.Add(reports::ToString(f));
   for (const std::string& r : suite.report.references) report.Add(r);
   report.Add(std::to_string(suite.report.overlays));
   for (const std::string& k : suite.report.sections) report.Add(k);
@@ -571,35 +571,34 @@ std::vector<ImageEstimates> CollectJournals(const Plan& plan, const SuiteVariant
 }
 
 void EvaluateStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out) {
-  EvaluateCommandOptions e;
-  e.dataset = plan.dataset;
-  e.split = kSplit;
-  e.out = plan.evaluation;
-  e.threads = options.jobs;
+  const datasets::BopDataset dataset = datasets::BopDataset::Open(plan.dataset, kSplit);
+  std::vector<reports::MethodResults> methods;
   for (const VariantPlan& vp : plan.variants) {
-    const fs::path results = ResultsFile(plan, *vp.variant);
-    WriteResultsFiles(results, CollectJournals(plan, *vp.variant));
-    e.results.push_back(results);
+    const SuiteVariant& v = *vp.variant;
+    // The journals become the results files the run leaves, and those files are what is scored:
+    // `glassbench evaluate` on the run's results/ gives the same numbers.
+    const fs::path results = ResultsFile(plan, v);
+    WriteResultsFiles(results, CollectJournals(plan, v));
+    reports::MethodResults m = ReadMethodResults(dataset, results, v.label, nullptr);
+    // An external method's own side files (labels, stages) lie beside its results.
+    if (v.external()) ReadSideFiles(dataset, ExternalResults(plan.out, v), &m, nullptr);
+    methods.push_back(std::move(m));
   }
-  std::ostringstream log;  // the per-file lines of `evaluate` are noise in a suite's log
-  EvaluateCommand(e, log);
+  EvaluateMethods(dataset, methods, options.jobs, plan.evaluation);
   out << "evaluated " << plan.variants.size() << " variant(s) -> " << plan.evaluation.string()
       << std::endl;  // a line per stage as it ends (CI logs)
   WriteStamp(plan.out, "evaluate", {plan.evaluate_hash, true});
 }
 
 void ReportStage(const Plan& plan, std::ostream& out) {
-  ReportCommandOptions r;
-  r.evaluation = plan.evaluation;
-  r.out = plan.report;
-  r.formats.clear();
-  for (const std::string& f : plan.suite->report.formats)
-    r.formats += (r.formats.empty() ? "" : ",") + f;
-  r.references = plan.suite->report.references;
-  r.overlays = plan.suite->report.overlays;
-  r.title = plan.suite->report.title;
-  r.sections = plan.suite->report.sections;
-  ReportCommand(r, out);
+  const SuiteReport& report = plan.suite->report;
+  reports::StandardReportOptions r;
+  r.title = report.title;
+  r.references = report.reference_tables;
+  r.overlays = report.overlays;
+  r.sections = report.sections;
+  WriteStandardReport(reports::ReadEvaluation(plan.evaluation), r, report.formats, plan.report,
+                      out);
   WriteStamp(plan.out, "report", {plan.report_hash, true});
 }
 

@@ -13,15 +13,16 @@
 
 #include "glassbench/reports/criteria.h"
 #include "glassbench/reports/evaluation.h"
+#include "glassbench/reports/references.h"
 #include "glassbench/reports/report_document.h"
 
 namespace glassbench::reports {
 
 struct StandardReportOptions {
   std::string title = "glassbench evaluation";
-  // Published tables to print (ids of references.h, e.g. "papers/000/fig8"); "papers/000/fig8" also
+  // Published tables to print (LoadReferenceTable, e.g. of "papers/000/fig8"); papers/000/fig8 also
   // adds published columns to the pose-accuracy table.
-  std::vector<std::string> references;
+  std::vector<ReferenceTable> references;
   // Example overlays (ground-truth and estimated contours on the RGB image) for the first images
   // that have image files; 0 for none. They need the dataset (EvaluationData::dataset, or
   // `dataset_root`).
@@ -36,7 +37,7 @@ struct StandardReportOptions {
 // material, adds, detection, timing, factors, examples.
 const std::vector<std::string>& StandardReportSections();
 
-// Throws Error for an unknown reference id. A dataset folder that cannot be opened only drops the
+// A dataset folder that cannot be opened only drops the
 // overlays (an evaluation folder stays reportable when the dataset has moved); the report says so.
 ReportDocument BuildStandardReport(const EvaluationData& data,
                                    const StandardReportOptions& options = {});

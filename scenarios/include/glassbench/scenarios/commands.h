@@ -16,6 +16,9 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
+#include "glassbench/reports/evaluation.h"
+#include "glassbench/reports/report_writers.h"
+#include "glassbench/reports/standard_report.h"
 
 namespace glassbench::scenarios {
 
@@ -101,6 +104,19 @@ struct EvaluateCommandOptions {
   int threads = 0;
 };
 int EvaluateCommand(const EvaluateCommandOptions& options, std::ostream& out);
+// The core of `evaluate` and of a suite's evaluate stage. ReadMethodResults reads a results file
+// (checked against the dataset's images and obj_ids) with its side files, ReadSideFiles only the
+// side files beside `results` (into `m`, whose estimates are given); a line per file to `out`
+// unless it is null.
+reports::MethodResults ReadMethodResults(const datasets::BopDataset& dataset,
+                                         const std::filesystem::path& results,
+                                         const std::string& name, std::ostream* out);
+void ReadSideFiles(const datasets::BopDataset& dataset, const std::filesystem::path& results,
+                   reports::MethodResults* m, std::ostream* out);
+// Every error of `methods` against the dataset (reports::Evaluate), saved in `out_dir`.
+reports::EvaluationData EvaluateMethods(const datasets::BopDataset& dataset,
+                                        const std::vector<reports::MethodResults>& methods,
+                                        int threads, const std::filesystem::path& out_dir);
 // The method name BOP results file names carry: "lysenkov2012_glass-test.csv" -> "lysenkov2012".
 std::string MethodNameFromResultsFile(const std::filesystem::path& path);
 // The side file of kind `kind` ("labels", "stages") of a results file: "A_lmo-test.csv" ->
@@ -132,6 +148,12 @@ struct ReportCommandOptions {
   std::vector<std::string> sections;  // StandardReportOptions::sections; empty = all
 };
 int ReportCommand(const ReportCommandOptions& options, std::ostream& out);
+// The core of `report` and of a suite's report stage: the standard report of `data` in `formats`
+// to `dir`, and one line saying so to `out`.
+void WriteStandardReport(const reports::EvaluationData& data,
+                         const reports::StandardReportOptions& options,
+                         const std::vector<reports::ReportFormat>& formats,
+                         const std::filesystem::path& dir, std::ostream& out);
 
 // `glassbench list variants`: one line per pose-estimation variant (name, tab, description).
 int ListVariantsCommand(std::ostream& out);

@@ -15,6 +15,8 @@
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/engine/registry.h"
 #include "glassbench/reports/gates.h"
+#include "glassbench/reports/references.h"
+#include "glassbench/reports/report_writers.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/sampler.h"
 
@@ -46,8 +48,9 @@ struct SuiteVariant {
 
 struct SuiteReport {
   std::string title;  // default: the suite's name
-  std::vector<std::string> formats = {"md", "tex", "csv", "json", "html"};
-  std::vector<std::string> references;  // e.g. papers/000/fig8
+  std::vector<reports::ReportFormat> formats = reports::AllReportFormats();
+  std::vector<std::string> references;                    // ids as written, e.g. papers/000/fig8
+  std::vector<reports::ReferenceTable> reference_tables;  // the tables of `references`, loaded
   int overlays = 4;
   std::vector<std::string> sections;  // reports::StandardReportSections keys; empty = all
 };
