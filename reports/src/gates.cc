@@ -17,6 +17,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/criteria.h"
+#include "glassbench/reports/scores.h"
 #include "svg_plots.h"
 
 namespace glassbench::reports {
@@ -36,17 +37,26 @@ struct MetricName {
   SuiteMetric metric;
   std::string_view name;
   bool higher_is_better;
+  bool unit_interval;  // values in [0, 1]; else >= 0
 };
-// The one table of suite metrics.
+// The one table of suite metrics. New metrics go at the end: results.json lists them in this
+// order, and older files must stay comparable.
 constexpr MetricName kMetricNames[] = {
-    {SuiteMetric::kSuccessRate, "success_rate", true},
-    {SuiteMetric::kMeanAbsTranslationErrorM, "mean_abs_translation_error_m", false},
-    {SuiteMetric::kMeanAbsTranslationErrorFoundM, "mean_abs_translation_error_found_m", false},
-    {SuiteMetric::kMeanRelTranslationErrorM, "mean_rel_translation_error_m", false},
-    {SuiteMetric::kRecognitionRate, "recognition_rate", true},
-    {SuiteMetric::kAddsAccuracy, "adds_accuracy", true},
-    {SuiteMetric::kAddsAuc, "adds_auc", true},
-    {SuiteMetric::kMeanImageTimeS, "mean_image_time_s", false},
+    {SuiteMetric::kSuccessRate, "success_rate", true, true},
+    {SuiteMetric::kMeanAbsTranslationErrorM, "mean_abs_translation_error_m", false, false},
+    {SuiteMetric::kMeanAbsTranslationErrorFoundM, "mean_abs_translation_error_found_m", false,
+     false},
+    {SuiteMetric::kMeanRelTranslationErrorM, "mean_rel_translation_error_m", false, false},
+    {SuiteMetric::kRecognitionRate, "recognition_rate", true, true},
+    {SuiteMetric::kAddsAccuracy, "adds_accuracy", true, true},
+    {SuiteMetric::kAddsAuc, "adds_auc", true, true},
+    {SuiteMetric::kMeanImageTimeS, "mean_image_time_s", false, false},
+    {SuiteMetric::kBop19Ar, "bop19_ar", true, true},
+    {SuiteMetric::kBop19ArMssd, "bop19_ar_mssd", true, true},
+    {SuiteMetric::kBop19ArMspd, "bop19_ar_mspd", true, true},
+    {SuiteMetric::kBop24Map, "bop24_map", true, true},
+    {SuiteMetric::kBop24MapMssd, "bop24_map_mssd", true, true},
+    {SuiteMetric::kBop24MapMspd, "bop24_map_mspd", true, true},
 };
 
 const MetricName& Entry(SuiteMetric m) {
@@ -137,30 +147,63 @@ double Percentile(const std::vector<double>& x, double p) {
   return x[below] + fraction * (x[above] - x[below]);
 }
 
-// The AUC and its percentile-bootstrap interval. The stream is seeded by (method, object) only, so
-// one entry's interval does not depend on which other entries were computed.
-MetricValue FromAuc(const std::string& method, const std::string& object,
-                    const AccuracyCurve& curve, const std::vector<double>& errors,
-                    const AddSOptions& options) {
-  MetricValue v{method, object, SuiteMetric::kAddsAuc, curve.auc, kNaN, kNaN, curve.instances};
-  if (errors.size() < 2) return v;
-  uint64_t state = kBootstrapSeed ^ Fnv1a(object, Fnv1a(std::string_view("\0", 1), Fnv1a(method)));
-  const uint64_t n = errors.size();
-  std::vector<double> aucs;
-  std::vector<double> resample(errors.size());
+// The percentile-bootstrap interval of a statistic of `items` into v.ci_low / v.ci_high (left
+// NaN for fewer than 2 items): kBootstrapResamples resamples with replacement, each given to
+// `statistic`, the 2.5 and 97.5 % percentiles of the results. The stream is seeded by (method,
+// object) only, so one entry's interval does not depend on which other entries were computed.
+template <typename Statistic>
+void BootstrapInterval(MetricValue& v, const std::vector<double>& items, Statistic statistic) {
+  v.ci_low = v.ci_high = kNaN;
+  if (items.size() < 2) return;
+  uint64_t state =
+      kBootstrapSeed ^ Fnv1a(v.object, Fnv1a(std::string_view("\0", 1), Fnv1a(v.method)));
+  const uint64_t n = items.size();
+  std::vector<double> values;
+  std::vector<double> resample(items.size());
   for (int b = 0; b < kBootstrapResamples; ++b) {
     for (double& e : resample) {
       // 53 random bits scaled to [0, n): exact IEEE arithmetic, no platform distributions.
       const double u = static_cast<double>(SplitMix64(state) >> 11) * 0x1.0p-53;
       const uint64_t index = std::min(n - 1, static_cast<uint64_t>(u * static_cast<double>(n)));
-      e = errors[index];
+      e = items[index];
     }
-    aucs.push_back(MakeAccuracyCurve(resample, options.curve_max, options.curve_points).auc);
+    values.push_back(statistic(resample));
   }
-  std::sort(aucs.begin(), aucs.end());
-  v.ci_low = Percentile(aucs, 0.025);
-  v.ci_high = Percentile(aucs, 0.975);
+  std::sort(values.begin(), values.end());
+  v.ci_low = Percentile(values, 0.025);
+  v.ci_high = Percentile(values, 0.975);
+}
+
+// The AUC and its percentile-bootstrap interval over the instances' ADD-S errors.
+MetricValue FromAuc(const std::string& method, const std::string& object,
+                    const AccuracyCurve& curve, const std::vector<double>& errors,
+                    const AddSOptions& options) {
+  MetricValue v{method, object, SuiteMetric::kAddsAuc, curve.auc, kNaN, kNaN, curve.instances};
+  BootstrapInterval(v, errors, [&](const std::vector<double>& resample) {
+    return MakeAccuracyCurve(resample, options.curve_max, options.curve_points).auc;
+  });
   return v;
+}
+
+// A BOP19 AR (the scorer's `value`) with the bootstrap interval over its valid instances, each
+// given as its share: the fraction of the thresholds at which it was a true positive (the AR is
+// the mean share). NaN, n = 0 when there is no instance.
+MetricValue FromAr(const std::string& method, const std::string& object, SuiteMetric metric,
+                   double value, const std::vector<double>& shares) {
+  const int n = static_cast<int>(shares.size());
+  MetricValue v{method, object, metric, n == 0 ? kNaN : value, kNaN, kNaN, n};
+  BootstrapInterval(v, shares, [](const std::vector<double>& resample) {
+    double sum = 0.0;
+    for (const double s : resample) sum += s;
+    return sum / static_cast<double>(resample.size());
+  });
+  return v;
+}
+
+// The share of one instance in a BOP19 AR: thresholds matched / thresholds.
+double Share(const Bop19Instance& instance, const Bop19Score& score) {
+  return static_cast<double>(instance.tp_thresholds) /
+         static_cast<double>(score.overall.thresholds.size());
 }
 
 // The per-image times ScoreTiming averages (its rule: the first estimate's time of each image,
@@ -401,6 +444,8 @@ const std::vector<SuiteMetric>& AllSuiteMetrics() {
   return all;
 }
 
+bool IsUnitIntervalMetric(SuiteMetric m) { return Entry(m).unit_interval; }
+
 std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool include_timing) {
   std::set<int> obj_ids;
   for (const GtRecord& gt : data.gt) obj_ids.insert(gt.obj_id);
@@ -435,6 +480,68 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
         if (!obj_id || j.outcome.gt.obj_id == *obj_id) errors.push_back(j.value);
       }
       return errors;
+    };
+
+    // BOP scores, as the report's tables take them (standard_report.cc).
+    const Bop19Summary bop19 = ScoreBop19Summary(data, method);
+    const Bop24Summary bop24 = ScoreBop24Summary(data, method);
+    // Both errors score the same valid instances in the same order.
+    GB_CHECK(bop19.mssd.instances.size() == bop19.mspd.instances.size());
+    const auto average_recall_of = [](const Bop19Score& score, std::optional<int> obj_id) {
+      if (!obj_id) return score.overall.average_recall;
+      const auto it = score.per_object.find(*obj_id);
+      return it == score.per_object.end() ? kNaN : it->second.average_recall;
+    };
+    // The instances' shares: of AR_MSSD (`mssd`), of AR_MSPD (`mspd`), or both averaged.
+    const auto shares_of = [&](std::optional<int> obj_id, bool mssd, bool mspd) {
+      std::vector<double> shares;
+      for (size_t i = 0; i < bop19.mssd.instances.size(); ++i) {
+        const Bop19Instance& a = bop19.mssd.instances[i];
+        const Bop19Instance& b = bop19.mspd.instances[i];
+        GB_CHECK(a.scene_id == b.scene_id && a.im_id == b.im_id && a.obj_id == b.obj_id &&
+                 a.gt_id == b.gt_id);
+        if (obj_id && a.obj_id != *obj_id) continue;
+        const double s = Share(a, bop19.mssd), t = Share(b, bop19.mspd);
+        shares.push_back(mssd && mspd ? 0.5 * (s + t) : mssd ? s : t);
+      }
+      return shares;
+    };
+    const auto bop19_value = [&](SuiteMetric metric, const std::string& object,
+                                 std::optional<int> obj_id) {
+      const double mssd = average_recall_of(bop19.mssd, obj_id);
+      const double mspd = average_recall_of(bop19.mspd, obj_id);
+      const bool both = metric == SuiteMetric::kBop19Ar;
+      const bool of_mssd = both || metric == SuiteMetric::kBop19ArMssd;
+      const bool of_mspd = both || metric == SuiteMetric::kBop19ArMspd;
+      const double value = both ? 0.5 * (mssd + mspd) : of_mssd ? mssd : mspd;
+      MetricValue v = FromAr(method, object, metric, value, shares_of(obj_id, of_mssd, of_mspd));
+      const auto curve = obj_id ? bop19.mssd.per_object.find(*obj_id) : bop19.mssd.per_object.end();
+      const int targets = !obj_id                                ? bop19.mssd.overall.target_count
+                          : curve == bop19.mssd.per_object.end() ? 0
+                                                                 : curve->second.target_count;
+      GB_CHECK_MSG(v.n == targets, "BOP19 instances " << v.n << " vs targets " << targets);
+      return v;
+    };
+    // (mean AP, targets) of one object, or (mAP, all targets) for "all"; (NaN, 0) without target.
+    const auto ap_of = [](const Bop24Score& score, std::optional<int> obj_id) {
+      if (!obj_id) {
+        int targets = 0;
+        for (const auto& [id, ap] : score.per_object) targets += ap.target_count;
+        return std::pair(targets == 0 ? kNaN : score.map, targets);
+      }
+      const auto it = score.per_object.find(*obj_id);
+      return it == score.per_object.end() ? std::pair(kNaN, 0)
+                                          : std::pair(it->second.mean_ap, it->second.target_count);
+    };
+    const auto bop24_value = [&](SuiteMetric metric, const std::string& object,
+                                 std::optional<int> obj_id) {
+      const auto [mssd, targets] = ap_of(bop24.mssd, obj_id);
+      const auto [mspd, mspd_targets] = ap_of(bop24.mspd, obj_id);
+      GB_CHECK(targets == mspd_targets);  // the targets do not depend on the error
+      const double value = metric == SuiteMetric::kBop24Map       ? 0.5 * (mssd + mspd)
+                           : metric == SuiteMetric::kBop24MapMssd ? mssd
+                                                                  : mspd;
+      return MetricValue{method, object, metric, targets == 0 ? kNaN : value, kNaN, kNaN, targets};
     };
 
     for (const SuiteMetric metric : AllSuiteMetrics()) {
@@ -500,6 +607,16 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
           }
           case SuiteMetric::kMeanImageTimeS:
             break;  // above
+          case SuiteMetric::kBop19Ar:
+          case SuiteMetric::kBop19ArMssd:
+          case SuiteMetric::kBop19ArMspd:
+            out.push_back(bop19_value(metric, object, obj_id));
+            break;
+          case SuiteMetric::kBop24Map:
+          case SuiteMetric::kBop24MapMssd:
+          case SuiteMetric::kBop24MapMspd:
+            out.push_back(bop24_value(metric, object, obj_id));
+            break;
         }
       }
     }

@@ -329,6 +329,12 @@ Bop19Score ScoreBop19(const EvaluationData& data, const std::string& method, Err
     }
     object_curve.target_count += valid_count;
     score.overall.target_count += valid_count;
+    std::vector<size_t> instance_of_gt(view.gts.size(), 0);
+    for (size_t g = 0; g < view.gts.size(); ++g) {
+      if (!gt_valid[g]) continue;
+      instance_of_gt[g] = score.instances.size();
+      score.instances.push_back({view.scene_id, view.im_id, view.obj_id, view.gts[g]->gt_id, 0});
+    }
     if (view.estimates.empty()) continue;
     const double diameter =
         NeedsDiameter(error) ? DiameterOf(data, view.obj_id, "ScoreBop19") : 1.0;
@@ -339,7 +345,11 @@ Bop19Score ScoreBop19(const EvaluationData& data, const std::string& method, Err
       const MatchResult m = MatchOneToOne(scores, errors, static_cast<int>(view.gts.size()),
                                           thresholds[t], target->second, gt_valid);
       int tp = 0;
-      for (size_t g = 0; g < view.gts.size(); ++g) tp += (gt_valid[g] && m.estimate_of_gt[g] >= 0);
+      for (size_t g = 0; g < view.gts.size(); ++g) {
+        if (!gt_valid[g] || m.estimate_of_gt[g] < 0) continue;
+        ++tp;
+        ++score.instances[instance_of_gt[g]].tp_thresholds;
+      }
       object_curve.tp_counts[t] += tp;
       score.overall.tp_counts[t] += tp;
     }

@@ -444,9 +444,9 @@ void ParseExpectations(const Context& ctx, Map& top, Suite* suite) {
                                       " is given for \"all\" only (the time of an image is "
                                       "not split by object)");
     }
-    // Rates and the AUC lie in [0, 1], errors and times are >= 0: a bound outside can never
-    // hold (or always holds).
-    const bool unit = reports::HigherIsBetter(e.metric);
+    // Rates, the AUC, BOP AR and mAP lie in [0, 1], errors and times are >= 0: a bound outside
+    // can never hold (or always holds).
+    const bool unit = reports::IsUnitIntervalMetric(e.metric);
     const double hi = unit ? 1.0 : 1e12;
     if (m.Has("at_least")) e.at_least = m.Number("at_least", 0.0, hi, 0.0);
     if (m.Has("at_most")) e.at_most = m.Number("at_most", 0.0, hi, 0.0);

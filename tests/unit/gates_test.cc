@@ -11,6 +11,7 @@
 #include "evaluation_builder.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/criteria.h"
+#include "glassbench/reports/scores.h"
 #include "test_support.h"
 
 namespace glassbench::reports {
@@ -22,10 +23,12 @@ using testing::WriteText;
 
 constexpr double kZ = 1.959964;
 
+// MSPD follows ADD-S at 1 px per mm.
 PoseErrors Errors(double te, double adds) {
   PoseErrors e;
   e.te = te;
   e.adds = e.add = e.mssd = adds;
+  e.mspd_px = 1000.0 * adds;
   return e;
 }
 
@@ -34,7 +37,8 @@ PoseErrors Errors(double te, double adds) {
 //    (a failure of both), one missing: success 8/10, recognition 9/10, ADD-S 8/10;
 //  - 2 "glass" (d = 0.2 m): images 10-14; te = ADD-S = 10, 12, 14, 16, 18 mm: every criterion
 //    5/5. Every image takes 0.1 s, but image 0 takes 0.3 s.
-// No camera poses: the relative error is undefined everywhere.
+// No camera poses: the relative error is undefined everywhere. Every instance is a BOP19 target
+// (inst_count 1); MSSD = ADD-S, MSPD = 1 px per mm of ADD-S.
 class GatesFixture : public testing::EvaluationBuilder {
  public:
   GatesFixture() {
@@ -43,11 +47,13 @@ class GatesFixture : public testing::EvaluationBuilder {
     int im = 0;
     for (int k = 1; k <= 8; ++k) Instance(im++, 1, 0.001 * k);
     Instance(im++, 1, 0.05);
+    Target(1, im, 1, 1);
     AddGt(1, im++, 0, 1);  // missing
     for (int k = 0; k < 5; ++k) Instance(im++, 2, 0.010 + 0.002 * k);
   }
   void Instance(int im_id, int obj_id, double error) {
     AddGt(1, im_id, 0, obj_id).cam_from_obj.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+    Target(1, im_id, obj_id, 1);
     const int est = Estimate(1, im_id, obj_id, 1.0, im_id == 0 ? 0.3 : 0.1);
     Error(est, 0, Errors(error, error));
   }
@@ -92,15 +98,39 @@ bool SameDouble(double a, double b) { return (std::isnan(a) && std::isnan(b)) ||
 // ---- names --------------------------------------------------------------------------------------
 
 TEST(GatesSuiteMetric, NamesRoundTripAndUnknownListsTheKnown) {
-  ASSERT_EQ(AllSuiteMetrics().size(), 8u);
+  ASSERT_EQ(AllSuiteMetrics().size(), 14u);
   for (const SuiteMetric m : AllSuiteMetrics()) EXPECT_EQ(ParseSuiteMetric(ToString(m)), m);
   EXPECT_EQ(ToString(SuiteMetric::kMeanAbsTranslationErrorFoundM),
             "mean_abs_translation_error_found_m");
   GB_EXPECT_ERROR(ParseSuiteMetric("succes_rate"), "succes_rate", "success_rate", "adds_auc",
-                  "mean_image_time_s");
+                  "mean_image_time_s", "bop19_ar", "bop19_ar_mssd", "bop19_ar_mspd", "bop24_map",
+                  "bop24_map_mssd", "bop24_map_mspd");
   EXPECT_TRUE(HigherIsBetter(SuiteMetric::kAddsAuc));
   EXPECT_FALSE(HigherIsBetter(SuiteMetric::kMeanAbsTranslationErrorM));
   EXPECT_FALSE(HigherIsBetter(SuiteMetric::kMeanImageTimeS));
+  EXPECT_FALSE(IsUnitIntervalMetric(SuiteMetric::kMeanImageTimeS));
+  EXPECT_TRUE(IsUnitIntervalMetric(SuiteMetric::kSuccessRate));
+  // The existing metrics keep their places (older results.json files), the BOP ones follow.
+  const std::vector<std::string> names = {"success_rate",
+                                          "mean_abs_translation_error_m",
+                                          "mean_abs_translation_error_found_m",
+                                          "mean_rel_translation_error_m",
+                                          "recognition_rate",
+                                          "adds_accuracy",
+                                          "adds_auc",
+                                          "mean_image_time_s",
+                                          "bop19_ar",
+                                          "bop19_ar_mssd",
+                                          "bop19_ar_mspd",
+                                          "bop24_map",
+                                          "bop24_map_mssd",
+                                          "bop24_map_mspd"};
+  for (size_t i = 0; i < names.size(); ++i) EXPECT_EQ(ToString(AllSuiteMetrics()[i]), names[i]);
+  for (size_t i = 8; i < names.size(); ++i) {
+    EXPECT_TRUE(HigherIsBetter(AllSuiteMetrics()[i])) << names[i];
+    EXPECT_TRUE(IsUnitIntervalMetric(AllSuiteMetrics()[i])) << names[i];
+    EXPECT_FALSE(IsTimingMetric(AllSuiteMetrics()[i])) << names[i];
+  }
   int timing = 0;
   for (const SuiteMetric m : AllSuiteMetrics()) timing += IsTimingMetric(m) ? 1 : 0;
   EXPECT_EQ(timing, 1);
@@ -183,23 +213,197 @@ TEST(GatesComputeSuiteMetrics, AucIsTheCurvesWithADeterministicBootstrapInterval
   EXPECT_EQ(again.ci_high, all.ci_high);
 }
 
+// ---- BOP scores ---------------------------------------------------------------------------------
+
+// One object "cup" (d = 0.1 m), images 0-3 with one instance each, every one a BOP19 target
+// (inst_count 1) and a BOP24 target (visib_fract 1). Exact: each image's estimate is the ground
+// truth. Perturbed: image 0 exact; image 1 MSSD 0.0125 m = 0.125 d (a true positive at 8 of the
+// thresholds 0.05, ..., 0.50), MSPD 2.5 px (at all 10 of 5, ..., 50 px); image 2 MSSD 0.375 d (3
+// of 10), MSPD 100 px (none); image 3 missing. AR_MSSD = (10 + 8 + 3 + 0) / 40 = 0.525, AR_MSPD =
+// (10 + 10 + 0 + 0) / 40 = 0.5.
+class BopFixture : public testing::EvaluationBuilder {
+ public:
+  explicit BopFixture(bool exact) {
+    data.objects[1] = ObjectInfo{"cup", 0.1, MaterialClass::kTransparent, true};
+    const double mssd[] = {0.0, 0.0125, 0.0375};
+    const double mspd_px[] = {0.0, 2.5, 100.0};
+    for (int im = 0; im < 4; ++im) {
+      AddGt(1, im, 0, 1).cam_from_obj.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+      Target(1, im, 1, 1);
+      if (!exact && im == 3) continue;
+      PoseErrors e;  // all 0: the ground truth
+      if (!exact) {
+        e.add = e.adds = e.mssd = e.te = mssd[im];
+        e.mspd_px = mspd_px[im];
+      }
+      EstimateWithError(1, im, 1, 1.0, 0, e);
+    }
+  }
+};
+
+constexpr SuiteMetric kBopMetrics[] = {SuiteMetric::kBop19Ar,      SuiteMetric::kBop19ArMssd,
+                                       SuiteMetric::kBop19ArMspd,  SuiteMetric::kBop24Map,
+                                       SuiteMetric::kBop24MapMssd, SuiteMetric::kBop24MapMspd};
+
+bool IsBop24(SuiteMetric m) {
+  return m == SuiteMetric::kBop24Map || m == SuiteMetric::kBop24MapMssd ||
+         m == SuiteMetric::kBop24MapMspd;
+}
+
+TEST(GatesBopMetrics, GroundTruthAsEstimateScoresOne) {
+  const BopFixture f(true);
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  for (const SuiteMetric metric : kBopMetrics) {
+    for (const char* object : {"all", "cup"}) {
+      const MetricValue& v = Find(m, "m", object, metric);
+      EXPECT_EQ(v.value, 1.0) << ToString(metric) << " " << object;
+      EXPECT_EQ(v.n, 4) << ToString(metric) << " " << object;
+      if (IsBop24(metric)) {
+        EXPECT_TRUE(std::isnan(v.ci_low) && std::isnan(v.ci_high)) << ToString(metric);
+      } else {
+        // Every instance a true positive at every threshold: every resample scores 1.
+        EXPECT_EQ(v.ci_low, 1.0) << ToString(metric);
+        EXPECT_EQ(v.ci_high, 1.0) << ToString(metric);
+      }
+    }
+  }
+}
+
+TEST(GatesBopMetrics, KnownPerturbationGivesTheHandComputedAr) {
+  const BopFixture f(false);
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  for (const char* object : {"all", "cup"}) {
+    const MetricValue& mssd = Find(m, "m", object, SuiteMetric::kBop19ArMssd);
+    const MetricValue& mspd = Find(m, "m", object, SuiteMetric::kBop19ArMspd);
+    const MetricValue& ar = Find(m, "m", object, SuiteMetric::kBop19Ar);
+    EXPECT_NEAR(mssd.value, 0.525, 1e-12) << object;
+    EXPECT_NEAR(mspd.value, 0.5, 1e-12) << object;
+    EXPECT_NEAR(ar.value, 0.5125, 1e-12) << object;
+    EXPECT_EQ(ar.value, 0.5 * (mssd.value + mspd.value)) << object;
+    for (const MetricValue* v : {&mssd, &mspd, &ar}) {
+      EXPECT_EQ(v->n, 4);
+      EXPECT_LE(v->ci_low, v->value) << ToString(v->metric);
+      EXPECT_GE(v->ci_high, v->value) << ToString(v->metric);
+      EXPECT_LT(v->ci_low, v->ci_high) << ToString(v->metric);
+      EXPECT_GE(v->ci_low, 0.0);
+      EXPECT_LE(v->ci_high, 1.0);
+    }
+  }
+  // The interval is a value: the same data gives it again, bit for bit.
+  const std::vector<MetricValue> again = ComputeSuiteMetrics(f.data);
+  for (const SuiteMetric metric : kBopMetrics) {
+    const MetricValue& a = Find(m, "m", "all", metric);
+    const MetricValue& b = Find(again, "m", "all", metric);
+    EXPECT_TRUE(SameDouble(a.value, b.value) && SameDouble(a.ci_low, b.ci_low) &&
+                SameDouble(a.ci_high, b.ci_high))
+        << ToString(metric);
+  }
+  // BOP24: every estimate scores 1.0; below 1 for both errors, and the mean of the two.
+  const MetricValue& map = Find(m, "m", "all", SuiteMetric::kBop24Map);
+  const MetricValue& map_mssd = Find(m, "m", "all", SuiteMetric::kBop24MapMssd);
+  const MetricValue& map_mspd = Find(m, "m", "all", SuiteMetric::kBop24MapMspd);
+  EXPECT_GT(map_mssd.value, 0.0);
+  EXPECT_LT(map_mssd.value, 1.0);
+  EXPECT_LT(map_mspd.value, 1.0);
+  EXPECT_EQ(map.value, 0.5 * (map_mssd.value + map_mspd.value));
+  EXPECT_EQ(map.n, 4);
+}
+
+// The gate's numbers are the report's (Bop19Table, Bop24Table), from the same scorers.
+TEST(GatesBopMetrics, EqualTheBopScorersBitForBit) {
+  GatesFixture f;
+  f.WithSecondMethod();
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  for (const std::string method : {"m", "n"}) {
+    const Bop19Summary bop19 = ScoreBop19Summary(f.data, method);
+    const Bop24Summary bop24 = ScoreBop24Summary(f.data, method);
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19ArMssd).value,
+              bop19.mssd.overall.average_recall);
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19ArMspd).value,
+              bop19.mspd.overall.average_recall);
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19Ar).value,
+              0.5 * (bop19.mssd.overall.average_recall + bop19.mspd.overall.average_recall));
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19Ar).n, 15);
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop24MapMssd).value, bop24.mssd.map);
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop24MapMspd).value, bop24.mspd.map);
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop24Map).value,
+              0.5 * (bop24.mssd.map + bop24.mspd.map));
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop24Map).n, 15);
+    for (const auto& [obj_id, object] : {std::pair(1, "bank"), std::pair(2, "glass")}) {
+      const RecallCurve& mssd = bop19.mssd.per_object.at(obj_id);
+      const RecallCurve& mspd = bop19.mspd.per_object.at(obj_id);
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19ArMssd).value, mssd.average_recall);
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19ArMspd).value, mspd.average_recall);
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19Ar).value,
+                0.5 * (mssd.average_recall + mspd.average_recall));
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19Ar).n, mssd.target_count);
+      const ObjectAp& ap_mssd = bop24.mssd.per_object.at(obj_id);
+      const ObjectAp& ap_mspd = bop24.mspd.per_object.at(obj_id);
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop24MapMssd).value, ap_mssd.mean_ap);
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop24MapMspd).value, ap_mspd.mean_ap);
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop24Map).value,
+                0.5 * (ap_mssd.mean_ap + ap_mspd.mean_ap));
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop24Map).n, ap_mssd.target_count);
+    }
+  }
+  // Not a trivial value: bank's 50 mm error fails every MSSD threshold, its missing instance too.
+  const double bank = Find(m, "m", "bank", SuiteMetric::kBop19ArMssd).value;
+  EXPECT_GT(bank, 0.0);
+  EXPECT_LE(bank, 0.8);
+}
+
+TEST(GatesBopMetrics, NothingScoredIsUndefined) {
+  GatesFixture f;
+  // "cup" has ground truth and an estimate but is no target: no BOP19 target (test_targets) and
+  // no instance visible enough for BOP24 (visib_fract < 0.1). The BOP scores leave it out.
+  f.data.objects[3] = ObjectInfo{"cup", 0.1, MaterialClass::kOpaque, false};
+  f.Instance(20, 3, 0.004);
+  f.data.targets.pop_back();
+  f.data.gt.back().visib_fract = 0.05;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  for (const SuiteMetric metric : kBopMetrics) {
+    const MetricValue& cup = Find(m, "m", "cup", metric);
+    EXPECT_TRUE(std::isnan(cup.value)) << ToString(metric);
+    EXPECT_EQ(cup.n, 0);
+    EXPECT_FALSE(std::isnan(Find(m, "m", "all", metric).value)) << ToString(metric);
+  }
+  // No target at all: undefined, not the toolkit's 0 (and an expectation on it fails).
+  f.data.targets.clear();
+  for (GtRecord& gt : f.data.gt) gt.visib_fract = 0.05;
+  const std::vector<MetricValue> none = ComputeSuiteMetrics(f.data);
+  for (const SuiteMetric metric : kBopMetrics) {
+    const MetricValue& all = Find(none, "m", "all", metric);
+    EXPECT_TRUE(std::isnan(all.value)) << ToString(metric);
+    EXPECT_EQ(all.n, 0);
+  }
+  const ExpectationOutcome o = CheckExpectations(
+      none, {Expectation{"m", SuiteMetric::kBop19Ar, false, 0.0, std::nullopt, ""}})[0];
+  EXPECT_FALSE(o.passed);
+  EXPECT_NE(o.summary.find("undefined"), std::string::npos) << o.summary;
+}
+
 TEST(GatesComputeSuiteMetrics, FixedOrderAndTimingOnlyWhenAsked) {
   GatesFixture f;
   f.WithSecondMethod();
   const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
-  const size_t metrics = AllSuiteMetrics().size() - 1;  // no timing
+  std::vector<SuiteMetric> untimed;
+  for (const SuiteMetric metric : AllSuiteMetrics()) {
+    if (!IsTimingMetric(metric)) untimed.push_back(metric);
+  }
+  const size_t metrics = untimed.size();
   ASSERT_EQ(m.size(), 2 * metrics * 3);
   for (size_t i = 0; i < m.size(); ++i) {
     EXPECT_EQ(m[i].method, i < metrics * 3 ? "m" : "n");
     const std::string expected_object[] = {"all", "bank", "glass"};
     EXPECT_EQ(m[i].object, expected_object[i % 3]);
-    EXPECT_EQ(m[i].metric, AllSuiteMetrics()[(i / 3) % metrics]);
+    EXPECT_EQ(m[i].metric, untimed[(i / 3) % metrics]);
   }
   for (const MetricValue& v : m) EXPECT_FALSE(IsTimingMetric(v.metric));
 
   const std::vector<MetricValue> timed = ComputeSuiteMetrics(f.data, true);
   ASSERT_EQ(timed.size(), m.size() + 2);
-  const MetricValue& t = timed[metrics * 3];  // after m's other metrics, "all" only
+  // In AllSuiteMetrics order: after m's 7 metrics before it, "all" only.
+  const MetricValue& t = timed[7 * 3];
   EXPECT_EQ(t.method, "m");
   EXPECT_EQ(t.metric, SuiteMetric::kMeanImageTimeS);
   EXPECT_EQ(t.object, "all");
@@ -280,6 +484,38 @@ TEST(GatesExpectations, PerObjectFailureNamesOnlyTheBadObject) {
       CheckExpectations(m, {Expect("m", SuiteMetric::kSuccessRate, false, 0.8)})[0];
   ASSERT_EQ(overall.checked.size(), 1u);
   EXPECT_EQ(overall.checked[0].object, "all");
+}
+
+TEST(GatesExpectations, BopMetricsPassAndFail) {
+  const BopFixture f(false);
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  const double ar = Find(m, "m", "all", SuiteMetric::kBop19Ar).value;
+  const double map_mspd = Find(m, "m", "cup", SuiteMetric::kBop24MapMspd).value;
+  const std::vector<ExpectationOutcome> o = CheckExpectations(
+      m, {Expect("m", SuiteMetric::kBop19Ar, false, ar),
+          Expect("m", SuiteMetric::kBop19Ar, false, std::nextafter(ar, 1.0)),
+          Expect("m", SuiteMetric::kBop19ArMssd, true, 0.5),
+          Expect("m", SuiteMetric::kBop19ArMspd, false, std::nullopt, 0.4),
+          Expect("m", SuiteMetric::kBop24Map, false, 0.1, 1.0),
+          Expect("m", SuiteMetric::kBop24MapMspd, true, std::nextafter(map_mspd, 1.0))});
+  ASSERT_EQ(o.size(), 6u);
+  EXPECT_TRUE(o[0].passed) << o[0].summary;
+  EXPECT_EQ(o[0].summary.rfind("PASS m bop19_ar >= ", 0), 0u) << o[0].summary;
+  EXPECT_FALSE(o[1].passed) << o[1].summary;
+  EXPECT_NE(o[1].summary.find(": all 0.5125"), std::string::npos) << o[1].summary;
+  EXPECT_TRUE(o[2].passed) << o[2].summary;
+  EXPECT_EQ(o[2].summary, "PASS m bop19_ar_mssd >= 0.5 per object (min 0.525 cup)");
+  EXPECT_FALSE(o[3].passed) << o[3].summary;
+  EXPECT_NE(o[3].summary.find("0.5"), std::string::npos) << o[3].summary;
+  EXPECT_NE(o[3].summary.find("> 0.4"), std::string::npos) << o[3].summary;
+  EXPECT_TRUE(o[4].passed) << o[4].summary;
+  EXPECT_FALSE(o[5].passed) << o[5].summary;
+  EXPECT_NE(o[5].summary.find(": cup "), std::string::npos) << o[5].summary;
+
+  const BopFixture exact(true);
+  const ExpectationOutcome perfect = CheckExpectations(
+      ComputeSuiteMetrics(exact.data), {Expect("m", SuiteMetric::kBop24Map, true, 1.0)})[0];
+  EXPECT_TRUE(perfect.passed) << perfect.summary;
 }
 
 TEST(GatesExpectations, NanUnknownMethodMissingMetricAndNoBoundFail) {
@@ -383,6 +619,46 @@ TEST(GatesCompareToBaseline, AValueAtItsIntervalsEdgeDoesNotRegressAgainstItself
   EXPECT_TRUE(CompareToBaseline({c[0].baseline}, {zero})[0].regressed);
 }
 
+TEST(GatesCompareToBaseline, BopMetricsRegressAndNot) {
+  const BopFixture exact_fixture(true), perturbed_fixture(false);
+  const std::vector<MetricValue> exact = ComputeSuiteMetrics(exact_fixture.data);
+  const std::vector<MetricValue> perturbed = ComputeSuiteMetrics(perturbed_fixture.data);
+  const auto bop_comparisons = [](const std::vector<BaselineComparison>& all) {
+    std::vector<BaselineComparison> bop;
+    for (const BaselineComparison& c : all) {
+      for (const SuiteMetric metric : kBopMetrics) {
+        if (c.current.metric == metric) bop.push_back(c);
+      }
+    }
+    return bop;
+  };
+  // Worse than the baseline: below its interval (BOP19: [1, 1]) or, without one (BOP24), worse
+  // at all.
+  const std::vector<BaselineComparison> worse =
+      bop_comparisons(CompareToBaseline(exact, perturbed));
+  ASSERT_EQ(worse.size(), 12u);  // 6 metrics, "all" and "cup"
+  for (const BaselineComparison& c : worse) {
+    EXPECT_TRUE(c.regressed) << c.summary;
+    EXPECT_NE(c.summary.find(" below baseline 1"), std::string::npos) << c.summary;
+  }
+  // Better, or the same: no regression.
+  for (const BaselineComparison& c : bop_comparisons(CompareToBaseline(perturbed, exact))) {
+    EXPECT_FALSE(c.regressed) << c.summary;
+  }
+  const std::vector<BaselineComparison> same =
+      bop_comparisons(CompareToBaseline(perturbed, perturbed));
+  ASSERT_EQ(same.size(), 12u);
+  for (const BaselineComparison& c : same) EXPECT_FALSE(c.regressed) << c.summary;
+  // Within the baseline's bootstrap interval: no regression.
+  std::vector<MetricValue> slightly = perturbed;
+  for (MetricValue& v : slightly) {
+    if (v.metric == SuiteMetric::kBop19Ar) v.value = 0.5 * (v.value + v.ci_low);
+  }
+  for (const BaselineComparison& c : bop_comparisons(CompareToBaseline(perturbed, slightly))) {
+    EXPECT_FALSE(c.regressed) << c.summary;
+  }
+}
+
 TEST(GatesCompareToBaseline, ARunNeverRegressesAgainstItself) {
   GatesFixture f;
   const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data, true);
@@ -418,7 +694,7 @@ TEST(GatesResultsJson, MetricsRoundTripExactlyWithNanAsNull) {
   WriteText(dir / "results.json", json);
   const std::vector<MetricValue> back = ReadSuiteMetrics(dir / "results.json");
   ASSERT_EQ(back.size(), results.metrics.size());
-  int nan_values = 0;
+  int nan_values = 0, bop_values = 0;
   for (size_t i = 0; i < back.size(); ++i) {
     const MetricValue& a = results.metrics[i];
     const MetricValue& b = back[i];
@@ -430,8 +706,10 @@ TEST(GatesResultsJson, MetricsRoundTripExactlyWithNanAsNull) {
     EXPECT_TRUE(SameDouble(a.ci_high, b.ci_high)) << i;
     EXPECT_EQ(a.n, b.n);
     nan_values += std::isnan(b.value) ? 1 : 0;
+    bop_values += a.metric == SuiteMetric::kBop19Ar || a.metric == SuiteMetric::kBop24Map;
   }
   EXPECT_GT(nan_values, 0);
+  EXPECT_EQ(bop_values, 6);  // bop19_ar and bop24_map for all, bank, glass
 }
 
 TEST(GatesResultsJson, BaselineSectionOnlyWhenCompared) {
@@ -440,6 +718,30 @@ TEST(GatesResultsJson, BaselineSectionOnlyWhenCompared) {
   const std::string json = SuiteResultsJson(results);
   EXPECT_EQ(json.find("\"baseline\""), std::string::npos);
   EXPECT_NE(json.find("\"passed\": true"), std::string::npos);
+}
+
+// A results.json written before the BOP metrics existed: it reads, and only what it has is
+// compared.
+TEST(GatesReadSuiteMetrics, OlderFileWithoutBopMetricsStillServesAsBaseline) {
+  const ScratchDir dir("gates-old");
+  WriteText(dir / "results.json", R"({
+  "suite": "s",
+  "glassbench_version": "0.1.0",
+  "metrics": [
+    {"method": "m", "object": "all", "metric": "success_rate", "value": 0.8, "ci": [0.6, 0.9], "n": 15},
+    {"method": "m", "object": "bank", "metric": "adds_auc", "value": 0.5, "ci": [0.4, 0.6], "n": 10}
+  ],
+  "expectations": [],
+  "passed": true
+}
+)");
+  const std::vector<MetricValue> old = ReadSuiteMetrics(dir / "results.json");
+  ASSERT_EQ(old.size(), 2u);
+  GatesFixture f;
+  const std::vector<BaselineComparison> c = CompareToBaseline(old, ComputeSuiteMetrics(f.data));
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].current.metric, SuiteMetric::kSuccessRate);
+  EXPECT_EQ(c[1].current.metric, SuiteMetric::kAddsAuc);
 }
 
 TEST(GatesReadSuiteMetrics, MalformedFilesNameTheFileAndEntry) {

@@ -244,6 +244,23 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
   GB_EXPECT_ERROR(LoadSuiteFile("/nonexistent/suite.yaml"), "/nonexistent/suite.yaml", "no such");
 }
 
+// The BOP scores' bounds are fractions like the rates'.
+TEST(Suite, BopMetricBoundsLieInTheUnitInterval) {
+  const std::string expectation = "metric: success_rate\n    per: object\n    at_least: 0.9";
+  const Suite suite =
+      Parse(With(expectation, "metric: bop24_map\n    per: object\n    at_least: 0.25"));
+  ASSERT_EQ(suite.expectations.size(), 1u);
+  EXPECT_EQ(suite.expectations[0].metric, reports::SuiteMetric::kBop24Map);
+  EXPECT_TRUE(suite.expectations[0].per_object);
+  EXPECT_EQ(*suite.expectations[0].at_least, 0.25);
+  GB_EXPECT_ERROR(Parse(With(expectation, "metric: bop19_ar\n    at_least: 1.5")),
+                  "suite.yaml:23: expectations[0].at_least", "[0, 1]");
+  GB_EXPECT_ERROR(Parse(With(expectation, "metric: bop19_ar_mspd\n    at_most: -0.1")),
+                  "expectations[0].at_most", "[0, 1]");
+  GB_EXPECT_ERROR(Parse(With(expectation, "metric: bop24_mapp\n    at_least: 0.5")),
+                  "expectations[0].metric", "bop24_mapp", "bop24_map_mssd");
+}
+
 // What the CLI audit of session 6 found accepted: repeated keys (yaml-cpp reads the first),
 // misspelled required keys, sweep keys without a line, expectations that can never hold.
 TEST(Suite, RepeatedMisspelledAndImpossibleEntriesAreErrors) {

@@ -41,12 +41,35 @@ enum class SuiteMetric {
   // [mean_image_time_s] papers/002 Table 2: mean time per image, seconds (ScoreTiming per_image).
   // The only timing metric.
   kMeanImageTimeS,
+  // The BOP scores the report's "BOP scores" section shows (tables.h Bop19Table, Bop24Table), the
+  // numbers of ScoreBop19Summary / ScoreBop24Summary (scores.h, as the BOP toolkit computes them),
+  // in [0, 1]. Per object: the toolkit's per-object recall (BOP19) or AP (BOP24) of that object's
+  // targets. Appended after the metrics above so that older results.json files keep their order.
+  // [bop19_ar] BOP19 AR over the errors glassbench computes: (AR_MSSD + AR_MSPD) / 2, the report's
+  // "mean of AR_MSSD, AR_MSPD". The BOP19 AR proper also averages AR_VSD, which needs rendering
+  // and is not computed, so this is not the BOP leaderboard's number.
+  kBop19Ar,
+  // [bop19_ar_mssd] BOP19 AR_MSSD: recall averaged over MSSD < 0.05 .. 0.50 d (Bop19Score
+  // overall / per_object average_recall).
+  kBop19ArMssd,
+  // [bop19_ar_mspd] BOP19 AR_MSPD: recall averaged over MSPD < 5 .. 50 px at 640 px width.
+  kBop19ArMspd,
+  // [bop24_map] (mAP_MSSD + mAP_MSPD) / 2, the report's "mean of AP_MSSD, AP_MSPD" (per object:
+  // (AP_MSSD + AP_MSPD) / 2 of that object).
+  kBop24Map,
+  // [bop24_map_mssd] BOP24 mAP_MSSD (Bop24Score::map; per object ObjectAp::mean_ap).
+  kBop24MapMssd,
+  // [bop24_map_mspd] BOP24 mAP_MSPD.
+  kBop24MapMspd,
 };
 std::string_view ToString(SuiteMetric m);
 // Throws Error listing the known names on an unknown one.
 SuiteMetric ParseSuiteMetric(std::string_view text);
-// Rates and the AUC: true; errors and times: false.
+// Rates, the AUC, AR and mAP: true; errors and times: false.
 bool HigherIsBetter(SuiteMetric m);
+// Whether every defined value lies in [0, 1] (rates, the AUC, AR, mAP); the others are >= 0
+// (errors in metres, times in seconds). What a suite's bounds are checked against.
+bool IsUnitIntervalMetric(SuiteMetric m);
 // Timing depends on the machine: it is left out of ComputeSuiteMetrics unless asked for and is
 // never compared with a baseline.
 bool IsTimingMetric(SuiteMetric m);
@@ -66,10 +89,22 @@ struct MetricValue {
   //  - adds_auc: the percentile bootstrap: 200 resamples (with replacement) of the instances'
   //    ADD-S errors, each scored by MakeAccuracyCurve, the 2.5 and 97.5 % percentiles of their
   //    AUCs (linear interpolation between order statistics); the resampling is a pure function of
-  //    (a fixed seed, method, object), so the interval is deterministic; NaN when n < 2.
+  //    (a fixed seed, method, object), so the interval is deterministic; NaN when n < 2;
+  //  - bop19_ar, bop19_ar_mssd, bop19_ar_mspd: the same bootstrap (same seed rule, 200 resamples,
+  //    same percentiles) over the valid target instances (Bop19Score::instances), each keeping its
+  //    true-positive outcome at every threshold, the AR of a resample being the mean over its
+  //    instances of (thresholds matched / thresholds) (for bop19_ar the mean of the MSSD and MSPD
+  //    shares); the matching is not redone per resample. NaN when n < 2;
+  //  - bop24_map, bop24_map_mssd, bop24_map_mspd: NaN. AP is no mean over instances (false
+  //    positives belong to no instance and the precision-recall curve depends on the score order
+  //    over all images), so an instance bootstrap does not apply; a bootstrap over images would,
+  //    at 200 re-scorings of every object. A baseline comparison of them therefore counts any
+  //    worsening (CompareToBaseline).
   double ci_low = 0.0, ci_high = 0.0;
-  // What is behind the value: the instances (rates, AUC) or the values averaged (means: e.g. the
-  // successes for mean_abs_translation_error_m, the timed images for mean_image_time_s).
+  // What is behind the value: the instances (rates, AUC), the values averaged (means: e.g. the
+  // successes for mean_abs_translation_error_m, the timed images for mean_image_time_s), the valid
+  // BOP19 target instances (bop19_*) or the BOP24 targets, instances with visib_fract >= 0.1
+  // (bop24_*).
   int n = 0;
 };
 
@@ -77,7 +112,11 @@ struct MetricValue {
 // (AllSuiteMetrics order), "all" first, then one value per object that has ground truth in `data`
 // (obj_id order). mean_image_time_s is given only when include_timing, and only for "all" (an
 // image's time is not split between its objects). The scorers run with their default options
-// (te < 2 cm, ADD-S < 0.1 d, curve 0-0.10 m with 101 points). Deterministic: the same data gives
+// (te < 2 cm, ADD-S < 0.1 d, curve 0-0.10 m with 101 points; the BOP toolkit's thresholds). The
+// bop19_* and bop24_* values are ScoreBop19Summary's and ScoreBop24Summary's bit for bit (the
+// means of two computed as the report's tables do, 0.5 * (a + b)), except where nothing was
+// scored (n = 0: no target at all, or an object with ground truth but no target), where they are
+// NaN (undefined) rather than the toolkit's 0. Deterministic: the same data gives
 // the same values, bit for bit. Throws what the scorers throw (e.g. ScoreAddS for an object
 // without a positive diameter).
 std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data,

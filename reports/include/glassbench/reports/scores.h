@@ -106,11 +106,21 @@ struct RecallCurve {
   double average_recall = 0.0;  // mean of `recalls`: AR_MSSD, AR_MSPD, ...
 };
 
+// One valid instance of a BOP19 target and the thresholds at which it was a true positive (for
+// intervals over instances; the recalls above are the pooled counts, not computed from these).
+struct Bop19Instance {
+  int scene_id = 0, im_id = 0, obj_id = 0, gt_id = 0;
+  int tp_thresholds = 0;  // how many of the thresholds matched it, 0 .. thresholds.size()
+};
+
 struct Bop19Score {
   std::string method;
   ErrorKind error = ErrorKind::kMssd;
   RecallCurve overall;                    // pooled: the BOP19 AR_<error>
   std::map<int, RecallCurve> per_object;  // objects with at least one target, by obj_id
+  // Every valid instance, sorted by (scene_id, im_id, obj_id, gt_id); per threshold t, the
+  // instances' true positives sum to overall.tp_counts[t] (and per object to its curve's).
+  std::vector<Bop19Instance> instances;
 };
 
 // BOP19 localisation (METRICS.md; eval_calc_errors.py with n_top = -1, eval_calc_scores.py with
