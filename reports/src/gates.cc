@@ -16,6 +16,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/random.h"
 #include "glassbench/reports/criteria.h"
 #include "glassbench/reports/scores.h"
 #include "svg_plots.h"
@@ -123,13 +124,6 @@ MetricValue FromMean(const std::string& method, const std::string& object, Suite
   return v;
 }
 
-uint64_t SplitMix64(uint64_t& state) {
-  uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 uint64_t Fnv1a(std::string_view text, uint64_t hash = 0xcbf29ce484222325ULL) {
   for (const char c : text) {
     hash ^= static_cast<unsigned char>(c);
@@ -155,15 +149,16 @@ template <typename Statistic>
 void BootstrapInterval(MetricValue& v, const std::vector<double>& items, Statistic statistic) {
   v.ci_low = v.ci_high = kNaN;
   if (items.size() < 2) return;
-  uint64_t state =
+  const uint64_t key =
       kBootstrapSeed ^ Fnv1a(v.object, Fnv1a(std::string_view("\0", 1), Fnv1a(v.method)));
   const uint64_t n = items.size();
+  uint64_t draw = 0;  // the counter of the draws: draw k is Mix64(key + k * golden ratio)
   std::vector<double> values;
   std::vector<double> resample(items.size());
   for (int b = 0; b < kBootstrapResamples; ++b) {
     for (double& e : resample) {
       // 53 random bits scaled to [0, n): exact IEEE arithmetic, no platform distributions.
-      const double u = static_cast<double>(SplitMix64(state) >> 11) * 0x1.0p-53;
+      const double u = datasets::ToUnit(datasets::Mix64(key + draw++ * 0x9e3779b97f4a7c15ULL));
       const uint64_t index = std::min(n - 1, static_cast<uint64_t>(u * static_cast<double>(n)));
       e = items[index];
     }
