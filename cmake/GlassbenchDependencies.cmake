@@ -1,6 +1,7 @@
 # Every dependency comes from a Debian 12 package (scripts/install_deps.sh installs them).
 # Versions are those of bookworm; see ../shared/LIBRARIES.md for the pitfalls noted beside each.
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d rgbd)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d rgbd
+             surface_matching)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(embree 3.13 REQUIRED)

@@ -2,12 +2,16 @@
 // engine/methods/NAME/ (CMake finds its sources) and one line here.
 
 #include "glassbench/engine/registry.h"
+#include "methods/depth_icp/depth_icp.h"
 #include "methods/lysenkov2012/lysenkov2012.h"
+#include "methods/ppf/ppf.h"
 
 namespace glassbench::engine {
 
 void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(Lysenkov2012Method());
+  registry->Register(DepthIcpMethod());
+  registry->Register(PpfMethod());
 }
 
 }  // namespace glassbench::engine

@@ -1,0 +1,371 @@
+#include "methods/depth_icp/depth_icp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <tuple>
+
+#include <tbb/parallel_for.h>
+#include <Eigen/Geometry>
+
+#include "glassbench/datasets/error.h"
+#include "glassbench/engine/depth_agreement.h"
+
+namespace glassbench::engine {
+
+// What Train keeps of one model.
+struct DepthIcpEstimator::Model {
+  int obj_id = 0;
+  std::string name;
+  PointCloud samples;  // obj frame, with normals
+  IcpTarget target;
+  Eigen::Vector3d up_in_obj = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d base_in_obj = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre_in_obj = Eigen::Vector3d::Zero();  // mean of the samples
+  double radius_m = 0.0;  // largest distance of a sample from the up axis through the base
+
+  Model(int id, std::string n, PointCloud s)
+      : obj_id(id),
+        name(std::move(n)),
+        samples(std::move(s)),
+        target(samples.points, samples.normals) {}
+};
+
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+// A rotation taking the unit vector `from` to the unit vector `to`.
+Eigen::Matrix3d RotationBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  return Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
+}
+
+}  // namespace
+
+bool DepthIcpOptions::IsValid(std::string* error) const {
+  std::string sub;
+  if (!support_plane.IsValid(&sub)) return Fail(error, "support_plane." + sub);
+  if (icp_iterations < 1)
+    return Fail(error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
+  if (!(min_correspondence_m > 0.0) || !std::isfinite(min_correspondence_m)) {
+    return Fail(error, "min_correspondence_m must be a finite number > 0 (got " +
+                           std::to_string(min_correspondence_m) + ")");
+  }
+  if (!(max_correspondence_m >= min_correspondence_m) || !std::isfinite(max_correspondence_m)) {
+    return Fail(error, "max_correspondence_m must be finite and >= min_correspondence_m (got " +
+                           std::to_string(max_correspondence_m) + " < " +
+                           std::to_string(min_correspondence_m) + ")");
+  }
+  if (stride_px < 1)
+    return Fail(error, "stride_px must be >= 1 (got " + std::to_string(stride_px) + ")");
+  if (!(min_height_m >= 0.0) || !(max_height_m > min_height_m) || !std::isfinite(max_height_m)) {
+    return Fail(error, "max_height_m must be finite and > min_height_m >= 0 (got " +
+                           std::to_string(min_height_m) + ", " + std::to_string(max_height_m) +
+                           ")");
+  }
+  if (!(cluster_gap_m > 0.0))
+    return Fail(error, "cluster_gap_m must be > 0 (got " + std::to_string(cluster_gap_m) + ")");
+  if (min_cluster_points < 3) {
+    return Fail(error,
+                "min_cluster_points must be >= 3 (got " + std::to_string(min_cluster_points) + ")");
+  }
+  if (model_points < 10)
+    return Fail(error, "model_points must be >= 10 (got " + std::to_string(model_points) + ")");
+  if (num_yaw_starts < 1)
+    return Fail(error, "num_yaw_starts must be >= 1 (got " + std::to_string(num_yaw_starts) + ")");
+  if (coarse_points < 10)
+    return Fail(error, "coarse_points must be >= 10 (got " + std::to_string(coarse_points) + ")");
+  if (max_icp_points < coarse_points) {
+    return Fail(error, "max_icp_points must be >= coarse_points (got " +
+                           std::to_string(max_icp_points) + " < " + std::to_string(coarse_points) +
+                           ")");
+  }
+  if (!(agreement_tolerance_m > 0.0)) {
+    return Fail(error, "agreement_tolerance_m must be > 0 (got " +
+                           std::to_string(agreement_tolerance_m) + ")");
+  }
+  if (!(min_score > 0.0 && min_score <= 1.0))
+    return Fail(error, "min_score must lie in (0, 1] (got " + std::to_string(min_score) + ")");
+  return true;
+}
+
+IcpOptions DepthIcpOptions::Icp() const {
+  IcpOptions o;
+  o.metric = point_to_plane ? IcpMetric::kPointToPlane : IcpMetric::kPointToPoint;
+  o.max_iterations = icp_iterations;
+  o.max_correspondence_m = max_correspondence_m;
+  o.min_correspondence_m = min_correspondence_m;
+  return o;
+}
+
+DepthIcpEstimator::DepthIcpEstimator(std::string name, const DepthIcpOptions& options)
+    : name_(std::move(name)), options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+}
+
+DepthIcpEstimator::~DepthIcpEstimator() = default;
+
+void DepthIcpEstimator::Train(const TrainingData& data) {
+  if (data.models.empty()) throw Error(name_, "no models to train (got an empty model list)");
+  std::vector<std::unique_ptr<Model>> models;
+  for (const datasets::ObjectModel& m : data.models) {
+    const std::string where = "model " + std::to_string(m.id) + " (" + m.name + ")";
+    if (m.mesh.vertices.empty()) throw Error(where, "has no points to train on");
+    PointCloud samples =
+        SampleModelSurface(m.mesh, options_.model_points, static_cast<std::uint64_t>(m.id));
+    if (!samples.HasNormals())
+      throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
+    auto model = std::make_unique<Model>(m.id, m.name, std::move(samples));
+    model->up_in_obj = m.up_axis_in_obj.normalized();
+    model->base_in_obj = m.base_point_in_obj;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : model->samples.points) {
+      sum += p;
+      const Eigen::Vector3d d = p - model->base_in_obj;
+      model->radius_m =
+          std::max(model->radius_m, (d - d.dot(model->up_in_obj) * model->up_in_obj).norm());
+    }
+    model->centre_in_obj = sum / static_cast<double>(model->samples.size());
+    models.push_back(std::move(model));
+  }
+  models_ = std::move(models);
+}
+
+EstimationResult DepthIcpEstimator::Estimate(const datasets::Observation& observation,
+                                             const OracleInputs&) const {
+  return EstimateWithFits(observation).result;
+}
+
+DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& obs) const {
+  if (models_.empty()) throw Error(name_, "Estimate before Train");
+  std::string error;
+  if (!obs.intrinsics.IsValid(&error)) throw Error(name_ + " observation intrinsics", error);
+  DepthIcpResult out;
+  EstimationResult& result = out.result;
+  const datasets::CameraIntrinsics& camera = obs.intrinsics;
+
+  // 1. The table.
+  std::optional<SupportPlane> support;
+  if (options_.use_support_plane) {
+    StageTimer timer(&result.stage_times, "support_plane");
+    support = FindSupportPlane(obs.depth, camera, options_.support_plane);
+    if (!support) {
+      result.status = EstimationStatus::kNoSupportPlane;
+      return out;
+    }
+  }
+
+  // 2. The object points and their clusters.
+  {
+    StageTimer timer(&result.stage_times, "clustering");
+    out.cloud = DepthToPointCloud(obs.depth, camera, options_.stride_px);
+    std::vector<int> candidates;
+    if (support) {
+      candidates = PointsAbovePlane(out.cloud, support->plane, options_.min_height_m,
+                                    options_.max_height_m, support->hull_mask);
+    } else {
+      candidates.resize(out.cloud.size());
+      for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i] = static_cast<int>(i);
+    }
+    out.clusters = ClusterGridPoints(out.cloud, candidates, options_.stride_px,
+                                     options_.cluster_gap_m, options_.min_cluster_points);
+  }
+
+  // 3. Every (cluster, model) pair is fitted independently into its own slot.
+  const std::size_t num_models = models_.size();
+  std::vector<ClusterFit> fits(out.clusters.size() * num_models);
+  {
+    StageTimer timer(&result.stage_times, "icp");
+    const IcpOptions fine_defaults = options_.Icp();
+    IcpOptions coarse = fine_defaults;
+    coarse.max_iterations = std::max(1, fine_defaults.max_iterations / 2);
+    IcpOptions fine = fine_defaults;
+    fine.max_correspondence_m =
+        std::min(fine.max_correspondence_m, 2.0 * fine.min_correspondence_m);
+    const Eigen::Vector3d camera_centre = Eigen::Vector3d::Zero();
+    tbb::parallel_for(std::size_t{0}, fits.size(), [&](std::size_t slot) {
+      const std::size_t c = slot / num_models;
+      const Model& model = *models_[slot % num_models];
+      const PointCloud cluster = SelectPoints(out.cloud, out.clusters[c]);
+      const PointCloud few = SubsampleEvenly(cluster, options_.coarse_points);
+      const PointCloud many = SubsampleEvenly(cluster, options_.max_icp_points);
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& p : cluster.points) centroid += p;
+      centroid /= static_cast<double>(cluster.size());
+
+      // The starts: upright, the centroid's foot on the plane pushed back by half the radius.
+      Eigen::Vector3d up_in_cam = -Eigen::Vector3d::UnitY();
+      Eigen::Vector3d anchor_in_cam;  // where `anchor_in_obj` goes
+      Eigen::Vector3d anchor_in_obj;
+      if (support) {
+        const Plane3d& plane = support->plane;
+        up_in_cam = plane.normal;
+        const Eigen::Vector3d foot = plane.Project(centroid);
+        Eigen::Vector3d away = foot - plane.Project(camera_centre);
+        if (away.norm() > 1e-9) away.normalize();
+        anchor_in_cam = foot + 0.5 * model.radius_m * away;
+        anchor_in_obj = model.base_in_obj;
+      } else {
+        anchor_in_cam = centroid + 0.5 * model.radius_m * centroid.normalized();
+        anchor_in_obj = model.centre_in_obj;
+      }
+      const Eigen::Matrix3d upright = RotationBetween(model.up_in_obj, up_in_cam);
+      ClusterFit best;
+      best.score = -1.0;
+      for (int k = 0; k < options_.num_yaw_starts; ++k) {
+        const double yaw = 2.0 * std::numbers::pi * k / options_.num_yaw_starts;
+        datasets::Rigid3d start;
+        start.rotation = datasets::AxisAngle(up_in_cam, yaw) * upright;
+        start.translation = anchor_in_cam - start.rotation * anchor_in_obj;
+        const IcpResult r = model.target.Align(few.points, start.Inverse(), coarse, camera_centre);
+        const datasets::Rigid3d cam_from_obj = r.target_from_source.Inverse();
+        const double support_fraction =
+            MeasureDepthAgreement(model.samples, cam_from_obj, obs.depth, camera,
+                                  options_.agreement_tolerance_m)
+                .Support();
+        const double score = r.fitness * support_fraction;
+        if (score > best.score) {
+          best.score = score;
+          best.cam_from_obj = cam_from_obj;
+        }
+      }
+      const IcpResult r =
+          model.target.Align(many.points, best.cam_from_obj.Inverse(), fine, camera_centre);
+      ClusterFit fit;
+      fit.cluster_index = static_cast<int>(c);
+      fit.obj_id = model.obj_id;
+      fit.cam_from_obj = r.target_from_source.Inverse();
+      fit.fitness = r.fitness;
+      fit.rms_m = r.rms_m;
+      fit.support = MeasureDepthAgreement(model.samples, fit.cam_from_obj, obs.depth, camera,
+                                          options_.agreement_tolerance_m)
+                        .Support();
+      fit.score = fit.fitness * fit.support;
+      fits[slot] = fit;
+    });
+  }
+
+  // 4. Recognition per cluster: the model of the best score, when it reaches min_score.
+  std::stable_sort(fits.begin(), fits.end(), [](const ClusterFit& a, const ClusterFit& b) {
+    return std::tie(a.cluster_index, b.score, a.obj_id) <
+           std::tie(b.cluster_index, a.score, b.obj_id);
+  });
+  for (std::size_t c = 0; c < out.clusters.size(); ++c) {
+    const std::size_t first = c * num_models;
+    ClusterFit& top = fits[first];
+    if (top.score < options_.min_score) continue;
+    top.recognised = true;
+    for (std::size_t i = first; i < first + num_models; ++i) {
+      const ClusterFit& f = fits[i];
+      if (!f.recognised && !options_.report_every_model) continue;
+      // Scores must lie in (0, 1]; an unrecognised model's fit may have scored 0.
+      result.estimates.push_back(
+          {obs.scene_id, obs.im_id, f.obj_id, std::max(f.score, 1e-6), f.cam_from_obj, -1.0});
+    }
+    const cv::Point& px = out.cloud.pixels[static_cast<std::size_t>(out.clusters[c].front())];
+    DebugPrimitive label;
+    label.kind = DebugPrimitive::Kind::kText;
+    label.points = {cv::Point2f(static_cast<float>(px.x), static_cast<float>(px.y))};
+    label.text =
+        "obj " + std::to_string(top.obj_id) + " score " + std::to_string(top.score).substr(0, 4);
+    result.debug.push_back(std::move(label));
+  }
+  for (std::size_t c = 0; c < out.clusters.size(); ++c) {
+    DebugPrimitive points;
+    points.kind = DebugPrimitive::Kind::kPoints;
+    points.colour = fits[c * num_models].recognised ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255);
+    for (int i : out.clusters[c]) {
+      const cv::Point& px = out.cloud.pixels[static_cast<std::size_t>(i)];
+      points.points.emplace_back(static_cast<float>(px.x), static_cast<float>(px.y));
+    }
+    result.debug.push_back(std::move(points));
+  }
+  std::stable_sort(result.estimates.begin(), result.estimates.end(),
+                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
+                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
+                   });
+  result.status =
+      result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
+  out.fits = std::move(fits);
+  return out;
+}
+
+namespace {
+
+const OptionBinder<DepthIcpOptions>& Binder() {
+  using O = DepthIcpOptions;
+  static const OptionBinder<O> binder = [] {
+    OptionBinder<O> b;
+    b.Bool("use_support_plane", "find the table; keep the points above it; start upright on it",
+           [](O& o) -> bool& { return o.use_support_plane; })
+        .Bool("point_to_plane", "point-to-plane ICP (false: point-to-point)",
+              [](O& o) -> bool& { return o.point_to_plane; })
+        .Bool("report_every_model", "write every model's fit of a recognised cluster",
+              [](O& o) -> bool& { return o.report_every_model; })
+        .Int("stride_px", 1, 16, "back-project every stride_px-th pixel in x and y",
+             [](O& o) -> int& { return o.stride_px; })
+        .Double("min_height_m", 0.0, 1.0, "lowest object point above the table, m",
+                [](O& o) -> double& { return o.min_height_m; })
+        .Double("max_height_m", 0.0, 5.0, "highest object point above the table, m",
+                [](O& o) -> double& { return o.max_height_m; })
+        .Double("cluster_gap_m", 0.0001, 1.0, "3-D gap that separates grid neighbours' clusters, m",
+                [](O& o) -> double& { return o.cluster_gap_m; })
+        .Int("min_cluster_points", 3, 10000000, "clusters with fewer points are dropped",
+             [](O& o) -> int& { return o.min_cluster_points; })
+        .Int("model_points", 10, 10000000, "surface samples per model (ICP target, depth check)",
+             [](O& o) -> int& { return o.model_points; })
+        .Int("num_yaw_starts", 1, 360, "upright ICP starts per cluster and model, evenly in yaw",
+             [](O& o) -> int& { return o.num_yaw_starts; })
+        .Int("coarse_points", 10, 10000000, "cluster points aligned from each start",
+             [](O& o) -> int& { return o.coarse_points; })
+        .Int("max_icp_points", 10, 10000000, "cluster points of the best start's refinement",
+             [](O& o) -> int& { return o.max_icp_points; })
+        .Int("icp_iterations", 1, 1000, "ICP iterations of the refinement (starts: half)",
+             [](O& o) -> int& { return o.icp_iterations; })
+        .Double("max_correspondence_m", 0.0001, 1.0, "first ICP correspondence distance, m",
+                [](O& o) -> double& { return o.max_correspondence_m; })
+        .Double("min_correspondence_m", 0.0001, 1.0,
+                "final ICP correspondence distance and inlier distance of the fitness, m",
+                [](O& o) -> double& { return o.min_correspondence_m; })
+        .Double("agreement_tolerance_m", 0.0001, 1.0, "depth agreement tolerance of the support, m",
+                [](O& o) -> double& { return o.agreement_tolerance_m; })
+        .Double("min_score", 0.0, 1.0, "recognition threshold on fitness x support",
+                [](O& o) -> double& { return o.min_score; });
+    return b;
+  }();
+  return binder;
+}
+
+}  // namespace
+
+MethodEntry DepthIcpMethod() {
+  MethodEntry m;
+  m.info = {"depth_icp", "",
+            "baseline: table plane, clusters of valid depth above it, upright multi-start "
+            "point-to-plane ICP per model",
+            MethodNeeds{.rgb = false, .depth = true}};
+  m.options = Binder().Specs(DepthIcpOptions{});
+  m.variants = {
+      {"", "depth-only baseline: clusters above the table, ICP from upright yaw starts", {}, {}},
+      {"no-plane",
+       "depth_icp without the support plane: every valid point clustered, free 6DoF ICP",
+       {{"use_support_plane", false}},
+       {}},
+      {"point-to-point",
+       "depth_icp with point-to-point ICP (Besl & McKay) instead of point-to-plane",
+       {{"point_to_plane", false}},
+       {}},
+  };
+  m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
+    DepthIcpOptions options;
+    Binder().Apply(config.options, &options);
+    return std::make_unique<DepthIcpEstimator>(config.variant, options);
+  };
+  return m;
+}
+
+}  // namespace glassbench::engine

@@ -1,0 +1,282 @@
+#include "methods/ppf/ppf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <tuple>
+
+#include <opencv2/surface_matching.hpp>
+#include <opencv2/surface_matching/ppf_helpers.hpp>
+
+#include "glassbench/datasets/error.h"
+#include "glassbench/engine/depth_agreement.h"
+#include "glassbench/engine/point_cloud.h"
+
+namespace glassbench::engine {
+
+// What Train keeps of one model: its samples (obj frame, metres, with normals), the same as the
+// N x 6 CV_32F matrix OpenCV reads, and the trained detector behind its lock.
+struct PpfEstimator::Model {
+  int obj_id = 0;
+  PointCloud samples;
+  cv::Mat samples_cv;
+  cv::ppf_match_3d::PPF3DDetector detector;
+  std::mutex mutex;  // match() writes detector state
+
+  Model(double sampling, double distance, double angles) : detector(sampling, distance, angles) {}
+};
+
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+// Points and normals as OpenCV's N x 6 CV_32F point cloud (x y z nx ny nz per row, metres).
+cv::Mat ToCvCloud(const PointCloud& cloud) {
+  GB_CHECK(cloud.normals.size() == cloud.points.size());
+  cv::Mat out(static_cast<int>(cloud.size()), 6, CV_32F);
+  for (int i = 0; i < out.rows; ++i) {
+    float* row = out.ptr<float>(i);
+    const Eigen::Vector3d& p = cloud.points[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d& n = cloud.normals[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 3; ++k) {
+      row[k] = static_cast<float>(p[k]);
+      row[3 + k] = static_cast<float>(n[k]);
+    }
+  }
+  return out;
+}
+
+datasets::Rigid3d FromMatx(const cv::Matx44d& m) {
+  Eigen::Matrix4d e;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) e(r, c) = m(r, c);
+  }
+  datasets::Rigid3d pose = datasets::Rigid3d::FromMatrix(e);
+  // OpenCV composes in doubles from float data: re-orthonormalise.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(pose.rotation,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  pose.rotation = svd.matrixU() * svd.matrixV().transpose();
+  if (pose.rotation.determinant() < 0.0) pose.rotation = -pose.rotation;
+  return pose;
+}
+
+}  // namespace
+
+bool PpfOptions::IsValid(std::string* error) const {
+  std::string sub;
+  if (!support_plane.IsValid(&sub)) return Fail(error, "support_plane." + sub);
+  if (stride_px < 1)
+    return Fail(error, "stride_px must be >= 1 (got " + std::to_string(stride_px) + ")");
+  if (!(min_height_m >= 0.0) || !(max_height_m > min_height_m) || !std::isfinite(max_height_m)) {
+    return Fail(error, "max_height_m must be finite and > min_height_m >= 0 (got " +
+                           std::to_string(min_height_m) + ", " + std::to_string(max_height_m) +
+                           ")");
+  }
+  if (model_points < 10)
+    return Fail(error, "model_points must be >= 10 (got " + std::to_string(model_points) + ")");
+  auto fraction = [&](const char* name, double v, double lo) {
+    if (v >= lo && v <= 1.0) return true;
+    return Fail(error, std::string(name) + " must lie in [" + std::to_string(lo) + ", 1] (got " +
+                           std::to_string(v) + ")");
+  };
+  if (!fraction("sampling_step_relative", sampling_step_relative, 0.005)) return false;
+  if (!fraction("distance_step_relative", distance_step_relative, 0.005)) return false;
+  if (!fraction("reference_point_fraction", reference_point_fraction, 0.001)) return false;
+  if (!fraction("scene_distance_relative", scene_distance_relative, 0.005)) return false;
+  if (num_angles < 4)
+    return Fail(error, "num_angles must be >= 4 (got " + std::to_string(num_angles) + ")");
+  if (num_candidates < 1)
+    return Fail(error, "num_candidates must be >= 1 (got " + std::to_string(num_candidates) + ")");
+  if (icp_iterations < 1)
+    return Fail(error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
+  if (icp_levels < 1 || icp_levels > 10)
+    return Fail(error, "icp_levels must lie in [1, 10] (got " + std::to_string(icp_levels) + ")");
+  if (!(agreement_tolerance_m > 0.0)) {
+    return Fail(error, "agreement_tolerance_m must be > 0 (got " +
+                           std::to_string(agreement_tolerance_m) + ")");
+  }
+  if (!(min_score > 0.0 && min_score <= 1.0))
+    return Fail(error, "min_score must lie in (0, 1] (got " + std::to_string(min_score) + ")");
+  return true;
+}
+
+PpfEstimator::PpfEstimator(std::string name, const PpfOptions& options)
+    : name_(std::move(name)), options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+}
+
+PpfEstimator::~PpfEstimator() = default;
+
+void PpfEstimator::Train(const TrainingData& data) {
+  if (data.models.empty()) throw Error(name_, "no models to train (got an empty model list)");
+  std::vector<std::unique_ptr<Model>> models;
+  for (const datasets::ObjectModel& m : data.models) {
+    const std::string where = "model " + std::to_string(m.id) + " (" + m.name + ")";
+    if (m.mesh.vertices.empty()) throw Error(where, "has no points to train on");
+    auto model = std::make_unique<Model>(options_.sampling_step_relative,
+                                         options_.distance_step_relative, options_.num_angles);
+    model->obj_id = m.id;
+    model->samples =
+        SampleModelSurface(m.mesh, options_.model_points, static_cast<std::uint64_t>(m.id));
+    if (!model->samples.HasNormals())
+      throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
+    model->samples_cv = ToCvCloud(model->samples);
+    model->detector.trainModel(model->samples_cv);
+    models.push_back(std::move(model));
+  }
+  models_ = std::move(models);
+}
+
+EstimationResult PpfEstimator::Estimate(const datasets::Observation& obs,
+                                        const OracleInputs&) const {
+  if (models_.empty()) throw Error(name_, "Estimate before Train");
+  std::string error;
+  if (!obs.intrinsics.IsValid(&error)) throw Error(name_ + " observation intrinsics", error);
+  EstimationResult result;
+  const datasets::CameraIntrinsics& camera = obs.intrinsics;
+
+  std::optional<SupportPlane> support;
+  if (options_.use_support_plane) {
+    StageTimer timer(&result.stage_times, "support_plane");
+    support = FindSupportPlane(obs.depth, camera, options_.support_plane);
+    if (!support) {
+      result.status = EstimationStatus::kNoSupportPlane;
+      return result;
+    }
+  }
+  cv::Mat scene_cv;
+  {
+    StageTimer timer(&result.stage_times, "scene_cloud");
+    PointCloud cloud = DepthToPointCloud(obs.depth, camera, options_.stride_px, {}, true);
+    if (support) {
+      cloud = SelectPoints(cloud, PointsAbovePlane(cloud, support->plane, options_.min_height_m,
+                                                   options_.max_height_m, support->hull_mask));
+    }
+    // Fewer points than a handful of reference points cannot hold an object (glass: none).
+    if (cloud.size() < 20) {
+      result.status = EstimationStatus::kNothingFound;
+      return result;
+    }
+    scene_cv = ToCvCloud(cloud);
+  }
+
+  for (const std::unique_ptr<Model>& model : models_) {
+    std::vector<cv::ppf_match_3d::Pose3DPtr> poses;
+    {
+      StageTimer timer(&result.stage_times, "ppf_match");
+      std::lock_guard<std::mutex> lock(model->mutex);
+      model->detector.match(scene_cv, poses, options_.reference_point_fraction,
+                            options_.scene_distance_relative);
+    }
+    if (poses.empty()) continue;
+    if (static_cast<int>(poses.size()) > options_.num_candidates)
+      poses.resize(static_cast<std::size_t>(options_.num_candidates));
+    {
+      StageTimer timer(&result.stage_times, "icp");
+      cv::ppf_match_3d::ICP icp(options_.icp_iterations, 0.005f, 2.5f, options_.icp_levels);
+      icp.registerModelToScene(model->samples_cv, scene_cv, poses);
+    }
+    StageTimer timer(&result.stage_times, "scoring");
+    double best_score = -1.0;
+    datasets::Rigid3d best_pose;
+    for (const cv::ppf_match_3d::Pose3DPtr& pose : poses) {
+      const datasets::Rigid3d cam_from_obj = FromMatx(pose->pose);
+      if (!cam_from_obj.translation.allFinite()) continue;
+      const double score = MeasureDepthAgreement(model->samples, cam_from_obj, obs.depth, camera,
+                                                 options_.agreement_tolerance_m)
+                               .Confirmed();
+      if (score > best_score) {
+        best_score = score;
+        best_pose = cam_from_obj;
+      }
+    }
+    if (best_score >= options_.min_score) {
+      result.estimates.push_back(
+          {obs.scene_id, obs.im_id, model->obj_id, best_score, best_pose, -1.0});
+    }
+  }
+  std::stable_sort(result.estimates.begin(), result.estimates.end(),
+                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
+                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
+                   });
+  result.status =
+      result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
+  return result;
+}
+
+namespace {
+
+const OptionBinder<PpfOptions>& Binder() {
+  using O = PpfOptions;
+  static const OptionBinder<O> binder = [] {
+    OptionBinder<O> b;
+    b.Bool("use_support_plane", "match only the points above the table (false: the whole scene)",
+           [](O& o) -> bool& { return o.use_support_plane; })
+        .Int("stride_px", 1, 16, "back-project every stride_px-th pixel in x and y",
+             [](O& o) -> int& { return o.stride_px; })
+        .Double("min_height_m", 0.0, 1.0, "lowest object point above the table, m",
+                [](O& o) -> double& { return o.min_height_m; })
+        .Double("max_height_m", 0.0, 5.0, "highest object point above the table, m",
+                [](O& o) -> double& { return o.max_height_m; })
+        .Int("model_points", 10, 10000000, "surface samples with normals per model for training",
+             [](O& o) -> int& { return o.model_points; })
+        .Double("sampling_step_relative", 0.005, 1.0,
+                "PPF model sampling step, fraction of the diameter (training time ~ 1/step^4)",
+                [](O& o) -> double& { return o.sampling_step_relative; })
+        .Double("distance_step_relative", 0.005, 1.0,
+                "PPF point-pair distance step, fraction of the diameter",
+                [](O& o) -> double& { return o.distance_step_relative; })
+        .Int("num_angles", 4, 360, "PPF angle bins", [](O& o) -> int& { return o.num_angles; })
+        .Double("reference_point_fraction", 0.001, 1.0,
+                "fraction of the resampled scene points used as reference points",
+                [](O& o) -> double& { return o.reference_point_fraction; })
+        .Double("scene_distance_relative", 0.005, 1.0,
+                "scene resampling step, fraction of the model's diameter",
+                [](O& o) -> double& { return o.scene_distance_relative; })
+        .Int("num_candidates", 1, 1000, "best PPF poses refined by ICP and verified per model",
+             [](O& o) -> int& { return o.num_candidates; })
+        .Int("icp_iterations", 1, 10000, "OpenCV ICP iterations",
+             [](O& o) -> int& { return o.icp_iterations; })
+        .Int("icp_levels", 1, 10, "OpenCV ICP pyramid levels",
+             [](O& o) -> int& { return o.icp_levels; })
+        .Double("agreement_tolerance_m", 0.0001, 1.0, "depth agreement tolerance of the score, m",
+                [](O& o) -> double& { return o.agreement_tolerance_m; })
+        .Double("min_score", 0.0, 1.0,
+                "recognition threshold on the confirmed fraction of the visible surface",
+                [](O& o) -> double& { return o.min_score; });
+    return b;
+  }();
+  return binder;
+}
+
+}  // namespace
+
+MethodEntry PpfMethod() {
+  MethodEntry m;
+  m.info = {"ppf", "",
+            "baseline: OpenCV contrib point-pair features (Drost et al. 2010) + OpenCV ICP",
+            MethodNeeds{.rgb = false, .depth = true}};
+  m.options = Binder().Specs(PpfOptions{});
+  m.variants = {
+      {"",
+       "point-pair features on the points above the table, OpenCV ICP, depth verification",
+       {},
+       {}},
+      {"whole-scene",
+       "ppf matching every valid point, as OpenCV's sample (no table removal)",
+       {{"use_support_plane", false}},
+       {}},
+  };
+  m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
+    PpfOptions options;
+    Binder().Apply(config.options, &options);
+    return std::make_unique<PpfEstimator>(config.variant, options);
+  };
+  return m;
+}
+
+}  // namespace glassbench::engine
