@@ -189,16 +189,46 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector3d>& source,
     }
   }
 
-  result.target_from_source = pose;
-  match(options.min_correspondence_m);
-  result.inliers = static_cast<int>(matches.size());
-  result.fitness = static_cast<double>(matches.size()) / static_cast<double>(source.size());
-  double sum = 0.0;
-  for (const Match& m : matches) {
-    const double d = plane ? m.n.dot(m.p - m.q) : (m.p - m.q).norm();
-    sum += d * d;
+  IcpResult final = Evaluate(source, pose, options.min_correspondence_m, options.metric,
+                             viewpoint_in_source, options.neighbours);
+  final.iterations = result.iterations;
+  final.converged = result.converged;
+  return final;
+}
+
+IcpResult IcpTarget::Evaluate(const std::vector<Eigen::Vector3d>& source,
+                              const datasets::Rigid3d& target_from_source, double max_distance_m,
+                              IcpMetric metric,
+                              const std::optional<Eigen::Vector3d>& viewpoint_in_source,
+                              int neighbours) const {
+  const bool plane = metric == IcpMetric::kPointToPlane;
+  if ((plane || viewpoint_in_source) && impl_->normals.empty()) {
+    throw Error("IcpTarget::Evaluate",
+                "point-to-plane distances and the visibility test need target normals (got none)");
   }
-  result.rms_m = matches.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(matches.size()));
+  IcpResult result;
+  result.target_from_source = target_from_source;
+  if (source.empty()) return result;
+  const double max_d2 = max_distance_m * max_distance_m;
+  Eigen::Vector3d viewpoint;
+  const Eigen::Vector3d* view = nullptr;
+  if (viewpoint_in_source) {
+    viewpoint = target_from_source * *viewpoint_in_source;
+    view = &viewpoint;
+  }
+  double sum = 0.0;
+  for (const Eigen::Vector3d& s : source) {
+    const Eigen::Vector3d p = target_from_source * s;
+    const int j = impl_->Nearest(p, max_d2, view, std::clamp(neighbours, 1, kMaxNeighbours));
+    if (j < 0) continue;
+    const auto k = static_cast<std::size_t>(j);
+    const double d =
+        plane ? impl_->normals[k].dot(p - impl_->points[k]) : (p - impl_->points[k]).norm();
+    sum += d * d;
+    ++result.inliers;
+  }
+  result.fitness = static_cast<double>(result.inliers) / static_cast<double>(source.size());
+  result.rms_m = result.inliers > 0 ? std::sqrt(sum / result.inliers) : 0.0;
   return result;
 }
 

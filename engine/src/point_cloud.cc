@@ -220,6 +220,19 @@ PointCloud SampleModelSurface(const datasets::TriangleMesh& mesh, int count, std
   return out;
 }
 
+int SampleCountForSpacing(const datasets::TriangleMesh& mesh, double spacing_m) {
+  GB_CHECK(spacing_m > 0.0);
+  double area = 0.0;
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(f[0])];
+    area += 0.5 * (mesh.vertices[static_cast<std::size_t>(f[1])] - a)
+                      .cross(mesh.vertices[static_cast<std::size_t>(f[2])] - a)
+                      .norm();
+  }
+  if (mesh.faces.empty()) return std::max<int>(1, static_cast<int>(mesh.vertices.size()));
+  return std::max(1, static_cast<int>(std::ceil(area / (spacing_m * spacing_m))));
+}
+
 std::vector<int> PointsAbovePlane(const PointCloud& cloud, const Plane3d& plane,
                                   double min_height_m, double max_height_m,
                                   const cv::Mat& hull_mask) {

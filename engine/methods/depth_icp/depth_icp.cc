@@ -72,8 +72,10 @@ bool DepthIcpOptions::IsValid(std::string* error) const {
     return Fail(error,
                 "min_cluster_points must be >= 3 (got " + std::to_string(min_cluster_points) + ")");
   }
-  if (model_points < 10)
-    return Fail(error, "model_points must be >= 10 (got " + std::to_string(model_points) + ")");
+  if (!(model_sample_spacing_m >= 0.0005)) {
+    return Fail(error, "model_sample_spacing_m must be >= 0.0005 (got " +
+                           std::to_string(model_sample_spacing_m) + ")");
+  }
   if (num_yaw_starts < 1)
     return Fail(error, "num_yaw_starts must be >= 1 (got " + std::to_string(num_yaw_starts) + ")");
   if (coarse_points < 10)
@@ -116,7 +118,8 @@ void DepthIcpEstimator::Train(const TrainingData& data) {
     const std::string where = "model " + std::to_string(m.id) + " (" + m.name + ")";
     if (m.mesh.vertices.empty()) throw Error(where, "has no points to train on");
     PointCloud samples =
-        SampleModelSurface(m.mesh, options_.model_points, static_cast<std::uint64_t>(m.id));
+        SampleModelSurface(m.mesh, SampleCountForSpacing(m.mesh, options_.model_sample_spacing_m),
+                           static_cast<std::uint64_t>(m.id));
     if (!samples.HasNormals())
       throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
     auto model = std::make_unique<Model>(m.id, m.name, std::move(samples));
@@ -316,8 +319,9 @@ const OptionBinder<DepthIcpOptions>& Binder() {
                 [](O& o) -> double& { return o.cluster_gap_m; })
         .Int("min_cluster_points", 3, 10000000, "clusters with fewer points are dropped",
              [](O& o) -> int& { return o.min_cluster_points; })
-        .Int("model_points", 10, 10000000, "surface samples per model (ICP target, depth check)",
-             [](O& o) -> int& { return o.model_points; })
+        .Double("model_sample_spacing_m", 0.0005, 0.1,
+                "spacing of the model surface samples (ICP target, depth check), m",
+                [](O& o) -> double& { return o.model_sample_spacing_m; })
         .Int("num_yaw_starts", 1, 360, "upright ICP starts per cluster and model, evenly in yaw",
              [](O& o) -> int& { return o.num_yaw_starts; })
         .Int("coarse_points", 10, 10000000, "cluster points aligned from each start",

@@ -54,9 +54,11 @@ struct DepthIcpOptions {
   // Clusters with fewer points are noise (speckle, the table's edge), not objects. 100 points at
   // stride 2 are about 400 px, a 5 cm cube at 1.3 m.
   int min_cluster_points = 100;
-  // Surface samples per model (points with face normals) that ICP matches and the depth agreement
-  // checks. 3000 on a 20 cm object: one per 3-4 mm, as fine as the cluster's points.
-  int model_points = 3000;
+  // Spacing of the surface samples of each model (points with face normals) that ICP matches and
+  // the depth agreement checks, metres: one sample per spacing x spacing of surface (a 19 x 7 x
+  // 28 cm box gets 10.7k). 4 mm puts a sample within 2.8 mm of every surface point, inside
+  // min_correspondence_m, so that a correct fit explains all its points.
+  double model_sample_spacing_m = 0.004;
   // Yaw starts about the plane normal, evenly spaced over 360 degrees. 8 (45 degrees apart): ICP
   // converges from about 25 degrees off.
   int num_yaw_starts = 8;

@@ -10,6 +10,7 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/engine/depth_agreement.h"
+#include "glassbench/engine/icp.h"
 #include "glassbench/engine/point_cloud.h"
 
 namespace glassbench::engine {
@@ -18,8 +19,10 @@ namespace glassbench::engine {
 // N x 6 CV_32F matrix OpenCV reads, and the trained detector behind its lock.
 struct PpfEstimator::Model {
   int obj_id = 0;
-  PointCloud samples;
+  PointCloud samples;  // what the detector and OpenCV's ICP are given
   cv::Mat samples_cv;
+  PointCloud dense;  // what the score uses (model_sample_spacing_m)
+  std::unique_ptr<IcpTarget> dense_target;
   cv::ppf_match_3d::PPF3DDetector detector;
   std::mutex mutex;  // match() writes detector state
 
@@ -75,6 +78,20 @@ bool PpfOptions::IsValid(std::string* error) const {
                            std::to_string(min_height_m) + ", " + std::to_string(max_height_m) +
                            ")");
   }
+  if (!(cluster_gap_m > 0.0))
+    return Fail(error, "cluster_gap_m must be > 0 (got " + std::to_string(cluster_gap_m) + ")");
+  if (min_cluster_points < 20) {
+    return Fail(
+        error, "min_cluster_points must be >= 20 (got " + std::to_string(min_cluster_points) + ")");
+  }
+  if (!(fitness_distance_m > 0.0)) {
+    return Fail(error,
+                "fitness_distance_m must be > 0 (got " + std::to_string(fitness_distance_m) + ")");
+  }
+  if (!(model_sample_spacing_m >= 0.0005)) {
+    return Fail(error, "model_sample_spacing_m must be >= 0.0005 (got " +
+                           std::to_string(model_sample_spacing_m) + ")");
+  }
   if (model_points < 10)
     return Fail(error, "model_points must be >= 10 (got " + std::to_string(model_points) + ")");
   auto fraction = [&](const char* name, double v, double lo) {
@@ -125,6 +142,10 @@ void PpfEstimator::Train(const TrainingData& data) {
     if (!model->samples.HasNormals())
       throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
     model->samples_cv = ToCvCloud(model->samples);
+    model->dense =
+        SampleModelSurface(m.mesh, SampleCountForSpacing(m.mesh, options_.model_sample_spacing_m),
+                           static_cast<std::uint64_t>(m.id));
+    model->dense_target = std::make_unique<IcpTarget>(model->dense.points, model->dense.normals);
     model->detector.trainModel(model->samples_cv);
     models.push_back(std::move(model));
   }
@@ -148,55 +169,68 @@ EstimationResult PpfEstimator::Estimate(const datasets::Observation& obs,
       return result;
     }
   }
-  cv::Mat scene_cv;
+  PointCloud cloud;
+  std::vector<std::vector<int>> clusters;
   {
-    StageTimer timer(&result.stage_times, "scene_cloud");
-    PointCloud cloud = DepthToPointCloud(obs.depth, camera, options_.stride_px, {}, true);
+    StageTimer timer(&result.stage_times, "clustering");
+    cloud = DepthToPointCloud(obs.depth, camera, options_.stride_px, {}, true);
+    std::vector<int> candidates;
     if (support) {
-      cloud = SelectPoints(cloud, PointsAbovePlane(cloud, support->plane, options_.min_height_m,
-                                                   options_.max_height_m, support->hull_mask));
+      candidates = PointsAbovePlane(cloud, support->plane, options_.min_height_m,
+                                    options_.max_height_m, support->hull_mask);
+      clusters = ClusterGridPoints(cloud, candidates, options_.stride_px, options_.cluster_gap_m,
+                                   options_.min_cluster_points);
+    } else if (static_cast<int>(cloud.size()) >= options_.min_cluster_points) {
+      clusters.emplace_back(cloud.size());
+      for (std::size_t i = 0; i < cloud.size(); ++i) clusters.back()[i] = static_cast<int>(i);
     }
-    // Fewer points than a handful of reference points cannot hold an object (glass: none).
-    if (cloud.size() < 20) {
-      result.status = EstimationStatus::kNothingFound;
-      return result;
-    }
-    scene_cv = ToCvCloud(cloud);
   }
 
-  for (const std::unique_ptr<Model>& model : models_) {
-    std::vector<cv::ppf_match_3d::Pose3DPtr> poses;
-    {
-      StageTimer timer(&result.stage_times, "ppf_match");
-      std::lock_guard<std::mutex> lock(model->mutex);
-      model->detector.match(scene_cv, poses, options_.reference_point_fraction,
-                            options_.scene_distance_relative);
-    }
-    if (poses.empty()) continue;
-    if (static_cast<int>(poses.size()) > options_.num_candidates)
-      poses.resize(static_cast<std::size_t>(options_.num_candidates));
-    {
-      StageTimer timer(&result.stage_times, "icp");
-      cv::ppf_match_3d::ICP icp(options_.icp_iterations, 0.005f, 2.5f, options_.icp_levels);
-      icp.registerModelToScene(model->samples_cv, scene_cv, poses);
-    }
-    StageTimer timer(&result.stage_times, "scoring");
-    double best_score = -1.0;
-    datasets::Rigid3d best_pose;
-    for (const cv::ppf_match_3d::Pose3DPtr& pose : poses) {
-      const datasets::Rigid3d cam_from_obj = FromMatx(pose->pose);
-      if (!cam_from_obj.translation.allFinite()) continue;
-      const double score = MeasureDepthAgreement(model->samples, cam_from_obj, obs.depth, camera,
-                                                 options_.agreement_tolerance_m)
-                               .Confirmed();
-      if (score > best_score) {
-        best_score = score;
-        best_pose = cam_from_obj;
+  const Eigen::Vector3d camera_centre = Eigen::Vector3d::Zero();
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    const PointCloud cluster = SelectPoints(cloud, clusters[c]);
+    const cv::Mat scene_cv = ToCvCloud(cluster);
+    double cluster_best = -1.0;
+    datasets::Rigid3d cluster_pose;
+    int cluster_obj = 0;
+    for (const std::unique_ptr<Model>& model : models_) {
+      std::vector<cv::ppf_match_3d::Pose3DPtr> poses;
+      {
+        StageTimer timer(&result.stage_times, "ppf_match");
+        std::lock_guard<std::mutex> lock(model->mutex);
+        model->detector.match(scene_cv, poses, options_.reference_point_fraction,
+                              options_.scene_distance_relative);
+      }
+      if (poses.empty()) continue;
+      if (static_cast<int>(poses.size()) > options_.num_candidates)
+        poses.resize(static_cast<std::size_t>(options_.num_candidates));
+      {
+        StageTimer timer(&result.stage_times, "icp");
+        cv::ppf_match_3d::ICP icp(options_.icp_iterations, 0.005f, 2.5f, options_.icp_levels);
+        icp.registerModelToScene(model->samples_cv, scene_cv, poses);
+      }
+      StageTimer timer(&result.stage_times, "scoring");
+      for (const cv::ppf_match_3d::Pose3DPtr& pose : poses) {
+        const datasets::Rigid3d cam_from_obj = FromMatx(pose->pose);
+        if (!cam_from_obj.translation.allFinite() || !cam_from_obj.rotation.allFinite()) continue;
+        const double fitness =
+            model->dense_target
+                ->Evaluate(cluster.points, cam_from_obj.Inverse(), options_.fitness_distance_m,
+                           IcpMetric::kPointToPlane, camera_centre)
+                .fitness;
+        const double score = fitness * MeasureDepthAgreement(model->dense, cam_from_obj, obs.depth,
+                                                             camera, options_.agreement_tolerance_m)
+                                           .Support();
+        if (score > cluster_best) {
+          cluster_best = score;
+          cluster_pose = cam_from_obj;
+          cluster_obj = model->obj_id;
+        }
       }
     }
-    if (best_score >= options_.min_score) {
+    if (cluster_best >= options_.min_score) {
       result.estimates.push_back(
-          {obs.scene_id, obs.im_id, model->obj_id, best_score, best_pose, -1.0});
+          {obs.scene_id, obs.im_id, cluster_obj, cluster_best, cluster_pose, -1.0});
     }
   }
   std::stable_sort(result.estimates.begin(), result.estimates.end(),
@@ -222,11 +256,22 @@ const OptionBinder<PpfOptions>& Binder() {
                 [](O& o) -> double& { return o.min_height_m; })
         .Double("max_height_m", 0.0, 5.0, "highest object point above the table, m",
                 [](O& o) -> double& { return o.max_height_m; })
+        .Double("cluster_gap_m", 0.0001, 1.0, "3-D gap that separates grid neighbours' clusters, m",
+                [](O& o) -> double& { return o.cluster_gap_m; })
+        .Int("min_cluster_points", 20, 10000000, "clusters with fewer points are dropped",
+             [](O& o) -> int& { return o.min_cluster_points; })
+        .Double("fitness_distance_m", 0.0001, 1.0,
+                "a cluster point this close to the posed model is explained, m",
+                [](O& o) -> double& { return o.fitness_distance_m; })
+        .Double("model_sample_spacing_m", 0.0005, 0.1,
+                "spacing of the model surface samples of the score, m",
+                [](O& o) -> double& { return o.model_sample_spacing_m; })
         .Int("model_points", 10, 10000000, "surface samples with normals per model for training",
              [](O& o) -> int& { return o.model_points; })
-        .Double("sampling_step_relative", 0.005, 1.0,
-                "PPF model sampling step, fraction of the diameter (training time ~ 1/step^4)",
-                [](O& o) -> double& { return o.sampling_step_relative; })
+        .Double(
+            "sampling_step_relative", 0.005, 1.0,
+            "PPF model sampling step, fraction of the diameter (finer than 0.1 trains for seconds)",
+            [](O& o) -> double& { return o.sampling_step_relative; })
         .Double("distance_step_relative", 0.005, 1.0,
                 "PPF point-pair distance step, fraction of the diameter",
                 [](O& o) -> double& { return o.distance_step_relative; })
@@ -245,8 +290,7 @@ const OptionBinder<PpfOptions>& Binder() {
              [](O& o) -> int& { return o.icp_levels; })
         .Double("agreement_tolerance_m", 0.0001, 1.0, "depth agreement tolerance of the score, m",
                 [](O& o) -> double& { return o.agreement_tolerance_m; })
-        .Double("min_score", 0.0, 1.0,
-                "recognition threshold on the confirmed fraction of the visible surface",
+        .Double("min_score", 0.0, 1.0, "recognition threshold on fitness x support",
                 [](O& o) -> double& { return o.min_score; });
     return b;
   }();

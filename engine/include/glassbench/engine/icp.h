@@ -86,6 +86,15 @@ class IcpTarget {
                   const datasets::Rigid3d& initial_target_from_source, const IcpOptions& options,
                   const std::optional<Eigen::Vector3d>& viewpoint_in_source = std::nullopt) const;
 
+  // The fitness, inlier count and RMS of `source` at `target_from_source` with correspondences
+  // within `max_distance_m` (as IcpResult's, without moving it; iterations = 0). The visibility
+  // test as in Align.
+  IcpResult Evaluate(const std::vector<Eigen::Vector3d>& source,
+                     const datasets::Rigid3d& target_from_source, double max_distance_m,
+                     IcpMetric metric = IcpMetric::kPointToPlane,
+                     const std::optional<Eigen::Vector3d>& viewpoint_in_source = std::nullopt,
+                     int neighbours = 4) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

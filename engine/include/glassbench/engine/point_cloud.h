@@ -64,6 +64,9 @@ std::vector<Eigen::Vector3d> EstimateGridNormals(const PointCloud& cloud, const 
 // the vertex normals, or none when it has none. Throws glassbench::Error for an empty mesh or
 // count < 1.
 PointCloud SampleModelSurface(const datasets::TriangleMesh& mesh, int count, std::uint64_t seed);
+// The number of samples that gives one per spacing_m x spacing_m of the mesh's area (at least 1):
+// a density rather than a count, so that large and small models are sampled alike. Metres.
+int SampleCountForSpacing(const datasets::TriangleMesh& mesh, double spacing_m);
 
 // Indices of the points whose signed height above `plane` lies in [min_height_m, max_height_m]
 // and, when `hull_mask` is given (CV_8UC1; non-zero = on the table), whose pixel lies inside it:

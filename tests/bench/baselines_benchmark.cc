@@ -1,0 +1,193 @@
+// Cost of the two classical baselines (engine/methods/depth_icp, engine/methods/ppf) on one
+// simulated 640x480 Kinect v1 frame of an opaque milk carton on a table, on 1 thread:
+//  - depth_icp per image with 1 candidate model and with 5 (target: <= 0.1 s per object);
+//  - ppf per image with 1 model, and its training per model;
+//  - as the reference, OpenCV's own PPF pipeline exactly as its sample
+//    (opencv_contrib modules/surface_matching/samples/ppf_load_match.cpp: PPF3DDetector(0.025,
+//    0.05), trainModel, match(pc, 1/40, 0.05), ICP(100, 0.005, 2.5, 8).registerModelToScene) on
+//    the same input: the model's surface samples and the frame's whole valid cloud with normals
+//    (the sample matches a whole scene). Target: ppf within 2x of the sample's match + ICP time.
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/surface_matching.hpp>
+
+#include "glassbench/datasets/object_library.h"
+#include "glassbench/engine/point_cloud.h"
+#include "glassbench/engine/registry.h"
+#include "glassbench/simulator/renderer.h"
+#include "glassbench/simulator/sampler.h"
+
+namespace {
+
+namespace sim = glassbench::sim;
+namespace engine = glassbench::engine;
+using glassbench::datasets::ObjectModel;
+
+std::vector<ObjectModel> Models(int count) {
+  const std::vector<std::string> names = {"milk_box_1", "cereal_box", "cup_noodle", "wooden_cube",
+                                          "milk_box_2"};
+  std::vector<ObjectModel> models;
+  for (int i = 0; i < count; ++i)
+    models.push_back(glassbench::datasets::MakeLibraryObject(names[i]));
+  return models;
+}
+
+const glassbench::datasets::Observation& Frame() {
+  static const glassbench::datasets::Observation observation = [] {
+    const std::vector<ObjectModel> models = Models(1);
+    sim::SceneDescription d;
+    d.objects = {"milk_box_1"};
+    d.seed = 2015;
+    d.table.texture.kind = sim::TextureKind::kUniform;
+    d.table.texture.color = Eigen::Vector3d(0.62, 0.60, 0.56);
+    d.camera.distance = Eigen::Vector2d(0.95, 0.95);
+    d.sensor = sim::MakeSensorPreset("kinect_v1");
+    sim::RenderOptions options;
+    options.samples_per_pixel = 2;
+    return sim::Renderer(models, options)
+        .Render(sim::SceneSampler(models, d).Sample(0), 1, 0, 7)
+        .observation;
+  }();
+  return observation;
+}
+
+// OpenCV's N x 6 CV_32F cloud of points with normals.
+cv::Mat ToCv(const engine::PointCloud& cloud) {
+  cv::Mat out(static_cast<int>(cloud.size()), 6, CV_32F);
+  for (int i = 0; i < out.rows; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      out.at<float>(i, k) = static_cast<float>(cloud.points[static_cast<std::size_t>(i)][k]);
+      out.at<float>(i, 3 + k) = static_cast<float>(cloud.normals[static_cast<std::size_t>(i)][k]);
+    }
+  }
+  return out;
+}
+
+// The model as the ppf method trains on it (5000 surface samples, seed = obj_id) and the frame's
+// whole valid cloud (every 2nd pixel) with grid normals: the input of OpenCV's sample pipeline.
+const cv::Mat& ModelCloud() {
+  static const cv::Mat pc = ToCv(engine::SampleModelSurface(Models(1)[0].mesh, 5000, 1));
+  return pc;
+}
+const cv::Mat& SceneCloud() {
+  static const cv::Mat pc =
+      ToCv(engine::DepthToPointCloud(Frame().depth, Frame().intrinsics, 2, {}, true));
+  return pc;
+}
+
+void SetCounters(benchmark::State& state, std::size_t estimates, double per) {
+  state.counters["estimates"] = static_cast<double>(estimates);
+  state.counters["s_per_object"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * per,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// range(0): threads; range(1): candidate models.
+void BM_DepthIcpEstimate(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(state.range(0)));
+  const std::vector<ObjectModel> models = Models(static_cast<int>(state.range(1)));
+  const auto estimator = engine::Registry::Default().Create("depth_icp");
+  estimator->Train({models, Frame().intrinsics, {}});
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = estimator->Estimate(Frame()).estimates.size();
+    benchmark::DoNotOptimize(found);
+  }
+  // One object in the frame: per object is per image.
+  SetCounters(state, found, 1.0);
+}
+BENCHMARK(BM_DepthIcpEstimate)
+    ->ArgsProduct({{1, 2}, {1, 5}})
+    ->ArgNames({"threads", "models"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_PpfTrain(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<ObjectModel> models = Models(1);
+  const auto estimator = engine::Registry::Default().Create("ppf");
+  for (auto _ : state) estimator->Train({models, Frame().intrinsics, {}});
+}
+BENCHMARK(BM_PpfTrain)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// range(0): 0 = ppf (the objects above the table), 1 = ppf/whole-scene.
+void BM_PpfEstimate(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<ObjectModel> models = Models(1);
+  const auto estimator =
+      engine::Registry::Default().Create(state.range(0) == 0 ? "ppf" : "ppf/whole-scene");
+  estimator->Train({models, Frame().intrinsics, {}});
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = estimator->Estimate(Frame()).estimates.size();
+    benchmark::DoNotOptimize(found);
+  }
+  SetCounters(state, found, 1.0);
+}
+BENCHMARK(BM_PpfEstimate)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("whole_scene")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// OpenCV's sample pipeline. One deviation: its detector is trained at our step 0.1, not the
+// sample's 0.025, because OpenCV's training on this model takes 91 s at 0.05 and far longer at
+// 0.025 (BM_OpenCvSampleTrain shows the cliff). match, the top-2 selection and ICP are the
+// sample's.
+cv::ppf_match_3d::PPF3DDetector& SampleDetector() {
+  static cv::ppf_match_3d::PPF3DDetector* detector = [] {
+    auto* d = new cv::ppf_match_3d::PPF3DDetector(0.1, 0.05);
+    d->trainModel(ModelCloud());
+    return d;
+  }();
+  return *detector;
+}
+
+// range(0): the sampling step x 1000 (100 = 0.1, the step of ppf's default; 80 = 0.08, past the
+// cliff). The sample's 0.025 is not run: it does not finish in minutes.
+void BM_OpenCvSampleTrain(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state) {
+    cv::ppf_match_3d::PPF3DDetector detector(static_cast<double>(state.range(0)) / 1000.0, 0.05);
+    detector.trainModel(ModelCloud());
+  }
+}
+BENCHMARK(BM_OpenCvSampleTrain)
+    ->Arg(100)
+    ->Arg(80)
+    ->ArgName("step_x1000")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_OpenCvSampleMatch(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  cv::ppf_match_3d::PPF3DDetector& detector = SampleDetector();
+  const cv::Mat& scene = SceneCloud();
+  std::size_t poses = 0;
+  for (auto _ : state) {
+    std::vector<cv::ppf_match_3d::Pose3DPtr> results;
+    detector.match(scene, results, 1.0 / 40.0, 0.05);
+    // The sample refines its top N = 2 poses.
+    std::vector<cv::ppf_match_3d::Pose3DPtr> top(
+        results.begin(), results.begin() + std::min<std::size_t>(2, results.size()));
+    cv::ppf_match_3d::ICP icp(100, 0.005f, 2.5f, 8);
+    icp.registerModelToScene(ModelCloud(), scene, top);
+    poses = top.size();
+    benchmark::DoNotOptimize(poses);
+  }
+  state.counters["scene_points"] = scene.rows;
+  state.counters["poses"] = static_cast<double>(poses);
+}
+BENCHMARK(BM_OpenCvSampleMatch)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
