@@ -21,7 +21,8 @@ struct PpfEstimator::Model {
   int obj_id = 0;
   PointCloud samples;  // what the detector and OpenCV's ICP are given
   cv::Mat samples_cv;
-  PointCloud dense;  // what the score uses (model_sample_spacing_m)
+  cv::Mat icp_samples_cv;  // the subsample OpenCV's ICP aligns
+  PointCloud dense;        // what the score uses (model_sample_spacing_m)
   std::unique_ptr<IcpTarget> dense_target;
   cv::ppf_match_3d::PPF3DDetector detector;
   std::mutex mutex;  // match() writes detector state
@@ -109,6 +110,10 @@ bool PpfOptions::IsValid(std::string* error) const {
     return Fail(error, "num_candidates must be >= 1 (got " + std::to_string(num_candidates) + ")");
   if (icp_iterations < 1)
     return Fail(error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
+  if (icp_model_points < 10) {
+    return Fail(error,
+                "icp_model_points must be >= 10 (got " + std::to_string(icp_model_points) + ")");
+  }
   if (icp_levels < 1 || icp_levels > 10)
     return Fail(error, "icp_levels must lie in [1, 10] (got " + std::to_string(icp_levels) + ")");
   if (!(agreement_tolerance_m > 0.0)) {
@@ -142,6 +147,7 @@ void PpfEstimator::Train(const TrainingData& data) {
     if (!model->samples.HasNormals())
       throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
     model->samples_cv = ToCvCloud(model->samples);
+    model->icp_samples_cv = ToCvCloud(SubsampleEvenly(model->samples, options_.icp_model_points));
     model->dense =
         SampleModelSurface(m.mesh, SampleCountForSpacing(m.mesh, options_.model_sample_spacing_m),
                            static_cast<std::uint64_t>(m.id));
@@ -207,7 +213,7 @@ EstimationResult PpfEstimator::Estimate(const datasets::Observation& obs,
       {
         StageTimer timer(&result.stage_times, "icp");
         cv::ppf_match_3d::ICP icp(options_.icp_iterations, 0.005f, 2.5f, options_.icp_levels);
-        icp.registerModelToScene(model->samples_cv, scene_cv, poses);
+        icp.registerModelToScene(model->icp_samples_cv, scene_cv, poses);
       }
       StageTimer timer(&result.stage_times, "scoring");
       for (const cv::ppf_match_3d::Pose3DPtr& pose : poses) {
@@ -286,6 +292,8 @@ const OptionBinder<PpfOptions>& Binder() {
              [](O& o) -> int& { return o.num_candidates; })
         .Int("icp_iterations", 1, 10000, "OpenCV ICP iterations",
              [](O& o) -> int& { return o.icp_iterations; })
+        .Int("icp_model_points", 10, 10000000, "model points aligned by OpenCV's ICP",
+             [](O& o) -> int& { return o.icp_model_points; })
         .Int("icp_levels", 1, 10, "OpenCV ICP pyramid levels",
              [](O& o) -> int& { return o.icp_levels; })
         .Double("agreement_tolerance_m", 0.0001, 1.0, "depth agreement tolerance of the score, m",

@@ -69,11 +69,15 @@ struct PpfOptions {
   double scene_distance_relative = 0.05;
   // Best poses of the detector refined by ICP and verified per cluster and model. 3: the true
   // pose is among the top few votes far more often than first.
-  int num_candidates = 5;
+  int num_candidates = 3;
   // ICP(iterations, tolerance, rejectionScale, numLevels): OpenCV's sample's 100, 0.005, 2.5, 8
   // except for the levels: 4 (about 70 ms per model, ../shared/LIBRARIES.md).
   int icp_iterations = 100;
   int icp_levels = 4;
+  // Model points (an even subsample of the training samples) that OpenCV's ICP aligns: its cost
+  // grows with them, and 1000 on a 20 cm object (one per 6-7 mm) fit as well as 5000 at a fifth of
+  // the time (0.72 s -> about 0.1 s for 5 candidates on the benchmark frame).
+  int icp_model_points = 1000;
   // A cluster point within this distance of the posed model's visible surface is explained
   // (the score's fitness), metres: 5 mm, depth_icp's min_correspondence_m.
   double fitness_distance_m = 0.005;
