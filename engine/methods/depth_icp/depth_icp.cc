@@ -22,7 +22,8 @@ struct DepthIcpEstimator::Model {
   Eigen::Vector3d up_in_obj = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d base_in_obj = Eigen::Vector3d::Zero();
   Eigen::Vector3d centre_in_obj = Eigen::Vector3d::Zero();  // mean of the samples
-  double radius_m = 0.0;  // largest distance of a sample from the up axis through the base
+  double radius_m = 0.0;    // largest distance of a sample from the up axis through the base
+  double diameter_m = 0.0;  // ObjectModel::diameter
 
   Model(int id, std::string n, PointCloud s)
       : obj_id(id),
@@ -124,6 +125,7 @@ void DepthIcpEstimator::Train(const TrainingData& data) {
       throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
     auto model = std::make_unique<Model>(m.id, m.name, std::move(samples));
     model->up_in_obj = m.up_axis_in_obj.normalized();
+    model->diameter_m = m.diameter;
     model->base_in_obj = m.base_point_in_obj;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& p : model->samples.points) {
@@ -199,6 +201,21 @@ DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& 
       Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
       for (const Eigen::Vector3d& p : cluster.points) centroid += p;
       centroid /= static_cast<double>(cluster.size());
+      // A cluster reaching farther from its centroid than the model's diameter cannot be that
+      // model (the farthest point of a set lies within its diameter of the centroid): no fit,
+      // unless every model's fit is reported. 1 cm for noise and mixed pixels.
+      if (!options_.report_every_model && model.diameter_m > 0.0) {
+        double reach = 0.0;
+        for (const Eigen::Vector3d& p : cluster.points)
+          reach = std::max(reach, (p - centroid).norm());
+        if (reach > model.diameter_m + 0.01) {
+          ClusterFit none;
+          none.cluster_index = static_cast<int>(c);
+          none.obj_id = model.obj_id;
+          fits[slot] = none;
+          return;
+        }
+      }
 
       // The starts: upright, the centroid's foot on the plane pushed back by half the radius.
       Eigen::Vector3d up_in_cam = -Eigen::Vector3d::UnitY();

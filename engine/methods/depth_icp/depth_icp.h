@@ -14,7 +14,8 @@
 //     min_correspondence_m of the model's visible surface, times the fraction of the model's
 //     visible surface that the depth confirms (depth_agreement.h; a model larger than the object
 //     sees the table through itself). A cluster is recognised as the model of the best score when
-//     it reaches min_score.
+//     it reaches min_score. A model smaller than the cluster (its diameter shorter than the
+//     cluster's reach from its centroid) is not fitted, except with report_every_model.
 // Without the plane ("depth_icp/no-plane") every valid point is clustered, the starts are upright
 // along the camera's -y axis at the cluster centroid, and ICP is free 6DoF: the table joins the
 // objects touching it, which is what the ablation shows.
