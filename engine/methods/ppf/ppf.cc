@@ -288,7 +288,8 @@ const OptionBinder<PpfOptions>& Binder() {
         .Double("scene_distance_relative", 0.005, 1.0,
                 "scene resampling step, fraction of the model's diameter",
                 [](O& o) -> double& { return o.scene_distance_relative; })
-        .Int("num_candidates", 1, 1000, "best PPF poses refined by ICP and verified per model",
+        .Int("num_candidates", 1, 1000,
+             "best PPF poses refined by ICP and verified per cluster and model",
              [](O& o) -> int& { return o.num_candidates; })
         .Int("icp_iterations", 1, 10000, "OpenCV ICP iterations",
              [](O& o) -> int& { return o.icp_iterations; })
