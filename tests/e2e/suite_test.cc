@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <thread>
 
@@ -288,6 +289,31 @@ TEST(SuiteRun, BadSuitesExitTwoNamingFileLineAndKey) {
   EXPECT_TRUE(Contains(t.output, "reports.overlay")) << t.output;
   EXPECT_TRUE(Contains(t.output, "unknown key")) << t.output;
   EXPECT_EQ(RunGlassbench("run " + (dir / "none.yaml").string() + " --out x").exit_code, 2);
+}
+
+// The CI-sized baselines suite (issue 14): every registered baseline beside lysenkov2012 runs
+// through `glassbench run` and is scored, and the depth-only method finds the opaque carton that
+// it can see while it cannot find the glass it cannot see.
+TEST(SuiteRun, BaselinesSmokeRunsAndScoresEveryMethod) {
+  testing::ScratchDir dir("suite-baselines");
+  const auto r = RunGlassbench(
+      RunArgs(testing::SourceDir() / "scenarios/suites/baselines_smoke.yaml", dir.path() / "run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json results = nlohmann::json::parse(ResultsJson(dir.path() / "run"));
+  std::map<std::pair<std::string, std::string>, double> adds;
+  for (const nlohmann::json& m : results.at("metrics")) {
+    if (m.at("metric") == "adds_accuracy" && !m.at("value").is_null())
+      adds[{m.at("method"), m.at("object")}] = m.at("value").get<double>();
+  }
+  for (const char* method : {"lysenkov2012", "depth_icp", "ppf"}) {
+    EXPECT_TRUE(adds.count({method, "all"})) << method;
+  }
+  auto value = [&](const char* method, const char* object) {
+    return adds[std::make_pair(std::string(method), std::string(object))];
+  };
+  EXPECT_EQ(value("depth_icp", "glass"), 0.0);
+  EXPECT_GT(value("depth_icp", "milk_box_1"), 0.0);
+  EXPECT_GT(value("lysenkov2012", "glass"), 0.0);
 }
 
 }  // namespace
