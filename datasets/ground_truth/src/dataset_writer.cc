@@ -60,9 +60,13 @@ void DatasetWriter::AddFrame(const Observation& obs, const GroundTruth& gt) {
   if (!obs.ir.empty()) WriteExr(dir / "ir" / (name + ".exr"), obs.ir);
   for (std::size_t i = 0; i < gt.instances.size(); ++i) {
     const GtInstance& inst = gt.instances[i];
-    if (!inst.mask.empty()) WriteImageAtomically(dir / "mask" / (name + "_" + FormatId(static_cast<int>(i)) + ".png"), inst.mask);
+    if (!inst.mask.empty())
+      WriteImageAtomically(dir / "mask" / (name + "_" + FormatId(static_cast<int>(i)) + ".png"),
+                           inst.mask);
     if (!inst.mask_visib.empty())
-      WriteImageAtomically(dir / "mask_visib" / (name + "_" + FormatId(static_cast<int>(i)) + ".png"), inst.mask_visib);
+      WriteImageAtomically(
+          dir / "mask_visib" / (name + "_" + FormatId(static_cast<int>(i)) + ".png"),
+          inst.mask_visib);
   }
   if (!gt.depth_ideal.empty()) WriteExr(dir / "depth_gt" / (name + ".exr"), gt.depth_ideal);
   if (!gt.normals.empty()) WriteExr(dir / "normals" / (name + ".exr"), gt.normals);

@@ -71,9 +71,11 @@ GroundTruth LoadGroundTruth(const BopDataset& dataset, int scene_id, int im_id,
         inst.visib_fract = g.visib_fract;
       }
       if (options.masks) {
-        if (fs::path p = dataset.MaskFile(scene_id, "mask", im_id, static_cast<int>(i)); fs::exists(p))
+        if (fs::path p = dataset.MaskFile(scene_id, "mask", im_id, static_cast<int>(i));
+            fs::exists(p))
           inst.mask = ReadGrayImage(p, &k);
-        if (fs::path p = dataset.MaskFile(scene_id, "mask_visib", im_id, static_cast<int>(i)); fs::exists(p))
+        if (fs::path p = dataset.MaskFile(scene_id, "mask_visib", im_id, static_cast<int>(i));
+            fs::exists(p))
           inst.mask_visib = ReadGrayImage(p, &k);
       }
       gt.instances.push_back(std::move(inst));
