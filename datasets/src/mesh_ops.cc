@@ -19,13 +19,9 @@
 namespace glassbench::datasets {
 namespace {
 
-// Spreads a small user seed over all 64 bits before it seeds the Mersenne Twister, so that seeds 0,
-// 1, 2 give unrelated streams (splitmix64's finaliser, datasets/random.h).
-std::uint64_t SplitMix64(std::uint64_t x) { return Mix64(x); }
-
-// A double in [0, 1) from the top 53 bits; std::uniform_real_distribution is not specified
+// A double in [0, 1) from the top 53 bits (ToUnit); std::uniform_real_distribution is not specified
 // bit-exactly across standard libraries, and samples must not change with the toolchain.
-double UnitDouble(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double UnitDouble(std::mt19937_64& rng) { return ToUnit(rng()); }
 
 // Points bucketed into the cells of a coarse grid, with the bounding box of each occupied cell. The
 // diameter search compares whole cells first: a pair of cells whose boxes cannot be farther apart
@@ -89,9 +85,9 @@ double MaxSquaredDistance(const Eigen::Vector3d& a_min, const Eigen::Vector3d& a
 std::vector<int> WeldVertices(const std::vector<Eigen::Vector3d>& vertices, double tolerance) {
   struct KeyHash {
     std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
-      std::uint64_t h = SplitMix64(static_cast<std::uint64_t>(k[0]));
-      h = SplitMix64(h ^ static_cast<std::uint64_t>(k[1]));
-      return static_cast<std::size_t>(SplitMix64(h ^ static_cast<std::uint64_t>(k[2])));
+      std::uint64_t h = Mix64(static_cast<std::uint64_t>(k[0]));
+      h = Mix64(h ^ static_cast<std::uint64_t>(k[1]));
+      return static_cast<std::size_t>(Mix64(h ^ static_cast<std::uint64_t>(k[2])));
     }
   };
   std::vector<int> representative(vertices.size());
@@ -184,7 +180,8 @@ std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count,
                                            std::uint64_t seed) {
   if (count < 0)
     throw Error("SampleSurface", "count must be >= 0 (got " + std::to_string(count) + ")");
-  std::mt19937_64 rng(SplitMix64(seed));
+  // Mix64 spreads a small user seed over all 64 bits, so that seeds 0, 1, 2 give unrelated streams.
+  std::mt19937_64 rng(Mix64(seed));
 
   if (mesh.IsPointCloud()) {
     const int n = static_cast<int>(mesh.vertices.size());

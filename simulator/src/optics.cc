@@ -8,9 +8,13 @@
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/random.h"
 
 namespace glassbench::sim {
 namespace {
+
+using datasets::Mix64;
+using datasets::ToUnit;
 
 void CheckIndices(const char* where, double eta_i, double eta_t) {
   if (!(eta_i > 0.0) || !(eta_t > 0.0)) {
@@ -21,11 +25,9 @@ void CheckIndices(const char* where, double eta_i, double eta_t) {
   }
 }
 
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+// The last two keys of HashKeys, after HashPrefix has mixed in the first ones.
+std::uint64_t HashAfter(std::uint64_t prefix, std::uint64_t c, std::uint64_t d) {
+  return Mix64(Mix64(prefix ^ c) ^ d);
 }
 
 }  // namespace
@@ -124,35 +126,27 @@ Eigen::Vector3d OffsetRayOrigin(const Eigen::Vector3d& point,
 
 std::uint64_t HashKeys(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
                        std::uint64_t d) {
-  std::uint64_t h = Mix(seed);
-  h = Mix(h ^ a);
-  h = Mix(h ^ b);
-  h = Mix(h ^ c);
-  h = Mix(h ^ d);
-  return h;
+  return HashAfter(HashPrefix(seed, a, b), c, d);
 }
 
 double HashUniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
                    std::uint64_t d) {
-  return static_cast<double>(HashKeys(seed, a, b, c, d) >> 11) * 0x1.0p-53;
+  return ToUnit(HashKeys(seed, a, b, c, d));
 }
 
 std::uint64_t HashPrefix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
-  std::uint64_t h = Mix(seed);
-  h = Mix(h ^ a);
-  return Mix(h ^ b);
+  return Mix64(Mix64(Mix64(seed) ^ a) ^ b);
 }
 
 double HashUniformAfter(std::uint64_t prefix, std::uint64_t c, std::uint64_t d) {
-  const std::uint64_t h = Mix(Mix(prefix ^ c) ^ d);
-  return static_cast<double>(h >> 11) * 0x1.0p-53;
+  return ToUnit(HashAfter(prefix, c, d));
 }
 
 double HashGaussian(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
                     std::uint64_t d) {
   const std::uint64_t h = HashKeys(seed, a, b, c, d);
   const double u1 = (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;  // (0, 1): log is finite
-  const double u2 = static_cast<double>(Mix(h) >> 11) * 0x1.0p-53;
+  const double u2 = ToUnit(Mix64(h));
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 

@@ -92,7 +92,8 @@ Eigen::Vector3d OffsetRayOrigin(const Eigen::Vector3d& point,
 // ---------------------------------------------------------------------------------------------------------
 // Hashed random numbers (no global RNG: images never depend on thread count or scheduling)
 
-// A 64-bit mix of the seed and up to four keys (SplitMix64 finaliser chained over the keys).
+// A 64-bit mix of the seed and up to four keys (datasets::Mix64, splitmix64's finaliser, chained
+// over the keys; datasets/random.h). Uniforms are datasets::ToUnit of such a hash.
 std::uint64_t HashKeys(std::uint64_t seed, std::uint64_t a, std::uint64_t b = 0,
                        std::uint64_t c = 0, std::uint64_t d = 0);
 // Uniform in [0, 1) and standard normal (Box-Muller over two hashed uniforms), pure functions of
