@@ -1,9 +1,5 @@
 #include "glassbench/datasets/bop_results.h"
 
-#include <algorithm>
-#include <cctype>
-#include <charconv>
-#include <cmath>
 #include <map>
 #include <sstream>
 #include <string>
@@ -11,127 +7,57 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/csv.h"
 #include "glassbench/datasets/error.h"
 
 namespace glassbench::datasets {
 namespace {
 
 constexpr const char* kHeader = "scene_id,im_id,obj_id,score,R,t,time";
+constexpr const char* kStagesHeader = "scene_id,im_id,stage,seconds";
 
-std::vector<std::string> SplitBy(const std::string& text, char separator, bool skip_empty) {
-  std::vector<std::string> parts;
-  std::string current;
-  for (char c : text) {
-    if (c == separator) {
-      if (!skip_empty || !current.empty()) parts.push_back(current);
-      current.clear();
-    } else {
-      current += c;
-    }
-  }
-  if (!skip_empty || !current.empty()) parts.push_back(current);
-  return parts;
-}
-
-std::string Trim(const std::string& s) {
-  const auto begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const auto end = s.find_last_not_of(" \t\r");
-  return s.substr(begin, end - begin + 1);
-}
-
-double ParseDouble(const std::string& token, const std::string& where, const std::string& field) {
-  const std::string t = Trim(token);
-  double value = 0.0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size()) {
-    throw Error(where, "field " + field + ": '" + t + "' does not parse as a number");
-  }
-  if (!std::isfinite(value)) throw Error(where, "field " + field + ": not finite (got " + t + ")");
-  return value;
-}
-
-int ParseInt(const std::string& token, const std::string& where, const std::string& field) {
-  const std::string t = Trim(token);
-  int value = 0;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-  if (t.empty() || ec != std::errc() || ptr != t.data() + t.size()) {
-    throw Error(where, "field " + field + ": '" + t + "' does not parse as an integer");
-  }
-  return value;
-}
-
-std::vector<double> ParseNumbers(const std::string& token, std::size_t count,
-                                 const std::string& where, const std::string& field) {
-  const std::vector<std::string> parts = SplitBy(Trim(token), ' ', /*skip_empty=*/true);
-  if (parts.size() != count) {
-    throw Error(where, "field " + field + ": expected " + std::to_string(count) +
-                           " space-separated numbers (got " + std::to_string(parts.size()) + ")");
-  }
-  std::vector<double> values;
-  for (const std::string& p : parts) values.push_back(ParseDouble(p, where, field));
-  return values;
-}
-
-// The shortest text that parses back to exactly `v`.
-std::string Shortest(double v) {
-  char buffer[64];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  GB_CHECK(ec == std::errc());
-  return std::string(buffer, ptr);
+std::string ImageText(int scene_id, int im_id) {
+  return "scene " + std::to_string(scene_id) + " image " + std::to_string(im_id);
 }
 
 }  // namespace
 
 std::vector<Estimate> ReadBopResults(const std::filesystem::path& path,
                                      const ResultsReadOptions& options) {
-  const std::string text = ReadFileToString(path);
-  // A method that found nothing writes the header alone; an empty file is a broken run.
-  if (std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); }))
-    throw Error(path.string(), std::string("empty (expected the header ") + kHeader + ")");
+  CsvReader csv(path, {.headers = {kHeader}, .header_optional = true});
   std::vector<Estimate> estimates;
   std::map<std::pair<int, int>, std::pair<double, int>>
       image_time;  // (scene, im) -> (time, first line)
-  std::istringstream in(text);
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (Trim(line).empty()) continue;
-    if (line_number == 1 && line.find("scene_id") != std::string::npos) continue;  // the header
-    const std::string where = path.string() + ":" + std::to_string(line_number);
-    const std::vector<std::string> fields = SplitBy(line, ',', /*skip_empty=*/false);
-    if (fields.size() != 7) {
-      throw Error(where, "expected 7 comma-separated fields (" + std::string(kHeader) + ") (got " +
-                             std::to_string(fields.size()) + ")");
-    }
+  CsvRow row;
+  while (csv.Next(&row)) {
+    const std::string& where = row.where;
+    CheckCsvFieldCount(row, 7, kHeader);
+    const std::vector<std::string>& fields = row.fields;
     Estimate e;
-    e.scene_id = ParseInt(fields[0], where, "scene_id");
-    e.im_id = ParseInt(fields[1], where, "im_id");
-    e.obj_id = ParseInt(fields[2], where, "obj_id");
+    e.scene_id = ParseCsvInt(fields[0], where, "scene_id");
+    e.im_id = ParseCsvInt(fields[1], where, "im_id");
+    e.obj_id = ParseCsvInt(fields[2], where, "obj_id");
     if (e.scene_id < 0 || e.im_id < 0 || e.obj_id <= 0)
       throw Error(where, "ids must be non-negative, obj_id positive");
-    e.score = ParseDouble(fields[3], where, "score");
-    const std::vector<double> r = ParseNumbers(fields[4], 9, where, "R");
+    e.score = ParseCsvDouble(fields[3], where, "score");
+    const std::vector<double> r = ParseCsvNumbers(fields[4], 9, where, "R");
     for (int i = 0; i < 9; ++i) e.cam_from_obj.rotation(i / 3, i % 3) = r[i];
     if (!IsRotation(e.cam_from_obj.rotation, options.rotation_tolerance)) {
       throw Error(where, "field R: not a rotation matrix (R^T R != I or det != 1)");
     }
     if (!options.known_images.empty() && !options.known_images.contains({e.scene_id, e.im_id})) {
-      throw Error(where, "scene " + std::to_string(e.scene_id) + " image " +
-                             std::to_string(e.im_id) + " is not in the dataset");
+      throw Error(where, ImageText(e.scene_id, e.im_id) + " is not in the dataset");
     }
     if (!options.known_obj_ids.empty() && !options.known_obj_ids.contains(e.obj_id)) {
       throw Error(where,
                   "field obj_id: " + std::to_string(e.obj_id) + " has no model in the dataset");
     }
-    const std::vector<double> t = ParseNumbers(fields[5], 3, where, "t");
+    const std::vector<double> t = ParseCsvNumbers(fields[5], 3, where, "t");
     e.cam_from_obj.translation = {MillimetresToMetres(t[0]), MillimetresToMetres(t[1]),
                                   MillimetresToMetres(t[2])};
-    e.time_s = ParseDouble(fields[6], where, "time");
+    e.time_s = ParseCsvDouble(fields[6], where, "time");
     const auto key = std::make_pair(e.scene_id, e.im_id);
-    const auto [it, inserted] = image_time.emplace(key, std::make_pair(e.time_s, line_number));
+    const auto [it, inserted] = image_time.emplace(key, std::make_pair(e.time_s, row.line));
     if (!inserted && it->second.first != e.time_s) {
       throw Error(where, "field time: " + std::to_string(e.time_s) + " differs from the time " +
                              std::to_string(it->second.first) + " of the same image on line " +
@@ -146,13 +72,46 @@ void WriteBopResults(const std::filesystem::path& path, const std::vector<Estima
   std::ostringstream out;
   out << kHeader << "\n";
   for (const Estimate& e : estimates) {
-    out << e.scene_id << "," << e.im_id << "," << e.obj_id << "," << Shortest(e.score) << ",";
-    for (int i = 0; i < 9; ++i)
-      out << (i ? " " : "") << Shortest(e.cam_from_obj.rotation(i / 3, i % 3));
-    out << ",";
-    for (int i = 0; i < 3; ++i)
-      out << (i ? " " : "") << Shortest(MetresToMillimetres(e.cam_from_obj.translation[i]));
-    out << "," << Shortest(e.time_s) << "\n";
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = e.cam_from_obj.rotation;
+    const Eigen::Vector3d& t = e.cam_from_obj.translation;
+    const double t_mm[3] = {MetresToMillimetres(t[0]), MetresToMillimetres(t[1]),
+                            MetresToMillimetres(t[2])};
+    out << e.scene_id << "," << e.im_id << "," << e.obj_id << "," << NumberText(e.score) << ","
+        << NumbersText({r.data(), 9}) << "," << NumbersText(t_mm) << "," << NumberText(e.time_s)
+        << "\n";
+  }
+  WriteFileAtomically(path, out.str());
+}
+
+std::vector<StageTime> ReadStageTimes(const std::filesystem::path& path,
+                                      const std::set<std::pair<int, int>>& known_images) {
+  CsvReader csv(path, {.headers = {kStagesHeader}});
+  std::vector<StageTime> times;
+  CsvRow row;
+  while (csv.Next(&row)) {
+    CheckCsvFieldCount(row, 4);
+    StageTime t;
+    t.scene_id = ParseCsvInt(row.fields[0], row.where, "scene_id");
+    t.im_id = ParseCsvInt(row.fields[1], row.where, "im_id");
+    t.stage = row.fields[2];
+    if (t.stage.empty()) throw Error(row.where, "field stage: expected a stage name (got '')");
+    t.seconds = ParseCsvNonNegative(row.fields[3], row.where, "seconds");
+    if (!known_images.empty() && !known_images.contains({t.scene_id, t.im_id}))
+      throw Error(row.where, ImageText(t.scene_id, t.im_id) + " is not an image of the dataset");
+    times.push_back(std::move(t));
+  }
+  return times;
+}
+
+void WriteStageTimes(const std::filesystem::path& path, const std::vector<StageTime>& times) {
+  std::ostringstream out;
+  out << kStagesHeader << "\n";
+  for (const StageTime& t : times) {
+    GB_CHECK_MSG(!t.stage.empty() && t.stage.find_first_of(",\r\n") == std::string::npos &&
+                     t.stage.find_first_of(" \t") != 0 &&
+                     t.stage.find_last_of(" \t") != t.stage.size() - 1,
+                 "stage name '" << t.stage << "'");
+    out << t.scene_id << ',' << t.im_id << ',' << t.stage << ',' << NumberText(t.seconds) << "\n";
   }
   WriteFileAtomically(path, out.str());
 }

@@ -25,8 +25,8 @@ std::string_view ToString(EstimationStatus status) {
   return "unknown";
 }
 
-void AddStageTime(std::vector<StageTime>* times, const StageTime& time) {
-  for (StageTime& t : *times) {
+void AddStageTime(std::vector<datasets::StageTime>* times, const datasets::StageTime& time) {
+  for (datasets::StageTime& t : *times) {
     if (t.stage == time.stage) {
       t.seconds += time.seconds;
       return;
@@ -35,10 +35,12 @@ void AddStageTime(std::vector<StageTime>* times, const StageTime& time) {
   times->push_back(time);
 }
 
-StageTimer::StageTimer(std::vector<StageTime>* times, std::string stage)
+StageTimer::StageTimer(std::vector<datasets::StageTime>* times, std::string stage)
     : times_(times), stage_(std::move(stage)), start_s_(NowSeconds()) {}
 
-StageTimer::~StageTimer() { AddStageTime(times_, {stage_, NowSeconds() - start_s_}); }
+StageTimer::~StageTimer() {
+  AddStageTime(times_, {.stage = stage_, .seconds = NowSeconds() - start_s_});
+}
 
 cv::Mat OracleInputs::ObjectMask(cv::Size size) const {
   cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);

@@ -22,6 +22,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/csv.h"
 #include "glassbench/datasets/error.h"
 
 namespace glassbench::reports {
@@ -44,9 +45,7 @@ constexpr const char* kEstimatesHeader = "method,est_id,scene_id,im_id,obj_id,sc
 // evaluation folder (extras/).
 constexpr const char* kLabelsHeader = "scene_id,im_id,obj_id,material_class";
 constexpr const char* kLabelsFitnessHeader = "scene_id,im_id,obj_id,material_class,fitness_mm";
-constexpr const char* kStagesHeader = "scene_id,im_id,stage,seconds";
 constexpr const char* kExtrasLabelsHeader = "est_id,material_class,fitness_mm";
-constexpr std::size_t kStagesColumns = 4;
 constexpr std::size_t kExtrasLabelsColumns = 3;
 constexpr std::size_t kGtColumns = 17;
 constexpr std::size_t kErrorsColumns = 15;
@@ -55,13 +54,15 @@ constexpr std::size_t kEstimatesColumns = 9;
 // ---- text fields
 // ------------------------------------------------------------------------------------------
 
-// The shortest text that parses back to exactly `v`; "inf", "-inf" and "nan" for the non-finite
-// values.
-std::string Number(double v) {
-  char buffer[64];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  GB_CHECK(ec == std::errc());
-  return std::string(buffer, ptr);
+using datasets::CsvReader;
+using datasets::CsvRow;
+using datasets::NonFinite;
+using datasets::NumberText;
+using datasets::ParseCsvInt;
+
+// The evaluation folder's numbers may be inf (an error with no match) or nan.
+double ParseNumber(const std::string& text, const std::string& where, std::string_view field) {
+  return datasets::ParseCsvDouble(text, where, field, NonFinite::kAccept);
 }
 
 std::vector<std::string> Split(std::string_view text, char separator) {
@@ -75,60 +76,31 @@ std::vector<std::string> Split(std::string_view text, char separator) {
   }
 }
 
-double ParseNumber(const std::string& text, const std::string& where, std::string_view field) {
-  double value = 0.0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
-    throw Error(where, "field " + std::string(field) + ": '" + text + "' is not a number");
-  }
-  return value;
-}
-
-int ParseInt(const std::string& text, const std::string& where, std::string_view field) {
-  int value = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
-    throw Error(where, "field " + std::string(field) + ": '" + text + "' is not an integer");
-  }
-  return value;
-}
-
-std::string Numbers(const double* values, int count) {
-  std::string out;
-  for (int i = 0; i < count; ++i) {
-    if (i) out += ' ';
-    out += Number(values[i]);
-  }
-  return out;
-}
-
-std::vector<double> ParseNumbers(const std::string& text, std::size_t count,
-                                 const std::string& where, std::string_view field) {
-  const std::vector<std::string> parts = Split(text, ' ');
-  if (parts.size() != count) {
-    throw Error(where, "field " + std::string(field) + ": expected " + std::to_string(count) +
-                           " space-separated numbers (got " + std::to_string(parts.size()) + ")");
-  }
-  std::vector<double> values;
-  for (const std::string& p : parts) values.push_back(ParseNumber(p, where, field));
-  return values;
-}
-
 std::string RotationText(const Eigen::Matrix3d& r) {
   const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> row_major = r;
-  return Numbers(row_major.data(), 9);
+  return datasets::NumbersText({row_major.data(), 9});
 }
 
-std::string TranslationText(const Eigen::Vector3d& t) { return Numbers(t.data(), 3); }
+std::string TranslationText(const Eigen::Vector3d& t) {
+  return datasets::NumbersText({t.data(), 3});
+}
 
 Rigid3d ParsePose(const std::string& r_text, const std::string& t_text, const std::string& where,
                   std::string_view r_field, std::string_view t_field) {
-  const std::vector<double> r = ParseNumbers(r_text, 9, where, r_field);
-  const std::vector<double> t = ParseNumbers(t_text, 3, where, t_field);
+  const std::vector<double> r =
+      datasets::ParseCsvNumbers(r_text, 9, where, r_field, NonFinite::kAccept);
+  const std::vector<double> t =
+      datasets::ParseCsvNumbers(t_text, 3, where, t_field, NonFinite::kAccept);
   Rigid3d pose;
   for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = r[i];
   pose.translation = {t[0], t[1], t[2]};
   return pose;
+}
+
+std::string PercentEscape(char c) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  const auto u = static_cast<unsigned char>(c);
+  return {'%', kHex[u >> 4], kHex[u & 15]};
 }
 
 // Factors as "key=value;key=value" with '%', ',', ';', '=' and line breaks percent-encoded, so that
@@ -137,11 +109,7 @@ std::string Encode(const std::string& text) {
   std::string out;
   for (const char c : text) {
     if (c == '%' || c == ',' || c == ';' || c == '=' || c == '\n' || c == '\r') {
-      static constexpr char kHex[] = "0123456789ABCDEF";
-      const auto u = static_cast<unsigned char>(c);
-      out += '%';
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
+      out += PercentEscape(c);
     } else {
       out += c;
     }
@@ -176,6 +144,10 @@ std::string FactorsText(const std::map<std::string, std::string>& factors) {
     if (!out.empty()) out += ';';
     out += Encode(key) + "=" + Encode(value);
   }
+  // The CSV reader trims a field's spaces and tabs: escaped at the ends, they survive.
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  if (!out.empty() && blank(out.back())) out.replace(out.size() - 1, 1, PercentEscape(out.back()));
+  if (!out.empty() && blank(out.front())) out.replace(0, 1, PercentEscape(out.front()));
   return out;
 }
 
@@ -205,76 +177,12 @@ void CheckMethodName(const std::string& name) {
   }
 }
 
-struct CsvRows {
-  std::size_t header = 0;                         // which of the accepted headers the file has
-  std::vector<std::pair<int, std::string>> rows;  // the lines after it, with 1-based line numbers
-};
-
-// The CSV lines after the header, which must be one of `headers`.
-CsvRows ReadCsv(const fs::path& path, const std::vector<std::string>& headers) {
-  GB_CHECK(!headers.empty());
-  std::string expected = "'" + headers[0] + "'";
-  for (std::size_t h = 1; h < headers.size(); ++h) expected += " or '" + headers[h] + "'";
-  const std::string text = datasets::ReadFileToString(path);
-  std::istringstream in(text);
-  std::string line;
-  CsvRows csv;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (number == 1) {
-      const auto it = std::find(headers.begin(), headers.end(), line);
-      if (it == headers.end()) {
-        throw Error(path.string() + ":1",
-                    "expected the header " + expected + " (got '" + line + "')");
-      }
-      csv.header = static_cast<std::size_t>(it - headers.begin());
-      continue;
-    }
-    if (line.empty()) continue;
-    csv.rows.emplace_back(number, line);
-  }
-  if (number == 0) throw Error(path.string(), "empty file (expected the header " + expected + ")");
-  return csv;
-}
-
-std::vector<std::pair<int, std::string>> ReadCsv(const fs::path& path, const char* header) {
-  return ReadCsv(path, std::vector<std::string>{header}).rows;
-}
-
-std::vector<std::string> SplitRow(const std::string& text, std::size_t columns,
-                                  const std::string& where) {
-  std::vector<std::string> f = Split(text, ',');
-  if (f.size() != columns) {
-    throw Error(where, "expected " + std::to_string(columns) + " comma-separated fields (got " +
-                           std::to_string(f.size()) + ")");
-  }
-  return f;
-}
-
-// A fitness is a mean distance (papers/004 eq. 1) and a stage time a duration: both finite and
-// never negative (unlike the results file's time, which has -1 for unknown).
-double ParseNonNegative(const std::string& text, const std::string& where, std::string_view field) {
-  const double value = ParseNumber(text, where, field);
-  if (!std::isfinite(value) || value < 0.0) {
-    throw Error(where, "field " + std::string(field) + ": expected a finite number >= 0 (got '" +
-                           text + "')");
-  }
-  return value;
-}
-
 datasets::MaterialClass ParseClassField(const std::string& text, const std::string& where) {
   try {
     return datasets::ParseMaterialClass(text);
   } catch (const Error& e) {
     throw Error(where, "field material_class: " + std::string(e.what()));
   }
-}
-
-std::string StageName(const std::string& text, const std::string& where) {
-  if (text.empty()) throw Error(where, "field stage: expected a stage name (got '')");
-  return text;
 }
 
 std::string ImageText(int scene_id, int im_id) {
@@ -286,17 +194,6 @@ fs::path ExtrasLabelsPath(const fs::path& dir, const std::string& method) {
 }
 fs::path ExtrasStagesPath(const fs::path& dir, const std::string& method) {
   return dir / "extras" / (method + ".stages.csv");
-}
-
-std::string StagesText(const std::vector<StageTime>& stage_times) {
-  std::ostringstream out;
-  out << kStagesHeader << "\n";
-  for (const StageTime& t : stage_times) {
-    GB_CHECK_MSG(!t.stage.empty() && t.stage.find_first_of(",\r\n") == std::string::npos,
-                 "stage name '" << t.stage << "'");
-    out << t.scene_id << ',' << t.im_id << ',' << t.stage << ',' << Number(t.seconds) << "\n";
-  }
-  return out.str();
 }
 
 // ---- JSON access with file and key in every message
@@ -343,7 +240,7 @@ const Json& ArrayField(const Json& object, const std::string& key, const std::st
 
 std::map<std::string, std::vector<double>> StageSeconds(const MethodResults& method) {
   std::map<std::string, std::vector<double>> seconds;
-  for (const StageTime& t : method.stage_times) seconds[t.stage].push_back(t.seconds);
+  for (const datasets::StageTime& t : method.stage_times) seconds[t.stage].push_back(t.seconds);
   return seconds;
 }
 
@@ -355,28 +252,29 @@ MethodLabels ReadMethodLabels(const fs::path& path, const std::vector<Estimate>&
     const Estimate& est = estimates[e];
     est_ids[{est.scene_id, est.im_id, est.obj_id}].push_back(static_cast<int>(e));
   }
-  const CsvRows csv = ReadCsv(path, {kLabelsHeader, kLabelsFitnessHeader});
-  const bool with_fitness = csv.header == 1;
-  const std::size_t columns = with_fitness ? 5 : 4;
+  CsvReader csv(path, {.headers = {kLabelsHeader, kLabelsFitnessHeader}});
+  const bool with_fitness = csv.header() == 1;
   MethodLabels out;
   std::map<std::tuple<int, int, int>, int> first_line;
-  for (const auto& [line, text] : csv.rows) {
-    const std::string where = path.string() + ":" + std::to_string(line);
-    const std::vector<std::string> f = SplitRow(text, columns, where);
-    const int scene_id = ParseInt(f[0], where, "scene_id");
-    const int im_id = ParseInt(f[1], where, "im_id");
-    const int obj_id = ParseInt(f[2], where, "obj_id");
+  for (CsvRow row; csv.Next(&row);) {
+    const std::string& where = row.where;
+    datasets::CheckCsvFieldCount(row, with_fitness ? 5 : 4);
+    const std::vector<std::string>& f = row.fields;
+    const int scene_id = ParseCsvInt(f[0], where, "scene_id");
+    const int im_id = ParseCsvInt(f[1], where, "im_id");
+    const int obj_id = ParseCsvInt(f[2], where, "obj_id");
     std::optional<datasets::MaterialClass> label;
     if (!f[3].empty()) label = ParseClassField(f[3], where);
     std::optional<double> fitness;
-    if (with_fitness && !f[4].empty()) fitness = ParseNonNegative(f[4], where, "fitness_mm");
+    if (with_fitness && !f[4].empty())
+      fitness = datasets::ParseCsvNonNegative(f[4], where, "fitness_mm");
     if (!label && !fitness) {
       throw Error(where, with_fitness ? "fields material_class and fitness_mm: give at least one"
                                       : "field material_class: expected opaque, transparent or "
                                         "partly_transparent (got '')");
     }
     const std::tuple<int, int, int> key{scene_id, im_id, obj_id};
-    if (const auto [it, inserted] = first_line.emplace(key, line); !inserted) {
+    if (const auto [it, inserted] = first_line.emplace(key, row.line); !inserted) {
       throw Error(where, ImageText(scene_id, im_id) + " obj_id " + std::to_string(obj_id) +
                              " is labelled already on line " + std::to_string(it->second));
     }
@@ -392,25 +290,6 @@ MethodLabels ReadMethodLabels(const fs::path& path, const std::vector<Estimate>&
     }
   }
   return out;
-}
-
-std::vector<StageTime> ReadStageTimes(const fs::path& path,
-                                      const std::set<std::pair<int, int>>& known_images) {
-  std::vector<StageTime> times;
-  for (const auto& [line, text] : ReadCsv(path, kStagesHeader)) {
-    const std::string where = path.string() + ":" + std::to_string(line);
-    const std::vector<std::string> f = SplitRow(text, kStagesColumns, where);
-    StageTime t;
-    t.scene_id = ParseInt(f[0], where, "scene_id");
-    t.im_id = ParseInt(f[1], where, "im_id");
-    t.stage = StageName(f[2], where);
-    t.seconds = ParseNonNegative(f[3], where, "seconds");
-    if (!known_images.empty() && !known_images.count({t.scene_id, t.im_id})) {
-      throw Error(where, ImageText(t.scene_id, t.im_id) + " is not an image of the dataset");
-    }
-    times.push_back(std::move(t));
-  }
-  return times;
 }
 
 // ---- Evaluate
@@ -515,10 +394,10 @@ EvaluationData Evaluate(const datasets::BopDataset& dataset,
       if (!std::isfinite(fitness) || fitness < 0.0) {
         throw Error("method '" + method.name + "'", "fitness of est_id " + std::to_string(est_id) +
                                                         ": expected a finite number >= 0 mm (got " +
-                                                        Number(fitness) + ")");
+                                                        NumberText(fitness) + ")");
       }
     }
-    for (const StageTime& t : method.stage_times) {
+    for (const datasets::StageTime& t : method.stage_times) {
       const auto scene = dataset.scenes().find(t.scene_id);
       if (scene == dataset.scenes().end() ||
           !std::binary_search(scene->second.image_ids.begin(), scene->second.image_ids.end(),
@@ -670,13 +549,13 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
   for (const GtRecord& r : data.gt) {
     const datasets::CameraIntrinsics& k = r.intrinsics;
     gt << r.scene_id << ',' << r.im_id << ',' << r.gt_id << ',' << r.obj_id << ','
-       << Number(r.visib_fract) << ',' << RotationText(r.cam_from_obj.rotation) << ','
+       << NumberText(r.visib_fract) << ',' << RotationText(r.cam_from_obj.rotation) << ','
        << TranslationText(r.cam_from_obj.translation) << ','
        << (r.world_from_cam ? RotationText(r.world_from_cam->rotation) : "") << ','
        << (r.world_from_cam ? TranslationText(r.world_from_cam->translation) : "") << ','
-       << r.image_width << ',' << Number(k.fx) << ',' << Number(k.fy) << ',' << Number(k.cx) << ','
-       << Number(k.cy) << ',' << k.width << ',' << k.height << ',' << FactorsText(r.factors)
-       << "\n";
+       << r.image_width << ',' << NumberText(k.fx) << ',' << NumberText(k.fy) << ','
+       << NumberText(k.cx) << ',' << NumberText(k.cy) << ',' << k.width << ',' << k.height << ','
+       << FactorsText(r.factors) << "\n";
   }
   datasets::WriteFileAtomically(dir / "gt.csv", gt.str());
 
@@ -687,10 +566,10 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
       throw Error("errors", "record of unknown method '" + r.method + "'");
     const PoseErrors& e = r.errors;
     errors << r.method << ',' << r.scene_id << ',' << r.im_id << ',' << r.obj_id << ',' << r.est_id
-           << ',' << r.gt_id << ',' << Number(r.score) << ',' << Number(r.time_s) << ','
-           << Number(e.add) << ',' << Number(e.adds) << ',' << Number(e.mssd) << ','
-           << Number(e.mspd_px) << ',' << Number(e.re_deg) << ',' << Number(e.te) << ','
-           << Number(e.up_angle_deg) << "\n";
+           << ',' << r.gt_id << ',' << NumberText(r.score) << ',' << NumberText(r.time_s) << ','
+           << NumberText(e.add) << ',' << NumberText(e.adds) << ',' << NumberText(e.mssd) << ','
+           << NumberText(e.mspd_px) << ',' << NumberText(e.re_deg) << ',' << NumberText(e.te) << ','
+           << NumberText(e.up_angle_deg) << "\n";
   }
   datasets::WriteFileAtomically(dir / "errors.csv", errors.str());
 
@@ -703,9 +582,9 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
     for (std::size_t e = 0; e < method.estimates.size(); ++e) {
       const Estimate& est = method.estimates[e];
       estimates << method.name << ',' << e << ',' << est.scene_id << ',' << est.im_id << ','
-                << est.obj_id << ',' << Number(est.score) << ','
+                << est.obj_id << ',' << NumberText(est.score) << ','
                 << RotationText(est.cam_from_obj.rotation) << ','
-                << TranslationText(est.cam_from_obj.translation) << ',' << Number(est.time_s)
+                << TranslationText(est.cam_from_obj.translation) << ',' << NumberText(est.time_s)
                 << "\n";
     }
     datasets::WriteBopResults(dir / "estimates" / (method.name + ".csv"), method.estimates);
@@ -723,11 +602,10 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
       const auto fitness = method.fitness_mm.find(est_id);
       labels << est_id << ','
              << (label != method.labels.end() ? datasets::ToString(label->second) : "") << ','
-             << (fitness != method.fitness_mm.end() ? Number(fitness->second) : "") << "\n";
+             << (fitness != method.fitness_mm.end() ? NumberText(fitness->second) : "") << "\n";
     }
     datasets::WriteFileAtomically(ExtrasLabelsPath(dir, method.name), labels.str());
-    datasets::WriteFileAtomically(ExtrasStagesPath(dir, method.name),
-                                  StagesText(method.stage_times));
+    datasets::WriteStageTimes(ExtrasStagesPath(dir, method.name), method.stage_times);
   }
 }
 
@@ -799,26 +677,24 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
   std::map<std::string, std::size_t> method_index;
   for (std::size_t m = 0; m < data.methods.size(); ++m) method_index[data.methods[m].name] = m;
   const fs::path estimates_path = dir / "estimates.csv";
-  for (const auto& [line, text] : ReadCsv(estimates_path, kEstimatesHeader)) {
-    const std::string where = estimates_path.string() + ":" + std::to_string(line);
-    const std::vector<std::string> f = Split(text, ',');
-    if (f.size() != kEstimatesColumns) {
-      throw Error(where, "expected " + std::to_string(kEstimatesColumns) +
-                             " comma-separated fields (got " + std::to_string(f.size()) + ")");
-    }
+  CsvReader estimates_csv(estimates_path, {.headers = {kEstimatesHeader}});
+  for (CsvRow row; estimates_csv.Next(&row);) {
+    const std::string& where = row.where;
+    datasets::CheckCsvFieldCount(row, kEstimatesColumns);
+    const std::vector<std::string>& f = row.fields;
     const auto method = method_index.find(f[0]);
     if (method == method_index.end()) {
       throw Error(where, "field method: '" + f[0] + "' is not listed in evaluation.json");
     }
     std::vector<Estimate>& list = data.methods[method->second].estimates;
-    if (ParseInt(f[1], where, "est_id") != static_cast<int>(list.size())) {
+    if (ParseCsvInt(f[1], where, "est_id") != static_cast<int>(list.size())) {
       throw Error(where, "field est_id: expected " + std::to_string(list.size()) +
                              " (estimates in file order)");
     }
     Estimate est;
-    est.scene_id = ParseInt(f[2], where, "scene_id");
-    est.im_id = ParseInt(f[3], where, "im_id");
-    est.obj_id = ParseInt(f[4], where, "obj_id");
+    est.scene_id = ParseCsvInt(f[2], where, "scene_id");
+    est.im_id = ParseCsvInt(f[3], where, "im_id");
+    est.obj_id = ParseCsvInt(f[4], where, "obj_id");
     est.score = ParseNumber(f[5], where, "score");
     est.cam_from_obj = ParsePose(f[6], f[7], where, "R", "t");
     est.time_s = ParseNumber(f[8], where, "time_s");
@@ -837,10 +713,12 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     const fs::path labels_path = ExtrasLabelsPath(dir, method.name);
     if (fs::exists(labels_path)) {
       const int num_estimates = static_cast<int>(method.estimates.size());
-      for (const auto& [line, text] : ReadCsv(labels_path, kExtrasLabelsHeader)) {
-        const std::string where = labels_path.string() + ":" + std::to_string(line);
-        const std::vector<std::string> f = SplitRow(text, kExtrasLabelsColumns, where);
-        const int est_id = ParseInt(f[0], where, "est_id");
+      CsvReader csv(labels_path, {.headers = {kExtrasLabelsHeader}});
+      for (CsvRow row; csv.Next(&row);) {
+        const std::string& where = row.where;
+        datasets::CheckCsvFieldCount(row, kExtrasLabelsColumns);
+        const std::vector<std::string>& f = row.fields;
+        const int est_id = ParseCsvInt(f[0], where, "est_id");
         if (est_id < 0 || est_id >= num_estimates) {
           throw Error(where, "field est_id: " + std::to_string(est_id) +
                                  " is not an estimate of method '" + method.name + "' (it has " +
@@ -851,26 +729,25 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
         if (method.labels.count(est_id) || method.fitness_mm.count(est_id))
           throw Error(where, "field est_id: " + std::to_string(est_id) + " is listed twice");
         if (!f[1].empty()) method.labels[est_id] = ParseClassField(f[1], where);
-        if (!f[2].empty()) method.fitness_mm[est_id] = ParseNonNegative(f[2], where, "fitness_mm");
+        if (!f[2].empty())
+          method.fitness_mm[est_id] = datasets::ParseCsvNonNegative(f[2], where, "fitness_mm");
       }
     }
     const fs::path stages_path = ExtrasStagesPath(dir, method.name);
-    if (fs::exists(stages_path)) method.stage_times = ReadStageTimes(stages_path);
+    if (fs::exists(stages_path)) method.stage_times = datasets::ReadStageTimes(stages_path);
   }
 
   const fs::path gt_path = dir / "gt.csv";
-  for (const auto& [line, text] : ReadCsv(gt_path, kGtHeader)) {
-    const std::string where = gt_path.string() + ":" + std::to_string(line);
-    const std::vector<std::string> f = Split(text, ',');
-    if (f.size() != kGtColumns) {
-      throw Error(where, "expected " + std::to_string(kGtColumns) +
-                             " comma-separated fields (got " + std::to_string(f.size()) + ")");
-    }
+  CsvReader gt_csv(gt_path, {.headers = {kGtHeader}});
+  for (CsvRow row; gt_csv.Next(&row);) {
+    const std::string& where = row.where;
+    datasets::CheckCsvFieldCount(row, kGtColumns);
+    const std::vector<std::string>& f = row.fields;
     GtRecord r;
-    r.scene_id = ParseInt(f[0], where, "scene_id");
-    r.im_id = ParseInt(f[1], where, "im_id");
-    r.gt_id = ParseInt(f[2], where, "gt_id");
-    r.obj_id = ParseInt(f[3], where, "obj_id");
+    r.scene_id = ParseCsvInt(f[0], where, "scene_id");
+    r.im_id = ParseCsvInt(f[1], where, "im_id");
+    r.gt_id = ParseCsvInt(f[2], where, "gt_id");
+    r.obj_id = ParseCsvInt(f[3], where, "obj_id");
     r.visib_fract = ParseNumber(f[4], where, "visib_fract");
     r.cam_from_obj = ParsePose(f[5], f[6], where, "cam_from_obj_R", "cam_from_obj_t");
     if (f[7].empty() != f[8].empty()) {
@@ -879,42 +756,40 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     }
     if (!f[7].empty())
       r.world_from_cam = ParsePose(f[7], f[8], where, "world_from_cam_R", "world_from_cam_t");
-    r.image_width = ParseInt(f[9], where, "image_width");
+    r.image_width = ParseCsvInt(f[9], where, "image_width");
     r.intrinsics.fx = ParseNumber(f[10], where, "fx");
     r.intrinsics.fy = ParseNumber(f[11], where, "fy");
     r.intrinsics.cx = ParseNumber(f[12], where, "cx");
     r.intrinsics.cy = ParseNumber(f[13], where, "cy");
-    r.intrinsics.width = ParseInt(f[14], where, "width");
-    r.intrinsics.height = ParseInt(f[15], where, "height");
+    r.intrinsics.width = ParseCsvInt(f[14], where, "width");
+    r.intrinsics.height = ParseCsvInt(f[15], where, "height");
     r.factors = ParseFactors(f[16], where);
     data.gt.push_back(std::move(r));
   }
 
   const fs::path errors_path = dir / "errors.csv";
-  for (const auto& [line, text] : ReadCsv(errors_path, kErrorsHeader)) {
-    const std::string where = errors_path.string() + ":" + std::to_string(line);
-    const std::vector<std::string> f = Split(text, ',');
-    if (f.size() != kErrorsColumns) {
-      throw Error(where, "expected " + std::to_string(kErrorsColumns) +
-                             " comma-separated fields (got " + std::to_string(f.size()) + ")");
-    }
+  CsvReader errors_csv(errors_path, {.headers = {kErrorsHeader}});
+  for (CsvRow row; errors_csv.Next(&row);) {
+    const std::string& where = row.where;
+    datasets::CheckCsvFieldCount(row, kErrorsColumns);
+    const std::vector<std::string>& f = row.fields;
     ErrorRecord r;
     r.method = f[0];
     const auto method = method_index.find(r.method);
     if (method == method_index.end()) {
       throw Error(where, "field method: '" + r.method + "' is not listed in evaluation.json");
     }
-    r.scene_id = ParseInt(f[1], where, "scene_id");
-    r.im_id = ParseInt(f[2], where, "im_id");
-    r.obj_id = ParseInt(f[3], where, "obj_id");
-    r.est_id = ParseInt(f[4], where, "est_id");
+    r.scene_id = ParseCsvInt(f[1], where, "scene_id");
+    r.im_id = ParseCsvInt(f[2], where, "im_id");
+    r.obj_id = ParseCsvInt(f[3], where, "obj_id");
+    r.est_id = ParseCsvInt(f[4], where, "est_id");
     const std::size_t num_estimates = data.methods[method->second].estimates.size();
     if (r.est_id < 0 || static_cast<std::size_t>(r.est_id) >= num_estimates) {
       throw Error(where, "field est_id: " + std::to_string(r.est_id) +
                              " is not an estimate of method '" + r.method + "' (it has " +
                              std::to_string(num_estimates) + ")");
     }
-    r.gt_id = ParseInt(f[5], where, "gt_id");
+    r.gt_id = ParseCsvInt(f[5], where, "gt_id");
     if (r.gt_id < -1) throw Error(where, "field gt_id: expected -1 or an index (got " + f[5] + ")");
     r.score = ParseNumber(f[6], where, "score");
     r.time_s = ParseNumber(f[7], where, "time_s");

@@ -143,16 +143,6 @@ cv::Mat DrawEstimationOverlay(const datasets::Observation& obs,
   return canvas;
 }
 
-std::string StageTimesCsv(const std::vector<StageTimeRow>& rows) {
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "scene_id,im_id,stage,seconds\n";
-  for (const StageTimeRow& r : rows) {
-    csv << r.scene_id << "," << r.im_id << "," << r.stage << "," << r.seconds << "\n";
-  }
-  return csv.str();
-}
-
 int ListVariantsCommand(std::ostream& out) {
   for (const engine::VariantInfo& v : engine::Registry::Default().ListVariants()) {
     out << v.name << "\t" << v.description << "\n";
@@ -330,14 +320,14 @@ void EstimateImages(const datasets::BopDataset& dataset,
 void WriteResultsFiles(const std::filesystem::path& results,
                        const std::vector<ImageEstimates>& images) {
   std::vector<datasets::Estimate> estimates;
-  std::vector<StageTimeRow> stages;
+  std::vector<datasets::StageTime> stages;
   for (const ImageEstimates& o : images) {
     estimates.insert(estimates.end(), o.estimates.begin(), o.estimates.end());
-    for (const engine::StageTime& t : o.stage_times)
+    for (const datasets::StageTime& t : o.stage_times)
       stages.push_back({o.scene_id, o.im_id, t.stage, t.seconds});
   }
   datasets::WriteBopResults(results, estimates);
-  datasets::WriteFileAtomically(SideFileOf(results, "stages"), StageTimesCsv(stages));
+  datasets::WriteStageTimes(SideFileOf(results, "stages"), stages);
 }
 
 int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,

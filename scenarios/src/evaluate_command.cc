@@ -60,7 +60,7 @@ int EvaluateCommand(const EvaluateCommandOptions& options, std::ostream& out) {
     }
     if (const std::filesystem::path stages = SideFileOf(path, "stages");
         std::filesystem::exists(stages)) {
-      m.stage_times = reports::ReadStageTimes(stages, images);
+      m.stage_times = datasets::ReadStageTimes(stages, images);
       out << "read " << m.stage_times.size() << " stage times of " << m.name << " from "
           << stages.string() << "\n";
     }

@@ -360,7 +360,7 @@ Json ImageToJson(const ImageEstimates& image) {
     estimates.push_back({{"obj_id", e.obj_id}, {"score", e.score}, {"R", r}, {"t", t}});
   }
   Json stages = Json::array();
-  for (const engine::StageTime& s : image.stage_times)
+  for (const datasets::StageTime& s : image.stage_times)
     stages.push_back({{"stage", s.stage}, {"seconds", s.seconds}});
   return {{"scene_id", image.scene_id},
           {"im_id", image.im_id},
@@ -388,7 +388,8 @@ ImageEstimates ImageFromJson(const Json& j) {
     image.estimates.push_back(est);
   }
   for (const Json& s : j.at("stages"))
-    image.stage_times.push_back({s.at("stage").get<std::string>(), s.at("seconds").get<double>()});
+    image.stage_times.push_back(
+        {.stage = s.at("stage").get<std::string>(), .seconds = s.at("seconds").get<double>()});
   return image;
 }
 

@@ -16,6 +16,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/error.h"
 #include "test_support.h"
 
@@ -26,6 +27,8 @@ using datasets::AxisAngle;
 using datasets::BopDataset;
 using datasets::Estimate;
 using datasets::ObjectModel;
+using datasets::ReadStageTimes;
+using datasets::StageTime;
 using testing::ScratchDir;
 
 constexpr double kPi = std::numbers::pi;

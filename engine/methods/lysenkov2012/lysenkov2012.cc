@@ -123,12 +123,10 @@ void Lysenkov2012Estimator::Train(const TrainingData& data) {
   trained_ = std::move(trained);
 }
 
-std::optional<SegmentFit> Lysenkov2012Estimator::FitModel(const TrainedObject& object,
-                                                          const Segment& segment,
-                                                          const EdgeMaps& maps,
-                                                          const datasets::CameraIntrinsics& camera,
-                                                          const Plane3d* plane,
-                                                          std::vector<StageTime>* times) const {
+std::optional<SegmentFit> Lysenkov2012Estimator::FitModel(
+    const TrainedObject& object, const Segment& segment, const EdgeMaps& maps,
+    const datasets::CameraIntrinsics& camera, const Plane3d* plane,
+    std::vector<datasets::StageTime>* times) const {
   std::vector<PoseHypothesis> hypotheses;
   {
     StageTimer timer(times, "initial_poses");
@@ -290,7 +288,7 @@ LysenkovResult Lysenkov2012Estimator::EstimateWithFits(const datasets::Observati
     // The models are fitted in parallel (each fit reads only shared const data); each writes its
     // own slot and stage times, merged in model order, so the result never depends on threads.
     std::vector<std::optional<SegmentFit>> slots(trained_.size());
-    std::vector<std::vector<StageTime>> slot_times(trained_.size());
+    std::vector<std::vector<datasets::StageTime>> slot_times(trained_.size());
     tbb::parallel_for(std::size_t{0}, trained_.size(), [&](std::size_t mi) {
       slots[mi] = FitModel(trained_[mi], segment, maps, camera, support ? &support->plane : nullptr,
                            &slot_times[mi]);
@@ -298,7 +296,7 @@ LysenkovResult Lysenkov2012Estimator::EstimateWithFits(const datasets::Observati
     });
     std::vector<SegmentFit> fits;
     for (std::size_t mi = 0; mi < trained_.size(); ++mi) {
-      for (const StageTime& t : slot_times[mi]) AddStageTime(&result.stage_times, t);
+      for (const datasets::StageTime& t : slot_times[mi]) AddStageTime(&result.stage_times, t);
       if (slots[mi]) fits.push_back(std::move(*slots[mi]));
     }
     if (fits.empty()) continue;

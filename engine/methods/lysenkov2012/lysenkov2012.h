@@ -136,7 +136,8 @@ class Lysenkov2012Estimator final : public PoseEstimator {
   // The best (minimum-cost) pose of one model on one segment; nullopt when no hypothesis survives.
   std::optional<SegmentFit> FitModel(const TrainedObject& object, const Segment& segment,
                                      const EdgeMaps& maps, const datasets::CameraIntrinsics& camera,
-                                     const Plane3d* plane, std::vector<StageTime>* times) const;
+                                     const Plane3d* plane,
+                                     std::vector<datasets::StageTime>* times) const;
 
   std::string name_;
   LysenkovOptions options_;

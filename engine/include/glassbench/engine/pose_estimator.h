@@ -15,31 +15,30 @@
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
+#include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/camera.h"
 #include "glassbench/datasets/frame.h"
 #include "glassbench/datasets/object_model.h"
 
 namespace glassbench::engine {
 
-// Wall time of one stage of one Estimate call ("segmentation", "support_plane", "initial_poses",
-// "refinement", "plane_constraint", ...). Several entries of one stage add up.
-struct StageTime {
-  std::string stage;
-  double seconds = 0.0;
-};
-// Adds `time` to the entry of its stage in `times` (appending a new stage at the end).
-void AddStageTime(std::vector<StageTime>* times, const StageTime& time);
+// The wall time of one stage of one Estimate call ("segmentation", "support_plane",
+// "initial_poses", "refinement", "plane_constraint", ...) is a datasets::StageTime (the stages side
+// file's row) with its ids left 0: the caller, who knows the image, sets them. Several entries of
+// one stage add up.
+// Adds `time`'s seconds to the entry of its stage in `times` (appending a new stage at the end).
+void AddStageTime(std::vector<datasets::StageTime>* times, const datasets::StageTime& time);
 
-// Adds the wall time of a scope to a stage of `times`.
+// Adds the wall time of a scope, in seconds, to a stage of `times`.
 class StageTimer {
  public:
-  StageTimer(std::vector<StageTime>* times, std::string stage);
+  StageTimer(std::vector<datasets::StageTime>* times, std::string stage);
   ~StageTimer();
   StageTimer(const StageTimer&) = delete;
   StageTimer& operator=(const StageTimer&) = delete;
 
  private:
-  std::vector<StageTime>* times_;
+  std::vector<datasets::StageTime>* times_;
   std::string stage_;
   double start_s_;
 };
@@ -98,7 +97,7 @@ struct EstimationResult {
   std::vector<datasets::Estimate> estimates;
   std::vector<Detection> detections;  // pose-free findings (the .detections.csv side file)
   std::vector<DebugPrimitive> debug;  // what the overlay draws
-  std::vector<StageTime> stage_times;
+  std::vector<datasets::StageTime> stage_times;  // ids 0 (see AddStageTime)
 };
 
 // Inputs an honest estimator does not have, given only to variants that say "oracle" in their

@@ -8,12 +8,11 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <set>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/frame.h"
 #include "glassbench/reports/pose_error.h"
 
@@ -43,19 +42,11 @@ struct ErrorRecord {
   PoseErrors errors;
 };
 
-// One stage time a method reported for one image (papers/002 Table 2 splits the time per image into
-// stages; the BOP results CSV has only the total).
-struct StageTime {
-  int scene_id = 0, im_id = 0;
-  std::string stage;     // the method's own name for it, e.g. "segmentation"; no ',' and not empty
-  double seconds = 0.0;  // wall seconds, finite and >= 0
-};
-
 struct MethodResults {
   std::string name;  // e.g. "lysenkov2012" (a results file's METHOD part)
   std::vector<datasets::Estimate> estimates;
   // Side inputs the BOP results CSV has no column for (all optional, empty when not given; see
-  // ReadMethodLabels and ReadStageTimes for their files):
+  // ReadMethodLabels and datasets::ReadStageTimes for their files):
   // the material class the method predicted, per estimate (est_id -> class; papers/001 Table 1 and
   // the material confusion matrix);
   std::map<int, datasets::MaterialClass> labels;
@@ -63,7 +54,7 @@ struct MethodResults {
   std::map<int, double> fitness_mm;
   // the per-stage times in file order (several rows of one stage in one image are several
   // samples).
-  std::vector<StageTime> stage_times;
+  std::vector<datasets::StageTime> stage_times;
 };
 
 // stage_times as ScoreTiming takes them: stage -> seconds, each stage's values in file order.
@@ -122,12 +113,8 @@ struct MethodLabels {
 MethodLabels ReadMethodLabels(const std::filesystem::path& path,
                               const std::vector<datasets::Estimate>& estimates);
 
-// Reads METHOD_DATASET-SPLIT.stages.csv: the header `scene_id,im_id,stage,seconds`, then any number
-// of rows per image. Throws Error naming file:line and the field for a wrong header or column
-// count, an empty stage name, seconds that are not a finite number >= 0, or, when `known_images`
-// is not empty, a (scene_id, im_id) not in it.
-std::vector<StageTime> ReadStageTimes(const std::filesystem::path& path,
-                                      const std::set<std::pair<int, int>>& known_images = {});
+// METHOD_DATASET-SPLIT.stages.csv, the per-stage times, is read with datasets::ReadStageTimes
+// (datasets/bop_results.h, beside the results file it belongs to).
 
 // The evaluation folder: evaluation.json (schema version, dataset, methods, objects, targets),
 // gt.csv, errors.csv (one row per estimate and ground-truth instance, every metric),

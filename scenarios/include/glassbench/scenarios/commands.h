@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_results.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
 
@@ -92,7 +93,7 @@ int Inspect(const std::filesystem::path& root, const InspectOptions& options, bo
 // (reports/evaluation.h). The method name is the part of the file name before the first '_' (BOP's
 // METHOD_DATASET-SPLIT.csv). Beside a results file R.csv, the side files R.labels.csv (material
 // class and fitness per estimate, reports::ReadMethodLabels) and R.stages.csv (per-stage times,
-// reports::ReadStageTimes) are read when they exist.
+// datasets::ReadStageTimes) are read when they exist.
 struct EvaluateCommandOptions {
   std::filesystem::path dataset;
   std::string split = "test";
@@ -169,7 +170,7 @@ struct ImageEstimates {
   int scene_id = 0, im_id = 0;
   double seconds = 0.0;                       // wall time of Estimate (training excluded)
   std::vector<datasets::Estimate> estimates;  // time_s = seconds
-  std::vector<engine::StageTime> stage_times;
+  std::vector<datasets::StageTime> stage_times;
 };
 struct EstimateImagesOptions {
   std::string variant = "lysenkov2012";
@@ -196,13 +197,5 @@ void WriteResultsFiles(const std::filesystem::path& results,
 // drawn on the RGB image (black when there is none).
 cv::Mat DrawEstimationOverlay(const datasets::Observation& observation,
                               const engine::EstimationResult& result);
-
-// One row of a stages side file, and the file's text (header scene_id,im_id,stage,seconds).
-struct StageTimeRow {
-  int scene_id = 0, im_id = 0;
-  std::string stage;
-  double seconds = 0.0;
-};
-std::string StageTimesCsv(const std::vector<StageTimeRow>& rows);
 
 }  // namespace glassbench::scenarios
