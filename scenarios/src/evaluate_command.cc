@@ -49,7 +49,7 @@ void ReadSideFiles(const datasets::BopDataset& dataset, const std::filesystem::p
   if (const std::filesystem::path stages = SideFileOf(results, "stages");
       std::filesystem::exists(stages)) {
     // A stage time of an image the dataset does not have is a typo.
-    m->stage_times = reports::ReadStageTimes(stages, DatasetImages(dataset));
+    m->stage_times = datasets::ReadStageTimes(stages, DatasetImages(dataset));
     if (out) {
       *out << "read " << m->stage_times.size() << " stage times of " << m->name << " from "
            << stages.string() << "\n";
