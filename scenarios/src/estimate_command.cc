@@ -20,6 +20,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/ground_truth.h"
 #include "glassbench/engine/registry.h"
@@ -246,6 +247,11 @@ void EstimateImages(const datasets::BopDataset& dataset,
     o.seconds = seconds;
     o.estimates = result.estimates;
     for (datasets::Estimate& est : o.estimates) est.time_s = o.seconds;
+    o.detections = result.detections;
+    for (datasets::Detection& d : o.detections) {
+      d.scene_id = obs.scene_id;
+      d.im_id = obs.im_id;
+    }
     o.stage_times = result.stage_times;
     if (!overlay_dir.empty()) {
       datasets::WriteImageAtomically(overlay_dir / (datasets::FormatId(obs.scene_id) + "_" +
@@ -327,6 +333,15 @@ void WriteResultsFiles(const std::filesystem::path& results,
       stages.push_back({o.scene_id, o.im_id, t.stage, t.seconds});
   }
   datasets::WriteBopResults(results, estimates);
+  // The detections side file only for methods that report pose-free findings; a stale one goes.
+  std::vector<datasets::Detection> detections;
+  for (const ImageEstimates& o : images)
+    detections.insert(detections.end(), o.detections.begin(), o.detections.end());
+  if (detections.empty()) {
+    fs::remove(SideFileOf(results, "detections"));
+  } else {
+    datasets::WriteDetections(SideFileOf(results, "detections"), detections);
+  }
   datasets::WriteStageTimes(SideFileOf(results, "stages"), stages);
 }
 

@@ -17,6 +17,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/evaluation.h"
 #include "glassbench/reports/gates.h"
@@ -362,11 +363,28 @@ Json ImageToJson(const ImageEstimates& image) {
   Json stages = Json::array();
   for (const datasets::StageTime& s : image.stage_times)
     stages.push_back({{"stage", s.stage}, {"seconds", s.seconds}});
-  return {{"scene_id", image.scene_id},
-          {"im_id", image.im_id},
-          {"seconds", image.seconds},
-          {"estimates", estimates},
-          {"stages", stages}};
+  Json j = {{"scene_id", image.scene_id},
+            {"im_id", image.im_id},
+            {"seconds", image.seconds},
+            {"estimates", estimates},
+            {"stages", stages}};
+  if (!image.detections.empty()) {
+    Json detections = Json::array();
+    for (const datasets::Detection& d : image.detections) {
+      Json position = nullptr;
+      if (d.position_in_cam) {
+        position = {d.position_in_cam->x(), d.position_in_cam->y(), d.position_in_cam->z()};
+      }
+      detections.push_back({{"obj_id", d.obj_id},
+                            {"label", d.label},
+                            {"score", d.score},
+                            {"box", {d.box.x, d.box.y, d.box.w, d.box.h}},
+                            {"position", position},
+                            {"mask", d.mask.empty() ? "" : datasets::EncodeMaskRuns(d.mask)}});
+    }
+    j["detections"] = detections;
+  }
+  return j;
 }
 
 ImageEstimates ImageFromJson(const Json& j) {
@@ -390,6 +408,27 @@ ImageEstimates ImageFromJson(const Json& j) {
   for (const Json& s : j.at("stages"))
     image.stage_times.push_back(
         {.stage = s.at("stage").get<std::string>(), .seconds = s.at("seconds").get<double>()});
+  if (j.contains("detections")) {
+    for (const Json& d : j.at("detections")) {
+      datasets::Detection det;
+      det.scene_id = image.scene_id;
+      det.im_id = image.im_id;
+      det.obj_id = d.at("obj_id").get<int>();
+      det.label = d.at("label").get<std::string>();
+      det.score = d.at("score").get<double>();
+      const Json& box = d.at("box");
+      det.box = {box.at(0).get<int>(), box.at(1).get<int>(), box.at(2).get<int>(),
+                 box.at(3).get<int>()};
+      if (!d.at("position").is_null()) {
+        const Json& p = d.at("position");
+        det.position_in_cam =
+            Eigen::Vector3d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
+      }
+      const std::string mask = d.at("mask").get<std::string>();
+      if (!mask.empty()) det.mask = datasets::DecodeMaskRuns(mask, "journal");
+      image.detections.push_back(std::move(det));
+    }
+  }
   return image;
 }
 

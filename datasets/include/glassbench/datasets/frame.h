@@ -47,4 +47,20 @@ struct Estimate {
   double time_s = -1.0;  // wall seconds for the whole image, -1 = unknown
 };
 
+// A finding without (or beside) a 6D pose (issue 14), for methods that label, segment or locate
+// objects (papers/001, papers/003): the row of a results file's .detections.csv side file
+// (detections.h). Estimators leave scene_id and im_id to the caller.
+struct Detection {
+  int scene_id = 0;
+  int im_id = 0;
+  int obj_id = 0;  // 0: no object identity
+  // A material class ("transparent", "partly_transparent", "opaque") or the method's own text:
+  // letters, digits, '_', '-', '.', ' ' (no ',').
+  std::string label;
+  double score = 1.0;  // higher is more confident
+  PixelBox box;        // all -1 when unknown
+  cv::Mat mask;        // CV_8UC1 of the image size, 255 on the region; empty when unknown
+  std::optional<Eigen::Vector3d> position_in_cam;  // metres, camera frame; unset when unknown
+};
+
 }  // namespace glassbench::datasets

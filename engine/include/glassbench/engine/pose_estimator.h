@@ -59,17 +59,9 @@ struct TrainingData {
   std::vector<TrainingView> views;    // empty unless the method needs training views
 };
 
-// A finding without (or beside) a 6D pose, for methods whose output is a label, a region or a
-// position (papers/001, papers/003): written to the results file's `.detections.csv` side file and
-// scored by the reports (matched to ground-truth instances by mask IoU or by distance).
-struct Detection {
-  int obj_id = 0;      // 0: no object identity
-  std::string label;   // a class ("transparent", "partly_transparent", "opaque") or free text
-  double score = 1.0;  // higher is more confident
-  cv::Rect box;        // px; empty when unknown
-  cv::Mat mask;        // CV_8UC1 of the image size, 255 on the region; empty when unknown
-  std::optional<Eigen::Vector3d> position_in_cam;  // metres, camera frame
-};
+// A finding without (or beside) a 6D pose: datasets::Detection (a label, a box or mask, a 3D
+// position, a score), written to the results file's `.detections.csv` side file.
+using Detection = datasets::Detection;
 
 // What overlays draw: generic, so that any method can show its intermediate results.
 struct DebugPrimitive {

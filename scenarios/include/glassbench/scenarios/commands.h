@@ -190,8 +190,9 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
 // The estimates of one image.
 struct ImageEstimates {
   int scene_id = 0, im_id = 0;
-  double seconds = 0.0;                       // wall time of Estimate (training excluded)
-  std::vector<datasets::Estimate> estimates;  // time_s = seconds
+  double seconds = 0.0;                         // wall time of Estimate (training excluded)
+  std::vector<datasets::Estimate> estimates;    // time_s = seconds
+  std::vector<datasets::Detection> detections;  // pose-free findings (scene_id, im_id set)
   std::vector<datasets::StageTime> stage_times;
 };
 struct EstimateImagesOptions {
