@@ -124,7 +124,7 @@ void BM_PpfEstimate(benchmark::State& state) {
       engine::Registry::Default().Create(state.range(0) == 0 ? "ppf" : "ppf/whole-scene");
   estimator->Train({models, Frame().intrinsics, {}});
   std::size_t found = 0;
-  std::vector<engine::StageTime> stages;
+  std::vector<glassbench::datasets::StageTime> stages;
   for (auto _ : state) {
     const engine::EstimationResult r = estimator->Estimate(Frame());
     found = r.estimates.size();
@@ -132,7 +132,7 @@ void BM_PpfEstimate(benchmark::State& state) {
     benchmark::DoNotOptimize(found);
   }
   SetCounters(state, found, 1.0);
-  for (const engine::StageTime& s : stages) state.counters[s.stage + "_s"] = s.seconds;
+  for (const glassbench::datasets::StageTime& s : stages) state.counters[s.stage + "_s"] = s.seconds;
 }
 BENCHMARK(BM_PpfEstimate)
     ->Arg(0)
