@@ -5,7 +5,8 @@
 #   - the engine names no ground truth, not even the BOP annotation file types (scene_gt.json);
 #   - no Lysenkov type or function (LysenkovOptions, Lysenkov2012Estimator, ...) outside the
 #     lysenkov2012 method's folder in engine/ and scenarios/, but for its one registration line;
-#   - every method folder is registered once in engine/src/builtin_methods.cc.
+#   - every method folder is named in engine/src/builtin_methods.cc (that each is registered, the
+#     unit test Registry.EveryMethodFolderIsARegisteredMethod checks).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fail=0

@@ -92,6 +92,10 @@ void MethodOptions::Set(std::string_view name, const OptionValue& value) {
         if (*d != std::floor(*d) || !std::isfinite(*d)) {
           throw Error(where, "expected a whole number (got " + OptionValueText(v) + ")");
         }
+        // The range first: a double beyond the int64 range does not convert.
+        if (!(*d >= s.min && *d <= s.max)) {
+          throw Error(where, "must lie in " + RangeText(s) + " (got " + OptionValueText(v) + ")");
+        }
         v = static_cast<std::int64_t>(*d);
       }
       if (!std::holds_alternative<std::int64_t>(v)) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -60,6 +61,7 @@ engine::OracleInputs LoadOracleInputs(const datasets::BopDataset& dataset, int s
                                       const engine::OracleNeeds& needs) {
   engine::OracleInputs oracle;
   if (!needs.Any()) return oracle;
+  oracle.provided = true;
   datasets::GroundTruthLoadOptions load;
   load.masks = needs.masks;
   load.extras = needs.normals || needs.ideal_depth;
@@ -246,7 +248,17 @@ void EstimateImages(const datasets::BopDataset& dataset,
     o.im_id = obs.im_id;
     o.seconds = seconds;
     o.estimates = result.estimates;
-    for (datasets::Estimate& est : o.estimates) est.time_s = o.seconds;
+    for (datasets::Estimate& est : o.estimates) {
+      est.time_s = o.seconds;
+      // A method's broken output is an error naming it, never a journal line that cannot be read.
+      if (!std::isfinite(est.score) || !est.cam_from_obj.rotation.allFinite() ||
+          !est.cam_from_obj.translation.allFinite() || est.obj_id <= 0) {
+        throw Error(options.variant + ": scene " + std::to_string(obs.scene_id) + " image " +
+                        std::to_string(obs.im_id),
+                    "returned an estimate with a non-finite score or pose, or obj_id <= 0 (a bug "
+                    "of the method)");
+      }
+    }
     o.detections = result.detections;
     for (datasets::Detection& d : o.detections) {
       d.scene_id = obs.scene_id;
@@ -356,17 +368,18 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
     }
   }
   if (images.empty()) throw Error(options.dataset.string(), "no images with image files");
-  // An RGB-D estimator needs both images: one of the two missing is a broken dataset (say which
-  // file before estimating anything).
+  // The images the method reads must be there: one missing is a broken dataset (say which file
+  // before estimating anything).
+  const engine::MethodNeeds needs = engine::Registry::Default().Variant(options.variant).needs;
   for (const auto& [scene_id, im_id] : images) {
-    const bool rgb = !dataset.RgbFile(scene_id, im_id).empty();
-    const bool depth = !dataset.DepthFile(scene_id, im_id).empty();
+    const bool rgb = !dataset.RgbFile(scene_id, im_id).empty() || !needs.rgb;
+    const bool depth = !dataset.DepthFile(scene_id, im_id).empty() || !needs.depth;
     if (!rgb || !depth) {
       const std::string name = datasets::FormatId(im_id) + ".png";
       throw Error((dataset.scene(scene_id).dir / (rgb ? "depth" : "rgb") / name).string(),
                   "missing (image " + std::to_string(im_id) + " of scene " +
-                      std::to_string(scene_id) + " has its " + (rgb ? "RGB" : "depth") +
-                      " image; the estimators need both)");
+                      std::to_string(scene_id) + " has no " + (rgb ? "depth" : "RGB") + " image; " +
+                      options.variant + " reads it)");
     }
   }
   EstimateImagesOptions run;

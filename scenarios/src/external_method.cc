@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -57,6 +58,40 @@ std::string LogTail(const fs::path& log, int lines) {
   return out;
 }
 
+// The process group of the external program running now (0: none), for the signal handler below.
+volatile sig_atomic_t g_child_group = 0;
+
+// glassbench interrupted (Ctrl-C, a CI job cancelled, the terminal closed) while an external
+// program runs in its own process group, which those signals do not reach: kill the group, then
+// die of the signal as without the handler.
+void KillChildAndDie(int signal_number) {
+  if (g_child_group > 0) ::kill(-static_cast<pid_t>(g_child_group), SIGKILL);
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+// Installs KillChildAndDie for SIGINT, SIGTERM and SIGHUP while it lives.
+class KillChildOnSignals {
+ public:
+  explicit KillChildOnSignals(pid_t group) {
+    g_child_group = group;
+    struct sigaction action = {};
+    action.sa_handler = KillChildAndDie;
+    sigemptyset(&action.sa_mask);
+    for (int i = 0; i < 3; ++i) ::sigaction(kSignals[i], &action, &previous_[i]);
+  }
+  ~KillChildOnSignals() {
+    for (int i = 0; i < 3; ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+    g_child_group = 0;
+  }
+  KillChildOnSignals(const KillChildOnSignals&) = delete;
+  KillChildOnSignals& operator=(const KillChildOnSignals&) = delete;
+
+ private:
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction previous_[3];
+};
+
 // argv[0] as the shell would find it, or empty.
 fs::path FindProgram(const std::string& name) {
   if (name.find('/') != std::string::npos) return fs::path(name);
@@ -78,7 +113,12 @@ const std::vector<std::string>& ExternalPlaceholders() {
 
 void CheckExternalCommand(const std::vector<std::string>& command, const std::string& where) {
   if (command.empty()) throw Error(where, "expected a non-empty list [program, arguments...]");
-  for (const std::string& arg : command) {
+  for (const std::string& written : command) {
+    std::string arg = written;  // without the escaped braces "{{" and "}}"
+    for (const char* escaped : {"{{", "}}"}) {
+      for (std::size_t at = arg.find(escaped); at != std::string::npos; at = arg.find(escaped, at))
+        arg.erase(at, 2);
+    }
     for (std::size_t open = arg.find('{'); open != std::string::npos;
          open = arg.find('{', open + 1)) {
       const std::size_t close = arg.find('}', open);
@@ -100,15 +140,25 @@ void CheckExternalCommand(const std::vector<std::string>& command, const std::st
 std::vector<std::string> SubstitutePlaceholders(const std::vector<std::string>& command,
                                                 const std::map<std::string, std::string>& values) {
   std::vector<std::string> argv;
-  for (std::string arg : command) {
-    for (const auto& [name, value] : values) {
-      const std::string key = "{" + name + "}";
-      for (std::size_t at = arg.find(key); at != std::string::npos;
-           at = arg.find(key, at + value.size())) {
-        arg.replace(at, key.size(), value);
+  for (const std::string& arg : command) {
+    // One left-to-right pass: an inserted value is never scanned again.
+    std::string out;
+    for (std::size_t i = 0; i < arg.size(); ++i) {
+      if ((arg[i] == '{' || arg[i] == '}') && i + 1 < arg.size() && arg[i + 1] == arg[i]) {
+        out += arg[i++];  // "{{" and "}}" are literal braces
+        continue;
       }
+      const std::size_t close = arg[i] == '{' ? arg.find('}', i) : std::string::npos;
+      const auto it =
+          close == std::string::npos ? values.end() : values.find(arg.substr(i + 1, close - i - 1));
+      if (it == values.end()) {
+        out += arg[i];
+        continue;
+      }
+      out += it->second;
+      i = close;
     }
-    argv.push_back(std::move(arg));
+    argv.push_back(std::move(out));
   }
   return argv;
 }
@@ -141,12 +191,16 @@ void RunExternalCommand(const std::vector<std::string>& argv, const fs::path& wo
   if (spawned != 0) {
     throw Error(where, what + " cannot start: " + std::string(std::strerror(spawned)));
   }
+  const KillChildOnSignals guard(pid);
   const auto start = std::chrono::steady_clock::now();
   int status = 0;
   while (true) {
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
-    if (done < 0) throw Error(where, what + ": waitpid failed");
+    if (done < 0) {
+      ::kill(-pid, SIGKILL);
+      throw Error(where, what + ": waitpid failed: " + std::string(std::strerror(errno)));
+    }
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
         timeout_s) {
       ::kill(-pid, SIGKILL);

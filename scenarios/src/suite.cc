@@ -72,7 +72,10 @@ std::string FactorText(const YAML::Node& value) {
   return out;
 }
 
-bool ValidLabel(const std::string& label) { return yaml::IsSimpleName(label, true); }
+bool ValidLabel(const std::string& label) {
+  // Not "." or "..": a label names folders of the run (OUT/external/LABEL, OUT/estimates/LABEL).
+  return yaml::IsSimpleName(label, true) && label.front() != '.' && label.front() != '-';
+}
 
 struct Expansion {
   YAML::Node node;  // the scene description's map
@@ -328,8 +331,10 @@ void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
         throw Error(name_where, e.message());
       }
     }
+    // BOP's results file names are METHOD_DATASET-SPLIT: a method name holds no '_' (nor '/').
     v.label = v.name;
     std::replace(v.label.begin(), v.label.end(), '/', '-');
+    std::replace(v.label.begin(), v.label.end(), '_', '-');
     if (suite->every_model && !v.external()) {
       if (!v.options.Has("report_every_model")) {
         throw Error(name_where, "estimate.every_model is set, but " + v.options.method() +
@@ -361,6 +366,20 @@ void ParseVariants(const Context& ctx, Map& top, Suite* suite) {
         o.Finish();
       }
       m->Finish();
+    }
+    if (!ValidLabel(v.label)) {
+      throw Error(m && m->Has("label") ? m->Where("label") : name_where,
+                  "a label is letters, digits, '-' and '.', starting with a letter or digit: it "
+                  "names the results file (got \"" +
+                      v.label + "\")");
+    }
+    if (!v.external()) {
+      // The method's own rules across options (IsValid) before anything is rendered.
+      try {
+        registry.Create(v.name, v.options);
+      } catch (const Error& e) {
+        throw Error((m && m->Has("options") ? m->Where("options") : name_where), e.what());
+      }
     }
     if (!labels.insert(v.label).second) {
       throw Error(name_where,

@@ -35,7 +35,7 @@ reports:
   overlays: 4
 
 expectations:
-  - variant: depth_icp
+  - variant: depth-icp
     metric: adds_accuracy
     at_least: 0.3
   - variant: lysenkov2012

@@ -32,6 +32,6 @@ reports:
   overlays: 4
 
 expectations:   # every method ran and was scored (no bound on a measurement of six images)
-  - variant: depth_icp
+  - variant: depth-icp
     metric: adds_accuracy
     at_least: 0.0

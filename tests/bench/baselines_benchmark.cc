@@ -132,7 +132,8 @@ void BM_PpfEstimate(benchmark::State& state) {
     benchmark::DoNotOptimize(found);
   }
   SetCounters(state, found, 1.0);
-  for (const glassbench::datasets::StageTime& s : stages) state.counters[s.stage + "_s"] = s.seconds;
+  for (const glassbench::datasets::StageTime& s : stages)
+    state.counters[s.stage + "_s"] = s.seconds;
 }
 BENCHMARK(BM_PpfEstimate)
     ->Arg(0)

@@ -4,9 +4,14 @@
 // naming the command, the stage is skipped when nothing changed and re-run when the program's bytes
 // change, and nothing is written outside --out.
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,6 +24,19 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::RunGlassbench;
+
+// True while `pid` exists and is not a zombie (a killed child of a reaped parent is reaped by
+// init).
+bool ProcessAlive(pid_t pid) {
+  for (int i = 0; i < 100; ++i) {  // a SIGKILL takes effect asynchronously: up to 2 s
+    if (::kill(pid, 0) != 0) return false;
+    const std::string stat = "/proc/" + std::to_string(pid) + "/stat";
+    if (fs::exists(stat) && datasets::ReadFileToString(stat).find(") Z") != std::string::npos)
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
 
 bool Contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -120,7 +138,7 @@ TEST(ExternalMethod, FailingHangingAndGarbageProgramsAreClearErrors) {
        {"suite.yaml:", "variant ext", "external method", "method.sh", "exited with status 3",
         "cannot find my weights"}},
       {"hangs",
-       "#!/bin/sh\necho started\nsleep 30\n",
+       "#!/bin/sh\necho started\nsleep 30 &\necho $! > \"$2.pid\"\nwait\n",
        1,
        {"variant ext", "method.sh", "timeout_s (1 s)", "killed", "started"}},
       {"garbage",
@@ -145,13 +163,47 @@ TEST(ExternalMethod, FailingHangingAndGarbageProgramsAreClearErrors) {
     for (const std::string& part : c.message) {
       EXPECT_TRUE(Contains(r.output, part)) << "lacks \"" << part << "\":\n" << r.output;
     }
-    // The hanging program is killed at its timeout, not waited for.
+    // The hanging program is killed at its timeout with everything it started (its grandchild
+    // `sleep` too), not waited for.
+    if (std::string(c.name) == "hangs") {
+      const fs::path pid_file = dir.path() / "run/external/ext/ext_glassbench-test.csv.pid";
+      ASSERT_TRUE(fs::exists(pid_file));
+      const pid_t grandchild = std::stoi(datasets::ReadFileToString(pid_file));
+      EXPECT_FALSE(ProcessAlive(grandchild)) << "sleep " << grandchild << " survived";
+    }
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
               25.0);
     std::set<std::string> entries;
     for (const auto& e : fs::directory_iterator(dir.path())) entries.insert(e.path().filename());
     EXPECT_EQ(entries, (std::set<std::string>{"suite.yaml", "method.sh", "run"}));
   }
+}
+
+TEST(ExternalMethod, AnInterruptedRunKillsTheProgramItStarted) {
+  testing::ScratchDir dir("external-interrupted");
+  WriteSuite(dir.path(), R"("{dataset}", "{out}")");
+  testing::WriteText(dir.path() / "method.sh",
+                     "#!/bin/sh\nsleep 60 &\necho $! > \"$2.pid\"\nwait\n");
+  const fs::path run = dir.path() / "run";
+  const pid_t glassbench = ::fork();
+  if (glassbench == 0) {
+    const std::string program = (testing::BinaryDir() / "glassbench").string();
+    const std::string suite = (dir.path() / "suite.yaml").string();
+    ::execl(program.c_str(), program.c_str(), "run", suite.c_str(), "--out", run.c_str(), "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const fs::path pid_file = run / "external/ext/ext_glassbench-test.csv.pid";
+  for (int i = 0; i < 3000 && !fs::exists(pid_file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(pid_file));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the pid is written whole
+  const pid_t grandchild = std::stoi(datasets::ReadFileToString(pid_file));
+  ::kill(glassbench, SIGTERM);
+  int status = 0;
+  ::waitpid(glassbench, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+  EXPECT_FALSE(ProcessAlive(grandchild)) << "sleep " << grandchild << " survived";
 }
 
 TEST(ExternalMethod, BadCommandsAreErrorsNamingTheLine) {
@@ -162,6 +214,17 @@ TEST(ExternalMethod, BadCommandsAreErrorsNamingTheLine) {
   EXPECT_TRUE(Contains(unknown.output, "suite.yaml:12: variants[0].command")) << unknown.output;
   EXPECT_TRUE(Contains(unknown.output, "unknown placeholder")) << unknown.output;
   EXPECT_TRUE(Contains(unknown.output, "{threads}")) << unknown.output;
+  // "{{" and "}}" are literal braces: an awk program is a valid argument.
+  WriteSuite(dir.path(), R"("{dataset}", "{{print $1}}", "{out}")");
+  const auto braces = RunGlassbench("validate " + (dir.path() / "suite.yaml").string());
+  EXPECT_EQ(braces.exit_code, 0) << braces.output;
+  // A name that would make its folder OUT/external/.. (the run folder itself) is refused.
+  std::string text = datasets::ReadFileToString(dir.path() / "suite.yaml");
+  text.replace(text.find("name: ext"), 9, "name: \"..\"");
+  testing::WriteText(dir.path() / "suite.yaml", text);
+  const auto dots = RunGlassbench("validate " + (dir.path() / "suite.yaml").string());
+  EXPECT_EQ(dots.exit_code, 2) << dots.output;
+  EXPECT_TRUE(Contains(dots.output, "variants[0].name")) << dots.output;
 }
 
 }  // namespace

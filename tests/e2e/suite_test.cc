@@ -305,14 +305,15 @@ TEST(SuiteRun, BaselinesSmokeRunsAndScoresEveryMethod) {
     if (m.at("metric") == "adds_accuracy" && !m.at("value").is_null())
       adds[{m.at("method"), m.at("object")}] = m.at("value").get<double>();
   }
-  for (const char* method : {"lysenkov2012", "depth_icp", "ppf"}) {
+  // Labels are the variants' names with '/' and '_' as '-' (BOP's METHOD has no '_').
+  for (const char* method : {"lysenkov2012", "depth-icp", "ppf"}) {
     EXPECT_TRUE(adds.count({method, "all"})) << method;
   }
   auto value = [&](const char* method, const char* object) {
     return adds[std::make_pair(std::string(method), std::string(object))];
   };
-  EXPECT_EQ(value("depth_icp", "glass"), 0.0);
-  EXPECT_GT(value("depth_icp", "milk_box_1"), 0.0);
+  EXPECT_EQ(value("depth-icp", "glass"), 0.0);
+  EXPECT_GT(value("depth-icp", "milk_box_1"), 0.0);
   EXPECT_GT(value("lysenkov2012", "glass"), 0.0);
 }
 

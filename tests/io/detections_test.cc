@@ -28,8 +28,8 @@ TEST(Detections, EveryFieldRoundTrips) {
   full.position_in_cam = Eigen::Vector3d(0.0123, -0.04, 0.8811);
   full.mask = cv::Mat::zeros(48, 64, CV_8UC1);
   cv::circle(full.mask, {30, 20}, 9, cv::Scalar(255), cv::FILLED);
-  full.mask.at<std::uint8_t>(0, 0) = 255;     // a run at the very start
-  full.mask.at<std::uint8_t>(47, 63) = 255;   // and at the very end
+  full.mask.at<std::uint8_t>(0, 0) = 255;    // a run at the very start
+  full.mask.at<std::uint8_t>(47, 63) = 255;  // and at the very end
   Detection bare;
   bare.scene_id = 2;
   bare.im_id = 8;
@@ -53,7 +53,8 @@ TEST(Detections, EveryFieldRoundTrips) {
   EXPECT_FALSE(back[1].position_in_cam);
   EXPECT_TRUE(back[1].mask.empty());
   // An empty and a full mask.
-  for (const cv::Mat& m : {cv::Mat(cv::Mat::zeros(3, 4, CV_8UC1)), cv::Mat(3, 4, CV_8UC1, cv::Scalar(255))}) {
+  for (const cv::Mat& m :
+       {cv::Mat(cv::Mat::zeros(3, 4, CV_8UC1)), cv::Mat(3, 4, CV_8UC1, cv::Scalar(255))}) {
     const cv::Mat decoded = DecodeMaskRuns(EncodeMaskRuns(m), "test");
     EXPECT_EQ(cv::countNonZero(decoded != m), 0) << EncodeMaskRuns(m);
   }

@@ -81,6 +81,10 @@ TEST(Lysenkov2012, EstimateBeforeTrainOrWithoutTheOracleMaskIsAnError) {
   const std::unique_ptr<PoseEstimator> oracle = registry.Create("lysenkov2012/oracle-mask");
   oracle->Train({LoadWgModels(), obs.intrinsics, {}});
   GB_EXPECT_ERROR(oracle->Estimate(obs), "oracle masks");
+  // Given, but the image holds none of the models: nothing found, not an error.
+  OracleInputs none;
+  none.provided = true;
+  EXPECT_EQ(oracle->Estimate(obs, none).status, EstimationStatus::kNothingFound);
   datasets::Observation other = obs;
   other.intrinsics.fx = 580.0;
   GB_EXPECT_ERROR(oracle->Estimate(other), "intrinsics differ");

@@ -3,6 +3,7 @@
 // method registered from test code alone runs like a built-in one.
 #include "glassbench/engine/registry.h"
 
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -30,35 +31,51 @@ TEST(Registry, EveryVariantIsMadeWithItsNameAndOraclesSaySo) {
   GB_EXPECT_ERROR(registry.Create("lysenkov2012/no-such-row"), "no-such-row");
 }
 
+TEST(Registry, EveryMethodFolderIsARegisteredMethod) {
+  std::set<std::string> registered;
+  for (const MethodInfo& m : Registry::Default().ListMethods()) registered.insert(m.name);
+  std::set<std::string> folders;
+  for (const auto& e :
+       std::filesystem::directory_iterator(testing::SourceDir() / "engine/methods")) {
+    if (e.is_directory()) folders.insert(e.path().filename().string());
+  }
+  // Every folder is registered (tests may register more methods into the same registry).
+  for (const std::string& folder : folders) EXPECT_TRUE(registered.count(folder)) << folder;
+  EXPECT_GE(folders.size(), 3u);
+}
+
 TEST(MethodOptions, EachOptionSetsItsOwnValueAndRoundTripsThroughText) {
-  const MethodOptions defaults = Registry::Default().DefaultOptions("lysenkov2012");
-  for (const OptionSpec& spec : defaults.specs()) {
-    EXPECT_FALSE(spec.help.empty()) << spec.name;
-    MethodOptions o = defaults;
-    // A value different from the default, inside the range, set from its text.
-    std::string text;
-    switch (spec.type) {
-      case OptionType::kBool:
-        text = o.GetBool(spec.name) ? "false" : "true";
-        break;
-      case OptionType::kInt:
-        text = std::to_string(o.GetInt(spec.name) < spec.max ? o.GetInt(spec.name) + 1
-                                                             : o.GetInt(spec.name) - 1);
-        break;
-      case OptionType::kDouble:
-        text = OptionValueText(o.GetDouble(spec.name) < spec.max
-                                   ? std::min(spec.max, o.GetDouble(spec.name) + 0.5)
-                                   : spec.min);
-        break;
-      default:
-        text = "x";
-    }
-    o.SetFromText("lysenkov2012." + spec.name, text);  // the full name works as the short one
-    EXPECT_EQ(OptionValueText(o.Get(spec.name)), text) << spec.name;
-    for (const OptionSpec& other : defaults.specs()) {
-      if (other.name == spec.name) continue;
-      EXPECT_EQ(o.Get(other.name), defaults.Get(other.name))
-          << "setting " << spec.name << " changed " << other.name;
+  for (const MethodInfo& method : Registry::Default().ListMethods()) {
+    SCOPED_TRACE(method.name);
+    const MethodOptions defaults = Registry::Default().DefaultOptions(method.name);
+    for (const OptionSpec& spec : defaults.specs()) {
+      EXPECT_FALSE(spec.help.empty()) << spec.name;
+      MethodOptions o = defaults;
+      // A value different from the default, inside the range, set from its text.
+      std::string text;
+      switch (spec.type) {
+        case OptionType::kBool:
+          text = o.GetBool(spec.name) ? "false" : "true";
+          break;
+        case OptionType::kInt:
+          text = std::to_string(o.GetInt(spec.name) < spec.max ? o.GetInt(spec.name) + 1
+                                                               : o.GetInt(spec.name) - 1);
+          break;
+        case OptionType::kDouble:
+          text = OptionValueText(o.GetDouble(spec.name) < spec.max
+                                     ? std::min(spec.max, o.GetDouble(spec.name) + 0.5)
+                                     : spec.min);
+          break;
+        default:
+          text = "x";
+      }
+      o.SetFromText(method.name + "." + spec.name, text);  // the full name works as the short one
+      EXPECT_EQ(OptionValueText(o.Get(spec.name)), text) << spec.name;
+      for (const OptionSpec& other : defaults.specs()) {
+        if (other.name == spec.name) continue;
+        EXPECT_EQ(o.Get(other.name), defaults.Get(other.name))
+            << "setting " << spec.name << " changed " << other.name;
+      }
     }
   }
 }

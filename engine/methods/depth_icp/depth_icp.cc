@@ -354,7 +354,7 @@ const OptionBinder<DepthIcpOptions>& Binder() {
                 [](O& o) -> double& { return o.min_correspondence_m; })
         .Double("agreement_tolerance_m", 0.0001, 1.0, "depth agreement tolerance of the support, m",
                 [](O& o) -> double& { return o.agreement_tolerance_m; })
-        .Double("min_score", 0.0, 1.0, "recognition threshold on fitness x support",
+        .Double("min_score", 1e-9, 1.0, "recognition threshold on fitness x support",
                 [](O& o) -> double& { return o.min_score; });
     return b;
   }();

@@ -255,8 +255,8 @@ LysenkovResult Lysenkov2012Estimator::EstimateWithFits(const datasets::Observati
   {
     StageTimer timer(&result.stage_times, "segmentation");
     if (options_.use_oracle_mask) {
-      if (oracle.instances.empty()) {
-        throw Error(name_, "needs the oracle masks (OracleInputs::instances), got none");
+      if (!oracle.provided) {
+        throw Error(name_, "needs the oracle masks (OracleInputs), got none");
       }
       // The oracle mask is the objects' own: the table test would only repeat what it knows.
       segments =
@@ -383,7 +383,7 @@ const OptionBinder<LysenkovOptions>& Binder() {
               [](O& o) -> bool& { return o.use_plane_sweep; })
         .Bool("report_every_model", "write every model's fit of a kept segment (Fig. 8 + Fig. 9)",
               [](O& o) -> bool& { return o.report_every_model; })
-        .Double("max_cost_px", 0.0, 1000.0, "recognition threshold on the fit cost, px",
+        .Double("max_cost_px", 1e-9, 1000.0, "recognition threshold on the fit cost, px",
                 [](O& o) -> double& { return o.max_cost_px; })
         .Double("plane_sweep_below_cost_px", 0.0, 1000.0,
                 "run the plane sweep when the best template fit costs more than this, px",

@@ -100,6 +100,9 @@ struct OracleInstance {
   cv::Mat mask_visib;  // CV_8UC1, 255 on the instance's visible pixels
 };
 struct OracleInputs {
+  // True when the caller filled what the variant declared (an image may still hold no instance of
+  // the models looked for: `instances` is then empty, and the method finds nothing).
+  bool provided = false;
   std::vector<OracleInstance> instances;  // the instances of the models being looked for
   cv::Mat normals;                        // CV_32FC3, camera frame, 0 where no surface
   cv::Mat depth_ideal;                    // CV_32FC1, metres, 0 where no surface
