@@ -37,22 +37,30 @@ std::vector<ObjectModel> Models(int count) {
   return models;
 }
 
+// A simulated Kinect v1 frame of one library object on a uniform table.
+glassbench::datasets::Observation RenderFrame(const std::string& object) {
+  const std::vector<ObjectModel> models = {glassbench::datasets::MakeLibraryObject(object)};
+  sim::SceneDescription d;
+  d.objects = {object};
+  d.seed = 2015;
+  d.table.texture.kind = sim::TextureKind::kUniform;
+  d.table.texture.color = Eigen::Vector3d(0.62, 0.60, 0.56);
+  d.camera.distance = Eigen::Vector2d(0.95, 0.95);
+  d.sensor = sim::MakeSensorPreset("kinect_v1");
+  sim::RenderOptions options;
+  options.samples_per_pixel = 2;
+  return sim::Renderer(models, options)
+      .Render(sim::SceneSampler(models, d).Sample(0), 1, 0, 7)
+      .observation;
+}
+
+const glassbench::datasets::Observation& GlassFrame() {
+  static const glassbench::datasets::Observation observation = RenderFrame("glass");
+  return observation;
+}
+
 const glassbench::datasets::Observation& Frame() {
-  static const glassbench::datasets::Observation observation = [] {
-    const std::vector<ObjectModel> models = Models(1);
-    sim::SceneDescription d;
-    d.objects = {"milk_box_1"};
-    d.seed = 2015;
-    d.table.texture.kind = sim::TextureKind::kUniform;
-    d.table.texture.color = Eigen::Vector3d(0.62, 0.60, 0.56);
-    d.camera.distance = Eigen::Vector2d(0.95, 0.95);
-    d.sensor = sim::MakeSensorPreset("kinect_v1");
-    sim::RenderOptions options;
-    options.samples_per_pixel = 2;
-    return sim::Renderer(models, options)
-        .Render(sim::SceneSampler(models, d).Sample(0), 1, 0, 7)
-        .observation;
-  }();
+  static const glassbench::datasets::Observation observation = RenderFrame("milk_box_1");
   return observation;
 }
 
@@ -105,6 +113,43 @@ void BM_DepthIcpEstimate(benchmark::State& state) {
 BENCHMARK(BM_DepthIcpEstimate)
     ->ArgsProduct({{1, 2}, {1, 5}})
     ->ArgNames({"threads", "models"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Every method on the same two frames (the milk carton, the glass), one thread, the frame's own
+// model: the side-by-side per-image times of the baselines and papers/000. range(0): 0 carton, 1
+// glass.
+void MethodOnFrame(benchmark::State& state, const char* variant) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const bool glass = state.range(0) == 1;
+  const std::vector<ObjectModel> models = {
+      glassbench::datasets::MakeLibraryObject(glass ? "glass" : "milk_box_1")};
+  const glassbench::datasets::Observation& frame = glass ? GlassFrame() : Frame();
+  const auto estimator = engine::Registry::Default().Create(variant);
+  estimator->Train({models, frame.intrinsics, {}});
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = estimator->Estimate(frame).estimates.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["estimates"] = static_cast<double>(found);
+}
+void BM_Lysenkov2012OnFrame(benchmark::State& state) { MethodOnFrame(state, "lysenkov2012"); }
+void BM_DepthIcpOnFrame(benchmark::State& state) { MethodOnFrame(state, "depth_icp"); }
+void BM_PpfOnFrame(benchmark::State& state) { MethodOnFrame(state, "ppf"); }
+BENCHMARK(BM_Lysenkov2012OnFrame)
+    ->ArgName("glass")
+    ->DenseRange(0, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DepthIcpOnFrame)
+    ->ArgName("glass")
+    ->DenseRange(0, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_PpfOnFrame)
+    ->ArgName("glass")
+    ->DenseRange(0, 1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

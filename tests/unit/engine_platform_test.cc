@@ -148,7 +148,7 @@ void RegisterToysOnce() {
 }
 
 std::vector<scenarios::ImageEstimates> Estimate(const fs::path& root, const std::string& variant,
-                                           int threads) {
+                                                int threads) {
   const datasets::BopDataset dataset = datasets::BopDataset::Open(root, "test");
   std::vector<std::pair<int, int>> images;
   for (int f = 0; f < 4; ++f) images.emplace_back(1, f);
@@ -179,7 +179,8 @@ TEST(EnginePlatform, MethodsRegisteredByATestRunThroughTheRunnersCore) {
     EXPECT_EQ(one[i].im_id, static_cast<int>(i));
     ASSERT_EQ(one[i].estimates.size(), 1u);
     EXPECT_FLOAT_EQ(one[i].estimates[0].cam_from_obj.translation.z(), 0.8f + 0.01f * i);
-    EXPECT_EQ(two[i].estimates[0].cam_from_obj.translation, one[i].estimates[0].cam_from_obj.translation);
+    EXPECT_EQ(two[i].estimates[0].cam_from_obj.translation,
+              one[i].estimates[0].cam_from_obj.translation);
     EXPECT_TRUE(one[i].detections.empty());  // no oracle: no masks reached it
   }
   EXPECT_EQ(seen().oracle_pixels, 0);
