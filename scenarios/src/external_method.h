@@ -13,8 +13,8 @@ namespace glassbench::scenarios {
 // The placeholders a command may hold, each written as {NAME} inside an argument:
 //   {dataset}    the BOP dataset root (absolute)
 //   {split}      the split folder name ("test")
-//   {out}        the results CSV the program must write (absolute; side files beside it:
-//                OUT.stages.csv, OUT.labels.csv are read when present)
+//   {out}        the results CSV the program must write (absolute; the side files beside it, its
+//                name with ".csv" replaced by ".stages.csv" / ".labels.csv", are read when present)
 //   {threads}    threads the program may use (1 or more)
 //   {suite_dir}  the folder of the suite file (absolute), for scripts kept beside it
 // "{{" and "}}" are literal braces. The program runs in its own working folder (OUT/external/

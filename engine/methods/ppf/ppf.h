@@ -62,7 +62,7 @@ struct PpfOptions {
   double distance_step_relative = 0.05;
   int num_angles = 30;
   // match(scene, results, relativeSceneSampleStep, relativeSceneDistance): the fraction of the
-  // resampled scene points used as reference points (0.1: every 10th; OpenCV's sample takes every
+  // resampled scene points used as reference points (0.2: every 5th; OpenCV's sample takes every
   // 40th of a whole scene, ours holds one object), and the scene's resampling step as a
   // fraction of the model's diameter (0.05, OpenCV's sample).
   double reference_point_fraction = 0.2;
