@@ -23,7 +23,9 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/csv.h"
+#include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/reports/detection_labels.h"
 
 namespace glassbench::reports {
 namespace {
@@ -46,6 +48,7 @@ constexpr const char* kEstimatesHeader = "method,est_id,scene_id,im_id,obj_id,sc
 constexpr const char* kLabelsHeader = "scene_id,im_id,obj_id,material_class";
 constexpr const char* kLabelsFitnessHeader = "scene_id,im_id,obj_id,material_class,fitness_mm";
 constexpr const char* kExtrasLabelsHeader = "est_id,material_class,fitness_mm";
+constexpr const char* kDetectionMatchesHeader = "method,scene_id,im_id,det_id,gt_id,overlap";
 constexpr std::size_t kExtrasLabelsColumns = 3;
 constexpr std::size_t kGtColumns = 17;
 constexpr std::size_t kErrorsColumns = 15;
@@ -495,6 +498,10 @@ EvaluationData Evaluate(const datasets::BopDataset& dataset,
                       });
   });
 
+  bool any_detections = false;
+  for (const MethodResults& method : methods) any_detections |= !method.detections.empty();
+  if (any_detections) data.detection_matches = MatchDetections(dataset, data);
+
   // Method order (the jobs' order), then (scene, image, estimate, ground truth) within each method.
   std::size_t begin = 0;
   for (const std::size_t end : method_end) {
@@ -606,6 +613,25 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
     }
     datasets::WriteFileAtomically(ExtrasLabelsPath(dir, method.name), labels.str());
     datasets::WriteStageTimes(ExtrasStagesPath(dir, method.name), method.stage_times);
+    // Pose-free detections only where a method has them (no file: none), a stale file removed.
+    const fs::path detections = dir / "extras" / (method.name + ".detections.csv");
+    if (method.detections.empty()) {
+      fs::remove(detections);
+    } else {
+      datasets::WriteDetections(detections, method.detections);
+    }
+  }
+  const fs::path matches = dir / "detection_matches.csv";
+  if (data.detection_matches.empty()) {
+    fs::remove(matches);
+  } else {
+    std::ostringstream text;
+    text << kDetectionMatchesHeader << "\n";
+    for (const DetectionMatch& m : data.detection_matches) {
+      text << m.method << ',' << m.scene_id << ',' << m.im_id << ',' << m.det_id << ',' << m.gt_id
+           << ',' << NumberText(m.overlap) << "\n";
+    }
+    datasets::WriteFileAtomically(matches, text.str());
   }
 }
 
@@ -735,6 +761,30 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     }
     const fs::path stages_path = ExtrasStagesPath(dir, method.name);
     if (fs::exists(stages_path)) method.stage_times = datasets::ReadStageTimes(stages_path);
+    const fs::path detections_path = dir / "extras" / (method.name + ".detections.csv");
+    if (fs::exists(detections_path)) method.detections = datasets::ReadDetections(detections_path);
+  }
+  if (const fs::path matches = dir / "detection_matches.csv"; fs::exists(matches)) {
+    CsvReader csv(matches, {.headers = {kDetectionMatchesHeader}});
+    for (CsvRow row; csv.Next(&row);) {
+      datasets::CheckCsvFieldCount(row, 6, kDetectionMatchesHeader);
+      const std::vector<std::string>& f = row.fields;
+      DetectionMatch m;
+      m.method = f[0];
+      m.scene_id = ParseCsvInt(f[1], row.where, "scene_id");
+      m.im_id = ParseCsvInt(f[2], row.where, "im_id");
+      m.det_id = ParseCsvInt(f[3], row.where, "det_id");
+      m.gt_id = ParseCsvInt(f[4], row.where, "gt_id");
+      m.overlap = datasets::ParseCsvDouble(f[5], row.where, "overlap");
+      const auto method = std::find_if(data.methods.begin(), data.methods.end(),
+                                       [&](const MethodResults& r) { return r.name == m.method; });
+      if (method == data.methods.end() || m.det_id < 0 ||
+          m.det_id >= static_cast<int>(method->detections.size())) {
+        throw Error(row.where, "no detection " + std::to_string(m.det_id) + " of method '" +
+                                   m.method + "' (extras/METHOD.detections.csv)");
+      }
+      data.detection_matches.push_back(m);
+    }
   }
 
   const fs::path gt_path = dir / "gt.csv";

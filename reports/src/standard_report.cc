@@ -6,6 +6,7 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/reports/detection_labels.h"
 #include "glassbench/reports/overlay.h"
 #include "glassbench/reports/references.h"
 #include "glassbench/reports/report_writers.h"
@@ -127,7 +128,7 @@ std::string SectionKey(const std::string& title) {
       {"Overview", "overview"},       {"BOP scores", "bop"},    {"Pose accuracy", "pose_accuracy"},
       {"Recognition", "recognition"}, {"Material", "material"}, {"ADD-S", "adds"},
       {"Detection", "detection"},     {"Timing", "timing"},     {"By factor", "factors"},
-      {"Examples", "examples"}};
+      {"Examples", "examples"},       {"Labels", "labels"}};
   for (const auto& [prefix, key] : prefixes) {
     if (title.starts_with(prefix)) return key;
   }
@@ -138,8 +139,8 @@ std::string SectionKey(const std::string& title) {
 
 const std::vector<std::string>& StandardReportSections() {
   static const std::vector<std::string> keys = {
-      "overview", "bop",       "pose_accuracy", "recognition", "material",
-      "adds",     "detection", "timing",        "factors",     "examples"};
+      "overview",  "bop",    "pose_accuracy", "recognition", "material", "adds",
+      "detection", "timing", "factors",       "examples",    "labels"};
   return keys;
 }
 
@@ -300,6 +301,23 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   // papers/001 Table 1 is printed beside ours in the material section when there is one.
   if (!any_labels) references_of("papers/001", detection_section);
   doc.sections.push_back(std::move(detection_section));
+
+  // Pose-free detections (labels, masks, positions), only for methods that give them.
+  std::vector<DetectionLabelScore> label_scores;
+  for (const MethodResults& m : data.methods) {
+    if (!m.detections.empty()) label_scores.push_back(ScoreDetectionLabels(data, m.name));
+  }
+  if (!label_scores.empty()) {
+    doc.sections.push_back({"Labels of pose-free detections",
+                            "Methods that label or segment objects without a pose: each "
+                            "ground-truth instance scored by the label of the detection matched "
+                            "to it.",
+                            {DetectionLabelTable(label_scores)},
+                            {},
+                            {},
+                            {},
+                            {}});
+  }
 
   Section timing_section{
       "Timing",

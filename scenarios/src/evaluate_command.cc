@@ -6,6 +6,7 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/evaluation.h"
 #include "glassbench/scenarios/commands.h"
@@ -44,6 +45,14 @@ void ReadSideFiles(const datasets::BopDataset& dataset, const std::filesystem::p
     if (out) {
       *out << "read " << m->labels.size() << " material labels and " << m->fitness_mm.size()
            << " fitness values of " << m->name << " from " << labels.string() << "\n";
+    }
+  }
+  if (const std::filesystem::path detections = SideFileOf(results, "detections");
+      std::filesystem::exists(detections)) {
+    m->detections = datasets::ReadDetections(detections, DatasetImages(dataset));
+    if (out) {
+      *out << "read " << m->detections.size() << " pose-free detections of " << m->name << " from "
+           << detections.string() << "\n";
     }
   }
   if (const std::filesystem::path stages = SideFileOf(results, "stages");

@@ -9,7 +9,8 @@
 //     plane normal, its base point on the plane under the cluster's centroid, shifted away from
 //     the camera by half the model's radius since only the front is seen) at num_yaw_starts yaws;
 //     each start is aligned by ICP on a subsample of the cluster (icp.h; point-to-plane, the
-//     model's back faces never matched), the best start is refined on an even subsample of the cluster (max_icp_points);
+//     model's back faces never matched), the best start is refined on an even subsample of the
+//     cluster (max_icp_points);
 //  4. a fit's score is fitness x support: the fraction of the cluster's points within
 //     min_correspondence_m of the model's visible surface, times the fraction of the model's
 //     visible surface that the depth confirms (depth_agreement.h; a model larger than the object

@@ -13,6 +13,7 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/frame.h"
 #include "glassbench/reports/pose_error.h"
 
@@ -42,6 +43,15 @@ struct ErrorRecord {
   PoseErrors errors;
 };
 
+// A pose-free detection matched to a ground-truth instance (detection_labels.h, MatchDetections).
+struct DetectionMatch {
+  std::string method;
+  int scene_id = 0, im_id = 0;
+  int det_id = 0;        // index in MethodResults::detections
+  int gt_id = -1;        // -1: matched to no instance
+  double overlap = 0.0;  // the IoU, or minus the distance in metres for a match by position
+};
+
 struct MethodResults {
   std::string name;  // e.g. "lysenkov2012" (a results file's METHOD part)
   std::vector<datasets::Estimate> estimates;
@@ -52,6 +62,8 @@ struct MethodResults {
   std::map<int, datasets::MaterialClass> labels;
   // the method's fitness (papers/004 eq. 1), per estimate (est_id -> millimetres, finite, >= 0);
   std::map<int, double> fitness_mm;
+  // the pose-free findings (datasets::ReadDetections of R.detections.csv; det_id = index);
+  std::vector<datasets::Detection> detections;
   // the per-stage times in file order (several rows of one stage in one image are several
   // samples).
   std::vector<datasets::StageTime> stage_times;
@@ -75,6 +87,9 @@ struct EvaluationData {
   std::map<int, ObjectInfo> objects;   // by obj_id
   std::vector<MethodResults> methods;  // in the order given
   std::vector<ErrorRecord> errors;     // sorted by (method order, scene_id, im_id, est_id, gt_id)
+  // The matches of the methods' pose-free detections (detection_labels.h), by (method order,
+  // scene_id, im_id, det_id).
+  std::vector<DetectionMatch> detection_matches;
 };
 
 struct EvaluateOptions {
