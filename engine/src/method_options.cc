@@ -170,6 +170,11 @@ const std::string& MethodOptions::GetString(std::string_view name) const {
   return std::get<std::string>(Get(name));
 }
 
+bool FailValidation(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+
 std::string MethodOptions::CanonicalText() const {
   std::string text;
   for (const OptionSpec& s : specs_) {

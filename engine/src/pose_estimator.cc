@@ -1,6 +1,8 @@
 #include "glassbench/engine/pose_estimator.h"
 
+#include <algorithm>
 #include <chrono>
+#include <tuple>
 
 #include <opencv2/core.hpp>
 
@@ -40,6 +42,15 @@ StageTimer::StageTimer(std::vector<datasets::StageTime>* times, std::string stag
 
 StageTimer::~StageTimer() {
   AddStageTime(times_, {.stage = stage_, .seconds = NowSeconds() - start_s_});
+}
+
+void FinishResult(EstimationResult* result) {
+  std::stable_sort(result->estimates.begin(), result->estimates.end(),
+                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
+                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
+                   });
+  result->status =
+      result->estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
 }
 
 cv::Mat OracleInputs::ObjectMask(cv::Size size) const {

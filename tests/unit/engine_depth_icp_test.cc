@@ -252,9 +252,14 @@ TEST(DepthIcp, BadOptionsAndInputsAreErrorsNamingThem) {
   o = registry.DefaultOptions("depth_icp");
   o.Set("min_correspondence_m", 0.05);
   GB_EXPECT_ERROR(registry.Create("depth_icp", o), "max_correspondence_m");
+  // The table's range refuses a zero threshold before IsValid would.
   o = registry.DefaultOptions("depth_icp");
-  o.Set("min_score", 0.0);
-  GB_EXPECT_ERROR(registry.Create("depth_icp", o), "min_score", "(0, 1]");
+  GB_EXPECT_ERROR(o.Set("min_score", 0.0), "depth_icp.min_score", "got 0");
+  DepthIcpOptions zero_score;
+  zero_score.min_score = 0.0;
+  std::string why;
+  EXPECT_FALSE(zero_score.IsValid(&why));
+  EXPECT_NE(why.find("min_score must lie in (0, 1]"), std::string::npos) << why;
   const auto e = registry.Create("depth_icp");
   datasets::Observation obs;
   obs.intrinsics = testing::KinectLikeCamera();

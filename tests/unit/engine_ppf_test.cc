@@ -87,9 +87,14 @@ TEST(Ppf, BadOptionsAndInputsAreErrorsNamingThem) {
   o.Set("min_height_m", 0.3);
   o.Set("max_height_m", 0.1);
   GB_EXPECT_ERROR(registry.Create("ppf", o), "ppf options", "max_height_m");
+  // The table's range refuses a zero threshold before IsValid would.
   o = registry.DefaultOptions("ppf");
-  o.Set("min_score", 0.0);
-  GB_EXPECT_ERROR(registry.Create("ppf", o), "min_score");
+  GB_EXPECT_ERROR(o.Set("min_score", 0.0), "ppf.min_score", "got 0");
+  PpfOptions zero_score;
+  zero_score.min_score = 0.0;
+  std::string why;
+  EXPECT_FALSE(zero_score.IsValid(&why));
+  EXPECT_NE(why.find("min_score"), std::string::npos) << why;
   const auto e = registry.Create("ppf");
   datasets::Observation obs;
   obs.intrinsics = testing::KinectLikeCamera();

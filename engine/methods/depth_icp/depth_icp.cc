@@ -34,11 +34,6 @@ struct DepthIcpEstimator::Model {
 
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
 // A rotation taking the unit vector `from` to the unit vector `to`.
 Eigen::Matrix3d RotationBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   return Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
@@ -47,51 +42,42 @@ Eigen::Matrix3d RotationBetween(const Eigen::Vector3d& from, const Eigen::Vector
 }  // namespace
 
 bool DepthIcpOptions::IsValid(std::string* error) const {
-  std::string sub;
-  if (!support_plane.IsValid(&sub)) return Fail(error, "support_plane." + sub);
+  if (!clusters.IsValid(error)) return false;
   if (icp_iterations < 1)
-    return Fail(error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
+    return FailValidation(
+        error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
   if (!(min_correspondence_m > 0.0) || !std::isfinite(min_correspondence_m)) {
-    return Fail(error, "min_correspondence_m must be a finite number > 0 (got " +
-                           std::to_string(min_correspondence_m) + ")");
+    return FailValidation(error, "min_correspondence_m must be a finite number > 0 (got " +
+                                     std::to_string(min_correspondence_m) + ")");
   }
   if (!(max_correspondence_m >= min_correspondence_m) || !std::isfinite(max_correspondence_m)) {
-    return Fail(error, "max_correspondence_m must be finite and >= min_correspondence_m (got " +
-                           std::to_string(max_correspondence_m) + " < " +
-                           std::to_string(min_correspondence_m) + ")");
-  }
-  if (stride_px < 1)
-    return Fail(error, "stride_px must be >= 1 (got " + std::to_string(stride_px) + ")");
-  if (!(min_height_m >= 0.0) || !(max_height_m > min_height_m) || !std::isfinite(max_height_m)) {
-    return Fail(error, "max_height_m must be finite and > min_height_m >= 0 (got " +
-                           std::to_string(min_height_m) + ", " + std::to_string(max_height_m) +
-                           ")");
-  }
-  if (!(cluster_gap_m > 0.0))
-    return Fail(error, "cluster_gap_m must be > 0 (got " + std::to_string(cluster_gap_m) + ")");
-  if (min_cluster_points < 3) {
-    return Fail(error,
-                "min_cluster_points must be >= 3 (got " + std::to_string(min_cluster_points) + ")");
+    return FailValidation(error,
+                          "max_correspondence_m must be finite and >= min_correspondence_m (got " +
+                              std::to_string(max_correspondence_m) + " < " +
+                              std::to_string(min_correspondence_m) + ")");
   }
   if (!(model_sample_spacing_m >= 0.0005)) {
-    return Fail(error, "model_sample_spacing_m must be >= 0.0005 (got " +
-                           std::to_string(model_sample_spacing_m) + ")");
+    return FailValidation(error, "model_sample_spacing_m must be >= 0.0005 (got " +
+                                     std::to_string(model_sample_spacing_m) + ")");
   }
   if (num_yaw_starts < 1)
-    return Fail(error, "num_yaw_starts must be >= 1 (got " + std::to_string(num_yaw_starts) + ")");
+    return FailValidation(
+        error, "num_yaw_starts must be >= 1 (got " + std::to_string(num_yaw_starts) + ")");
   if (coarse_points < 10)
-    return Fail(error, "coarse_points must be >= 10 (got " + std::to_string(coarse_points) + ")");
+    return FailValidation(
+        error, "coarse_points must be >= 10 (got " + std::to_string(coarse_points) + ")");
   if (max_icp_points < coarse_points) {
-    return Fail(error, "max_icp_points must be >= coarse_points (got " +
-                           std::to_string(max_icp_points) + " < " + std::to_string(coarse_points) +
-                           ")");
+    return FailValidation(error, "max_icp_points must be >= coarse_points (got " +
+                                     std::to_string(max_icp_points) + " < " +
+                                     std::to_string(coarse_points) + ")");
   }
   if (!(agreement_tolerance_m > 0.0)) {
-    return Fail(error, "agreement_tolerance_m must be > 0 (got " +
-                           std::to_string(agreement_tolerance_m) + ")");
+    return FailValidation(error, "agreement_tolerance_m must be > 0 (got " +
+                                     std::to_string(agreement_tolerance_m) + ")");
   }
   if (!(min_score > 0.0 && min_score <= 1.0))
-    return Fail(error, "min_score must lie in (0, 1] (got " + std::to_string(min_score) + ")");
+    return FailValidation(error,
+                          "min_score must lie in (0, 1] (got " + std::to_string(min_score) + ")");
   return true;
 }
 
@@ -153,32 +139,17 @@ DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& 
   EstimationResult& result = out.result;
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
 
-  // 1. The table.
-  std::optional<SupportPlane> support;
-  if (options_.use_support_plane) {
-    StageTimer timer(&result.stage_times, "support_plane");
-    support = FindSupportPlane(obs.depth, camera, options_.support_plane);
-    if (!support) {
-      result.status = EstimationStatus::kNoSupportPlane;
-      return out;
-    }
+  // 1-2. The table, the object points and their clusters.
+  ObjectClusters objects =
+      FindObjectClusters(obs.depth, camera, options_.clusters, /*with_normals=*/false,
+                         WithoutSupportPlane::kClusterEveryPoint, &result.stage_times);
+  if (objects.status == EstimationStatus::kNoSupportPlane) {
+    result.status = EstimationStatus::kNoSupportPlane;
+    return out;
   }
-
-  // 2. The object points and their clusters.
-  {
-    StageTimer timer(&result.stage_times, "clustering");
-    out.cloud = DepthToPointCloud(obs.depth, camera, options_.stride_px);
-    std::vector<int> candidates;
-    if (support) {
-      candidates = PointsAbovePlane(out.cloud, support->plane, options_.min_height_m,
-                                    options_.max_height_m, support->hull_mask);
-    } else {
-      candidates.resize(out.cloud.size());
-      for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i] = static_cast<int>(i);
-    }
-    out.clusters = ClusterGridPoints(out.cloud, candidates, options_.stride_px,
-                                     options_.cluster_gap_m, options_.min_cluster_points);
-  }
+  const std::optional<SupportPlane>& support = objects.support;
+  out.cloud = std::move(objects.cloud);
+  out.clusters = std::move(objects.clusters);
 
   // 3. Every (cluster, model) pair is fitted independently into its own slot.
   const std::size_t num_models = models_.size();
@@ -304,12 +275,7 @@ DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& 
     }
     result.debug.push_back(std::move(points));
   }
-  std::stable_sort(result.estimates.begin(), result.estimates.end(),
-                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
-                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
-                   });
-  result.status =
-      result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
+  FinishResult(&result);
   out.fits = std::move(fits);
   return out;
 }
@@ -320,22 +286,13 @@ const OptionBinder<DepthIcpOptions>& Binder() {
   using O = DepthIcpOptions;
   static const OptionBinder<O> binder = [] {
     OptionBinder<O> b;
-    b.Bool("use_support_plane", "find the table; keep the points above it; start upright on it",
-           [](O& o) -> bool& { return o.use_support_plane; })
+    BindObjectClusterOptions<O>(
+        b, [](O& o) -> ObjectClusterOptions& { return o.clusters; },
+        "find the table; keep the points above it; start upright on it")
         .Bool("point_to_plane", "point-to-plane ICP (false: point-to-point)",
               [](O& o) -> bool& { return o.point_to_plane; })
         .Bool("report_every_model", "write every model's fit of a recognised cluster",
               [](O& o) -> bool& { return o.report_every_model; })
-        .Int("stride_px", 1, 16, "back-project every stride_px-th pixel in x and y",
-             [](O& o) -> int& { return o.stride_px; })
-        .Double("min_height_m", 0.0, 1.0, "lowest object point above the table, m",
-                [](O& o) -> double& { return o.min_height_m; })
-        .Double("max_height_m", 0.0, 5.0, "highest object point above the table, m",
-                [](O& o) -> double& { return o.max_height_m; })
-        .Double("cluster_gap_m", 0.0001, 1.0, "3-D gap that separates grid neighbours' clusters, m",
-                [](O& o) -> double& { return o.cluster_gap_m; })
-        .Int("min_cluster_points", 3, 10000000, "clusters with fewer points are dropped",
-             [](O& o) -> int& { return o.min_cluster_points; })
         .Double("model_sample_spacing_m", 0.0005, 0.1,
                 "spacing of the model surface samples (ICP target, depth check), m",
                 [](O& o) -> double& { return o.model_sample_spacing_m; })

@@ -3,13 +3,14 @@
 // that fails on glass, which has no valid depth). Per observation:
 //  1. the support plane (table) by RANSAC (support_plane.h);
 //  2. the valid-depth points (every stride_px-th pixel) in a height band above the plane and inside
-//     the table's hull (point_cloud.h), split into objects by connected components on the pixel
-//     grid;
+//     the table's hull, split into objects by connected components on the pixel grid
+//     (object_clusters.h);
 //  3. per cluster and trained model, starts upright on the plane (the model's up axis along the
 //     plane normal, its base point on the plane under the cluster's centroid, shifted away from
 //     the camera by half the model's radius since only the front is seen) at num_yaw_starts yaws;
 //     each start is aligned by ICP on a subsample of the cluster (icp.h; point-to-plane, the
-//     model's back faces never matched), the best start is refined on an even subsample of the cluster (max_icp_points);
+//     model's back faces never matched), the best start is refined on an even subsample of the
+//     cluster (max_icp_points);
 //  4. a fit's score is fitness x support: the fraction of the cluster's points within
 //     min_correspondence_m of the model's visible surface, times the fraction of the model's
 //     visible surface that the depth confirms (depth_agreement.h; a model larger than the object
@@ -28,33 +29,17 @@
 #include <vector>
 
 #include "glassbench/engine/icp.h"
+#include "glassbench/engine/object_clusters.h"
 #include "glassbench/engine/point_cloud.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
-#include "glassbench/engine/support_plane.h"
 
 namespace glassbench::engine {
 
 struct DepthIcpOptions {
-  // The table fit (support_plane.h); its defaults suit Kinect-like sensors from 0.5 to 2 m.
-  SupportPlaneOptions support_plane;
-  // Find the table and keep only points above it, inside its hull; start upright on it. False for
-  // "/no-plane".
-  bool use_support_plane = true;
-  // Back-project every stride_px-th pixel in x and y. 2: a 10 cm object at 1 m (fx 580 px) still
-  // gives about 800 points, a quarter of the cost of every pixel.
-  int stride_px = 2;
-  // The height band above the plane of the points that belong to objects, metres. 5 mm is above
-  // the table's depth noise at 1 m (the points of the table itself stay out); 0.4 m is taller than
-  // every library object.
-  double min_height_m = 0.005;
-  double max_height_m = 0.4;
-  // Grid neighbours farther apart than this in 3-D are not connected (a depth discontinuity
-  // separates objects), metres. 0.01: about 3x the point spacing at 1.5 m with stride 2.
-  double cluster_gap_m = 0.01;
-  // Clusters with fewer points are noise (speckle, the table's edge), not objects. 100 points at
-  // stride 2 are about 400 px, a 5 cm cube at 1.3 m.
-  int min_cluster_points = 100;
+  // The table, the object points above it and their clusters (object_clusters.h). Without the
+  // plane ("/no-plane") every valid point is clustered.
+  ObjectClusterOptions clusters;
   // Spacing of the surface samples of each model (points with face normals) that ICP matches and
   // the depth agreement checks, metres: one sample per spacing x spacing of surface (a 19 x 7 x
   // 28 cm box gets 10.7k). 4 mm puts a sample within 2.8 mm of every surface point, inside

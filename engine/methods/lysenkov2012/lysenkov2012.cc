@@ -354,12 +354,7 @@ LysenkovResult Lysenkov2012Estimator::EstimateWithFits(const datasets::Observati
     }
   }
 
-  std::stable_sort(result.estimates.begin(), result.estimates.end(),
-                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
-                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
-                   });
-  result.status =
-      result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
+  FinishResult(&result);
   return out;
 }
 

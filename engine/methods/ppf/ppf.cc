@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <tuple>
 
 #include <opencv2/surface_matching.hpp>
 #include <opencv2/surface_matching/ppf_helpers.hpp>
@@ -31,11 +30,6 @@ struct PpfEstimator::Model {
 };
 
 namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
 
 // Points and normals as OpenCV's N x 6 CV_32F point cloud (x y z nx ny nz per row, metres).
 cv::Mat ToCvCloud(const PointCloud& cloud) {
@@ -70,58 +64,54 @@ datasets::Rigid3d FromMatx(const cv::Matx44d& m) {
 }  // namespace
 
 bool PpfOptions::IsValid(std::string* error) const {
-  std::string sub;
-  if (!support_plane.IsValid(&sub)) return Fail(error, "support_plane." + sub);
-  if (stride_px < 1)
-    return Fail(error, "stride_px must be >= 1 (got " + std::to_string(stride_px) + ")");
-  if (!(min_height_m >= 0.0) || !(max_height_m > min_height_m) || !std::isfinite(max_height_m)) {
-    return Fail(error, "max_height_m must be finite and > min_height_m >= 0 (got " +
-                           std::to_string(min_height_m) + ", " + std::to_string(max_height_m) +
-                           ")");
-  }
-  if (!(cluster_gap_m > 0.0))
-    return Fail(error, "cluster_gap_m must be > 0 (got " + std::to_string(cluster_gap_m) + ")");
-  if (min_cluster_points < 20) {
-    return Fail(
-        error, "min_cluster_points must be >= 20 (got " + std::to_string(min_cluster_points) + ")");
+  if (!clusters.IsValid(error)) return false;
+  if (clusters.min_cluster_points < 20) {
+    return FailValidation(error, "min_cluster_points must be >= 20 (got " +
+                                     std::to_string(clusters.min_cluster_points) + ")");
   }
   if (!(fitness_distance_m > 0.0)) {
-    return Fail(error,
-                "fitness_distance_m must be > 0 (got " + std::to_string(fitness_distance_m) + ")");
+    return FailValidation(
+        error, "fitness_distance_m must be > 0 (got " + std::to_string(fitness_distance_m) + ")");
   }
   if (!(model_sample_spacing_m >= 0.0005)) {
-    return Fail(error, "model_sample_spacing_m must be >= 0.0005 (got " +
-                           std::to_string(model_sample_spacing_m) + ")");
+    return FailValidation(error, "model_sample_spacing_m must be >= 0.0005 (got " +
+                                     std::to_string(model_sample_spacing_m) + ")");
   }
   if (model_points < 10)
-    return Fail(error, "model_points must be >= 10 (got " + std::to_string(model_points) + ")");
+    return FailValidation(error,
+                          "model_points must be >= 10 (got " + std::to_string(model_points) + ")");
   auto fraction = [&](const char* name, double v, double lo) {
     if (v >= lo && v <= 1.0) return true;
-    return Fail(error, std::string(name) + " must lie in [" + std::to_string(lo) + ", 1] (got " +
-                           std::to_string(v) + ")");
+    return FailValidation(error, std::string(name) + " must lie in [" + std::to_string(lo) +
+                                     ", 1] (got " + std::to_string(v) + ")");
   };
   if (!fraction("sampling_step_relative", sampling_step_relative, 0.005)) return false;
   if (!fraction("distance_step_relative", distance_step_relative, 0.005)) return false;
   if (!fraction("reference_point_fraction", reference_point_fraction, 0.001)) return false;
   if (!fraction("scene_distance_relative", scene_distance_relative, 0.005)) return false;
   if (num_angles < 4)
-    return Fail(error, "num_angles must be >= 4 (got " + std::to_string(num_angles) + ")");
+    return FailValidation(error,
+                          "num_angles must be >= 4 (got " + std::to_string(num_angles) + ")");
   if (num_candidates < 1)
-    return Fail(error, "num_candidates must be >= 1 (got " + std::to_string(num_candidates) + ")");
+    return FailValidation(
+        error, "num_candidates must be >= 1 (got " + std::to_string(num_candidates) + ")");
   if (icp_iterations < 1)
-    return Fail(error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
+    return FailValidation(
+        error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
   if (icp_model_points < 10) {
-    return Fail(error,
-                "icp_model_points must be >= 10 (got " + std::to_string(icp_model_points) + ")");
+    return FailValidation(
+        error, "icp_model_points must be >= 10 (got " + std::to_string(icp_model_points) + ")");
   }
   if (icp_levels < 1 || icp_levels > 10)
-    return Fail(error, "icp_levels must lie in [1, 10] (got " + std::to_string(icp_levels) + ")");
+    return FailValidation(
+        error, "icp_levels must lie in [1, 10] (got " + std::to_string(icp_levels) + ")");
   if (!(agreement_tolerance_m > 0.0)) {
-    return Fail(error, "agreement_tolerance_m must be > 0 (got " +
-                           std::to_string(agreement_tolerance_m) + ")");
+    return FailValidation(error, "agreement_tolerance_m must be > 0 (got " +
+                                     std::to_string(agreement_tolerance_m) + ")");
   }
   if (!(min_score > 0.0 && min_score <= 1.0))
-    return Fail(error, "min_score must lie in (0, 1] (got " + std::to_string(min_score) + ")");
+    return FailValidation(error,
+                          "min_score must lie in (0, 1] (got " + std::to_string(min_score) + ")");
   return true;
 }
 
@@ -166,31 +156,15 @@ EstimationResult PpfEstimator::Estimate(const datasets::Observation& obs,
   EstimationResult result;
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
 
-  std::optional<SupportPlane> support;
-  if (options_.use_support_plane) {
-    StageTimer timer(&result.stage_times, "support_plane");
-    support = FindSupportPlane(obs.depth, camera, options_.support_plane);
-    if (!support) {
-      result.status = EstimationStatus::kNoSupportPlane;
-      return result;
-    }
+  const ObjectClusters objects =
+      FindObjectClusters(obs.depth, camera, options_.clusters, /*with_normals=*/true,
+                         WithoutSupportPlane::kOneScene, &result.stage_times);
+  if (objects.status == EstimationStatus::kNoSupportPlane) {
+    result.status = EstimationStatus::kNoSupportPlane;
+    return result;
   }
-  PointCloud cloud;
-  std::vector<std::vector<int>> clusters;
-  {
-    StageTimer timer(&result.stage_times, "clustering");
-    cloud = DepthToPointCloud(obs.depth, camera, options_.stride_px, {}, true);
-    std::vector<int> candidates;
-    if (support) {
-      candidates = PointsAbovePlane(cloud, support->plane, options_.min_height_m,
-                                    options_.max_height_m, support->hull_mask);
-      clusters = ClusterGridPoints(cloud, candidates, options_.stride_px, options_.cluster_gap_m,
-                                   options_.min_cluster_points);
-    } else if (static_cast<int>(cloud.size()) >= options_.min_cluster_points) {
-      clusters.emplace_back(cloud.size());
-      for (std::size_t i = 0; i < cloud.size(); ++i) clusters.back()[i] = static_cast<int>(i);
-    }
-  }
+  const PointCloud& cloud = objects.cloud;
+  const std::vector<std::vector<int>>& clusters = objects.clusters;
 
   const Eigen::Vector3d camera_centre = Eigen::Vector3d::Zero();
   for (std::size_t c = 0; c < clusters.size(); ++c) {
@@ -239,12 +213,7 @@ EstimationResult PpfEstimator::Estimate(const datasets::Observation& obs,
           {obs.scene_id, obs.im_id, cluster_obj, cluster_best, cluster_pose, -1.0});
     }
   }
-  std::stable_sort(result.estimates.begin(), result.estimates.end(),
-                   [](const datasets::Estimate& a, const datasets::Estimate& b) {
-                     return std::tie(b.score, a.obj_id) < std::tie(a.score, b.obj_id);
-                   });
-  result.status =
-      result.estimates.empty() ? EstimationStatus::kNothingFound : EstimationStatus::kOk;
+  FinishResult(&result);
   return result;
 }
 
@@ -254,18 +223,10 @@ const OptionBinder<PpfOptions>& Binder() {
   using O = PpfOptions;
   static const OptionBinder<O> binder = [] {
     OptionBinder<O> b;
-    b.Bool("use_support_plane", "match only the points above the table (false: the whole scene)",
-           [](O& o) -> bool& { return o.use_support_plane; })
-        .Int("stride_px", 1, 16, "back-project every stride_px-th pixel in x and y",
-             [](O& o) -> int& { return o.stride_px; })
-        .Double("min_height_m", 0.0, 1.0, "lowest object point above the table, m",
-                [](O& o) -> double& { return o.min_height_m; })
-        .Double("max_height_m", 0.0, 5.0, "highest object point above the table, m",
-                [](O& o) -> double& { return o.max_height_m; })
-        .Double("cluster_gap_m", 0.0001, 1.0, "3-D gap that separates grid neighbours' clusters, m",
-                [](O& o) -> double& { return o.cluster_gap_m; })
-        .Int("min_cluster_points", 20, 10000000, "clusters with fewer points are dropped",
-             [](O& o) -> int& { return o.min_cluster_points; })
+    BindObjectClusterOptions<O>(
+        b, [](O& o) -> ObjectClusterOptions& { return o.clusters; },
+        "match only the points above the table (false: the whole scene)",
+        /*min_cluster_points_lo=*/20)
         .Double("fitness_distance_m", 0.0001, 1.0,
                 "a cluster point this close to the posed model is explained, m",
                 [](O& o) -> double& { return o.fitness_distance_m; })

@@ -30,25 +30,18 @@
 #include <string_view>
 #include <vector>
 
+#include "glassbench/engine/object_clusters.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
-#include "glassbench/engine/support_plane.h"
 
 namespace glassbench::engine {
 
 struct PpfOptions {
-  SupportPlaneOptions support_plane;
-  // Keep only the points above the table, inside its hull. False for "/whole-scene".
-  bool use_support_plane = true;
-  // Scene points: every stride_px-th pixel (2: a quarter of the pixels; OpenCV resamples the scene
-  // with scene_distance_relative anyway) in the height band above the plane, metres (as depth_icp).
-  int stride_px = 2;
-  double min_height_m = 0.005;
-  double max_height_m = 0.4;
-  // Clusters as depth_icp's: grid neighbours farther apart than cluster_gap_m (metres) are not
-  // connected; clusters with fewer than min_cluster_points points are dropped.
-  double cluster_gap_m = 0.01;
-  int min_cluster_points = 100;
+  // The scene points and their clusters as depth_icp's (object_clusters.h), with grid normals:
+  // every stride_px-th pixel (2: a quarter of the pixels; OpenCV resamples the scene with
+  // scene_distance_relative anyway) in the height band above the table, inside its hull. Without
+  // the plane ("/whole-scene") every valid point is one scene. min_cluster_points must be >= 20.
+  ObjectClusterOptions clusters;
   // Surface samples with face normals per model given to trainModel (which resamples them on a
   // grid of sampling_step_relative x diameter). 5000: denser than any grid step used.
   int model_points = 5000;

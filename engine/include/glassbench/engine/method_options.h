@@ -74,6 +74,10 @@ class MethodOptions {
   std::map<std::string, OptionValue, std::less<>> values_;
 };
 
+// The failure of a Ceres-style validator (`bool IsValid(std::string* error) const`): writes
+// `message` ("field must ... (got value)") to *error when `error` is given, and returns false.
+bool FailValidation(std::string* error, const std::string& message);
+
 // Ties OptionSpecs to the fields of a method's options struct T:
 //
 //   OptionBinder<MyOptions> b;

@@ -92,6 +92,11 @@ struct EstimationResult {
   std::vector<datasets::StageTime> stage_times;  // ids 0 (see AddStageTime)
 };
 
+// The end of every Estimate: sorts result->estimates by (score desc, obj_id), stably (estimates of
+// equal keys keep their order), and sets result->status to kOk when there is an estimate, else
+// kNothingFound.
+void FinishResult(EstimationResult* result);
+
 // Inputs an honest estimator does not have, given only to variants that say "oracle" in their
 // name (the registry checks that a variant reading them is named so). Each is filled only when the
 // variant asks for it (VariantSpec::oracle).
