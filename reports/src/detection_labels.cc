@@ -30,7 +30,8 @@ double MaskIou(const cv::Mat& a, const cv::Mat& b) {
 
 std::string ClassName(const EvaluationData& data, int obj_id) {
   const auto it = data.objects.find(obj_id);
-  return it == data.objects.end() ? "unknown" : std::string(datasets::ToString(it->second.material_class));
+  return it == data.objects.end() ? "unknown"
+                                  : std::string(datasets::ToString(it->second.material_class));
 }
 
 }  // namespace
@@ -90,9 +91,10 @@ std::vector<DetectionMatch> MatchDetections(const datasets::BopDataset& dataset,
           if (!det.mask.empty()) {
             const cv::Mat& gt_mask = visible_mask(g);
             if (!gt_mask.empty() && gt_mask.size() != det.mask.size()) {
-              throw Error(method.name + ": scene " + std::to_string(det.scene_id) + " image " +
-                              std::to_string(det.im_id),
-                          "detection " + std::to_string(d) + "'s mask differs in size from the image");
+              throw Error(
+                  method.name + ": scene " + std::to_string(det.scene_id) + " image " +
+                      std::to_string(det.im_id),
+                  "detection " + std::to_string(d) + "'s mask differs in size from the image");
             }
             // Without the instance's mask file, the boxes stand in for the masks.
             const cv::Rect box = cv::boundingRect(det.mask);
@@ -179,8 +181,8 @@ Table DetectionLabelTable(const std::vector<DetectionLabelScore>& scores) {
   for (const std::string& o : outcomes) t.columns.push_back(o);
   for (const DetectionLabelScore& s : scores) {
     auto add = [&](const std::string& cls, const Rate& rate) {
-      std::vector<Cell> row = {Cell::Text(s.method), Cell::Text(cls),
-                               Cell::Number(rate.trials, 0), Cell::Rate(rate.value, rate.ci)};
+      std::vector<Cell> row = {Cell::Text(s.method), Cell::Text(cls), Cell::Number(rate.trials, 0),
+                               Cell::Rate(rate.value, rate.ci)};
       for (const std::string& o : outcomes) {
         int n = 0;
         if (cls == "all") {

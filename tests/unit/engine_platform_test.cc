@@ -16,6 +16,8 @@
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/engine/registry.h"
+#include "glassbench/reports/detection_labels.h"
+#include "glassbench/reports/evaluation.h"
 #include "glassbench/scenarios/commands.h"
 #include "test_support.h"
 
@@ -217,6 +219,51 @@ TEST(EnginePlatform, MethodsRegisteredByATestRunThroughTheRunnersCore) {
   WriteDataset(dir.path(), "train", 3);
   Estimate(dir.path(), "toy_trained", 1);
   EXPECT_EQ(seen().training_views, 3);
+}
+
+// The detections of the oracle row reach the evaluation: each matches its instance by mask IoU,
+// labels are scored per material class, and the evaluation folder keeps them.
+TEST(EnginePlatform, PoseFreeDetectionsAreMatchedAndTheirLabelsScored) {
+  RegisterToysOnce();
+  testing::ScratchDir dir("engine-platform-detections");
+  WriteDataset(dir.path(), "test", 4);
+  const fs::path results = dir.path() / "toy-oracle_x-test.csv";
+  scenarios::WriteResultsFiles(results, Estimate(dir.path(), "toy_image/oracle-mask", 1));
+  const datasets::BopDataset dataset = datasets::BopDataset::Open(dir.path(), "test");
+  std::vector<reports::MethodResults> methods = {
+      scenarios::ReadMethodResults(dataset, results, "toy", nullptr)};
+  ASSERT_EQ(methods[0].detections.size(), 4u);
+  // A second method whose detections miss: a box on the other half of the image.
+  reports::MethodResults wrong = methods[0];
+  wrong.name = "wrong";
+  for (datasets::Detection& d : wrong.detections) {
+    d.mask = cv::Mat();
+    d.box = {32, 0, 32, 48};
+    d.label = "transparent";
+  }
+  methods.push_back(wrong);
+  const reports::EvaluationData data =
+      scenarios::EvaluateMethods(dataset, methods, 1, dir.path() / "eval");
+  ASSERT_EQ(data.detection_matches.size(), 8u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(data.detection_matches[i].gt_id, 0);
+    EXPECT_DOUBLE_EQ(data.detection_matches[i].overlap, 1.0);  // the mask is the visible mask
+    EXPECT_EQ(data.detection_matches[4 + i].gt_id, -1);        // IoU 0 < 0.5
+  }
+  const reports::DetectionLabelScore toy = reports::ScoreDetectionLabels(data, "toy");
+  EXPECT_EQ(toy.overall.successes, 4);
+  EXPECT_EQ(toy.overall.trials, 4);
+  EXPECT_EQ(toy.accuracy.at("opaque").value, 1.0);
+  const reports::DetectionLabelScore miss = reports::ScoreDetectionLabels(data, "wrong");
+  EXPECT_EQ(miss.overall.successes, 0);
+  EXPECT_EQ(miss.confusion.at("opaque").at("missed"), 4);
+  // The folder reads back to the same matches and scores.
+  const reports::EvaluationData back = reports::ReadEvaluation(dir.path() / "eval");
+  ASSERT_EQ(back.detection_matches.size(), 8u);
+  EXPECT_EQ(back.methods[0].detections.size(), 4u);
+  EXPECT_EQ(cv::countNonZero(back.methods[0].detections[1].mask), 32 * 48);
+  EXPECT_EQ(reports::ScoreDetectionLabels(back, "toy").overall.successes, 4);
+  EXPECT_EQ(reports::ScoreDetectionLabels(back, "wrong").confusion.at("opaque").at("missed"), 4);
 }
 
 }  // namespace
