@@ -105,7 +105,7 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   fs::remove(dir / "data/test/000001/depth/000001.png");
   ExpectBadInput("estimate --dataset " + (dir / "data").string() +
                      " --variant lysenkov2012 --out " + (dir / "r.csv").string(),
-                 {"depth/000001.png", "missing", "need both"});
+                 {"depth/000001.png", "missing", "lysenkov2012 reads it"});
   EXPECT_FALSE(fs::exists(dir / "r.csv"));
 }
 

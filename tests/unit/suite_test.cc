@@ -222,7 +222,7 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
                   "suite.yaml:17: variants[1].options.max_cost", "unknown option of lysenkov2012",
                   "max_cost_px");
   GB_EXPECT_ERROR(Parse(With("max_cost_px: 4", "max_cost_px: -4")),
-                  "suite.yaml:17: variants[1].options.max_cost_px", "[0, 1000]");
+                  "suite.yaml:17: variants[1].options.max_cost_px", "[1e-09, 1000]");
   GB_EXPECT_ERROR(Parse(With("use_grabcut: false", "use_grabcut: maybe")),
                   "variants[1].options.use_grabcut", "expected true or false");
   GB_EXPECT_ERROR(Parse(With("papers/000/fig8", "papers/000/fig99")),
