@@ -37,7 +37,8 @@ std::string EncodeMaskRuns(const cv::Mat& mask) {
   long run = 0;
   bool first = true;
   auto flush = [&] {
-    text += (first ? "" : " ") + std::to_string(run);
+    if (!first) text += ' ';
+    text += std::to_string(run);
     first = false;
   };
   for (int y = 0; y < mask.rows; ++y) {
