@@ -163,9 +163,12 @@ std::vector<std::string> SubstitutePlaceholders(const std::vector<std::string>& 
   return argv;
 }
 
-void RunExternalCommand(const std::vector<std::string>& argv, const fs::path& work_dir,
-                        const fs::path& log, double timeout_s, const std::string& where) {
+void RunExternalCommand(const std::vector<std::string>& argv, const fs::path& work_dir_given,
+                        const fs::path& log_given, double timeout_s, const std::string& where) {
   GB_CHECK(!argv.empty());
+  // Absolute: the spawn changes into the working folder before it opens the log.
+  const fs::path work_dir = fs::absolute(work_dir_given);
+  const fs::path log = fs::absolute(log_given);
   const std::string what = "external method `" + Quoted(argv) + "`";
   fs::create_directories(work_dir);
   fs::create_directories(log.parent_path());

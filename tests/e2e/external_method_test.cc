@@ -206,6 +206,20 @@ TEST(ExternalMethod, AnInterruptedRunKillsTheProgramItStarted) {
   EXPECT_FALSE(ProcessAlive(grandchild)) << "sleep " << grandchild << " survived";
 }
 
+TEST(ExternalMethod, RunsWithARelativeOutFolder) {
+  // The program runs in OUT/external/LABEL/work: a relative --out must still find its log and
+  // results (the spawn changes folder before it opens the log).
+  testing::ScratchDir dir("external-relative");
+  WriteSuite(dir.path(), R"("{dataset}", "{out}")");
+  testing::WriteText(dir.path() / "method.sh", kGoodMethod);
+  const fs::path relative = fs::relative(dir.path() / "run", fs::current_path());
+  ASSERT_TRUE(relative.is_relative());
+  const auto r = RunGlassbench("run " + (dir.path() / "suite.yaml").string() + " --out " +
+                               relative.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir.path() / "run/external/ext/log.txt"));
+}
+
 TEST(ExternalMethod, BadCommandsAreErrorsNamingTheLine) {
   testing::ScratchDir dir("external-bad-command");
   WriteSuite(dir.path(), R"("{dataset}", "{output}")");
