@@ -13,7 +13,7 @@ fail=0
 report() { echo "layer_check: $1"; fail=1; }
 
 if hits=$(grep -rnE 'GroundTruth|GtInstance|GtPose|SceneGt|GtInfo|scene_gt|gt_info|mask_visib/|LoadGroundTruth' \
-            --include='*.h' --include='*.cc' engine | grep -v 'cannot name datasets::GroundTruth'); then
+            --include='*.h' --include='*.cc' engine); then
   report "the engine names ground truth:"; echo "$hits"
 fi
 if hits=$(grep -rnE '#include "glassbench/(simulator|reports|scenarios)/' --include='*.h' --include='*.cc' engine); then

@@ -18,7 +18,7 @@ namespace glassbench::scenarios {
 //   {threads}    threads the program may use (1 or more)
 //   {suite_dir}  the folder of the suite file (absolute), for scripts kept beside it
 // "{{" and "}}" are literal braces. The program runs in its own working folder (OUT/external/
-// LABEL/work): give the paths of scripts and files with {suite_dir} or absolute.
+// LABEL/cwd): give the paths of scripts and files with {suite_dir} or absolute.
 const std::vector<std::string>& ExternalPlaceholders();
 
 // Throws Error(where, ...) for an argument holding an unknown {NAME} (listing the known ones).

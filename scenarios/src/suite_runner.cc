@@ -481,7 +481,7 @@ bool ExternalStage(const Plan& plan, const VariantPlan& vp, const SuiteRunOption
   fs::remove_all(dir);
   const std::string where = v.where + ": variant " + v.label;
   const auto start = std::chrono::steady_clock::now();
-  RunExternalCommand(argv, dir / "work", dir / "log.txt", v.timeout_s, where);
+  RunExternalCommand(argv, dir / "cwd", dir / "log.txt", v.timeout_s, where);
   if (!fs::is_regular_file(results)) {
     throw Error(where, "the external method did not write its results file " + results.string() +
                            " ({out})");

@@ -207,7 +207,7 @@ TEST(ExternalMethod, AnInterruptedRunKillsTheProgramItStarted) {
 }
 
 TEST(ExternalMethod, RunsWithARelativeOutFolder) {
-  // The program runs in OUT/external/LABEL/work: a relative --out must still find its log and
+  // The program runs in OUT/external/LABEL/cwd: a relative --out must still find its log and
   // results (the spawn changes folder before it opens the log).
   testing::ScratchDir dir("external-relative");
   WriteSuite(dir.path(), R"("{dataset}", "{out}")");

@@ -1,9 +1,9 @@
 #pragma once
 // The pose engine's one interface (DESIGN.md "Engine", issue 14): an estimator is trained once on
 // object models, a camera and optionally training views, then estimates what it finds in
-// observations, one at a time or a whole camera sequence at once. It never sees ground truth: this
-// header and everything it includes cannot name datasets::GroundTruth (which lives in a target the
-// engine does not link). Oracle inputs for ablations are passed explicitly in OracleInputs and read
+// observations, one at a time or a whole camera sequence at once. It never sees the answer: the
+// annotation types live in the glassbench_ground_truth target, which the engine does not link and
+// whose headers are not on its include path. Oracle inputs for ablations are passed explicitly in OracleInputs and read
 // only by variants whose name says "oracle".
 
 #include <optional>
