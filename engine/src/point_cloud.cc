@@ -220,6 +220,17 @@ PointCloud SampleModelSurface(const datasets::TriangleMesh& mesh, int count, std
   return out;
 }
 
+PointCloud SampleModelForMatching(const datasets::ObjectModel& model, int count, double spacing_m) {
+  const std::string where = "model " + std::to_string(model.id) + " (" + model.name + ")";
+  if (model.mesh.vertices.empty()) throw Error(where, "has no points to train on");
+  PointCloud samples = SampleModelSurface(
+      model.mesh, count > 0 ? count : SampleCountForSpacing(model.mesh, spacing_m),
+      static_cast<std::uint64_t>(model.id));
+  if (!samples.HasNormals())
+    throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
+  return samples;
+}
+
 int SampleCountForSpacing(const datasets::TriangleMesh& mesh, double spacing_m) {
   GB_CHECK(spacing_m > 0.0);
   double area = 0.0;

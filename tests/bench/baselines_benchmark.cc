@@ -16,15 +16,13 @@
 
 #include <opencv2/surface_matching.hpp>
 
+#include "bench_frames.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/engine/point_cloud.h"
 #include "glassbench/engine/registry.h"
-#include "glassbench/simulator/renderer.h"
-#include "glassbench/simulator/sampler.h"
 
 namespace {
 
-namespace sim = glassbench::sim;
 namespace engine = glassbench::engine;
 using glassbench::datasets::ObjectModel;
 
@@ -37,30 +35,15 @@ std::vector<ObjectModel> Models(int count) {
   return models;
 }
 
-// A simulated Kinect v1 frame of one library object on a uniform table.
-glassbench::datasets::Observation RenderFrame(const std::string& object) {
-  const std::vector<ObjectModel> models = {glassbench::datasets::MakeLibraryObject(object)};
-  sim::SceneDescription d;
-  d.objects = {object};
-  d.seed = 2015;
-  d.table.texture.kind = sim::TextureKind::kUniform;
-  d.table.texture.color = Eigen::Vector3d(0.62, 0.60, 0.56);
-  d.camera.distance = Eigen::Vector2d(0.95, 0.95);
-  d.sensor = sim::MakeSensorPreset("kinect_v1");
-  sim::RenderOptions options;
-  options.samples_per_pixel = 2;
-  return sim::Renderer(models, options)
-      .Render(sim::SceneSampler(models, d).Sample(0), 1, 0, 7)
-      .observation;
-}
-
 const glassbench::datasets::Observation& GlassFrame() {
-  static const glassbench::datasets::Observation observation = RenderFrame("glass");
+  static const glassbench::datasets::Observation observation =
+      glassbench::bench::RenderKinectFrame("glass");
   return observation;
 }
 
 const glassbench::datasets::Observation& Frame() {
-  static const glassbench::datasets::Observation observation = RenderFrame("milk_box_1");
+  static const glassbench::datasets::Observation observation =
+      glassbench::bench::RenderKinectFrame("milk_box_1");
   return observation;
 }
 

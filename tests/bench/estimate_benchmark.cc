@@ -11,14 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_frames.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/engine/registry.h"
-#include "glassbench/simulator/renderer.h"
-#include "glassbench/simulator/sampler.h"
 
 namespace {
 
-namespace sim = glassbench::sim;
 namespace engine = glassbench::engine;
 using glassbench::datasets::ObjectModel;
 
@@ -33,21 +31,8 @@ std::vector<ObjectModel> Models(bool five) {
 }
 
 const glassbench::datasets::Observation& Frame() {
-  static const glassbench::datasets::Observation observation = [] {
-    const std::vector<ObjectModel> glass = Models(false);
-    sim::SceneDescription d;
-    d.objects = {"glass"};
-    d.seed = 2015;
-    d.table.texture.kind = sim::TextureKind::kUniform;
-    d.table.texture.color = Eigen::Vector3d(0.62, 0.60, 0.56);
-    d.camera.distance = Eigen::Vector2d(0.95, 0.95);
-    d.sensor = sim::MakeSensorPreset("kinect_v1");
-    sim::RenderOptions options;
-    options.samples_per_pixel = 2;
-    return sim::Renderer(glass, options)
-        .Render(sim::SceneSampler(glass, d).Sample(0), 1, 0, 7)
-        .observation;
-  }();
+  static const glassbench::datasets::Observation observation =
+      glassbench::bench::RenderKinectFrame("glass");
   return observation;
 }
 

@@ -30,16 +30,13 @@ using testing::RenderDepthScene;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Rigid3d DefaultCamera() { return LookAt({0.1, -0.75, 0.65}, {0.0, 0.0, 0.06}); }
+using testing::DefaultCamera;
 
+// The depth_icp variant trained on `models`.
 std::unique_ptr<PoseEstimator> Trained(const std::string& variant,
                                        const std::vector<ObjectModel>& models,
                                        const MethodOptions* options = nullptr) {
-  const Registry& registry = Registry::Default();
-  std::unique_ptr<PoseEstimator> e =
-      options ? registry.Create(variant, *options) : registry.Create(variant);
-  e->Train({models, testing::KinectLikeCamera(), {}});
-  return e;
+  return testing::TrainedEstimator(variant, models, options);
 }
 
 TEST(PointCloud, BackProjectsAPlaneToItsDepthWithItsNormal) {

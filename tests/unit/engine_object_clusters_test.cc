@@ -16,7 +16,7 @@ namespace glassbench::engine {
 namespace {
 
 using datasets::MakeLibraryObject;
-using testing::LookAt;
+using testing::DefaultCamera;
 using testing::OnTable;
 using testing::RenderDepthScene;
 
@@ -30,10 +30,9 @@ bool HasStage(const std::vector<datasets::StageTime>& times, const std::string& 
 }
 
 TEST(ObjectClusters, TwoBoxesOnTheTableGiveTwoClustersAboveIt) {
-  const auto scene =
-      RenderDepthScene({MakeLibraryObject("milk_box_1"), MakeLibraryObject("wooden_cube")},
-                       {OnTable(-0.12, 0.0, 20.0 * kDeg), OnTable(0.15, -0.05, -30.0 * kDeg)},
-                       LookAt({0.1, -0.75, 0.65}, {0.0, 0.0, 0.06}));
+  const auto scene = RenderDepthScene(
+      {MakeLibraryObject("milk_box_1"), MakeLibraryObject("wooden_cube")},
+      {OnTable(-0.12, 0.0, 20.0 * kDeg), OnTable(0.15, -0.05, -30.0 * kDeg)}, DefaultCamera());
   const datasets::Observation& obs = scene.observation;
   const ObjectClusterOptions options;
   std::vector<datasets::StageTime> times;
@@ -74,7 +73,7 @@ TEST(ObjectClusters, TwoBoxesOnTheTableGiveTwoClustersAboveIt) {
 
 TEST(ObjectClusters, NoTableIsNoSupportPlaneAndBadOptionsAreErrors) {
   const auto scene = RenderDepthScene({MakeLibraryObject("milk_box_1")}, {OnTable(0.0, 0.0, 0.0)},
-                                      LookAt({0.1, -0.75, 0.65}, {0.0, 0.0, 0.06}));
+                                      DefaultCamera());
   cv::Mat nothing = cv::Mat::zeros(scene.observation.depth.size(), CV_32FC1);
   std::vector<datasets::StageTime> times;
   const ObjectClusters found =

@@ -25,13 +25,11 @@ using testing::RenderDepthScene;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Rigid3d DefaultCamera() { return LookAt({0.1, -0.75, 0.65}, {0.0, 0.0, 0.06}); }
+using testing::DefaultCamera;
 
 std::unique_ptr<PoseEstimator> Trained(const std::vector<ObjectModel>& models,
                                        const std::string& variant = "ppf") {
-  std::unique_ptr<PoseEstimator> e = Registry::Default().Create(variant);
-  e->Train({models, testing::KinectLikeCamera(), {}});
-  return e;
+  return testing::TrainedEstimator(variant, models);
 }
 
 TEST(Ppf, FindsThePoseOfAnOpaqueObjectOnTheTable) {

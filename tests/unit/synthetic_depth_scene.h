@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -21,6 +23,7 @@
 #include "glassbench/datasets/frame.h"
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/datasets/rigid.h"
+#include "glassbench/engine/registry.h"
 
 namespace glassbench::testing {
 
@@ -143,6 +146,20 @@ inline double AddS(const datasets::ObjectModel& model, const datasets::Rigid3d& 
     ++n;
   }
   return n > 0 ? sum / n : 0.0;
+}
+
+// The camera of the baselines' tests: 1 m from the table's centre, looking down at 40 deg.
+inline datasets::Rigid3d DefaultCamera() { return LookAt({0.1, -0.75, 0.65}, {0.0, 0.0, 0.06}); }
+
+// `variant` made (with `options` when given) and trained on `models` for KinectLikeCamera().
+inline std::unique_ptr<engine::PoseEstimator> TrainedEstimator(
+    const std::string& variant, const std::vector<datasets::ObjectModel>& models,
+    const engine::MethodOptions* options = nullptr) {
+  const engine::Registry& registry = engine::Registry::Default();
+  std::unique_ptr<engine::PoseEstimator> e =
+      options ? registry.Create(variant, *options) : registry.Create(variant);
+  e->Train({models, KinectLikeCamera(), {}});
+  return e;
 }
 
 }  // namespace glassbench::testing

@@ -102,13 +102,7 @@ void DepthIcpEstimator::Train(const TrainingData& data) {
   if (data.models.empty()) throw Error(name_, "no models to train (got an empty model list)");
   std::vector<std::unique_ptr<Model>> models;
   for (const datasets::ObjectModel& m : data.models) {
-    const std::string where = "model " + std::to_string(m.id) + " (" + m.name + ")";
-    if (m.mesh.vertices.empty()) throw Error(where, "has no points to train on");
-    PointCloud samples =
-        SampleModelSurface(m.mesh, SampleCountForSpacing(m.mesh, options_.model_sample_spacing_m),
-                           static_cast<std::uint64_t>(m.id));
-    if (!samples.HasNormals())
-      throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
+    PointCloud samples = SampleModelForMatching(m, 0, options_.model_sample_spacing_m);
     auto model = std::make_unique<Model>(m.id, m.name, std::move(samples));
     model->up_in_obj = m.up_axis_in_obj.normalized();
     model->diameter_m = m.diameter;

@@ -127,20 +127,13 @@ void PpfEstimator::Train(const TrainingData& data) {
   if (data.models.empty()) throw Error(name_, "no models to train (got an empty model list)");
   std::vector<std::unique_ptr<Model>> models;
   for (const datasets::ObjectModel& m : data.models) {
-    const std::string where = "model " + std::to_string(m.id) + " (" + m.name + ")";
-    if (m.mesh.vertices.empty()) throw Error(where, "has no points to train on");
     auto model = std::make_unique<Model>(options_.sampling_step_relative,
                                          options_.distance_step_relative, options_.num_angles);
     model->obj_id = m.id;
-    model->samples =
-        SampleModelSurface(m.mesh, options_.model_points, static_cast<std::uint64_t>(m.id));
-    if (!model->samples.HasNormals())
-      throw Error(where, "has no faces or vertex normals (got a bare point cloud)");
+    model->samples = SampleModelForMatching(m, options_.model_points);
     model->samples_cv = ToCvCloud(model->samples);
     model->icp_samples_cv = ToCvCloud(SubsampleEvenly(model->samples, options_.icp_model_points));
-    model->dense =
-        SampleModelSurface(m.mesh, SampleCountForSpacing(m.mesh, options_.model_sample_spacing_m),
-                           static_cast<std::uint64_t>(m.id));
+    model->dense = SampleModelForMatching(m, 0, options_.model_sample_spacing_m);
     model->dense_target = std::make_unique<IcpTarget>(model->dense.points, model->dense.normals);
     model->detector.trainModel(model->samples_cv);
     models.push_back(std::move(model));

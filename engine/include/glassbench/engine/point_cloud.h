@@ -17,6 +17,7 @@
 
 #include "glassbench/datasets/camera.h"
 #include "glassbench/datasets/mesh.h"
+#include "glassbench/datasets/object_model.h"
 #include "glassbench/engine/plane.h"
 
 namespace glassbench::engine {
@@ -67,6 +68,11 @@ PointCloud SampleModelSurface(const datasets::TriangleMesh& mesh, int count, std
 // The number of samples that gives one per spacing_m x spacing_m of the mesh's area (at least 1):
 // a density rather than a count, so that large and small models are sampled alike. Metres.
 int SampleCountForSpacing(const datasets::TriangleMesh& mesh, double spacing_m);
+// The surface samples a matching method trains on: SampleModelSurface of the model's mesh seeded
+// by its obj_id, `count` points, or (count 0) SampleCountForSpacing(spacing_m). Throws Error
+// naming the model ("model 3 (glass)") for one without points, or without faces and normals.
+PointCloud SampleModelForMatching(const datasets::ObjectModel& model, int count,
+                                  double spacing_m = 0.0);
 
 // Indices of the points whose signed height above `plane` lies in [min_height_m, max_height_m]
 // and, when `hull_mask` is given (CV_8UC1; non-zero = on the table), whose pixel lies inside it:

@@ -3,8 +3,8 @@
 // object models, a camera and optionally training views, then estimates what it finds in
 // observations, one at a time or a whole camera sequence at once. It never sees the answer: the
 // annotation types live in the glassbench_ground_truth target, which the engine does not link and
-// whose headers are not on its include path. Oracle inputs for ablations are passed explicitly in OracleInputs and read
-// only by variants whose name says "oracle".
+// whose headers are not on its include path. Oracle inputs for ablations are passed explicitly in
+// OracleInputs and read only by variants whose name says "oracle".
 
 #include <optional>
 #include <string>
