@@ -10,7 +10,6 @@
 #include <mutex>
 #include <ostream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 

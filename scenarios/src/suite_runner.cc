@@ -455,6 +455,12 @@ std::vector<ImageEstimates> ReadJournal(const fs::path& path) {
   return images;
 }
 
+// The threads a run uses: --jobs, or every core.
+int JobThreads(const SuiteRunOptions& options) {
+  return options.jobs > 0 ? options.jobs
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 // An external method: runs its command once over the dataset when any scene's stage is not
 // current, reads its results (checked against the dataset) and writes them as every scene's
 // journal, so that evaluation treats it as any variant.
@@ -472,10 +478,7 @@ bool ExternalStage(const Plan& plan, const VariantPlan& vp, const SuiteRunOption
     WriteStamp(plan.out, vp.estimate_keys[s],
                {vp.estimate_hashes[s], false, plan.scenes[s].frames});
   }
-  const int threads = options.jobs > 0
-                          ? options.jobs
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::vector<std::string> argv = ExternalArgv(suite, plan.out, v, threads);
+  const std::vector<std::string> argv = ExternalArgv(suite, plan.out, v, JobThreads(options));
   const fs::path dir = ExternalDir(plan.out, v);
   const fs::path results = ExternalResults(plan.out, v);
   fs::remove_all(dir);
@@ -487,14 +490,9 @@ bool ExternalStage(const Plan& plan, const VariantPlan& vp, const SuiteRunOption
                            " ({out})");
   }
   const datasets::BopDataset dataset = datasets::BopDataset::Open(plan.dataset, kSplit);
-  datasets::ResultsReadOptions read;
-  for (const auto& [scene_id, scene] : dataset.scenes()) {
-    for (int im_id : scene.image_ids) read.known_images.insert({scene_id, im_id});
-  }
-  for (const auto& [obj_id, info] : dataset.models_info()) read.known_obj_ids.insert(obj_id);
   std::vector<datasets::Estimate> estimates;
   try {
-    estimates = datasets::ReadBopResults(results, read);
+    estimates = ReadMethodResults(dataset, results, v.label, nullptr).estimates;
   } catch (const Error& e) {
     throw Error(where,
                 "the external method wrote a malformed results file: " + std::string(e.what()));
@@ -565,10 +563,8 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
         e.threads = options.jobs;
         e.progress = options.progress;
         e.progress_label = "estimate " + vp.variant->label + " " + sp.scene->name;
-        const int threads =
-            options.jobs > 0 ? options.jobs
-                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-        e.batch = options.estimate_batch > 0 ? options.estimate_batch : std::max(4, 2 * threads);
+        e.batch = options.estimate_batch > 0 ? options.estimate_batch
+                                             : std::max(4, 2 * JobThreads(options));
         fs::create_directories(journal.parent_path());
         std::ofstream append(journal, std::ios::app | std::ios::binary);
         if (!append) throw Error(journal.string(), "cannot open the journal for writing");
