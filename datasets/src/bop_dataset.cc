@@ -166,7 +166,11 @@ Observation BopDataset::LoadObservation(int scene_id, int im_id) const {
   obs.im_id = im_id;
   obs.intrinsics = cam->second.intrinsics;
   if (cam->second.cam_from_world) obs.world_from_cam = cam->second.cam_from_world->Inverse();
-  if (s.meta) obs.sensor = s.meta->sensor;
+  if (s.meta) {
+    obs.sensor = s.meta->sensor;
+    const auto role = s.meta->image_roles.find(im_id);
+    if (role != s.meta->image_roles.end()) obs.role = role->second;
+  }
   if (fs::path p = RgbFile(scene_id, im_id); !p.empty()) {
     obs.rgb = ReadColorImage(p, &obs.intrinsics);
   }

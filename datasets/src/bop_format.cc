@@ -435,6 +435,16 @@ void WriteTestTargets(const fs::path& path, const std::vector<TestTarget>& targe
   json_util::WriteFile(path, root);
 }
 
+void AppendBop19Targets(int scene_id, int im_id,
+                        const std::vector<std::pair<int, double>>& instances,
+                        std::vector<TestTarget>* targets) {
+  std::map<int, int> counts;
+  for (const auto& [obj_id, visib_fract] : instances) {
+    if (visib_fract >= kBop19MinVisibFract) ++counts[obj_id];
+  }
+  for (const auto& [obj_id, count] : counts) targets->push_back({scene_id, im_id, obj_id, count});
+}
+
 // ---- scene_meta.json
 // -----------------------------------------------------------------------------------
 SceneMeta ReadSceneMeta(const fs::path& path) {
@@ -468,6 +478,15 @@ SceneMeta ReadSceneMeta(const fs::path& path) {
       meta.factors[it.key()] = it.value().get<std::string>();
     }
   }
+  if (const Json* r = json_util::OptionalField(root, "image_roles", ctx)) {
+    const Context rctx = ctx.At("key 'image_roles'");
+    json_util::ExpectObject(*r, rctx);
+    for (auto it = r->begin(); it != r->end(); ++it) {
+      const int im_id = ParseId(it.key(), path.string() + ": image_roles key");
+      if (!it.value().is_string()) rctx.At("image " + it.key()).Fail("expected a string");
+      meta.image_roles[im_id] = it.value().get<std::string>();
+    }
+  }
   return meta;
 }
 
@@ -484,13 +503,19 @@ void WriteSceneMeta(const fs::path& path, const SceneMeta& meta) {
   };
   const Json scene = object(meta.scene_description_json, "scene description");
   const Json render = object(meta.render_json, "render settings");
-  json_util::WriteFile(path, Json{{"format", "glassbench-scene-meta"},
-                                  {"version", 1},
-                                  {"sensor", meta.sensor},
-                                  {"material_classes", classes},
-                                  {"factors", meta.factors},
-                                  {"render", render},
-                                  {"scene", scene}});
+  Json root{{"format", "glassbench-scene-meta"},
+            {"version", 1},
+            {"sensor", meta.sensor},
+            {"material_classes", classes},
+            {"factors", meta.factors},
+            {"render", render},
+            {"scene", scene}};
+  if (!meta.image_roles.empty()) {
+    Json roles = Json::object();
+    for (const auto& [im_id, role] : meta.image_roles) roles[std::to_string(im_id)] = role;
+    root["image_roles"] = roles;
+  }
+  json_util::WriteFile(path, root);
 }
 
 // ---- images

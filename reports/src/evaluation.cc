@@ -344,15 +344,11 @@ EvaluationData Evaluate(const datasets::BopDataset& dataset,
   if (dataset.test_targets()) {
     data.targets = *dataset.test_targets();
   } else {
-    std::map<std::tuple<int, int, int>, int> counts;
-    for (const GtRecord& r : data.gt) {
-      int& count = counts[{r.scene_id, r.im_id, r.obj_id}];
-      if (r.visib_fract >= 0.1) ++count;
-    }
-    for (const auto& [key, count] : counts) {
-      if (count > 0) {
-        data.targets.push_back({std::get<0>(key), std::get<1>(key), std::get<2>(key), count});
-      }
+    for (const auto& [image, range] : image_gt) {
+      std::vector<std::pair<int, double>> instances;
+      for (std::size_t g = range.first; g < range.second; ++g)
+        instances.emplace_back(data.gt[g].obj_id, data.gt[g].visib_fract);
+      datasets::AppendBop19Targets(image.first, image.second, instances, &data.targets);
     }
   }
 

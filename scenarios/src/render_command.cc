@@ -147,6 +147,12 @@ std::string ModelsHash(const std::filesystem::path& root,
   return h.Hex();
 }
 
+// The contact sheets of a scene: preview/SCENE_IM.png, preview/train_SCENE_IM.png for training
+// views.
+std::string PreviewPrefix(const std::string& split, int scene_id) {
+  return (split == "test" ? "" : split + "_") + datasets::FormatId(scene_id) + "_";
+}
+
 // Two JSON objects with the same content (key order and the top-level keys `ignored` aside);
 // unreadable ones are never the same.
 bool SameJson(const std::string& a, const std::string& b, const char* ignored = nullptr) {
@@ -167,11 +173,11 @@ bool SameJson(const std::string& a, const std::string& b, const char* ignored = 
 // has the same scene description and render settings and every listed frame is one of the
 // `frames` wanted. Empty (after removing the folder and its previews) when anything differs; the
 // reason goes to `why`.
-std::vector<int> KeptFrames(const std::filesystem::path& root, int scene_id, int frames,
-                            const std::string& description_json, const std::string& render_json,
-                            std::string* why) {
+std::vector<int> KeptFrames(const std::filesystem::path& root, const std::string& split,
+                            int scene_id, int frames, const std::string& description_json,
+                            const std::string& render_json, std::string* why) {
   namespace fs = std::filesystem;
-  const fs::path dir = root / "test" / datasets::FormatId(scene_id);
+  const fs::path dir = root / split / datasets::FormatId(scene_id);
   if (!fs::exists(dir)) return {};
   std::vector<int> kept;
   try {
@@ -205,7 +211,7 @@ std::vector<int> KeptFrames(const std::filesystem::path& root, int scene_id, int
   fs::remove_all(dir);
   const fs::path preview = root / "preview";
   if (fs::exists(preview)) {
-    const std::string prefix = datasets::FormatId(scene_id) + "_";
+    const std::string prefix = PreviewPrefix(split, scene_id);
     for (const fs::directory_entry& e : fs::directory_iterator(preview)) {
       if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove(e.path());
     }
@@ -277,13 +283,17 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   render_options.rgb.primary_area_light_samples = options.area_light_rays;
   const sim::Renderer renderer(models, render_options);
 
-  datasets::DatasetWriter writer(root, DatasetCameraOf(description));
+  datasets::DatasetWriter writer(root, DatasetCameraOf(description), options.split);
   datasets::SceneMeta meta;
   meta.sensor = description.sensor.name;
   for (const datasets::ObjectModel& m : models) meta.material_classes[m.id] = m.material_class;
   meta.scene_description_json = SceneDescriptionToJson(description, first);
   meta.factors = options.factors;
   meta.render_json = RenderSettingsJson(options, ModelsHash(root, models));
+  if (description.camera_path.HasRoles()) {
+    for (int f = 0; f < description.frames; ++f)
+      meta.image_roles[f] = description.camera_path.RoleOf(f);
+  }
   writer.SetSceneMeta(options.scene_id, meta);
   const std::filesystem::path preview_dir = root / "preview";
   if (options.preview) std::filesystem::create_directories(preview_dir);
@@ -300,8 +310,9 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
     const sim::RenderedFrame frame = renderer.Render(scene, options.scene_id, f, description.seed);
     writer.AddFrame(frame.observation, frame.ground_truth);
     if (options.preview) {
-      const std::filesystem::path path = preview_dir / (datasets::FormatId(options.scene_id) + "_" +
-                                                        datasets::FormatId(f) + ".png");
+      const std::filesystem::path path =
+          preview_dir /
+          (PreviewPrefix(options.split, options.scene_id) + datasets::FormatId(f) + ".png");
       datasets::WriteImageAtomically(path, ContactSheet(frame));
     }
     bar.Update(static_cast<int>(i) + 1);
@@ -311,6 +322,43 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
 
 namespace {
 
+// Renders the frames of one scene folder that are not there yet (resume, see KeptFrames) and
+// says what it did.
+void RenderOneScene(const sim::SceneDescription& description, const std::string& what,
+                    RenderSceneOptions options, const std::filesystem::path& root,
+                    std::ostream& out, std::ostream& progress) {
+  // The hash of this scene's models, as RenderSceneFrames records it.
+  const std::string models_hash =
+      ModelsHash(root, SceneModels(description.objects, options.user_models));
+  const std::filesystem::path scene_dir =
+      root / options.split / datasets::FormatId(options.scene_id);
+  std::string why;
+  const std::vector<int> kept =
+      KeptFrames(root, options.split, options.scene_id, description.frames,
+                 ResolvedSceneJson(description, options.user_models),
+                 RenderSettingsJson(options, models_hash), &why);
+  if (!why.empty()) {
+    out << scene_dir.string() << ": " << why << "; rendering all " << description.frames
+        << " frames afresh\n";
+  }
+  options.frames.clear();
+  for (int f = 0; f < description.frames; ++f) {
+    if (!std::binary_search(kept.begin(), kept.end(), f)) options.frames.push_back(f);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (!options.frames.empty()) RenderSceneFrames(description, root, options, progress);
+  out << "rendered " << options.frames.size() << " frames of " << what << " ("
+      << description.sensor.name << ", " << description.objects.size() << " objects) to "
+      << scene_dir.string() << " in "
+      << FormatDuration(
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (!kept.empty()) {
+    out << " (resumed: " << kept.size() << " of " << description.frames
+        << " frames were there already)";
+  }
+  out << "\n";
+}
+
 int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
                     std::ostream& progress) {
   namespace fs = std::filesystem;
@@ -318,7 +366,14 @@ int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
   sim::SceneDescription description = scene_file.description;
   if (options.frames < 0)
     throw Error("--frames", "must be >= 0 (got " + std::to_string(options.frames) + ")");
-  if (options.frames > 0) description.frames = options.frames;
+  if (options.frames > 0) {
+    const int length = description.camera_path.Length();
+    if (length > 0 && options.frames > length) {
+      throw Error("--frames", "the scene's camera path has " + std::to_string(length) +
+                                  " images (got " + std::to_string(options.frames) + ")");
+    }
+    description.frames = options.frames;
+  }
   if (options.seed) description.seed = *options.seed;
   if (options.scene.scene_id < 0) throw Error("--scene-id", "must be >= 0");
   // Everything that could fail is checked before a file is touched (the resume below may remove
@@ -361,38 +416,25 @@ int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
         [](const datasets::ObjectModel& a, const datasets::ObjectModel& b) { return a.id < b.id; });
   }
   datasets::WriteModels(options.out, all_models);
+  // The targets file lists what is on disk: gone while frames are added, written after.
+  std::filesystem::remove(options.out / "test_targets_bop19.json");
   RenderSceneOptions scene_options = options.scene;
   scene_options.user_models = &scene_file.models;
-  const std::filesystem::path scene_dir =
-      options.out / "test" / datasets::FormatId(options.scene.scene_id);
-  // Resume: frames a previous (interrupted or shorter) render of the same scene, settings and
-  // program wrote are kept (each frame is a pure function of them); anything else starts afresh.
-  std::string why;
-  const std::vector<int> kept =
-      KeptFrames(options.out, options.scene.scene_id, description.frames,
-                 ResolvedSceneJson(description, &scene_file.models),
-                 RenderSettingsJson(scene_options, ModelsHash(options.out, models)), &why);
-  if (!why.empty()) {
-    out << scene_dir.string() << ": " << why << "; rendering all " << description.frames
-        << " frames afresh\n";
+  RenderOneScene(description, options.scene_file.string(), scene_options, options.out, out,
+                 progress);
+  if (description.train) {
+    // The training views: one train scene per model, scene_id = obj_id.
+    for (const datasets::ObjectModel& m : models) {
+      RenderSceneOptions train_options = scene_options;
+      train_options.split = "train";
+      train_options.scene_id = m.id;
+      train_options.progress_label = "render train " + m.name;
+      RenderOneScene(sim::TrainingSceneOf(description, m.name),
+                     options.scene_file.string() + " (training views of " + m.name + ")",
+                     train_options, options.out, out, progress);
+    }
   }
-  scene_options.frames.clear();
-  for (int f = 0; f < description.frames; ++f) {
-    if (!std::binary_search(kept.begin(), kept.end(), f)) scene_options.frames.push_back(f);
-  }
-  const auto start = std::chrono::steady_clock::now();
-  if (!scene_options.frames.empty())
-    RenderSceneFrames(description, options.out, scene_options, progress);
-  out << "rendered " << scene_options.frames.size() << " frames of " << options.scene_file.string()
-      << " (" << description.sensor.name << ", " << description.objects.size() << " objects) to "
-      << scene_dir.string() << " in "
-      << FormatDuration(
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  if (!kept.empty()) {
-    out << " (resumed: " << kept.size() << " of " << description.frames
-        << " frames were there already)";
-  }
-  out << "\n";
+  datasets::WriteTestTargetsOfSplit(options.out);
   return 0;
 }
 

@@ -135,6 +135,100 @@ void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::stri
   }
 }
 
+namespace {
+
+Eigen::Vector3d Point(Map& m, const std::string& key, const Eigen::Vector3d& fallback) {
+  if (!m.Has(key)) return fallback;
+  const std::vector<double> v = m.Numbers(key, 3, -1e3, 1e3);
+  return {v[0], v[1], v[2]};
+}
+
+// eye (required), target, up of a camera.
+sim::CameraView ParseView(Map& m, const sim::CameraView& fallback, bool need_eye) {
+  sim::CameraView v = fallback;
+  if (need_eye && !m.Has("eye")) m.ThrowMissing("eye", "the camera position [x, y, z], metres");
+  v.eye = Point(m, "eye", v.eye);
+  if (m.Has("target")) v.target = Point(m, "target", Eigen::Vector3d::Zero());
+  v.up = Point(m, "up", v.up);
+  return v;
+}
+
+// One camera segment: the keys of its `path` kind (and, in a list, `frames`); `in_list` also reads
+// `frames` for the kinds that repeat.
+sim::CameraSegment ParseCameraSegment(const Context& ctx, Map& m, sim::CameraSegment s,
+                                      bool in_list) {
+  const sim::CameraPathKind kind = ParseEnum(m, "path", s.kind, sim::ParseCameraPathKind);
+  const bool fresh = kind != s.kind;  // else the keys change a base's segment (a sweep)
+  if (fresh) s = sim::CameraSegment{.kind = kind};
+  s.role = m.String("role", s.role);
+  if (s.kind != sim::CameraPathKind::kHemisphere) {
+    s.target_object = m.String("target_object", s.target_object);
+  }
+  if (in_list && s.kind != sim::CameraPathKind::kViews) {
+    s.frames = m.Integer("frames", 1, 1000000, s.frames > 0 ? s.frames : 1);
+  }
+  switch (s.kind) {
+    case sim::CameraPathKind::kHemisphere:
+      break;  // the camera map's distance, elevation_deg, ... (CameraSamplingOptions)
+    case sim::CameraPathKind::kFixed:
+      s.view = ParseView(m, s.view, fresh);
+      break;
+    case sim::CameraPathKind::kBurst:
+      s.view = ParseView(m, s.view, fresh);
+      s.step = m.Number("step", -10.0, 10.0, s.step);
+      if (m.Has("axis")) s.axis_in_cam = Point(m, "axis", s.axis_in_cam);
+      break;
+    case sim::CameraPathKind::kOrbit:
+      if (m.Has("target")) s.view.target = Point(m, "target", Eigen::Vector3d::Zero());
+      s.start_azimuth_deg = m.Number("start_azimuth_deg", -3600.0, 3600.0, s.start_azimuth_deg);
+      s.azimuth_step_deg = m.Number("azimuth_step_deg", -360.0, 360.0, s.azimuth_step_deg);
+      s.elevation_deg = m.Number("elevation_deg", -89.0, 89.0, s.elevation_deg);
+      s.distance = m.Number("distance", 0.05, 50.0, s.distance);
+      break;
+    case sim::CameraPathKind::kViews: {
+      if (!m.Has("views")) {
+        if (s.views.empty()) m.ThrowMissing("views", "a list of {eye, target, up}");
+        break;
+      }
+      const YAML::Node list = m.Node("views");
+      if (!list.IsSequence() || list.size() == 0) {
+        throw Error(m.Where("views"),
+                    "expected a non-empty list of {eye, target, up} (got " + Show(list) + ")");
+      }
+      s.views.clear();
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        Map v(ctx, list[i], m.Key("views") + "[" + std::to_string(i) + "]");
+        s.views.push_back(ParseView(v, sim::CameraView{}, true));
+        v.Finish();
+      }
+      break;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+sim::TrainingViewGrid ParseTrainingViews(const Context& ctx, const YAML::Node& node,
+                                         const std::string& key, sim::TrainingViewGrid g) {
+  Map m(ctx, node, key);
+  if (m.Has("elevation_deg")) {
+    const YAML::Node list = m.Node("elevation_deg");
+    if (!list.IsSequence() || list.size() == 0) {
+      throw Error(m.Where("elevation_deg"),
+                  "expected a non-empty list of elevations in degrees, one ring each (got " +
+                      Show(list) + ")");
+    }
+    g.elevations_deg = m.Numbers("elevation_deg", list.size(), -89.0, 89.0);
+  }
+  g.azimuths = m.Integer("azimuths", 1, 3600, g.azimuths);
+  g.start_azimuth_deg = m.Number("start_azimuth_deg", -360.0, 360.0, g.start_azimuth_deg);
+  g.distance = m.Number("distance", 0.05, 50.0, g.distance);
+  g.clutter = m.Bool("clutter", g.clutter);
+  m.Finish();
+  return g;
+}
+
 sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
                                     const std::string& path, const sim::SceneDescription* base,
                                     const std::set<std::string>* extra_objects,
@@ -241,12 +335,58 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
   if (top.Has("camera")) {
     Map m(ctx, top.Node("camera"), top.Key("camera"));
     sim::CameraSamplingOptions& c = d.camera;
-    c.distance = m.Range("distance", 0.05, 50.0, c.distance);
-    c.elevation_deg = m.Range("elevation_deg", 0.0, 89.0, c.elevation_deg);
-    c.azimuth_deg = m.Range("azimuth_deg", -360.0, 360.0, c.azimuth_deg);
-    c.look_at_jitter = m.Number("look_at_jitter", 0.0, 1.0, c.look_at_jitter);
-    c.roll_deg = m.Number("roll_deg", 0.0, 180.0, c.roll_deg);
+    sim::CameraPath& path = d.camera_path;
+    if (m.Has("segments")) {
+      if (m.Has("path")) {
+        throw Error(m.Where("path"),
+                    "give either path (one segment over every frame) or segments, not both");
+      }
+      const YAML::Node list = m.Node("segments");
+      if (!list.IsSequence() || list.size() == 0) {
+        throw Error(m.Where("segments"),
+                    "expected a non-empty list of segments (got " + Show(list) + ")");
+      }
+      path.segments.clear();
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        Map segment(ctx, list[i], m.Key("segments") + "[" + std::to_string(i) + "]");
+        if (!segment.Has("path"))
+          segment.ThrowMissing("path", "hemisphere, fixed, orbit, burst or views");
+        path.segments.push_back(ParseCameraSegment(ctx, segment, sim::CameraSegment{}, true));
+        segment.Finish();
+      }
+    } else if (path.segments.size() == 1) {
+      path.segments[0] = ParseCameraSegment(ctx, m, path.segments[0], false);
+    } else if (m.Has("path")) {
+      path.segments = {ParseCameraSegment(ctx, m, sim::CameraSegment{}, false)};
+    }
+    // The hemisphere's ranges, read only when a segment draws from them (on a one-segment orbit
+    // `distance` and `elevation_deg` are its scalars; elsewhere they would be ignored: unknown).
+    const bool hemisphere = std::any_of(
+        path.segments.begin(), path.segments.end(),
+        [](const sim::CameraSegment& s) { return s.kind == sim::CameraPathKind::kHemisphere; });
+    if (hemisphere) {
+      c.distance = m.Range("distance", 0.05, 50.0, c.distance);
+      c.elevation_deg = m.Range("elevation_deg", 0.0, 89.0, c.elevation_deg);
+      c.azimuth_deg = m.Range("azimuth_deg", -360.0, 360.0, c.azimuth_deg);
+      c.look_at_jitter = m.Number("look_at_jitter", 0.0, 1.0, c.look_at_jitter);
+      c.roll_deg = m.Number("roll_deg", 0.0, 180.0, c.roll_deg);
+    }
     m.Finish();
+    std::string error;
+    if (!path.IsValid(&error)) throw Error(m.Where("path"), error);
+  }
+  if (top.Has("train")) {
+    d.train = ParseTrainingViews(ctx, top.Node("train"), top.Key("train"),
+                                 d.train.value_or(sim::TrainingViewGrid{}));
+  }
+  {
+    // A path of a known length sets the frame count; `frames` may stop it early.
+    const int length = d.camera_path.Length();
+    if (length > 0 && !top.Has("frames")) d.frames = length;
+    if (length > 0 && d.frames > length) {
+      throw Error(top.Where("frames"), "the camera path has " + std::to_string(length) +
+                                           " images (got " + std::to_string(d.frames) + ")");
+    }
   }
   if (top.Has("sensor")) {
     Map m(ctx, top.Node("sensor"), top.Key("sensor"));
@@ -427,6 +567,57 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                  {"azimuth_deg", Vec(c.azimuth_deg)},
                  {"look_at_jitter", c.look_at_jitter},
                  {"roll_deg", c.roll_deg}};
+  // The path only when it is not the default (one hemisphere segment): older scene descriptions
+  // keep their JSON, so their rendered frames stay current.
+  const sim::CameraPath& path = d.camera_path;
+  if (path.segments.size() != 1 || path.segments[0].kind != sim::CameraPathKind::kHemisphere ||
+      !path.segments[0].role.empty()) {
+    auto view = [](const sim::CameraView& v) {
+      J o = {{"eye", Vec(v.eye)}, {"up", Vec(v.up)}};
+      o["target"] = v.target ? Vec(*v.target) : J(nullptr);
+      return o;
+    };
+    J segments = J::array();
+    for (const sim::CameraSegment& s : path.segments) {
+      J o = {
+          {"path", std::string(sim::ToString(s.kind))}, {"frames", s.Length()}, {"role", s.role}};
+      switch (s.kind) {
+        case sim::CameraPathKind::kHemisphere:
+          break;
+        case sim::CameraPathKind::kFixed:
+          o.update(view(s.view));
+          break;
+        case sim::CameraPathKind::kBurst:
+          o.update(view(s.view));
+          o["step"] = s.step;
+          o["axis"] = Vec(s.axis_in_cam);
+          break;
+        case sim::CameraPathKind::kOrbit:
+          o["target"] = s.view.target ? Vec(*s.view.target) : J(nullptr);
+          o["start_azimuth_deg"] = s.start_azimuth_deg;
+          o["azimuth_step_deg"] = s.azimuth_step_deg;
+          o["elevation_deg"] = s.elevation_deg;
+          o["distance"] = s.distance;
+          break;
+        case sim::CameraPathKind::kViews: {
+          J views = J::array();
+          for (const sim::CameraView& v : s.views) views.push_back(view(v));
+          o["views"] = views;
+          break;
+        }
+      }
+      if (s.kind != sim::CameraPathKind::kHemisphere) o["target_object"] = s.target_object;
+      segments.push_back(o);
+    }
+    j["camera"]["segments"] = segments;
+  }
+  if (d.train) {
+    j["train"] = {{"elevation_deg", d.train->elevations_deg},
+                  {"azimuths", d.train->azimuths},
+                  {"start_azimuth_deg", d.train->start_azimuth_deg},
+                  {"distance", d.train->distance},
+                  {"clutter", d.train->clutter}};
+  }
   const sim::SensorRig& s = first.sensor;
   const sim::CameraIntrinsics& k = s.camera;
   j["sensor"] = {

@@ -558,6 +558,25 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
           "\"" + suite.models[i] + "\" is in none of the suite's scenes (objects: " + names + ")");
     }
   }
+  if (top.Has("train")) {
+    suite.train =
+        yaml::ParseTrainingViews(ctx, top.Node("train"), "train", sim::TrainingViewGrid{});
+    for (const std::string& name : objects) {
+      const auto holds =
+          std::find_if(suite.scenes.begin(), suite.scenes.end(), [&](const SuiteScene& s) {
+            return std::find(s.description.objects.begin(), s.description.objects.end(), name) !=
+                   s.description.objects.end();
+          });
+      sim::SceneDescription base = holds->description;
+      base.train = suite.train;
+      SuiteScene scene;
+      scene.description = sim::TrainingSceneOf(base, name);
+      scene.scene_id = SceneModels({name}, &suite.user_models).front().id;
+      scene.name = "train/" + name;
+      scene.where = holds->where;
+      suite.train_scenes.push_back(std::move(scene));
+    }
+  }
   ParseVariants(ctx, top, &suite);
   ParseReports(ctx, top, &suite);
   ParseExpectations(ctx, top, &suite);
@@ -591,6 +610,13 @@ std::string SuiteToJson(const Suite& suite) {
                      {"file", suite.user_model_files[i].string()}});
   }
   j["models"] = files;
+  if (suite.train) {
+    J train = J::array();
+    for (const SuiteScene& s : suite.train_scenes)
+      train.push_back(
+          {{"scene_id", s.scene_id}, {"name", s.name}, {"frames", s.description.frames}});
+    j["train"] = train;
+  }
   J scenes = J::array();
   for (const SuiteScene& s : suite.scenes) {
     scenes.push_back({{"scene_id", s.scene_id},

@@ -113,7 +113,8 @@ std::string StageName(SuiteStage s) {
 
 struct ScenePlan {
   const SuiteScene* scene = nullptr;
-  std::vector<int> frames;  // this run's frames (a shard's part, or all)
+  std::string split = kSplit;  // "train" for the suite's training views
+  std::vector<int> frames;     // this run's frames (a shard's part, or all)
   std::string render_key, render_hash;
 };
 
@@ -128,6 +129,9 @@ struct Plan {
   std::string suite_json;
   std::string dataset_hash, models_hash;
   std::vector<ScenePlan> scenes;
+  // The train split (Suite::train_scenes): every shard renders all of it, estimates depend on it.
+  std::vector<ScenePlan> train_scenes;
+  std::string train_hash;  // empty without a train split
   std::vector<VariantPlan> variants;
   std::string evaluate_hash, report_hash;
 };
@@ -232,6 +236,24 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     sp.render_hash = h.Hex();
     plan.scenes.push_back(std::move(sp));
   }
+  if (!suite.train_scenes.empty()) {
+    Hasher train;
+    for (const SuiteScene& s : suite.train_scenes) {
+      ScenePlan sp;
+      sp.scene = &s;
+      sp.split = "train";
+      for (int f = 0; f < s.description.frames; ++f) sp.frames.push_back(f);
+      sp.render_key = "render-train-" + datasets::FormatId(s.scene_id);
+      Hasher h;
+      h.Add(program).Add("render").Add(plan.dataset_hash).Add(file_models);
+      h.Add(SuiteSceneJson(suite, s));
+      h.Add(std::to_string(suite.samples_per_pixel)).Add(std::to_string(suite.area_light_rays));
+      sp.render_hash = h.Hex();
+      train.Add(sp.render_hash);
+      plan.train_scenes.push_back(std::move(sp));
+    }
+    plan.train_hash = train.Hex();
+  }
   Hasher evaluate;
   evaluate.Add(program).Add("evaluate").Add(plan.models_hash);
   for (const ScenePlan& sp : plan.scenes) {
@@ -258,6 +280,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
                                  datasets::FormatId(sp.scene->scene_id));
       Hasher h;
       h.Add(program).Add("estimate").Add(sp.render_hash).Add(v.name).Add(v.label).Add(options);
+      if (!plan.train_hash.empty()) h.Add(plan.train_hash);  // what a method may learn from
       // The models it trains: the named ones, or all of the dataset's.
       if (suite.models.empty()) h.Add(plan.models_hash);
       for (const std::string& m : suite.models) h.Add(m);
@@ -298,6 +321,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     // Another camera (or program): nothing rendered before is valid.
     if (fs::exists(plan.dataset)) fs::remove_all(plan.dataset);
     for (const ScenePlan& sp : plan.scenes) fs::remove(StampPath(plan.out, sp.render_key));
+    for (const ScenePlan& sp : plan.train_scenes) fs::remove(StampPath(plan.out, sp.render_key));
     fs::remove(StampPath(plan.out, "models"));
     ran = true;
     datasets::DatasetWriter(plan.dataset, DatasetCameraOf(suite.scenes.front().description));
@@ -308,12 +332,19 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     datasets::WriteModels(plan.dataset, SceneModels(suite.ObjectNames(), &suite.user_models));
     WriteStamp(plan.out, "models", {plan.models_hash, true});
   }
-  for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
-    const ScenePlan& sp = plan.scenes[i];
-    const fs::path scene_dir = plan.dataset / kSplit / datasets::FormatId(sp.scene->scene_id);
+  // The targets file lists what is on disk: gone while frames are added, written after.
+  const fs::path targets = plan.dataset / "test_targets_bop19.json";
+  std::vector<const ScenePlan*> scene_plans;
+  for (const ScenePlan& sp : plan.scenes) scene_plans.push_back(&sp);
+  for (const ScenePlan& sp : plan.train_scenes) scene_plans.push_back(&sp);
+  for (std::size_t i = 0; i < scene_plans.size(); ++i) {
+    const ScenePlan& sp = *scene_plans[i];
+    const fs::path scene_dir = plan.dataset / sp.split / datasets::FormatId(sp.scene->scene_id);
     const StageStart stage_start = BeginStage(plan.out, sp.render_key, sp.render_hash, sp.frames);
     if (stage_start == StageStart::kSkip) continue;
+    fs::remove(targets);
     RenderSceneOptions r;
+    r.split = sp.split;
     r.scene_id = sp.scene->scene_id;
     r.samples_per_pixel = suite.samples_per_pixel;
     r.area_light_rays = suite.area_light_rays;
@@ -322,7 +353,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     r.factors = sp.scene->factors;
     r.user_models = &suite.user_models;
     r.progress_label = "render " + std::to_string(i + 1) + "/" +
-                       std::to_string(plan.scenes.size()) + " " + sp.scene->name;
+                       std::to_string(scene_plans.size()) + " " + sp.scene->name;
     std::set<int> done;
     if (stage_start == StageStart::kResume) {
       done = RenderedFrames(scene_dir);
@@ -345,6 +376,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     }
     WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
   }
+  if (!fs::exists(targets)) datasets::WriteTestTargetsOfSplit(plan.dataset);
   return ran;
 }
 
@@ -684,6 +716,8 @@ void RequireCurrent(const Plan& plan, SuiteStage stage) {
                 IsCurrent(plan.out, "models", plan.models_hash);
       for (const ScenePlan& sp : plan.scenes)
         current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash, sp.frames);
+      for (const ScenePlan& sp : plan.train_scenes)
+        current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash, sp.frames);
       break;
     case SuiteStage::kEstimate:
       for (const VariantPlan& vp : plan.variants) {
@@ -934,6 +968,13 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
     datasets::WriteSceneGtInfo(target / "scene_gt_info.json", scene_gt_info);
     WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
   }
+  // The train split: every shard rendered all of it, the same bytes; the first shard's.
+  if (!plan.train_scenes.empty()) {
+    fs::copy(first / "train", plan.dataset / "train", fs::copy_options::recursive);
+    for (const ScenePlan& sp : plan.train_scenes)
+      WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
+  }
+  datasets::WriteTestTargetsOfSplit(plan.dataset);
   // The journals, image by image in order.
   for (const VariantPlan& vp : plan.variants) {
     for (std::size_t s = 0; s < plan.scenes.size(); ++s) {

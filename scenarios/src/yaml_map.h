@@ -18,6 +18,7 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_model.h"
+#include "glassbench/simulator/sampler.h"
 #include "glassbench/simulator/scene.h"
 
 namespace glassbench::scenarios::yaml {
@@ -230,6 +231,10 @@ void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::stri
                      const std::filesystem::path& base_dir, int first_id,
                      std::vector<datasets::ObjectModel>* models,
                      std::vector<std::filesystem::path>* files);
+
+// A `train:` block (sim::TrainingViewGrid) over `base`, in scene files and suites.
+sim::TrainingViewGrid ParseTrainingViews(const Context& ctx, const YAML::Node& node,
+                                         const std::string& key, sim::TrainingViewGrid base);
 
 // A scene description from the map `node` whose key path is `path` ("" at the top of a scene file,
 // "scenes[2]" in a suite): the keys of docs/simulator.md, each checked. With `base`, the keys of

@@ -46,6 +46,15 @@ void Validate(const SceneDescription& d) {
   CheckRange(c.azimuth_deg, -360.0, 360.0, "camera.azimuth_deg");
   if (c.look_at_jitter < 0.0) throw Error("camera.look_at_jitter", "must be >= 0");
   std::string error;
+  if (!d.camera_path.IsValid(&error)) {
+    const std::size_t colon = error.find(": ");
+    throw Error(error.substr(0, colon), error.substr(colon + 2));
+  }
+  const int length = d.camera_path.Length();
+  if (length > 0 && d.frames > length) {
+    throw Error("frames", "the camera path has " + std::to_string(length) + " images (got " +
+                              std::to_string(d.frames) + " frames)");
+  }
   if (!d.sensor.camera.IsValid(&error)) throw Error("sensor.camera", error);
 }
 
@@ -175,20 +184,6 @@ Rigid3d StablePose(const datasets::ObjectModel& model, bool lying) {
   return pose;
 }
 
-Rigid3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ());
-  GB_CHECK_MSG(right.norm() > 1e-9, "LookAt: the camera looks straight down or up");
-  right.normalize();
-  const Eigen::Vector3d down = forward.cross(right);
-  Rigid3d world_from_cam;
-  world_from_cam.rotation.col(0) = right;
-  world_from_cam.rotation.col(1) = down;
-  world_from_cam.rotation.col(2) = forward;
-  world_from_cam.translation = eye;
-  return world_from_cam;
-}
-
 SceneSampler::SceneSampler(const std::vector<datasets::ObjectModel>& models,
                            SceneDescription description)
     : models_(&models), description_(std::move(description)) {
@@ -252,20 +247,39 @@ std::vector<PlacedObject> SceneSampler::PlaceObjects(int frame) const {
 }
 
 Rigid3d SceneSampler::SampleCamera(const std::vector<PlacedObject>& objects, int frame) const {
-  const CameraSamplingOptions& c = description_.camera;
-  const RandomStream rng(description_.seed, "camera", {static_cast<std::uint64_t>(frame)});
-  // The look-at point: the centre of the objects' bounding box.
+  const auto [segment_index, index] = description_.camera_path.Locate(frame);
+  const CameraSegment& segment =
+      description_.camera_path.segments[static_cast<std::size_t>(segment_index)];
+  // The look-at point: the centre of the bounding box of the objects (or of the first instance of
+  // segment.target_object).
+  int target_id = 0;
+  if (!segment.target_object.empty()) {
+    for (const datasets::ObjectModel& m : *models_) {
+      if (m.name == segment.target_object) target_id = m.id;
+    }
+    if (target_id == 0) {
+      throw Error("camera.target_object",
+                  "no model named \"" + segment.target_object + "\" in the scene");
+    }
+  }
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (const PlacedObject& o : objects) {
+    if (target_id != 0 && o.obj_id != target_id) continue;
     for (const Eigen::Vector3d& v : ModelOf(o.obj_id).mesh.vertices) {
       const Eigen::Vector3d w = o.world_from_obj * v;
       lo = lo.cwiseMin(w);
       hi = hi.cwiseMax(w);
     }
+    if (target_id != 0) break;
   }
-  Eigen::Vector3d target = objects.empty() || !std::isfinite(lo.x()) ? Eigen::Vector3d::Zero()
-                                                                     : (0.5 * (lo + hi)).eval();
+  const Eigen::Vector3d centre =
+      !std::isfinite(lo.x()) ? Eigen::Vector3d::Zero() : (0.5 * (lo + hi)).eval();
+  if (segment.kind != CameraPathKind::kHemisphere) return SegmentCamera(segment, index, centre);
+
+  const CameraSamplingOptions& c = description_.camera;
+  const RandomStream rng(description_.seed, "camera", {static_cast<std::uint64_t>(frame)});
+  Eigen::Vector3d target = centre;
   for (int k = 0; k < 3; ++k) target[k] += rng.Uniform(10 + k, -c.look_at_jitter, c.look_at_jitter);
   const double distance = rng.Uniform(0, c.distance[0], c.distance[1]);
   // Uniform over the area of the spherical zone: sin(elevation) uniform.
@@ -302,6 +316,36 @@ Scene SceneSampler::Sample(int frame) const {
   scene.objects = PlaceObjects(frame);
   scene.world_from_cam = SampleCamera(scene.objects, frame);
   return scene;
+}
+
+SceneDescription TrainingSceneOf(const SceneDescription& test, const std::string& name) {
+  GB_CHECK_MSG(test.train.has_value(), "TrainingSceneOf: the scene has no training views");
+  const TrainingViewGrid& grid = *test.train;
+  SceneDescription d = test;
+  d.name = test.name + "/train/" + name;
+  d.train.reset();
+  d.placement.per_frame = false;  // frame 0's arrangement in every view
+  if (!grid.clutter) {
+    d.objects = {name};
+    d.placement.pose = PlacementPose::kUpright;
+    d.placement.region_min = d.placement.region_max = Eigen::Vector2d::Zero();
+    d.placement.random_yaw = false;
+    d.placement.yaw_deg = 0.0;
+  }
+  d.camera_path.segments.clear();
+  for (double elevation : grid.elevations_deg) {
+    CameraSegment ring;
+    ring.kind = CameraPathKind::kOrbit;
+    ring.frames = grid.azimuths;
+    ring.start_azimuth_deg = grid.start_azimuth_deg;
+    ring.azimuth_step_deg = 360.0 / grid.azimuths;
+    ring.elevation_deg = elevation;
+    ring.distance = grid.distance;
+    ring.target_object = name;
+    d.camera_path.segments.push_back(ring);
+  }
+  d.frames = grid.Frames();
+  return d;
 }
 
 }  // namespace glassbench::sim

@@ -1,6 +1,7 @@
 #include "glassbench/datasets/dataset_writer.h"
 
 #include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/exr.h"
 
@@ -94,6 +95,38 @@ void DatasetWriter::AddFrame(const Observation& obs, const GroundTruth& gt) {
 
 void DatasetWriter::SetSceneMeta(int scene_id, const SceneMeta& meta) {
   WriteSceneMeta(SceneDir(scene_id) / "scene_meta.json", meta);
+}
+
+void WriteTestTargetsOfSplit(const std::filesystem::path& root) {
+  const std::filesystem::path path = root / "test_targets_bop19.json";
+  if (!std::filesystem::is_directory(root / "test")) {
+    std::filesystem::remove(path);
+    return;
+  }
+  std::filesystem::remove(path);  // BopDataset::Open would read a stale one
+  const BopDataset dataset = BopDataset::Open(root, "test");
+  std::vector<TestTarget> targets;
+  for (const auto& [scene_id, scene] : dataset.scenes()) {
+    bool has_target_role = false;
+    if (scene.meta) {
+      for (const auto& [im_id, role] : scene.meta->image_roles)
+        has_target_role |= role == kTargetRole;
+    }
+    for (const auto& [im_id, infos] : scene.gt_info) {
+      if (has_target_role) {
+        const auto role = scene.meta->image_roles.find(im_id);
+        if (role == scene.meta->image_roles.end() || role->second != kTargetRole) continue;
+      }
+      const auto gt = scene.gt.find(im_id);
+      if (gt == scene.gt.end()) continue;
+      std::vector<std::pair<int, double>> instances;
+      for (std::size_t g = 0; g < gt->second.size() && g < infos.size(); ++g)
+        instances.emplace_back(gt->second[g].obj_id, infos[g].visib_fract);
+      AppendBop19Targets(scene_id, im_id, instances, &targets);
+    }
+  }
+  if (dataset.scenes().empty()) return;
+  WriteTestTargets(path, targets);
 }
 
 }  // namespace glassbench::datasets

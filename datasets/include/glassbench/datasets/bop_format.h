@@ -86,6 +86,13 @@ struct TestTarget {
 };
 std::vector<TestTarget> ReadTestTargets(const std::filesystem::path& path);
 void WriteTestTargets(const std::filesystem::path& path, const std::vector<TestTarget>& targets);
+// BOP19's rule for the targets of one image: per object (ascending obj_id) the number of its
+// instances with visib_fract >= kBop19MinVisibFract; an object without such an instance is no
+// target. `instances`: (obj_id, visib_fract) of the image's ground truth.
+constexpr double kBop19MinVisibFract = 0.1;
+void AppendBop19Targets(int scene_id, int im_id,
+                        const std::vector<std::pair<int, double>>& instances,
+                        std::vector<TestTarget>* targets);
 
 // ---- scene_meta.json (glassbench extra)
 // ----------------------------------------------------------------
@@ -99,6 +106,10 @@ struct SceneMeta {
   // How the frames were made (a JSON object, "{}" when not recorded): glassbench render writes its
   // render settings and program version here, and resumes a scene only when they are the same.
   std::string render_json = "{}";
+  // The role of each image whose camera path names one (sim::CameraSegment::role: detect, locate,
+  // reference, ...), by im_id; empty when the path names none. Not ground truth: the plan of the
+  // robot's moves, given to methods as Observation::role.
+  std::map<int, std::string> image_roles;
 };
 SceneMeta ReadSceneMeta(const std::filesystem::path& path);
 void WriteSceneMeta(const std::filesystem::path& path, const SceneMeta& meta);

@@ -25,6 +25,9 @@ struct Observation {
   CameraIntrinsics intrinsics;            // of rgb and depth (registered)
   std::optional<Rigid3d> world_from_cam;  // known camera pose (multi-view sequences), if any
   std::string sensor;                     // "kinect_v1", "realsense_d435", or what the dataset says
+  // The image's role in a planned camera path (scene_meta.json's image_roles: detect, locate,
+  // reference, ...); "" when the path names none.
+  std::string role;
   // Optional CV_8UC1, 255 where the depth is missing only because of RGB-depth registration (the
   // sensor's, not the scene's fault); estimators that read missing depth as a cue ignore those
   // pixels.

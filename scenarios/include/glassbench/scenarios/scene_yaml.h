@@ -57,6 +57,7 @@ std::string ResolvedSceneJson(const sim::SceneDescription& description,
                               const std::vector<datasets::ObjectModel>* user_models = nullptr);
 
 struct RenderSceneOptions {
+  std::string split = "test";  // "train" for training views (sim::TrainingSceneOf)
   int scene_id = 1;
   int samples_per_pixel = 4;
   int area_light_rays = 1;  // RgbOptions::primary_area_light_samples (0: the light's own count)

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,11 @@ struct Suite {
   std::vector<datasets::ObjectModel> user_models;
   std::vector<std::filesystem::path> user_model_files;
   std::vector<SuiteScene> scenes;
+  // `train:` (sim::TrainingViewGrid): a train split beside test, one scene per object of the suite
+  // (scene_id = obj_id), under the table, wall, lighting and sensor of the first scene that holds
+  // the object (its arrangement too, with `clutter: true`).
+  std::optional<sim::TrainingViewGrid> train;
+  std::vector<SuiteScene> train_scenes;
   std::vector<SuiteVariant> variants;
   SuiteReport report;
   std::vector<reports::Expectation> expectations;

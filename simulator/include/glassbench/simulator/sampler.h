@@ -9,6 +9,7 @@
 // counter-clockwise seen from above.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,7 @@
 
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/datasets/rigid.h"
+#include "glassbench/simulator/camera_path.h"
 #include "glassbench/simulator/scene.h"
 
 namespace glassbench::sim {
@@ -46,20 +48,6 @@ struct PlacementOptions {
   bool per_frame = false;
 };
 
-// Viewpoints on a hemisphere over the objects (SUITE_EXAMPLE.yaml's `camera`).
-struct CameraSamplingOptions {
-  // Metres, camera to look-at point. 0.85-1.15 m keeps the table in front of the objects beyond
-  // the Kinect v1's 0.8 m minimum range (nearer, the strip of table it cannot measure joins the
-  // objects' missing depth); the suites of papers/000 use it.
-  Eigen::Vector2d distance = Eigen::Vector2d(0.85, 1.15);
-  Eigen::Vector2d elevation_deg = Eigen::Vector2d(25.0, 60.0);  // above the table plane
-  Eigen::Vector2d azimuth_deg = Eigen::Vector2d(-60.0, 60.0);   // 0 = from -y (see above)
-  // The look-at point is the centre of the objects' bounding box plus a uniform offset in
-  // [-jitter, jitter]^3, metres, so that objects are not always at the image centre.
-  double look_at_jitter = 0.02;
-  double roll_deg = 0.0;  // camera roll about its optical axis (uniform in [-roll, roll])
-};
-
 enum class LightingPreset {
   kOffice,  // a ceiling area light plus a weaker point light to the side, grey ambient
   kStudio,  // two area lights left and right, darker ambient: strong highlights on glass
@@ -77,6 +65,21 @@ struct LightingOptions {
 // Lights and environment of a preset, scaled.
 void ApplyLighting(const LightingOptions& options, Scene* scene);
 
+// The training views of a scene (a train split beside test; papers/004 learns from 3 elevations x
+// 8 azimuths of each object): one BOP scene per model, scene_id = obj_id (the LINEMOD layout),
+// its images ring by ring around the object, each ring `azimuths` images 360 / azimuths degrees
+// apart from start_azimuth_deg, at `distance` from the object's bounding-box centre.
+struct TrainingViewGrid {
+  std::vector<double> elevations_deg = {20.0, 40.0, 60.0};
+  int azimuths = 8;
+  double start_azimuth_deg = 0.0;
+  double distance = 0.9;  // metres
+  // false: the object alone, upright at the table centre with yaw 0; true: the test scene's
+  // arrangement (of frame 0) around it, so the views hold the clutter.
+  bool clutter = false;
+  int Frames() const { return static_cast<int>(elevations_deg.size()) * azimuths; }
+};
+
 struct SceneDescription {
   std::string name = "scene";
   std::vector<std::string> objects;  // library names, one instance each (repeat for copies)
@@ -85,10 +88,19 @@ struct SceneDescription {
   Wall wall;
   LightingOptions lighting;
   PlacementOptions placement;
-  CameraSamplingOptions camera;
+  CameraSamplingOptions camera;  // the random viewpoints of `hemisphere` segments
+  // Where the camera is in each image (camera_path.h); the default is one hemisphere segment over
+  // every frame. A path of several segments defines the scene's frame count (frames <= its
+  // Length(): a render may stop early, never run past it).
+  CameraPath camera_path;
   SensorRig sensor = MakeSensorPreset("kinect_v1");
-  std::uint64_t seed = 0;  // root seed of this scene
+  std::uint64_t seed = 0;                 // root seed of this scene
+  std::optional<TrainingViewGrid> train;  // a train split of this scene's models, when set
 };
+
+// The scene description of the training views of model `name` (one of `test`'s objects) under
+// `test`'s table, wall, lighting, sensor and seed; `test.train` must be set.
+SceneDescription TrainingSceneOf(const SceneDescription& test, const std::string& name);
 
 // The pose that makes `model` stand on the table before yaw: upright (the minimal rotation taking
 // up_axis_in_obj to +z, base_point_in_obj on z = 0) or lying (the minimal rotation taking the up
@@ -130,9 +142,5 @@ class SceneSampler {
   SceneDescription description_;
   std::vector<int> model_index_;  // per description object, index into *models_
 };
-
-// world_from_cam of a camera at `eye` looking at `target` (OpenCV frame: z forward, x right, y
-// down, image "up" toward world +z). `eye` must not be straight above `target`.
-Rigid3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 
 }  // namespace glassbench::sim
