@@ -36,6 +36,15 @@ if(GLASSBENCH_BUILD_TESTS)
     add_dependencies(e2e_tests glassbench)
   endif()
 
+  # An independent Python reader (Debian's python3-numpy, python3-opencv) of a rendered train + test
+  # dataset and its targets file, by the BOP toolkit's conventions; skipped without them.
+  if(TARGET glassbench)
+    add_test(NAME bop_python_reader
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_bop_reader.sh $<TARGET_FILE:glassbench>
+                     ${PROJECT_BINARY_DIR}/bop_python_reader)
+    set_tests_properties(bop_python_reader PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+  endif()
+
   # The layer rules of DESIGN.md that links cannot enforce (scripts/check_layers.sh).
   add_test(NAME layer_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

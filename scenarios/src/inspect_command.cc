@@ -45,6 +45,56 @@ ModelSummary Summarize(const datasets::ObjectModel& m) {
 
 }  // namespace
 
+namespace {
+
+// "burst x3 (detect), views x2 (locate), fixed x1 (reference)" from a scene description's
+// camera.segments (SceneDescriptionToJson), "" without.
+std::string CameraPathText(const std::string& description_json) {
+  const nlohmann::json d = nlohmann::json::parse(description_json, nullptr, false);
+  if (!d.is_object() || !d.contains("camera") || !d["camera"].is_object() ||
+      !d["camera"].contains("segments") || !d["camera"]["segments"].is_array())
+    return "";
+  std::string text;
+  for (const nlohmann::json& seg : d["camera"]["segments"]) {
+    if (!seg.is_object()) continue;
+    const int frames = seg.value("frames", 0);
+    const std::string role = seg.value("role", std::string());
+    text += (text.empty() ? "" : ", ") + seg.value("path", std::string("?")) +
+            (frames > 0 ? " x" + std::to_string(frames) : std::string(" (every frame)")) +
+            (role.empty() ? "" : " (" + role + ")");
+  }
+  return text;
+}
+
+// The splits of a dataset: folders of ROOT holding scene folders with a scene_camera.json.
+std::vector<DatasetSummary::Split> ListSplits(const std::filesystem::path& root,
+                                              const std::string& inspected,
+                                              const datasets::BopDataset& dataset) {
+  namespace fs = std::filesystem;
+  std::vector<DatasetSummary::Split> splits;
+  for (const fs::directory_entry& e : fs::directory_iterator(root)) {
+    if (!e.is_directory()) continue;
+    const std::string name = e.path().filename().string();
+    bool has_scene = false;
+    for (const fs::directory_entry& sc : fs::directory_iterator(e.path()))
+      has_scene |= fs::exists(sc.path() / "scene_camera.json");
+    if (!has_scene) continue;
+    DatasetSummary::Split split{name, 0, 0};
+    const datasets::BopDataset ds =
+        name == inspected ? dataset : datasets::BopDataset::Open(root, name);
+    for (const auto& [scene_id, scene] : ds.scenes()) {
+      ++split.scenes;
+      split.images += static_cast<int>(scene.image_ids.size());
+    }
+    splits.push_back(split);
+  }
+  std::sort(splits.begin(), splits.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  return splits;
+}
+
+}  // namespace
+
 DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOptions& options) {
   DatasetSummary s;
   s.root = root;
@@ -73,15 +123,25 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
     }
   }
   if (ds.test_targets()) s.test_targets = static_cast<int>(ds.test_targets()->size());
+  s.splits = ListSplits(root, options.split, ds);
 
   for (const auto& [scene_id, scene] : ds.scenes()) {
     SceneSummary sc;
     sc.scene_id = scene_id;
     sc.images = static_cast<int>(scene.image_ids.size());
-    if (scene.meta) sc.sensor = scene.meta->sensor;
+    if (scene.meta) {
+      sc.sensor = scene.meta->sensor;
+      sc.camera_path = CameraPathText(scene.meta->scene_description_json);
+    }
     for (int im_id : scene.image_ids) {
       ImageSummary im;
       im.im_id = im_id;
+      if (scene.meta) {
+        const auto role = scene.meta->image_roles.find(im_id);
+        if (role != scene.meta->image_roles.end()) im.role = role->second;
+      }
+      if (const auto& cam = scene.camera.at(im_id).cam_from_world)
+        im.camera_in_world = cam->Inverse().translation;
       if (auto it = scene.gt.find(im_id); it != scene.gt.end()) {
         im.instances = static_cast<int>(it->second.size());
         std::set<int> ids;
@@ -158,13 +218,25 @@ void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
   }
   out << ")\n";
   if (s.test_targets >= 0) out << "targets  " << s.test_targets << " (test_targets_bop19.json)\n";
+  if (s.splits.size() > 1 || (s.splits.size() == 1 && s.splits[0].name != s.split)) {
+    out << "splits  ";
+    for (const DatasetSummary::Split& split : s.splits) {
+      out << " " << split.name << " (" << split.scenes << " scenes, " << split.images << " images)"
+          << (split.name == s.split ? " *" : "");
+    }
+    out << "  (* inspected; --split NAME for another)\n";
+  }
   for (const SceneSummary& sc : s.scenes) {
     out << "\nscene " << sc.scene_id << ": " << sc.images << " images, " << sc.images_with_files
         << " with files, " << sc.instances << " instances"
         << (sc.sensor.empty() ? "" : ", sensor " + sc.sensor) << "\n";
+    if (!sc.camera_path.empty()) out << "  camera path: " << sc.camera_path << "\n";
     if (sc.image_summaries.empty()) continue;
+    const bool roles = std::any_of(sc.image_summaries.begin(), sc.image_summaries.end(),
+                                   [](const ImageSummary& im) { return !im.role.empty(); });
     out << "  " << std::left << std::setw(8) << "im_id" << std::setw(11) << "instances"
-        << std::setw(6) << "rgb" << std::setw(13) << "valid_depth"
+        << std::setw(6) << "rgb" << std::setw(13) << "valid_depth" << (roles ? "role       " : "")
+        << std::setw(25) << "camera (world, m)"
         << "objects\n";
     for (const ImageSummary& im : sc.image_summaries) {
       out << "  " << std::left << std::setw(8) << im.im_id << std::setw(11) << im.instances
@@ -176,6 +248,15 @@ void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
       } else {
         out << "-";
       }
+      if (roles) out << std::setw(11) << (im.role.empty() ? "-" : im.role);
+      std::ostringstream eye;
+      if (im.camera_in_world) {
+        eye << std::fixed << std::setprecision(3) << im.camera_in_world->x() << " "
+            << im.camera_in_world->y() << " " << im.camera_in_world->z();
+      } else {
+        eye << "-";
+      }
+      out << std::setw(25) << eye.str();
       for (std::size_t i = 0; i < im.obj_ids.size(); ++i) out << (i ? " " : "") << im.obj_ids[i];
       out << "\n";
     }
@@ -234,13 +315,18 @@ void PrintSummaryJson(const DatasetSummary& s, std::ostream& out) {
   for (const auto& [obj_id, n] : s.instances_per_object) per_object[std::to_string(obj_id)] = n;
   j["instances_per_object"] = per_object;
   if (s.test_targets >= 0) j["test_targets"] = s.test_targets;
+  j["splits"] = nlohmann::ordered_json::array();
+  for (const DatasetSummary::Split& split : s.splits)
+    j["splits"].push_back(
+        {{"name", split.name}, {"scenes", split.scenes}, {"images", split.images}});
   j["scenes"] = nlohmann::ordered_json::array();
   for (const SceneSummary& sc : s.scenes) {
     nlohmann::ordered_json scene{{"scene_id", sc.scene_id},
                                  {"images", sc.images},
                                  {"images_with_files", sc.images_with_files},
                                  {"instances", sc.instances},
-                                 {"sensor", sc.sensor}};
+                                 {"sensor", sc.sensor},
+                                 {"camera_path", sc.camera_path}};
     scene["image_summaries"] = nlohmann::ordered_json::array();
     for (const ImageSummary& im : sc.image_summaries) {
       nlohmann::ordered_json e{{"im_id", im.im_id},
@@ -248,6 +334,11 @@ void PrintSummaryJson(const DatasetSummary& s, std::ostream& out) {
                                {"obj_ids", im.obj_ids},
                                {"has_rgb", im.has_rgb},
                                {"has_depth", im.has_depth}};
+      if (!im.role.empty()) e["role"] = im.role;
+      if (im.camera_in_world) {
+        e["camera_in_world"] = {im.camera_in_world->x(), im.camera_in_world->y(),
+                                im.camera_in_world->z()};
+      }
       if (im.valid_depth_fraction >= 0.0) e["valid_depth_fraction"] = im.valid_depth_fraction;
       if (im.glass_pixels > 0) {
         e["transparent_depth"] = {{"pixels", im.glass_pixels},

@@ -335,7 +335,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
   if (top.Has("camera")) {
     Map m(ctx, top.Node("camera"), top.Key("camera"));
     sim::CameraSamplingOptions& c = d.camera;
-    sim::CameraPath& path = d.camera_path;
+    sim::CameraPath& camera_path = d.camera_path;
     if (m.Has("segments")) {
       if (m.Has("path")) {
         throw Error(m.Where("path"),
@@ -346,23 +346,24 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
         throw Error(m.Where("segments"),
                     "expected a non-empty list of segments (got " + Show(list) + ")");
       }
-      path.segments.clear();
+      camera_path.segments.clear();
       for (std::size_t i = 0; i < list.size(); ++i) {
         Map segment(ctx, list[i], m.Key("segments") + "[" + std::to_string(i) + "]");
         if (!segment.Has("path"))
           segment.ThrowMissing("path", "hemisphere, fixed, orbit, burst or views");
-        path.segments.push_back(ParseCameraSegment(ctx, segment, sim::CameraSegment{}, true));
+        camera_path.segments.push_back(
+            ParseCameraSegment(ctx, segment, sim::CameraSegment{}, true));
         segment.Finish();
       }
-    } else if (path.segments.size() == 1) {
-      path.segments[0] = ParseCameraSegment(ctx, m, path.segments[0], false);
+    } else if (camera_path.segments.size() == 1) {
+      camera_path.segments[0] = ParseCameraSegment(ctx, m, camera_path.segments[0], false);
     } else if (m.Has("path")) {
-      path.segments = {ParseCameraSegment(ctx, m, sim::CameraSegment{}, false)};
+      camera_path.segments = {ParseCameraSegment(ctx, m, sim::CameraSegment{}, false)};
     }
     // The hemisphere's ranges, read only when a segment draws from them (on a one-segment orbit
     // `distance` and `elevation_deg` are its scalars; elsewhere they would be ignored: unknown).
     const bool hemisphere = std::any_of(
-        path.segments.begin(), path.segments.end(),
+        camera_path.segments.begin(), camera_path.segments.end(),
         [](const sim::CameraSegment& s) { return s.kind == sim::CameraPathKind::kHemisphere; });
     if (hemisphere) {
       c.distance = m.Range("distance", 0.05, 50.0, c.distance);
@@ -373,7 +374,11 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     }
     m.Finish();
     std::string error;
-    if (!path.IsValid(&error)) throw Error(m.Where("path"), error);
+    if (!camera_path.IsValid(&error)) {
+      // The message names the segment's key path; the line is the camera map's path or list.
+      const std::string at = m.Where(m.Has("segments") ? "segments" : "path");
+      throw Error(at.substr(0, at.rfind(": ")), error);
+    }
   }
   if (top.Has("train")) {
     d.train = ParseTrainingViews(ctx, top.Node("train"), top.Key("train"),

@@ -36,8 +36,7 @@ bool CheckView(const CameraView& v, const std::string& field, std::string* error
     return Fail(error, field, "eye, target and up must be finite");
   }
   if (v.target && !Aimable(v.eye, *v.target, v.up)) {
-    return Fail(error, field,
-                "eye and target must differ and the view must not be parallel to up");
+    return Fail(error, field, "eye and target must differ and the view must not be parallel to up");
   }
   if (!(v.up.norm() > 1e-9)) return Fail(error, field + ".up", "must not be zero");
   return true;
@@ -115,9 +114,9 @@ bool CameraPath::IsValid(std::string* error) const {
           return false;
       }
     } else if (s.frames < 0 || (s.frames == 0 && segments.size() > 1)) {
-      return Fail(error, field + ".frames",
-                  "must be >= 1 in a path of several segments (got " + std::to_string(s.frames) +
-                      ")");
+      return Fail(
+          error, field + ".frames",
+          "must be >= 1 in a path of several segments (got " + std::to_string(s.frames) + ")");
     }
     for (char c : s.role) {
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) {
@@ -174,8 +173,9 @@ Rigid3d SegmentCamera(const CameraSegment& segment, int index,
   auto target_of = [&](const CameraView& v) {
     const Eigen::Vector3d target = v.target.value_or(objects_centre);
     if (segment.kind != CameraPathKind::kOrbit && !Aimable(v.eye, target, v.up)) {
-      throw Error("camera", "a view without a target looks from its eye straight along `up` at "
-                            "the objects' centre (or sits on it): give it a target");
+      throw Error("camera",
+                  "a view without a target looks from its eye straight along `up` at "
+                  "the objects' centre (or sits on it): give it a target");
     }
     return target;
   };
@@ -194,8 +194,7 @@ Rigid3d SegmentCamera(const CameraSegment& segment, int index,
       return LookAt(eye, target);
     }
     case CameraPathKind::kBurst: {
-      Rigid3d world_from_cam =
-          LookAt(segment.view.eye, target_of(segment.view), segment.view.up);
+      Rigid3d world_from_cam = LookAt(segment.view.eye, target_of(segment.view), segment.view.up);
       world_from_cam.translation +=
           world_from_cam.rotation * (index * segment.step * segment.axis_in_cam.normalized());
       return world_from_cam;

@@ -21,8 +21,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // The pixel a world point projects to, by the pinhole model written out (not the renderer's code).
 Eigen::Vector2d Project(const Rigid3d& world_from_cam, const CameraIntrinsics& k,
                         const Eigen::Vector3d& p_in_world) {
-  const Eigen::Vector3d p = world_from_cam.rotation.transpose() *
-                            (p_in_world - world_from_cam.translation);
+  const Eigen::Vector3d p =
+      world_from_cam.rotation.transpose() * (p_in_world - world_from_cam.translation);
   return {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy};
 }
 
@@ -51,8 +51,9 @@ TEST(CameraPath, FixedCameraProjectsItsTargetToThePrincipalPointAndIgnoresTheObj
     // and one to the right of the view (right = forward x up) on the right.
     const Eigen::Vector3d forward = (*fixed.view.target - fixed.view.eye).normalized();
     const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-    EXPECT_LT(Project(scene.world_from_cam, k, *fixed.view.target + 0.05 * Eigen::Vector3d::UnitZ()).y(),
-              k.cy);
+    EXPECT_LT(
+        Project(scene.world_from_cam, k, *fixed.view.target + 0.05 * Eigen::Vector3d::UnitZ()).y(),
+        k.cy);
     EXPECT_GT(Project(scene.world_from_cam, k, *fixed.view.target + 0.05 * right).x(), k.cx);
   }
   EXPECT_FALSE(sampler.PlaceObjects(0)[0].world_from_obj.translation.isApprox(
@@ -95,7 +96,8 @@ TEST(CameraPath, BurstStepsAlongACameraAxisWithTheOrientationHeld) {
   for (int i = 1; i < 5; ++i) {
     const Rigid3d cam = SegmentCamera(burst, i, Eigen::Vector3d::Zero());
     EXPECT_TRUE(cam.rotation.isApprox(first.rotation, 1e-15));
-    const Eigen::Vector3d move_in_first = first.rotation.transpose() * (cam.translation - first.translation);
+    const Eigen::Vector3d move_in_first =
+        first.rotation.transpose() * (cam.translation - first.translation);
     EXPECT_NEAR(move_in_first.x(), 0.01 * i, 1e-12);
     EXPECT_NEAR(move_in_first.y(), 0.0, 1e-12);
     EXPECT_NEAR(move_in_first.z(), 0.0, 1e-12);
@@ -113,7 +115,8 @@ TEST(CameraPath, SegmentsGiveFramesTheirCamerasAndRoles) {
   CameraSegment side;
   side.kind = CameraPathKind::kViews;
   side.role = "locate";
-  for (double x : {-0.5, 0.5}) side.views.push_back({Eigen::Vector3d(x, -0.5, 0.05), {}, Eigen::Vector3d::UnitZ()});
+  for (double x : {-0.5, 0.5})
+    side.views.push_back({Eigen::Vector3d(x, -0.5, 0.05), {}, Eigen::Vector3d::UnitZ()});
   CameraSegment reference;
   reference.kind = CameraPathKind::kFixed;
   reference.frames = 1;
@@ -141,8 +144,10 @@ TEST(CameraPath, SegmentsGiveFramesTheirCamerasAndRoles) {
   EXPECT_NEAR(uv.y(), d.sensor.camera.cy, 1e-6);
   EXPECT_TRUE(s4.world_from_cam.translation.isApprox(Eigen::Vector3d(0.5, -0.5, 0.05)));
   // The burst's last image and the reference differ by two steps along x.
-  EXPECT_NEAR((sampler.Sample(2).world_from_cam.translation - sampler.Sample(5).world_from_cam.translation).norm(),
-              0.02, 1e-12);
+  EXPECT_NEAR(
+      (sampler.Sample(2).world_from_cam.translation - sampler.Sample(5).world_from_cam.translation)
+          .norm(),
+      0.02, 1e-12);
   // More frames than the path holds: an error naming frames.
   d.frames = 7;
   GB_EXPECT_ERROR(SceneSampler(models, d), "frames", "6 images");
@@ -211,12 +216,12 @@ TEST(SceneYaml, MalformedCameraPathsNameFileLineAndKey) {
                   "c.yaml:2", "camera.path", "spiral", "orbit");
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml("objects: [glass]\ncamera: {path: fixed}\n", "c.yaml"),
                   "camera.eye", "missing");
-  GB_EXPECT_ERROR(
-      scenarios::ParseSceneYaml("objects: [glass]\ncamera:\n  segments:\n    - {frames: 2}\n", "c.yaml"),
-      "camera.segments[0].path", "missing");
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
-                      "objects: [glass]\ncamera:\n  path: views\n  views:\n    - {eye: [0, 0, 1], target: [0, 0, 0]}\n",
-                      "c.yaml"),
+                      "objects: [glass]\ncamera:\n  segments:\n    - {frames: 2}\n", "c.yaml"),
+                  "camera.segments[0].path", "missing");
+  GB_EXPECT_ERROR(scenarios::ParseSceneYaml("objects: [glass]\ncamera:\n  path: views\n  views:\n  "
+                                            "  - {eye: [0, 0, 1], target: [0, 0, 0]}\n",
+                                            "c.yaml"),
                   "c.yaml:3", "parallel to up");
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
                       "objects: [glass]\nframes: 5\ncamera:\n  segments:\n    - {path: fixed, "
@@ -230,10 +235,10 @@ TEST(SceneYaml, MalformedCameraPathsNameFileLineAndKey) {
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
                       "objects: [glass]\ncamera: {path: orbit, look_at_jitter: 0.1}\n", "c.yaml"),
                   "c.yaml:2", "camera.look_at_jitter", "unknown key");
-  GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
-                      "objects: [glass]\ncamera: {path: fixed, eye: [0, -1, 0.5], role: \"a b\"}\n",
-                      "c.yaml"),
-                  "camera.role", "letters");
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml(
+          "objects: [glass]\ncamera: {path: fixed, eye: [0, -1, 0.5], role: \"a b\"}\n", "c.yaml"),
+      "camera.role", "letters");
 }
 
 }  // namespace

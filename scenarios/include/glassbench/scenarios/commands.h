@@ -9,6 +9,7 @@
 #include <functional>
 #include <iosfwd>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,13 +50,18 @@ struct ImageSummary {
   double glass_missing = 0.0;           // fraction with no depth
   double glass_median_error_m = 0.0;    // median |depth - ideal| where depth exists
   double glass_behind = 0.0;  // fraction of those where depth > ideal (background seen through)
+  std::string role;           // scene_meta.json image_roles ("" when none)
+  std::optional<Eigen::Vector3d> camera_in_world;  // the camera centre, from cam_R_w2c / cam_t_w2c
 };
 struct SceneSummary {
   int scene_id = 0;
   int images = 0;             // listed in scene_camera.json
   int images_with_files = 0;  // with an RGB or depth file
   int instances = 0;
-  std::string sensor;                         // from scene_meta.json, if any
+  std::string sensor;  // from scene_meta.json, if any
+  // The camera path of a glassbench scene, e.g. "burst x3 (detect), views x2 (locate)"; "" when
+  // scene_meta.json has none (the default hemisphere, or not a glassbench dataset).
+  std::string camera_path;
   std::vector<ImageSummary> image_summaries;  // images with files, or all images when `all_images`
 };
 struct ModelSummary {
@@ -75,6 +81,11 @@ struct DatasetSummary {
   int images = 0, images_with_files = 0, instances = 0;
   int test_targets = -1;  // -1 when no test_targets_bop19.json
   std::vector<SceneSummary> scenes;
+  struct Split {
+    std::string name;  // a folder of ROOT with scene folders: test, train, val, ...
+    int scenes = 0, images = 0;
+  };
+  std::vector<Split> splits;  // every split of the dataset, the inspected one included
 };
 
 struct InspectOptions {

@@ -1,7 +1,7 @@
 #pragma once
-// Camera paths: where the camera of each image of a scene is (the scene file's `camera:`). A path is
-// a list of segments, each a run of images with one rule and, optionally, a role the method reads
-// (papers/001 detects over a short linear burst, locates from side views and reports in a
+// Camera paths: where the camera of each image of a scene is (the scene file's `camera:`). A path
+// is a list of segments, each a run of images with one rule and, optionally, a role the method
+// reads (papers/001 detects over a short linear burst, locates from side views and reports in a
 // reference view). The default path is one segment of random viewpoints on a hemisphere over the
 // objects (CameraSamplingOptions), every image drawn independently; the other kinds are
 // deterministic: a fixed camera, an orbit, a linear burst with the orientation held, and scripted
@@ -65,7 +65,7 @@ struct CameraSegment {
   // Free text (letters, digits, '_', '-'), e.g. detect, locate, reference; "" = no role. Written
   // per image in scene_meta.json and given to methods in Observation::role.
   std::string role;
-  CameraView view;                   // kFixed; kBurst: the first image; kOrbit: its `target`
+  CameraView view;  // kFixed; kBurst: the first image; kOrbit: its `target`
   // The model whose first instance's bounding-box centre is the target when view.target is unset
   // ("" = all the objects' box). Used by training views of one object in clutter.
   std::string target_object;
@@ -81,7 +81,9 @@ struct CameraSegment {
   Eigen::Vector3d axis_in_cam = Eigen::Vector3d::UnitX();
   std::vector<CameraView> views;  // kViews
 
-  int Length() const { return kind == CameraPathKind::kViews ? static_cast<int>(views.size()) : frames; }
+  int Length() const {
+    return kind == CameraPathKind::kViews ? static_cast<int>(views.size()) : frames;
+  }
 };
 
 struct CameraPath {
