@@ -222,6 +222,14 @@ std::string CameraText(const datasets::BopCamera& camera) {
   return text.str();
 }
 
+// "3 objects", "3-6 objects" (random counts), for messages.
+std::string InstancesText(const sim::SceneDescription& description) {
+  const sim::CountRange n = description.InstanceCount();
+  return (n.min == n.max ? std::to_string(n.min)
+                         : std::to_string(n.min) + "-" + std::to_string(n.max)) +
+         " objects";
+}
+
 }  // namespace
 
 std::vector<datasets::ObjectModel> SceneModels(const std::vector<std::string>& names,
@@ -259,7 +267,8 @@ datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description) {
 
 std::string ResolvedSceneJson(const sim::SceneDescription& description,
                               const std::vector<datasets::ObjectModel>* user_models) {
-  const std::vector<datasets::ObjectModel> models = SceneModels(description.objects, user_models);
+  const std::vector<datasets::ObjectModel> models =
+      SceneModels(description.ModelNames(), user_models);
   const sim::SceneSampler sampler(models, description);
   return SceneDescriptionToJson(description, sampler.Sample(0));
 }
@@ -268,7 +277,7 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
                       const RenderSceneOptions& options, std::ostream& progress) {
   if (options.scene_id < 0) throw Error("--scene-id", "must be >= 0");
   const std::vector<datasets::ObjectModel> models =
-      SceneModels(description.objects, options.user_models);
+      SceneModels(description.ModelNames(), options.user_models);
   const sim::SceneSampler sampler(models, description);
   const sim::Scene first = sampler.Sample(0);
   sim::RenderOptions render_options;
@@ -348,7 +357,7 @@ int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
 
   // A dataset may gather several scenes (--scene-id): its models folder is the union of theirs.
   const std::vector<datasets::ObjectModel> models =
-      SceneModels(description.objects, &scene_file.models);
+      SceneModels(description.ModelNames(), &scene_file.models);
   std::vector<datasets::ObjectModel> all_models = models;
   if (std::filesystem::exists(options.out / "models" / "models_info.json")) {
     for (datasets::ObjectModel& m : datasets::LoadBopModels(options.out)) {
@@ -384,7 +393,7 @@ int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
   if (!scene_options.frames.empty())
     RenderSceneFrames(description, options.out, scene_options, progress);
   out << "rendered " << scene_options.frames.size() << " frames of " << options.scene_file.string()
-      << " (" << description.sensor.name << ", " << description.objects.size() << " objects) to "
+      << " (" << description.sensor.name << ", " << InstancesText(description) << ") to "
       << scene_dir.string() << " in "
       << FormatDuration(
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -72,6 +72,60 @@ std::string ObjectName(const Context& ctx, const YAML::Node& node, const std::st
   return name;
 }
 
+namespace {
+
+// `key`: a whole number N (min = max = N) or [min, max], each in [0, hi].
+sim::CountRange ParseCount(Map& m, const std::string& key, int hi,
+                           const sim::CountRange& fallback) {
+  if (!m.Has(key)) return fallback;
+  const YAML::Node n = m.Node(key);
+  if (n.IsScalar()) {
+    const int v = m.Integer(key, 0, hi, 0);
+    return {v, v};
+  }
+  const std::vector<double> v = m.Numbers(key, 2, 0.0, hi);
+  if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
+    throw Error(m.Where(key), "expected whole numbers (got " + Show(n) + ")");
+  if (v[0] > v[1]) throw Error(m.Where(key), "min must not exceed max");
+  return {static_cast<int>(v[0]), static_cast<int>(v[1])};
+}
+
+// An entry of `objects`: NAME, {name: NAME, copies: C} or {choose: [NAME, ...], count: C,
+// copies: C} (docs/simulator.md).
+sim::ObjectEntry ParseObjectEntry(const Context& ctx, const YAML::Node& node,
+                                  const std::string& key, const std::set<std::string>& extra) {
+  if (!node.IsMap()) return sim::ObjectEntry(ObjectName(ctx, node, key, extra));
+  Map m(ctx, node, key);
+  sim::ObjectEntry e;
+  if (m.Has("name") == m.Has("choose")) {
+    throw Error(ctx.Where(node, key),
+                "give either name (one object) or choose (a random subset of a list)");
+  }
+  if (m.Has("name")) {
+    e.names = {ObjectName(ctx, m.Node("name"), m.Key("name"), extra)};
+  } else {
+    const YAML::Node list = m.Node("choose");
+    if (!list.IsSequence() || list.size() == 0) {
+      throw Error(m.Where("choose"),
+                  "expected a non-empty list of object names (got " + Show(list) + ")");
+    }
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      const std::string where = m.Key("choose") + "[" + std::to_string(j) + "]";
+      const std::string name = ObjectName(ctx, list[j], where, extra);
+      if (std::find(e.names.begin(), e.names.end(), name) != e.names.end())
+        throw Error(ctx.Where(list[j], where),
+                    "\"" + name + "\" is listed twice (picks are distinct)");
+      e.names.push_back(name);
+    }
+    e.count = ParseCount(m, "count", static_cast<int>(e.names.size()), e.count);
+  }
+  e.copies = ParseCount(m, "copies", 1000, e.copies);
+  m.Finish();
+  return e;
+}
+
+}  // namespace
+
 // `models`: models from files, relative to `base_dir`, obj_ids first_id, first_id + 1, ...
 void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::string& path,
                      const std::filesystem::path& base_dir, int first_id,
@@ -158,13 +212,14 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
   } else {
     d.objects.clear();
     const YAML::Node list = top.Node("objects");
-    if (!list.IsSequence() || list.size() == 0) {
-      throw Error(top.Where("objects"),
-                  "expected a non-empty list of object names (got " + Show(list) + ")");
+    if (!list.IsSequence()) {
+      throw Error(
+          top.Where("objects"),
+          "expected a list of object names or entries, [] for none (got " + Show(list) + ")");
     }
     for (std::size_t i = 0; i < list.size(); ++i) {
-      d.objects.push_back(
-          ObjectName(ctx, list[i], top.Key("objects") + "[" + std::to_string(i) + "]", extra));
+      d.objects.push_back(ParseObjectEntry(
+          ctx, list[i], top.Key("objects") + "[" + std::to_string(i) + "]", extra));
     }
   }
   d.frames = top.Integer("frames", 1, 1000000, d.frames);
@@ -233,7 +288,14 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
         p.yaw_deg = m.Number("yaw", -360.0, 360.0, 0.0);
       }
     }
+    p.footprint = ParseEnum(m, "footprint", p.footprint, sim::ParseFootprintShape);
     p.min_gap = m.Number("min_gap", 0.0, 1.0, p.min_gap);
+    p.contact = m.Bool("contact", p.contact);
+    if (p.contact && p.footprint != sim::FootprintShape::kHull) {
+      throw Error(m.Where("contact"),
+                  "needs footprint: hull (touching circles are not touching "
+                  "objects)");
+    }
     p.max_attempts = m.Integer("max_attempts", 1, 1000000, p.max_attempts);
     p.per_frame = m.Bool("per_frame", p.per_frame);
     m.Finish();
@@ -384,7 +446,23 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
   using J = nlohmann::ordered_json;
   J j;
   j["name"] = d.name;
-  j["objects"] = d.objects;
+  J objects = J::array();
+  for (const sim::ObjectEntry& e : d.objects) {
+    if (e.IsSingle()) {
+      objects.push_back(e.names.front());
+      continue;
+    }
+    J entry = J::object();
+    if (e.names.size() == 1 && e.count == sim::CountRange{}) {
+      entry["name"] = e.names.front();
+    } else {
+      entry["choose"] = e.names;
+      entry["count"] = {e.count.min, e.count.max};
+    }
+    entry["copies"] = {e.copies.min, e.copies.max};
+    objects.push_back(entry);
+  }
+  j["objects"] = objects;
   j["frames"] = d.frames;
   j["seed"] = d.seed;
   j["table"] = {{"size", Vec(first.table.size)}};
@@ -418,7 +496,9 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                     {"lying_probability", p.lying_probability},
                     {"region", {Vec(p.region_min), Vec(p.region_max)}},
                     {"yaw", p.random_yaw ? J("random") : J(p.yaw_deg)},
+                    {"footprint", std::string(sim::ToString(p.footprint))},
                     {"min_gap", p.min_gap},
+                    {"contact", p.contact},
                     {"max_attempts", p.max_attempts},
                     {"per_frame", p.per_frame}};
   const sim::CameraSamplingOptions& c = d.camera;

@@ -498,7 +498,7 @@ int Suite::TotalFrames() const {
 std::vector<std::string> Suite::ObjectNames() const {
   std::vector<std::pair<int, std::string>> ids;
   for (const SuiteScene& s : scenes) {
-    for (const std::string& object : s.description.objects) {
+    for (const std::string& object : s.description.ModelNames()) {
       const auto& library = datasets::ListLibraryObjects();
       const int id =
           1 + static_cast<int>(std::find_if(library.begin(), library.end(),

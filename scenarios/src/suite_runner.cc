@@ -970,7 +970,11 @@ int ValidateSuite(const Suite& suite, std::ostream& out) {
   for (const SuiteScene& s : suite.scenes) {
     out << "    " << s.scene_id << "  " << s.name << ": " << s.description.frames
         << " frames, seed " << s.description.seed << ", objects";
-    for (const std::string& o : s.description.objects) out << " " << o;
+    for (const std::string& o : s.description.ModelNames()) out << " " << o;
+    const sim::CountRange n = s.description.InstanceCount();
+    if (n.min != n.max || n.max != static_cast<int>(s.description.objects.size()))
+      out << " (" << n.min << "-" << n.max << " instances)";
+    if (s.description.objects.empty()) out << " (none: a background scene)";
     for (const auto& [k, v] : s.factors) out << ", " << k << "=" << v;
     out << "\n";
   }

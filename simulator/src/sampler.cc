@@ -15,6 +15,139 @@ namespace glassbench::sim {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr int kMaxCopies = 1000;  // ObjectEntry::copies.max: a guard against typos, not physics
+
+// A uniform whole number in [r.min, r.max] from the uniform `u` in [0, 1).
+int UniformCount(const CountRange& r, double u) {
+  const int span = r.max - r.min;
+  return r.min + std::min(span, static_cast<int>(std::floor(u * (span + 1))));
+}
+
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+using Polygon = std::vector<Eigen::Vector2d>;  // convex, counter-clockwise
+
+// Two convex polygons whose interiors intersect (touching along an edge or at a corner is not
+// overlapping): no edge normal of either separates them (the separating axis theorem).
+bool Overlap(const Polygon& a, const Polygon& b) {
+  for (const Polygon* poly : {&a, &b}) {
+    const Polygon& p = *poly;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector2d edge = p[(i + 1) % p.size()] - p[i];
+      const Eigen::Vector2d normal(edge.y(), -edge.x());  // outward for counter-clockwise
+      double a_max = -std::numeric_limits<double>::infinity();
+      double b_min = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& v : (poly == &a ? a : b)) a_max = std::max(a_max, normal.dot(v));
+      for (const Eigen::Vector2d& v : (poly == &a ? b : a)) b_min = std::min(b_min, normal.dot(v));
+      if (b_min >= a_max) return false;
+    }
+  }
+  return true;
+}
+
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// The distance of two disjoint convex polygons: the nearest pair always has a vertex of one.
+double Distance(const Polygon& a, const Polygon& b) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 2; ++pass) {
+    const Polygon& p = pass == 0 ? a : b;
+    const Polygon& q = pass == 0 ? b : a;
+    for (const Eigen::Vector2d& v : p) {
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        d = std::min(d, SegmentDistance(v, q[i], q[(i + 1) % q.size()]));
+      }
+    }
+  }
+  return d;
+}
+
+// `a` keeps at least `gap` from `b` without overlapping it.
+bool Clear(const Polygon& a, const Polygon& b, double gap) {
+  return !Overlap(a, b) && (gap <= 0.0 || Distance(a, b) >= gap);
+}
+
+Polygon Moved(const Polygon& p, const Eigen::Vector2d& by) {
+  Polygon out = p;
+  for (Eigen::Vector2d& v : out) v += by;
+  return out;
+}
+
+// How far `a` may move along the unit `direction`, at most `limit`, before it comes within `gap`
+// of `b` (`a` is clear of `b` where it is). The distance of two convex sets is a convex function
+// of a translation, so the clear part of the path is [0, t1] plus perhaps (t2, limit]: a golden
+// section search finds a point of the blocked part when there is one, a bisection its start.
+double FreeTravel(const Polygon& a, const Polygon& b, const Eigen::Vector2d& direction,
+                  double limit, double gap) {
+  const auto clear_at = [&](double t) { return Clear(Moved(a, t * direction), b, gap); };
+  // A signed clearance for the search: the distance less the gap, -1 m where they overlap.
+  const auto clearance = [&](double t) {
+    const Polygon m = Moved(a, t * direction);
+    return Overlap(m, b) ? -1.0 : Distance(m, b) - gap;
+  };
+  double blocked = -1.0;
+  if (!clear_at(limit)) {
+    blocked = limit;
+  } else {
+    double lo = 0.0, hi = limit;
+    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
+    double f1 = clearance(x1), f2 = clearance(x2);
+    for (int i = 0; i < 60 && blocked < 0.0; ++i) {
+      if (f1 < 0.0)
+        blocked = x1;
+      else if (f2 < 0.0)
+        blocked = x2;
+      else if (f1 < f2) {
+        hi = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = hi - r * (hi - lo);
+        f1 = clearance(x1);
+      } else {
+        lo = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = lo + r * (hi - lo);
+        f2 = clearance(x2);
+      }
+    }
+    if (blocked < 0.0) return limit;
+  }
+  double lo = 0.0, hi = blocked;  // clear at lo, blocked at hi
+  while (hi - lo > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (clear_at(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// Why attempts to place an object failed, for the Error.
+struct Rejections {
+  int overlap = 0;
+  int table_edge = 0;
+  int wall = 0;
+};
+
+// Where a hull breaks the table or wall bound: 0 fine, 1 over the table's edge, 2 at the wall.
+int OutOfBounds(const Polygon& hull, const Table& table, const Wall& wall, double gap) {
+  const Eigen::Vector2d half = 0.5 * table.size;
+  for (const Eigen::Vector2d& v : hull) {
+    if (std::abs(v.x()) > half.x() || std::abs(v.y()) > half.y()) return 1;
+  }
+  for (const Eigen::Vector2d& v : hull) {
+    if (wall.enabled && v.y() > wall.distance - gap) return 2;
+  }
+  return 0;
+}
 
 Eigen::Matrix3d RotationTaking(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   return Eigen::Quaterniond::FromTwoVectors(from.normalized(), to.normalized()).toRotationMatrix();
@@ -27,8 +160,28 @@ void CheckRange(const Eigen::Vector2d& r, double lo, double hi, const std::strin
   }
 }
 
+void CheckCount(const CountRange& r, int hi, const std::string& field) {
+  if (r.min < 0 || r.min > r.max || r.max > hi) {
+    throw Error(field, "needs 0 <= min <= max <= " + std::to_string(hi) + " (got [" +
+                           std::to_string(r.min) + ", " + std::to_string(r.max) + "])");
+  }
+}
+
 void Validate(const SceneDescription& d) {
-  if (d.objects.empty()) throw Error("objects", "a scene needs at least one object (got none)");
+  for (std::size_t i = 0; i < d.objects.size(); ++i) {
+    const ObjectEntry& e = d.objects[i];
+    const std::string where = "objects[" + std::to_string(i) + "]";
+    if (e.names.empty()) throw Error(where, "names no object (got an empty list)");
+    for (std::size_t j = 0; j < e.names.size(); ++j) {
+      if (std::find(e.names.begin(), e.names.begin() + static_cast<std::ptrdiff_t>(j),
+                    e.names[j]) != e.names.begin() + static_cast<std::ptrdiff_t>(j)) {
+        throw Error(where + ".choose[" + std::to_string(j) + "]",
+                    "\"" + e.names[j] + "\" is listed twice (the picks are distinct)");
+      }
+    }
+    CheckCount(e.count, static_cast<int>(e.names.size()), where + ".count");
+    CheckCount(e.copies, kMaxCopies, where + ".copies");
+  }
   if (d.frames < 1) throw Error("frames", "must be >= 1 (got " + std::to_string(d.frames) + ")");
   const PlacementOptions& p = d.placement;
   if (!(p.region_min.array() <= p.region_max.array()).all()) {
@@ -40,6 +193,10 @@ void Validate(const SceneDescription& d) {
   }
   if (p.min_gap < 0.0) throw Error("placement.min_gap", "must be >= 0");
   if (p.max_attempts < 1) throw Error("placement.max_attempts", "must be >= 1");
+  if (p.contact && p.footprint != FootprintShape::kHull) {
+    throw Error("placement.contact",
+                "needs footprint: hull (circles touching is not objects touching)");
+  }
   const CameraSamplingOptions& c = d.camera;
   CheckRange(c.distance, 1e-3, 1e3, "camera.distance");
   CheckRange(c.elevation_deg, 0.0, 89.0, "camera.elevation_deg");
@@ -69,6 +226,37 @@ PlacementPose ParsePlacementPose(std::string_view text) {
   }
   throw Error("placement.pose",
               "unknown pose \"" + std::string(text) + "\" (known: upright, lying, mixed)");
+}
+
+std::string_view ToString(FootprintShape f) {
+  return f == FootprintShape::kHull ? "hull" : "circle";
+}
+
+FootprintShape ParseFootprintShape(std::string_view text) {
+  for (FootprintShape f : {FootprintShape::kCircle, FootprintShape::kHull}) {
+    if (ToString(f) == text) return f;
+  }
+  throw Error("placement.footprint",
+              "unknown footprint \"" + std::string(text) + "\" (known: circle, hull)");
+}
+
+std::vector<std::string> SceneDescription::ModelNames() const {
+  std::vector<std::string> names;
+  for (const ObjectEntry& e : objects) {
+    for (const std::string& n : e.names) {
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    }
+  }
+  return names;
+}
+
+CountRange SceneDescription::InstanceCount() const {
+  CountRange r{0, 0};
+  for (const ObjectEntry& e : objects) {
+    r.min += e.count.min * e.copies.min;
+    r.max += e.count.max * e.copies.max;
+  }
+  return r;
 }
 
 std::string_view ToString(LightingPreset p) {
@@ -154,6 +342,33 @@ Footprint FootprintOf(const datasets::ObjectModel& model, const Rigid3d& world_f
   return f;
 }
 
+std::vector<Eigen::Vector2d> FootprintHull(const datasets::ObjectModel& model,
+                                           const Rigid3d& world_from_obj) {
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(model.mesh.vertices.size());
+  for (const Eigen::Vector3d& v : model.mesh.vertices) {
+    points.push_back((world_from_obj * v).head<2>());
+  }
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  // Andrew's monotone chain: the lower hull left to right, then the upper hull back.
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && Cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i > 0; --i) {
+    while (k >= lower && Cross(hull[k - 1] - hull[k - 2], points[i - 1] - hull[k - 2]) <= 0.0) --k;
+    hull[k++] = points[i - 1];
+  }
+  hull.resize(k - 1);  // the last point is the first
+  return hull;
+}
+
 Rigid3d StablePose(const datasets::ObjectModel& model, bool lying) {
   Rigid3d pose;
   if (!lying) {
@@ -193,14 +408,28 @@ SceneSampler::SceneSampler(const std::vector<datasets::ObjectModel>& models,
                            SceneDescription description)
     : models_(&models), description_(std::move(description)) {
   Validate(description_);
+  bool glass = false;
   for (std::size_t i = 0; i < description_.objects.size(); ++i) {
-    const std::string& name = description_.objects[i];
-    auto it = std::find_if(models.begin(), models.end(),
-                           [&](const datasets::ObjectModel& m) { return m.name == name; });
-    if (it == models.end()) {
-      throw Error("objects[" + std::to_string(i) + "]", "no model named \"" + name + "\"");
+    const std::vector<std::string>& names = description_.objects[i].names;
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      auto it = std::find_if(models.begin(), models.end(),
+                             [&](const datasets::ObjectModel& m) { return m.name == names[j]; });
+      if (it == models.end()) {
+        const std::string where = "objects[" + std::to_string(i) + "]" +
+                                  (names.size() > 1 ? ".choose[" + std::to_string(j) + "]" : "");
+        throw Error(where, "no model named \"" + names[j] + "\"");
+      }
+      model_index_[names[j]] = static_cast<int>(it - models.begin());
+      glass = glass || it->material_class != datasets::MaterialClass::kOpaque;
     }
-    model_index_.push_back(static_cast<int>(it - models.begin()));
+  }
+  const PlacementOptions& p = description_.placement;
+  if (glass && p.contact && p.min_gap < kContactGap) {
+    throw Error("placement.min_gap",
+                "must be >= " + std::to_string(kContactGap) +
+                    " m with contact in a scene with glass (touching glass meshes confuse "
+                    "refraction; got " +
+                    std::to_string(p.min_gap) + ")");
   }
 }
 
@@ -211,41 +440,121 @@ const datasets::ObjectModel& SceneSampler::ModelOf(int obj_id) const {
   throw Error("SceneSampler", "no model with obj_id " + std::to_string(obj_id));
 }
 
+std::vector<std::string> SceneSampler::DrawObjects(int frame) const {
+  const auto arrangement = static_cast<std::uint64_t>(description_.placement.per_frame ? frame : 0);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < description_.objects.size(); ++i) {
+    const ObjectEntry& e = description_.objects[i];
+    const RandomStream rng(description_.seed, "objects", {arrangement, i});
+    const int count = UniformCount(e.count, rng.Uniform(0));
+    // A uniform subset of `count` names: the first `count` of a partial Fisher-Yates shuffle,
+    // back in list order (a plain name draws nothing: it is the whole list).
+    std::vector<std::size_t> order(e.names.size());
+    for (std::size_t j = 0; j < order.size(); ++j) order[j] = j;
+    if (count < static_cast<int>(order.size())) {
+      for (std::size_t j = 0; j < static_cast<std::size_t>(count); ++j) {
+        const std::size_t rest = order.size() - j;
+        const std::size_t pick =
+            j + std::min(rest - 1, static_cast<std::size_t>(rng.Uniform(1 + j) * rest));
+        std::swap(order[j], order[pick]);
+      }
+      order.resize(static_cast<std::size_t>(count));
+      std::sort(order.begin(), order.end());
+    }
+    for (const std::size_t j : order) {
+      const RandomStream copies_rng(description_.seed, "object_copies", {arrangement, i, j});
+      const int copies = UniformCount(e.copies, copies_rng.Uniform(0));
+      for (int c = 0; c < copies; ++c) out.push_back(e.names[j]);
+    }
+  }
+  return out;
+}
+
 std::vector<PlacedObject> SceneSampler::PlaceObjects(int frame) const {
   const PlacementOptions& p = description_.placement;
   const auto arrangement = static_cast<std::uint64_t>(p.per_frame ? frame : 0);
+  const bool hull_gap = p.footprint == FootprintShape::kHull;
+  const std::vector<std::string> names = DrawObjects(frame);
   std::vector<PlacedObject> placed;
   std::vector<Footprint> footprints;
-  for (std::size_t k = 0; k < model_index_.size(); ++k) {
-    const datasets::ObjectModel& model = (*models_)[model_index_[k]];
+  std::vector<Polygon> hulls;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const datasets::ObjectModel& model = (*models_)[model_index_.at(names[k])];
     const RandomStream rng(description_.seed, "placement", {arrangement, k});
     bool lying = p.pose == PlacementPose::kLying;
     if (p.pose == PlacementPose::kMixed) lying = rng.Uniform(0) < p.lying_probability;
     const Rigid3d stable = StablePose(model, lying);
     const double radius = FootprintOf(model, stable).radius;
+    const Polygon stable_hull = FootprintHull(model, stable);
+    Rejections rejected;
     bool done = false;
     for (int a = 0; a < p.max_attempts && !done; ++a) {
       const auto base = static_cast<std::uint64_t>(1 + 3 * a);
-      const Eigen::Vector2d centre(rng.Uniform(base, p.region_min.x(), p.region_max.x()),
-                                   rng.Uniform(base + 1, p.region_min.y(), p.region_max.y()));
+      Eigen::Vector2d centre(rng.Uniform(base, p.region_min.x(), p.region_max.x()),
+                             rng.Uniform(base + 1, p.region_min.y(), p.region_max.y()));
       bool overlaps = false;
-      for (const Footprint& other : footprints) {
-        if ((other.centre - centre).norm() < other.radius + radius + p.min_gap) overlaps = true;
+      if (!hull_gap) {
+        for (const Footprint& other : footprints) {
+          if ((other.centre - centre).norm() < other.radius + radius + p.min_gap) overlaps = true;
+        }
       }
-      if (overlaps) continue;
+      if (overlaps) {
+        ++rejected.overlap;
+        continue;
+      }
       const double yaw = p.random_yaw ? rng.Uniform(base + 2, -std::numbers::pi, std::numbers::pi)
                                       : p.yaw_deg * kDegToRad;
+      const Eigen::Matrix2d rotation = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+      Polygon hull = stable_hull;
+      for (Eigen::Vector2d& v : hull) v = rotation * v + centre;
+      if (hull_gap) {
+        for (const Polygon& other : hulls) overlaps = overlaps || !Clear(hull, other, p.min_gap);
+        if (overlaps) {
+          ++rejected.overlap;
+          continue;
+        }
+      }
+      if (p.contact && !hulls.empty()) {
+        // Slide toward the nearest centre until the first hull met is min_gap away.
+        std::size_t nearest = 0;
+        for (std::size_t j = 1; j < footprints.size(); ++j) {
+          if ((footprints[j].centre - centre).norm() < (footprints[nearest].centre - centre).norm())
+            nearest = j;
+        }
+        const Eigen::Vector2d to_target = footprints[nearest].centre - centre;
+        const double limit = to_target.norm();
+        const Eigen::Vector2d direction = to_target / limit;
+        double travel = limit;
+        for (const Polygon& other : hulls) {
+          travel = std::min(travel, FreeTravel(hull, other, direction, travel, p.min_gap));
+        }
+        centre += travel * direction;
+        hull = Moved(hull, travel * direction);
+      }
+      const int bound = OutOfBounds(hull, description_.table, description_.wall, p.min_gap);
+      if (bound != 0) {
+        ++(bound == 1 ? rejected.table_edge : rejected.wall);
+        continue;
+      }
       const Rigid3d world_from_stable(datasets::AxisAngle(Eigen::Vector3d::UnitZ(), yaw),
                                       Eigen::Vector3d(centre.x(), centre.y(), 0.0));
       placed.push_back(PlacedObject{model.id, world_from_stable * stable});
       footprints.push_back(Footprint{centre, radius});
+      hulls.push_back(std::move(hull));
       done = true;
     }
     if (!done) {
-      throw Error("placement", "could not place object " + std::to_string(k) + " (" + model.name +
-                                   ") without overlap in the region after " +
-                                   std::to_string(p.max_attempts) +
-                                   " attempts (enlarge placement.region or use fewer objects)");
+      throw Error("placement",
+                  "could not place object " + std::to_string(k) + " (" + model.name + ") after " +
+                      std::to_string(p.max_attempts) +
+                      " attempts: " + std::to_string(rejected.overlap) +
+                      " too near an object placed before it (placement.min_gap, "
+                      "placement.region), " +
+                      std::to_string(rejected.table_edge) +
+                      " over the table's edge (table.size, placement.region), " +
+                      std::to_string(rejected.wall) +
+                      " at the wall (background.distance); enlarge the region or the table, "
+                      "or use fewer objects");
     }
   }
   return placed;

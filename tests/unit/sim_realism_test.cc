@@ -216,7 +216,7 @@ SimulatedFrames RenderScene(const std::string& scene_file, std::optional<int> fr
   SceneDescription description = scenarios::LoadSceneFile(testing::SourceDir() / scene_file);
   const int count = frames.value_or(description.frames);
   SimulatedFrames out;
-  for (const std::string& name : description.objects) {
+  for (const std::string& name : description.ModelNames()) {
     if (std::none_of(out.models.begin(), out.models.end(),
                      [&](const datasets::ObjectModel& m) { return m.name == name; }))
       out.models.push_back(datasets::MakeLibraryObject(name));

@@ -172,7 +172,7 @@ sensor:
 TEST(SceneYaml, ParsesEveryKey) {
   const SceneDescription d = scenarios::ParseSceneYaml(kSceneYaml, "demo.yaml");
   EXPECT_EQ(d.name, "demo");
-  EXPECT_EQ(d.objects, (std::vector<std::string>{"glass", "wine_glass"}));
+  EXPECT_EQ(d.objects, (std::vector<ObjectEntry>{"glass", "wine_glass"}));
   EXPECT_EQ(d.frames, 12);
   EXPECT_EQ(d.seed, 99u);
   EXPECT_EQ(d.table.size, Eigen::Vector2d(1.0, 0.7));

@@ -81,7 +81,8 @@ TEST(Suite, EntriesExpandByObjectAndSweepWithSharedSeeds) {
   EXPECT_EQ(suite.scenes[0].description.camera.distance, Eigen::Vector2d(0.9, 1.0));
   EXPECT_EQ(suite.scenes[3].factors.at("object"), "bank");
   EXPECT_EQ(suite.scenes[3].factors.at("background"), "painting");
-  EXPECT_EQ(suite.scenes[4].description.objects, (std::vector<std::string>{"glass", "bottle"}));
+  EXPECT_EQ(suite.scenes[4].description.objects,
+            (std::vector<sim::ObjectEntry>{"glass", "bottle"}));
   EXPECT_EQ(suite.TotalFrames(), 4 * 2 + 3);
   EXPECT_EQ(suite.ObjectNames(), (std::vector<std::string>{"bank", "bottle", "glass"}));
   // The suite's sensor reaches every scene.

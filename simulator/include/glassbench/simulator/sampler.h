@@ -9,6 +9,7 @@
 // counter-clockwise seen from above.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,20 +30,45 @@ enum class PlacementPose {
 std::string_view ToString(PlacementPose p);               // "upright", "lying", "mixed"
 PlacementPose ParsePlacementPose(std::string_view text);  // throws Error on an unknown name
 
+// What the gap test between two objects compares in the table plane.
+enum class FootprintShape {
+  kCircle,  // the bounding circle of the vertices' x/y about their mean (FootprintOf): coarse,
+            // yaw-independent; two boxes stand at least their half-diagonals apart
+  kHull,    // the exact 2D convex hull of the posed vertices' x/y (FootprintHull): objects may
+            // stand as close as min_gap, and touch with `contact`
+};
+std::string_view ToString(FootprintShape f);                // "circle", "hull"
+FootprintShape ParseFootprintShape(std::string_view text);  // throws Error on an unknown name
+
 struct PlacementOptions {
   PlacementPose pose = PlacementPose::kUpright;
   double lying_probability = 0.5;  // kMixed only, in [0, 1]
-  // Where object centres (the centre of the footprint) may lie, world x/y in metres.
+  // Where object centres (the centre of the footprint) may lie, world x/y in metres. Whatever the
+  // region, each object's hull lies wholly on the table (Table::size) and min_gap in front of the
+  // wall (y < Wall::distance - min_gap when the wall is enabled): an attempt that hangs over an
+  // edge or reaches the wall is drawn again, never cut or left floating.
   Eigen::Vector2d region_min = Eigen::Vector2d(-0.15, -0.10);
   Eigen::Vector2d region_max = Eigen::Vector2d(0.15, 0.10);
   bool random_yaw = true;  // uniform yaw about +z; else `yaw_deg` for every object
   double yaw_deg = 0.0;
-  // Footprints (bounding circles in the table plane) of two objects keep at least this gap, metres:
-  // a few millimetres so that glass walls never touch (touching closed meshes confuse refraction).
+  // The footprint the gap test uses. Circle, the default, keeps the arrangements of the scenes
+  // written before hulls existed (papers/000's reproductions depend on them).
+  FootprintShape footprint = FootprintShape::kCircle;
+  // Footprints of two objects keep at least this gap, metres: a few millimetres so that glass
+  // walls never touch (touching closed meshes confuse refraction: a ray leaving one glass is
+  // offset by the ray epsilon, 10 um, past the other's coincident entry face and travels inside
+  // it as if in air). With `contact`, the gap objects slide to: 0 for touching opaque objects.
   double min_gap = 0.005;
+  // true (footprint hull only): every object after the first is drawn as usual, then slid along
+  // the line to the centre of the nearest object placed before it until its hull is min_gap from
+  // the first hull it meets (exact to 1 um, never overlapping), so that objects touch and occlude
+  // each other like papers/004's clutter. Scenes with glass or partly transparent models need
+  // min_gap >= kContactGap (0.1 mm, ten ray epsilons) with contact (Error otherwise).
+  bool contact = false;
   int max_attempts = 2000;  // rejection-sampling attempts per object before giving up (Error)
   // false: one arrangement per scene, only the camera moves between frames (a BOP scene: static
-  // objects, world_from_cam per image). true: a new arrangement every frame.
+  // objects, world_from_cam per image), and the random object counts and subsets (ObjectEntry)
+  // are drawn once. true: a new arrangement, counts and subsets included, every frame.
   bool per_frame = false;
 };
 
@@ -77,9 +103,37 @@ struct LightingOptions {
 // Lights and environment of a preset, scaled.
 void ApplyLighting(const LightingOptions& options, Scene* scene);
 
+// An inclusive range of whole numbers, drawn uniformly.
+struct CountRange {
+  int min = 1;
+  int max = 1;
+  bool operator==(const CountRange&) const = default;
+};
+
+// One entry of a scene's `objects` list: `count` distinct names drawn from `names` (all of them,
+// in list order, when count is [n, n] for n names, e.g. one plain name), each placed `copies`
+// times. Drawn once per arrangement (PlacementOptions::per_frame), uniformly: the count, then the
+// names (a uniform random subset), then each name's copies.
+struct ObjectEntry {
+  ObjectEntry() = default;
+  // One instance of the object `name` (implicit: `objects = {"glass", "bottle"}` reads as the
+  // scene file's list of names).
+  ObjectEntry(std::string name) : names{std::move(name)} {}  // NOLINT(google-explicit-constructor)
+  ObjectEntry(const char* name) : names{name} {}             // NOLINT(google-explicit-constructor)
+  std::vector<std::string> names;  // library or model-file names, distinct
+  CountRange count;                // how many distinct names; 0 <= min <= max <= names.size()
+  CountRange copies;               // instances of each drawn name; 0 <= min <= max
+  // A plain name: one name, one instance (the JSON and YAML form is the bare name).
+  bool IsSingle() const {
+    return names.size() == 1 && count == CountRange{} && copies == CountRange{};
+  }
+  bool operator==(const ObjectEntry&) const = default;
+};
+
 struct SceneDescription {
   std::string name = "scene";
-  std::vector<std::string> objects;  // library names, one instance each (repeat for copies)
+  // The objects, in placement order; may be empty (a background image: table and wall only).
+  std::vector<ObjectEntry> objects;
   int frames = 1;
   Table table;
   Wall wall;
@@ -88,6 +142,12 @@ struct SceneDescription {
   CameraSamplingOptions camera;
   SensorRig sensor = MakeSensorPreset("kinect_v1");
   std::uint64_t seed = 0;  // root seed of this scene
+
+  // Every model name that may appear in some frame, each once, in first-mention order: the models
+  // a renderer, a dataset's models folder and an estimator need.
+  std::vector<std::string> ModelNames() const;
+  // The fewest and most instances an arrangement may hold.
+  CountRange InstanceCount() const;
 };
 
 // The pose that makes `model` stand on the table before yaw: upright (the minimal rotation taking
@@ -108,6 +168,10 @@ struct Footprint {
   double radius = 0.0;
 };
 Footprint FootprintOf(const datasets::ObjectModel& model, const Rigid3d& world_from_obj);
+// The exact footprint of a posed model: the convex hull of its vertices' x/y, counter-clockwise
+// without collinear points, metres (Andrew's monotone chain in double precision).
+std::vector<Eigen::Vector2d> FootprintHull(const datasets::ObjectModel& model,
+                                           const Rigid3d& world_from_obj);
 
 class SceneSampler {
  public:
@@ -116,9 +180,12 @@ class SceneSampler {
   SceneSampler(const std::vector<datasets::ObjectModel>& models, SceneDescription description);
 
   // The concrete scene of `frame` (0-based): objects, camera, lights, table, wall, sensor. A pure
-  // function of (description, frame). Throws Error when the objects do not fit in the region.
+  // function of (description, frame). Throws Error (where "placement") when the objects do not
+  // fit in the region, on the table and in front of the wall within max_attempts.
   Scene Sample(int frame) const;
   // Parts of Sample, for tests.
+  // The names of the instances of frame's arrangement, in placement order (ObjectEntry's draws).
+  std::vector<std::string> DrawObjects(int frame) const;
   std::vector<PlacedObject> PlaceObjects(int frame) const;
   Rigid3d SampleCamera(const std::vector<PlacedObject>& objects, int frame) const;
 
@@ -128,7 +195,7 @@ class SceneSampler {
  private:
   const std::vector<datasets::ObjectModel>* models_;
   SceneDescription description_;
-  std::vector<int> model_index_;  // per description object, index into *models_
+  std::map<std::string, int> model_index_;  // name -> index into *models_
 };
 
 // world_from_cam of a camera at `eye` looking at `target` (OpenCV frame: z forward, x right, y
