@@ -36,7 +36,14 @@ namespace fs = std::filesystem;
 std::vector<datasets::ObjectModel> SelectModels(const datasets::BopDataset& dataset,
                                                 const std::vector<std::string>& wanted) {
   std::vector<datasets::ObjectModel> all = dataset.LoadModels();
-  if (all.empty()) throw Error(dataset.root().string(), "the dataset has no models/ folder");
+  if (all.empty()) {
+    // A dataset of background scenes only (`objects: []`) has a models folder listing none.
+    throw Error(dataset.root().string(),
+                fs::exists(dataset.root() / "models" / "models_info.json")
+                    ? "the dataset has no models (models/models_info.json lists none: a dataset "
+                      "of background scenes only): nothing to look for"
+                    : "the dataset has no models/ folder");
+  }
   if (wanted.empty()) return all;
   std::vector<datasets::ObjectModel> chosen;
   std::set<int> ids;
