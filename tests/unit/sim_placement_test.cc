@@ -182,10 +182,12 @@ TEST(Placement, HullFootprintsKeepTheGapAndStandCloserThanCircles) {
         const double gap = DistanceMm(a, b);
         EXPECT_GE(gap, 5.0 - 1e-3) << "seed " << seed;
         // Closer than the bounding circles allow: what hulls are for.
-        const Footprint fa = FootprintOf(sampler.ModelOf(placed[i].obj_id), placed[i].world_from_obj);
-        const Footprint fb = FootprintOf(sampler.ModelOf(placed[j].obj_id), placed[j].world_from_obj);
-        closest_mm = std::min(closest_mm, 1e3 * ((fa.centre - fb.centre).norm() - fa.radius -
-                                                 fb.radius));
+        const Footprint fa =
+            FootprintOf(sampler.ModelOf(placed[i].obj_id), placed[i].world_from_obj);
+        const Footprint fb =
+            FootprintOf(sampler.ModelOf(placed[j].obj_id), placed[j].world_from_obj);
+        closest_mm =
+            std::min(closest_mm, 1e3 * ((fa.centre - fb.centre).norm() - fa.radius - fb.radius));
       }
     }
   }
@@ -408,10 +410,11 @@ TEST(FootprintHull, IsTheConvexHullOfTheProjectedVertices) {
     mine.emplace_back(static_cast<float>(v.x() * 1e3), static_cast<float>(v.y() * 1e3));
   for (const Eigen::Vector3d& v : box.mesh.vertices) {
     const Eigen::Vector3d w = pose * v;
-    EXPECT_GE(cv::pointPolygonTest(mine, cv::Point2f(static_cast<float>(w.x() * 1e3),
-                                                     static_cast<float>(w.y() * 1e3)),
-                                   true),
-              -1e-3);
+    EXPECT_GE(
+        cv::pointPolygonTest(
+            mine, cv::Point2f(static_cast<float>(w.x() * 1e3), static_cast<float>(w.y() * 1e3)),
+            true),
+        -1e-3);
   }
 }
 
@@ -441,8 +444,9 @@ placement: {footprint: hull, min_gap: 0.001, contact: true}
   // The resolved description records every key (the suite hashes it, resume compares it).
   const std::vector<datasets::ObjectModel> models = Library(d.ModelNames());
   const std::string json = scenarios::SceneDescriptionToJson(d, SceneSampler(models, d).Sample(0));
-  EXPECT_NE(json.find(R"("objects":["glass",{"name":"cup","copies":[1,4]},{"choose":["cereal_box")"),
-            std::string::npos)
+  EXPECT_NE(
+      json.find(R"("objects":["glass",{"name":"cup","copies":[1,4]},{"choose":["cereal_box")"),
+      std::string::npos)
       << json;
   EXPECT_NE(json.find(R"("count":[3,4],"copies":[1,1]})"), std::string::npos) << json;
   EXPECT_NE(json.find(R"("footprint":"hull","min_gap":0.001,"contact":true)"), std::string::npos)
