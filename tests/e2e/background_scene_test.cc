@@ -55,8 +55,7 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   const RunResult evaluate = RunGlassbench("evaluate --dataset " + ds.string() + " --results " +
                                            results.string() + " --out " + (dir / "ev").string());
   ASSERT_EQ(evaluate.exit_code, 0) << evaluate.output;
-  EXPECT_NE(evaluate.output.find("0 ground-truth instances"), std::string::npos)
-      << evaluate.output;
+  EXPECT_NE(evaluate.output.find("0 ground-truth instances"), std::string::npos) << evaluate.output;
   const RunResult report = RunGlassbench("report " + (dir / "ev").string() + " --format md,json");
   EXPECT_EQ(report.exit_code, 0) << report.output;
   // An estimator has nothing to look for: a clear error, not a crash.
