@@ -498,7 +498,7 @@ int Suite::TotalFrames() const {
 std::vector<std::string> Suite::ObjectNames() const {
   std::vector<std::pair<int, std::string>> ids;
   for (const SuiteScene& s : scenes) {
-    for (const std::string& object : s.description.objects) {
+    for (const std::string& object : s.description.ModelNames()) {
       const auto& library = datasets::ListLibraryObjects();
       const int id =
           1 + static_cast<int>(std::find_if(library.begin(), library.end(),
@@ -564,8 +564,8 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
     for (const std::string& name : objects) {
       const auto holds =
           std::find_if(suite.scenes.begin(), suite.scenes.end(), [&](const SuiteScene& s) {
-            return std::find(s.description.objects.begin(), s.description.objects.end(), name) !=
-                   s.description.objects.end();
+            const std::vector<std::string> names = s.description.ModelNames();
+            return std::find(names.begin(), names.end(), name) != names.end();
           });
       sim::SceneDescription base = holds->description;
       base.train = suite.train;
