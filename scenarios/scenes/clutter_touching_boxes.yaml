@@ -4,7 +4,8 @@
 # (a second cereal box, say); each box after the first slides toward the nearest one placed before it
 # until their footprints touch (placement.contact). The objects are opaque: touching is allowed (glass
 # would need a gap, docs/simulator.md). Each frame draws a new clutter (per_frame), as the paper's 15
-# images show 15 arrangements.
+# images show 15 arrangements. The train split holds 24 views of each box alone (3 elevations x 8
+# azimuths, the paper's training set), what teng_surface builds its database from.
 name: clutter_touching_boxes
 objects:
   - {choose: [cereal_box, cup_noodle, milk_box_1, milk_box_2], count: [3, 4]}
@@ -25,3 +26,4 @@ placement:
   per_frame: true
 camera: {distance: [0.85, 1.15], elevation_deg: [20, 45], azimuth_deg: [-60, 60], look_at_jitter: 0.02}
 sensor: {preset: kinect_v1}
+train: {elevation_deg: [20, 40, 60], azimuths: 8, distance: 0.9}
