@@ -244,11 +244,7 @@ sim::CameraSegment ParseCameraSegment(const Context& ctx, Map& m, sim::CameraSeg
         if (s.views.empty()) m.ThrowMissing("views", "a list of {eye, target, up}");
         break;
       }
-      const YAML::Node list = m.Node("views");
-      if (!list.IsSequence() || list.size() == 0) {
-        throw Error(m.Where("views"),
-                    "expected a non-empty list of {eye, target, up} (got " + Show(list) + ")");
-      }
+      const YAML::Node list = m.List("views", "{eye, target, up}");
       s.views.clear();
       for (std::size_t i = 0; i < list.size(); ++i) {
         Map v(ctx, list[i], m.Key("views") + "[" + std::to_string(i) + "]");
@@ -267,12 +263,7 @@ sim::TrainingViewGrid ParseTrainingViews(const Context& ctx, const YAML::Node& n
                                          const std::string& key, sim::TrainingViewGrid g) {
   Map m(ctx, node, key);
   if (m.Has("elevation_deg")) {
-    const YAML::Node list = m.Node("elevation_deg");
-    if (!list.IsSequence() || list.size() == 0) {
-      throw Error(m.Where("elevation_deg"),
-                  "expected a non-empty list of elevations in degrees, one ring each (got " +
-                      Show(list) + ")");
-    }
+    const YAML::Node list = m.List("elevation_deg", "elevations in degrees, one ring each");
     g.elevations_deg = m.Numbers("elevation_deg", list.size(), -89.0, 89.0);
   }
   g.azimuths = m.Integer("azimuths", 1, 3600, g.azimuths);
@@ -403,11 +394,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
         throw Error(m.Where("path"),
                     "give either path (one segment over every frame) or segments, not both");
       }
-      const YAML::Node list = m.Node("segments");
-      if (!list.IsSequence() || list.size() == 0) {
-        throw Error(m.Where("segments"),
-                    "expected a non-empty list of segments (got " + Show(list) + ")");
-      }
+      const YAML::Node list = m.List("segments", "segments");
       camera_path.segments.clear();
       for (std::size_t i = 0; i < list.size(); ++i) {
         Map segment(ctx, list[i], m.Key("segments") + "[" + std::to_string(i) + "]");

@@ -164,6 +164,14 @@ class Map {
     }
     return out;
   }
+  // The non-empty list at `key` ("expected a non-empty list of WHAT (got ...)" otherwise).
+  YAML::Node List(const std::string& key, const std::string& what) {
+    const YAML::Node list = Node(key);
+    if (!list.IsSequence() || list.size() == 0) {
+      throw Error(Where(key), "expected a non-empty list of " + what + " (got " + Show(list) + ")");
+    }
+    return list;
+  }
   // [min, max] with lo <= min <= max <= hi.
   Eigen::Vector2d Range(const std::string& key, double lo, double hi,
                         const Eigen::Vector2d& fallback) {
