@@ -86,7 +86,8 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     tbb::parallel_invoke(
         [&] {
           if (options_.render_rgb) {
-            obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}));
+            obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}),
+                                &frame.rgb_stats);
           }
         },
         [&] {

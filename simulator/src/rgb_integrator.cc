@@ -1,6 +1,7 @@
 #include "glassbench/simulator/rgb_integrator.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -548,6 +549,8 @@ bool RgbOptions::IsValid(std::string* error) const {
   } else if (secondary_area_light_samples < 0) {
     message << "secondary_area_light_samples must be >= 0 (got " << secondary_area_light_samples
             << ")";
+  } else if (!(adaptive_threshold >= 0.0 && adaptive_threshold <= 255.0)) {
+    message << "adaptive_threshold must lie in [0, 255] levels (got " << adaptive_threshold << ")";
   } else if (primary_area_light_samples < 0) {
     message << "primary_area_light_samples must be >= 0 (got " << primary_area_light_samples << ")";
   } else {
@@ -605,126 +608,286 @@ cv::Mat RenderRgbLinear(const RayTracer& tracer, const Scene& scene, const RgbOp
 
 namespace {
 
-// The Embree path of RenderRgbLinear; `store(x, y, linear_bgr)` receives each pixel's value once
-// (from any thread).
-template <class Store>
-void TraceRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
-              const Store& store) {
-  const Scene& scene = rays.scene();
-  const CameraIntrinsics& camera = scene.sensor.camera;
+// The scratch of one tiling task of the Embree path and the tracing of one pixel sample of a 4x4
+// block of pixels: the camera rays as one rtcIntersect16 packet, the shadow rays of their opaque
+// hits as one rtcOccluded16 packet per light sample.
+class BlockTracer {
+ public:
+  BlockTracer(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+              const std::vector<AreaLightGeometry>& area_geometry)
+      : rays_(rays),
+        scene_(rays.scene()),
+        options_(options),
+        seed_(seed),
+        area_geometry_(area_geometry),
+        spp_(options.samples_per_pixel),
+        grid_(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp_))))),
+        slots_(NumLightSlots(scene_)),
+        query_of_slot_(static_cast<std::size_t>(16 * slots_)) {
+    for (int i = 0; i < 16; ++i) origins_[i] = scene_.world_from_cam.translation;
+  }
+
+  // Sample s of the pixels (px + i % 4, py + i / 4) with active[i] (inside the image): their
+  // radiance in radiance[i]; hits() then holds their camera rays' hits.
+  void Sample(int px, int py, int s, const bool active[16], Eigen::Vector3d radiance[16]) {
+    const CameraIntrinsics& camera = scene_.sensor.camera;
+    const int width = camera.width;
+    // Camera rays of the 4x4 block, one packet.
+    for (int i = 0; i < 16; ++i) {
+      valid_[i] = active[i];
+      if (valid_[i]) {
+        const int x = px + i % 4, y = py + i / 4;
+        prefixes_[i] = SamplePrefix(seed_, static_cast<std::uint64_t>(y) * width + x, s);
+        directions_[i] =
+            SampleDirection(camera, scene_.world_from_cam, prefixes_[i], x, y, s, spp_, grid_);
+      }
+    }
+    rays_.Intersect16(origins_, directions_, valid_, hits_);
+    // Everything but opaque surfaces per ray; opaque ones list their shadow rays.
+    std::fill(query_of_slot_.begin(), query_of_slot_.end(), -1);
+    for (int i = 0; i < 16; ++i) {
+      opaque_[i] = false;
+      if (!valid_[i]) continue;
+      const std::uint64_t pixel_key = static_cast<std::uint64_t>(py + i / 4) * width + (px + i % 4);
+      whitted_[i].emplace(rays_, scene_, area_geometry_, options_, seed_, pixel_key, s,
+                          prefixes_[i], &queries_[i]);
+      if (whitted_[i]->ShadeUnlessOpaque(hits_[i], origins_[i], directions_[i], 0, 1.0, true,
+                                         &radiance[i])) {
+        continue;
+      }
+      opaque_[i] = true;
+      whitted_[i]->OpaqueSetup(hits_[i], directions_[i], 0, &points_[i]);
+      for (std::size_t q = 0; q < queries_[i].size(); ++q) {
+        query_of_slot_[static_cast<std::size_t>(queries_[i][q].slot * 16 + i)] =
+            static_cast<int>(q);
+      }
+    }
+    // Shadow rays slot by slot (one light sample for all 16 points: coherent packets); only the
+    // blocked ones walk through glass one hit at a time, exactly as
+    // Whitted::ShadowTransmittance, whose first step this test is.
+    for (int slot = 0; slot < slots_; ++slot) {
+      const int* of = &query_of_slot_[static_cast<std::size_t>(slot * 16)];
+      bool any = false;
+      for (int i = 0; i < 16; ++i) {
+        shadow_valid_[i] = of[i] >= 0;
+        if (!shadow_valid_[i]) continue;
+        any = true;
+        const LightQuery& q = queries_[i][static_cast<std::size_t>(of[i])];
+        shadow_origins_[i] = q.origin;
+        shadow_dirs_[i] = q.wi;
+        shadow_t_[i] = q.r;
+      }
+      if (!any) continue;
+      rays_.Occluded16(shadow_origins_, shadow_dirs_, shadow_t_, shadow_valid_, occluded_);
+      for (int i = 0; i < 16; ++i) {
+        if (!occluded_[i]) continue;
+        LightQuery& q = queries_[i][static_cast<std::size_t>(of[i])];
+        q.shadow = whitted_[i]->ShadowTransmittance(q.origin, q.wi, q.r);
+      }
+    }
+    for (int i = 0; i < 16; ++i) {
+      if (opaque_[i]) {
+        radiance[i] = whitted_[i]->OpaqueFinish(hits_[i], directions_[i], 0, 1.0, &points_[i]);
+      }
+    }
+  }
+
+  const SurfaceHit* hits() const { return hits_; }
+
+ private:
+  const RayScene& rays_;
+  const Scene& scene_;
+  const RgbOptions& options_;
+  std::uint64_t seed_;
+  const std::vector<AreaLightGeometry>& area_geometry_;
+  int spp_, grid_, slots_;
+  // Reused for every packet.
+  std::vector<LightQuery> queries_[16];
+  std::vector<int> query_of_slot_;
+  Eigen::Vector3d origins_[16], directions_[16];
+  Eigen::Vector3d shadow_origins_[16], shadow_dirs_[16];
+  double shadow_t_[16];
+  std::uint64_t prefixes_[16];  // SamplePrefix of each ray's sample
+  bool valid_[16], opaque_[16], shadow_valid_[16], occluded_[16];
+  SurfaceHit hits_[16];
+  OpaquePoint points_[16];
+  std::optional<Whitted<RayScene>> whitted_[16];  // the sample of each ray of the packet
+};
+
+// What the camera ray of a pixel's sample 0 hit, for the edge test of adaptive sampling: -3
+// nothing, -2 table, -1 wall, else the object instance.
+std::int32_t SurfaceCode(const SurfaceHit& hit) {
+  switch (hit.kind) {
+    case HitKind::kNone:
+      return -3;
+    case HitKind::kTable:
+      return -2;
+    case HitKind::kWall:
+      return -1;
+    case HitKind::kObject:
+      return hit.instance;
+  }
+  return -3;
+}
+
+// The 4x4 blocks of the image in 16x16 tiles, in parallel: `body(tracer, px, py)` once per block,
+// `tracer` the BlockTracer of its task.
+template <class Body>
+void ForEachBlock(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+                  const std::vector<AreaLightGeometry>& area_geometry, const Body& body) {
+  const CameraIntrinsics& camera = rays.scene().sensor.camera;
   const int width = camera.width, height = camera.height;
-  const int spp = options.samples_per_pixel;
-  const int grid = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp))));
-  const int slots = NumLightSlots(scene);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  const Eigen::Vector3d camera_centre = scene.world_from_cam.translation;
-  const std::vector<AreaLightGeometry> area_geometry = AreaLightGeometries(scene);
   tbb::parallel_for(
       tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
       [&](const tbb::blocked_range<int>& range) {
         internal::ScopedFlushToZero ftz;
-        // Scratch of this task, reused for every packet.
-        std::vector<LightQuery> queries[16];
-        std::vector<int> query_of_slot(static_cast<std::size_t>(16 * slots));
-        Eigen::Vector3d origins[16], directions[16], sums[16], radiance[16];
-        Eigen::Vector3d shadow_origins[16], shadow_dirs[16];
-        double shadow_t[16];
-        std::uint64_t prefixes[16];  // SamplePrefix of each ray's sample
-        bool valid[16], opaque[16], shadow_valid[16], occluded[16];
-        SurfaceHit hits[16];
-        OpaquePoint points[16];
-        std::optional<Whitted<RayScene>> whitted[16];  // the sample of each ray of the packet
-        for (int i = 0; i < 16; ++i) origins[i] = camera_centre;
+        BlockTracer tracer(rays, options, seed, area_geometry);
         for (int tile = range.begin(); tile < range.end(); ++tile) {
           const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
           for (int py = ty; py < std::min(ty + kTile, height); py += 4) {
-            for (int px = tx; px < std::min(tx + kTile, width); px += 4) {
-              for (int i = 0; i < 16; ++i) sums[i] = Eigen::Vector3d::Zero();
-              for (int s = 0; s < spp; ++s) {
-                // Camera rays of the 4x4 block, one packet.
-                for (int i = 0; i < 16; ++i) {
-                  const int x = px + i % 4, y = py + i / 4;
-                  valid[i] = x < width && y < height;
-                  if (valid[i]) {
-                    prefixes[i] = SamplePrefix(seed, static_cast<std::uint64_t>(y) * width + x, s);
-                    directions[i] = SampleDirection(camera, scene.world_from_cam, prefixes[i], x, y,
-                                                    s, spp, grid);
-                  }
-                }
-                rays.Intersect16(origins, directions, valid, hits);
-                // Everything but opaque surfaces per ray; opaque ones list their shadow rays.
-                std::fill(query_of_slot.begin(), query_of_slot.end(), -1);
-                for (int i = 0; i < 16; ++i) {
-                  opaque[i] = false;
-                  if (!valid[i]) continue;
-                  const std::uint64_t pixel_key =
-                      static_cast<std::uint64_t>(py + i / 4) * width + (px + i % 4);
-                  whitted[i].emplace(rays, scene, area_geometry, options, seed, pixel_key, s,
-                                     prefixes[i], &queries[i]);
-                  if (whitted[i]->ShadeUnlessOpaque(hits[i], origins[i], directions[i], 0, 1.0,
-                                                    true, &radiance[i])) {
-                    continue;
-                  }
-                  opaque[i] = true;
-                  whitted[i]->OpaqueSetup(hits[i], directions[i], 0, &points[i]);
-                  for (std::size_t q = 0; q < queries[i].size(); ++q) {
-                    query_of_slot[static_cast<std::size_t>(queries[i][q].slot * 16 + i)] =
-                        static_cast<int>(q);
-                  }
-                }
-                // Shadow rays slot by slot (one light sample for all 16 points: coherent
-                // packets); only the blocked ones walk through glass one hit at a time, exactly as
-                // Whitted::ShadowTransmittance, whose first step this test is.
-                for (int slot = 0; slot < slots; ++slot) {
-                  const int* of = &query_of_slot[static_cast<std::size_t>(slot * 16)];
-                  bool any = false;
-                  for (int i = 0; i < 16; ++i) {
-                    shadow_valid[i] = of[i] >= 0;
-                    if (!shadow_valid[i]) continue;
-                    any = true;
-                    const LightQuery& q = queries[i][static_cast<std::size_t>(of[i])];
-                    shadow_origins[i] = q.origin;
-                    shadow_dirs[i] = q.wi;
-                    shadow_t[i] = q.r;
-                  }
-                  if (!any) continue;
-                  rays.Occluded16(shadow_origins, shadow_dirs, shadow_t, shadow_valid, occluded);
-                  for (int i = 0; i < 16; ++i) {
-                    if (!occluded[i]) continue;
-                    LightQuery& q = queries[i][static_cast<std::size_t>(of[i])];
-                    q.shadow = whitted[i]->ShadowTransmittance(q.origin, q.wi, q.r);
-                  }
-                }
-                for (int i = 0; i < 16; ++i) {
-                  if (opaque[i]) {
-                    radiance[i] =
-                        whitted[i]->OpaqueFinish(hits[i], directions[i], 0, 1.0, &points[i]);
-                  }
-                  if (valid[i]) sums[i] += radiance[i];
-                }
-              }
-              for (int i = 0; i < 16; ++i) {
-                if (!valid[i]) continue;
-                const Eigen::Vector3d sum = sums[i] / spp;
-                store(px + i % 4, py + i / 4,
-                      cv::Vec3f(static_cast<float>(sum.z()), static_cast<float>(sum.y()),
-                                static_cast<float>(sum.x())));
-              }
-            }
+            for (int px = tx; px < std::min(tx + kTile, width); px += 4) body(tracer, px, py);
           }
         }
       },
       tbb::simple_partitioner());
 }
 
+// The Embree path of RenderRgbLinear; `store(x, y, linear_bgr)` receives each pixel's value once
+// (from any thread).
+template <class Store>
+void TraceRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+              const Store& store, RgbStats* stats) {
+  const Scene& scene = rays.scene();
+  const CameraIntrinsics& camera = scene.sensor.camera;
+  const int width = camera.width, height = camera.height;
+  const int spp = options.samples_per_pixel;
+  const std::vector<AreaLightGeometry> area_geometry = AreaLightGeometries(scene);
+  auto store_block = [&](int px, int py, const Eigen::Vector3d sums[16], const int samples[16]) {
+    for (int i = 0; i < 16; ++i) {
+      if (samples[i] == 0) continue;
+      const Eigen::Vector3d sum = sums[i] / samples[i];
+      store(px + i % 4, py + i / 4,
+            cv::Vec3f(static_cast<float>(sum.z()), static_cast<float>(sum.y()),
+                      static_cast<float>(sum.x())));
+    }
+  };
+  auto inside = [&](int px, int py, bool valid[16]) {
+    for (int i = 0; i < 16; ++i) valid[i] = px + i % 4 < width && py + i / 4 < height;
+  };
+  const std::int64_t pixels = static_cast<std::int64_t>(width) * height;
+  if (!options.adaptive || spp == 1) {
+    ForEachBlock(rays, options, seed, area_geometry, [&](BlockTracer& t, int px, int py) {
+      bool valid[16];
+      inside(px, py, valid);
+      Eigen::Vector3d sums[16], radiance[16];
+      int samples[16];
+      for (int i = 0; i < 16; ++i)
+        sums[i] = Eigen::Vector3d::Zero(), samples[i] = valid[i] ? spp : 0;
+      for (int s = 0; s < spp; ++s) {
+        t.Sample(px, py, s, valid, radiance);
+        for (int i = 0; i < 16; ++i) {
+          if (valid[i]) sums[i] += radiance[i];
+        }
+      }
+      store_block(px, py, sums, samples);
+    });
+    if (stats != nullptr) *stats = RgbStats{pixels, pixels * spp, pixels};
+    return;
+  }
+  // Adaptive: sample 0 of every pixel, what its camera ray hit and its encoded value.
+  const auto index = [&](int x, int y) { return static_cast<std::size_t>(y) * width + x; };
+  std::vector<Eigen::Vector3d> first(static_cast<std::size_t>(pixels));
+  std::vector<cv::Vec3f> encoded(static_cast<std::size_t>(pixels));
+  std::vector<std::int32_t> surface(static_cast<std::size_t>(pixels));
+  ForEachBlock(rays, options, seed, area_geometry, [&](BlockTracer& t, int px, int py) {
+    bool valid[16];
+    inside(px, py, valid);
+    Eigen::Vector3d radiance[16];
+    t.Sample(px, py, 0, valid, radiance);
+    for (int i = 0; i < 16; ++i) {
+      if (!valid[i]) continue;
+      const std::size_t p = index(px + i % 4, py + i / 4);
+      first[p] = radiance[i];
+      surface[p] = SurfaceCode(t.hits()[i]);
+      for (int c = 0; c < 3; ++c) {
+        encoded[p][c] = static_cast<float>(
+            255.0 * LinearToSrgb(std::clamp(options.exposure * radiance[i][c], 0.0, 1.0)));
+      }
+    }
+  });
+  // Which pixels take the other samples (a pure function of the first pass: any thread count
+  // decides the same).
+  std::vector<std::uint8_t> refine(static_cast<std::size_t>(pixels));
+  const float threshold = static_cast<float>(options.adaptive_threshold);
+  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      for (int x = 0; x < width; ++x) {
+        const std::size_t p = index(x, y);
+        float contrast = 0.0f;
+        bool edge = false;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+            const std::size_t q = index(nx, ny);
+            edge = edge || surface[q] != surface[p];
+            for (int c = 0; c < 3; ++c) {
+              contrast = std::max(contrast, std::abs(encoded[q][c] - encoded[p][c]));
+            }
+          }
+        }
+        refine[p] = threshold <= 0.0f || edge || contrast >= threshold;
+      }
+    }
+  });
+  std::atomic<std::int64_t> refined{0};
+  ForEachBlock(rays, options, seed, area_geometry, [&](BlockTracer& t, int px, int py) {
+    bool valid[16], active[16];
+    inside(px, py, valid);
+    Eigen::Vector3d sums[16], radiance[16];
+    int samples[16];
+    bool any = false;
+    int count = 0;
+    for (int i = 0; i < 16; ++i) {
+      sums[i] = Eigen::Vector3d::Zero();
+      samples[i] = 0;
+      active[i] = false;
+      if (!valid[i]) continue;
+      const std::size_t p = index(px + i % 4, py + i / 4);
+      // The same additions, in the same order, as the non-adaptive sum.
+      sums[i] += first[p];
+      active[i] = refine[p] != 0;
+      samples[i] = active[i] ? spp : 1;
+      any = any || active[i];
+      count += active[i];
+    }
+    if (any) {
+      for (int s = 1; s < spp; ++s) {
+        t.Sample(px, py, s, active, radiance);
+        for (int i = 0; i < 16; ++i) {
+          if (active[i]) sums[i] += radiance[i];
+        }
+      }
+      refined.fetch_add(count, std::memory_order_relaxed);
+    }
+    store_block(px, py, sums, samples);
+  });
+  if (stats != nullptr) {
+    *stats = RgbStats{pixels, pixels + refined.load() * (spp - 1), refined.load()};
+  }
+}
+
 }  // namespace
 
-cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed) {
+cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+                        RgbStats* stats) {
   const CameraIntrinsics& camera = rays.scene().sensor.camera;
   ThrowIfInvalid(options, camera);
   cv::Mat image(camera.height, camera.width, CV_32FC3, cv::Scalar::all(0.0));
-  TraceRgb(rays, options, seed,
-           [&](int x, int y, const cv::Vec3f& linear) { image.at<cv::Vec3f>(y, x) = linear; });
+  TraceRgb(
+      rays, options, seed,
+      [&](int x, int y, const cv::Vec3f& linear) { image.at<cv::Vec3f>(y, x) = linear; }, stats);
   return image;
 }
 
@@ -755,17 +918,21 @@ cv::Mat RenderRgb(const RayTracer& tracer, const Scene& scene, const RgbOptions&
   return EncodeRgb(RenderRgbLinear(tracer, scene, options, seed), options, seed);
 }
 
-cv::Mat RenderRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed) {
+cv::Mat RenderRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+                  RgbStats* stats) {
   // EncodeRgb(RenderRgbLinear(rays, ...)) pixel by pixel as the tiles finish, without the linear
   // image (3.7 MB a VGA frame to allocate, page in and read back).
   const CameraIntrinsics& camera = rays.scene().sensor.camera;
   ThrowIfInvalid(options, camera);
   cv::Mat out(camera.height, camera.width, CV_8UC3);  // every pixel stored once
   const auto width = static_cast<std::uint64_t>(camera.width);
-  TraceRgb(rays, options, seed, [&](int x, int y, const cv::Vec3f& linear) {
-    out.at<cv::Vec3b>(y, x) =
-        EncodePixel(linear, options, seed, static_cast<std::uint64_t>(y) * width + x);
-  });
+  TraceRgb(
+      rays, options, seed,
+      [&](int x, int y, const cv::Vec3f& linear) {
+        out.at<cv::Vec3b>(y, x) =
+            EncodePixel(linear, options, seed, static_cast<std::uint64_t>(y) * width + x);
+      },
+      stats);
   return out;
 }
 

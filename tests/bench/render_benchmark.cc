@@ -14,7 +14,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/simulator/renderer.h"
@@ -43,43 +49,134 @@ sim::Scene BenchScene() {
   return sim::SceneSampler(Models(), d).Sample(0);
 }
 
+// The frame of the 4 spp renderer with every sample on every pixel (RgbOptions::adaptive false),
+// rendered once: the reference of the adaptive images' error counters; its material map tells
+// the glass pixels (GroundTruth::material_class 1).
+const sim::RenderedFrame& FullSamplingFrame() {
+  static const sim::RenderedFrame frame = [] {
+    sim::RenderOptions options;
+    options.rgb.adaptive = false;
+    return sim::Renderer(Models(), options).Render(BenchScene(), 1, 0, 7);
+  }();
+  return frame;
+}
+
+// Counters of `rgb` against FullSamplingFrame's: the RGB samples per pixel taken (`spp`) and, per
+// channel (B, G, R as stored), the mean and the 99th percentile of the absolute difference in
+// 8-bit levels over all pixels and over the glass pixels (`glass_...`).
+void ErrorCounters(const cv::Mat& rgb, const sim::RgbStats& stats, benchmark::State& state) {
+  const sim::RenderedFrame& full = FullSamplingFrame();
+  const cv::Mat& reference = full.observation.rgb;
+  const cv::Mat& material = full.ground_truth.material_class;
+  state.counters["spp"] = stats.SamplesPerPixel();
+  for (const bool glass_only : {false, true}) {
+    std::array<std::array<std::int64_t, 256>, 3> histogram{};
+    std::array<double, 3> sum{};
+    std::int64_t n = 0;
+    for (int y = 0; y < rgb.rows; ++y) {
+      for (int x = 0; x < rgb.cols; ++x) {
+        if (glass_only && material.at<std::uint8_t>(y, x) != 1) continue;
+        ++n;
+        const cv::Vec3b a = rgb.at<cv::Vec3b>(y, x), b = reference.at<cv::Vec3b>(y, x);
+        for (int c = 0; c < 3; ++c) {
+          const int d = std::abs(static_cast<int>(a[c]) - static_cast<int>(b[c]));
+          ++histogram[c][d];
+          sum[c] += d;
+        }
+      }
+    }
+    static const char* const kChannel[] = {"B", "G", "R"};
+    const std::string prefix = glass_only ? "glass_" : "";
+    for (int c = 0; c < 3; ++c) {
+      std::int64_t below = 0;
+      int p99 = 0;
+      while (p99 < 255 && (below += histogram[c][p99]) < (99 * n + 99) / 100) ++p99;
+      state.counters[prefix + "mean_" + kChannel[c]] = n > 0 ? sum[c] / n : 0.0;
+      state.counters[prefix + "p99_" + kChannel[c]] = p99;
+    }
+  }
+}
+
+// range(0): threads; range(1): 1 adaptive sampling (the default), 0 every sample on every pixel
+// (RgbOptions::adaptive false, the image of issue 3).
 void BM_RenderFullFrame(benchmark::State& state) {
   sim::RenderOptions options;
   options.threads = static_cast<int>(state.range(0));
+  options.rgb.adaptive = state.range(1) != 0;
+  FullSamplingFrame();  // rendered before the timing
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
+  sim::RenderedFrame frame;
   for (auto _ : state) {
-    sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
+    frame = renderer.Render(scene, 1, 0, 7);
     benchmark::DoNotOptimize(frame.observation.rgb.data);
   }
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  ErrorCounters(frame.observation.rgb, frame.rgb_stats, state);
 }
-BENCHMARK(BM_RenderFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderFullFrame)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "adaptive"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
-// One stage of the frame alone (range(0): threads, range(1): 0 RGB, 1 ground truth, 2 sensor
-// depth, 3 RGB with every area-light stratum on every pixel sample,
-// RgbOptions::primary_area_light_samples = 0, against the default 1), each including the per-frame
+// The RGB stage alone with adaptive sampling at range(1) tenths of a level of
+// RgbOptions::adaptive_threshold (1 thread): the speed/error trade-off behind the default.
+void BM_AdaptiveThreshold(benchmark::State& state) {
+  sim::RenderOptions options;
+  options.threads = 1;
+  options.render_depth = options.render_ground_truth = false;
+  options.rgb.adaptive = true;
+  options.rgb.adaptive_threshold = static_cast<double>(state.range(0)) / 10.0;
+  FullSamplingFrame();
+  const sim::Renderer renderer(Models(), options);
+  const sim::Scene scene = BenchScene();
+  sim::RenderedFrame frame;
+  for (auto _ : state) {
+    frame = renderer.Render(scene, 1, 0, 7);
+    benchmark::DoNotOptimize(frame.observation.rgb.data);
+  }
+  ErrorCounters(frame.observation.rgb, frame.rgb_stats, state);
+}
+BENCHMARK(BM_AdaptiveThreshold)
+    ->Arg(0)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(60)
+    ->Arg(80)
+    ->Arg(120)
+    ->Arg(2550)
+    ->ArgName("threshold_x10")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// One stage of the frame alone (range(0): threads, range(1): 0 RGB with every sample on every
+// pixel, 1 ground truth, 2 sensor depth, 3 RGB with every area-light stratum on every pixel
+// sample, RgbOptions::primary_area_light_samples = 0, against the default 1, 4 RGB with adaptive
+// sampling), each including the per-frame
 // SetScene (instance BVH commit), to see where the time goes.
 void BM_RenderStage(benchmark::State& state) {
   sim::RenderOptions options;
   options.threads = static_cast<int>(state.range(0));
   const int stage = static_cast<int>(state.range(1));
-  options.render_rgb = stage == 0 || stage == 3;
+  options.render_rgb = stage == 0 || stage == 3 || stage == 4;
   options.render_ground_truth = stage == 1;
   options.render_depth = stage == 2;
   if (stage == 3) options.rgb.primary_area_light_samples = 0;
+  options.rgb.adaptive = stage == 4;
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
   for (auto _ : state) {
     sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
     benchmark::DoNotOptimize(frame.observation.rgb.data);
   }
-  static const char* const kNames[] = {"rgb", "ground_truth", "depth", "rgb_all_area_rays"};
+  static const char* const kNames[] = {"rgb", "ground_truth", "depth", "rgb_all_area_rays",
+                                       "rgb_adaptive"};
   state.SetLabel(kNames[stage]);
 }
 BENCHMARK(BM_RenderStage)
-    ->ArgsProduct({{1, 2}, {0, 1, 2, 3}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4}})
     ->ArgNames({"threads", "stage"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -52,6 +52,7 @@ struct RenderOptions {
 struct RenderedFrame {
   datasets::Observation observation;   // what the estimator may see
   datasets::GroundTruth ground_truth;  // what only reports and tests may see
+  RgbStats rgb_stats;  // the RGB samples taken (RgbOptions::adaptive); zeros without RGB
 };
 
 class Renderer {

@@ -87,8 +87,40 @@ struct RgbOptions {
   // rgb_all_area_rays in the same run: 0.70-0.87 of 0's time over four runs, 1 and 2 threads).
   int primary_area_light_samples = 1;
 
+  // Adaptive sampling (the Embree path, RenderRgb(RayScene); the RayTracer reference path always
+  // takes every sample). After Mitchell's contrast-driven refinement ("Generating antialiased
+  // images at low sampling densities", SIGGRAPH 1987), the idea behind Cycles' adaptive sampling
+  // and PBRT's variance-driven samplers: every pixel first takes sample 0 only; a pixel takes the
+  // remaining samples 1 .. samples_per_pixel - 1 (the very samples and random numbers of the
+  // non-adaptive image, summed in the same order) when the first pass shows, in its 3x3
+  // neighbourhood, a change of surface (an edge: nothing, table, wall or another object instance,
+  // glass silhouettes included) or a contrast: some neighbour's sample-0 value differs from its
+  // own by at least `adaptive_threshold` 8-bit levels in some channel, after exposure and sRGB
+  // encoding (texture gradients, the refracted background of glass, the noise of the one-ray soft
+  // shadows, the highlights). A refined pixel is the non-adaptive pixel (bit for bit on the test
+  // frames; Embree may resolve a ray on a shared edge differently in a packet with fewer active
+  // rays); the others keep their sample 0, a jittered point of the first cell of the sample grid.
+  // false (the library's default, so that the images of code calling the Renderer directly stay
+  // those of every sample; `glassbench render` and suites turn it on): every pixel takes every
+  // sample.
+  bool adaptive = false;
+  // 8-bit levels (of 255) of neighbour contrast from which a pixel takes all its samples; 0
+  // refines every pixel (the image is then byte-identical to the non-adaptive one), 255 only the
+  // edges. 6: on the benchmark frame of render_benchmark.cc the difference to the image with
+  // every sample stays within the bound docs/simulator.md (Speed) accepts, mean < 1 level and
+  // 99th percentile <= 8 levels per channel, overall and on glass, with a margin (0.65 and 6).
+  double adaptive_threshold = 6.0;
+
   // False with a message naming the field, its value and the rule when an option is unusable.
   bool IsValid(std::string* error) const;
+};
+
+// What an Embree-path render did (RgbOptions::adaptive): the samples it took.
+struct RgbStats {
+  std::int64_t pixels = 0;
+  std::int64_t samples = 0;         // camera samples traced, all pixels together
+  std::int64_t refined_pixels = 0;  // pixels that took more than sample 0 (all when !adaptive)
+  double SamplesPerPixel() const { return pixels > 0 ? static_cast<double>(samples) / pixels : 0; }
 };
 
 // Linear RGB radiance along one ray, the Whitted recursion. `pixel_key` and `sample` key the random
@@ -121,9 +153,12 @@ cv::Mat RenderRgb(const RayTracer& tracer, const Scene& scene, const RgbOptions&
 // ray. Same random numbers and the same arithmetic as RenderRgbLinear(RaySceneTracer(rays), ...):
 // the images agree except where a packet and a single ray resolve an edge differently or a shadow
 // ray's hit-by-hit walk, restarting just off each surface, sees a surface differently.
-cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed);
+cv::Mat RenderRgbLinear(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+                        RgbStats* stats = nullptr);
 
-// What the Renderer calls: EncodeRgb(RenderRgbLinear(rays, ...)).
-cv::Mat RenderRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed);
+// What the Renderer calls: EncodeRgb(RenderRgbLinear(rays, ...)). `stats`, when given, receives
+// the samples taken.
+cv::Mat RenderRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t seed,
+                  RgbStats* stats = nullptr);
 
 }  // namespace glassbench::sim
