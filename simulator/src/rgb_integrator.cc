@@ -792,7 +792,7 @@ void TraceRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t see
       }
       store_block(px, py, sums, samples);
     });
-    if (stats != nullptr) *stats = RgbStats{pixels, pixels * spp, pixels};
+    if (stats != nullptr) *stats = RgbStats{pixels, pixels * spp, pixels, cv::Mat()};
     return;
   }
   // Adaptive: sample 0 of every pixel, what its camera ray hit and its encoded value.
@@ -874,7 +874,8 @@ void TraceRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t see
     store_block(px, py, sums, samples);
   });
   if (stats != nullptr) {
-    *stats = RgbStats{pixels, pixels + refined.load() * (spp - 1), refined.load()};
+    *stats = RgbStats{pixels, pixels + refined.load() * (spp - 1), refined.load(),
+                      cv::Mat(height, width, CV_8UC1, refine.data()).clone()};
   }
 }
 

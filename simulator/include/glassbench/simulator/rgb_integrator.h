@@ -120,6 +120,7 @@ struct RgbStats {
   std::int64_t pixels = 0;
   std::int64_t samples = 0;         // camera samples traced, all pixels together
   std::int64_t refined_pixels = 0;  // pixels that took more than sample 0 (all when !adaptive)
+  cv::Mat refined;  // adaptive only: CV_8UC1, 1 where the pixel took all its samples, else 0
   double SamplesPerPixel() const { return pixels > 0 ? static_cast<double>(samples) / pixels : 0; }
 };
 
