@@ -260,6 +260,7 @@ int main(int argc, char** argv) {
       "holds frames of the same scene, settings and program it renders only the missing ones (an "
       "interrupted or shorter render resumes); otherwise the scene folder is rendered afresh");
   gs::RenderCommandOptions render_options;
+  std::string render_adaptive;  // --adaptive on|off
   std::uint64_t render_seed = 0;
   render
       ->add_option("SCENE", render_options.scene_file,
@@ -300,6 +301,20 @@ int main(int argc, char** argv) {
                    "smoother soft shadows, slower)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
+  render_adaptive = "on";
+  render
+      ->add_option("--adaptive", render_adaptive,
+                   "Adaptive RGB sampling: on takes one sample per pixel first and the other "
+                   "--spp - 1 only at edges and contrasts of at least --adaptive-threshold "
+                   "levels (docs/simulator.md, Speed); off takes every sample on every pixel")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
+  render
+      ->add_option("--adaptive-threshold", render_options.scene.adaptive_threshold,
+                   "8-bit levels of neighbour contrast from which a pixel takes all its samples "
+                   "(0: every pixel)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 255.0));
   render->add_flag("--preview", render_options.scene.preview,
                    "Write a contact sheet per frame into OUT/preview/");
   bool render_quiet = false;
@@ -443,16 +458,17 @@ int main(int argc, char** argv) {
     if (*list_options) return gs::ListOptionsCommand(list_options_method, std::cout);
     if (*render) {
       if (gs::IsSuiteFile(render_options.scene_file)) {
-        RejectWithSuite(
-            *render,
-            {"--frames", "--seed", "--scene-id", "--spp", "--area-light-rays", "--preview"},
-            "a scene file");
+        RejectWithSuite(*render,
+                        {"--frames", "--seed", "--scene-id", "--spp", "--area-light-rays",
+                         "--adaptive", "--adaptive-threshold", "--preview"},
+                        "a scene file");
         return suite_stage(render_options.scene_file.string(), gs::SuiteStage::kRender,
                            render_options.out, render_options.scene.threads, render_quiet,
                            render_shard);
       }
       RejectShardWithoutSuite(*render);
       render_options.scene.progress = !render_quiet;
+      render_options.scene.adaptive = render_adaptive == "on";
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);
     }

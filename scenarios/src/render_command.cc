@@ -131,6 +131,8 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
 std::string RenderSettingsJson(const RenderSceneOptions& options, const std::string& models_hash) {
   return nlohmann::ordered_json{{"samples_per_pixel", options.samples_per_pixel},
                                 {"area_light_rays", options.area_light_rays},
+                                {"adaptive", options.adaptive},
+                                {"adaptive_threshold", options.adaptive_threshold},
                                 {"models", models_hash},
                                 {"program", internal::ProgramHash()}}
       .dump();
@@ -275,6 +277,8 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   render_options.threads = options.threads;
   render_options.samples_per_pixel = options.samples_per_pixel;
   render_options.rgb.primary_area_light_samples = options.area_light_rays;
+  render_options.rgb.adaptive = options.adaptive;
+  render_options.rgb.adaptive_threshold = options.adaptive_threshold;
   const sim::Renderer renderer(models, render_options);
 
   datasets::DatasetWriter writer(root, DatasetCameraOf(description));
@@ -332,6 +336,10 @@ int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
   if (options.scene.area_light_rays < 0) {
     throw Error("--area-light-rays",
                 "must be >= 0 (got " + std::to_string(options.scene.area_light_rays) + ")");
+  }
+  if (!(options.scene.adaptive_threshold >= 0.0 && options.scene.adaptive_threshold <= 255.0)) {
+    throw Error("--adaptive-threshold", "must lie in [0, 255] levels (got " +
+                                            std::to_string(options.scene.adaptive_threshold) + ")");
   }
   const fs::path camera_path = options.out / "camera.json";
   if (fs::exists(camera_path)) {

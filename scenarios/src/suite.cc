@@ -528,6 +528,8 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
     Map m(ctx, top.Node("render"), "render");
     suite.samples_per_pixel = m.Integer("samples_per_pixel", 1, 1024, suite.samples_per_pixel);
     suite.area_light_rays = m.Integer("area_light_rays", 0, 1024, suite.area_light_rays);
+    suite.adaptive = m.Bool("adaptive", suite.adaptive);
+    suite.adaptive_threshold = m.Number("adaptive_threshold", 0.0, 255.0, suite.adaptive_threshold);
     m.Finish();
   }
   if (top.Has("estimate")) {
@@ -582,7 +584,9 @@ std::string SuiteToJson(const Suite& suite) {
   j["description"] = suite.description;
   j["seed"] = suite.seed;
   j["render"] = {{"samples_per_pixel", suite.samples_per_pixel},
-                 {"area_light_rays", suite.area_light_rays}};
+                 {"area_light_rays", suite.area_light_rays},
+                 {"adaptive", suite.adaptive},
+                 {"adaptive_threshold", suite.adaptive_threshold}};
   j["estimate"] = {{"models", suite.models}, {"every_model", suite.every_model}};
   J files = J::array();
   for (std::size_t i = 0; i < suite.user_models.size(); ++i) {

@@ -228,6 +228,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     h.Add(SuiteSceneJson(suite, s));
     for (const auto& [k, v] : s.factors) h.Add(k).Add(v);
     h.Add(std::to_string(suite.samples_per_pixel)).Add(std::to_string(suite.area_light_rays));
+    h.Add(suite.adaptive ? "adaptive" : "every-sample").Add(Json(suite.adaptive_threshold).dump());
     h.Add(ShardText(shard));
     sp.render_hash = h.Hex();
     plan.scenes.push_back(std::move(sp));
@@ -317,6 +318,8 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     r.scene_id = sp.scene->scene_id;
     r.samples_per_pixel = suite.samples_per_pixel;
     r.area_light_rays = suite.area_light_rays;
+    r.adaptive = suite.adaptive;
+    r.adaptive_threshold = suite.adaptive_threshold;
     r.threads = options.jobs;
     r.progress = options.progress;
     r.factors = sp.scene->factors;

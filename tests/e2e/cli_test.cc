@@ -84,6 +84,45 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   EXPECT_NE(bad.output.find("--area-light-rays"), std::string::npos) << bad.output;
 }
 
+// --adaptive off (every RGB sample on every pixel, instead of adaptive sampling) changes the RGB
+// image and the render settings scene_meta.json records, nothing else; --adaptive-threshold 0
+// refines every pixel: the RGB image of --adaptive off, byte for byte.
+TEST(Cli, AdaptiveSamplingChangesOnlyTheRgbImage) {
+  testing::ScratchDir dir("cli-adaptive");
+  testing::WriteText(dir / "scene.yaml", R"(objects: [glass, wine_glass]
+frames: 1
+table: {texture: wood}
+camera: {distance: [0.5, 0.5]}
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+)");
+  const std::string render = "render " + (dir / "scene.yaml").string() + " --quiet --out ";
+  ASSERT_EQ(RunGlassbench(render + (dir / "default").string()).exit_code, 0);
+  const RunResult off = RunGlassbench(render + (dir / "off").string() + " --adaptive off");
+  ASSERT_EQ(off.exit_code, 0) << off.output;
+  const RunResult zero =
+      RunGlassbench(render + (dir / "zero").string() + " --adaptive-threshold 0");
+  ASSERT_EQ(zero.exit_code, 0) << zero.output;
+  const fs::path frame = "test/000001";
+  for (const char* file : {"depth/000000.png", "mask_visib/000000_000000.png", "scene_gt.json"}) {
+    EXPECT_EQ(datasets::ReadFileToString(dir / "default" / frame / file),
+              datasets::ReadFileToString(dir / "off" / frame / file))
+        << file;
+  }
+  const std::string rgb = "rgb/000000.png";
+  EXPECT_NE(datasets::ReadFileToString(dir / "default" / frame / rgb),
+            datasets::ReadFileToString(dir / "off" / frame / rgb));
+  EXPECT_EQ(datasets::ReadFileToString(dir / "zero" / frame / rgb),
+            datasets::ReadFileToString(dir / "off" / frame / rgb));
+  const std::string meta = datasets::ReadFileToString(dir / "default" / frame / "scene_meta.json");
+  EXPECT_NE(meta.find("adaptive_threshold"), std::string::npos) << meta;
+  EXPECT_NE(meta, datasets::ReadFileToString(dir / "off" / frame / "scene_meta.json"));
+  for (const char* flags : {" --adaptive-threshold -1", " --adaptive maybe"}) {
+    const RunResult bad = RunGlassbench(render + (dir / "bad").string() + flags);
+    EXPECT_EQ(bad.exit_code, 2) << flags;
+    EXPECT_NE(bad.output.find("--adaptive"), std::string::npos) << bad.output;
+  }
+}
+
 // `render` into a folder that holds frames of the same scene, settings and program keeps them and
 // renders the rest: after an interruption (a frame whose images were written but which
 // scene_gt.json does not list yet), and when more frames are asked for. The result equals a fresh

@@ -131,15 +131,14 @@ TEST(AdaptiveSampling, GlassSilhouetteAndRefractedBackgroundTakeEverySample) {
       // Far from the ball and from the panel's edges and colour boundary: flat.
       const bool on_panel_flat = std::abs(x - k.cx) > radius_px + 4 &&
                                  std::abs(x - k.cx) < 0.2 * k.fx / 0.998 - 4 &&
-                                 std::abs(y - k.cy) < 0.2 * k.fy / 0.998 - 4 &&
-                                 r > radius_px + 4;
+                                 std::abs(y - k.cy) < 0.2 * k.fy / 0.998 - 4 && r > radius_px + 4;
       if (on_panel_flat) far += 1, far_refined += refined;
     }
   }
   ASSERT_GT(rim, 100);
   EXPECT_EQ(rim_refined, rim);  // an edge: every pixel on the silhouette
   ASSERT_GT(far, 1000);
-  EXPECT_LT(far_refined, far / 10);  // the panel under one point light is smooth
+  EXPECT_LT(far_refined, far / 10);      // the panel under one point light is smooth
   EXPECT_GT(stats.refined_pixels, rim);  // the refracted panel boundary inside the ball too
 }
 

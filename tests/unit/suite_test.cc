@@ -62,6 +62,8 @@ TEST(Suite, EntriesExpandByObjectAndSweepWithSharedSeeds) {
   EXPECT_EQ(suite.name, "test");
   EXPECT_EQ(suite.samples_per_pixel, 4);  // render: the defaults
   EXPECT_EQ(suite.area_light_rays, 1);
+  EXPECT_TRUE(suite.adaptive);
+  EXPECT_EQ(suite.adaptive_threshold, 6.0);
   ASSERT_EQ(suite.scenes.size(), 5u);  // 2 objects x 2 backgrounds + 1
   const std::vector<std::string> names = {"single/glass/uniform", "single/glass/painting",
                                           "single/bank/uniform", "single/bank/painting", "pair"};
@@ -237,6 +239,10 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
   GB_EXPECT_ERROR(Parse(With("    at_least: 0.9\n", "")), "expectations[0]", "at_least or at_most");
   GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nrender: {area_light_rays: -1}")),
                   "suite.yaml:3: render.area_light_rays", "[0, 1024]");
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nrender: {adaptive_threshold: 300}")),
+                  "suite.yaml:3: render.adaptive_threshold", "255");
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\nrender: {adaptive: maybe}")),
+                  "suite.yaml:3: render.adaptive");
   GB_EXPECT_ERROR(Parse(With("suite: test", "name: test")), "suite.yaml: suite", "missing");
   GB_EXPECT_ERROR(Parse(With("scenes:", "scenes: 3\nx:")), "suite.yaml:4: scenes",
                   "non-empty list");
@@ -308,7 +314,7 @@ models:
     material: glass
     symmetry: continuous_z
 sensor: {preset: kinect_v1, resolution: [160, 120]}
-render: {samples_per_pixel: 1, area_light_rays: 0}
+render: {samples_per_pixel: 1, area_light_rays: 0, adaptive: false, adaptive_threshold: 2.5}
 scenes:
   - name: mine
     objects: [my-glass, bank]
@@ -320,6 +326,8 @@ reports: {formats: [md], sections: [pose_accuracy, timing], overlays: 0}
   const Suite suite = LoadSuiteFile(dir / "suite.yaml");
   EXPECT_EQ(suite.samples_per_pixel, 1);
   EXPECT_EQ(suite.area_light_rays, 0);
+  EXPECT_FALSE(suite.adaptive);
+  EXPECT_EQ(suite.adaptive_threshold, 2.5);
   ASSERT_EQ(suite.user_models.size(), 1u);
   const datasets::ObjectModel& mine = suite.user_models[0];
   EXPECT_EQ(mine.id, kFirstFileModelId);

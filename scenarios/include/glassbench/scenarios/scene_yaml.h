@@ -60,6 +60,10 @@ struct RenderSceneOptions {
   int scene_id = 1;
   int samples_per_pixel = 4;
   int area_light_rays = 1;  // RgbOptions::primary_area_light_samples (0: the light's own count)
+  // RgbOptions::adaptive and adaptive_threshold (8-bit levels): on for renders into datasets,
+  // within the error bound docs/simulator.md (Speed) accepts.
+  bool adaptive = true;
+  double adaptive_threshold = 6.0;
   int threads = 0;
   bool preview = false;
   bool progress = true;
