@@ -422,10 +422,11 @@ bool RayScene::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
 }
 
 void RayScene::Intersect16(const Eigen::Vector3d origins[16], const Eigen::Vector3d directions[16],
-                           const bool valid[16], SurfaceHit hits[16]) const {
+                           const bool valid[16], SurfaceHit hits[16], bool coherent) const {
   GB_CHECK_MSG(impl_->top != nullptr, "RayScene::SetScene was not called");
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
+  if (coherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid_mask[16];
   alignas(64) RTCRayHit16 rh;
   for (int i = 0; i < 16; ++i) {

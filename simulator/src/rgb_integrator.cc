@@ -642,7 +642,7 @@ class BlockTracer {
             SampleDirection(camera, scene_.world_from_cam, prefixes_[i], x, y, s, spp_, grid_);
       }
     }
-    rays_.Intersect16(origins_, directions_, valid_, hits_);
+    rays_.Intersect16(origins_, directions_, valid_, hits_, options_.coherent_camera_packets);
     // Everything but opaque surfaces per ray; opaque ones list their shadow rays.
     std::fill(query_of_slot_.begin(), query_of_slot_.end(), -1);
     for (int i = 0; i < 16; ++i) {

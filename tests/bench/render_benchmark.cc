@@ -160,23 +160,24 @@ void BM_RenderStage(benchmark::State& state) {
   sim::RenderOptions options;
   options.threads = static_cast<int>(state.range(0));
   const int stage = static_cast<int>(state.range(1));
-  options.render_rgb = stage == 0 || stage == 3 || stage == 4;
+  options.render_rgb = stage == 0 || stage >= 3;
   options.render_ground_truth = stage == 1;
   options.render_depth = stage == 2;
   if (stage == 3) options.rgb.primary_area_light_samples = 0;
-  options.rgb.adaptive = stage == 4;
+  options.rgb.adaptive = stage == 4 || stage == 5;
+  options.rgb.coherent_camera_packets = stage == 5;
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
   for (auto _ : state) {
     sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
     benchmark::DoNotOptimize(frame.observation.rgb.data);
   }
-  static const char* const kNames[] = {"rgb", "ground_truth", "depth", "rgb_all_area_rays",
-                                       "rgb_adaptive"};
+  static const char* const kNames[] = {
+      "rgb", "ground_truth", "depth", "rgb_all_area_rays", "rgb_adaptive", "rgb_adaptive_coherent"};
   state.SetLabel(kNames[stage]);
 }
 BENCHMARK(BM_RenderStage)
-    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4, 5}})
     ->ArgNames({"threads", "stage"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -66,8 +66,10 @@ class RayScene {
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
                 double t_max) const;
   // 16 coherent rays at once (rtcIntersect16): the primary pass. `valid[i]` false skips ray i.
+  // `coherent`: Embree's coherent intersect context (RTC_INTERSECT_CONTEXT_FLAG_COHERENT), faster
+  // for camera rays that share their origin; a ray along a shared edge may hit the other triangle.
   void Intersect16(const Eigen::Vector3d origins[16], const Eigen::Vector3d directions[16],
-                   const bool valid[16], SurfaceHit hits[16]) const;
+                   const bool valid[16], SurfaceHit hits[16], bool coherent = false) const;
 
   const Scene& scene() const;
   const datasets::ObjectModel& ModelOfInstance(int instance) const;

@@ -110,6 +110,10 @@ struct RgbOptions {
   // every sample stays within the bound docs/simulator.md (Speed) accepts, mean < 1 level and
   // 99th percentile <= 8 levels per channel, overall and on glass, with a margin (0.65 and 6).
   double adaptive_threshold = 6.0;
+  // The camera-ray packets of the Embree path in Embree's coherent intersect context
+  // (RayScene::Intersect16's `coherent`; the shadow packets stay incoherent: the coherent
+  // rtcOccluded16 of Embree 3.13.5 once looped forever, docs/simulator.md).
+  bool coherent_camera_packets = false;
 
   // False with a message naming the field, its value and the rule when an option is unusable.
   bool IsValid(std::string* error) const;
