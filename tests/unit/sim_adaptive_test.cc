@@ -1,9 +1,10 @@
 // Adaptive sampling of the RGB image (RgbOptions::adaptive): threshold 0 refines every pixel and
 // gives the bytes of the image with every sample; a refined pixel is the pixel of that image, bit
 // for bit; a flat uniform region takes one sample per pixel, the silhouette of a glass ball and
-// its refracted background take them all; the same seed gives the same bytes on 1 and 2 threads.
+// its refracted background take them all; the same seed gives the same bytes on 1 and 2 threads;
+// the coherent camera packets change at most a few pixels.
 // Scenes: the render benchmark's glass objects on a wood table at a quarter of its resolution,
-// and a glass ball over a uniform table.
+// and a glass ball over its two-colour panel.
 
 #include <cstring>
 #include <numbers>
@@ -158,6 +159,21 @@ TEST(AdaptiveSampling, ByteIdenticalWithOneAndTwoThreads) {
   EXPECT_TRUE(SameBytes(a.rgb_stats.refined, b.rgb_stats.refined));
   EXPECT_GT(a.rgb_stats.samples, a.rgb_stats.pixels);
   EXPECT_LT(a.rgb_stats.samples, 4 * a.rgb_stats.pixels);
+}
+
+// RgbOptions::coherent_camera_packets: the same camera rays in Embree's coherent context give the
+// same image but where a ray on a shared edge hits the other triangle (none or a few pixels).
+TEST(AdaptiveSampling, CoherentCameraPacketsChangeAtMostAFewPixels) {
+  RayScene rays(Models());
+  rays.SetScene(BenchScene());
+  RgbOptions coherent;
+  coherent.coherent_camera_packets = true;
+  const cv::Mat a = RenderRgb(rays, RgbOptions{}, 11), b = RenderRgb(rays, coherent, 11);
+  int differs = 0;
+  for (int y = 0; y < a.rows; ++y) {
+    for (int x = 0; x < a.cols; ++x) differs += a.at<cv::Vec3b>(y, x) != b.at<cv::Vec3b>(y, x);
+  }
+  EXPECT_LE(differs, a.rows * a.cols / 1000);
 }
 
 TEST(AdaptiveSampling, ThresholdOutsideTheByteRangeIsInvalid) {
