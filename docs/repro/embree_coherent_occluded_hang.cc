@@ -38,25 +38,34 @@ int main(int argc, char** argv) {
   if (std::fscanf(in, "%zu %zu", &nv, &nf) != 2) return 2;
   std::vector<float> v(3 * nv);
   std::vector<unsigned> f(3 * nf);
-  for (auto& x : v) if (std::fscanf(in, "%a", &x) != 1) return 2;
-  for (auto& x : f) if (std::fscanf(in, "%u", &x) != 1) return 2;
+  for (auto& x : v)
+    if (std::fscanf(in, "%a", &x) != 1) return 2;
+  for (auto& x : f)
+    if (std::fscanf(in, "%u", &x) != 1) return 2;
   float xfm[12];
-  for (auto& x : xfm) if (std::fscanf(in, "%a", &x) != 1) return 2;
+  for (auto& x : xfm)
+    if (std::fscanf(in, "%a", &x) != 1) return 2;
   RTCDevice device = rtcNewDevice("threads=1");
   auto mesh_scene = [&](bool world) {
     RTCScene s = rtcNewScene(device);
     rtcSetSceneFlags(s, static_cast<RTCSceneFlags>(flags));
     rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, nv));
+    auto* vb = static_cast<float*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, nv));
     for (size_t i = 0; i < nv; ++i) {
       const float* p = &v[3 * i];
       for (int r = 0; r < 3; ++r)
-        vb[3 * i + r] = world ? xfm[r] * p[0] + xfm[3 + r] * p[1] + xfm[6 + r] * p[2] + xfm[9 + r] : p[r];
+        vb[3 * i + r] =
+            world ? xfm[r] * p[0] + xfm[3 + r] * p[1] + xfm[6 + r] * p[2] + xfm[9 + r] : p[r];
     }
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, nf));
+    auto* ib = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, nf));
     for (size_t i = 0; i < 3 * nf; ++i) ib[i] = f[i];
-    rtcCommitGeometry(g); rtcAttachGeometry(s, g); rtcReleaseGeometry(g); rtcCommitScene(s);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(s, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(s);
     return s;
   };
   RTCScene scene;
@@ -69,16 +78,27 @@ int main(int argc, char** argv) {
     RTCGeometry ig = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(ig, inner);
     rtcSetGeometryTransform(ig, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-    rtcCommitGeometry(ig); rtcAttachGeometry(scene, ig); rtcReleaseGeometry(ig); rtcCommitScene(scene);
+    rtcCommitGeometry(ig);
+    rtcAttachGeometry(scene, ig);
+    rtcReleaseGeometry(ig);
+    rtcCommitScene(scene);
   }
   for (int call = (mode == 1 ? 1 : 0); call < 2; ++call) {
     const bool coherent = call == 1 || mode == 3;
     alignas(64) RTCRay16 ray{};
     alignas(64) int valid[16] = {};
     valid[15] = -1;
-    for (int i = 0; i < 16; ++i) { ray.dir_z[i] = 1.0f; ray.mask[i] = ~0u; ray.id[i] = i; }
-    ray.org_x[15] = 0x1.38e5c2p-2f; ray.org_y[15] = 0x1.9581eap-2f; ray.org_z[15] = 0x1.4f8b58p-17f;
-    ray.dir_x[15] = 0x1.c5040ep-4f; ray.dir_y[15] = -0x1.04f30cp-1f; ray.dir_z[15] = 0x1.b4db08p-1f;
+    for (int i = 0; i < 16; ++i) {
+      ray.dir_z[i] = 1.0f;
+      ray.mask[i] = ~0u;
+      ray.id[i] = i;
+    }
+    ray.org_x[15] = 0x1.38e5c2p-2f;
+    ray.org_y[15] = 0x1.9581eap-2f;
+    ray.org_z[15] = 0x1.4f8b58p-17f;
+    ray.dir_x[15] = 0x1.c5040ep-4f;
+    ray.dir_y[15] = -0x1.04f30cp-1f;
+    ray.dir_z[15] = 0x1.b4db08p-1f;
     ray.tfar[15] = 0x1.c20d78p+0f;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

@@ -15,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -63,7 +64,8 @@ const sim::RenderedFrame& FullSamplingFrame() {
 
 // Counters of `rgb` against FullSamplingFrame's: the RGB samples per pixel taken (`spp`) and, per
 // channel (B, G, R as stored), the mean and the 99th percentile of the absolute difference in
-// 8-bit levels over all pixels and over the glass pixels (`glass_...`).
+// 8-bit levels over all pixels and over the glass pixels (`glass_...`), and the root mean square
+// difference over the three channels (`rmse`, `glass_rmse`).
 void ErrorCounters(const cv::Mat& rgb, const sim::RgbStats& stats, benchmark::State& state) {
   const sim::RenderedFrame& full = FullSamplingFrame();
   const cv::Mat& reference = full.observation.rgb;
@@ -72,6 +74,7 @@ void ErrorCounters(const cv::Mat& rgb, const sim::RgbStats& stats, benchmark::St
   for (const bool glass_only : {false, true}) {
     std::array<std::array<std::int64_t, 256>, 3> histogram{};
     std::array<double, 3> sum{};
+    double sum_squares = 0.0;
     std::int64_t n = 0;
     for (int y = 0; y < rgb.rows; ++y) {
       for (int x = 0; x < rgb.cols; ++x) {
@@ -82,11 +85,13 @@ void ErrorCounters(const cv::Mat& rgb, const sim::RgbStats& stats, benchmark::St
           const int d = std::abs(static_cast<int>(a[c]) - static_cast<int>(b[c]));
           ++histogram[c][d];
           sum[c] += d;
+          sum_squares += d * d;
         }
       }
     }
     static const char* const kChannel[] = {"B", "G", "R"};
     const std::string prefix = glass_only ? "glass_" : "";
+    state.counters[prefix + "rmse"] = n > 0 ? std::sqrt(sum_squares / (3.0 * n)) : 0.0;
     for (int c = 0; c < 3; ++c) {
       std::int64_t below = 0;
       int p99 = 0;
