@@ -1,6 +1,9 @@
 // Rendering cost of one 640x480 Kinect v1 frame: three glass objects (glass, wine_glass, bottle) on
-// a wood-textured table. BM_RenderFullFrame: RGB (4 spp Whitted) + sensor depth (model A) + all
-// ground truth through Renderer, on 1 and 2 threads. BM_EmbreePrimaryRays16: the raw rtcIntersect16
+// a wood-textured table. BM_RenderFullFrame: RGB (4 spp Whitted, every sample on every pixel or
+// adaptively, RgbOptions::adaptive) + sensor depth (model A) + all ground truth through Renderer,
+// on 1 and 2 threads, with the RGB samples per pixel taken and the adaptive image's difference to
+// the image of every sample as counters; BM_AdaptiveThreshold the same for the RGB stage over
+// RgbOptions::adaptive_threshold. BM_EmbreePrimaryRays16: the raw rtcIntersect16
 // rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core),
 // with Embree's default (incoherent, /0) and its coherent (/1) intersect context, 2-3x faster for
 // camera rays; BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
