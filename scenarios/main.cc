@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
                    "smoother soft shadows, slower)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
-  render_adaptive = "on";
+  render_adaptive = "off";
   render
       ->add_option("--adaptive", render_adaptive,
                    "Adaptive RGB sampling: on takes one sample per pixel first and the other "

@@ -84,9 +84,9 @@ sensor: {preset: kinect_v1, resolution: [160, 120]}
   EXPECT_NE(bad.output.find("--area-light-rays"), std::string::npos) << bad.output;
 }
 
-// --adaptive off (every RGB sample on every pixel, instead of adaptive sampling) changes the RGB
-// image and the render settings scene_meta.json records, nothing else; --adaptive-threshold 0
-// refines every pixel: the RGB image of --adaptive off, byte for byte.
+// --adaptive on (adaptive sampling, instead of the default: every RGB sample on every pixel)
+// changes the RGB image and the render settings scene_meta.json records, nothing else;
+// --adaptive on --adaptive-threshold 0 refines every pixel: the default RGB image, byte for byte.
 TEST(Cli, AdaptiveSamplingChangesOnlyTheRgbImage) {
   testing::ScratchDir dir("cli-adaptive");
   testing::WriteText(dir / "scene.yaml", R"(objects: [glass, wine_glass]
@@ -96,11 +96,11 @@ camera: {distance: [0.5, 0.5]}
 sensor: {preset: kinect_v1, resolution: [160, 120]}
 )");
   const std::string render = "render " + (dir / "scene.yaml").string() + " --quiet --out ";
-  ASSERT_EQ(RunGlassbench(render + (dir / "default").string()).exit_code, 0);
-  const RunResult off = RunGlassbench(render + (dir / "off").string() + " --adaptive off");
+  ASSERT_EQ(RunGlassbench(render + (dir / "default").string() + " --adaptive on").exit_code, 0);
+  const RunResult off = RunGlassbench(render + (dir / "off").string());
   ASSERT_EQ(off.exit_code, 0) << off.output;
   const RunResult zero =
-      RunGlassbench(render + (dir / "zero").string() + " --adaptive-threshold 0");
+      RunGlassbench(render + (dir / "zero").string() + " --adaptive on --adaptive-threshold 0");
   ASSERT_EQ(zero.exit_code, 0) << zero.output;
   const fs::path frame = "test/000001";
   for (const char* file : {"depth/000000.png", "mask_visib/000000_000000.png", "scene_gt.json"}) {

@@ -62,7 +62,7 @@ TEST(Suite, EntriesExpandByObjectAndSweepWithSharedSeeds) {
   EXPECT_EQ(suite.name, "test");
   EXPECT_EQ(suite.samples_per_pixel, 4);  // render: the defaults
   EXPECT_EQ(suite.area_light_rays, 1);
-  EXPECT_TRUE(suite.adaptive);
+  EXPECT_FALSE(suite.adaptive);
   EXPECT_EQ(suite.adaptive_threshold, 6.0);
   ASSERT_EQ(suite.scenes.size(), 5u);  // 2 objects x 2 backgrounds + 1
   const std::vector<std::string> names = {"single/glass/uniform", "single/glass/painting",
@@ -315,7 +315,7 @@ models:
     material: glass
     symmetry: continuous_z
 sensor: {preset: kinect_v1, resolution: [160, 120]}
-render: {samples_per_pixel: 1, area_light_rays: 0, adaptive: false, adaptive_threshold: 2.5}
+render: {samples_per_pixel: 1, area_light_rays: 0, adaptive: true, adaptive_threshold: 2.5}
 scenes:
   - name: mine
     objects: [my-glass, bank]
@@ -327,7 +327,7 @@ reports: {formats: [md], sections: [pose_accuracy, timing], overlays: 0}
   const Suite suite = LoadSuiteFile(dir / "suite.yaml");
   EXPECT_EQ(suite.samples_per_pixel, 1);
   EXPECT_EQ(suite.area_light_rays, 0);
-  EXPECT_FALSE(suite.adaptive);
+  EXPECT_TRUE(suite.adaptive);
   EXPECT_EQ(suite.adaptive_threshold, 2.5);
   ASSERT_EQ(suite.user_models.size(), 1u);
   const datasets::ObjectModel& mine = suite.user_models[0];

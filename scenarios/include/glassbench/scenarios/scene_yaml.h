@@ -61,9 +61,9 @@ struct RenderSceneOptions {
   int scene_id = 1;
   int samples_per_pixel = 4;
   int area_light_rays = 1;  // RgbOptions::primary_area_light_samples (0: the light's own count)
-  // RgbOptions::adaptive and adaptive_threshold (8-bit levels): on for renders into datasets,
-  // within the error bound docs/simulator.md (Speed) accepts.
-  bool adaptive = true;
+  // RgbOptions::adaptive and adaptive_threshold (8-bit levels): off by default (the 0.92x frame
+  // it buys does not pay for changing every reproduction's images; docs/simulator.md, Speed).
+  bool adaptive = false;
   double adaptive_threshold = 6.0;
   int threads = 0;
   bool preview = false;

@@ -63,7 +63,7 @@ struct Suite {
   std::uint64_t seed = 0;
   int samples_per_pixel = 4;  // render.samples_per_pixel
   int area_light_rays = 1;    // render.area_light_rays (RgbOptions::primary_area_light_samples)
-  bool adaptive = true;       // render.adaptive (RgbOptions::adaptive)
+  bool adaptive = false;      // render.adaptive (RgbOptions::adaptive)
   double adaptive_threshold = 6.0;  // render.adaptive_threshold, 8-bit levels in [0, 255]
   std::vector<std::string> models;  // estimate.models: names the estimators look for; empty = all
                                     // objects of the suite's scenes
