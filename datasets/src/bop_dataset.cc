@@ -174,6 +174,17 @@ Observation BopDataset::LoadObservation(int scene_id, int im_id) const {
     obs.depth = ReadDepthPng(p, cam->second.depth_scale, &obs.intrinsics);
   }
   if (fs::path p = FindImage(s.dir / "ir", im_id, {".exr"}); !p.empty()) obs.ir = ReadExr(p);
+  if (fs::path p = FindImage(s.dir / "ir_pattern", im_id, {".png"}); !p.empty()) {
+    if (!cam->second.ir) {
+      throw Error((s.dir / "scene_camera.json").string(),
+                  "image " + std::to_string(im_id) +
+                      " has an ir_pattern/ image but no IR camera (ir_cam_K, ir_resolution, "
+                      "ir_R_rgb2ir, ir_t_rgb2ir)");
+    }
+    obs.ir_pattern = ReadGray16Image(p, &cam->second.ir->intrinsics);
+    obs.ir_intrinsics = cam->second.ir->intrinsics;
+    obs.rgb_from_ir = cam->second.ir->rgb_from_ir;
+  }
   return obs;
 }
 

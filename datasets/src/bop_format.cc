@@ -200,6 +200,30 @@ SceneCamera ReadSceneCamera(const fs::path& path, int width, int height) {
       if (!IsRotation(e.cam_from_world->rotation, kFileRotationTolerance))
         ctx.At("key 'cam_R_w2c'").Fail("not a rotation matrix");
     }
+    const char* const ir_keys[] = {"ir_cam_K", "ir_resolution", "ir_R_rgb2ir", "ir_t_rgb2ir"};
+    int ir_count = 0;
+    for (const char* key : ir_keys)
+      ir_count += json_util::OptionalField(entry, key, ctx) != nullptr;
+    if (ir_count != 0 && ir_count != 4)
+      ctx.Fail("ir_cam_K, ir_resolution, ir_R_rgb2ir and ir_t_rgb2ir must be given together");
+    if (ir_count == 4) {
+      IrCameraEntry ir;
+      const std::vector<double> q = json_util::Numbers(entry, "ir_cam_K", 9, ctx);
+      if (q[1] != 0.0 || q[3] != 0.0 || q[6] != 0.0 || q[7] != 0.0 || q[8] != 1.0)
+        ctx.At("key 'ir_cam_K'").Fail("expected a pinhole matrix [fx 0 cx 0 fy cy 0 0 1]");
+      const std::vector<double> size = json_util::Numbers(entry, "ir_resolution", 2, ctx);
+      if (size[0] != std::floor(size[0]) || size[1] != std::floor(size[1]) || size[0] < 1 ||
+          size[1] < 1 || size[0] > 1e5 || size[1] > 1e5)
+        ctx.At("key 'ir_resolution'").Fail("expected two positive whole numbers of pixels");
+      ir.intrinsics = {
+          q[0], q[4], q[2], q[5], static_cast<int>(size[0]), static_cast<int>(size[1])};
+      if (!ir.intrinsics.IsValid(&why)) ctx.At("key 'ir_cam_K'").Fail(why);
+      ir.rgb_from_ir = Rigid3d(ReadRotation(entry, "ir_R_rgb2ir", ctx),
+                               ReadMillimetres(entry, "ir_t_rgb2ir", ctx));
+      if (!IsRotation(ir.rgb_from_ir.rotation, kFileRotationTolerance))
+        ctx.At("key 'ir_R_rgb2ir'").Fail("not a rotation matrix");
+      e.ir = ir;
+    }
     out[im_id] = e;
   });
   return out;
@@ -214,6 +238,13 @@ void WriteSceneCamera(const fs::path& path, const SceneCamera& scene_camera) {
     if (e.cam_from_world) {
       entry["cam_R_w2c"] = RowMajor(e.cam_from_world->rotation);
       entry["cam_t_w2c"] = Millimetres(e.cam_from_world->translation);
+    }
+    if (e.ir) {
+      const CameraIntrinsics& q = e.ir->intrinsics;
+      entry["ir_cam_K"] = Vec({q.fx, 0.0, q.cx, 0.0, q.fy, q.cy, 0.0, 0.0, 1.0});
+      entry["ir_resolution"] = Vec({static_cast<double>(q.width), static_cast<double>(q.height)});
+      entry["ir_R_rgb2ir"] = RowMajor(e.ir->rgb_from_ir.rotation);
+      entry["ir_t_rgb2ir"] = Millimetres(e.ir->rgb_from_ir.translation);
     }
     root[std::to_string(im_id)] = entry;
   }
@@ -545,6 +576,15 @@ cv::Mat ReadGrayImage(const fs::path& path, const CameraIntrinsics* expected) {
   const cv::Mat image = ReadImage(path, cv::IMREAD_UNCHANGED, expected);
   if (image.type() != CV_8UC1) {
     throw Error(path.string(), "expected an 8-bit single-channel image (got OpenCV type " +
+                                   std::to_string(image.type()) + ")");
+  }
+  return image;
+}
+
+cv::Mat ReadGray16Image(const fs::path& path, const CameraIntrinsics* expected) {
+  const cv::Mat image = ReadImage(path, cv::IMREAD_UNCHANGED, expected);
+  if (image.type() != CV_16UC1) {
+    throw Error(path.string(), "expected a 16-bit single-channel image (got OpenCV type " +
                                    std::to_string(image.type()) + ")");
   }
   return image;

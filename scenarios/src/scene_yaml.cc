@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "glassbench/datasets/error.h"
@@ -40,6 +42,65 @@ void ParseTexture(Map& m, sim::SurfaceTexture* t) {
   t->feature_size = m.Number("feature_size", 1e-4, 10.0, t->feature_size);
   if (m.Has("texture_seed"))
     t->seed = m.Scalar<std::uint64_t>("texture_seed", "a non-negative integer");
+}
+
+// sensor.ir_camera (IrCameraOptions, scene.h), after the sensor's camera is final: the IR
+// camera's intrinsics follow it (a `resolution` of its own scales them as the sensor's does), and
+// the projector follows the baseline (structured light: at it; active stereo: midway) unless
+// given.
+void ParseIrCamera(const Context& ctx, Map& sensor, sim::SensorRig* rig) {
+  sim::IrCameraOptions& ir = rig->ir;
+  ir.intrinsics = rig->camera;
+  ir.projector_x = rig->depth.kind == sim::DepthSensorKind::kStructuredLight
+                       ? rig->depth.baseline
+                       : 0.5 * rig->depth.baseline;
+  if (!sensor.Has("ir_camera")) return;
+  Map m(ctx, sensor.Node("ir_camera"), sensor.Key("ir_camera"));
+  ir.render = m.Bool("image", ir.render);
+  sim::CameraIntrinsics& k = ir.intrinsics;
+  if (m.Has("resolution")) {
+    const std::vector<double> r = m.Numbers("resolution", 2, 8.0, 8192.0);
+    if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]))
+      throw Error(m.Where("resolution"), "expected whole numbers of pixels");
+    const double sx = r[0] / k.width, sy = r[1] / k.height;
+    k = sim::CameraIntrinsics{k.fx * sx,
+                              k.fy * sy,
+                              (k.cx + 0.5) * sx - 0.5,
+                              (k.cy + 0.5) * sy - 0.5,
+                              static_cast<int>(r[0]),
+                              static_cast<int>(r[1])};
+  }
+  k.fx = m.Number("fx", 1.0, 1e5, k.fx);
+  k.fy = m.Number("fy", 1.0, 1e5, k.fy);
+  k.cx = m.Number("cx", -0.5, k.width - 0.5, k.cx);
+  k.cy = m.Number("cy", -0.5, k.height - 0.5, k.cy);
+  if (m.Has("translation")) {
+    const std::vector<double> t = m.Numbers("translation", 3, -1.0, 1.0);
+    ir.rgb_from_ir.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+  }
+  if (m.Has("rotation_deg")) {
+    // A rotation vector (axis times angle), degrees: small calibration rotations read directly.
+    const std::vector<double> r = m.Numbers("rotation_deg", 3, -180.0, 180.0);
+    const Eigen::Vector3d v = Eigen::Vector3d(r[0], r[1], r[2]) * (std::numbers::pi / 180.0);
+    ir.rgb_from_ir.rotation = v.norm() > 0.0 ? datasets::AxisAngle(v.normalized(), v.norm())
+                                             : Eigen::Matrix3d::Identity();
+  }
+  ir.projector_x = m.Number("projector_x", -1.0, 1.0, ir.projector_x);
+  if (ir.projector_x == 0.0) throw Error(m.Where("projector_x"), "must not be 0");
+  ir.pattern.dot_count = m.Integer("dot_count", 0, 10000000, ir.pattern.dot_count);
+  ir.pattern.contrast = m.Number("dot_contrast", 0.0, 1.0, ir.pattern.contrast);
+  ir.pattern.dot_radius_px = m.Number("dot_radius_px", 0.05, 20.0, ir.pattern.dot_radius_px);
+  ir.pattern.dot_edge_px = m.Number("dot_edge_px", 0.0, 20.0, ir.pattern.dot_edge_px);
+  ir.pattern.jitter = m.Number("dot_jitter", 0.0, 1.0, ir.pattern.jitter);
+  if (m.Has("pattern_seed"))
+    ir.pattern.seed = m.Scalar<std::uint64_t>("pattern_seed", "a non-negative integer");
+  ir.ambient = m.Number("ambient", 0.0, 1e4, ir.ambient);
+  ir.noise = m.Bool("noise", ir.noise);
+  ir.electrons_per_unit = m.Number("electrons_per_unit", 1e-3, 1e9, ir.electrons_per_unit);
+  ir.full_well_electrons = m.Number("full_well_electrons", 1.0, 1e9, ir.full_well_electrons);
+  ir.read_noise_electrons = m.Number("read_noise_electrons", 0.0, 1e6, ir.read_noise_electrons);
+  ir.bits = m.Integer("bits", 8, 16, ir.bits);
+  m.Finish();
 }
 
 template <typename Enum, typename Parse>
@@ -286,6 +347,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     s.scatter_albedo = m.Number("scatter_albedo", 0.0, 1.0, s.scatter_albedo);
     s.scatter_spot_size = m.Number("scatter_spot_size", 1e-4, 1.0, s.scatter_spot_size);
     s.ideal_depth = m.Bool("ideal_depth", s.ideal_depth);  // an explicit oracle
+    d.sensor.rgb = m.Bool("rgb", d.sensor.rgb);            // false: depth-only
     sim::CameraIntrinsics& k = d.sensor.camera;
     k.fx = m.Number("fx", 1.0, 1e5, k.fx);
     k.fy = m.Number("fy", 1.0, 1e5, k.fy);
@@ -302,6 +364,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
                                 static_cast<int>(r[0]),
                                 static_cast<int>(r[1])};
     }
+    ParseIrCamera(ctx, m, &d.sensor);
     m.Finish();
   }
   top.Finish();
@@ -458,7 +521,35 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
       {"scatter_coverage", s.depth.scatter_coverage},
       {"scatter_albedo", s.depth.scatter_albedo},
       {"scatter_spot_size", s.depth.scatter_spot_size},
-      {"ideal_depth", s.depth.ideal_depth}};
+      {"ideal_depth", s.depth.ideal_depth},
+      {"rgb", s.rgb}};
+  const sim::IrCameraOptions& ir = s.ir;
+  const Eigen::Vector3d rotation_deg = Eigen::AngleAxisd(ir.rgb_from_ir.rotation).angle() *
+                                       (180.0 / std::numbers::pi) *
+                                       Eigen::AngleAxisd(ir.rgb_from_ir.rotation).axis();
+  j["sensor"]["ir_camera"] = {{"image", ir.render},
+                              {"intrinsics",
+                               {{"fx", ir.intrinsics.fx},
+                                {"fy", ir.intrinsics.fy},
+                                {"cx", ir.intrinsics.cx},
+                                {"cy", ir.intrinsics.cy},
+                                {"width", ir.intrinsics.width},
+                                {"height", ir.intrinsics.height}}},
+                              {"translation", Vec(ir.rgb_from_ir.translation)},
+                              {"rotation_deg", Vec(rotation_deg)},
+                              {"projector_x", ir.projector_x},
+                              {"dot_count", ir.pattern.dot_count},
+                              {"dot_contrast", ir.pattern.contrast},
+                              {"dot_radius_px", ir.pattern.dot_radius_px},
+                              {"dot_edge_px", ir.pattern.dot_edge_px},
+                              {"dot_jitter", ir.pattern.jitter},
+                              {"pattern_seed", ir.pattern.seed},
+                              {"ambient", ir.ambient},
+                              {"noise", ir.noise},
+                              {"electrons_per_unit", ir.electrons_per_unit},
+                              {"full_well_electrons", ir.full_well_electrons},
+                              {"read_noise_electrons", ir.read_noise_electrons},
+                              {"bits", ir.bits}};
   return j.dump();
 }
 

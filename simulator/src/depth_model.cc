@@ -832,6 +832,29 @@ DominantPath TraceDominantPath(const RayTracer& tracer, const Eigen::Vector3d& o
   return path;
 }
 
+SecondViewOfPath SolveSecondViewOfPath(const RayTracer& tracer, const CameraIntrinsics& camera,
+                                       const Rigid3d& world_from_cam,
+                                       const Rigid3d& world_from_second, const DominantPath& path,
+                                       const DepthSensorOptions& sensor,
+                                       const DepthModelOptions& options) {
+  SecondViewOfPath out;
+  if (!path.reached_surface) return out;
+  Rig rig;
+  rig.camera = camera;
+  rig.world_from_cam = world_from_cam;
+  rig.world_from_second = world_from_second;
+  rig.focal = camera.fx;
+  rig.baseline = (world_from_second.translation - world_from_cam.translation).norm();
+  const SecondView view = SolveSecondView(tracer, rig, path, sensor, options);
+  out.sees = view.sees;
+  out.through_glass = view.through_glass;
+  out.uv = view.uv;
+  out.transmittance = view.transmittance;
+  out.cos_incidence = view.cos_incidence;
+  out.length = view.length;
+  return out;
+}
+
 double KinectAxialSigma(double z, double theta, double angle_threshold) {
   double sigma = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
   if (theta > angle_threshold) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/simulator/ir_camera.h"
 #include "glassbench/simulator/random.h"
 
 namespace glassbench::sim {
@@ -80,12 +81,14 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     // pixel).
     datasets::GroundTruth ground_truth;
     SensorDepthImages depth;
+    IrCameraImages ir_camera;
+    const bool ir_image = options_.render_depth && scene.sensor.ir.render;
     // The oracle sensor (DepthSensorOptions::ideal_depth) reads the ground truth's ideal depth.
     const bool ideal_depth = options_.render_depth && scene.sensor.depth.ideal_depth;
     cv::Mat ideal;  // its depth when the ground truth has none
     tbb::parallel_invoke(
         [&] {
-          if (options_.render_rgb) {
+          if (options_.render_rgb && scene.sensor.rgb) {
             obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}));
           }
         },
@@ -104,6 +107,12 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
             depth = RenderSensorDepth(*rays_, HashValues({frame_seed, HashTag("depth")}),
                                       options_.depth, &depth_workspace_);
           }
+        },
+        [&] {
+          if (ir_image) {
+            ir_camera = RenderIrCameraImage(*rays_, HashValues({frame_seed, HashTag("ir_camera")}),
+                                            options_.depth);
+          }
         });
     if (ideal_depth) {
       depth.depth = ideal.empty() ? ground_truth.depth_ideal.clone() : ideal;
@@ -121,6 +130,11 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     if (options_.render_depth) {
       obs.depth = std::move(depth.depth);
       obs.ir = std::move(depth.ir);
+    }
+    if (ir_image) {
+      obs.ir_pattern = std::move(ir_camera.pattern);
+      obs.ir_intrinsics = scene.sensor.ir.intrinsics;
+      obs.rgb_from_ir = scene.sensor.ir.rgb_from_ir;
       frame.ground_truth.fail_reason = std::move(depth.fail_reason);
     }
   });

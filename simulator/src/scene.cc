@@ -1,5 +1,7 @@
 #include "glassbench/simulator/scene.h"
 
+#include <cmath>
+#include <sstream>
 #include <string>
 
 #include "glassbench/datasets/error.h"
@@ -26,6 +28,40 @@ TextureKind ParseTextureKind(std::string_view text) {
               "unknown texture \"" + std::string(text) + "\" (known: uniform, wood, painting)");
 }
 
+bool IrCameraOptions::IsValid(std::string* error) const {
+  std::ostringstream what;
+  std::string why;
+  if (!intrinsics.IsValid(&why)) {
+    what << "intrinsics: " << why;
+  } else if (!(projector_x != 0.0 && std::abs(projector_x) <= 1.0)) {
+    what << "projector_x must be nonzero and within 1 m (got " << projector_x << ")";
+  } else if (pattern.dot_count < 0) {
+    what << "pattern.dot_count must be >= 0 (got " << pattern.dot_count << ")";
+  } else if (!(pattern.contrast >= 0.0 && pattern.contrast <= 1.0)) {
+    what << "pattern.contrast must lie in [0, 1] (got " << pattern.contrast << ")";
+  } else if (!(pattern.dot_radius_px > 0.0)) {
+    what << "pattern.dot_radius_px must be > 0 (got " << pattern.dot_radius_px << ")";
+  } else if (!(pattern.dot_edge_px >= 0.0)) {
+    what << "pattern.dot_edge_px must be >= 0 (got " << pattern.dot_edge_px << ")";
+  } else if (!(pattern.jitter >= 0.0 && pattern.jitter <= 1.0)) {
+    what << "pattern.jitter must lie in [0, 1] (got " << pattern.jitter << ")";
+  } else if (!(ambient >= 0.0)) {
+    what << "ambient must be >= 0 (got " << ambient << ")";
+  } else if (!(electrons_per_unit > 0.0)) {
+    what << "electrons_per_unit must be > 0 (got " << electrons_per_unit << ")";
+  } else if (!(full_well_electrons > 0.0)) {
+    what << "full_well_electrons must be > 0 (got " << full_well_electrons << ")";
+  } else if (!(read_noise_electrons >= 0.0)) {
+    what << "read_noise_electrons must be >= 0 (got " << read_noise_electrons << ")";
+  } else if (bits < 8 || bits > 16) {
+    what << "bits must lie in [8, 16] (got " << bits << ")";
+  } else {
+    return true;
+  }
+  if (error != nullptr) *error = what.str();
+  return false;
+}
+
 SensorRig MakeSensorPreset(const std::string& name) {
   SensorRig rig;
   rig.name = name;
@@ -39,6 +75,9 @@ SensorRig MakeSensorPreset(const std::string& name) {
     rig.depth.z_min = 0.8;
     rig.depth.z_max = 4.0;
     rig.depth.window_px = 9;
+    rig.ir.intrinsics = rig.camera;
+    rig.ir.rgb_from_ir = Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.025, 0.0, 0.0));
+    rig.ir.projector_x = rig.depth.baseline;
     return rig;
   }
   if (name == "realsense_d435") {
@@ -54,6 +93,14 @@ SensorRig MakeSensorPreset(const std::string& name) {
     rig.depth.z_max = 10.0;
     rig.depth.window_px = 9;
     rig.depth.noise_subpixel_rms = 0.08;
+    rig.ir.intrinsics = rig.camera;
+    rig.ir.rgb_from_ir = Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.015, 0.0, 0.0));
+    rig.ir.projector_x = 0.025;
+    rig.ir.pattern.dot_count = 5000;
+    rig.ir.bits = 8;
+    rig.ir.electrons_per_unit = 1000.0;
+    rig.ir.full_well_electrons = 2550.0;
+    rig.ir.read_noise_electrons = 20.0;
     return rig;
   }
   throw Error("sensor preset",

@@ -58,6 +58,11 @@ void DatasetWriter::AddFrame(const Observation& obs, const GroundTruth& gt) {
   if (!obs.depth.empty())
     WriteDepthPng(dir / "depth" / (name + ".png"), obs.depth, camera_.depth_scale);
   if (!obs.ir.empty()) WriteExr(dir / "ir" / (name + ".exr"), obs.ir);
+  if (!obs.ir_pattern.empty()) {
+    GB_CHECK_MSG(obs.ir_pattern.type() == CV_16UC1 && obs.ir_intrinsics && obs.rgb_from_ir,
+                 "an IR camera image needs CV_16UC1, its intrinsics and rgb_from_ir");
+    WriteImageAtomically(dir / "ir_pattern" / (name + ".png"), obs.ir_pattern);
+  }
   for (std::size_t i = 0; i < gt.instances.size(); ++i) {
     const GtInstance& inst = gt.instances[i];
     if (!inst.mask.empty())
@@ -77,6 +82,7 @@ void DatasetWriter::AddFrame(const Observation& obs, const GroundTruth& gt) {
 
   SceneCameraEntry cam{obs.intrinsics, camera_.depth_scale, std::nullopt};
   if (obs.world_from_cam) cam.cam_from_world = obs.world_from_cam->Inverse();
+  if (!obs.ir_pattern.empty()) cam.ir = IrCameraEntry{*obs.ir_intrinsics, *obs.rgb_from_ir};
   scene.camera[obs.im_id] = cam;
   std::vector<GtPose>& poses = scene.gt[obs.im_id];
   std::vector<GtInfo>& infos = scene.gt_info[obs.im_id];

@@ -6,8 +6,9 @@
 //   ROOT/camera.json, ROOT/models/{obj_XXXXXX.ply, models_info.json}, ROOT/models_eval/,
 //   ROOT/SPLIT/SCENE/{scene_camera.json, scene_gt.json, scene_gt_info.json, rgb/, depth/, mask/,
 //   mask_visib/} glassbench extras in the scene folder: depth_gt/ normals/ ir/ (EXR), fail_reason/
-//   material/ (8-bit PNG), scene_meta.json; in models/: models_glassbench.json (names, materials,
-//   upright axis) and textures.
+//   material/ (8-bit PNG), ir_pattern/ (16-bit PNG, the IR camera's own image, with its ir_*
+//   keys in scene_camera.json), scene_meta.json; in models/: models_glassbench.json (names,
+//   materials, upright axis) and textures. rgb/ may be absent (a depth-only sensor).
 
 #include <filesystem>
 #include <map>
@@ -59,7 +60,9 @@ class BopDataset {
   // True when the image has an RGB or depth file (a BOP split may annotate images it does not
   // ship).
   bool HasImageFiles(int scene_id, int im_id) const;
-  // RGB (png or jpg; empty when absent), depth in metres (empty when absent), intrinsics from
+  // RGB (png or jpg; empty when absent), depth in metres (empty when absent), ir/ and ir_pattern/
+  // with the IR camera (when present; an ir_pattern/ image without its IR camera is an Error),
+  // intrinsics from
   // scene_camera.json, world_from_cam when given, the sensor from scene_meta.json. Throws Error for
   // an image id that the scene does not list, unreadable files or a size different from the
   // intrinsics.

@@ -34,10 +34,20 @@ void WriteBopCamera(const std::filesystem::path& path, const BopCamera& camera);
 
 // ---- scene_camera.json
 // ---------------------------------------------------------------------------------
+// The IR camera of an image with an ir_pattern/ image (glassbench extras of scene_camera.json:
+// ir_cam_K, ir_resolution [width, height], ir_R_rgb2ir and ir_t_rgb2ir: the rotation and
+// translation (mm) of rgb_from_ir, the IR camera's pose in the RGB camera's frame, in the layout
+// of BOP's cam_R_m2c / cam_t_m2c: p_in_rgb = R p_in_ir + t).
+struct IrCameraEntry {
+  CameraIntrinsics intrinsics;
+  Rigid3d rgb_from_ir;
+  bool operator==(const IrCameraEntry&) const = default;
+};
 struct SceneCameraEntry {
   CameraIntrinsics intrinsics;  // cam_K, with width and height from camera.json
   double depth_scale = 1.0;
   std::optional<Rigid3d> cam_from_world;  // cam_R_w2c, cam_t_w2c when present
+  std::optional<IrCameraEntry> ir;        // the ir_* extras when present (all or none)
 };
 using SceneCamera = std::map<int, SceneCameraEntry>;  // by im_id
 // `width` and `height` come from camera.json (scene_camera.json does not repeat them).
@@ -118,6 +128,10 @@ cv::Mat ReadColorImage(const std::filesystem::path& path,
 // An 8-bit single-channel image (masks, fail reasons, material classes); size checked when given.
 cv::Mat ReadGrayImage(const std::filesystem::path& path,
                       const CameraIntrinsics* expected = nullptr);
+// A 16-bit single-channel PNG (the IR camera's ir_pattern/ images) as CV_16UC1; size checked when
+// given.
+cv::Mat ReadGray16Image(const std::filesystem::path& path,
+                        const CameraIntrinsics* expected = nullptr);
 
 // ---- helpers for callers that write their own JSON
 // ------------------------------------------------------ "3" -> 3; throws Error(where, ...) for

@@ -21,7 +21,14 @@ struct Observation {
   int im_id = 0;
   cv::Mat rgb;    // CV_8UC3, BGR (OpenCV order)
   cv::Mat depth;  // CV_32FC1, Z along the optical axis in metres; 0 = no measurement
-  cv::Mat ir;     // optional CV_32FC1 near-infrared intensity (pattern-free), arbitrary units
+  cv::Mat ir;     // optional CV_32FC1 near-infrared intensity (pattern-free, registered to rgb and
+                  // depth), arbitrary units
+  // Optional CV_16UC1: the IR camera's own image as a real IR stream shows it (the projector's dot
+  // pattern, ambient IR, shot and read noise; digital numbers 0 .. 2^bits - 1), seen from the IR
+  // camera's pose rgb_from_ir with ir_intrinsics. Both are set when the image is.
+  cv::Mat ir_pattern;
+  std::optional<CameraIntrinsics> ir_intrinsics;
+  std::optional<Rigid3d> rgb_from_ir;     // the IR camera's pose in the RGB camera's frame
   CameraIntrinsics intrinsics;            // of rgb and depth (registered)
   std::optional<Rigid3d> world_from_cam;  // known camera pose (multi-view sequences), if any
   std::string sensor;                     // "kinect_v1", "realsense_d435", or what the dataset says

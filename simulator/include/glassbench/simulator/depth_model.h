@@ -164,6 +164,25 @@ DominantPath TraceDominantPath(const RayTracer& tracer, const Eigen::Vector3d& o
                                const Eigen::Vector3d& direction, int max_interfaces,
                                double ray_epsilon = 1e-5);
 
+// How a second viewpoint (a projector or an imager) with `camera`'s intrinsics and the
+// orientation of world_from_second sees the end point P of `path`, a dominant path traced from
+// world_from_cam (step 2): straight when the segment P -> C2 is free, else by solving the refracted
+// path; `sees` false in its shadow (an opaque blocker, no solution, P facing away). What the IR
+// camera's image (ir_camera.h) uses to light P by the projector.
+struct SecondViewOfPath {
+  bool sees = false;
+  bool through_glass = false;                    // its path to P crosses glass
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // image coordinate in the second view, px
+  double transmittance = 1.0;                    // IR Fresnel and Beer factors along its path
+  double cos_incidence = 0.0;                    // at P, of its arriving ray
+  double length = 0.0;                           // metres along its path
+};
+SecondViewOfPath SolveSecondViewOfPath(const RayTracer& tracer, const CameraIntrinsics& camera,
+                                       const Rigid3d& world_from_cam,
+                                       const Rigid3d& world_from_second, const DominantPath& path,
+                                       const DepthSensorOptions& sensor,
+                                       const DepthModelOptions& options = {});
+
 // Nguyen, Izadi, Lovell 2012 axial noise of the Kinect, metres, at depth z (m) and angle theta
 // (rad) between the surface normal and the viewing ray; the angle term only beyond
 // `angle_threshold` (rad).

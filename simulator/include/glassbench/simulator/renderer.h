@@ -1,6 +1,7 @@
 #pragma once
 // The rendering entry point: one frame of a concrete Scene (scene.h) as a sensor Observation (RGB
-// by rgb_integrator.h, sensor depth and IR by depth model A of depth_model.h) and its exact
+// by rgb_integrator.h, sensor depth and IR by depth model A of depth_model.h, the IR camera's own
+// image by ir_camera.h) and its exact
 // GroundTruth (ground_truth.h), all from one Embree scene whose model BVHs are built once, in the
 // constructor, and instanced per frame.
 //
@@ -36,9 +37,13 @@ struct RenderOptions {
   // Threads of the rendering arena and of Embree's BVH builds; 0 = all cores. Results never depend
   // on it.
   int threads = 0;
-  bool render_rgb = true;  // false: Observation::rgb stays empty
-  bool render_depth =
-      true;  // false: Observation::depth, ir and GroundTruth::fail_reason stay empty
+  // false: Observation::rgb stays empty (so it does too when the scene's sensor has no RGB
+  // camera, SensorRig::rgb false).
+  bool render_rgb = true;
+  // false: Observation::depth, ir, ir_pattern and GroundTruth::fail_reason stay empty. The IR
+  // camera's image (ir_pattern, ir_camera.h) is rendered when the scene's sensor asks for it
+  // (IrCameraOptions::render).
+  bool render_depth = true;
   bool render_ground_truth = true;  // false: GroundTruth holds only ids and poses
   std::string isa;                  // Embree ISA ("" = default, "avx2", ...; see RayOptions)
   RgbOptions rgb;                   // the other RGB integrator settings (exposure, noise, ...)

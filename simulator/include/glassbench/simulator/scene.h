@@ -148,10 +148,86 @@ struct DepthSensorOptions {
   bool ideal_depth = false;
 };
 
+// The projector's dot pattern as the IR camera sees it (ir_pattern/): a fixed pseudo-random pattern
+// in projector angles (the diffractive element's, the same for every frame and scene), one dot per
+// cell of a square grid in the projector's tangent plane (a = x / z, b = y / z of the projector
+// frame), jittered within its cell. The cell is sized so that dot_count dots fall in a field of the
+// IR camera's size (width / fx by height / fy in tangent units): on a fronto-parallel plane, whose
+// projector tangent plane maps onto the IR image with unit scale (same focal, shifted by the
+// disparity), dot_count / (width * height) dots per pixel.
+struct DotPatternOptions {
+  // Dots over the IR camera's field. Kinect v1: a few tens of thousands (30000: about one dot per
+  // 10 px, 8 in a 9x9 correlation window; assumed, SENSORS.md gives no count); D435: 5000
+  // (assumed; Intel's D4xx projector casts a semi-random pattern of some thousands of dots).
+  int dot_count = 30000;
+  // Michelson contrast (I_dot - I_between) / (I_dot + I_between) of the projected pattern between a
+  // dot's core and the light between dots (the projector's zero order and scatter); 0 = a flood
+  // illuminator. 0.8: the light between dots is 1/9 of a dot's (assumed).
+  double contrast = 0.8;
+  // Radius of a dot's flat core, px at the IR camera's focal (the projector's angle is
+  // radius / fx); 0.75 puts a pixel centre in every core (the nearest one is at most 0.71 px
+  // away), so the brightest pixel of a dot has its full intensity. The edge falls linearly to the
+  // between-dot level over another dot_edge_px.
+  double dot_radius_px = 0.75;
+  double dot_edge_px = 0.5;
+  // How far a dot may move from its cell centre, as a fraction of the cell (0 = a regular grid,
+  // 1 = anywhere in the cell); 0.5 keeps neighbouring dots at least half a cell apart.
+  double jitter = 0.5;
+  std::uint64_t seed = 0;  // the pattern's own seed (a device constant, not the scene's)
+};
+
+// The IR camera as a camera of its own (papers/001 matches RGB and IR contours by stereo): its
+// intrinsics, its pose relative to the RGB camera, the projector beside it and the IR stream's
+// radiometry. The depth image and the pattern-free ir/ image stay registered to the RGB camera
+// (SensorRig::camera), as before; the IR camera's image with the dot pattern, ambient IR and
+// sensor noise (RenderIrCameraImage, depth_model.h) is rendered from this camera's own pose.
+struct IrCameraOptions {
+  bool render = false;  // render the IR camera's image (ir_pattern/); off by default
+  // The IR camera's intrinsics (by default the preset's camera, the registered one: the presets'
+  // IR and RGB cameras have the same size and focal).
+  CameraIntrinsics intrinsics;
+  // The IR camera's pose in the RGB camera's frame (OpenCV axes, metres). Kinect v1: the IR camera
+  // 2.5 cm from the RGB camera along -x (the projector, 7.5 cm along +x of the IR camera, lies on
+  // the RGB camera's other side); D435: the left (reference) imager 15 mm along -x of the RGB
+  // camera. Both distances assumed (the usual figures for the two devices; SENSORS.md gives
+  // neither), and so is their sign.
+  Rigid3d rgb_from_ir = Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.025, 0.0, 0.0));
+  // The projector's offset along +x of the IR camera, metres, with the IR camera's orientation.
+  // Kinect v1: the depth baseline, 7.5 cm (SENSORS.md); D435: 25 mm, midway between the imagers
+  // (assumed).
+  double projector_x = 0.075;
+  DotPatternOptions pattern;
+  // Ambient near-infrared irradiance (sunlight, incandescent lamps), in the IR units of the depth
+  // model: 1 = what a dot's core casts on a surface 1 m from the projector facing it. It lights
+  // every surface alike (no shadow). About 0 in a room lit by LEDs or fluorescent tubes, 0.01-0.05
+  // under incandescent light, tens in direct sunlight (which saturates the sensor: structured light
+  // fails outdoors). Assumed orders of magnitude.
+  double ambient = 0.0;
+  // Radiometry and noise: a white card 1 m from the projector, lit by a dot's core, collects
+  // electrons_per_unit electrons; shot noise (Poisson, drawn as a Gaussian of variance equal to the
+  // mean) and read noise (Gaussian, read_noise_electrons RMS) are added, the sum clipped to
+  // [0, full_well_electrons] and mapped linearly onto 0 .. 2^bits - 1. Kinect v1: 10-bit stream,
+  // 10 electrons per DN and 104 e- read noise (the additive N(-0.126, 10.4) DN of Landau et al.
+  // 2016, SENSORS.md), a white card at 1 m at 400 DN (assumed); D435: 8-bit (Y8) stream, 10 e- per
+  // DN, 20 e- read noise, a white card at 1 m at 100 DN (assumed). Glints saturate.
+  bool noise = true;
+  double electrons_per_unit = 4000.0;
+  double full_well_electrons = 10230.0;
+  double read_noise_electrons = 104.0;
+  int bits = 10;  // 8..16; written in a 16-bit PNG
+
+  // False with a message naming the field, its value and the rule broken.
+  bool IsValid(std::string* error) const;
+};
+
 struct SensorRig {
   std::string name = "kinect_v1";
   CameraIntrinsics camera;  // RGB and depth are registered to this camera
   DepthSensorOptions depth;
+  // False: a depth-only sensor (no RGB camera; papers/003 needs only depth). The renderer then
+  // makes no RGB image and the dataset has no rgb/ folder.
+  bool rgb = true;
+  IrCameraOptions ir;
 };
 
 // "kinect_v1" (640x480, fx 580) or "realsense_d435" (848x480, fx 425, baseline 50 mm, 1/32 px).
