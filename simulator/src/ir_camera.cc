@@ -138,8 +138,8 @@ IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, 
             TraceDominantPath(tracer, world_from_ir.translation, direction,
                               sensor.max_glass_interfaces, options.ray_epsilon);
         double s = 0.0;
-        if (Glint(tracer, path.first, direction, world_from_projector.translation,
-                  sensor.glint_cos, options.ray_epsilon)) {
+        if (Glint(tracer, path.first, direction, world_from_projector.translation, sensor.glint_cos,
+                  options.ray_epsilon)) {
           s = saturation;
         } else if (path.reached_surface) {
           double lit = ir.ambient;
@@ -159,8 +159,9 @@ IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, 
         double electrons = s * ir.electrons_per_unit;
         if (ir.noise) {
           const std::uint64_t pixel = static_cast<std::uint64_t>(y) * width + x;
-          electrons += std::sqrt(std::max(electrons, 0.0)) * HashGaussian(seed, pixel, 0, 0, kShotNoise) +
-                       ir.read_noise_electrons * HashGaussian(seed, pixel, 0, 0, kReadNoise);
+          electrons +=
+              std::sqrt(std::max(electrons, 0.0)) * HashGaussian(seed, pixel, 0, 0, kShotNoise) +
+              ir.read_noise_electrons * HashGaussian(seed, pixel, 0, 0, kReadNoise);
         }
         electrons = std::clamp(electrons, 0.0, ir.full_well_electrons);
         images.pattern.at<std::uint16_t>(y, x) =
