@@ -242,7 +242,7 @@ void WriteSceneCamera(const fs::path& path, const SceneCamera& scene_camera) {
     if (e.ir) {
       const CameraIntrinsics& q = e.ir->intrinsics;
       entry["ir_cam_K"] = Vec({q.fx, 0.0, q.cx, 0.0, q.fy, q.cy, 0.0, 0.0, 1.0});
-      entry["ir_resolution"] = Vec({static_cast<double>(q.width), static_cast<double>(q.height)});
+      entry["ir_resolution"] = Json::array({q.width, q.height});
       entry["ir_R_rgb2ir"] = RowMajor(e.ir->rgb_from_ir.rotation);
       entry["ir_t_rgb2ir"] = Millimetres(e.ir->rgb_from_ir.translation);
     }

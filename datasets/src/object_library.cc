@@ -1116,6 +1116,49 @@ Built MakeCupNoodle() {
   return b;
 }
 
+// papers/001's "depth-less opaque" objects: opaque, yet an active depth sensor loses them because
+// too little of the projector's light comes back diffusely (docs/objects.md, Materials). The depth
+// model's weak-signal rule fires where ir_albedo * cos(incidence) / r^2 < min_ir_signal (0.02 at
+// 1 m): for ir_albedo * cos < 0.0072 already at 0.6 m.
+
+// A black mug in an IR-absorbing glaze (carbon-black pigments absorb the 830 nm band as well as
+// the visible one): a thick straight-walled vessel, without a handle.
+Built MakeBlackMug() {
+  Material glaze =
+      Specular("black_ir_absorbing_glaze", Eigen::Vector3d::Constant(0.02), 0.005, 0.04, 200.0);
+  return RevolvedGlass(
+      StraightVesselProfile(40 * kMm, 41 * kMm, 95 * kMm, 4 * kMm, 6 * kMm, 2.5 * kMm),
+      std::move(glaze));
+}
+
+// A closed chrome-plated can: a mirror in the visible and the near infrared alike, with almost no
+// diffuse part, so the projector's light leaves specularly and only its glints come back.
+Built MakeChromeCan() {
+  Profile profile;
+  profile.Add(0.0, 0.0);
+  profile.LineTo(33 * kMm, 0.0);
+  profile.LineTo(33 * kMm, 120 * kMm, 10 * kMm);
+  profile.LineTo(0.0, 120 * kMm);
+  Built b;
+  RevolveOptions options;
+  options.segments = SegmentsFor(33 * kMm, 8);
+  Revolve(RoundCorners(profile.points(), 2.0 * kMm), options, b.mesh);
+  b.mesh.face_materials.clear();
+  b.materials = {Specular("chrome", Eigen::Vector3d::Constant(0.01), 0.003, 0.65, 2000.0)};
+  b.symmetry = ContinuousAboutZ();
+  return b;
+}
+
+// A wide bowl in a glossy dark glaze: its glaze mirrors about 4 % at normal incidence (n about
+// 1.5), the dark body under it returns little of the visible and of the near-infrared light.
+Built MakeGlossyDarkBowl() {
+  Material glaze =
+      Specular("glossy_dark_glaze", Eigen::Vector3d(0.05, 0.04, 0.035), 0.006, 0.08, 400.0);
+  return RevolvedGlass(
+      StraightVesselProfile(38 * kMm, 75 * kMm, 70 * kMm, 5 * kMm, 7 * kMm, 8 * kMm),
+      std::move(glaze));
+}
+
 struct Recipe {
   ObjectLibraryEntry entry;
   Built (*build)();
@@ -1187,6 +1230,14 @@ const std::vector<Recipe>& Recipes() {
       {{"milk_box_1", "papers/004", "printed gable-top milk carton, 70 x 70 x 225 mm"},
        MakeMilkBox1},
       {{"milk_box_2", "papers/004", "printed brick milk carton, 95 x 64 x 166 mm"}, MakeMilkBox2},
+      {{"black_mug", "papers/001",
+        "black IR-absorbing glazed mug (no handle), 95 mm tall, 82 mm wide, 4 mm wall"},
+       MakeBlackMug},
+      {{"chrome_can", "papers/001", "closed chrome-plated can, 120 mm tall, 66 mm wide"},
+       MakeChromeCan},
+      {{"glossy_dark_bowl", "papers/001",
+        "glossy dark-glazed bowl, 70 mm tall, 76 to 150 mm wide, 5 mm wall"},
+       MakeGlossyDarkBowl},
   };
   return recipes;
 }

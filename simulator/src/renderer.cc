@@ -130,12 +130,12 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     if (options_.render_depth) {
       obs.depth = std::move(depth.depth);
       obs.ir = std::move(depth.ir);
+      frame.ground_truth.fail_reason = std::move(depth.fail_reason);
     }
     if (ir_image) {
       obs.ir_pattern = std::move(ir_camera.pattern);
       obs.ir_intrinsics = scene.sensor.ir.intrinsics;
       obs.rgb_from_ir = scene.sensor.ir.rgb_from_ir;
-      frame.ground_truth.fail_reason = std::move(depth.fail_reason);
     }
   });
   datasets::GroundTruth& gt = frame.ground_truth;

@@ -46,7 +46,10 @@ const ObjectModel& Model(const std::string& name) {
 
 const std::set<std::string> kSolidModels = {"perfume_bottle", "perfume_box", "wooden_cube",
                                             "cereal_box",     "cup_noodle",  "milk_box_1",
-                                            "milk_box_2"};
+                                            "milk_box_2",     "chrome_can"};
+// papers/001's depth-less opaque objects.
+const std::set<std::string> kDepthlessOpaqueModels = {"black_mug", "chrome_can",
+                                                      "glossy_dark_bowl"};
 const std::set<std::string> kTexturedModels = {"cereal_box", "cup_noodle", "milk_box_1",
                                                "milk_box_2"};
 
@@ -168,7 +171,7 @@ double MaxDistanceToMesh(const NearSurfaceIndex& index, const std::vector<Eigen:
 
 TEST(ObjectLibrary, ListsTheObjectsOfThePapersInOrder) {
   const std::vector<ObjectLibraryEntry>& list = ListLibraryObjects();
-  ASSERT_EQ(list.size(), 28u);
+  ASSERT_EQ(list.size(), 31u);
   const std::vector<std::string> expected = {"bank",
                                              "bottle",
                                              "bucket",
@@ -196,7 +199,10 @@ TEST(ObjectLibrary, ListsTheObjectsOfThePapersInOrder) {
                                              "cereal_box",
                                              "cup_noodle",
                                              "milk_box_1",
-                                             "milk_box_2"};
+                                             "milk_box_2",
+                                             "black_mug",
+                                             "chrome_can",
+                                             "glossy_dark_bowl"};
   for (std::size_t i = 0; i < list.size(); ++i) {
     EXPECT_EQ(list[i].name, expected[i]);
     EXPECT_NE(list[i].description.find("mm"), std::string::npos) << list[i].name;
@@ -207,6 +213,7 @@ TEST(ObjectLibrary, ListsTheObjectsOfThePapersInOrder) {
   EXPECT_EQ(list[17].paper, "papers/001");
   EXPECT_EQ(list[21].paper, "papers/003");
   EXPECT_EQ(list[24].paper, "papers/004");
+  EXPECT_EQ(list[28].paper, "papers/001");
 }
 
 TEST(ObjectLibrary, IdsAndFramesFollowTheList) {
@@ -259,7 +266,9 @@ TEST(ObjectLibrary, MaterialClassesAsListed) {
     MaterialClass expected = MaterialClass::kTransparent;
     if (m.name == "perfume_bottle" || m.name == "labelled_bottle")
       expected = MaterialClass::kPartlyTransparent;
-    if (m.name == "wooden_cube" || kTexturedModels.count(m.name)) expected = MaterialClass::kOpaque;
+    if (m.name == "wooden_cube" || kTexturedModels.count(m.name) ||
+        kDepthlessOpaqueModels.count(m.name))
+      expected = MaterialClass::kOpaque;
     EXPECT_EQ(m.material_class, expected) << m.name << " is " << ToString(m.material_class);
     EXPECT_EQ(ClassifyMaterials(m), m.material_class) << m.name;
     for (const Material& material : m.materials) {

@@ -1,10 +1,9 @@
-// The IR camera's own image (ir_camera.h) against analytic answers: on a fronto-parallel white plane
-// the dot pattern has the configured density (dot_count / (width height) per pixel) and contrast,
-// each dot lies where the projector at projector_x along +x of the IR camera puts it
-// (u = cx + fx (a + projector_x / Z)), the IR camera's offset from the RGB camera shows as the
-// disparity fx b_rgb_ir / Z of a textured plane between the registered ir/ image and the IR
-// camera's, the noise has the configured shot and read variance, and the image is the same with
-// any thread count.
+// The IR camera's own image (ir_camera.h) against analytic answers: on a fronto-parallel white
+// plane the dot pattern has the configured density (dot_count / (width height) per pixel) and
+// contrast, each dot lies where the projector at projector_x along +x of the IR camera puts it (u =
+// cx + fx (a + projector_x / Z)), the IR camera's offset from the RGB camera shows as the disparity
+// fx b_rgb_ir / Z of a textured plane between the registered ir/ image and the IR camera's, the
+// noise has the configured shot and read variance, and the image is the same with any thread count.
 
 #include <cmath>
 #include <numbers>
@@ -122,7 +121,6 @@ TEST(RenderIrCameraImage, DotsOnAWhitePlaneHaveTheConfiguredPatternAndContrast) 
   double lo = 1e9, hi = 0.0;
   cv::minMaxLoc(dn_ratio, &lo, &hi);
   EXPECT_NEAR((hi - lo) / (hi + lo), ir.pattern.contrast, 0.01);
-
 }
 
 // The dots counted and located in the image: sparser and less jittered than the Kinect's so that
@@ -159,10 +157,9 @@ TEST(RenderIrCameraImage, DotsLieWhereTheProjectorBaselinePutsThem) {
   const double du = k.fx * ir.projector_x / height;
   double sum_error = 0.0;
   int dots = 0;
-  for (const Eigen::Vector2d& dot : pattern.Dots((inner.x - k.cx) / k.fx - ir.projector_x / height,
-                                                 (inner.y - k.cy) / k.fy,
-                                                 (inner.br().x - k.cx) / k.fx - ir.projector_x / height,
-                                                 (inner.br().y - k.cy) / k.fy)) {
+  for (const Eigen::Vector2d& dot : pattern.Dots(
+           (inner.x - k.cx) / k.fx - ir.projector_x / height, (inner.y - k.cy) / k.fy,
+           (inner.br().x - k.cx) / k.fx - ir.projector_x / height, (inner.br().y - k.cy) / k.fy)) {
     const double u = k.cx + k.fx * dot.x() + du, v = k.cy + k.fy * dot.y();
     const int x0 = static_cast<int>(std::lround(u)), y0 = static_cast<int>(std::lround(v));
     double w = 0.0, wx = 0.0, wy = 0.0;
@@ -223,8 +220,8 @@ TEST(RenderIrCameraImage, RgbToIrBaselineIsTheDisparityOfAKnownPlane) {
   const cv::Mat registered = RenderSensorDepth(rays, 1).ir;
   const cv::Mat own = RenderIrCameraImage(rays, 1).signal;
   // A point at X (RGB frame) is at u_rgb = cx + f X / Z and u_ir = cx + f (X - t_x) / Z.
-  const double expected = -scene.sensor.ir.intrinsics.fx * scene.sensor.ir.rgb_from_ir.translation.x() /
-                          height;  // 14.5 px
+  const double expected = -scene.sensor.ir.intrinsics.fx *
+                          scene.sensor.ir.rgb_from_ir.translation.x() / height;  // 14.5 px
   // Normalised cross-correlation of the two images over integer shifts, refined by a parabola.
   auto score = [&](int shift) {
     double sum = 0.0;
@@ -287,12 +284,11 @@ TEST(RenderIrCameraImage, NoiseHasTheConfiguredShotAndReadVariance) {
 }
 
 TEST(RenderIrCameraImage, IsIndependentOfThreadCountAndFollowsTheSeed) {
-  const std::vector<ObjectModel> models = {
-      testing::Model(1, testing::SphereMesh(0.05), [] {
-        datasets::Material glass;
-        glass.kind = datasets::SurfaceKind::kDielectric;
-        return glass;
-      }())};
+  const std::vector<ObjectModel> models = {testing::Model(1, testing::SphereMesh(0.05), [] {
+    datasets::Material glass;
+    glass.kind = datasets::SurfaceKind::kDielectric;
+    return glass;
+  }())};
   RayScene rays(models);
   Scene scene = WhitePlaneScene(1.0, 96, 72);
   scene.sensor.ir.noise = true;
