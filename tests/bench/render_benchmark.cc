@@ -1,9 +1,10 @@
 // Rendering cost of one 640x480 Kinect v1 frame: three glass objects (glass, wine_glass, bottle) on
 // a wood-textured table. BM_RenderFullFrame: RGB (4 spp Whitted) + sensor depth (model A) + all
-// ground truth through Renderer, on 1 and 2 threads. BM_EmbreePrimaryRays16: the raw rtcIntersect16
-// rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core),
-// with Embree's default (incoherent, /0) and its coherent (/1) intersect context, 2-3x faster for
-// camera rays; BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
+// ground truth through Renderer, on 1 and 2 threads; BM_RenderSensorVariant: the same frame from a
+// depth-only sensor, and with the IR camera's own image. BM_EmbreePrimaryRays16: the raw
+// rtcIntersect16 rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on
+// one core), with Embree's default (incoherent, /0) and its coherent (/1) intersect context, 2-3x
+// faster for camera rays; BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
 // BM_PrimaryPass16: the same rays through RayScene::Intersect16, the primary pass of the RGB image
 // (packets in the default context plus the double-precision hits the integrator shades), to
 // compare with the raw rates (the target of issue 3: at least half; docs/simulator.md says why
@@ -56,6 +57,32 @@ void BM_RenderFullFrame(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderFullFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same frame from other sensors (range(1)): 0 a depth-only sensor (the scene's sensor.rgb
+// false: no RGB integrator; depth and ground truth as in BM_RenderFullFrame), 1 the full frame plus
+// the IR camera's own image (sensor.ir_camera.image true: dots, ambient, noise). Against
+// BM_RenderFullFrame in the same run: the depth-only speed-up and the IR image's cost.
+void BM_RenderSensorVariant(benchmark::State& state) {
+  sim::RenderOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  const int variant = static_cast<int>(state.range(1));
+  const sim::Renderer renderer(Models(), options);
+  sim::Scene scene = BenchScene();
+  if (variant == 0) scene.sensor.rgb = false;
+  if (variant == 1) scene.sensor.ir.render = true;
+  for (auto _ : state) {
+    sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
+    benchmark::DoNotOptimize(frame.observation.depth.data);
+  }
+  state.SetLabel(variant == 0 ? "depth_only" : "full_with_ir_image");
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderSensorVariant)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "variant"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // One stage of the frame alone (range(0): threads, range(1): 0 RGB, 1 ground truth, 2 sensor
 // depth, 3 RGB with every area-light stratum on every pixel sample,

@@ -55,12 +55,11 @@ sensor:
       RunGlassbench("estimate --dataset " + (dir / "ds").string() + " --variant depth_icp --out " +
                     (dir / "depth_icp_ds-test.csv").string() + " --quiet");
   EXPECT_EQ(depth_icp.exit_code, 0) << depth_icp.output;
-  const testing::CommandResult lysenkov =
-      RunGlassbench("estimate --dataset " + (dir / "ds").string() + " --variant lysenkov2012 --out " +
-                    (dir / "lysenkov2012_ds-test.csv").string() + " --quiet");
+  const testing::CommandResult lysenkov = RunGlassbench(
+      "estimate --dataset " + (dir / "ds").string() + " --variant lysenkov2012 --out " +
+      (dir / "lysenkov2012_ds-test.csv").string() + " --quiet");
   EXPECT_EQ(lysenkov.exit_code, 2);
-  EXPECT_NE(lysenkov.output.find("scene 1 has no RGB image"), std::string::npos)
-      << lysenkov.output;
+  EXPECT_NE(lysenkov.output.find("scene 1 has no RGB image"), std::string::npos) << lysenkov.output;
 }
 
 }  // namespace

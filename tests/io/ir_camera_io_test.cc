@@ -92,20 +92,29 @@ TEST(IrCameraFiles, MalformedIrKeysAreErrors) {
   };
   const std::string k = R"("cam_K": [500, 0, 32, 0, 500, 24, 0, 0, 1])";
   GB_EXPECT_ERROR(
-      ReadSceneCamera(write("a.json", "{\"0\": {" + k + R"(, "ir_cam_K": [250, 0, 16, 0, 250, 12, 0, 0, 1]}})"),
-                      64, 48),
+      ReadSceneCamera(
+          write("a.json", "{\"0\": {" + k + R"(, "ir_cam_K": [250, 0, 16, 0, 250, 12, 0, 0, 1]}})"),
+          64, 48),
       "a.json", "image 0", "must be given together");
   const std::string rest =
       R"(, "ir_R_rgb2ir": [1, 0, 0, 0, 1, 0, 0, 0, 1], "ir_t_rgb2ir": [-25, 0, 0])";
-  GB_EXPECT_ERROR(ReadSceneCamera(write("b.json", "{\"0\": {" + k +
-                                                       R"(, "ir_cam_K": [250, 0, 16, 0, 250, 12, 0, 0, 1], "ir_resolution": [32.5, 24])" +
-                                                       rest + "}}"),
-                                  64, 48),
-                  "b.json", "ir_resolution", "whole numbers");
-  GB_EXPECT_ERROR(ReadSceneCamera(write("c.json", "{\"0\": {" + k +
-                                                       R"(, "ir_cam_K": [250, 0, 16, 0, 250, 12, 0, 0, 1], "ir_resolution": [32, 24], "ir_R_rgb2ir": [2, 0, 0, 0, 1, 0, 0, 0, 1], "ir_t_rgb2ir": [-25, 0, 0]}})"),
-                                  64, 48),
-                  "c.json", "ir_R_rgb2ir", "not a rotation");
+  GB_EXPECT_ERROR(
+      ReadSceneCamera(
+          write(
+              "b.json",
+              "{\"0\": {" + k +
+                  R"(, "ir_cam_K": [250, 0, 16, 0, 250, 12, 0, 0, 1], "ir_resolution": [32.5, 24])" +
+                  rest + "}}"),
+          64, 48),
+      "b.json", "ir_resolution", "whole numbers");
+  GB_EXPECT_ERROR(
+      ReadSceneCamera(
+          write(
+              "c.json",
+              "{\"0\": {" + k +
+                  R"(, "ir_cam_K": [250, 0, 16, 0, 250, 12, 0, 0, 1], "ir_resolution": [32, 24], "ir_R_rgb2ir": [2, 0, 0, 0, 1, 0, 0, 0, 1], "ir_t_rgb2ir": [-25, 0, 0]}})"),
+          64, 48),
+      "c.json", "ir_R_rgb2ir", "not a rotation");
 }
 
 }  // namespace

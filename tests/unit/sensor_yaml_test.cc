@@ -114,9 +114,9 @@ TEST(SensorYaml, BadSensorKeysNameFileLineAndKey) {
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
                       "objects: [glass]\nsensor:\n  ir_camera:\n    dot_contrast: 2\n", "s.yaml"),
                   "s.yaml:4", "sensor.ir_camera.dot_contrast", "[0, 1]", "2");
-  GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
-                      "objects: [glass]\nsensor:\n  ir_camera:\n    dots: 5\n", "s.yaml"),
-                  "s.yaml:4", "sensor.ir_camera.dots", "unknown key");
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml("objects: [glass]\nsensor:\n  ir_camera:\n    dots: 5\n", "s.yaml"),
+      "s.yaml:4", "sensor.ir_camera.dots", "unknown key");
   GB_EXPECT_ERROR(
       scenarios::ParseSceneYaml(
           "objects: [glass]\nsensor:\n  ir_camera:\n    translation: [0, 0]\n", "s.yaml"),
@@ -127,8 +127,9 @@ TEST(SensorYaml, BadSensorKeysNameFileLineAndKey) {
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(
                       "objects: [glass]\nsensor:\n  ir_camera:\n    projector_x: 0\n", "s.yaml"),
                   "s.yaml:4", "sensor.ir_camera.projector_x", "must not be 0");
-  GB_EXPECT_ERROR(scenarios::ParseSceneYaml("objects: [glass]\nsensor:\n  ir_camera: yes\n", "s.yaml"),
-                  "s.yaml:3", "sensor.ir_camera");
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml("objects: [glass]\nsensor:\n  ir_camera: yes\n", "s.yaml"),
+      "s.yaml:3", "sensor.ir_camera");
 }
 
 }  // namespace

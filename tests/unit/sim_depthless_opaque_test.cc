@@ -85,8 +85,8 @@ TEST(DepthlessOpaqueObjects, BlackMugIsLostByTheWeakSignalRule) {
   scene.world_from_cam = LookAt(Eigen::Vector3d(0, -0.85, 0.3), Eigen::Vector3d(0, 0, 0.05));
   const RenderedFrame lost = renderer.Render(scene, 1, 0, 3);
   const cv::Mat visible = lost.ground_truth.instances.at(0).mask_visib;
-  const cv::Mat weak = lost.ground_truth.fail_reason ==
-                       static_cast<int>(datasets::DepthFailReason::kWeakSignal);
+  const cv::Mat weak =
+      lost.ground_truth.fail_reason == static_cast<int>(datasets::DepthFailReason::kWeakSignal);
   EXPECT_GT(cv::countNonZero(weak & visible), 0.8 * cv::countNonZero(visible));
   scene.sensor.depth.min_ir_signal = 0.001;
   const RenderedFrame measured = renderer.Render(scene, 1, 0, 3);
