@@ -206,6 +206,20 @@ void EstimateImages(const datasets::BopDataset& dataset,
   }
   const engine::Registry& registry = engine::Registry::Default();
   const engine::VariantInfo variant = registry.Variant(options.variant);
+  // The images the method reads must be there: one missing is a broken dataset or a scene whose
+  // sensor lacks it (a depth-only sensor has no rgb/); say which file and scene before estimating
+  // anything (`glassbench estimate` and the suite's estimate stage alike).
+  for (const auto& [scene_id, im_id] : images) {
+    const bool rgb = !dataset.RgbFile(scene_id, im_id).empty() || !variant.needs.rgb;
+    const bool depth = !dataset.DepthFile(scene_id, im_id).empty() || !variant.needs.depth;
+    if (!rgb || !depth) {
+      const std::string name = datasets::FormatId(im_id) + ".png";
+      throw Error((dataset.scene(scene_id).dir / (rgb ? "depth" : "rgb") / name).string(),
+                  "missing (image " + std::to_string(im_id) + " of scene " +
+                      std::to_string(scene_id) + " has no " + (rgb ? "depth" : "RGB") + " image; " +
+                      options.variant + " reads it)");
+    }
+  }
   const engine::MethodOptions method_options =
       options.options.method().empty() ? registry.DefaultOptions(options.variant) : options.options;
   std::unique_ptr<engine::PoseEstimator> estimator =
@@ -367,20 +381,6 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
     }
   }
   if (images.empty()) throw Error(options.dataset.string(), "no images with image files");
-  // The images the method reads must be there: one missing is a broken dataset (say which file
-  // before estimating anything).
-  const engine::MethodNeeds needs = engine::Registry::Default().Variant(options.variant).needs;
-  for (const auto& [scene_id, im_id] : images) {
-    const bool rgb = !dataset.RgbFile(scene_id, im_id).empty() || !needs.rgb;
-    const bool depth = !dataset.DepthFile(scene_id, im_id).empty() || !needs.depth;
-    if (!rgb || !depth) {
-      const std::string name = datasets::FormatId(im_id) + ".png";
-      throw Error((dataset.scene(scene_id).dir / (rgb ? "depth" : "rgb") / name).string(),
-                  "missing (image " + std::to_string(im_id) + " of scene " +
-                      std::to_string(scene_id) + " has no " + (rgb ? "depth" : "RGB") + " image; " +
-                      options.variant + " reads it)");
-    }
-  }
   EstimateImagesOptions run;
   run.variant = options.variant;
   run.options = engine::Registry::Default().DefaultOptions(options.variant);

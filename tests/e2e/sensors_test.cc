@@ -62,5 +62,35 @@ sensor:
   EXPECT_NE(lysenkov.output.find("scene 1 has no RGB image"), std::string::npos) << lysenkov.output;
 }
 
+// papers/003's depth-only frames in a suite: the render stage writes no rgb/, a depth-only variant
+// runs, a variant that reads RGB stops with the file and the scene it lacks (not deep inside the
+// method).
+TEST(Sensors, DepthOnlySuiteRunsDepthVariantsAndNamesTheSceneForRgbOnes) {
+  testing::ScratchDir dir("sensors-depth-only-suite");
+  const std::string suite = R"(suite: depth_only
+description: a depth-only sensor
+seed: 3
+sensor: {preset: kinect_v1, resolution: [160, 120], rgb: false}
+render: {samples_per_pixel: 1}
+scenes:
+  - name: single
+    objects: [milk_box_1]
+    frames: 1
+    camera: {distance: [0.9, 0.9]}
+reports: {title: depth only, formats: [md], sections: [overview]}
+variants:
+)";
+  testing::WriteText(dir / "depth.yaml", suite + "  - depth_icp\n");
+  const testing::CommandResult depth = RunGlassbench(
+      "run " + (dir / "depth.yaml").string() + " --out " + (dir / "depth").string() + " --quiet");
+  EXPECT_EQ(depth.exit_code, 0) << depth.output;
+  testing::WriteText(dir / "rgb.yaml", suite + "  - lysenkov2012\n");
+  const testing::CommandResult rgb = RunGlassbench("run " + (dir / "rgb.yaml").string() +
+                                                   " --out " + (dir / "rgb").string() + " --quiet");
+  EXPECT_EQ(rgb.exit_code, 2) << rgb.output;
+  EXPECT_NE(rgb.output.find("has no RGB image; lysenkov2012 reads it"), std::string::npos)
+      << rgb.output;
+}
+
 }  // namespace
 }  // namespace glassbench
