@@ -3,7 +3,8 @@
 // adaptively, RgbOptions::adaptive) + sensor depth (model A) + all ground truth through Renderer,
 // on 1 and 2 threads, with the RGB samples per pixel taken and the adaptive image's difference to
 // the image of every sample as counters; BM_AdaptiveThreshold the same for the RGB stage over
-// RgbOptions::adaptive_threshold. BM_EmbreePrimaryRays16: the raw rtcIntersect16
+// RgbOptions::adaptive_threshold; BM_RenderSensorVariant: the same frame from a depth-only
+// sensor, and with the IR camera's own image. BM_EmbreePrimaryRays16: the raw rtcIntersect16
 // rate of the primary rays of the same scene (SENSORS.md quotes about 30 Mrays/s on one core),
 // with Embree's default (incoherent, /0) and its coherent (/1) intersect context, 2-3x faster for
 // camera rays; BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
@@ -156,6 +157,32 @@ BENCHMARK(BM_AdaptiveThreshold)
     ->Arg(120)
     ->Arg(2550)
     ->ArgName("threshold_x10")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same frame from other sensors (range(1)): 0 a depth-only sensor (the scene's sensor.rgb
+// false: no RGB integrator; depth and ground truth as in BM_RenderFullFrame), 1 the full frame plus
+// the IR camera's own image (sensor.ir_camera.image true: dots, ambient, noise). Against
+// BM_RenderFullFrame in the same run: the depth-only speed-up and the IR image's cost.
+void BM_RenderSensorVariant(benchmark::State& state) {
+  sim::RenderOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  const int variant = static_cast<int>(state.range(1));
+  const sim::Renderer renderer(Models(), options);
+  sim::Scene scene = BenchScene();
+  if (variant == 0) scene.sensor.rgb = false;
+  if (variant == 1) scene.sensor.ir.render = true;
+  for (auto _ : state) {
+    sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
+    benchmark::DoNotOptimize(frame.observation.depth.data);
+  }
+  state.SetLabel(variant == 0 ? "depth_only" : "full_with_ir_image");
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderSensorVariant)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "variant"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
