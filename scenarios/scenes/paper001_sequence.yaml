@@ -4,14 +4,16 @@
 # burst (1 cm steps along the camera's x, orientation held: the reference view is the burst's
 # start), images 5-7 the side views (optical axis horizontal at 8 cm above the table, azimuths -10,
 # 0, +10 deg, 0.6 m away). scene_meta.json records each image's role; `glassbench inspect` shows
-# them with the cameras.
+# them with the cameras. The objects: two glasses, an opaque cube and a black IR-absorbing mug
+# (opaque without depth: papers/001's hard case); the IR camera writes its own image (ir_pattern/:
+# dots, ambient, noise, from its own pose beside the RGB camera) for the RGB-IR contour stereo.
 name: paper001_sequence
-objects: [goblet, beaker, wooden_cube]
+objects: [goblet, beaker, wooden_cube, black_mug]
 seed: 2001
 table: {size: [1.2, 0.8], texture: wood}
 background: {wall: true, distance: 0.5, texture: painting}
-placement: {region: [[-0.08, -0.06], [0.08, 0.06]], min_gap: 0.02}
-sensor: {preset: realsense_d435}
+placement: {region: [[-0.14, -0.1], [0.14, 0.1]], min_gap: 0.015}
+sensor: {preset: realsense_d435, ir_camera: {image: true}}
 camera:
   segments:
     - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
