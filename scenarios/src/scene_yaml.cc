@@ -44,6 +44,22 @@ void ParseTexture(Map& m, sim::SurfaceTexture* t) {
     t->seed = m.Scalar<std::uint64_t>("texture_seed", "a non-negative integer");
 }
 
+// `k` scaled to the map's `resolution` [w, h] when it has one (a scaled sensor, e.g. quick
+// previews: focal lengths and principal point scale with the image).
+sim::CameraIntrinsics ScaledToResolution(Map& m, const sim::CameraIntrinsics& k) {
+  if (!m.Has("resolution")) return k;
+  const std::vector<double> r = m.Numbers("resolution", 2, 8.0, 8192.0);
+  if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]))
+    throw Error(m.Where("resolution"), "expected whole numbers of pixels");
+  const double sx = r[0] / k.width, sy = r[1] / k.height;
+  return sim::CameraIntrinsics{k.fx * sx,
+                               k.fy * sy,
+                               (k.cx + 0.5) * sx - 0.5,
+                               (k.cy + 0.5) * sy - 0.5,
+                               static_cast<int>(r[0]),
+                               static_cast<int>(r[1])};
+}
+
 // sensor.ir_camera (IrCameraOptions, scene.h), after the sensor's camera is final: the IR
 // camera's intrinsics follow it (a `resolution` of its own scales them as the sensor's does), and
 // the projector follows the baseline (structured light: at it; active stereo: midway) unless
@@ -58,18 +74,7 @@ void ParseIrCamera(const Context& ctx, Map& sensor, sim::SensorRig* rig) {
   Map m(ctx, sensor.Node("ir_camera"), sensor.Key("ir_camera"));
   ir.render = m.Bool("image", ir.render);
   sim::CameraIntrinsics& k = ir.intrinsics;
-  if (m.Has("resolution")) {
-    const std::vector<double> r = m.Numbers("resolution", 2, 8.0, 8192.0);
-    if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]))
-      throw Error(m.Where("resolution"), "expected whole numbers of pixels");
-    const double sx = r[0] / k.width, sy = r[1] / k.height;
-    k = sim::CameraIntrinsics{k.fx * sx,
-                              k.fy * sy,
-                              (k.cx + 0.5) * sx - 0.5,
-                              (k.cy + 0.5) * sy - 0.5,
-                              static_cast<int>(r[0]),
-                              static_cast<int>(r[1])};
-  }
+  k = ScaledToResolution(m, k);
   k.fx = m.Number("fx", 1.0, 1e5, k.fx);
   k.fy = m.Number("fy", 1.0, 1e5, k.fy);
   k.cx = m.Number("cx", -0.5, k.width - 0.5, k.cx);
@@ -545,19 +550,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     sim::CameraIntrinsics& k = d.sensor.camera;
     k.fx = m.Number("fx", 1.0, 1e5, k.fx);
     k.fy = m.Number("fy", 1.0, 1e5, k.fy);
-    if (m.Has("resolution")) {
-      // A scaled sensor (e.g. quick previews): intrinsics scale with the width.
-      const std::vector<double> r = m.Numbers("resolution", 2, 8.0, 8192.0);
-      if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]))
-        throw Error(m.Where("resolution"), "expected whole numbers of pixels");
-      const double sx = r[0] / k.width, sy = r[1] / k.height;
-      k = sim::CameraIntrinsics{k.fx * sx,
-                                k.fy * sy,
-                                (k.cx + 0.5) * sx - 0.5,
-                                (k.cy + 0.5) * sy - 0.5,
-                                static_cast<int>(r[0]),
-                                static_cast<int>(r[1])};
-    }
+    k = ScaledToResolution(m, k);
     ParseIrCamera(ctx, m, &d.sensor);
     m.Finish();
   }

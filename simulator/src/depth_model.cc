@@ -35,17 +35,6 @@ bool SameSurface(const SurfaceHit& a, const SurfaceHit& b) {
   return a.kind == b.kind && a.instance == b.instance && a.material == b.material;
 }
 
-// The normal of an opaque hit on the side a ray of `direction` arrives from: the shading normal
-// when it agrees with the geometric one.
-Eigen::Vector3d FacingNormal(const SurfaceHit& hit, const Eigen::Vector3d& direction) {
-  const Eigen::Vector3d geometric =
-      hit.normal.dot(direction) < 0.0 ? hit.normal : Eigen::Vector3d(-hit.normal);
-  const Eigen::Vector3d shading = hit.shading_normal.dot(geometric) > 0.0
-                                      ? hit.shading_normal
-                                      : Eigen::Vector3d(-hit.shading_normal);
-  return shading.dot(direction) < 0.0 ? shading : geometric;
-}
-
 // The dominant path (step 1); `record` false skips the interface lists (the solver's probes do not
 // need them, and they are the only allocations of a path). The lists keep the capacity `path`
 // had, and get some only at a path's first interface: most camera rays meet no glass, and a probe

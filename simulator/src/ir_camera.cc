@@ -20,16 +20,6 @@ using datasets::SurfaceKind;
 constexpr std::uint64_t kShotNoise = HashTag("ir_camera.shot_noise");
 constexpr std::uint64_t kReadNoise = HashTag("ir_camera.read_noise");
 
-// The normal of a hit on the side a ray of `direction` arrives from (as the depth model's).
-Eigen::Vector3d FacingNormal(const SurfaceHit& hit, const Eigen::Vector3d& direction) {
-  const Eigen::Vector3d geometric =
-      hit.normal.dot(direction) < 0.0 ? hit.normal : Eigen::Vector3d(-hit.normal);
-  const Eigen::Vector3d shading = hit.shading_normal.dot(geometric) > 0.0
-                                      ? hit.shading_normal
-                                      : Eigen::Vector3d(-hit.shading_normal);
-  return shading.dot(direction) < 0.0 ? shading : geometric;
-}
-
 // The depth model's glint: the projector's mirror reflection on a first glass or specular surface
 // reaches the camera within glint_cos of its ray (and the projector sees that point).
 bool Glint(const RayTracer& tracer, const SurfaceHit& first, const Eigen::Vector3d& direction,

@@ -40,6 +40,17 @@ struct SurfaceHit {
   bool hit() const { return kind != HitKind::kNone; }
 };
 
+// The normal of a hit on the side a ray of `direction` arrives from: the shading normal when it
+// agrees with the geometric one (what the sensor's projector and cameras see of a surface).
+inline Eigen::Vector3d FacingNormal(const SurfaceHit& hit, const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d geometric =
+      hit.normal.dot(direction) < 0.0 ? hit.normal : Eigen::Vector3d(-hit.normal);
+  const Eigen::Vector3d shading = hit.shading_normal.dot(geometric) > 0.0
+                                      ? hit.shading_normal
+                                      : Eigen::Vector3d(-hit.shading_normal);
+  return shading.dot(direction) < 0.0 ? shading : geometric;
+}
+
 struct RayOptions {
   // Embree ISA selection ("" = Embree's default; "avx2" is faster than AVX-512 on this EPYC for
   // incoherent rays, see LIBRARIES.md). Passed to rtcNewDevice as "isa=...".
