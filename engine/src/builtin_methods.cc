@@ -3,6 +3,7 @@
 
 #include "glassbench/engine/registry.h"
 #include "methods/depth_icp/depth_icp.h"
+#include "methods/linemod/linemod.h"
 #include "methods/lysenkov2012/lysenkov2012.h"
 #include "methods/ppf/ppf.h"
 
@@ -12,6 +13,7 @@ void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(Lysenkov2012Method());
   registry->Register(DepthIcpMethod());
   registry->Register(PpfMethod());
+  registry->Register(LinemodMethod());
 }
 
 }  // namespace glassbench::engine
