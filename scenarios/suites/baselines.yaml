@@ -3,15 +3,22 @@
 # every method looks for all seven objects in every image. What it shows (docs/reproductions/
 # baselines.md): the depth methods (depth_icp, ppf) find the opaque boxes and lose the glass,
 # whose depth the sensor does not measure; lysenkov2012 finds the glass from that very loss and
-# nothing on the opaque objects, whose depth is complete.
+# nothing on the opaque objects, whose depth is complete; linemod (templates learned from the train
+# split) finds the textured boxes and loses the glass, where gradients and depth normals are those
+# of the background seen through it.
 suite: baselines
 description: >
   Seven objects (two glasses, two partly transparent bottles, three printed boxes), one at a time,
-  ten Kinect v1 viewpoints each; lysenkov2012, depth_icp and ppf side by side.
+  ten Kinect v1 viewpoints each; lysenkov2012, depth_icp, ppf and linemod side by side (linemod
+  trained on a train split of 3 x 24 views of each object alone).
 seed: 1401
 
 sensor: {preset: kinect_v1}
 render: {samples_per_pixel: 2}
+# linemod's templates: three rings of 24 views (15 deg apart, LINEMOD's usual step) of each object
+# alone, spanning the test views' elevations at the middle of their distances (yaw is random in the
+# test scenes, so all round).
+train: {elevation_deg: [30, 45, 60], azimuths: 24, distance: 1.0}
 
 scenes:
   - name: single
@@ -27,6 +34,7 @@ variants:
   - lysenkov2012
   - depth_icp
   - ppf
+  - linemod
 
 reports:
   title: Baselines beside papers/000 on glass, partly transparent and opaque objects

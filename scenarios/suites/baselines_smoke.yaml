@@ -4,11 +4,14 @@
 suite: baselines_smoke
 description: >
   A glass, a labelled bottle and a milk carton, two Kinect v1 viewpoints each; lysenkov2012,
-  depth_icp and ppf.
+  depth_icp, ppf and linemod (trained on a train split of 2 x 16 views of each object alone).
 seed: 1401
 
 sensor: {preset: kinect_v1}
 render: {samples_per_pixel: 1}
+# linemod's templates: two rings of 16 views (22.5 deg apart) of each object alone, at the middle of
+# the test views' distances and elevations (yaw is random in the test scenes, so all round).
+train: {elevation_deg: [35, 55], azimuths: 16, distance: 1.0}
 
 scenes:
   - name: single
@@ -24,6 +27,7 @@ variants:
   - lysenkov2012
   - depth_icp
   - ppf
+  - linemod
 
 reports:
   title: Baselines beside papers/000 on glass, partly transparent and opaque objects
@@ -33,5 +37,8 @@ reports:
 
 expectations:   # every method ran and was scored (no bound on a measurement of six images)
   - variant: depth-icp
+    metric: adds_accuracy
+    at_least: 0.0
+  - variant: linemod
     metric: adds_accuracy
     at_least: 0.0

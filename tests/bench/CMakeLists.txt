@@ -4,4 +4,6 @@ foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE glassbench::scenarios benchmark::benchmark glassbench_warnings)
+  # tests/support's header-only fixtures (rendered_views.h: training views from the simulator).
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
 endforeach()

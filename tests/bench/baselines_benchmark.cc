@@ -1,4 +1,4 @@
-// Cost of the two classical baselines (engine/methods/depth_icp, engine/methods/ppf) on one
+// Cost of the classical baselines (engine/methods/depth_icp, ppf, linemod) on one
 // simulated 640x480 Kinect v1 frame of an opaque milk carton on a table, on 1 thread:
 //  - depth_icp per image with 1 candidate model and with 5 (target: <= 0.1 s per object);
 //  - ppf per image with 1 model, and its training per model;
@@ -7,6 +7,13 @@
 //    0.05), trainModel, match(pc, 1/40, 0.05), ICP(100, 0.005, 2.5, 8).registerModelToScene) on
 //    the same input: the model's surface samples and the frame's whole valid cloud with normals
 //    (the sample matches a whole scene). Target: ppf within 2x of the sample's match + ICP time.
+//  - linemod per image with the frame's object's 72 templates (the baselines suite's grid: 3 rings
+//    of 24 views, rendered as the frame), and as the reference OpenCV's own per-frame work in its
+//    linemod sample (opencv_contrib modules/rgbd/samples/linemod.cpp: getDefaultLINEMOD(),
+//    addTemplate per view, then per frame Detector::match(sources, 80, matches, class_ids,
+//    quantized_images)) with the same templates on the same input (the frame's BGR image and its
+//    depth in millimetres, prepared once as the sample's capture delivers them). Target: linemod
+//    (match, depth conversion, pose, ICP, verification) within 2x of that match.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -14,12 +21,14 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/rgbd/linemod.hpp>
 #include <opencv2/surface_matching.hpp>
 
 #include "bench_frames.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/engine/point_cloud.h"
 #include "glassbench/engine/registry.h"
+#include "methods/linemod/linemod.h"
 
 namespace {
 
@@ -45,6 +54,16 @@ const glassbench::datasets::Observation& Frame() {
   static const glassbench::datasets::Observation observation =
       glassbench::bench::RenderKinectFrame("milk_box_1");
   return observation;
+}
+
+// The training views of the carton and of the glass (rendered on first use: about 20 s each).
+const std::vector<engine::TrainingView>& TrainingViews(bool glass) {
+  static const std::vector<engine::TrainingView> carton =
+      glassbench::bench::RenderKinectTrainingViews("milk_box_1");
+  if (!glass) return carton;
+  static const std::vector<engine::TrainingView> glass_views =
+      glassbench::bench::RenderKinectTrainingViews("glass");
+  return glass_views;
 }
 
 // OpenCV's N x 6 CV_32F cloud of points with normals.
@@ -109,7 +128,9 @@ void MethodOnFrame(benchmark::State& state, const char* variant) {
       glassbench::datasets::MakeLibraryObject(glass ? "glass" : "milk_box_1")};
   const glassbench::datasets::Observation& frame = glass ? GlassFrame() : Frame();
   const auto estimator = engine::Registry::Default().Create(variant);
-  estimator->Train({models, frame.intrinsics, {}});
+  const bool views = engine::Registry::Default().Variant(variant).needs.training_views;
+  estimator->Train({models, frame.intrinsics,
+                    views ? TrainingViews(glass) : std::vector<engine::TrainingView>{}});
   std::size_t found = 0;
   for (auto _ : state) {
     found = estimator->Estimate(frame).estimates.size();
@@ -120,6 +141,7 @@ void MethodOnFrame(benchmark::State& state, const char* variant) {
 void BM_Lysenkov2012OnFrame(benchmark::State& state) { MethodOnFrame(state, "lysenkov2012"); }
 void BM_DepthIcpOnFrame(benchmark::State& state) { MethodOnFrame(state, "depth_icp"); }
 void BM_PpfOnFrame(benchmark::State& state) { MethodOnFrame(state, "ppf"); }
+void BM_LinemodOnFrame(benchmark::State& state) { MethodOnFrame(state, "linemod"); }
 BENCHMARK(BM_Lysenkov2012OnFrame)
     ->ArgName("glass")
     ->DenseRange(0, 1)
@@ -131,6 +153,11 @@ BENCHMARK(BM_DepthIcpOnFrame)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_PpfOnFrame)
+    ->ArgName("glass")
+    ->DenseRange(0, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_LinemodOnFrame)
     ->ArgName("glass")
     ->DenseRange(0, 1)
     ->Unit(benchmark::kMillisecond)
@@ -220,6 +247,69 @@ void BM_OpenCvSampleMatch(benchmark::State& state) {
   state.counters["poses"] = static_cast<double>(poses);
 }
 BENCHMARK(BM_OpenCvSampleMatch)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// linemod on the carton frame (range(0): 0 = linemod, 1 = linemod/no-icp), with its stage times.
+void BM_LinemodEstimate(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<ObjectModel> models = Models(1);
+  const auto estimator =
+      engine::Registry::Default().Create(state.range(0) == 0 ? "linemod" : "linemod/no-icp");
+  estimator->Train({models, Frame().intrinsics, TrainingViews(false)});
+  std::size_t found = 0;
+  std::vector<glassbench::datasets::StageTime> stages;
+  for (auto _ : state) {
+    const engine::EstimationResult r = estimator->Estimate(Frame());
+    found = r.estimates.size();
+    stages = r.stage_times;
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["estimates"] = static_cast<double>(found);
+  state.counters["templates"] =
+      dynamic_cast<const engine::LinemodEstimator&>(*estimator).templates();
+  for (const glassbench::datasets::StageTime& s : stages)
+    state.counters[s.stage + "_s"] = s.seconds;
+}
+BENCHMARK(BM_LinemodEstimate)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("no_icp")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_LinemodTrain(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<ObjectModel> models = Models(1);
+  const auto estimator = engine::Registry::Default().Create("linemod");
+  for (auto _ : state) estimator->Train({models, Frame().intrinsics, TrainingViews(false)});
+  state.counters["views"] = static_cast<double>(TrainingViews(false).size());
+}
+BENCHMARK(BM_LinemodTrain)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// OpenCV's linemod sample's per-frame work: Detector::match at its threshold 80 with the
+// quantized images it draws, the templates added from the same views (sources {BGR, depth mm},
+// the view's mask), on the frame's sources prepared once.
+void BM_OpenCvLinemodSampleMatch(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const cv::Ptr<cv::linemod::Detector> detector = cv::linemod::getDefaultLINEMOD();
+  int templates = 0;
+  for (const engine::TrainingView& view : TrainingViews(false)) {
+    const std::vector<cv::Mat> sources = engine::LinemodSources(view.observation);
+    templates += detector->addTemplate(sources, "milk_box_1", view.mask) >= 0 ? 1 : 0;
+  }
+  const std::vector<cv::Mat> sources = engine::LinemodSources(Frame());
+  const std::vector<cv::String> class_ids = {"milk_box_1"};
+  std::size_t found = 0;
+  for (auto _ : state) {
+    std::vector<cv::linemod::Match> matches;
+    std::vector<cv::Mat> quantized_images;
+    detector->match(sources, 80.0f, matches, class_ids, quantized_images);
+    found = matches.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["matches"] = static_cast<double>(found);
+  state.counters["templates"] = templates;
+}
+BENCHMARK(BM_OpenCvLinemodSampleMatch)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

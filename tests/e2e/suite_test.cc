@@ -306,7 +306,7 @@ TEST(SuiteRun, BaselinesSmokeRunsAndScoresEveryMethod) {
       adds[{m.at("method"), m.at("object")}] = m.at("value").get<double>();
   }
   // Labels are the variants' names with '/' and '_' as '-' (BOP's METHOD has no '_').
-  for (const char* method : {"lysenkov2012", "depth-icp", "ppf"}) {
+  for (const char* method : {"lysenkov2012", "depth-icp", "ppf", "linemod"}) {
     EXPECT_TRUE(adds.count({method, "all"})) << method;
   }
   auto value = [&](const char* method, const char* object) {
@@ -315,6 +315,10 @@ TEST(SuiteRun, BaselinesSmokeRunsAndScoresEveryMethod) {
   EXPECT_EQ(value("depth-icp", "glass"), 0.0);
   EXPECT_GT(value("depth-icp", "milk_box_1"), 0.0);
   EXPECT_GT(value("lysenkov2012", "glass"), 0.0);
+  // linemod learned its templates from the suite's train split (rendered beside test) and finds
+  // an opaque or partly transparent object.
+  EXPECT_TRUE(fs::is_directory(dir.path() / "run" / "dataset" / "train"));
+  EXPECT_GT(value("linemod", "labelled_bottle") + value("linemod", "milk_box_1"), 0.0);
 }
 
 }  // namespace

@@ -189,7 +189,8 @@ TEST(Linemod, IsDeterministic) {
     for (const EstimationResult* other : {&rb, &ra2}) {
       EXPECT_EQ(ra.estimates[i].obj_id, other->estimates[i].obj_id);
       EXPECT_EQ(ra.estimates[i].score, other->estimates[i].score);
-      EXPECT_EQ(ra.estimates[i].cam_from_obj.translation, other->estimates[i].cam_from_obj.translation);
+      EXPECT_EQ(ra.estimates[i].cam_from_obj.translation,
+                other->estimates[i].cam_from_obj.translation);
       EXPECT_EQ(ra.estimates[i].cam_from_obj.rotation, other->estimates[i].cam_from_obj.rotation);
     }
   }

@@ -113,7 +113,8 @@ bool LinemodOptions::IsValid(std::string* error) const {
     return FailValidation(error,
                           "threshold must lie in (0, 100] (got " + std::to_string(threshold) + ")");
   if (!(nms_iou >= 0.0 && nms_iou <= 1.0))
-    return FailValidation(error, "nms_iou must lie in [0, 1] (got " + std::to_string(nms_iou) + ")");
+    return FailValidation(error,
+                          "nms_iou must lie in [0, 1] (got " + std::to_string(nms_iou) + ")");
   if (num_candidates < 1)
     return FailValidation(
         error, "num_candidates must be >= 1 (got " + std::to_string(num_candidates) + ")");
@@ -168,9 +169,7 @@ LinemodEstimator::LinemodEstimator(std::string name, const LinemodOptions& optio
 
 LinemodEstimator::~LinemodEstimator() = default;
 
-int LinemodEstimator::templates() const {
-  return impl_ ? impl_->detector->numTemplates() : 0;
-}
+int LinemodEstimator::templates() const { return impl_ ? impl_->detector->numTemplates() : 0; }
 int LinemodEstimator::templates_refused() const { return impl_ ? impl_->refused : 0; }
 
 void LinemodEstimator::Train(const TrainingData& data) {
@@ -227,8 +226,7 @@ void LinemodEstimator::Train(const TrainingData& data) {
     t.cam_from_obj = view.cam_from_obj;
     t.size = cv::Size(level0.width, level0.height);
     t.centre_in_cam = view.cam_from_obj * model_it->second->centre_in_obj;
-    t.centre_offset_px =
-        obs.intrinsics.Project(t.centre_in_cam) - Eigen::Vector2d(box.x, box.y);
+    t.centre_offset_px = obs.intrinsics.Project(t.centre_in_cam) - Eigen::Vector2d(box.x, box.y);
     std::vector<cv::Point> with_depth;
     for (int v = 0; v < view.mask.rows; ++v) {
       const std::uint8_t* row = view.mask.ptr<std::uint8_t>(v);
@@ -240,8 +238,8 @@ void LinemodEstimator::Train(const TrainingData& data) {
         if (DepthAt(obs.depth, u, v) > 0.0f) with_depth.push_back(cv::Point(u, v));
       }
     }
-    const std::size_t step = std::max<std::size_t>(1, (with_depth.size() + kMaxDepthPixels - 1) /
-                                                          kMaxDepthPixels);
+    const std::size_t step =
+        std::max<std::size_t>(1, (with_depth.size() + kMaxDepthPixels - 1) / kMaxDepthPixels);
     for (std::size_t k = 0; k < with_depth.size(); k += step) {
       const cv::Point& p = with_depth[k];
       t.depth_pixels.push_back(cv::Point(p.x - box.x, p.y - box.y));
@@ -252,8 +250,7 @@ void LinemodEstimator::Train(const TrainingData& data) {
     list.push_back(std::move(t));
   }
   if (used == 0) {
-    throw Error(name_, "no training views of the models (got " +
-                           std::to_string(data.views.size()) +
+    throw Error(name_, "no training views of the models (got " + std::to_string(data.views.size()) +
                            " views): linemod learns from a train split");
   }
   impl_ = std::move(impl);
@@ -317,14 +314,14 @@ LinemodResult LinemodEstimator::EstimateWithCandidates(const datasets::Observati
   for (LinemodCandidate& c : candidates) {
     const LinemodTemplate& t =
         impl_->templates.at(ClassId(c.obj_id)).at(static_cast<std::size_t>(c.template_id));
-    const LinemodModel& model = *std::find_if(
-        impl_->models.begin(), impl_->models.end(),
-        [&](const LinemodModel& m) { return m.obj_id == c.obj_id; });
+    const LinemodModel& model =
+        *std::find_if(impl_->models.begin(), impl_->models.end(),
+                      [&](const LinemodModel& m) { return m.obj_id == c.obj_id; });
     const cv::Point anchor = c.box.tl();
     std::vector<double> differences;
     for (std::size_t k = 0; k < t.depth_pixels.size(); ++k) {
-      const float d = DepthAt(obs.depth, anchor.x + t.depth_pixels[k].x,
-                              anchor.y + t.depth_pixels[k].y);
+      const float d =
+          DepthAt(obs.depth, anchor.x + t.depth_pixels[k].x, anchor.y + t.depth_pixels[k].y);
       if (d > 0.0f) differences.push_back(static_cast<double>(d) - t.depth_m[k]);
     }
     const double dz =
@@ -452,7 +449,9 @@ MethodEntry LinemodMethod() {
             MethodNeeds{.rgb = true, .depth = true, .training_views = true}};
   m.options = Binder().Specs(LinemodOptions{});
   m.variants = {
-      {"", "LINEMOD templates of the training views, point-to-plane ICP, depth verification", {},
+      {"",
+       "LINEMOD templates of the training views, point-to-plane ICP, depth verification",
+       {},
        {}},
       {"no-icp",
        "linemod without refinement: the matched template's pose, the most similar match",

@@ -95,8 +95,8 @@ struct LinemodCandidate {
 
 struct LinemodResult {
   EstimationResult result;
-  int matches = 0;                            // Detector::match's matches above the threshold
-  std::vector<LinemodCandidate> candidates;   // by (obj_id, similarity desc)
+  int matches = 0;                           // Detector::match's matches above the threshold
+  std::vector<LinemodCandidate> candidates;  // by (obj_id, similarity desc)
 };
 
 class LinemodEstimator final : public PoseEstimator {
