@@ -49,3 +49,6 @@ expectations:
   - variant: lysenkov2012
     metric: success_rate
     at_least: 0.2
+  - variant: linemod      # 0.54 [0.43, 0.65] in session 8 (boxes and the labelled bottle, no glass)
+    metric: success_rate
+    at_least: 0.3
