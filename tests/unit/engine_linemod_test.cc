@@ -134,9 +134,9 @@ TEST(Linemod, FindsATexturedBoxInANewViewAndRefinesItByIcp) {
   ASSERT_EQ(r.result.estimates.size(), 1u);
   const datasets::Estimate& e = r.result.estimates[0];
   EXPECT_EQ(e.obj_id, f.models[0].id);
-  // OpenCV's threshold 80 scales from half the maximal response to the maximal one: a reported
-  // similarity of at least 90 %.
-  EXPECT_GE(e.score, 0.9);
+  // OpenCV's threshold 80 scales from half the maximal response to the maximal one: 90 % at the
+  // coarsest level (the reported similarity, the finest level's, may lie a little lower).
+  EXPECT_GE(e.score, 0.85);
   EXPECT_LE(e.score, 1.0);
   const ObjectModel& box = f.models[0];
   const double te = (e.cam_from_obj.translation - f.cam_from_obj.translation).norm();

@@ -44,7 +44,9 @@ namespace glassbench::engine {
 
 struct LinemodOptions {
   // Similarity threshold of Detector::match, percent: OpenCV's linemod sample matches at 80 (its
-  // `matching_threshold`); a correct template of the library's boxes scores 85-100.
+  // `matching_threshold`). OpenCV scales it from half the maximal response (a random image) to
+  // the maximal one, so 80 asks 90 % of the maximal response at the coarsest pyramid level (the
+  // reported similarity is the finest level's, and may lie a little lower).
   double threshold = 80.0;
   // Two matches of one object whose template boxes overlap by more than this IoU are one
   // detection (greedy non-maximum suppression by similarity); also the overlap at which estimates
