@@ -489,6 +489,32 @@ void ParseExpectations(const Context& ctx, Map& top, Suite* suite) {
 
 }  // namespace
 
+namespace {
+
+// Every variant runs on every scene: what a built-in variant reads must be there, said before
+// anything is rendered (a depth-only scene has no RGB; training views need a train split).
+void CheckVariantInputs(const Suite& suite) {
+  for (const SuiteVariant& v : suite.variants) {
+    if (v.external()) continue;  // its inputs are its own business
+    const engine::MethodNeeds needs = engine::Registry::Default().Variant(v.name).needs;
+    if (needs.rgb) {
+      for (const SuiteScene& s : suite.scenes) {
+        if (s.description.sensor.rgb) continue;
+        throw Error(v.where, v.name + " reads RGB images, and scene " + s.name + " (" + s.where +
+                                 ") has a depth-only sensor (sensor.rgb: false): give the RGB "
+                                 "method a suite of its own");
+      }
+    }
+    if (needs.training_views && !suite.train) {
+      throw Error(v.where, v.name +
+                               " learns from training views: give the suite a train: block "
+                               "(docs/simulator.md, Splits and targets)");
+    }
+  }
+}
+
+}  // namespace
+
 int Suite::TotalFrames() const {
   int n = 0;
   for (const SuiteScene& s : scenes) n += s.description.frames;
@@ -580,6 +606,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
     }
   }
   ParseVariants(ctx, top, &suite);
+  CheckVariantInputs(suite);
   ParseReports(ctx, top, &suite);
   ParseExpectations(ctx, top, &suite);
   top.Finish();

@@ -63,8 +63,8 @@ sensor:
 }
 
 // papers/003's depth-only frames in a suite: the render stage writes no rgb/, a depth-only variant
-// runs, a variant that reads RGB stops with the file and the scene it lacks (not deep inside the
-// method).
+// runs, a variant that reads RGB is an error of the suite file naming the scene, before anything is
+// rendered (not deep inside the method).
 TEST(Sensors, DepthOnlySuiteRunsDepthVariantsAndNamesTheSceneForRgbOnes) {
   testing::ScratchDir dir("sensors-depth-only-suite");
   const std::string suite = R"(suite: depth_only
@@ -88,8 +88,10 @@ variants:
   const testing::CommandResult rgb = RunGlassbench("run " + (dir / "rgb.yaml").string() +
                                                    " --out " + (dir / "rgb").string() + " --quiet");
   EXPECT_EQ(rgb.exit_code, 2) << rgb.output;
-  EXPECT_NE(rgb.output.find("has no RGB image; lysenkov2012 reads it"), std::string::npos)
+  EXPECT_NE(rgb.output.find("rgb.yaml:13: lysenkov2012 reads RGB images, and scene single"),
+            std::string::npos)
       << rgb.output;
+  EXPECT_FALSE(fs::exists(dir / "rgb" / "dataset")) << "rendered before the error";
 }
 
 }  // namespace

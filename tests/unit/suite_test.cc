@@ -378,5 +378,17 @@ TEST(Suite, ShardsParseAndBadOnesAreErrors) {
     GB_EXPECT_ERROR(ParseShard(bad), "--shard");
 }
 
+TEST(SuiteYaml, VariantsWhoseInputsTheScenesLackAreErrorsBeforeAnyRender) {
+  // lysenkov2012 reads RGB: a depth-only scene is an error naming the variant's line and the scene.
+  GB_EXPECT_ERROR(Parse(With("    frames: 3\n", "    frames: 3\n    sensor: {rgb: false}\n")),
+                  "suite.yaml:15", "lysenkov2012 reads RGB", "scene pair", "sensor.rgb: false");
+  // linemod learns from training views: without a train split it is an error, with one it parses.
+  GB_EXPECT_ERROR(Parse(With("  - lysenkov2012\n", "  - linemod\n  - lysenkov2012\n")),
+                  "suite.yaml:14", "linemod learns from training views", "train:");
+  std::string trained = With("  - lysenkov2012\n", "  - linemod\n  - lysenkov2012\n");
+  trained.replace(trained.find("seed: 100\n"), 10, "seed: 100\ntrain: {azimuths: 2}\n");
+  EXPECT_EQ(Parse(trained).train_scenes.size(), 3u);  // glass, bank, bottle
+}
+
 }  // namespace
 }  // namespace glassbench::scenarios
