@@ -873,6 +873,47 @@ int RunSuite(const Suite& suite, const SuiteRunOptions& options, std::ostream& o
   return RunPlan(plan, options, out, progress);
 }
 
+// An external method's side files beside its results (docs/suites.md: labels, detections, stage
+// times; each shard's program wrote its own over its images): the merged run's hold every shard's
+// rows, in shard order, under the first one's header line, so that evaluation reads them as it
+// reads one run's. `indices[i]` is the shard index of `shards[i]`.
+void MergeExternalSideFiles(const Plan& plan, const std::vector<Plan>& shards,
+                            const std::vector<int>& indices) {
+  std::vector<std::size_t> order(shards.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return indices[a] < indices[b]; });
+  for (const VariantPlan& vp : plan.variants) {
+    const SuiteVariant& v = *vp.variant;
+    if (!v.external()) continue;
+    for (const char* kind : {"labels", "detections", "stages"}) {
+      fs::path merged = ExternalResults(plan.out, v);
+      merged.replace_extension(std::string(kind) + ".csv");
+      std::string header, rows;
+      bool any = false;
+      for (std::size_t i : order) {
+        fs::path side = ExternalResults(shards[i].out, v);
+        side.replace_extension(std::string(kind) + ".csv");
+        if (!fs::exists(side)) continue;
+        const std::string text = datasets::ReadFileToString(side);
+        const std::size_t eol = text.find('\n');
+        if (!any) header = text.substr(0, eol == std::string::npos ? text.size() : eol) + "\n";
+        if (eol != std::string::npos && eol + 1 < text.size()) {
+          rows += text.substr(eol + 1);
+          if (rows.back() != '\n') rows += '\n';
+        }
+        any = true;
+      }
+      if (!any) {
+        fs::remove(merged);  // of an earlier merge into this folder
+        continue;
+      }
+      fs::create_directories(merged.parent_path());
+      datasets::WriteFileAtomically(merged, header + rows);
+    }
+  }
+}
+
 int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
                 const SuiteRunOptions& options, std::ostream& out, std::ostream& progress) {
   if (shard_dirs.empty()) throw Error("merge", "give the shard folders to merge");
@@ -978,6 +1019,7 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
       WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
   }
   datasets::WriteTestTargetsOfSplit(plan.dataset);
+  MergeExternalSideFiles(plan, shard_plans, seen);
   // The journals, image by image in order.
   for (const VariantPlan& vp : plan.variants) {
     for (std::size_t s = 0; s < plan.scenes.size(); ++s) {

@@ -123,6 +123,38 @@ TEST(ExternalMethod, RunsThroughASuiteAndIsScoredLikeAnyMethod) {
   EXPECT_EQ(entries, (std::set<std::string>{"suite.yaml", "method.sh", "run"}));
 }
 
+// The same program writing a stage-times side file, run in two shards: the merge carries every
+// shard's rows of it into the merged run, and evaluation reads them (the report's time table).
+TEST(ExternalMethod, ShardsMergeTheProgramsSideFiles) {
+  testing::ScratchDir dir("external-shards");
+  WriteSuite(dir.path(), R"("{dataset}", "{out}")");
+  testing::WriteText(dir.path() / "method.sh",
+                     std::string(kGoodMethod) + R"(stages=${out%.csv}.stages.csv
+echo "scene_id,im_id,stage,seconds" > "$stages"
+for f in "$dataset"/test/000001/rgb/*.png; do
+  im=$(basename "$f" .png | sed 's/^0*//'); im=${im:-0}
+  echo "1,$im,think,0.125" >> "$stages"
+done
+)");
+  const std::string suite = (dir.path() / "suite.yaml").string();
+  std::string shards;
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = dir.path() / ("shard" + std::to_string(k));
+    const auto r = RunGlassbench("run " + suite + " --shard " + std::to_string(k) + "/2 --out " +
+                                 out.string() + " --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    shards += " " + out.string();
+  }
+  const fs::path merged = dir.path() / "merged";
+  const auto m =
+      RunGlassbench("merge " + suite + shards + " --out " + merged.string() + " --quiet");
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  const std::string stages =
+      datasets::ReadFileToString(merged / "external/ext/ext_glassbench-test.stages.csv");
+  EXPECT_EQ(stages, "scene_id,im_id,stage,seconds\n1,0,think,0.125\n1,1,think,0.125\n") << stages;
+  EXPECT_TRUE(Contains(datasets::ReadFileToString(merged / "report" / "report.md"), "think"));
+}
+
 struct BadMethod {
   const char* name;
   const char* script;
