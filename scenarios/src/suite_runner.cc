@@ -1064,6 +1064,12 @@ int ValidateSuite(const Suite& suite, std::ostream& out) {
     for (const auto& [k, v] : s.factors) out << ", " << k << "=" << v;
     out << "\n";
   }
+  if (!suite.train_scenes.empty()) {
+    int frames = 0;
+    for (const SuiteScene& s : suite.train_scenes) frames += s.description.frames;
+    out << "  train split: " << suite.train_scenes.size() << " scene(s) (one per object), "
+        << frames << " frames\n";
+  }
   out << "  " << suite.variants.size() << " variant(s):";
   for (const SuiteVariant& v : suite.variants) {
     out << " " << v.label;
