@@ -634,6 +634,9 @@ SceneDescription TrainingSceneOf(const SceneDescription& test, const std::string
   d.name = test.name + "/train/" + name;
   d.train.reset();
   d.placement.per_frame = false;  // frame 0's arrangement in every view
+  // No back wall: the rings go all round the object, and the views from behind it would look at
+  // the wall's back instead of the object.
+  d.wall.enabled = false;
   if (!grid.clutter) {
     d.objects = {name};
     d.placement.pose = PlacementPose::kUpright;

@@ -171,6 +171,40 @@ TEST(CameraPath, TheDefaultHemisphereIsUnchanged) {
   }
 }
 
+TEST(CameraPath, TrainingViewsRingTheObjectWithoutTheWall) {
+  SceneDescription test;
+  test.objects = {"glass"};
+  test.wall.enabled = true;  // at y = 0.6: the rings pass behind it
+  test.train = TrainingViewGrid{.elevations_deg = {20.0, 50.0}, .azimuths = 6, .distance = 0.9};
+  const SceneDescription train = TrainingSceneOf(test, "glass");
+  EXPECT_FALSE(train.wall.enabled);
+  EXPECT_EQ(train.frames, 12);
+  const std::vector<datasets::ObjectModel> models = Models();
+  const SceneSampler sampler(models, train);
+  for (int f = 0; f < train.frames; ++f) {
+    const Scene scene = sampler.Sample(f);
+    ASSERT_EQ(scene.objects.size(), 1u);
+    // The object stands at the table centre; the camera is on ring f / 6 at azimuth 60 (f % 6)
+    // degrees, 0.9 m from the object's box centre, which it sees at the principal point.
+    EXPECT_NEAR(scene.objects[0].world_from_obj.translation.head<2>().norm(), 0.0, 1e-9);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const Eigen::Vector3d& v : models[0].mesh.vertices) {
+      lo = lo.cwiseMin(scene.objects[0].world_from_obj * v);
+      hi = hi.cwiseMax(scene.objects[0].world_from_obj * v);
+    }
+    const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    const Eigen::Vector3d offset = scene.world_from_cam.translation - centre;
+    EXPECT_NEAR(offset.norm(), 0.9, 1e-9);
+    EXPECT_NEAR(std::asin(offset.z() / 0.9), (f < 6 ? 20.0 : 50.0) * kDegToRad, 1e-9);
+    const double azimuth = std::atan2(offset.x(), -offset.y());
+    EXPECT_NEAR(std::remainder(azimuth - 60.0 * (f % 6) * kDegToRad, 2.0 * std::numbers::pi), 0.0,
+                1e-9);
+    const Eigen::Vector2d uv = Project(scene.world_from_cam, train.sensor.camera, centre);
+    EXPECT_NEAR(uv.x(), train.sensor.camera.cx, 1e-6);
+    EXPECT_NEAR(uv.y(), train.sensor.camera.cy, 1e-6);
+  }
+}
+
 TEST(SceneYaml, ParsesCameraPaths) {
   const SceneDescription d = scenarios::ParseSceneYaml(R"(
 objects: [glass]

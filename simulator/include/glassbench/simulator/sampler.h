@@ -159,7 +159,8 @@ struct SceneDescription {
 };
 
 // The scene description of the training views of model `name` (one of `test`'s objects) under
-// `test`'s table, wall, lighting, sensor and seed; `test.train` must be set.
+// `test`'s table, lighting, sensor and seed, without the wall (the rings pass behind it);
+// `test.train` must be set.
 SceneDescription TrainingSceneOf(const SceneDescription& test, const std::string& name);
 
 // The pose that makes `model` stand on the table before yaw: upright (the minimal rotation taking
