@@ -102,29 +102,9 @@ BopDataset BopDataset::Open(const fs::path& root, const std::string& split) {
         ParseId(entry.path().filename().string(), entry.path().string() + ": scene folder name");
     const CameraIntrinsics& k = ds.camera_.intrinsics;
     scene.camera = ReadSceneCamera(scene.dir / "scene_camera.json", k.width, k.height);
-    if (fs::exists(scene.dir / "scene_gt.json"))
-      scene.gt = ReadSceneGt(scene.dir / "scene_gt.json");
-    if (fs::exists(scene.dir / "scene_gt_info.json")) {
-      scene.gt_info = ReadSceneGtInfo(scene.dir / "scene_gt_info.json");
-      for (const auto& [im_id, infos] : scene.gt_info) {
-        auto it = scene.gt.find(im_id);
-        const std::size_t n = it == scene.gt.end() ? 0 : it->second.size();
-        if (infos.size() != n) {
-          throw Error((scene.dir / "scene_gt_info.json").string(),
-                      "image " + std::to_string(im_id) + ": " + std::to_string(infos.size()) +
-                          " entries, but scene_gt.json has " + std::to_string(n));
-        }
-      }
-    }
     if (fs::exists(scene.dir / "scene_meta.json"))
       scene.meta = ReadSceneMeta(scene.dir / "scene_meta.json");
     for (const auto& [im_id, unused] : scene.camera) scene.image_ids.push_back(im_id);
-    for (const auto& [im_id, unused] : scene.gt) {
-      if (!scene.camera.contains(im_id)) {
-        throw Error((scene.dir / "scene_gt.json").string(),
-                    "image " + std::to_string(im_id) + " has no entry in scene_camera.json");
-      }
-    }
     ds.scenes_.emplace(scene.scene_id, std::move(scene));
   }
   if (fs::exists(root / "models" / "models_info.json")) {

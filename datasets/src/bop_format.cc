@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "bop_json.h"
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "json_util.h"
@@ -52,18 +53,7 @@ double MetresToMillimetres(double metres) {
   return best;
 }
 
-namespace {
-
-// Real BOP annotations are not re-orthonormalised: in LM-O's scene 2, |det R - 1| reaches 0.014.
-// Accept that (the values are kept exactly as written); reject what is no rotation at all (a scale,
-// a reflection).
-constexpr double kFileRotationTolerance = 0.05;
-
-Json Vec(const std::vector<double>& v) {
-  Json j = Json::array();
-  for (double x : v) j.push_back(x);
-  return j;
-}
+namespace bop_json {
 
 Json RowMajor(const Eigen::Matrix3d& r) {
   Json j = Json::array();
@@ -73,7 +63,9 @@ Json RowMajor(const Eigen::Matrix3d& r) {
 }
 
 Json Millimetres(const Eigen::Vector3d& t) {
-  return Vec({MetresToMillimetres(t.x()), MetresToMillimetres(t.y()), MetresToMillimetres(t.z())});
+  Json j = Json::array();
+  for (int a = 0; a < 3; ++a) j.push_back(MetresToMillimetres(t[a]));
+  return j;
 }
 
 Eigen::Matrix3d ReadRotation(const Json& object, std::string_view key, const Context& ctx) {
@@ -88,27 +80,21 @@ Eigen::Vector3d ReadMillimetres(const Json& object, std::string_view key, const 
   return {MillimetresToMetres(v[0]), MillimetresToMetres(v[1]), MillimetresToMetres(v[2])};
 }
 
-// Iterates a {"im_id": value} object in file order, parsing each key as an id.
-template <typename Fn>
-void ForEachImage(const Json& root, const Context& ctx, Fn&& fn) {
-  json_util::ExpectObject(root, ctx);
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const int im_id = ParseId(it.key(), ctx.file() + ": image key");
-    fn(im_id, it.value(), ctx.At("image " + it.key()));
-  }
-}
+}  // namespace bop_json
 
-PixelBox ReadBox(const Json& object, std::string_view key, const Context& ctx) {
-  const std::vector<double> v = json_util::Numbers(object, key, 4, ctx);
-  for (double x : v) {
-    if (x != std::floor(x))
-      ctx.At("key '" + std::string(key) + "'").Fail("expected integer pixel values");
-  }
-  return {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
-          static_cast<int>(v[3])};
-}
+namespace {
+using bop_json::ForEachImage;
+using bop_json::kFileRotationTolerance;
+using bop_json::Millimetres;
+using bop_json::ReadMillimetres;
+using bop_json::ReadRotation;
+using bop_json::RowMajor;
 
-Json BoxJson(const PixelBox& b) { return Json::array({b.x, b.y, b.w, b.h}); }
+Json Vec(const std::vector<double>& v) {
+  Json j = Json::array();
+  for (double x : v) j.push_back(x);
+  return j;
+}
 
 cv::Mat ReadImage(const fs::path& path, int flags, const CameraIntrinsics* expected) {
   if (!fs::exists(path)) throw Error(path.string(), "file not found");
@@ -247,88 +233,6 @@ void WriteSceneCamera(const fs::path& path, const SceneCamera& scene_camera) {
       entry["ir_t_rgb2ir"] = Millimetres(e.ir->rgb_from_ir.translation);
     }
     root[std::to_string(im_id)] = entry;
-  }
-  json_util::WriteFile(path, root);
-}
-
-// ---- scene_gt.json
-// -------------------------------------------------------------------------------------
-SceneGt ReadSceneGt(const fs::path& path) {
-  const Json root = json_util::ParseFile(path);
-  SceneGt out;
-  ForEachImage(root, Context(path.string()), [&](int im_id, const Json& list, const Context& ctx) {
-    json_util::ExpectArray(list, ctx);
-    std::vector<GtPose>& poses = out[im_id];
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const Context ictx = ctx.At("instance " + std::to_string(i));
-      GtPose p;
-      p.obj_id = json_util::Integer(list[i], "obj_id", ictx);
-      if (p.obj_id <= 0)
-        ictx.At("key 'obj_id'").Fail("must be positive (got " + std::to_string(p.obj_id) + ")");
-      p.cam_from_obj = Rigid3d(ReadRotation(list[i], "cam_R_m2c", ictx),
-                               ReadMillimetres(list[i], "cam_t_m2c", ictx));
-      if (!IsRotation(p.cam_from_obj.rotation, kFileRotationTolerance))
-        ictx.At("key 'cam_R_m2c'").Fail("not a rotation matrix");
-      poses.push_back(p);
-    }
-  });
-  return out;
-}
-
-void WriteSceneGt(const fs::path& path, const SceneGt& scene_gt) {
-  Json root = Json::object();
-  for (const auto& [im_id, poses] : scene_gt) {
-    Json list = Json::array();
-    for (const GtPose& p : poses) {
-      list.push_back(Json{{"cam_R_m2c", RowMajor(p.cam_from_obj.rotation)},
-                          {"cam_t_m2c", Millimetres(p.cam_from_obj.translation)},
-                          {"obj_id", p.obj_id}});
-    }
-    root[std::to_string(im_id)] = list;
-  }
-  json_util::WriteFile(path, root);
-}
-
-// ---- scene_gt_info.json
-// --------------------------------------------------------------------------------
-SceneGtInfo ReadSceneGtInfo(const fs::path& path) {
-  const Json root = json_util::ParseFile(path);
-  SceneGtInfo out;
-  ForEachImage(root, Context(path.string()), [&](int im_id, const Json& list, const Context& ctx) {
-    json_util::ExpectArray(list, ctx);
-    std::vector<GtInfo>& infos = out[im_id];
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const Context ictx = ctx.At("instance " + std::to_string(i));
-      GtInfo g;
-      g.bbox_obj = ReadBox(list[i], "bbox_obj", ictx);
-      g.bbox_visib = ReadBox(list[i], "bbox_visib", ictx);
-      g.px_count_all = json_util::Integer(list[i], "px_count_all", ictx);
-      g.px_count_valid = json_util::Integer(list[i], "px_count_valid", ictx);
-      g.px_count_visib = json_util::Integer(list[i], "px_count_visib", ictx);
-      g.visib_fract = json_util::Number(list[i], "visib_fract", ictx);
-      if (g.visib_fract < 0.0 || g.visib_fract > 1.0) {
-        ictx.At("key 'visib_fract'")
-            .Fail("must lie in [0, 1] (got " + std::to_string(g.visib_fract) + ")");
-      }
-      infos.push_back(g);
-    }
-  });
-  return out;
-}
-
-void WriteSceneGtInfo(const fs::path& path, const SceneGtInfo& scene_gt_info) {
-  Json root = Json::object();
-  for (const auto& [im_id, infos] : scene_gt_info) {
-    Json list = Json::array();
-    for (const GtInfo& g : infos) {
-      list.push_back(Json{{"bbox_obj", BoxJson(g.bbox_obj)},
-                          {"bbox_visib", BoxJson(g.bbox_visib)},
-                          {"px_count_all", g.px_count_all},
-                          {"px_count_valid", g.px_count_valid},
-                          {"px_count_visib", g.px_count_visib},
-                          {"visib_fract", g.visib_fract}});
-    }
-    root[std::to_string(im_id)] = list;
   }
   json_util::WriteFile(path, root);
 }

@@ -11,6 +11,7 @@
 
 #include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 
 namespace glassbench::reports {
 namespace {
@@ -36,9 +37,10 @@ std::string ClassName(const EvaluationData& data, int obj_id) {
 
 }  // namespace
 
-std::vector<DetectionMatch> MatchDetections(const datasets::BopDataset& dataset,
+std::vector<DetectionMatch> MatchDetections(const datasets::AnnotatedDataset& annotated,
                                             const EvaluationData& data,
                                             const DetectionMatchOptions& options) {
+  const datasets::BopDataset& dataset = annotated.dataset();
   std::vector<DetectionMatch> matches;
   // The ground truth of each image: indices into data.gt.
   std::map<std::pair<int, int>, std::vector<std::size_t>> image_gt;
@@ -55,7 +57,7 @@ std::vector<DetectionMatch> MatchDetections(const datasets::BopDataset& dataset,
     return masks.emplace(g, mask).first->second;
   };
   auto visible_box = [&](const GtRecord& r) {
-    const datasets::BopScene& scene = dataset.scene(r.scene_id);
+    const datasets::SceneAnnotations& scene = annotated.annotations(r.scene_id);
     const auto info = scene.gt_info.find(r.im_id);
     if (info == scene.gt_info.end() || r.gt_id >= static_cast<int>(info->second.size()))
       return datasets::PixelBox{};

@@ -298,8 +298,9 @@ MethodLabels ReadMethodLabels(const fs::path& path, const std::vector<Estimate>&
 // ---- Evaluate
 // ---------------------------------------------------------------------------------------------
 
-EvaluationData Evaluate(const datasets::BopDataset& dataset,
+EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
                         const std::vector<MethodResults>& methods, const EvaluateOptions& options) {
+  const datasets::BopDataset& dataset = annotated.dataset();
   if (options.threads < 0) {
     throw Error("EvaluateOptions.threads",
                 "must be 0 (all cores) or positive (got " + std::to_string(options.threads) + ")");
@@ -312,13 +313,14 @@ EvaluationData Evaluate(const datasets::BopDataset& dataset,
   std::map<std::pair<int, int>, std::pair<std::size_t, std::size_t>>
       image_gt;  // -> [first, last) in gt
   for (const auto& [scene_id, scene] : dataset.scenes()) {
-    for (const auto& [im_id, poses] : scene.gt) {
+    const datasets::SceneAnnotations& annotations = annotated.annotations(scene_id);
+    for (const auto& [im_id, poses] : annotations.gt) {
       const auto camera = scene.camera.find(im_id);
       if (camera == scene.camera.end()) {
         throw Error((scene.dir / "scene_gt.json").string(),
                     "image " + std::to_string(im_id) + " has no entry in scene_camera.json");
       }
-      const auto info = scene.gt_info.find(im_id);
+      const auto info = annotations.gt_info.find(im_id);
       const std::size_t first = data.gt.size();
       for (std::size_t g = 0; g < poses.size(); ++g) {
         GtRecord r;
@@ -327,7 +329,7 @@ EvaluationData Evaluate(const datasets::BopDataset& dataset,
         r.gt_id = static_cast<int>(g);
         r.obj_id = poses[g].obj_id;
         r.cam_from_obj = poses[g].cam_from_obj;
-        if (info != scene.gt_info.end() && g < info->second.size())
+        if (info != annotations.gt_info.end() && g < info->second.size())
           r.visib_fract = info->second[g].visib_fract;
         if (camera->second.cam_from_world)
           r.world_from_cam = camera->second.cam_from_world->Inverse();
@@ -496,7 +498,7 @@ EvaluationData Evaluate(const datasets::BopDataset& dataset,
 
   bool any_detections = false;
   for (const MethodResults& method : methods) any_detections |= !method.detections.empty();
-  if (any_detections) data.detection_matches = MatchDetections(dataset, data);
+  if (any_detections) data.detection_matches = MatchDetections(annotated, data);
 
   // Method order (the jobs' order), then (scene, image, estimate, ground truth) within each method.
   std::size_t begin = 0;

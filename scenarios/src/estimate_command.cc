@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <string>
@@ -61,17 +62,20 @@ std::vector<datasets::ObjectModel> SelectModels(const datasets::BopDataset& data
   return chosen;
 }
 
-// The oracle inputs a variant reads, from the image's ground truth (only oracle variants get any).
-engine::OracleInputs LoadOracleInputs(const datasets::BopDataset& dataset, int scene_id, int im_id,
-                                      const std::set<int>& obj_ids,
+// The oracle inputs a variant reads, from the image's ground truth (only oracle variants get any;
+// `annotated` is made for them only).
+engine::OracleInputs LoadOracleInputs(const std::optional<datasets::AnnotatedDataset>& annotated,
+                                      int scene_id, int im_id, const std::set<int>& obj_ids,
                                       const engine::OracleNeeds& needs) {
   engine::OracleInputs oracle;
   if (!needs.Any()) return oracle;
+  GB_CHECK(annotated.has_value());
+  const datasets::BopDataset& dataset = annotated->dataset();
   oracle.provided = true;
   datasets::GroundTruthLoadOptions load;
   load.masks = needs.masks;
   load.extras = needs.normals || needs.ideal_depth;
-  const datasets::GroundTruth gt = datasets::LoadGroundTruth(dataset, scene_id, im_id, load);
+  const datasets::GroundTruth gt = datasets::LoadGroundTruth(*annotated, scene_id, im_id, load);
   const std::string image = "scene " + std::to_string(scene_id) + " image " + std::to_string(im_id);
   if (needs.masks) {
     for (const datasets::GtInstance& inst : gt.instances) {
@@ -102,7 +106,9 @@ std::vector<engine::TrainingView> LoadTrainingViews(const datasets::BopDataset& 
     throw Error((root / "train").string(),
                 "missing: the method learns from training views (a train split)");
   }
-  const datasets::BopDataset train = datasets::BopDataset::Open(root, "train");
+  const datasets::AnnotatedDataset annotated_train =
+      datasets::AnnotatedDataset::Open(root, "train");
+  const datasets::BopDataset& train = annotated_train.dataset();
   std::vector<engine::TrainingView> views;
   for (const auto& [scene_id, scene] : train.scenes()) {
     for (int im_id : scene.image_ids) {
@@ -111,7 +117,7 @@ std::vector<engine::TrainingView> LoadTrainingViews(const datasets::BopDataset& 
       datasets::GroundTruthLoadOptions load;
       load.extras = false;
       for (const datasets::GtInstance& inst :
-           datasets::LoadGroundTruth(train, scene_id, im_id, load).instances) {
+           datasets::LoadGroundTruth(annotated_train, scene_id, im_id, load).instances) {
         if (obj_ids.count(inst.obj_id))
           views.push_back({obs, inst.obj_id, inst.cam_from_obj, inst.mask_visib});
       }
@@ -237,6 +243,10 @@ void EstimateImages(const datasets::BopDataset& dataset,
   if (images.empty()) return;
   std::vector<engine::TrainingView> views;
   if (variant.needs.training_views) views = LoadTrainingViews(dataset, obj_ids);
+  // The ground truth of the images, for an oracle variant only (a copy of the dataset's description
+  // with its annotations; a method never gets more of it than its OracleInputs).
+  std::optional<datasets::AnnotatedDataset> annotated;
+  if (variant.oracle.Any()) annotated.emplace(dataset);
 
   // One training per distinct camera (BOP scenes may differ in intrinsics); the estimator is
   // trained on the first image's camera and trained again only when another camera comes up, so
@@ -311,7 +321,7 @@ void EstimateImages(const datasets::BopDataset& dataset,
         std::vector<engine::OracleInputs> oracle;
         for (std::size_t i = b; i < e; ++i) {
           obs.push_back(dataset.LoadObservation(images[i].first, images[i].second));
-          oracle.push_back(LoadOracleInputs(dataset, images[i].first, images[i].second, obj_ids,
+          oracle.push_back(LoadOracleInputs(annotated, images[i].first, images[i].second, obj_ids,
                                             variant.oracle));
         }
         const auto start = std::chrono::steady_clock::now();
@@ -342,7 +352,7 @@ void EstimateImages(const datasets::BopDataset& dataset,
         const auto [scene_id, im_id] = images[i];
         const datasets::Observation obs = dataset.LoadObservation(scene_id, im_id);
         const engine::OracleInputs oracle =
-            LoadOracleInputs(dataset, scene_id, im_id, obj_ids, variant.oracle);
+            LoadOracleInputs(annotated, scene_id, im_id, obj_ids, variant.oracle);
         const auto start = std::chrono::steady_clock::now();
         const engine::EstimationResult result = estimator->Estimate(obs, oracle);
         outcomes[i - b] = outcome(obs, result, seconds_since(start));

@@ -84,7 +84,7 @@ reports::MethodResults ReadMethodResults(const datasets::BopDataset& dataset,
   return m;
 }
 
-reports::EvaluationData EvaluateMethods(const datasets::BopDataset& dataset,
+reports::EvaluationData EvaluateMethods(const datasets::AnnotatedDataset& dataset,
                                         const std::vector<reports::MethodResults>& methods,
                                         int threads, const std::filesystem::path& out_dir) {
   reports::EvaluateOptions eval_options;
@@ -97,7 +97,9 @@ reports::EvaluationData EvaluateMethods(const datasets::BopDataset& dataset,
 int EvaluateCommand(const EvaluateCommandOptions& options, std::ostream& out) {
   if (options.results.empty()) throw Error("--results", "give at least one BOP results CSV");
   const auto start = std::chrono::steady_clock::now();
-  const datasets::BopDataset dataset = datasets::BopDataset::Open(options.dataset, options.split);
+  const datasets::AnnotatedDataset annotated =
+      datasets::AnnotatedDataset::Open(options.dataset, options.split);
+  const datasets::BopDataset& dataset = annotated.dataset();
   std::vector<reports::MethodResults> methods;
   std::set<std::string> names;
   for (const std::filesystem::path& path : options.results) {
@@ -109,7 +111,7 @@ int EvaluateCommand(const EvaluateCommandOptions& options, std::ostream& out) {
     methods.push_back(ReadMethodResults(dataset, path, name, &out));
   }
   const reports::EvaluationData data =
-      EvaluateMethods(dataset, methods, options.threads, options.out);
+      EvaluateMethods(annotated, methods, options.threads, options.out);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out << "evaluated " << data.methods.size() << " method(s) against " << data.gt.size()

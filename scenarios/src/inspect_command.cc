@@ -106,7 +106,9 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
       s.models[m.id] = Summarize(m);
     return s;
   }
-  const datasets::BopDataset ds = datasets::BopDataset::Open(root, options.split);
+  const datasets::AnnotatedDataset annotated =
+      datasets::AnnotatedDataset::Open(root, options.split);
+  const datasets::BopDataset& ds = annotated.dataset();
   const datasets::CameraIntrinsics& k = ds.camera().intrinsics;
   s.width = k.width;
   s.height = k.height;
@@ -126,6 +128,7 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
   s.splits = ListSplits(root, options.split, ds);
 
   for (const auto& [scene_id, scene] : ds.scenes()) {
+    const datasets::SceneAnnotations& annotations = annotated.annotations(scene_id);
     SceneSummary sc;
     sc.scene_id = scene_id;
     sc.images = static_cast<int>(scene.image_ids.size());
@@ -142,7 +145,7 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
       }
       if (const auto& cam = scene.camera.at(im_id).cam_from_world)
         im.camera_in_world = cam->Inverse().translation;
-      if (auto it = scene.gt.find(im_id); it != scene.gt.end()) {
+      if (auto it = annotations.gt.find(im_id); it != annotations.gt.end()) {
         im.instances = static_cast<int>(it->second.size());
         std::set<int> ids;
         for (const datasets::GtPose& p : it->second) {
@@ -156,7 +159,7 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
         ++sc.images_with_files;
         const datasets::Observation obs = ds.LoadObservation(scene_id, im_id);
         const datasets::GroundTruth gt =
-            datasets::LoadGroundTruth(ds, scene_id, im_id);  // masks, extras load too
+            datasets::LoadGroundTruth(annotated, scene_id, im_id);  // masks, extras load too
         GlassDepthStatistic(obs.depth, gt, im);
         im.has_rgb = !obs.rgb.empty();
         im.has_depth = !obs.depth.empty();

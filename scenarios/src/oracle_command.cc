@@ -5,6 +5,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/datasets/random.h"
 #include "glassbench/scenarios/commands.h"
 
@@ -27,8 +28,8 @@ int OracleCommand(const OracleCommandOptions& options, std::ostream& out) {
   }
   const datasets::BopDataset dataset = datasets::BopDataset::Open(options.dataset, options.split);
   std::vector<datasets::Estimate> estimates;
-  for (const auto& [scene_id, scene] : dataset.scenes()) {
-    for (const auto& [im_id, poses] : scene.gt) {
+  for (const auto& [scene_id, unused] : dataset.scenes()) {
+    for (const auto& [im_id, poses] : datasets::LoadSceneAnnotations(dataset, scene_id).gt) {
       for (std::size_t gt_id = 0; gt_id < poses.size(); ++gt_id) {
         datasets::Estimate e{scene_id, im_id, poses[gt_id].obj_id, 1.0, poses[gt_id].cam_from_obj,
                              -1.0};

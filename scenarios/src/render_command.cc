@@ -20,6 +20,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/bop_gt_format.h"
 #include "glassbench/datasets/dataset_writer.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/ground_truth.h"

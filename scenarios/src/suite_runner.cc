@@ -16,6 +16,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/bop_gt_format.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
@@ -642,7 +643,9 @@ std::vector<ImageEstimates> CollectJournals(const Plan& plan, const SuiteVariant
 }
 
 void EvaluateStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out) {
-  const datasets::BopDataset dataset = datasets::BopDataset::Open(plan.dataset, kSplit);
+  const datasets::AnnotatedDataset annotated =
+      datasets::AnnotatedDataset::Open(plan.dataset, kSplit);
+  const datasets::BopDataset& dataset = annotated.dataset();
   std::vector<reports::MethodResults> methods;
   for (const VariantPlan& vp : plan.variants) {
     const SuiteVariant& v = *vp.variant;
@@ -655,7 +658,7 @@ void EvaluateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
     if (v.external()) ReadSideFiles(dataset, ExternalResults(plan.out, v), &m, nullptr);
     methods.push_back(std::move(m));
   }
-  EvaluateMethods(dataset, methods, options.jobs, plan.evaluation);
+  EvaluateMethods(annotated, methods, options.jobs, plan.evaluation);
   out << "evaluated " << plan.variants.size() << " variant(s) -> " << plan.evaluation.string()
       << std::endl;  // a line per stage as it ends (CI logs)
   WriteStamp(plan.out, "evaluate", {plan.evaluate_hash, true});

@@ -10,6 +10,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "test_support.h"
 
 namespace glassbench {
@@ -60,13 +61,14 @@ TEST(CameraPathRender, RolesTargetsAndTheTrainSplit) {
   for (const datasets::TestTarget& t : *test.test_targets()) EXPECT_EQ(t.im_id, 5);
 
   // The train split: one scene per model (scene_id = obj_id), 2 x 2 views each.
-  const datasets::BopDataset train = datasets::BopDataset::Open(dir / "out", "train");
-  ASSERT_EQ(train.scenes().size(), 2u);
-  for (const auto& [scene_id, s] : train.scenes()) {
+  const datasets::AnnotatedDataset train = datasets::AnnotatedDataset::Open(dir / "out", "train");
+  ASSERT_EQ(train.dataset().scenes().size(), 2u);
+  for (const auto& [scene_id, s] : train.dataset().scenes()) {
     EXPECT_EQ(s.image_ids.size(), 4u);
+    const datasets::SceneGt& gt = train.annotations(scene_id).gt;
     for (int im_id : s.image_ids) {
-      ASSERT_EQ(s.gt.at(im_id).size(), 1u);
-      EXPECT_EQ(s.gt.at(im_id)[0].obj_id, scene_id);
+      ASSERT_EQ(gt.at(im_id).size(), 1u);
+      EXPECT_EQ(gt.at(im_id)[0].obj_id, scene_id);
     }
   }
 

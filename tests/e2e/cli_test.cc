@@ -204,8 +204,8 @@ TEST(Cli, InspectMeasuresTheTransparentSurfaceDepth) {
   ASSERT_NO_FATAL_FAILURE(RenderAndInspect(dir.path(), "ds", "", &image));
   const nlohmann::json& t = image["transparent_depth"];
 
-  const datasets::BopDataset ds = datasets::BopDataset::Open(dir / "ds", "test");
-  const datasets::Observation obs = ds.LoadObservation(1, 0);
+  const datasets::AnnotatedDataset ds = datasets::AnnotatedDataset::Open(dir / "ds", "test");
+  const datasets::Observation obs = ds.dataset().LoadObservation(1, 0);
   const datasets::GroundTruth gt = datasets::LoadGroundTruth(ds, 1, 0);
   const cv::Mat glass = (gt.material_class == 1) & (gt.depth_ideal > 0.0f);
   const cv::Mat measured = glass & (obs.depth > 0.0f);
@@ -327,12 +327,12 @@ TEST(Cli, OracleWritesTheGroundTruthAndSeededNoise) {
   const RunResult exact = RunGlassbench("oracle --dataset " + lmo.string() + " --out " +
                                         (dir / "oracle_lmo-test.csv").string());
   ASSERT_EQ(exact.exit_code, 0) << exact.output;
-  const datasets::BopDataset ds = datasets::BopDataset::Open(lmo);
+  const datasets::AnnotatedDataset ds = datasets::AnnotatedDataset::Open(lmo);
   const std::vector<datasets::Estimate> e = datasets::ReadBopResults(dir / "oracle_lmo-test.csv");
   std::size_t instances = 0;
-  for (const auto& [im_id, poses] : ds.scene(2).gt) instances += poses.size();
+  for (const auto& [im_id, poses] : ds.annotations(2).gt) instances += poses.size();
   ASSERT_EQ(e.size(), instances);
-  const datasets::GtPose& first = ds.scene(2).gt.begin()->second.front();
+  const datasets::GtPose& first = ds.annotations(2).gt.begin()->second.front();
   EXPECT_EQ(e.front().cam_from_obj.rotation, first.cam_from_obj.rotation);
   EXPECT_EQ(e.front().cam_from_obj.translation,
             first.cam_from_obj.translation);  // exact through the mm file
@@ -395,7 +395,7 @@ TEST(Cli, EstimateRunsThePoseEngineOnARenderedDataset) {
   EXPECT_TRUE(fs::exists(dir / "lysenkov2012_a-test.stages.csv"));
   EXPECT_TRUE(fs::exists(dir / "ov" / "000001_000000.png"));
 
-  const datasets::BopDataset ds = datasets::BopDataset::Open(dir / "ds");
+  const datasets::AnnotatedDataset ds = datasets::AnnotatedDataset::Open(dir / "ds");
   const std::vector<datasets::Estimate> estimates =
       datasets::ReadBopResults(dir / "lysenkov2012_a-test.csv");
   ASSERT_EQ(estimates.size(), 2u);

@@ -64,9 +64,9 @@ class EvaluateReport : public ::testing::Test {
  protected:
   void SetUp() override {
     lmo_ = testing::RealDataDir() / "lmo_bop_scene2_im3";
-    const datasets::BopDataset ds = datasets::BopDataset::Open(lmo_);
+    const datasets::AnnotatedDataset ds = datasets::AnnotatedDataset::Open(lmo_);
     std::vector<datasets::Estimate> exact, shifted;
-    for (const auto& [im_id, poses] : ds.scene(2).gt) {
+    for (const auto& [im_id, poses] : ds.annotations(2).gt) {
       for (const datasets::GtPose& p : poses) {
         datasets::Estimate e{2, im_id, p.obj_id, 1.0, p.cam_from_obj, 0.25};
         exact.push_back(e);
@@ -134,12 +134,12 @@ TEST_F(EvaluateReport, SideFilesGiveMaterialConfusionFitnessAndStageTimes) {
   // The exact method labels every object opaque (as LM-O's objects are) but obj 5, which it takes
   // for transparent: papers/001's miss is then obj 5's instances over all instances.
   constexpr int kMislabelled = 5;
-  const datasets::BopDataset ds = datasets::BopDataset::Open(lmo_);
+  const datasets::AnnotatedDataset ds = datasets::AnnotatedDataset::Open(lmo_);
   std::ostringstream labels, stages;
   labels << "scene_id,im_id,obj_id,material_class,fitness_mm\n";
   stages << "scene_id,im_id,stage,seconds\n";
   int instances = 0, mislabelled = 0, images = 0;
-  for (const auto& [im_id, poses] : ds.scene(2).gt) {
+  for (const auto& [im_id, poses] : ds.annotations(2).gt) {
     std::set<int> obj_ids;
     for (const datasets::GtPose& p : poses) {
       ++instances;

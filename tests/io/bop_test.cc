@@ -12,6 +12,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/bop_gt_format.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/dataset_writer.h"
 #include "glassbench/datasets/error.h"
@@ -37,12 +38,13 @@ nlohmann::json ParseJson(const fs::path& p) {
 // ---------------------------------------------------------------------------------
 
 TEST(BopDatasetLmo, ReadsImage3Exactly) {
-  const BopDataset ds = BopDataset::Open(LmoRoot());
+  const AnnotatedDataset annotated = AnnotatedDataset::Open(LmoRoot());
+  const BopDataset& ds = annotated.dataset();
   ASSERT_EQ(ds.scenes().size(), 1u);
   const BopScene& scene = ds.scene(2);
   EXPECT_EQ(scene.image_ids.size(), 200u);
 
-  const GroundTruth gt = datasets::LoadGroundTruth(ds, 2, 3);
+  const GroundTruth gt = datasets::LoadGroundTruth(annotated, 2, 3);
   ASSERT_EQ(gt.instances.size(), 8u);
   // Independent parse of the same file with nlohmann, mm -> m by division.
   const nlohmann::json raw = ParseJson(LmoRoot() / "test/000002/scene_gt.json")["3"];
@@ -101,9 +103,10 @@ TEST(BopDatasetLmo, ReadsImage3Exactly) {
 }
 
 TEST(BopDatasetLmo, WriteBackRoundTripsExactly) {
-  const BopDataset ds = BopDataset::Open(LmoRoot());
+  const AnnotatedDataset annotated = AnnotatedDataset::Open(LmoRoot());
+  const BopDataset& ds = annotated.dataset();
   const Observation obs = ds.LoadObservation(2, 3);
-  const GroundTruth gt = datasets::LoadGroundTruth(ds, 2, 3);
+  const GroundTruth gt = datasets::LoadGroundTruth(annotated, 2, 3);
   const std::vector<ObjectModel> models = ds.LoadModels();
 
   ScratchDir dir("bop-roundtrip");
@@ -112,9 +115,10 @@ TEST(BopDatasetLmo, WriteBackRoundTripsExactly) {
     writer.AddFrame(obs, gt);
     WriteModels(dir.path(), models);
   }
-  const BopDataset back = BopDataset::Open(dir.path());
+  const AnnotatedDataset annotated_back = AnnotatedDataset::Open(dir.path());
+  const BopDataset& back = annotated_back.dataset();
   const Observation obs2 = back.LoadObservation(2, 3);
-  const GroundTruth gt2 = datasets::LoadGroundTruth(back, 2, 3);
+  const GroundTruth gt2 = datasets::LoadGroundTruth(annotated_back, 2, 3);
   EXPECT_EQ(obs2.intrinsics, obs.intrinsics);
   EXPECT_EQ(cv::norm(obs2.rgb, obs.rgb, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(obs2.depth, obs.depth, cv::NORM_INF), 0.0);
@@ -325,12 +329,13 @@ TEST(DatasetWriter, AddsFramesToAnExistingDataset) {
     auto [obs, gt] = frame(1);
     writer.AddFrame(obs, gt);
   }
-  const BopDataset ds = BopDataset::Open(dir.path());
+  const AnnotatedDataset annotated = AnnotatedDataset::Open(dir.path());
+  const BopDataset& ds = annotated.dataset();
   EXPECT_EQ(ds.scene(1).image_ids, (std::vector<int>{0, 1}));
   for (int im_id : {0, 1}) {
     auto [obs, gt] = frame(im_id);
     const Observation o = ds.LoadObservation(1, im_id);
-    const GroundTruth g = datasets::LoadGroundTruth(ds, 1, im_id);
+    const GroundTruth g = datasets::LoadGroundTruth(annotated, 1, im_id);
     EXPECT_EQ(cv::norm(o.rgb, obs.rgb, cv::NORM_INF), 0.0);
     EXPECT_LE(cv::norm(o.depth, obs.depth, cv::NORM_INF), 0.05e-3 + 1e-6);
     EXPECT_EQ(cv::norm(o.ir, obs.ir, cv::NORM_INF), 0.0);
@@ -480,11 +485,25 @@ TEST_F(BopMalformed, DatasetLevelErrors) {
   fs::remove_all(root / "test" / "scene_one");
   const fs::path scene = root / "test" / "000001";
   WriteSceneCamera(scene / "scene_camera.json", {{0, {SmallCamera(), 1.0, std::nullopt}}});
+  // The ground truth is checked where it is read (LoadSceneAnnotations, AnnotatedDataset), not by
+  // BopDataset::Open: a method never reads it.
   WriteText(scene / "scene_gt.json", kGoodGt);  // image 3 has no camera entry
-  GB_EXPECT_ERROR(BopDataset::Open(root), "scene_gt.json", "image 3", "scene_camera.json");
+  EXPECT_EQ(BopDataset::Open(root).scene(1).image_ids, (std::vector<int>{0}));
+  GB_EXPECT_ERROR(LoadSceneAnnotations(BopDataset::Open(root), 1), "scene_gt.json", "image 3",
+                  "scene_camera.json");
+  GB_EXPECT_ERROR(AnnotatedDataset::Open(root), "scene_gt.json", "image 3", "scene_camera.json");
   WriteSceneGt(scene / "scene_gt.json", {{0, {{1, Rigid3d()}}}});
   WriteSceneGtInfo(scene / "scene_gt_info.json", {{0, {}}});
-  GB_EXPECT_ERROR(BopDataset::Open(root), "scene_gt_info.json", "image 0", "0 entries");
+  GB_EXPECT_ERROR(AnnotatedDataset::Open(root), "scene_gt_info.json", "image 0", "0 entries");
+  WriteSceneGtInfo(scene / "scene_gt_info.json", {{0, {GtInfo{}}}});
+  const AnnotatedDataset annotated = AnnotatedDataset::Open(root);
+  EXPECT_EQ(annotated.annotations(1).gt.at(0).at(0).obj_id, 1);
+  EXPECT_EQ(annotated.annotations(1).gt_info.at(0).size(), 1u);
+  GB_EXPECT_ERROR(annotated.annotations(7), "no scene 7");
+  fs::remove(scene / "scene_gt.json");
+  fs::remove(scene / "scene_gt_info.json");
+  EXPECT_TRUE(
+      LoadSceneAnnotations(BopDataset::Open(root), 1).gt.empty());  // a split without answers
 }
 
 TEST_F(BopMalformed, ResultsErrorsNameTheLine) {

@@ -229,9 +229,9 @@ TEST(EnginePlatform, PoseFreeDetectionsAreMatchedAndTheirLabelsScored) {
   WriteDataset(dir.path(), "test", 4);
   const fs::path results = dir.path() / "toy-oracle_x-test.csv";
   scenarios::WriteResultsFiles(results, Estimate(dir.path(), "toy_image/oracle-mask", 1));
-  const datasets::BopDataset dataset = datasets::BopDataset::Open(dir.path(), "test");
+  const datasets::AnnotatedDataset dataset = datasets::AnnotatedDataset::Open(dir.path(), "test");
   std::vector<reports::MethodResults> methods = {
-      scenarios::ReadMethodResults(dataset, results, "toy", nullptr)};
+      scenarios::ReadMethodResults(dataset.dataset(), results, "toy", nullptr)};
   ASSERT_EQ(methods[0].detections.size(), 4u);
   // A second method whose detections miss: a box on the other half of the image.
   reports::MethodResults wrong = methods[0];

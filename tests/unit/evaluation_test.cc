@@ -23,8 +23,8 @@
 namespace glassbench::reports {
 namespace {
 
+using datasets::AnnotatedDataset;
 using datasets::AxisAngle;
-using datasets::BopDataset;
 using datasets::Estimate;
 using datasets::ObjectModel;
 using datasets::ReadStageTimes;
@@ -134,10 +134,10 @@ void WriteDataset(const std::filesystem::path& root) {
 }
 
 // Every ground-truth instance as an estimate, in file order.
-MethodResults Oracle(const BopDataset& dataset) {
+MethodResults Oracle(const AnnotatedDataset& dataset) {
   MethodResults method{"oracle", {}};
-  for (const auto& [scene_id, scene] : dataset.scenes()) {
-    for (const auto& [im_id, poses] : scene.gt) {
+  for (const auto& [scene_id, scene] : dataset.dataset().scenes()) {
+    for (const auto& [im_id, poses] : dataset.annotations(scene_id).gt) {
       for (const datasets::GtPose& p : poses) {
         method.estimates.push_back(Estimate{scene_id, im_id, p.obj_id, 1.0, p.cam_from_obj, 0.25});
       }
@@ -147,7 +147,7 @@ MethodResults Oracle(const BopDataset& dataset) {
 }
 
 // Noisy estimates in a shuffled order, and one of an object the image does not have.
-MethodResults Noisy(const BopDataset& dataset, std::uint64_t seed) {
+MethodResults Noisy(const AnnotatedDataset& dataset, std::uint64_t seed) {
   MethodResults method = Oracle(dataset);
   method.name = "noisy";
   std::mt19937_64 rng(seed);
@@ -242,13 +242,13 @@ void ExpectSameData(const EvaluationData& a, const EvaluationData& b) {
 class EvaluateTest : public ::testing::Test {
  protected:
   void SetUp() override { WriteDataset(dir_.path()); }
-  BopDataset Dataset() const { return BopDataset::Open(dir_.path()); }
+  AnnotatedDataset Dataset() const { return AnnotatedDataset::Open(dir_.path()); }
 
   ScratchDir dir_{"evaluation"};
 };
 
 TEST_F(EvaluateTest, GroundTruthAsEstimateScoresZero) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   const EvaluationData data = Evaluate(dataset, {Oracle(dataset)});
 
   ASSERT_EQ(data.gt.size(), 7u);
@@ -312,8 +312,8 @@ TEST_F(EvaluateTest, GroundTruthAsEstimateScoresZero) {
 }
 
 TEST_F(EvaluateTest, SymmetricPoseScoresAsTheGroundTruth) {
-  const BopDataset dataset = Dataset();
-  const Rigid3d gt = dataset.scene(2).gt.at(0)[0].cam_from_obj;
+  const AnnotatedDataset dataset = Dataset();
+  const Rigid3d gt = dataset.annotations(2).gt.at(0)[0].cam_from_obj;
   const Rigid3d spun(gt.rotation * AxisAngle(Eigen::Vector3d::UnitZ(), 1.0), gt.translation);
   const EvaluationData data =
       Evaluate(dataset, {MethodResults{"spin", {Estimate{2, 0, 2, 1.0, spun, -1.0}}}});
@@ -328,7 +328,7 @@ TEST_F(EvaluateTest, SymmetricPoseScoresAsTheGroundTruth) {
 }
 
 TEST_F(EvaluateTest, ResultsDoNotDependOnThreads) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   const std::vector<MethodResults> methods = {Noisy(dataset, 1), Oracle(dataset)};
   const EvaluationData one = Evaluate(dataset, methods, EvaluateOptions{.threads = 1});
   const EvaluationData two = Evaluate(dataset, methods, EvaluateOptions{.threads = 2});
@@ -347,7 +347,7 @@ TEST_F(EvaluateTest, ResultsDoNotDependOnThreads) {
 }
 
 TEST_F(EvaluateTest, WriteReadRoundTripIsExact) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   MethodResults noisy = Noisy(dataset, 2);
   // Side inputs: a label without fitness, a fitness without label, both, and values that
   // millimetre text with few digits would not give back (0.1 + 0.2).
@@ -402,7 +402,7 @@ TEST_F(EvaluateTest, WriteReadRoundTripIsExact) {
 }
 
 TEST_F(EvaluateTest, UnknownObjectIsAnError) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   MethodResults method{
       "bad", {Estimate{1, 0, 1, 1.0, Rigid3d(), -1.0}, Estimate{1, 0, 17, 1.0, Rigid3d(), -1.0}}};
   GB_EXPECT_ERROR(Evaluate(dataset, {method}), "results row 2", "obj_id 17 has no model in",
@@ -410,7 +410,7 @@ TEST_F(EvaluateTest, UnknownObjectIsAnError) {
 }
 
 TEST_F(EvaluateTest, UnknownImageIsAnError) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   GB_EXPECT_ERROR(
       Evaluate(dataset, {MethodResults{"bad", {Estimate{1, 9, 1, 1.0, Rigid3d(), -1.0}}}}),
       "results row 1", "scene 1 image 9 is not in");
@@ -421,7 +421,7 @@ TEST_F(EvaluateTest, UnknownImageIsAnError) {
 }
 
 TEST_F(EvaluateTest, MalformedFilesNameFileAndLine) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   const EvaluationData data = Evaluate(dataset, {Oracle(dataset)});
   const ScratchDir out("evaluation-bad");
   auto fresh = [&] { WriteEvaluation(out.path(), data); };
@@ -469,7 +469,7 @@ TEST_F(EvaluateTest, MalformedFilesNameFileAndLine) {
 }
 
 TEST_F(EvaluateTest, MalformedExtrasNameFileAndLine) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   MethodResults oracle = Oracle(dataset);
   oracle.labels = {{0, datasets::MaterialClass::kOpaque}};
   oracle.fitness_mm = {{1, 2.0}};
@@ -604,7 +604,7 @@ TEST_F(SideFilesTest, MalformedStageTimesNameFileLineAndField) {
 }
 
 TEST_F(EvaluateTest, SideInputsOfUnknownEstimatesOrImagesAreErrors) {
-  const BopDataset dataset = Dataset();
+  const AnnotatedDataset dataset = Dataset();
   MethodResults method = Oracle(dataset);
   method.labels = {{7, datasets::MaterialClass::kOpaque}};
   GB_EXPECT_ERROR(Evaluate(dataset, {method}), "'oracle'", "est_id 7", "has 7");
@@ -630,11 +630,11 @@ TEST(WriteEvaluation, RejectsMethodNamesThatAreNoFileNames) {
 TEST(Evaluate, RealLmoSampleScoresItsGroundTruthAsZero) {
   const std::filesystem::path root = testing::RealDataDir() / "lmo_bop_scene2_im3";
   if (!std::filesystem::exists(root / "camera.json")) GTEST_SKIP() << "no " << root;
-  const BopDataset dataset = BopDataset::Open(root);
+  const AnnotatedDataset dataset = AnnotatedDataset::Open(root);
   const EvaluationData data = Evaluate(dataset, {Oracle(dataset)});
   ASSERT_FALSE(data.errors.empty());
-  ASSERT_TRUE(dataset.test_targets().has_value());
-  EXPECT_EQ(data.targets.size(), dataset.test_targets()->size());
+  ASSERT_TRUE(dataset.dataset().test_targets().has_value());
+  EXPECT_EQ(data.targets.size(), dataset.dataset().test_targets()->size());
   for (const ErrorRecord& r : data.errors) {
     if (data.methods[0].estimates[r.est_id].obj_id != r.obj_id) continue;
     const Estimate& est = data.methods[0].estimates[r.est_id];

@@ -110,21 +110,23 @@ void WriteTestTargetsOfSplit(const std::filesystem::path& root) {
     return;
   }
   std::filesystem::remove(path);  // BopDataset::Open would read a stale one
-  const BopDataset dataset = BopDataset::Open(root, "test");
+  const AnnotatedDataset annotated = AnnotatedDataset::Open(root, "test");
+  const BopDataset& dataset = annotated.dataset();
   std::vector<TestTarget> targets;
   for (const auto& [scene_id, scene] : dataset.scenes()) {
+    const SceneAnnotations& annotations = annotated.annotations(scene_id);
     bool has_target_role = false;
     if (scene.meta) {
       for (const auto& [im_id, role] : scene.meta->image_roles)
         has_target_role |= role == kTargetRole;
     }
-    for (const auto& [im_id, infos] : scene.gt_info) {
+    for (const auto& [im_id, infos] : annotations.gt_info) {
       if (has_target_role) {
         const auto role = scene.meta->image_roles.find(im_id);
         if (role == scene.meta->image_roles.end() || role->second != kTargetRole) continue;
       }
-      const auto gt = scene.gt.find(im_id);
-      if (gt == scene.gt.end()) continue;
+      const auto gt = annotations.gt.find(im_id);
+      if (gt == annotations.gt.end()) continue;
       std::vector<std::pair<int, double>> instances;
       for (std::size_t g = 0; g < gt->second.size() && g < infos.size(); ++g)
         instances.emplace_back(gt->second[g].obj_id, infos[g].visib_fract);

@@ -43,9 +43,56 @@ DepthFailReason ParseDepthFailReason(std::string_view text) {
               "unknown value '" + std::string(text) + "' (expected one of " + known + ")");
 }
 
-GroundTruth LoadGroundTruth(const BopDataset& dataset, int scene_id, int im_id,
+SceneAnnotations LoadSceneAnnotations(const BopDataset& dataset, int scene_id) {
+  const BopScene& scene = dataset.scene(scene_id);
+  SceneAnnotations a;
+  const fs::path gt_path = scene.dir / "scene_gt.json";
+  const fs::path info_path = scene.dir / "scene_gt_info.json";
+  if (fs::exists(gt_path)) a.gt = ReadSceneGt(gt_path);
+  if (fs::exists(info_path)) {
+    a.gt_info = ReadSceneGtInfo(info_path);
+    for (const auto& [im_id, infos] : a.gt_info) {
+      auto it = a.gt.find(im_id);
+      const std::size_t n = it == a.gt.end() ? 0 : it->second.size();
+      if (infos.size() != n) {
+        throw Error(info_path.string(), "image " + std::to_string(im_id) + ": " +
+                                            std::to_string(infos.size()) +
+                                            " entries, but scene_gt.json has " + std::to_string(n));
+      }
+    }
+  }
+  for (const auto& [im_id, unused] : a.gt) {
+    if (!scene.camera.contains(im_id)) {
+      throw Error(gt_path.string(),
+                  "image " + std::to_string(im_id) + " has no entry in scene_camera.json");
+    }
+  }
+  return a;
+}
+
+AnnotatedDataset::AnnotatedDataset(BopDataset dataset) : dataset_(std::move(dataset)) {
+  for (const auto& [scene_id, unused] : dataset_.scenes())
+    annotations_.emplace(scene_id, LoadSceneAnnotations(dataset_, scene_id));
+}
+
+AnnotatedDataset AnnotatedDataset::Open(const fs::path& root, const std::string& split) {
+  return AnnotatedDataset(BopDataset::Open(root, split));
+}
+
+const SceneAnnotations& AnnotatedDataset::annotations(int scene_id) const {
+  const auto it = annotations_.find(scene_id);
+  if (it == annotations_.end()) {
+    throw Error(dataset_.root().string(),
+                "no scene " + std::to_string(scene_id) + " in split " + dataset_.split());
+  }
+  return it->second;
+}
+
+GroundTruth LoadGroundTruth(const AnnotatedDataset& annotated, int scene_id, int im_id,
                             const GroundTruthLoadOptions& options) {
+  const BopDataset& dataset = annotated.dataset();
   const BopScene& s = dataset.scene(scene_id);
+  const SceneAnnotations& a = annotated.annotations(scene_id);
   auto cam = s.camera.find(im_id);
   if (cam == s.camera.end()) {
     throw Error((s.dir / "scene_camera.json").string(), "no image " + std::to_string(im_id));
@@ -54,14 +101,14 @@ GroundTruth LoadGroundTruth(const BopDataset& dataset, int scene_id, int im_id,
   GroundTruth gt;
   gt.scene_id = scene_id;
   gt.im_id = im_id;
-  auto poses = s.gt.find(im_id);
-  if (poses != s.gt.end()) {
-    auto infos = s.gt_info.find(im_id);
+  auto poses = a.gt.find(im_id);
+  if (poses != a.gt.end()) {
+    auto infos = a.gt_info.find(im_id);
     for (std::size_t i = 0; i < poses->second.size(); ++i) {
       GtInstance inst;
       inst.obj_id = poses->second[i].obj_id;
       inst.cam_from_obj = poses->second[i].cam_from_obj;
-      if (infos != s.gt_info.end()) {
+      if (infos != a.gt_info.end()) {
         const GtInfo& g = infos->second[i];
         inst.bbox_obj = g.bbox_obj;
         inst.bbox_visib = g.bbox_visib;

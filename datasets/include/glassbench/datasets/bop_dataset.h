@@ -22,22 +22,23 @@
 
 namespace glassbench::datasets {
 
-// The per-scene annotation files of one scene folder.
+// What a method may know of one scene folder: its cameras, meta data and images. Its ground truth
+// (scene_gt.json, scene_gt_info.json) is not read here: LoadSceneAnnotations and AnnotatedDataset
+// (glassbench/datasets/ground_truth.h, in the ground-truth target, which the engine does not
+// link) read it.
 struct BopScene {
   int scene_id = 0;
   std::filesystem::path dir;
   SceneCamera camera;
-  SceneGt gt;           // empty when scene_gt.json is absent (a test split without answers)
-  SceneGtInfo gt_info;  // empty when absent
   std::optional<SceneMeta> meta;  // glassbench's scene_meta.json
   std::vector<int> image_ids;     // sorted: every im_id of scene_camera.json
 };
 
 class BopDataset {
  public:
-  // Opens ROOT (reading camera.json and every scene's JSON files of SPLIT). Throws Error for a
-  // missing or malformed file, a scene folder whose name is not an id, or gt/gt_info lists of
-  // different lengths.
+  // Opens ROOT (reading camera.json, models_info.json, test_targets_bop19.json and every scene's
+  // scene_camera.json and scene_meta.json of SPLIT; not the ground truth). Throws Error for a
+  // missing or malformed file or a scene folder whose name is not an id.
   static BopDataset Open(const std::filesystem::path& root, const std::string& split = "test");
 
   const std::filesystem::path& root() const { return root_; }

@@ -54,26 +54,9 @@ using SceneCamera = std::map<int, SceneCameraEntry>;  // by im_id
 SceneCamera ReadSceneCamera(const std::filesystem::path& path, int width, int height);
 void WriteSceneCamera(const std::filesystem::path& path, const SceneCamera& scene_camera);
 
-// ---- scene_gt.json
-// -------------------------------------------------------------------------------------
-struct GtPose {
-  int obj_id = 0;
-  Rigid3d cam_from_obj;
-};
-using SceneGt = std::map<int, std::vector<GtPose>>;  // by im_id, in file order (gt_id = index)
-SceneGt ReadSceneGt(const std::filesystem::path& path);
-void WriteSceneGt(const std::filesystem::path& path, const SceneGt& scene_gt);
-
-// ---- scene_gt_info.json
-// --------------------------------------------------------------------------------
-struct GtInfo {
-  PixelBox bbox_obj, bbox_visib;
-  int px_count_all = 0, px_count_valid = 0, px_count_visib = 0;
-  double visib_fract = 0.0;
-};
-using SceneGtInfo = std::map<int, std::vector<GtInfo>>;  // by im_id, same order as scene_gt
-SceneGtInfo ReadSceneGtInfo(const std::filesystem::path& path);
-void WriteSceneGtInfo(const std::filesystem::path& path, const SceneGtInfo& scene_gt_info);
+// scene_gt.json and scene_gt_info.json, the ground truth of a scene, are read and written in the
+// glassbench_ground_truth target (glassbench/datasets/bop_gt_format.h), which the engine does not
+// link.
 
 // ---- models_info.json
 // ----------------------------------------------------------------------------------

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/reports/criteria.h"
 #include "glassbench/reports/evaluation.h"
 #include "glassbench/reports/report_document.h"
@@ -35,7 +35,7 @@ struct DetectionMatchOptions {
 // ground truth of `dataset`, in method order, then (scene, image, det_id). Unmatched detections
 // are listed with gt_id -1. Throws Error for an unreadable mask file, or a detection mask whose
 // size is not its image's.
-std::vector<DetectionMatch> MatchDetections(const datasets::BopDataset& dataset,
+std::vector<DetectionMatch> MatchDetections(const datasets::AnnotatedDataset& dataset,
                                             const EvaluationData& data,
                                             const DetectionMatchOptions& options = {});
 

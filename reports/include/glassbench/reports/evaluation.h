@@ -15,6 +15,7 @@
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/frame.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/reports/pose_error.h"
 
 namespace glassbench::reports {
@@ -98,14 +99,15 @@ struct EvaluateOptions {
   bool prefilter = true;  // the toolkit's te >= diameter pre-filter
 };
 
-// Computes every error of every method against the dataset's ground truth and models. Needs only
-// the annotation files and the models (no images). The targets are test_targets_bop19.json when the
-// dataset has it, else one per (scene, image, object) of the ground truth with inst_count = its
-// instances of visib_fract >= 0.1 (the BOP19 rule), images without such instances left out. Throws
-// Error for an estimate whose obj_id has no model or whose image the dataset does not have, a label
-// or fitness of an est_id the method does not have, and a stage time of an image the dataset does
-// not have. The methods' side inputs are carried into the result unchanged.
-EvaluationData Evaluate(const datasets::BopDataset& dataset,
+// Computes every error of every method against the dataset's ground truth (read once, by
+// AnnotatedDataset) and models. Needs only the annotation files and the models (no images). The
+// targets are test_targets_bop19.json when the dataset has it, else one per (scene, image, object)
+// of the ground truth with inst_count = its instances of visib_fract >= 0.1 (the BOP19 rule),
+// images without such instances left out. Throws Error for an estimate whose obj_id has no model or
+// whose image the dataset does not have, a label or fitness of an est_id the method does not have,
+// and a stage time of an image the dataset does not have. The methods' side inputs are carried into
+// the result unchanged.
+EvaluationData Evaluate(const datasets::AnnotatedDataset& dataset,
                         const std::vector<MethodResults>& methods,
                         const EvaluateOptions& options = {});
 

@@ -16,6 +16,7 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/ground_truth.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
 #include "glassbench/reports/evaluation.h"
@@ -125,8 +126,9 @@ reports::MethodResults ReadMethodResults(const datasets::BopDataset& dataset,
                                          const std::string& name, std::ostream* out);
 void ReadSideFiles(const datasets::BopDataset& dataset, const std::filesystem::path& results,
                    reports::MethodResults* m, std::ostream* out);
-// Every error of `methods` against the dataset (reports::Evaluate), saved in `out_dir`.
-reports::EvaluationData EvaluateMethods(const datasets::BopDataset& dataset,
+// Every error of `methods` against the dataset's ground truth (reports::Evaluate), saved in
+// `out_dir`.
+reports::EvaluationData EvaluateMethods(const datasets::AnnotatedDataset& dataset,
                                         const std::vector<reports::MethodResults>& methods,
                                         int threads, const std::filesystem::path& out_dir);
 // The method name BOP results file names carry: "lysenkov2012_glass-test.csv" -> "lysenkov2012".

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/bop_gt_format.h"
 #include "glassbench/datasets/ground_truth.h"
 
 namespace glassbench::datasets {

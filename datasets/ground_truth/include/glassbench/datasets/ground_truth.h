@@ -1,17 +1,22 @@
 #pragma once
-// The answer of a dataset (DESIGN.md "The engine never sees ground truth"): the annotated instances
-// of an image with their poses and masks, the per-pixel extras of a glassbench dataset, and how to
-// load them. This header belongs to the glassbench_ground_truth target, which the simulator (that
-// makes the answer), the reports (that score against it), scenarios/ and the tests link, and the
-// engine does not: an estimator cannot even include it.
+// The answer of a dataset (DESIGN.md "The engine never sees ground truth"): the annotations of a
+// scene (scene_gt.json, scene_gt_info.json), the annotated instances of an image with their poses
+// and masks, the per-pixel extras of a glassbench dataset, and how to load them. This header
+// belongs to the glassbench_ground_truth target, which the simulator (that makes the answer), the
+// reports (that score against it), scenarios/ and the tests link, and the engine does not: an
+// estimator cannot even include it.
 
 #include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
 
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_gt_format.h"
 #include "glassbench/datasets/frame.h"
 #include "glassbench/datasets/rigid.h"
 
@@ -63,9 +68,40 @@ struct GroundTruthLoadOptions {
   bool extras = true;  // depth_gt/, normals/, material/, fail_reason/ when present
 };
 
+// The annotation files of one scene folder, as a BopScene of the same scene lists its images.
+struct SceneAnnotations {
+  SceneGt gt;           // empty when scene_gt.json is absent (a test split without answers)
+  SceneGtInfo gt_info;  // empty when scene_gt_info.json is absent
+};
+
+// scene_gt.json and scene_gt_info.json of a scene of `dataset` (each empty when absent). Throws
+// Error for an unknown scene, a malformed file, an image of scene_gt.json without a
+// scene_camera.json entry, or an image whose scene_gt_info.json list is not as long as its
+// scene_gt.json list; the message names the file.
+SceneAnnotations LoadSceneAnnotations(const BopDataset& dataset, int scene_id);
+
+// A dataset with its answers: a BopDataset and the annotations of each of its scenes, read once
+// when it is made (LoadSceneAnnotations, so a malformed annotation file fails here), for the code
+// that scores, inspects or makes ground truth. Only the ground-truth target can make one.
+class AnnotatedDataset {
+ public:
+  explicit AnnotatedDataset(BopDataset dataset);
+  // BopDataset::Open(root, split) and the annotations of its scenes.
+  static AnnotatedDataset Open(const std::filesystem::path& root,
+                               const std::string& split = "test");
+
+  const BopDataset& dataset() const { return dataset_; }
+  // The annotations of a scene; throws Error for an unknown scene.
+  const SceneAnnotations& annotations(int scene_id) const;
+
+ private:
+  BopDataset dataset_;
+  std::map<int, SceneAnnotations> annotations_;  // by scene_id, every scene of dataset_
+};
+
 // Poses, boxes, counts and (as the options say) masks and per-pixel extras of one image of
 // `dataset`. Throws Error for an image the scene does not list, or a malformed extra.
-GroundTruth LoadGroundTruth(const BopDataset& dataset, int scene_id, int im_id,
+GroundTruth LoadGroundTruth(const AnnotatedDataset& dataset, int scene_id, int im_id,
                             const GroundTruthLoadOptions& options = {});
 
 }  // namespace glassbench::datasets
