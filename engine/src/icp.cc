@@ -9,6 +9,7 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/kd_tree.h"
+#include "glassbench/engine/method_options.h"
 
 namespace glassbench::engine {
 namespace {
@@ -49,6 +50,29 @@ bool IcpOptions::IsValid(std::string* error) const {
   if (neighbours < 1 || neighbours > kMaxNeighbours) {
     return fail("neighbours must lie in [1, " + std::to_string(kMaxNeighbours) + "] (got " +
                 std::to_string(neighbours) + ")");
+  }
+  return true;
+}
+
+bool ValidIcpRefinement(int icp_iterations, double min_correspondence_m,
+                        double max_correspondence_m, double model_sample_spacing_m,
+                        std::string* error) {
+  if (icp_iterations < 1)
+    return FailValidation(
+        error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
+  if (!(min_correspondence_m > 0.0) || !std::isfinite(min_correspondence_m)) {
+    return FailValidation(error, "min_correspondence_m must be a finite number > 0 (got " +
+                                     std::to_string(min_correspondence_m) + ")");
+  }
+  if (!(max_correspondence_m >= min_correspondence_m) || !std::isfinite(max_correspondence_m)) {
+    return FailValidation(error,
+                          "max_correspondence_m must be finite and >= min_correspondence_m (got " +
+                              std::to_string(max_correspondence_m) + " < " +
+                              std::to_string(min_correspondence_m) + ")");
+  }
+  if (!(model_sample_spacing_m >= 0.0005)) {
+    return FailValidation(error, "model_sample_spacing_m must be >= 0.0005 (got " +
+                                     std::to_string(model_sample_spacing_m) + ")");
   }
   return true;
 }

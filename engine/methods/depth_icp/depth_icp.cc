@@ -43,23 +43,9 @@ Eigen::Matrix3d RotationBetween(const Eigen::Vector3d& from, const Eigen::Vector
 
 bool DepthIcpOptions::IsValid(std::string* error) const {
   if (!clusters.IsValid(error)) return false;
-  if (icp_iterations < 1)
-    return FailValidation(
-        error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
-  if (!(min_correspondence_m > 0.0) || !std::isfinite(min_correspondence_m)) {
-    return FailValidation(error, "min_correspondence_m must be a finite number > 0 (got " +
-                                     std::to_string(min_correspondence_m) + ")");
-  }
-  if (!(max_correspondence_m >= min_correspondence_m) || !std::isfinite(max_correspondence_m)) {
-    return FailValidation(error,
-                          "max_correspondence_m must be finite and >= min_correspondence_m (got " +
-                              std::to_string(max_correspondence_m) + " < " +
-                              std::to_string(min_correspondence_m) + ")");
-  }
-  if (!(model_sample_spacing_m >= 0.0005)) {
-    return FailValidation(error, "model_sample_spacing_m must be >= 0.0005 (got " +
-                                     std::to_string(model_sample_spacing_m) + ")");
-  }
+  if (!ValidIcpRefinement(icp_iterations, min_correspondence_m, max_correspondence_m,
+                          model_sample_spacing_m, error))
+    return false;
   if (num_yaw_starts < 1)
     return FailValidation(
         error, "num_yaw_starts must be >= 1 (got " + std::to_string(num_yaw_starts) + ")");

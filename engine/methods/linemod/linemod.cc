@@ -128,23 +128,9 @@ bool LinemodOptions::IsValid(std::string* error) const {
   if (max_icp_points < 10)
     return FailValidation(
         error, "max_icp_points must be >= 10 (got " + std::to_string(max_icp_points) + ")");
-  if (icp_iterations < 1)
-    return FailValidation(
-        error, "icp_iterations must be >= 1 (got " + std::to_string(icp_iterations) + ")");
-  if (!(min_correspondence_m > 0.0) || !std::isfinite(min_correspondence_m)) {
-    return FailValidation(error, "min_correspondence_m must be a finite number > 0 (got " +
-                                     std::to_string(min_correspondence_m) + ")");
-  }
-  if (!(max_correspondence_m >= min_correspondence_m) || !std::isfinite(max_correspondence_m)) {
-    return FailValidation(error,
-                          "max_correspondence_m must be finite and >= min_correspondence_m (got " +
-                              std::to_string(max_correspondence_m) + " < " +
-                              std::to_string(min_correspondence_m) + ")");
-  }
-  if (!(model_sample_spacing_m >= 0.0005)) {
-    return FailValidation(error, "model_sample_spacing_m must be >= 0.0005 (got " +
-                                     std::to_string(model_sample_spacing_m) + ")");
-  }
+  if (!ValidIcpRefinement(icp_iterations, min_correspondence_m, max_correspondence_m,
+                          model_sample_spacing_m, error))
+    return false;
   if (!(agreement_tolerance_m > 0.0)) {
     return FailValidation(error, "agreement_tolerance_m must be > 0 (got " +
                                      std::to_string(agreement_tolerance_m) + ")");

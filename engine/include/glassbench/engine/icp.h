@@ -47,6 +47,14 @@ struct IcpOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The ICP refinement settings of the methods that end with ICP against the model (depth_icp,
+// linemod), checked under the names their option tables give them: icp_iterations >= 1,
+// 0 < min_correspondence_m <= max_correspondence_m (finite), model_sample_spacing_m >= 0.5 mm.
+// False with "NAME must ... (got VALUE)" in *error.
+bool ValidIcpRefinement(int icp_iterations, double min_correspondence_m,
+                        double max_correspondence_m, double model_sample_spacing_m,
+                        std::string* error);
+
 struct IcpResult {
   datasets::Rigid3d target_from_source;
   int iterations = 0;
