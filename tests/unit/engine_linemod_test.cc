@@ -100,13 +100,6 @@ std::unique_ptr<PoseEstimator> Trained(const std::string& variant,
   return e;
 }
 
-// ADD (no symmetry): the mean distance of the eval points at the two poses, metres.
-double Add(const ObjectModel& model, const Rigid3d& a, const Rigid3d& b) {
-  double sum = 0.0;
-  for (const Eigen::Vector3d& p : model.eval_points_in_obj) sum += (a * p - b * p).norm();
-  return sum / static_cast<double>(model.eval_points_in_obj.size());
-}
-
 // The box's rotation error, degrees, to the truth and to the truth turned by a half turn about
 // the box's vertical axis, whichever is smaller: the front and back panels carry the same brand
 // print (only the confetti and the barcode differ), which linemod's 63 features per modality do

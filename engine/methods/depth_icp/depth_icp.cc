@@ -78,8 +78,7 @@ IcpOptions DepthIcpOptions::Icp() const {
 
 DepthIcpEstimator::DepthIcpEstimator(std::string name, const DepthIcpOptions& options)
     : name_(std::move(name)), options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+  RequireValid(options_, name_ + " options");
 }
 
 DepthIcpEstimator::~DepthIcpEstimator() = default;
@@ -113,8 +112,7 @@ EstimationResult DepthIcpEstimator::Estimate(const datasets::Observation& observ
 
 DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& obs) const {
   if (models_.empty()) throw Error(name_, "Estimate before Train");
-  std::string error;
-  if (!obs.intrinsics.IsValid(&error)) throw Error(name_ + " observation intrinsics", error);
+  RequireValid(obs.intrinsics, name_ + " observation intrinsics");
   DepthIcpResult out;
   EstimationResult& result = out.result;
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
@@ -318,11 +316,7 @@ MethodEntry DepthIcpMethod() {
        {{"point_to_plane", false}},
        {}},
   };
-  m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
-    DepthIcpOptions options;
-    Binder().Apply(config.options, &options);
-    return std::make_unique<DepthIcpEstimator>(config.variant, options);
-  };
+  m.factory = BoundFactory<DepthIcpEstimator>(Binder());
   return m;
 }
 

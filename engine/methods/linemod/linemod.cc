@@ -149,8 +149,7 @@ IcpOptions LinemodOptions::Icp() const {
 
 LinemodEstimator::LinemodEstimator(std::string name, const LinemodOptions& options)
     : name_(std::move(name)), options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+  RequireValid(options_, name_ + " options");
 }
 
 LinemodEstimator::~LinemodEstimator() = default;
@@ -249,8 +248,7 @@ EstimationResult LinemodEstimator::Estimate(const datasets::Observation& observa
 
 LinemodResult LinemodEstimator::EstimateWithCandidates(const datasets::Observation& obs) const {
   if (!impl_) throw Error(name_, "Estimate before Train");
-  std::string error;
-  if (!obs.intrinsics.IsValid(&error)) throw Error(name_ + " observation intrinsics", error);
+  RequireValid(obs.intrinsics, name_ + " observation intrinsics");
   LinemodResult out;
   EstimationResult& result = out.result;
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
@@ -444,11 +442,7 @@ MethodEntry LinemodMethod() {
        {{"refine", false}},
        {}},
   };
-  m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
-    LinemodOptions options;
-    Binder().Apply(config.options, &options);
-    return std::make_unique<LinemodEstimator>(config.variant, options);
-  };
+  m.factory = BoundFactory<LinemodEstimator>(Binder());
   return m;
 }
 

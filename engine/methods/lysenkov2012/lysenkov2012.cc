@@ -99,8 +99,7 @@ double ScoreFromCost(double cost_px) { return 1.0 / (1.0 + std::max(0.0, cost_px
 
 Lysenkov2012Estimator::Lysenkov2012Estimator(std::string name, const LysenkovOptions& options)
     : name_(std::move(name)), options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+  RequireValid(options_, name_ + " options");
 }
 
 void Lysenkov2012Estimator::Train(const TrainingData& data) {

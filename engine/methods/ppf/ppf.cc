@@ -117,8 +117,7 @@ bool PpfOptions::IsValid(std::string* error) const {
 
 PpfEstimator::PpfEstimator(std::string name, const PpfOptions& options)
     : name_(std::move(name)), options_(options) {
-  std::string error;
-  if (!options_.IsValid(&error)) throw Error(name_ + " options", error);
+  RequireValid(options_, name_ + " options");
 }
 
 PpfEstimator::~PpfEstimator() = default;
@@ -144,8 +143,7 @@ void PpfEstimator::Train(const TrainingData& data) {
 EstimationResult PpfEstimator::Estimate(const datasets::Observation& obs,
                                         const OracleInputs&) const {
   if (models_.empty()) throw Error(name_, "Estimate before Train");
-  std::string error;
-  if (!obs.intrinsics.IsValid(&error)) throw Error(name_ + " observation intrinsics", error);
+  RequireValid(obs.intrinsics, name_ + " observation intrinsics");
   EstimationResult result;
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
 
@@ -278,11 +276,7 @@ MethodEntry PpfMethod() {
        {{"use_support_plane", false}},
        {}},
   };
-  m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
-    PpfOptions options;
-    Binder().Apply(config.options, &options);
-    return std::make_unique<PpfEstimator>(config.variant, options);
-  };
+  m.factory = BoundFactory<PpfEstimator>(Binder());
   return m;
 }
 

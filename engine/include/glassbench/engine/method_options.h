@@ -16,6 +16,8 @@
 #include <variant>
 #include <vector>
 
+#include "glassbench/datasets/error.h"
+
 namespace glassbench::engine {
 
 enum class OptionType { kBool, kInt, kDouble, kString, kPath };
@@ -77,6 +79,13 @@ class MethodOptions {
 // The failure of a Ceres-style validator (`bool IsValid(std::string* error) const`): writes
 // `message` ("field must ... (got value)") to *error when `error` is given, and returns false.
 bool FailValidation(std::string* error, const std::string& message);
+// Throws Error(what, message) when value.IsValid(&message) fails: the options a method is built
+// with, the intrinsics of an observation ("NAME options", "NAME observation intrinsics").
+template <typename T>
+void RequireValid(const T& value, const std::string& what) {
+  std::string error;
+  if (!value.IsValid(&error)) throw Error(what, error);
+}
 
 // Ties OptionSpecs to the fields of a method's options struct T:
 //

@@ -63,6 +63,17 @@ struct EstimatorConfig {
 };
 using EstimatorFactory = std::function<std::unique_ptr<PoseEstimator>(const EstimatorConfig&)>;
 
+// The factory of a method whose estimator is built from (variant name, its options struct filled
+// by `binder`, which must outlive the registry: the method's static binder).
+template <typename Estimator, typename Options>
+EstimatorFactory BoundFactory(const OptionBinder<Options>& binder) {
+  return [&binder](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {
+    Options options;
+    binder.Apply(config.options, &options);
+    return std::make_unique<Estimator>(config.variant, options);
+  };
+}
+
 struct MethodEntry {
   MethodInfo info;
   std::vector<OptionSpec> options;
