@@ -129,8 +129,7 @@ IcpResult IcpTarget::Align(const std::vector<Eigen::Vector3d>& source,
                            const datasets::Rigid3d& initial_target_from_source,
                            const IcpOptions& options,
                            const std::optional<Eigen::Vector3d>& viewpoint_in_source) const {
-  std::string error;
-  if (!options.IsValid(&error)) throw Error("IcpOptions", error);
+  RequireValid(options, "IcpOptions");
   const bool plane = options.metric == IcpMetric::kPointToPlane;
   if ((plane || viewpoint_in_source) && impl_->normals.empty()) {
     throw Error("IcpTarget::Align",
