@@ -10,10 +10,12 @@
 #include <iostream>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/scene_yaml.h"
@@ -148,7 +150,9 @@ int main(int argc, char** argv) {
       "models_glassbench.json (materials), DIR/models_eval/ (evaluation points)");
   std::string export_dir;
   std::vector<std::string> export_names;
-  models_export->add_option("DIR", export_dir, "Output folder (created if needed)")->required();
+  models_export->add_option("DIR", export_dir, "Output folder (created if needed)")
+      ->required()
+      ->check(kNonEmptyPath);
   models_export->add_option("NAMES", export_names,
                             "Objects to export (default: all; see `glassbench models list`)");
 
@@ -389,6 +393,14 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // Every command's output folder (or file) is checked for links that would lead its writes out.
+    const std::vector<std::pair<const CLI::App*, std::filesystem::path>> outputs = {
+        {models_export, export_dir},  {run, run_options.out},
+        {merge, merge_options.out},   {evaluate, evaluate_options.out},
+        {report, report_options.out}, {oracle, oracle_options.out},
+        {render, render_options.out}, {estimate, estimate_options.out}};
+    for (const auto& [sub, out] : outputs)
+      if (*sub && !out.empty()) glassbench::datasets::RefuseLinksInside(out);
     if (*models_list) return gs::ModelsList(std::cout);
     if (*models_export) return gs::ModelsExport(export_dir, export_names, std::cout);
     if (*inspect) return gs::Inspect(inspect_root, inspect_options, inspect_json, std::cout);

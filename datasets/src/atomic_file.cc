@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <system_error>
 #include <vector>
 
 #include <fcntl.h>
@@ -61,9 +63,35 @@ void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {
       path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
 }
 
+void RefuseLinksInside(const fs::path& out_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(out_dir, ec)) return;
+  // recursive_directory_iterator does not descend into linked folders: every link is seen once.
+  for (auto it = fs::recursive_directory_iterator(out_dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_symlink(ec)) {
+      throw Error(it->path().string(),
+                  "is a symbolic link inside the output folder " + out_dir.string() +
+                      "; glassbench writes only inside its output folder and does not follow "
+                      "links there (remove the link, or give the folder it points to as --out)");
+    }
+  }
+}
+
 std::string ReadFileToString(const fs::path& path) {
-  // An ifstream opens a folder and reads nothing from it.
-  if (fs::is_directory(path)) throw Error(path.string(), "is a folder, not a file");
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw Error(path.string(), "cannot open file (no such file)");
+  // An ifstream opens a folder and reads nothing from it, and a FIFO or a device forever.
+  if (fs::is_directory(status)) throw Error(path.string(), "is a folder, not a file");
+  if (!fs::is_regular_file(status))
+    throw Error(path.string(),
+                "is not a regular file (a FIFO, device or socket), which glassbench "
+                "does not read");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxInputFileBytes)
+    throw Error(path.string(), "is " + std::to_string(size) + " bytes, over the limit of " +
+                                   std::to_string(kMaxInputFileBytes) + " bytes for an input file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), "cannot open file");
   std::ostringstream ss;

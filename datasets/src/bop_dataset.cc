@@ -187,6 +187,7 @@ ObjectModel LoadBopModel(const fs::path& root, int obj_id, const ModelInfo& info
   model.id = obj_id;
   model.name = "obj_" + FormatId(obj_id);
   model.mesh = ReadPly(models_dir / ModelFileName(obj_id), PlyReadOptions{.scale = 1e-3});
+  CheckVertexRange(model.mesh, (models_dir / ModelFileName(obj_id)).string());
   model.diameter = info.diameter;
   model.symmetry = info.symmetry;
   // BOP models stand on +z with the origin at the box centre: the base is the bottom of the box.

@@ -10,6 +10,7 @@
 #include "bop_json.h"
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/library_message.h"
 #include "json_util.h"
 
 namespace glassbench::datasets {
@@ -433,7 +434,8 @@ void WriteSceneMeta(const fs::path& path, const SceneMeta& meta) {
     try {
       return Json::parse(text.empty() ? "{}" : text);
     } catch (const nlohmann::json::exception& e) {
-      throw Error(path.string(), std::string(what) + " is not valid JSON: " + e.what());
+      throw Error(path.string(),
+                  std::string(what) + " is not valid JSON: " + WithoutLibraryTag(e.what()));
     }
   };
   const Json scene = object(meta.scene_description_json, "scene description");

@@ -22,6 +22,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/library_message.h"
 
 namespace glassbench::datasets {
 namespace {
@@ -367,6 +368,10 @@ Material ConvertMaterial(const Context& ctx, int index) {
 
 class SceneFlattener {
  public:
+  // The deepest node tree accepted: far beyond any modelling tool's hierarchy, and well within the
+  // stack (Visit recurses once per level; 10,000 levels overflowed it).
+  static constexpr std::size_t kMaxNodeDepth = 256;
+
   SceneFlattener(const Context& ctx, ObjectModel& out) : ctx_(ctx), out_(out) {}
 
   void Visit(int node_index, const Eigen::Matrix4d& parent, std::vector<int>& path) {
@@ -379,6 +384,11 @@ class SceneFlattener {
     if (std::find(path.begin(), path.end(), node_index) != path.end()) {
       throw Error(ctx_.where, "node " + std::to_string(node_index) +
                                   " is its own ancestor (cycle in the node tree)");
+    }
+    if (path.size() >= kMaxNodeDepth) {
+      throw Error(ctx_.where, "node " + std::to_string(node_index) + " is nested deeper than " +
+                                  std::to_string(kMaxNodeDepth) +
+                                  " levels (the limit of glassbench's node tree)");
     }
     const tinygltf::Node& node = model.nodes[node_index];
     const Eigen::Matrix4d world = parent * LocalMatrix(ctx_, node, node_index);
@@ -666,7 +676,7 @@ ObjectModel ReadGltf(const std::filesystem::path& path) {
                              : loader.LoadASCIIFromFile(&gltf, &err, &warn, where);
   } catch (const std::exception& e) {
     // tinygltf's JSON library throws on some malformed input instead of reporting it.
-    throw Error(where, std::string("cannot parse glTF: ") + e.what());
+    throw Error(where, "cannot parse glTF: " + WithoutLibraryTag(e.what()));
   }
   if (!ok) throw Error(where, "cannot parse glTF: " + (err.empty() ? warn : err));
 

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/library_message.h"
 
 namespace glassbench::datasets::json_util {
 
@@ -27,6 +28,9 @@ Json ParseFile(const std::filesystem::path& path) {
       message = message.substr(pos);
     throw Error(path.string() + ":" + std::to_string(line) + ":" + std::to_string(column),
                 "invalid JSON (" + message + ")");
+  } catch (const nlohmann::json::exception& e) {
+    // A number out of range (1e999) and the like: no position, but the file and the value.
+    throw Error(path.string(), "invalid JSON (" + WithoutLibraryTag(e.what()) + ")");
   }
 }
 

@@ -9,6 +9,8 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <sstream>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -276,6 +278,18 @@ MeshTopologyReport AnalyzeTopology(const TriangleMesh& mesh, double weld_toleran
   report.watertight = has_faces && report.boundary_edges == 0 && report.non_manifold_edges == 0;
   report.consistently_oriented = has_faces && oriented;
   return report;
+}
+
+void CheckVertexRange(const TriangleMesh& mesh, const std::string& where) {
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    if (v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxModelCoordinateM) continue;
+    std::ostringstream what;
+    what << "vertex " << i << " at (" << v.x() << ", " << v.y() << ", " << v.z()
+         << ") m lies beyond the limit of " << kMaxModelCoordinateM
+         << " m from the model's origin (check the file's units and `scale`)";
+    throw Error(where, what.str());
+  }
 }
 
 void FinalizeModel(ObjectModel& model, int eval_point_count, std::uint64_t seed) {

@@ -32,6 +32,7 @@ ObjectModel LoadModelFile(const std::filesystem::path& path, const ModelFileOpti
     throw Error(path.string(),
                 "unknown model file type '" + ext + "' (expected .ply, .gltf or .glb)");
   }
+  CheckVertexRange(model.mesh, path.string());
   if (model.mesh.vertices.size() < 2)
     throw Error(path.string(), "a model needs at least 2 vertices");
   model.id = options.id;

@@ -25,6 +25,7 @@
 #include "glassbench/datasets/csv.h"
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/library_message.h"
 #include "glassbench/reports/detection_labels.h"
 
 namespace glassbench::reports {
@@ -642,7 +643,7 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
   try {
     json = Json::parse(datasets::ReadFileToString(json_path));
   } catch (const nlohmann::json::exception& e) {
-    throw Error(file, std::string("not valid JSON: ") + e.what());
+    throw Error(file, "not valid JSON: " + WithoutLibraryTag(e.what()));
   }
   if (StringField(json, "format", file) != kFormat) {
     throw Error(file, "key 'format': expected '" + std::string(kFormat) + "' (got '" +
@@ -677,6 +678,9 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     ObjectInfo info;
     info.name = StringField(objects[i], "name", where);
     info.diameter = NumberField(objects[i], "diameter", where);
+    if (!(info.diameter > 0.0) || !std::isfinite(info.diameter))
+      throw Error(where, "key 'diameter': must be a positive number of metres (got " +
+                             std::to_string(info.diameter).substr(0, 8) + ")");
     try {
       info.material_class =
           datasets::ParseMaterialClass(StringField(objects[i], "material_class", where));
@@ -812,8 +816,14 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     r.intrinsics.width = ParseCsvInt(f[14], where, "width");
     r.intrinsics.height = ParseCsvInt(f[15], where, "height");
     r.factors = ParseFactors(f[16], where);
+    if (!data.objects.count(r.obj_id))
+      throw Error(where, "field obj_id: " + std::to_string(r.obj_id) +
+                             " is not listed in evaluation.json's objects");
     data.gt.push_back(std::move(r));
   }
+  // What errors.csv may name: (scene_id, im_id, gt_id) -> obj_id.
+  std::map<std::tuple<int, int, int>, int> gt_objects;
+  for (const GtRecord& r : data.gt) gt_objects[{r.scene_id, r.im_id, r.gt_id}] = r.obj_id;
 
   const fs::path errors_path = dir / "errors.csv";
   CsvReader errors_csv(errors_path, {.headers = {kErrorsHeader}});
@@ -839,6 +849,14 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     }
     r.gt_id = ParseCsvInt(f[5], where, "gt_id");
     if (r.gt_id < -1) throw Error(where, "field gt_id: expected -1 or an index (got " + f[5] + ")");
+    if (r.gt_id >= 0) {
+      const auto gt = gt_objects.find({r.scene_id, r.im_id, r.gt_id});
+      if (gt == gt_objects.end() || gt->second != r.obj_id)
+        throw Error(where, "field gt_id: gt.csv has no instance " + std::to_string(r.gt_id) +
+                               " of object " + std::to_string(r.obj_id) + " in scene " +
+                               std::to_string(r.scene_id) + ", image " + std::to_string(r.im_id) +
+                               " (the evaluation folder is inconsistent)");
+    }
     r.score = ParseNumber(f[6], where, "score");
     r.time_s = ParseNumber(f[7], where, "time_s");
     r.errors.add = ParseNumber(f[8], where, "add");

@@ -16,6 +16,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/library_message.h"
 #include "glassbench/datasets/random.h"
 #include "glassbench/reports/criteria.h"
 #include "glassbench/reports/scores.h"
@@ -719,7 +720,7 @@ std::vector<MetricValue> ReadSuiteMetrics(const std::filesystem::path& results_j
   try {
     json = Json::parse(datasets::ReadFileToString(results_json));
   } catch (const nlohmann::json::exception& e) {
-    throw Error(file, std::string("not valid JSON: ") + e.what());
+    throw Error(file, "not valid JSON: " + WithoutLibraryTag(e.what()));
   }
   const Json& metrics = Field(json, "metrics", file);
   if (!metrics.is_array()) throw Error(file, "key 'metrics': expected an array");

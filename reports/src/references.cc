@@ -10,6 +10,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/library_message.h"
 
 #ifndef GLASSBENCH_REFERENCES_DIR
 #error "GLASSBENCH_REFERENCES_DIR must be defined (reports/CMakeLists.txt sets it)"
@@ -155,8 +156,8 @@ ReferenceTable LoadReferenceTableFile(const fs::path& path) {
   Json json;
   try {
     json = Json::parse(content);
-  } catch (const Json::parse_error& e) {
-    throw Error(path.string(), std::string("JSON syntax error: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path.string(), "not valid JSON: " + WithoutLibraryTag(e.what()));
   }
   if (!json.is_object())
     throw Error(path.string(), "expected a JSON object (got " + TypeName(json) + ")");

@@ -1,5 +1,6 @@
 #include "glassbench/scenarios/scene_yaml.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
@@ -584,6 +586,11 @@ YAML::Node LoadYaml(const std::string& text, const std::string& file_name) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp says only "bad file" when it stops a document nested past its recursion limit.
+    throw Error(file_name + ":" + std::to_string(e.mark.line + 1),
+                "YAML nested too deeply (lists and maps more than " + std::to_string(e.depth()) +
+                    " levels deep: yaml-cpp's limit)");
   } catch (const YAML::ParserException& e) {
     throw Error(file_name + ":" + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
@@ -613,11 +620,7 @@ sim::SceneDescription ParseSceneYaml(const std::string& text, const std::string&
 namespace {
 
 std::string ReadSceneFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path.string(), "cannot open the scene file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  return datasets::ReadFileToString(path);
 }
 
 }  // namespace

@@ -77,7 +77,11 @@ class Map {
     // yaml-cpp keeps both of a repeated key and reads the first: a likely slip, an error here.
     std::vector<std::pair<std::string, int>> seen;  // key, 1-based line
     for (auto it = node.begin(); it != node.end(); ++it) {
-      if (!it->first.IsScalar()) continue;
+      // A list or map as a key ({a: 1}: 2, [a, b]: 3) is valid YAML that no glassbench file has;
+      // yaml-cpp's key lookups would fail on it with a bare "bad conversion".
+      if (!it->first.IsScalar())
+        throw Error(ctx.Where(it->first, path_.empty() ? "(top)" : path_),
+                    "a key must be a name (got " + Show(it->first) + " as a key)");
       const std::string key = it->first.Scalar();
       const auto first =
           std::find_if(seen.begin(), seen.end(), [&](const auto& k) { return k.first == key; });

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -253,6 +254,56 @@ TEST_F(EvaluateReport, BadSideFilesNameTheLine) {
   EXPECT_NE(output.find("gt_lmo-test.stages.csv:2"), std::string::npos) << output;
   EXPECT_NE(output.find("seconds"), std::string::npos) << output;
   EXPECT_FALSE(fs::exists(dir_ / "e2/evaluation.json"));
+}
+
+// An evaluation folder edited by hand (or half copied) is refused where it is read, naming the
+// file, the key or line and what is inconsistent, instead of a scoring kernel's message naming no
+// file or the JSON library's text (issue 23).
+TEST_F(EvaluateReport, InconsistentEvaluationFoldersNameTheFile) {
+  const auto [code, output] =
+      Glassbench("evaluate --dataset " + lmo_.string() + " --results " +
+                 (dir_ / "gt_lmo-test.csv").string() + " --out " + (dir_ / "good").string());
+  ASSERT_EQ(code, 0) << output;
+  // Each case: copy the good folder, break one file, report.
+  const auto broken = [&](const std::string& name, const std::string& file,
+                          const std::function<std::string(std::string)>& edit) {
+    const fs::path dir = dir_ / name;
+    fs::copy(dir_ / "good", dir, fs::copy_options::recursive);
+    datasets::WriteFileAtomically(dir / file, edit(datasets::ReadFileToString(dir / file)));
+    return Glassbench("report " + dir.string() + " --out " + (dir_ / (name + "-report")).string());
+  };
+  const auto replace_first = [](std::string text, const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+  };
+  auto [c1, o1] = broken("zero-diameter", "evaluation.json", [&](std::string t) {
+    const std::size_t at = t.find("\"diameter\": ");
+    const std::size_t end = t.find_first_of(",\n", at);
+    return t.replace(at, end - at, "\"diameter\": 0");
+  });
+  EXPECT_EQ(c1, 2) << o1;
+  EXPECT_NE(o1.find("evaluation.json: objects[0]: key 'diameter': must be a positive"),
+            std::string::npos)
+      << o1;
+  auto [c2, o2] = broken("missing-gt", "gt.csv", [&](std::string t) {
+    const std::size_t first = t.find('\n');  // drop the first record after the header
+    return t.erase(first + 1, t.find('\n', first + 1) - first);
+  });
+  EXPECT_EQ(c2, 2) << o2;
+  EXPECT_NE(o2.find("errors.csv:"), std::string::npos) << o2;
+  EXPECT_NE(o2.find("gt.csv has no instance"), std::string::npos) << o2;
+  auto [c3, o3] = broken("bad-utf8", "errors.csv",
+                         [&](std::string t) { return replace_first(t, "gt,", "g\xff,"); });
+  EXPECT_EQ(c3, 2) << o3;
+  EXPECT_NE(o3.find("errors.csv:2: invalid UTF-8 (byte 0xFF)"), std::string::npos) << o3;
+  auto [c4, o4] = broken("overflow", "evaluation.json", [&](std::string t) {
+    return replace_first(t, "\"schema_version\": 1", "\"schema_version\": 1e999");
+  });
+  EXPECT_EQ(c4, 2) << o4;
+  EXPECT_NE(o4.find("evaluation.json: not valid JSON: number overflow"), std::string::npos) << o4;
+  EXPECT_EQ(o4.find("json.exception"), std::string::npos) << o4;
 }
 
 TEST_F(EvaluateReport, BadResultsFilesNameTheLine) {

@@ -229,7 +229,7 @@ TEST(References, MalformedFilesNameTheFileAndKey) {
     return s;
   };
   const std::vector<Case> cases = {
-      {"{ \"id\": ", "", "JSON syntax error"},
+      {"{ \"id\": ", "", "not valid JSON: parse error"},
       {"[1, 2]", "", "expected a JSON object"},
       {replace("\"paper\": \"A paper\",", ""), "key \"paper\"", "missing"},
       {replace("\"source\": \"Table 1\"", "\"source\": 7"), "key \"source\"",

@@ -40,6 +40,14 @@ MeshTopologyReport AnalyzeTopology(const TriangleMesh& mesh, double weld_toleran
 // keeps everything else.
 void FinalizeModel(ObjectModel& model, int eval_point_count = 4096, std::uint64_t seed = 0);
 
+// The largest |coordinate| of a model vertex, metres: models are table-top objects, and a vertex
+// farther out (a unit slip, a corrupt file) would put the scene's bounds and the renderer's ray
+// arithmetic out of range. Documented in docs/simulator.md (limits).
+inline constexpr double kMaxModelCoordinateM = 1000.0;
+// Throws Error(where, ...) naming the first vertex of `mesh` with a coordinate beyond
+// kMaxModelCoordinateM (or not finite) and the limit.
+void CheckVertexRange(const TriangleMesh& mesh, const std::string& where);
+
 // Per-vertex normals as the area-weighted average of the adjacent face normals.
 void ComputeVertexNormals(TriangleMesh& mesh);
 
