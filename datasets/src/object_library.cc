@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <numbers>
 #include <random>
 #include <string>
@@ -1253,7 +1255,9 @@ const std::vector<ObjectLibraryEntry>& ListLibraryObjects() {
   return entries;
 }
 
-ObjectModel MakeLibraryObject(std::string_view name) {
+namespace {
+
+ObjectModel BuildLibraryObject(std::string_view name) {
   const std::vector<Recipe>& recipes = Recipes();
   for (std::size_t i = 0; i < recipes.size(); ++i) {
     if (recipes[i].entry.name != name) continue;
@@ -1280,6 +1284,20 @@ ObjectModel MakeLibraryObject(std::string_view name) {
   for (const Recipe& recipe : recipes) known += (known.empty() ? "" : ", ") + recipe.entry.name;
   throw Error("object library",
               "unknown object '" + std::string(name) + "' (known: " + known + ")");
+}
+
+}  // namespace
+
+ObjectModel MakeLibraryObject(std::string_view name) {
+  // Building a model (its mesh, diameter and eval points) costs milliseconds and a suite asks for
+  // the same few once per scene: each is built once per process. The models are pure functions of
+  // their names, so the copies are the same bit for bit as a fresh build.
+  static std::mutex mutex;
+  static std::map<std::string, ObjectModel, std::less<>> built;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = built.find(name);
+  if (it == built.end()) it = built.emplace(std::string(name), BuildLibraryObject(name)).first;
+  return it->second;
 }
 
 }  // namespace glassbench::datasets

@@ -98,6 +98,19 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
   // number per for_each_object object; the values of a sweep share their scene's seed, so that
   // they differ in the swept factor only).
   std::uint64_t seed_offset = 0;
+  // Every node made here is first put into `pool`, which shares the document's memory. yaml-cpp
+  // gives each new node a memory of its own and, when a document node is assigned into it, copies
+  // the whole document's node set into that memory: one copy per scene made the expansion of n
+  // scenes O(n^2) in time and memory (2000 sweep values: 14 s and 1.2 GB to validate). A node
+  // pushed into the pool joins the document's memory instead (the small set is merged into the
+  // large one), and later assignments between nodes of one memory copy nothing.
+  YAML::Node pool(YAML::NodeType::Sequence);
+  pool.push_back(list);
+  const auto fresh = [&pool](YAML::NodeType::value type) {
+    YAML::Node node(type);
+    pool.push_back(node);
+    return node;
+  };
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "scenes[" + std::to_string(i) + "]";
     const YAML::Node entry = list[i];
@@ -128,7 +141,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
 
     // The scene description's map: the entry's scene keys (the nodes themselves, so that errors
     // keep their lines) and the suite's sensor.
-    YAML::Node base(YAML::NodeType::Map);
+    YAML::Node base = fresh(YAML::NodeType::Map);
     for (const std::string& k : kSceneKeys) {
       if (m.Has(k)) base[k] = m.Node(k);
     }
@@ -140,7 +153,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
         throw Error(m.Where("sensor"), "expected a map of sensor keys (got " + Show(own) + ")");
       }
       // A new map of the original key and value nodes (they keep their lines for errors).
-      YAML::Node merged(YAML::NodeType::Map);
+      YAML::Node merged = fresh(YAML::NodeType::Map);
       auto put = [&](const YAML::Node& from) {
         for (auto it = from.begin(); it != from.end(); ++it) {
           const std::string key = it->first.Scalar();
@@ -173,9 +186,9 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
                                    m.Key("for_each_object") + "[" + std::to_string(k) + "]", extra);
       }
       for (std::size_t k = 0; k < each.size(); ++k) {
-        YAML::Node node(YAML::NodeType::Map);
+        YAML::Node node = fresh(YAML::NodeType::Map);
         for (auto it = base.begin(); it != base.end(); ++it) node[it->first.Scalar()] = it->second;
-        YAML::Node one(YAML::NodeType::Sequence);
+        YAML::Node one = fresh(YAML::NodeType::Sequence);
         one.push_back(objects[k]);
         node["objects"] = one;
         Expansion e{node, "/" + each[k], factors, static_cast<int>(k)};
@@ -219,9 +232,9 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
       std::vector<sim::SceneDescription> swept;
       for (std::size_t e = 0; e < expansions.size(); ++e) {
         for (std::size_t k = 0; k < values.size(); ++k) {
-          YAML::Node inner(YAML::NodeType::Map);
+          YAML::Node inner = fresh(YAML::NodeType::Map);
           inner[key.substr(dot + 1)] = values[k];
-          YAML::Node outer(YAML::NodeType::Map);
+          YAML::Node outer = fresh(YAML::NodeType::Map);
           outer[key.substr(0, dot)] = inner;
           try {
             swept.push_back(yaml::ParseSceneMap(ctx, outer, path, &descriptions[e], &extra));
