@@ -1,6 +1,6 @@
 // The glassbench command line. Argument parsing only: every command is a function in
 // glassbench/scenarios/commands.h. Exit codes (DESIGN.md): 0 pass, 1 an expectation failed, 2 bad
-// input.
+// input, 3 internal error (a bug).
 
 #include <charconv>
 #include <cstdint>
@@ -25,6 +25,7 @@
 namespace {
 
 constexpr int kExitBadInput = 2;
+constexpr int kExitInternalError = 3;  // as GB_CHECK's failures (datasets/src/error.cc)
 
 // A whole number in [0, 2^64): CLI11 would wrap "-1" and clamp values beyond the range.
 const CLI::Validator kUnsigned64(
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
       "glassbench"};
   app.set_version_flag("--version", std::string("glassbench ") + GLASSBENCH_VERSION);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 success, 1 an expectation failed, 2 bad input or configuration.");
+  app.footer("Exit codes: 0 success, 1 an expectation failed, 2 bad input or configuration, 3 internal error (a bug: please report it).");
 
   // ---- validate / run / merge ----
   CLI::App* validate = app.add_subcommand(
@@ -496,9 +497,15 @@ int main(int argc, char** argv) {
     if (paths != std::string::npos) text = text.substr(0, paths);
     std::cerr << "glassbench: error: " << e.path1().string() << ": " << text << "\n";
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "glassbench: internal error: out of memory\n";
+    return kExitInternalError;
   } catch (const std::exception& e) {
-    std::cerr << "glassbench: error: " << e.what() << "\n";
-    return kExitBadInput;
+    // Bad input throws glassbench::Error, which names the file: anything else escaping here is a
+    // library's exception glassbench did not turn into one, a bug to report.
+    std::cerr << "glassbench: internal error: " << e.what()
+              << " (a bug: please report it with the command line)\n";
+    return kExitInternalError;
   }
   return kExitBadInput;
 }
