@@ -79,7 +79,9 @@ int main(int argc, char** argv) {
       "glassbench"};
   app.set_version_flag("--version", std::string("glassbench ") + GLASSBENCH_VERSION);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 success, 1 an expectation failed, 2 bad input or configuration, 3 internal error (a bug: please report it).");
+  app.footer(
+      "Exit codes: 0 success, 1 an expectation failed, 2 bad input or configuration, 3 internal "
+      "error (a bug: please report it).");
 
   // ---- validate / run / merge ----
   CLI::App* validate = app.add_subcommand(

@@ -1,5 +1,6 @@
 #include "glassbench/datasets/bop_results.h"
 
+#include <cmath>
 #include <map>
 #include <sstream>
 #include <string>
@@ -15,6 +16,7 @@ namespace {
 
 constexpr const char* kHeader = "scene_id,im_id,obj_id,score,R,t,time";
 constexpr const char* kStagesHeader = "scene_id,im_id,stage,seconds";
+constexpr double kImageTimeTolerance_s = 1e-3;
 
 std::string ImageText(int scene_id, int im_id) {
   return "scene " + std::to_string(scene_id) + " image " + std::to_string(im_id);
@@ -58,10 +60,13 @@ std::vector<Estimate> ReadBopResults(const std::filesystem::path& path,
     e.time_s = ParseCsvDouble(fields[6], where, "time");
     const auto key = std::make_pair(e.scene_id, e.im_id);
     const auto [it, inserted] = image_time.emplace(key, std::make_pair(e.time_s, row.line));
-    if (!inserted && it->second.first != e.time_s) {
+    // The BOP toolkit's rule: the times of one image may differ by at most 1 ms (a method that
+    // prints its time per estimate rounds it); the first is kept.
+    if (!inserted && !(std::abs(it->second.first - e.time_s) <= kImageTimeTolerance_s)) {
       throw Error(where, "field time: " + std::to_string(e.time_s) + " differs from the time " +
                              std::to_string(it->second.first) + " of the same image on line " +
-                             std::to_string(it->second.second) + " (BOP needs one time per image)");
+                             std::to_string(it->second.second) +
+                             " by more than 1 ms (BOP needs one time per image)");
     }
     estimates.push_back(e);
   }

@@ -530,7 +530,12 @@ TEST_F(BopMalformed, ResultsErrorsNameTheLine) {
       "tnan.csv:2", "field t");
   GB_EXPECT_ERROR(ReadBopResults(Write(
                       "time.csv", header + good + "2,3,5,0.9,1 0 0 0 1 0 0 0 1,10 20 300,0.7\n")),
-                  "time.csv:3", "differs", "line 2");
+                  "time.csv:3", "differs", "line 2", "more than 1 ms");
+  // Within the toolkit's 1 ms the times of one image agree; each row keeps its own.
+  const auto close = ReadBopResults(
+      Write("close.csv", header + good + "2,3,5,0.9,1 0 0 0 1 0 0 0 1,10 20 300,0.5009\n"));
+  ASSERT_EQ(close.size(), 2u);
+  EXPECT_DOUBLE_EQ(close[1].time_s, 0.5009);
   GB_EXPECT_ERROR(
       ReadBopResults(Write("id.csv", header + "2,x,1,0.9,1 0 0 0 1 0 0 0 1,10 20 300,0.5\n")),
       "id.csv:2", "im_id", "'x'");
