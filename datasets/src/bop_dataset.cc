@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -81,6 +83,35 @@ Material ParseMaterial(const Json& j, const fs::path& models_dir, const Context&
   return m;
 }
 
+// The dataset's camera file. BOP datasets ship camera.json, or one camera_TYPE.json per sensor
+// (T-LESS camera_primesense.json, camera_kinect.json, camera_canon.json; YCB-V camera_uw.json,
+// camera_cmu.json) with splits named SPLIT_TYPE (test_primesense): camera.json when there is one,
+// else the split's own type, else the only camera_TYPE.json.
+fs::path CameraFileOf(const fs::path& root, const std::string& split) {
+  if (fs::exists(root / "camera.json")) return root / "camera.json";
+  std::vector<std::string> types;
+  for (const fs::directory_entry& entry : fs::directory_iterator(root)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name.starts_with("camera_") && name.ends_with(".json"))
+      types.push_back(name.substr(7, name.size() - 12));
+  }
+  std::sort(types.begin(), types.end());
+  if (const std::size_t cut = split.rfind('_'); cut != std::string::npos) {
+    const std::string type = split.substr(cut + 1);
+    if (std::find(types.begin(), types.end(), type) != types.end())
+      return root / ("camera_" + type + ".json");
+  }
+  if (types.size() == 1) return root / ("camera_" + types[0] + ".json");
+  if (types.empty())
+    throw Error((root / "camera.json").string(),
+                "cannot open file (no such file, and no camera_TYPE.json beside it)");
+  std::string list;
+  for (const std::string& t : types) list += (list.empty() ? "camera_" : ", camera_") + t + ".json";
+  throw Error((root / "camera.json").string(),
+              "no such file, and several camera files (" + list +
+                  "): name the split after one (SPLIT_TYPE, e.g. " + split + "_" + types[0] + ")");
+}
+
 }  // namespace
 
 // ---- BopDataset
@@ -90,7 +121,7 @@ BopDataset BopDataset::Open(const fs::path& root, const std::string& split) {
   BopDataset ds;
   ds.root_ = root;
   ds.split_ = split;
-  ds.camera_ = ReadBopCamera(root / "camera.json");
+  ds.camera_ = ReadBopCamera(CameraFileOf(root, split));
 
   const fs::path split_dir = root / split;
   if (!fs::is_directory(split_dir)) throw Error(split_dir.string(), "split folder not found");

@@ -102,6 +102,28 @@ TEST(BopDatasetLmo, ReadsImage3Exactly) {
   EXPECT_EQ(ds.test_targets()->front().obj_id, 1);
 }
 
+// Shipped datasets name their camera files by sensor (camera_primesense.json) and their splits
+// after them (test_primesense): the split's own type, else the only camera_TYPE.json, is read.
+TEST(BopDatasetLmo, ReadsCameraTypeFilesAsShippedDatasetsNameThem) {
+  ScratchDir dir("bop-camera-type");
+  fs::copy(LmoRoot(), dir.path() / "lmo", fs::copy_options::recursive);
+  const fs::path root = dir.path() / "lmo";
+  const BopCamera original = ReadBopCamera(root / "camera.json");
+  fs::rename(root / "camera.json", root / "camera_primesense.json");
+  EXPECT_EQ(BopDataset::Open(root, "test").camera().intrinsics, original.intrinsics);
+  // A second type: the split must say which.
+  BopCamera other = original;
+  other.intrinsics.fx += 10.0;
+  WriteBopCamera(root / "camera_kinect.json", other);
+  GB_EXPECT_ERROR(BopDataset::Open(root, "test"), "camera.json",
+                  "camera_kinect.json, camera_primesense.json", "test_kinect");
+  fs::rename(root / "test", root / "test_kinect");
+  EXPECT_EQ(BopDataset::Open(root, "test_kinect").camera().intrinsics, other.intrinsics);
+  fs::remove(root / "camera_kinect.json");
+  fs::remove(root / "camera_primesense.json");
+  GB_EXPECT_ERROR(BopDataset::Open(root, "test_kinect"), "camera.json", "no camera_TYPE.json");
+}
+
 TEST(BopDatasetLmo, WriteBackRoundTripsExactly) {
   const AnnotatedDataset annotated = AnnotatedDataset::Open(LmoRoot());
   const BopDataset& ds = annotated.dataset();

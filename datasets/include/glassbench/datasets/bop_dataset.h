@@ -37,8 +37,10 @@ struct BopScene {
 class BopDataset {
  public:
   // Opens ROOT (reading camera.json, models_info.json, test_targets_bop19.json and every scene's
-  // scene_camera.json and scene_meta.json of SPLIT; not the ground truth). Throws Error for a
-  // missing or malformed file or a scene folder whose name is not an id.
+  // scene_camera.json and scene_meta.json of SPLIT; not the ground truth). Without camera.json,
+  // the camera file of shipped datasets is read: camera_TYPE.json for a split named SPLIT_TYPE
+  // (test_primesense), else the only camera_TYPE.json. Throws Error for a missing or malformed
+  // file or a scene folder whose name is not an id.
   static BopDataset Open(const std::filesystem::path& root, const std::string& split = "test");
 
   const std::filesystem::path& root() const { return root_; }
