@@ -376,6 +376,26 @@ int main(int argc, char** argv) {
   bool estimate_quiet = false;
   estimate->add_flag("--quiet", estimate_quiet, "No progress bar");
 
+  // ---- import ----
+  std::string import_formats_help;
+  for (const auto& [name, help] : gs::ImportFormats())
+    import_formats_help += "\n  " + name + ": " + help;
+  CLI::App* import = app.add_subcommand(
+      "import",
+      "Convert a real capture to a BOP dataset every command reads (no ground-truth poses unless "
+      "the format has them; pixels the sensor leaves without depth for reasons outside the scene "
+      "go to depth_ignore/). Formats:" +
+          import_formats_help);
+  gs::ImportCommandOptions import_options;
+  import->add_option("FORMAT", import_options.format, "The capture's format (see above)")
+      ->required();
+  import->add_option("SOURCE", import_options.source, "The capture's folder")->required();
+  import->add_option("--out", import_options.out, "A new dataset folder")
+      ->required()
+      ->check(kNonEmptyPath);
+  import->add_option("--sensor", import_options.sensor, "The sensor name for scene_meta.json")
+      ->capture_default_str();
+
   // ---- list ----
   CLI::App* list = app.add_subcommand("list", "List what the program knows");
   list->require_subcommand(1);
@@ -401,7 +421,8 @@ int main(int argc, char** argv) {
         {models_export, export_dir},  {run, run_options.out},
         {merge, merge_options.out},   {evaluate, evaluate_options.out},
         {report, report_options.out}, {oracle, oracle_options.out},
-        {render, render_options.out}, {estimate, estimate_options.out}};
+        {render, render_options.out}, {estimate, estimate_options.out},
+        {import, import_options.out}};
     for (const auto& [sub, out] : outputs)
       if (*sub && !out.empty()) glassbench::datasets::RefuseLinksInside(out);
     if (*models_list) return gs::ModelsList(std::cout);
@@ -469,6 +490,7 @@ int main(int argc, char** argv) {
       estimate_options.progress = !estimate_quiet;
       return gs::EstimateCommand(estimate_options, std::cout, std::cerr);
     }
+    if (*import) return gs::ImportCommand(import_options, std::cout);
     if (*list_variants) return gs::ListVariantsCommand(std::cout);
     if (*list_options) return gs::ListOptionsCommand(list_options_method, std::cout);
     if (*render) {

@@ -188,6 +188,11 @@ Observation BopDataset::LoadObservation(int scene_id, int im_id) const {
   if (fs::path p = DepthFile(scene_id, im_id); !p.empty()) {
     obs.depth = ReadDepthPng(p, cam->second.depth_scale, &obs.intrinsics);
   }
+  // glassbench's extra: the pixels the sensor leaves without depth for reasons outside the scene
+  // (a Kinect's RGB-depth registration border), written by importers of real frames.
+  if (fs::path p = FindImage(s.dir / "depth_ignore", im_id, {".png"}); !p.empty()) {
+    obs.depth_ignore_mask = ReadGrayImage(p, &obs.intrinsics);
+  }
   if (fs::path p = FindImage(s.dir / "ir", im_id, {".exr"}); !p.empty()) obs.ir = ReadExr(p);
   if (fs::path p = FindImage(s.dir / "ir_pattern", im_id, {".png"}); !p.empty()) {
     if (!cam->second.ir) {

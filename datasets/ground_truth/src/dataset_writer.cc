@@ -59,6 +59,10 @@ void DatasetWriter::AddFrame(const Observation& obs, const GroundTruth& gt) {
   if (!obs.depth.empty())
     WriteDepthPng(dir / "depth" / (name + ".png"), obs.depth, camera_.depth_scale);
   if (!obs.ir.empty()) WriteExr(dir / "ir" / (name + ".exr"), obs.ir);
+  if (!obs.depth_ignore_mask.empty()) {
+    GB_CHECK(obs.depth_ignore_mask.type() == CV_8UC1);
+    WriteImageAtomically(dir / "depth_ignore" / (name + ".png"), obs.depth_ignore_mask);
+  }
   if (!obs.ir_pattern.empty()) {
     GB_CHECK_MSG(obs.ir_pattern.type() == CV_16UC1 && obs.ir_intrinsics && obs.rgb_from_ir,
                  "an IR camera image needs CV_16UC1, its intrinsics and rgb_from_ir");

@@ -6,9 +6,11 @@
 //   ROOT/camera.json, ROOT/models/{obj_XXXXXX.ply, models_info.json}, ROOT/models_eval/,
 //   ROOT/SPLIT/SCENE/{scene_camera.json, scene_gt.json, scene_gt_info.json, rgb/, depth/, mask/,
 //   mask_visib/} glassbench extras in the scene folder: depth_gt/ normals/ ir/ (EXR), fail_reason/
-//   material/ (8-bit PNG), ir_pattern/ (16-bit PNG, the IR camera's own image, with its ir_*
-//   keys in scene_camera.json), scene_meta.json; in models/: models_glassbench.json (names,
-//   materials, upright axis) and textures. rgb/ may be absent (a depth-only sensor).
+//   material/ (8-bit PNG), depth_ignore/ (8-bit PNG, non-zero = no depth for reasons outside the
+//   scene, such as a Kinect's registration border: Observation::depth_ignore_mask), ir_pattern/
+//   (16-bit PNG, the IR camera's own image, with its ir_* keys in scene_camera.json),
+//   scene_meta.json; in models/: models_glassbench.json (names, materials, upright axis) and
+//   textures. rgb/ may be absent (a depth-only sensor).
 
 #include <filesystem>
 #include <map>

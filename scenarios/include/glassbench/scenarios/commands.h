@@ -150,6 +150,22 @@ struct OracleCommandOptions {
 };
 int OracleCommand(const OracleCommandOptions& options, std::ostream& out);
 
+// `glassbench import FORMAT SOURCE --out DATASET`: a real capture converted to a BOP dataset that
+// every command reads (scene 1; no ground-truth poses unless the format has them). Formats:
+//   wg   the wg-perception/transparent_objects sample layout (papers/000's authors): image.png,
+//        depth.xml.gz (FileStorage depth_image, metres, NaN = none), camera.yml (camera.K, width,
+//        height), registrationMask.png (-> depth_ignore/), trainObject_N.ply (-> models, named by
+//        their stems).
+struct ImportCommandOptions {
+  std::string format;
+  std::filesystem::path source;
+  std::filesystem::path out;
+  std::string sensor = "kinect_v1";  // scene_meta.json's sensor
+};
+int ImportCommand(const ImportCommandOptions& options, std::ostream& out);
+// The formats ImportCommand knows, with a line of help each.
+std::vector<std::pair<std::string, std::string>> ImportFormats();
+
 // `glassbench report E/ --format md,tex,csv,json,html [--out DIR] [--reference ID ...]`.
 struct ReportCommandOptions {
   std::filesystem::path evaluation;

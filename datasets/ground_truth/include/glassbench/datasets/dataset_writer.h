@@ -23,7 +23,8 @@ class DatasetWriter {
                 const std::string& split = "test");
 
   // Writes rgb/ (PNG), depth/ (16-bit PNG at the camera's depth_scale), mask/ and mask_visib/ when
-  // the instances have them, the extras present in `gt`, ir/ when `observation` has it and
+  // the instances have them, the extras present in `gt`, ir/ and depth_ignore/ (8-bit PNG) when
+  // `observation` has them and
   // ir_pattern/ (16-bit PNG) with the IR camera's ir_* keys in scene_camera.json when it has an IR
   // camera image; then updates scene_camera.json, scene_gt.json and scene_gt_info.json of the
   // scene.

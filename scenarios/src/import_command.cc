@@ -1,0 +1,206 @@
+// `glassbench import`: real captures as BOP datasets (issue 22, "real data in, as users have it").
+// One function per format, one row each in the table of ImportFormats.
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/persistence.hpp>
+
+#include "glassbench/datasets/atomic_file.h"
+#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/dataset_writer.h"
+#include "glassbench/datasets/error.h"
+#include "glassbench/datasets/model_file.h"
+#include "glassbench/scenarios/commands.h"
+
+namespace glassbench::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+// What an importer reads: one or more frames of one scene and the models, with no ground truth.
+struct Capture {
+  std::vector<datasets::Observation> frames;  // scene_id 1, im_id 0, 1, ...
+  std::vector<datasets::ObjectModel> models;  // ids 1, 2, ...
+};
+
+fs::path Require(const fs::path& source, const std::string& name) {
+  const fs::path p = source / name;
+  if (!fs::is_regular_file(p)) throw Error(p.string(), "missing (the wg format needs it)");
+  return p;
+}
+
+// A FileStorage node as a matrix of `rows` x `cols` (OpenCV's own errors named with the file).
+cv::Mat ReadMatrix(const cv::FileNode& node, const fs::path& file, const std::string& key,
+                   int rows, int cols) {
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception&) {
+    m.release();
+  }
+  if (m.rows != rows || m.cols != cols)
+    throw Error(file.string(), "key '" + key + "': expected a " + std::to_string(rows) + "x" +
+                                   std::to_string(cols) + " matrix");
+  m.convertTo(m, CV_64F);
+  return m;
+}
+
+cv::FileStorage OpenStorage(const fs::path& file) {
+  datasets::ReadFileToString(file);  // regular, readable, within the size limit
+  cv::FileStorage storage;
+  try {
+    storage.open(file.string(), cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw Error(file.string(), "not an OpenCV FileStorage file (" + e.msg + ")");
+  }
+  if (!storage.isOpened()) throw Error(file.string(), "not an OpenCV FileStorage file");
+  return storage;
+}
+
+Capture ReadWg(const fs::path& source) {
+  Capture capture;
+  datasets::Observation obs;
+  obs.scene_id = 1;
+  obs.im_id = 0;
+
+  const fs::path camera_file = Require(source, "camera.yml");
+  cv::FileStorage camera = OpenStorage(camera_file);
+  const cv::FileNode node = camera["camera"];
+  if (node.empty()) throw Error(camera_file.string(), "key 'camera': missing");
+  const cv::Mat k = ReadMatrix(node["K"], camera_file, "camera.K", 3, 3);
+  const int width = static_cast<int>(node["width"]), height = static_cast<int>(node["height"]);
+  obs.intrinsics = {k.at<double>(0, 0), k.at<double>(1, 1), k.at<double>(0, 2), k.at<double>(1, 2),
+                    width, height};
+  if (std::string why; !obs.intrinsics.IsValid(&why))
+    throw Error(camera_file.string(), "key 'camera': " + why);
+  if (!node["D"].empty()) {
+    const cv::Mat d = ReadMatrix(node["D"], camera_file, "camera.D", 5, 1);
+    if (cv::countNonZero(d != 0.0) > 0)
+      throw Error(camera_file.string(),
+                  "key 'camera.D': non-zero distortion, which a BOP dataset cannot carry "
+                  "(undistort the images first)");
+  }
+
+  const fs::path depth_file = Require(source, "depth.xml.gz");
+  cv::FileStorage depth = OpenStorage(depth_file);
+  cv::Mat z;
+  try {
+    depth["depth_image"] >> z;
+  } catch (const cv::Exception&) {
+    z.release();
+  }
+  if (z.empty() || z.channels() != 1)
+    throw Error(depth_file.string(), "key 'depth_image': expected a one-channel matrix of metres");
+  z.convertTo(z, CV_32F);
+  cv::patchNaNs(z, 0.0);
+  z.setTo(0.0f, z < 0.0f);
+  if (z.cols != width || z.rows != height)
+    throw Error(depth_file.string(), "depth_image is " + std::to_string(z.cols) + "x" +
+                                         std::to_string(z.rows) + ", camera.yml says " +
+                                         std::to_string(width) + "x" + std::to_string(height));
+  obs.depth = z;
+  obs.rgb = datasets::ReadColorImage(Require(source, "image.png"), &obs.intrinsics);
+  if (fs::exists(source / "registrationMask.png")) {
+    obs.depth_ignore_mask =
+        datasets::ReadGrayImage(source / "registrationMask.png", &obs.intrinsics);
+  }
+  capture.frames.push_back(std::move(obs));
+
+  for (int id = 1;; ++id) {
+    const fs::path model = source / ("trainObject_" + std::to_string(id) + ".ply");
+    if (!fs::exists(model)) break;
+    datasets::ModelFileOptions options;
+    options.id = id;
+    options.name = model.stem().string();
+    // The format is the authors' recogniser's input: its models are glasses (transparent), of
+    // revolution about +z.
+    datasets::Material glass;
+    glass.name = "glass";
+    glass.kind = datasets::SurfaceKind::kDielectric;
+    options.material = glass;
+    options.symmetry.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+    capture.models.push_back(datasets::LoadModelFile(model, options));
+  }
+  return capture;
+}
+
+struct Format {
+  std::string name;
+  std::string help;
+  std::function<Capture(const fs::path&)> read;
+};
+
+const std::vector<Format>& Formats() {
+  static const std::vector<Format> formats = {
+      {"wg",
+       "wg-perception/transparent_objects sample (papers/000): image.png, depth.xml.gz, camera.yml, "
+       "registrationMask.png (-> depth_ignore/), trainObject_N.ply (-> models)",
+       ReadWg},
+  };
+  return formats;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> ImportFormats() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Format& f : Formats()) out.emplace_back(f.name, f.help);
+  return out;
+}
+
+int ImportCommand(const ImportCommandOptions& options, std::ostream& out) {
+  const auto format = std::find_if(Formats().begin(), Formats().end(),
+                                   [&](const Format& f) { return f.name == options.format; });
+  if (format == Formats().end()) {
+    std::string known;
+    for (const Format& f : Formats()) known += (known.empty() ? "" : ", ") + f.name;
+    throw Error("FORMAT", "unknown format '" + options.format + "' (known: " + known + ")");
+  }
+  if (!fs::is_directory(options.source))
+    throw Error(options.source.string(), "not a folder (expected a " + format->name + " capture)");
+  if (fs::exists(options.out / "camera.json"))
+    throw Error((options.out / "camera.json").string(),
+                "the output folder holds a dataset already; import into a new folder");
+  // Everything is read before anything is written: a bad file leaves no partial dataset.
+  const Capture capture = format->read(options.source);
+  if (capture.frames.empty()) throw Error(options.source.string(), "no frames found");
+
+  datasets::BopCamera camera;
+  camera.intrinsics = capture.frames.front().intrinsics;
+  double z_max = 0.0;
+  for (const datasets::Observation& f : capture.frames) {
+    double lo = 0.0, hi = 0.0;
+    cv::minMaxLoc(f.depth, &lo, &hi);
+    z_max = std::max(z_max, hi);
+  }
+  camera.depth_scale = z_max * 1e4 < 65000.0 ? 0.1 : 1.0;  // 0.1 mm steps when they fit 16 bits
+  datasets::DatasetWriter writer(options.out, camera);
+  for (datasets::Observation f : capture.frames) {
+    f.sensor = options.sensor;
+    datasets::GroundTruth none;
+    none.scene_id = f.scene_id;
+    none.im_id = f.im_id;
+    writer.AddFrame(f, none);
+  }
+  datasets::SceneMeta meta;
+  meta.sensor = options.sensor;
+  for (const datasets::ObjectModel& m : capture.models) meta.material_classes[m.id] = m.material_class;
+  writer.SetSceneMeta(1, meta);
+  if (!capture.models.empty()) datasets::WriteModels(options.out, capture.models);
+  datasets::WriteTestTargetsOfSplit(options.out);
+  out << "imported " << capture.frames.size() << " frames and " << capture.models.size()
+      << " models (" << format->name << ") from " << options.source.string() << " to "
+      << options.out.string() << "\n";
+  return 0;
+}
+
+}  // namespace glassbench::scenarios

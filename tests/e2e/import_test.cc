@@ -1,0 +1,95 @@
+// `glassbench import`: the real Kinect frame of papers/000's authors (the wg-perception sample) as a
+// BOP dataset that `glassbench estimate` reads, its registration mask carried in depth_ignore/
+// (issue 22: before it, the CLI found nothing on this frame while the unit test, which passes
+// the mask, found both glasses).
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_format.h"
+#include "glassbench/datasets/bop_results.h"
+#include "test_support.h"
+
+namespace glassbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path WgSample() { return testing::RealDataDir() / "wg_transparent_objects_kinect_sample"; }
+
+TEST(Import, TheWgKinectFrameGivesBothGlassesThroughTheCli) {
+  testing::ScratchDir dir("e2e-import");
+  const fs::path data = dir / "wg";
+  const auto imported =
+      testing::RunGlassbench("import wg " + WgSample().string() + " --out " + data.string());
+  ASSERT_EQ(imported.exit_code, 0) << imported.output;
+
+  // What was carried over: the frame, the camera, the mask, the two models.
+  const datasets::BopDataset ds = datasets::BopDataset::Open(data);
+  EXPECT_EQ(ds.camera().intrinsics, (datasets::CameraIntrinsics{525, 525, 320.5, 240.5, 640, 480}));
+  ASSERT_EQ(ds.LoadModels().size(), 2u);
+  const datasets::Observation obs = ds.LoadObservation(1, 0);
+  const cv::Mat mask = datasets::ReadGrayImage(WgSample() / "registrationMask.png");
+  ASSERT_EQ(obs.depth_ignore_mask.size(), mask.size());
+  EXPECT_EQ(cv::countNonZero(obs.depth_ignore_mask != mask), 0);
+  EXPECT_EQ(obs.sensor, "kinect_v1");
+
+  // papers/000's pipeline through the CLI finds both glasses within 1.5 cm of where the authors'
+  // own implementation puts them (the sample's README: not ground truth, the only answer there is).
+  const fs::path results = dir / "lysenkov2012_wg-test.csv";
+  const auto estimated = testing::RunGlassbench("estimate --dataset " + data.string() +
+                                                " --variant lysenkov2012 --quiet --out " +
+                                                results.string());
+  ASSERT_EQ(estimated.exit_code, 0) << estimated.output;
+  const std::vector<datasets::Estimate> estimates = datasets::ReadBopResults(results);
+  const Eigen::Vector3d authors[] = {{0.007, -0.064, 0.869}, {-0.030, 0.007, 0.829}};
+  for (int obj_id : {1, 2}) {
+    double nearest = 1e9;
+    for (const datasets::Estimate& e : estimates)
+      if (e.obj_id == obj_id)
+        nearest = std::min(nearest, (e.cam_from_obj.translation - authors[obj_id - 1]).norm());
+    EXPECT_LT(nearest, 0.015) << "obj_id " << obj_id;
+  }
+
+  // Without the mask the registration border joins the glasses' invalid regions: nothing is found.
+  fs::remove_all(data / "test" / "000001" / "depth_ignore");
+  const auto unmasked = testing::RunGlassbench("estimate --dataset " + data.string() +
+                                               " --variant lysenkov2012 --quiet --out " +
+                                               (dir / "unmasked_wg-test.csv").string());
+  ASSERT_EQ(unmasked.exit_code, 0) << unmasked.output;
+  EXPECT_LT(datasets::ReadBopResults(dir / "unmasked_wg-test.csv").size(), estimates.size());
+}
+
+TEST(Import, BadCapturesAndOutputsAreRefusedBeforeAnythingIsWritten) {
+  testing::ScratchDir dir("e2e-import-bad");
+  const auto unknown = testing::RunGlassbench("import tum " + WgSample().string() + " --out " +
+                                              (dir / "a").string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("unknown format 'tum' (known: wg)"), std::string::npos)
+      << unknown.output;
+  // A capture without its camera file.
+  fs::create_directories(dir / "partial");
+  fs::copy_file(WgSample() / "image.png", dir / "partial" / "image.png");
+  const auto partial = testing::RunGlassbench("import wg " + (dir / "partial").string() +
+                                              " --out " + (dir / "b").string());
+  EXPECT_EQ(partial.exit_code, 2);
+  EXPECT_NE(partial.output.find("partial/camera.yml: missing"), std::string::npos)
+      << partial.output;
+  EXPECT_FALSE(fs::exists(dir / "b"));
+  // Into an existing dataset.
+  ASSERT_EQ(testing::RunGlassbench("import wg " + WgSample().string() + " --out " +
+                                   (dir / "c").string())
+                .exit_code,
+            0);
+  const auto again = testing::RunGlassbench("import wg " + WgSample().string() + " --out " +
+                                            (dir / "c").string());
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.output.find("holds a dataset already"), std::string::npos) << again.output;
+}
+
+}  // namespace
+}  // namespace glassbench
