@@ -2,14 +2,17 @@
 // One function per format, one row each in the table of ImportFormats.
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <ostream>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
 #include <opencv2/core.hpp>
 #include <opencv2/core/persistence.hpp>
 
@@ -18,6 +21,7 @@
 #include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/dataset_writer.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/exr.h"
 #include "glassbench/datasets/model_file.h"
 #include "glassbench/scenarios/commands.h"
 
@@ -26,9 +30,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What an importer reads: one or more frames of one scene and the models, with no ground truth.
+// What an importer reads: one or more frames of one scene, the models, and what ground truth the
+// capture has (per frame; no poses in the formats so far).
 struct Capture {
-  std::vector<datasets::Observation> frames;  // scene_id 1, im_id 0, 1, ...
+  std::vector<datasets::Observation> frames;  // scene_id 1
+  std::vector<datasets::GroundTruth> truths;  // empty, or one per frame
   std::vector<datasets::ObjectModel> models;  // ids 1, 2, ...
 };
 
@@ -39,8 +45,8 @@ fs::path Require(const fs::path& source, const std::string& name) {
 }
 
 // A FileStorage node as a matrix of `rows` x `cols` (OpenCV's own errors named with the file).
-cv::Mat ReadMatrix(const cv::FileNode& node, const fs::path& file, const std::string& key,
-                   int rows, int cols) {
+cv::Mat ReadMatrix(const cv::FileNode& node, const fs::path& file, const std::string& key, int rows,
+                   int cols) {
   cv::Mat m;
   try {
     node >> m;
@@ -78,8 +84,12 @@ Capture ReadWg(const fs::path& source) {
   if (node.empty()) throw Error(camera_file.string(), "key 'camera': missing");
   const cv::Mat k = ReadMatrix(node["K"], camera_file, "camera.K", 3, 3);
   const int width = static_cast<int>(node["width"]), height = static_cast<int>(node["height"]);
-  obs.intrinsics = {k.at<double>(0, 0), k.at<double>(1, 1), k.at<double>(0, 2), k.at<double>(1, 2),
-                    width, height};
+  obs.intrinsics = {k.at<double>(0, 0),
+                    k.at<double>(1, 1),
+                    k.at<double>(0, 2),
+                    k.at<double>(1, 2),
+                    width,
+                    height};
   if (std::string why; !obs.intrinsics.IsValid(&why))
     throw Error(camera_file.string(), "key 'camera': " + why);
   if (!node["D"].empty()) {
@@ -133,6 +143,72 @@ Capture ReadWg(const fs::path& source) {
   return capture;
 }
 
+// ClearGrasp's real test sets (github.com/Shreeyak/cleargrasp, real-val / real-test): per frame
+// N-transparent-rgb-img.jpg, N-transparent-depth-img.exr (the raw sensor depth, metres, 0 = none),
+// N-opaque-depth-img.exr (the depth of spray-painted replicas in the same places: ground-truth
+// depth), N-mask.png (the transparent objects); camera_intrinsics.yaml (xres, yres, fx, fy, cx,
+// cy). im_id = N. The ground truth is the depth (depth_gt/) and the material map (material/:
+// transparent on the mask, opaque where the replicas' depth exists, none elsewhere); no poses.
+Capture ReadCleargrasp(const fs::path& source) {
+  Capture capture;
+  const fs::path intrinsics_file = Require(source, "camera_intrinsics.yaml");
+  datasets::CameraIntrinsics k;
+  try {
+    const YAML::Node y = YAML::Load(datasets::ReadFileToString(intrinsics_file));
+    k = {y["fx"].as<double>(), y["fy"].as<double>(), y["cx"].as<double>(),
+         y["cy"].as<double>(), y["xres"].as<int>(),  y["yres"].as<int>()};
+  } catch (const YAML::Exception& e) {
+    throw Error(intrinsics_file.string(),
+                "expected the keys xres, yres, fx, fy, cx, cy (" + e.msg + ")");
+  }
+  if (std::string why; !k.IsValid(&why)) throw Error(intrinsics_file.string(), why);
+  std::vector<std::pair<int, std::string>> frames;  // im_id, file prefix
+  const std::string suffix = "-transparent-rgb-img.jpg";
+  for (const fs::directory_entry& entry : fs::directory_iterator(source)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.ends_with(suffix)) continue;
+    const std::string prefix = name.substr(0, name.size() - suffix.size());
+    int id = 0;
+    const auto [end, ec] = std::from_chars(prefix.data(), prefix.data() + prefix.size(), id);
+    if (ec != std::errc() || end != prefix.data() + prefix.size() || id < 0)
+      throw Error(entry.path().string(), "expected a frame number before '" + suffix + "'");
+    frames.emplace_back(id, prefix);
+  }
+  std::sort(frames.begin(), frames.end());
+  for (const auto& [id, prefix] : frames) {
+    datasets::Observation obs;
+    obs.scene_id = 1;
+    obs.im_id = id;
+    obs.intrinsics = k;
+    obs.rgb = datasets::ReadColorImage(source / (prefix + suffix), &k);
+    const auto depth = [&](const std::string& kind) {
+      const fs::path file = Require(source, prefix + "-" + kind + "-depth-img.exr");
+      cv::Mat z = datasets::ReadExr(file);
+      if (z.channels() == 3) cv::extractChannel(z, z, 0);  // B = G = R
+      if (z.cols != k.width || z.rows != k.height)
+        throw Error(file.string(), "is " + std::to_string(z.cols) + "x" + std::to_string(z.rows) +
+                                       ", camera_intrinsics.yaml says " + std::to_string(k.width) +
+                                       "x" + std::to_string(k.height));
+      cv::patchNaNs(z, 0.0);
+      z.setTo(0.0f, z < 0.0f);
+      return z;
+    };
+    obs.depth = depth("transparent");
+    datasets::GroundTruth truth;
+    truth.scene_id = 1;
+    truth.im_id = id;
+    truth.depth_ideal = depth("opaque");
+    const cv::Mat mask = datasets::ReadGrayImage(Require(source, prefix + "-mask.png"), &k);
+    truth.material_class = cv::Mat(k.height, k.width, CV_8UC1, cv::Scalar(255));
+    truth.material_class.setTo(static_cast<int>(datasets::MaterialClass::kOpaque),
+                               truth.depth_ideal > 0.0f);
+    truth.material_class.setTo(static_cast<int>(datasets::MaterialClass::kTransparent), mask > 0);
+    capture.frames.push_back(std::move(obs));
+    capture.truths.push_back(std::move(truth));
+  }
+  return capture;
+}
+
 struct Format {
   std::string name;
   std::string help;
@@ -142,9 +218,15 @@ struct Format {
 const std::vector<Format>& Formats() {
   static const std::vector<Format> formats = {
       {"wg",
-       "wg-perception/transparent_objects sample (papers/000): image.png, depth.xml.gz, camera.yml, "
+       "wg-perception/transparent_objects sample (papers/000): image.png, depth.xml.gz, "
+       "camera.yml, "
        "registrationMask.png (-> depth_ignore/), trainObject_N.ply (-> models)",
        ReadWg},
+      {"cleargrasp",
+       "ClearGrasp real test sets (real-val, real-test): N-transparent-rgb-img.jpg, "
+       "N-transparent-depth-img.exr (raw depth), N-opaque-depth-img.exr (-> depth_gt/), N-mask.png "
+       "(-> material/), camera_intrinsics.yaml; im_id = N",
+       ReadCleargrasp},
   };
   return formats;
 }
@@ -184,16 +266,19 @@ int ImportCommand(const ImportCommandOptions& options, std::ostream& out) {
   }
   camera.depth_scale = z_max * 1e4 < 65000.0 ? 0.1 : 1.0;  // 0.1 mm steps when they fit 16 bits
   datasets::DatasetWriter writer(options.out, camera);
-  for (datasets::Observation f : capture.frames) {
+  for (std::size_t i = 0; i < capture.frames.size(); ++i) {
+    datasets::Observation f = capture.frames[i];
     f.sensor = options.sensor;
-    datasets::GroundTruth none;
-    none.scene_id = f.scene_id;
-    none.im_id = f.im_id;
-    writer.AddFrame(f, none);
+    datasets::GroundTruth truth;
+    if (!capture.truths.empty()) truth = capture.truths[i];
+    truth.scene_id = f.scene_id;
+    truth.im_id = f.im_id;
+    writer.AddFrame(f, truth);
   }
   datasets::SceneMeta meta;
   meta.sensor = options.sensor;
-  for (const datasets::ObjectModel& m : capture.models) meta.material_classes[m.id] = m.material_class;
+  for (const datasets::ObjectModel& m : capture.models)
+    meta.material_classes[m.id] = m.material_class;
   writer.SetSceneMeta(1, meta);
   if (!capture.models.empty()) datasets::WriteModels(options.out, capture.models);
   datasets::WriteTestTargetsOfSplit(options.out);

@@ -156,6 +156,8 @@ int OracleCommand(const OracleCommandOptions& options, std::ostream& out);
 //        depth.xml.gz (FileStorage depth_image, metres, NaN = none), camera.yml (camera.K, width,
 //        height), registrationMask.png (-> depth_ignore/), trainObject_N.ply (-> models, named by
 //        their stems).
+//   cleargrasp  ClearGrasp's real test sets: raw depth, the opaque replicas' depth as depth_gt/,
+//        the masks as material/, im_id = the frame number.
 struct ImportCommandOptions {
   std::string format;
   std::filesystem::path source;
