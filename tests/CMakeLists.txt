@@ -43,6 +43,12 @@ if(GLASSBENCH_BUILD_TESTS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_bop_reader.sh $<TARGET_FILE:glassbench>
                      ${PROJECT_BINARY_DIR}/bop_python_reader)
     set_tests_properties(bop_python_reader PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+    # The depth-completion metrics of `inspect` on the imported real ClearGrasp frames against numpy.
+    add_test(NAME depth_completion_metrics_python
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_depth_metrics.sh $<TARGET_FILE:glassbench>
+                     ${PROJECT_BINARY_DIR}/depth_metrics_python
+                     ${GLASSBENCH_SHARED_DIR}/data/real/cleargrasp_real_val_d435)
+    set_tests_properties(depth_completion_metrics_python PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
   endif()
 
   # The layer rules of DESIGN.md that links cannot enforce (scripts/check_layers.sh).

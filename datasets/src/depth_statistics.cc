@@ -43,6 +43,13 @@ void DepthErrorPool::Add(const cv::Mat& depth, const cv::Mat& ideal, const cv::M
       if (focal_baseline_ > 0.0) gaps_.push_back(focal_baseline_ * (1.0 / truth - 1.0 / measured));
       wrong_ += error > 0.01;
       behind_ += measured > truth;
+      squared_ += error * error;
+      relative_ += error / truth;
+      const double ratio =
+          std::max(static_cast<double>(measured) / truth, static_cast<double>(truth) / measured);
+      delta_105_ += ratio < 1.05;
+      delta_110_ += ratio < 1.10;
+      delta_125_ += ratio < 1.25;
     }
   }
 }
@@ -57,6 +64,15 @@ DepthErrorStatistic DepthErrorPool::Result() const {
     s.median_error_m = Median(errors_);
     s.behind = static_cast<double>(behind_) / errors_.size();
     if (!gaps_.empty()) s.median_gap_px = Median(gaps_);
+    const auto n = static_cast<double>(errors_.size());
+    double sum = 0.0;
+    for (double e : errors_) sum += e;
+    s.rmse_m = std::sqrt(squared_ / n);
+    s.mae_m = sum / n;
+    s.rel = relative_ / n;
+    s.delta_105 = delta_105_ / n;
+    s.delta_110 = delta_110_ / n;
+    s.delta_125 = delta_125_ / n;
   }
   return s;
 }

@@ -32,6 +32,7 @@ void GlassDepthStatistic(const cv::Mat& depth, const datasets::GroundTruth& gt, 
   im.glass_missing_or_wrong = s.missing_or_wrong;
   im.glass_median_error_m = s.median_error_m;
   im.glass_behind = s.behind;
+  im.glass_statistic = s;
 }
 
 ModelSummary Summarize(const datasets::ObjectModel& m) {
@@ -271,8 +272,8 @@ void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
                "statistic):\n"
             << "  " << std::left << std::setw(8) << "im_id" << std::setw(9) << "pixels"
             << std::setw(22) << "missing_or_>1cm_wrong" << std::setw(10) << "missing"
-            << std::setw(18) << "median_error_cm"
-            << "behind_surface\n";
+            << std::setw(18) << "median_error_cm" << std::setw(16) << "behind_surface"
+            << "rmse_cm  rel    d<1.05  d<1.10  d<1.25 (where depth exists)\n";
         header = true;
       }
       std::ostringstream row;
@@ -284,7 +285,10 @@ void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
         row << std::setw(18) << "-"
             << "-\n";
       } else {
-        row << std::setw(18) << im.glass_median_error_m * 100.0 << im.glass_behind << "\n";
+        const datasets::DepthErrorStatistic& g = im.glass_statistic;
+        row << std::setw(18) << im.glass_median_error_m * 100.0 << std::setw(16) << im.glass_behind
+            << std::setw(9) << g.rmse_m * 100.0 << std::setw(7) << g.rel << std::setw(8)
+            << g.delta_105 << std::setw(8) << g.delta_110 << g.delta_125 << "\n";
       }
       out << row.str();
     }
@@ -349,9 +353,14 @@ void PrintSummaryJson(const DatasetSummary& s, std::ostream& out) {
                                   {"missing", im.glass_missing},
                                   {"median_error_m", im.glass_median_error_m},
                                   {"behind_surface", im.glass_behind}};
+        const datasets::DepthErrorStatistic& g = im.glass_statistic;
+        e["transparent_depth"]["completion"] = {
+            {"rmse_m", g.rmse_m},       {"mae_m", g.mae_m},         {"rel", g.rel},
+            {"delta_105", g.delta_105}, {"delta_110", g.delta_110}, {"delta_125", g.delta_125}};
         if (im.glass_missing >= 1.0) {  // no glass pixel with depth: undefined, not 0
           e["transparent_depth"]["median_error_m"] = nullptr;
           e["transparent_depth"]["behind_surface"] = nullptr;
+          e["transparent_depth"]["completion"] = nullptr;
         }
       }
       scene["image_summaries"].push_back(e);

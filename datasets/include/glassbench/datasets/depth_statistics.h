@@ -22,6 +22,14 @@ struct DepthErrorStatistic {
   // the viewing distance (at the same gap an error in metres grows with z^2), the quantity a
   // stereo matcher works in. 0 when the pool has no f b.
   double median_gap_px = 0.0;
+  // The depth-completion metrics of ClearGrasp (Sajjan et al. 2020) and TransCG (Fang et al. 2022)
+  // where depth exists (with `missing`, the coverage they leave out): RMSE and MAE, metres;
+  // REL = mean |depth - ideal| / ideal; delta_t = the fraction with max(depth / ideal, ideal /
+  // depth) < t, t = 1.05, 1.10, 1.25. 0 when no pixel has depth.
+  double rmse_m = 0.0;
+  double mae_m = 0.0;
+  double rel = 0.0;
+  double delta_105 = 0.0, delta_110 = 0.0, delta_125 = 0.0;
 };
 
 class DepthErrorPool {
@@ -38,6 +46,8 @@ class DepthErrorPool {
  private:
   double focal_baseline_;
   int pixels_ = 0, missing_ = 0, wrong_ = 0, behind_ = 0;
+  int delta_105_ = 0, delta_110_ = 0, delta_125_ = 0;
+  double squared_ = 0.0, relative_ = 0.0;
   std::vector<double> errors_, gaps_;
 };
 

@@ -16,6 +16,7 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
+#include "glassbench/datasets/depth_statistics.h"
 #include "glassbench/datasets/ground_truth.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
@@ -51,7 +52,10 @@ struct ImageSummary {
   double glass_missing = 0.0;           // fraction with no depth
   double glass_median_error_m = 0.0;    // median |depth - ideal| where depth exists
   double glass_behind = 0.0;  // fraction of those where depth > ideal (background seen through)
-  std::string role;           // scene_meta.json image_roles ("" when none)
+  // The depth-completion metrics where depth exists (DepthErrorStatistic: rmse_m, mae_m, rel,
+  // delta_105, delta_110, delta_125).
+  datasets::DepthErrorStatistic glass_statistic;
+  std::string role;                                // scene_meta.json image_roles ("" when none)
   std::optional<Eigen::Vector3d> camera_in_world;  // the camera centre, from cam_R_w2c / cam_t_w2c
 };
 struct SceneSummary {

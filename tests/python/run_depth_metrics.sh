@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# ctest depth_completion_metrics_python: imports the real ClearGrasp D435 frames of ../shared/data
+# with `glassbench import cleargrasp` and checks `glassbench inspect --json`'s depth-completion
+# metrics against the independent numpy computation of depth_metrics.py. Exit 77 (ctest: skipped)
+# when python3 lacks numpy or cv2.
+set -euo pipefail
+glassbench=$1
+out=$2
+source_dir=$3
+here=$(cd "$(dirname "$0")" && pwd)
+python=python3
+if [ -x /usr/bin/python3 ]; then python=/usr/bin/python3; fi
+if ! "$python" -c 'import numpy, cv2' 2>/dev/null; then
+  echo "python3 with numpy and cv2 (python3-numpy, python3-opencv) is missing: skipped"
+  exit 77
+fi
+rm -rf "$out"
+"$glassbench" import cleargrasp "$source_dir" --sensor realsense_d435 --out "$out/dataset" >/dev/null
+"$glassbench" inspect "$out/dataset" --json > "$out/inspect.json"
+"$python" "$here/depth_metrics.py" "$out/dataset" "$out/inspect.json"
