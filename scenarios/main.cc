@@ -112,7 +112,9 @@ int main(int argc, char** argv) {
   run->add_option("--shard", run_shard,
                   "Render and estimate only shard INDEX/COUNT (0 <= INDEX < COUNT) of the frames "
                   "(frame k of the suite goes to shard k mod COUNT); combine the shards' folders "
-                  "with `glassbench merge`");
+                  "with `glassbench merge`. `auto`: a Slurm job array task's (SLURM_ARRAY_TASK_ID "
+                  "of SLURM_ARRAY_TASK_COUNT); `auto/N`: a Kubernetes Indexed Job's "
+                  "(JOB_COMPLETION_INDEX of N); docs/scale-out.md");
   run->add_option("--baseline", run_options.baseline,
                   "results.json of an earlier run: a value worse than the baseline's beyond its "
                   "95 % interval is a regression (exit 1)");

@@ -2,12 +2,17 @@
 #include "glassbench/datasets/dataset_writer.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -806,7 +811,60 @@ int RunPlan(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
 
 }  // namespace
 
-Shard ParseShard(const std::string& text) {
+namespace {
+
+// An environment variable as a whole number; nullopt when unset. Throws Error naming it otherwise.
+std::optional<int> EnvInt(const char* name) {
+  const char* value = std::getenv(name);
+  if (value == nullptr || *value == '\0') return std::nullopt;
+  int v = 0;
+  const char* end = value + std::strlen(value);
+  const auto [ptr, ec] = std::from_chars(value, end, v);
+  if (ec != std::errc() || ptr != end || v < 0)
+    throw Error("--shard auto", std::string("environment variable ") + name +
+                                    ": expected a non-negative whole number (got \"" + value +
+                                    "\")");
+  return v;
+}
+
+// --shard auto (a Slurm job array: SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT, or of
+// SLURM_ARRAY_TASK_MIN..SLURM_ARRAY_TASK_MAX) and --shard auto/N (a Kubernetes Indexed Job:
+// JOB_COMPLETION_INDEX of N completions) as INDEX/COUNT.
+std::string ShardFromScheduler(const std::string& text) {
+  if (text == "auto") {
+    const std::optional<int> id = EnvInt("SLURM_ARRAY_TASK_ID");
+    if (!id)
+      throw Error("--shard auto",
+                  "SLURM_ARRAY_TASK_ID is not set (not a Slurm job array task); for a Kubernetes "
+                  "Indexed Job give auto/COMPLETIONS, elsewhere INDEX/COUNT");
+    if (const std::optional<int> count = EnvInt("SLURM_ARRAY_TASK_COUNT"); count) {
+      const std::optional<int> min = EnvInt("SLURM_ARRAY_TASK_MIN");
+      return std::to_string(*id - min.value_or(0)) + "/" + std::to_string(*count);
+    }
+    const std::optional<int> min = EnvInt("SLURM_ARRAY_TASK_MIN");
+    const std::optional<int> max = EnvInt("SLURM_ARRAY_TASK_MAX");
+    if (!min || !max)
+      throw Error("--shard auto",
+                  "SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor "
+                  "SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX (an array of unit steps, "
+                  "--array=0-N, is expected)");
+    return std::to_string(*id - *min) + "/" + std::to_string(*max - *min + 1);
+  }
+  const std::string prefix = "auto/";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::optional<int> index = EnvInt("JOB_COMPLETION_INDEX");
+    if (!index)
+      throw Error("--shard " + text,
+                  "JOB_COMPLETION_INDEX is not set (not a Kubernetes Indexed Job task)");
+    return std::to_string(*index) + "/" + text.substr(prefix.size());
+  }
+  return text;
+}
+
+}  // namespace
+
+Shard ParseShard(const std::string& given) {
+  const std::string text = ShardFromScheduler(given);
   const auto slash = text.find('/');
   Shard s;
   try {

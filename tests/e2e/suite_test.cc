@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -268,6 +269,48 @@ TEST(SuiteRun, ShardsMergeToTheResultsOfOneMachine) {
       RunGlassbench(RunArgs(SmokeSuite(), dir / "shard0", "--shard 1/2"));
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_TRUE(Contains(other.output, "holds shard 0/2")) << other.output;
+}
+
+// docs/scale-out.md: a suite run as the tasks of a scheduler's array, each finding its shard in
+// the scheduler's variables (`--shard auto` in a Slurm job array, `--shard auto/N` in a
+// Kubernetes Indexed Job), merges to the results of one machine.
+TEST(SuiteRun, ShardsFromSchedulerVariablesMergeToTheResultsOfOneMachine) {
+  testing::ScratchDir dir("suite-scheduler-shards");
+  const testing::CommandResult whole = RunGlassbench(RunArgs(SmokeSuite(), dir / "whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const auto unset = [] {
+    for (const char* v : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN",
+                          "SLURM_ARRAY_TASK_MAX", "JOB_COMPLETION_INDEX"})
+      ::unsetenv(v);
+  };
+  // Slurm `--array=1-3` (MIN 1, MAX 3): tasks 1 and 2 are shards 0/3 and 1/3.
+  for (int task : {1, 2}) {
+    unset();
+    ::setenv("SLURM_ARRAY_TASK_ID", std::to_string(task).c_str(), 1);
+    ::setenv("SLURM_ARRAY_TASK_MIN", "1", 1);
+    ::setenv("SLURM_ARRAY_TASK_MAX", "3", 1);
+    const testing::CommandResult r =
+        RunGlassbench(RunArgs(SmokeSuite(), dir / ("task" + std::to_string(task)), "--shard auto"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  // A Kubernetes Indexed Job of 3 completions, index 2: shard 2/3.
+  unset();
+  ::setenv("JOB_COMPLETION_INDEX", "2", 1);
+  const testing::CommandResult k8s =
+      RunGlassbench(RunArgs(SmokeSuite(), dir / "task3", "--shard auto/3"));
+  ASSERT_EQ(k8s.exit_code, 0) << k8s.output;
+  // Outside a scheduler `auto` says what it looked for.
+  unset();
+  const testing::CommandResult none =
+      RunGlassbench(RunArgs(SmokeSuite(), dir / "none", "--shard auto"));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_TRUE(Contains(none.output, "SLURM_ARRAY_TASK_ID is not set")) << none.output;
+  const testing::CommandResult merged =
+      RunGlassbench("merge " + SmokeSuite().string() + " " + (dir / "task1").string() + " " +
+                    (dir / "task2").string() + " " + (dir / "task3").string() + " --out " +
+                    (dir / "merged").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(ResultsJson(dir / "merged"), ResultsJson(dir / "whole"));
 }
 
 TEST(SuiteRun, BadSuitesExitTwoNamingFileLineAndKey) {

@@ -36,7 +36,10 @@ struct Shard {
   int index = 0;
   int count = 1;
 };
-Shard ParseShard(const std::string& text);  // "2/8"; throws Error("--shard", ...) when malformed
+// "2/8"; "auto" in a Slurm job array task (SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT, or of
+// SLURM_ARRAY_TASK_MIN..MAX); "auto/N" in a Kubernetes Indexed Job (JOB_COMPLETION_INDEX of N).
+// Throws Error("--shard", ...) when malformed or the scheduler's variables are missing.
+Shard ParseShard(const std::string& text);
 
 struct SuiteRunOptions {
   std::filesystem::path out;
