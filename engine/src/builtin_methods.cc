@@ -6,6 +6,7 @@
 #include "methods/linemod/linemod.h"
 #include "methods/lysenkov2012/lysenkov2012.h"
 #include "methods/ppf/ppf.h"
+#include "methods/teng_surface/teng_surface.h"
 
 namespace glassbench::engine {
 
@@ -14,6 +15,7 @@ void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(DepthIcpMethod());
   registry->Register(PpfMethod());
   registry->Register(LinemodMethod());
+  registry->Register(TengSurfaceMethod());
 }
 
 }  // namespace glassbench::engine
