@@ -12,6 +12,7 @@
 #include "glassbench/reports/report_writers.h"
 #include "glassbench/reports/scores.h"
 #include "glassbench/reports/tables.h"
+#include "glassbench/reports/teng_tables.h"
 
 namespace glassbench::reports {
 namespace {
@@ -128,7 +129,7 @@ std::string SectionKey(const std::string& title) {
       {"Overview", "overview"},       {"BOP scores", "bop"},    {"Pose accuracy", "pose_accuracy"},
       {"Recognition", "recognition"}, {"Material", "material"}, {"ADD-S", "adds"},
       {"Detection", "detection"},     {"Timing", "timing"},     {"By factor", "factors"},
-      {"Examples", "examples"},       {"Labels", "labels"}};
+      {"Examples", "examples"},       {"Labels", "labels"},     {"papers/004 Table I", "teng"}};
   for (const auto& [prefix, key] : prefixes) {
     if (title.starts_with(prefix)) return key;
   }
@@ -140,7 +141,7 @@ std::string SectionKey(const std::string& title) {
 const std::vector<std::string>& StandardReportSections() {
   static const std::vector<std::string> keys = {
       "overview",  "bop",    "pose_accuracy", "recognition", "material", "adds",
-      "detection", "timing", "factors",       "examples",    "labels"};
+      "detection", "timing", "factors",       "examples",    "labels",   "teng"};
   return keys;
 }
 
@@ -301,6 +302,7 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   // papers/001 Table 1 is printed beside ours in the material section when there is one.
   if (!any_labels) references_of("papers/001", detection_section);
   doc.sections.push_back(std::move(detection_section));
+  AddTengSection(data, references, options.dataset_root, &doc);  // papers/004 (teng_tables.h)
 
   // Pose-free detections (labels, masks, positions), only for methods that give them.
   std::vector<DetectionLabelScore> label_scores;

@@ -219,8 +219,13 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
     }
     inst.px_count_visib = static_cast<int>(visib.count);
     inst.bbox_visib = visib.Box();
+    // The lone silhouette and the scene's instance map are traced separately, so a box seen whole
+    // can have a few more visible than silhouette pixels at its edges (papers/004's touching
+    // boxes: 1.000076); the fraction is a fraction (BOP readers refuse > 1).
     inst.visib_fract =
-        inst.px_count_all > 0 ? static_cast<double>(inst.px_count_visib) / inst.px_count_all : 0.0;
+        inst.px_count_all > 0
+            ? std::min(1.0, static_cast<double>(inst.px_count_visib) / inst.px_count_all)
+            : 0.0;
     gt.instances.push_back(std::move(inst));
   }
   return gt;
