@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/error.h"
@@ -25,8 +25,9 @@ using datasets::Rigid3d;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 Rigid3d KnownPose() {
-  const Eigen::Matrix3d r = (Eigen::AngleAxisd(35 * kDeg, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(35 * kDeg, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()))
+          .toRotationMatrix();
   return Rigid3d(r, Eigen::Vector3d(0.12, -0.05, 0.93));
 }
 
@@ -192,9 +193,10 @@ TEST(TengSurfaceOptions, InvalidValuesNameTheField) {
 
 TEST(TengSurfaceRegistry, RowsAreRegisteredAndOnlyTheOracleRowReadsOracleInputs) {
   const Registry& registry = Registry::Default();
-  for (const char* row : {"teng_surface", "teng_surface/hsv-only", "teng_surface/asift-only",
-                          "teng_surface/sift", "teng_surface/no-icp", "teng_surface/no-fitness-gate",
-                          "teng_surface/single-instance", "teng_surface/oracle-segments"}) {
+  for (const char* row :
+       {"teng_surface", "teng_surface/hsv-only", "teng_surface/asift-only", "teng_surface/sift",
+        "teng_surface/no-icp", "teng_surface/no-fitness-gate", "teng_surface/single-instance",
+        "teng_surface/oracle-segments"}) {
     const VariantInfo v = registry.Variant(row);
     EXPECT_TRUE(v.needs.training_views) << row;
     EXPECT_EQ(v.uses_oracle(), std::string(row).find("oracle") != std::string::npos) << row;

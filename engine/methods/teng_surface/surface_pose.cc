@@ -94,8 +94,8 @@ bool RigidRansacOptions::IsValid(std::string* error) const {
     return FailValidation(error,
                           "confidence must lie in (0, 1) (got " + std::to_string(confidence) + ")");
   if (!(inlier_distance_m > 0.0 && std::isfinite(inlier_distance_m)))
-    return FailValidation(error, "inlier_distance_m must be > 0 (got " +
-                                     std::to_string(inlier_distance_m) + ")");
+    return FailValidation(
+        error, "inlier_distance_m must be > 0 (got " + std::to_string(inlier_distance_m) + ")");
   if (!(min_triangle_area_m2 >= 0.0))
     return FailValidation(error, "min_triangle_area_m2 must be >= 0 (got " +
                                      std::to_string(min_triangle_area_m2) + ")");
@@ -227,8 +227,8 @@ SurfaceFitness::SurfaceFitness(std::vector<Eigen::Vector3d> model_points_in_obj)
   if (model_points_in_obj.empty()) throw Error("SurfaceFitness", "the model has no points");
   impl_->points = std::move(model_points_in_obj);
   impl_->adaptor.points = &impl_->points;
-  impl_->tree = std::make_unique<datasets::KdTree<3>>(3, impl_->adaptor,
-                                                      nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  impl_->tree = std::make_unique<datasets::KdTree<3>>(
+      3, impl_->adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
 }
 
 SurfaceFitness::~SurfaceFitness() = default;

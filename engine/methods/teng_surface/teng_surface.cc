@@ -76,7 +76,8 @@ std::vector<Eigen::Vector3d> SegmentPoints(const cv::Mat& depth, const cv::Mat& 
       if (m[u] != 0 && Usable(d[u])) points.push_back(Unproject(camera, u, v, d[u]));
   }
   if (static_cast<int>(points.size()) > max_points) {
-    const std::size_t step = (points.size() + max_points - 1) / static_cast<std::size_t>(max_points);
+    const std::size_t step =
+        (points.size() + max_points - 1) / static_cast<std::size_t>(max_points);
     std::vector<Eigen::Vector3d> kept;
     for (std::size_t i = 0; i < points.size(); i += step) kept.push_back(points[i]);
     points = std::move(kept);
@@ -195,7 +196,8 @@ SegmentFeatures ComputeSegmentFeatures(const cv::Mat& bgr, const cv::Mat& mask,
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
   if (options.crop_segments) {
-    const cv::Rect crop = (box + cv::Size(8, 8) - cv::Point(4, 4)) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    const cv::Rect crop =
+        (box + cv::Size(8, 8) - cv::Point(4, 4)) & cv::Rect(0, 0, bgr.cols, bgr.rows);
     cv::Mat image = bgr(crop).clone();
     cv::Mat inside;
     cv::dilate(mask(crop), inside, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
@@ -224,12 +226,11 @@ SegmentFeatures ComputeSegmentFeatures(const cv::Mat& bgr, const cv::Mat& mask,
     if (u >= 0 && v >= 0 && u < keep.cols && v < keep.rows && keep.at<std::uint8_t>(v, u) != 0)
       kept.push_back(i);
   }
-  std::stable_sort(kept.begin(), kept.end(), [&](int a, int b) {
-    return keypoints[a].response > keypoints[b].response;
-  });
+  std::stable_sort(kept.begin(), kept.end(),
+                   [&](int a, int b) { return keypoints[a].response > keypoints[b].response; });
   if (static_cast<int>(kept.size()) > options.max_keypoints) kept.resize(options.max_keypoints);
-  out.descriptors.create(static_cast<int>(kept.size()), descriptors.cols > 0 ? descriptors.cols : 128,
-                         CV_8U);
+  out.descriptors.create(static_cast<int>(kept.size()),
+                         descriptors.cols > 0 ? descriptors.cols : 128, CV_8U);
   for (std::size_t r = 0; r < kept.size(); ++r) {
     out.keypoints.push_back(keypoints[kept[r]]);
     descriptors.row(kept[r]).copyTo(out.descriptors.row(static_cast<int>(r)));
@@ -243,9 +244,9 @@ namespace {
 struct DatabaseSegment {
   int label = 0;  // obj_id, 0 = background
   int view = 0;
-  cv::Mat hsv;    // 1 x 256 CV_32F
-  cv::Mat words;  // 1 x vocabulary CV_32F
-  cv::Mat descriptors;                        // CV_8U, object segments: key points with depth
+  cv::Mat hsv;                                 // 1 x 256 CV_32F
+  cv::Mat words;                               // 1 x vocabulary CV_32F
+  cv::Mat descriptors;                         // CV_8U, object segments: key points with depth
   std::vector<Eigen::Vector3d> points_in_obj;  // one per descriptor row
 };
 
@@ -290,10 +291,12 @@ void PutMat(std::ostream& out, const cv::Mat& m) {
   Put<std::int32_t>(out, m.cols);
   Put<std::int32_t>(out, m.type());
   for (int r = 0; r < m.rows; ++r)
-    out.write(reinterpret_cast<const char*>(m.ptr(r)), static_cast<std::streamsize>(m.cols * m.elemSize()));
+    out.write(reinterpret_cast<const char*>(m.ptr(r)),
+              static_cast<std::streamsize>(m.cols * m.elemSize()));
 }
 cv::Mat TakeMat(std::istream& in) {
-  const int rows = Take<std::int32_t>(in), cols = Take<std::int32_t>(in), type = Take<std::int32_t>(in);
+  const int rows = Take<std::int32_t>(in), cols = Take<std::int32_t>(in),
+            type = Take<std::int32_t>(in);
   if (rows < 0 || cols < 0 || rows > 100000000 || cols > 100000)
     throw Error("teng_surface cache", "corrupt matrix header");
   cv::Mat m(rows, cols, type);
@@ -450,7 +453,8 @@ void TengSurfaceEstimator::Train(const TrainingData& data) {
     const datasets::Observation& obs = view.observation;
     const std::string where = name_ + " training view " + std::to_string(i) + " (obj " +
                               std::to_string(view.obj_id) + ")";
-    if (obs.rgb.type() != CV_8UC3 || obs.depth.type() != CV_32FC1 || obs.rgb.size() != obs.depth.size())
+    if (obs.rgb.type() != CV_8UC3 || obs.depth.type() != CV_32FC1 ||
+        obs.rgb.size() != obs.depth.size())
       throw Error(where, "needs a BGR image and a CV_32FC1 depth image of one size");
     if (view.mask.empty() || view.mask.type() != CV_8UC1 || view.mask.size() != obs.rgb.size())
       throw Error(where, "needs a CV_8UC1 mask of the image's size");
@@ -458,7 +462,8 @@ void TengSurfaceEstimator::Train(const TrainingData& data) {
     hash.Value(view.obj_id);
     hash.Bytes(view.cam_from_obj.rotation.data(), 9 * sizeof(double));
     hash.Bytes(view.cam_from_obj.translation.data(), 3 * sizeof(double));
-    const double k[4] = {obs.intrinsics.fx, obs.intrinsics.fy, obs.intrinsics.cx, obs.intrinsics.cy};
+    const double k[4] = {obs.intrinsics.fx, obs.intrinsics.fy, obs.intrinsics.cx,
+                         obs.intrinsics.cy};
     hash.Bytes(k, sizeof k);
     hash.Image(obs.rgb);
     hash.Image(obs.depth);
@@ -472,8 +477,9 @@ void TengSurfaceEstimator::Train(const TrainingData& data) {
 
   std::ostringstream file_name;
   file_name << "teng_surface-" << std::hex << impl->hash << ".bin";
-  const fs::path cache =
-      options_.database_cache_dir.empty() ? fs::path() : fs::path(options_.database_cache_dir) / file_name.str();
+  const fs::path cache = options_.database_cache_dir.empty()
+                             ? fs::path()
+                             : fs::path(options_.database_cache_dir) / file_name.str();
   if (!cache.empty() && fs::exists(cache)) {
     impl->db = ReadDatabase(cache, impl->hash);
     impl->from_cache = true;
@@ -516,8 +522,8 @@ void TengSurfaceEstimator::Train(const TrainingData& data) {
     // The vocabulary: k-means++ over at most 100k descriptors (an even subsample), seeded.
     std::size_t total = 0;
     for (const SegmentFeatures& f : features) total += static_cast<std::size_t>(f.descriptors.rows);
-    const std::size_t step = std::max<std::size_t>(1, (total + kMaxVocabularyDescriptors - 1) /
-                                                          kMaxVocabularyDescriptors);
+    const std::size_t step = std::max<std::size_t>(
+        1, (total + kMaxVocabularyDescriptors - 1) / kMaxVocabularyDescriptors);
     cv::Mat pool;
     std::size_t index = 0;
     for (const SegmentFeatures& f : features) {
@@ -566,7 +572,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
     std::vector<TengSegmentRecord>* records_out) const {
   if (!impl_) throw Error(name_, "Estimate before Train");
   RequireValid(obs.intrinsics, name_ + " observation intrinsics");
-  if (obs.rgb.type() != CV_8UC3 || obs.depth.type() != CV_32FC1 || obs.rgb.size() != obs.depth.size())
+  if (obs.rgb.type() != CV_8UC3 || obs.depth.type() != CV_32FC1 ||
+      obs.rgb.size() != obs.depth.size())
     throw Error(name_, "the observation needs a BGR image and a CV_32FC1 depth image of one size");
   EstimationResult result;
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
@@ -580,7 +587,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       if (!oracle.provided) throw Error(name_, "needs the oracle masks (OracleInputs), got none");
       for (const OracleInstance& inst : oracle.instances) {
         if (inst.mask_visib.empty()) continue;
-        std::vector<TestSegment> part = SegmentsOf(SegmentSurfaces(obs.depth, camera, so, inst.mask_visib));
+        std::vector<TestSegment> part =
+            SegmentsOf(SegmentSurfaces(obs.depth, camera, so, inst.mask_visib));
         for (TestSegment& t : part) segments.push_back(std::move(t));
       }
     } else {
@@ -604,7 +612,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       const cv::Mat hsv = HsvHistogram(obs.rgb, segments[s].mask);
       features[s] = ComputeSegmentFeatures(obs.rgb, segments[s].mask, options_);
       r.keypoints = static_cast<int>(features[s].keypoints.size());
-      signature = Signature(hsv, Words(impl_->db.vocabulary, features[s].descriptors), options_.signature);
+      signature =
+          Signature(hsv, Words(impl_->db.vocabulary, features[s].descriptors), options_.signature);
     }
     StageTimer timer(&result.stage_times, "labelling");
     std::vector<int> labels = KnnLabels(impl_->signatures, impl_->labels, signature, ks);
@@ -682,8 +691,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
                              options_.max_segment_points);
     if (options_.icp && !p.points.empty()) {
       StageTimer timer(&result.stage_times, "icp");
-      const IcpResult ir = model->target->Align(p.points, p.cam_from_obj.Inverse(), icp,
-                                                Eigen::Vector3d::Zero());
+      const IcpResult ir =
+          model->target->Align(p.points, p.cam_from_obj.Inverse(), icp, Eigen::Vector3d::Zero());
       p.cam_from_obj = ir.target_from_source.Inverse();
     }
     {
@@ -739,7 +748,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       for (int candidate : inst.members) {
         const datasets::Rigid3d& pose = posed[static_cast<std::size_t>(candidate)].cam_from_obj;
         double sum = 0.0;
-        for (int m : inst.members) sum += model.fitness->Mean(posed[static_cast<std::size_t>(m)].points, pose);
+        for (int m : inst.members)
+          sum += model.fitness->Mean(posed[static_cast<std::size_t>(m)].points, pose);
         const double mean = sum / static_cast<double>(inst.members.size());
         if (mean < best) {
           best = mean;
@@ -752,7 +762,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       std::map<int, const Instance*> best_of;
       for (const Instance& inst : instances) {
         const auto it = best_of.find(inst.label);
-        if (it == best_of.end() || inst.fitness_m < it->second->fitness_m) best_of[inst.label] = &inst;
+        if (it == best_of.end() || inst.fitness_m < it->second->fitness_m)
+          best_of[inst.label] = &inst;
       }
       std::vector<Instance> kept;
       for (const auto& [label, inst] : best_of) kept.push_back(*inst);
@@ -789,8 +800,10 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       DebugPrimitive text;
       text.kind = DebugPrimitive::Kind::kText;
       text.points = {cv::Point2f(static_cast<float>(r.box.x), static_cast<float>(r.box.y + 10))};
-      text.text = "obj " + std::to_string(r.label) +
-                  (r.fitness_mm >= 0.0 ? " f " + std::to_string(static_cast<int>(std::lround(r.fitness_mm))) : "");
+      text.text =
+          "obj " + std::to_string(r.label) +
+          (r.fitness_mm >= 0.0 ? " f " + std::to_string(static_cast<int>(std::lround(r.fitness_mm)))
+                               : "");
       result.debug.push_back(std::move(text));
     }
   }
@@ -855,8 +868,9 @@ const OptionBinder<TengSurfaceOptions>& Binder() {
               [](O& o) -> bool& { return o.single_instance; })
         .Double("model_sample_spacing_m", 0.0005, 0.1, "model surface sample spacing, m",
                 [](O& o) -> double& { return o.model_sample_spacing_m; })
-        .String("database_cache_dir", "folder of the database cache (empty: none)",
-                [](O& o) -> std::string& { return o.database_cache_dir; }, true);
+        .String(
+            "database_cache_dir", "folder of the database cache (empty: none)",
+            [](O& o) -> std::string& { return o.database_cache_dir; }, true);
     return b;
   }();
   return binder;
@@ -872,14 +886,31 @@ MethodEntry TengSurfaceMethod() {
             MethodNeeds{.rgb = true, .depth = true, .training_views = true}};
   m.options = Binder().Specs(TengSurfaceOptions{});
   m.variants = {
-      {"", "the paper's method: HSV + ASIFT signatures, k = 10, SVD + RANSAC, ICP, fitness gate", {}, {}},
-      {"hsv-only", "the HSV colour histogram alone as the signature", {{"signature", std::string("hsv")}}, {}},
-      {"asift-only", "the ASIFT key-point histogram alone as the signature", {{"signature", std::string("asift")}}, {}},
-      {"sift", "SIFT instead of ASIFT (signatures and matching)", {{"detector", std::string("sift")}}, {}},
+      {"",
+       "the paper's method: HSV + ASIFT signatures, k = 10, SVD + RANSAC, ICP, fitness gate",
+       {},
+       {}},
+      {"hsv-only",
+       "the HSV colour histogram alone as the signature",
+       {{"signature", std::string("hsv")}},
+       {}},
+      {"asift-only",
+       "the ASIFT key-point histogram alone as the signature",
+       {{"signature", std::string("asift")}},
+       {}},
+      {"sift",
+       "SIFT instead of ASIFT (signatures and matching)",
+       {{"detector", std::string("sift")}},
+       {}},
       {"no-icp", "the RANSAC pose without ICP refinement", {{"icp", false}}, {}},
       {"no-fitness-gate", "no segment ruled out by its fitness", {{"fitness_max_mm", 1e9}}, {}},
-      {"single-instance", "at most one instance per object, the best fitness", {{"single_instance", true}}, {}},
-      {"oracle-segments", "ORACLE: S1's segments inside the ground-truth visible masks", {},
+      {"single-instance",
+       "at most one instance per object, the best fitness",
+       {{"single_instance", true}},
+       {}},
+      {"oracle-segments",
+       "ORACLE: S1's segments inside the ground-truth visible masks",
+       {},
        OracleNeeds{.masks = true}},
   };
   m.factory = [](const EstimatorConfig& config) -> std::unique_ptr<PoseEstimator> {

@@ -29,7 +29,8 @@
 //      fitness at the instance's pose is <= join_fitness_mm or the poses agree (translation within
 //      0.2 d, rotation within 20 deg), else it starts one; the instance's pose is the member pose
 //      with the lowest mean fitness over the instance's segments. One estimate per instance, score
-//      1 / (1 + fitness / mm) with that mean fitness (so the fitness is recoverable from the score).
+//      1 / (1 + fitness / mm) with that mean fitness (so the fitness is recoverable from the
+//      score).
 // Side output: one Detection per segment (mask, box, obj_id = its label at k, 0 for background;
 // label "segment k1 L k3 L k5 L k10 L k15 L k20 L k30 L k50 L", the labels of every k of the
 // paper's Fig. 8-9 sweep), for the segment-level precision and recall.
@@ -134,8 +135,8 @@ cv::Mat HsvHistogram(const cv::Mat& bgr, const cv::Mat& mask);
 struct TengSegmentRecord {
   cv::Rect box;
   int area_px = 0;
-  std::vector<int> labels;   // at kTengSweepKs
-  int label = 0;             // at options.k (0: background)
+  std::vector<int> labels;  // at kTengSweepKs
+  int label = 0;            // at options.k (0: background)
   int keypoints = 0;
   int matches = 0;           // ratio-test matches with 3D on both sides
   int inliers = 0;           // RANSAC
@@ -166,10 +167,10 @@ class TengSurfaceEstimator final : public PoseEstimator {
                                         std::vector<TengSegmentRecord>* segments) const;
 
   const TengSurfaceOptions& options() const { return options_; }
-  int database_segments() const;             // training segments (object and background)
-  int database_object_segments() const;      // of them, labelled with an object
-  bool database_from_cache() const;          // the last Train read the cache
-  std::uint64_t database_hash() const;       // content hash of the last Train's inputs
+  int database_segments() const;         // training segments (object and background)
+  int database_object_segments() const;  // of them, labelled with an object
+  bool database_from_cache() const;      // the last Train read the cache
+  std::uint64_t database_hash() const;   // content hash of the last Train's inputs
 
  private:
   struct Impl;
