@@ -654,6 +654,7 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       for (int row : order[s]) {
         if (impl_->labels[static_cast<std::size_t>(row)] == r.label) {
           nearest = &impl_->db.segments[static_cast<std::size_t>(row)];
+          r.nearest_row = row;
           break;
         }
       }
@@ -672,6 +673,8 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
         b.push_back(Unproject(camera, pt.x, pt.y, z));
       }
       r.matches = static_cast<int>(a.size());
+      r.pairs_in_obj = a;
+      r.pairs_in_cam = b;
     }
     RigidRansacResult fit;
     {
@@ -681,6 +684,7 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
       fit = EstimateRigidRansac(a, b, ransac, seed);
     }
     r.inliers = static_cast<int>(fit.inliers.size());
+    r.spread_mm = fit.second_singular_m * 1000.0;
     if (!fit.found) continue;
     r.posed = true;
     Posed p;

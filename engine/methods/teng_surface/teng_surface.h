@@ -43,6 +43,7 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
 #include "glassbench/engine/pose_estimator.h"
@@ -140,10 +141,14 @@ struct TengSegmentRecord {
   int keypoints = 0;
   int matches = 0;           // ratio-test matches with 3D on both sides
   int inliers = 0;           // RANSAC
+  double spread_mm = 0.0;    // the inliers' second singular value (RMS), mm
   bool posed = false;        // RANSAC accepted
   double fitness_mm = -1.0;  // eq. 1 after ICP (-1: not posed)
   bool gated = false;        // ruled out by the fitness gate
   int instance = -1;         // index into the image's estimates of its label, -1 none
+  int nearest_row = -1;      // the training segment matched (database row), -1 none
+  // The 3D key-point pairs RANSAC saw: object frame (training) and camera frame (this image).
+  std::vector<Eigen::Vector3d> pairs_in_obj, pairs_in_cam;
 };
 
 // The k values of the Fig. 8-9 sweep recorded per segment.
