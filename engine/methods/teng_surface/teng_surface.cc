@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -151,6 +152,8 @@ bool TengSurfaceOptions::IsValid(std::string* error) const {
   if (!ValidIcpRefinement(icp_iterations, icp_min_correspondence_m, icp_max_correspondence_m,
                           model_sample_spacing_m, error))
     return false;
+  if (pose_candidates < 1)
+    return fail("pose_candidates must be >= 1 (got " + std::to_string(pose_candidates) + ")");
   if (max_segment_points < 10)
     return fail("max_segment_points must be >= 10 (got " + std::to_string(max_segment_points) +
                 ")");
@@ -645,70 +648,77 @@ EstimationResult TengSurfaceEstimator::EstimateWithSegments(
   for (std::size_t s = 0; s < segments.size(); ++s) {
     TengSegmentRecord& r = records[s];
     const TengModel* model = r.label != 0 ? impl_->Model(r.label) : nullptr;
-    if (model == nullptr) continue;
-    std::vector<Eigen::Vector3d> a, b;
-    {
-      StageTimer timer(&result.stage_times, "pose");
-      // "the most similar image of the surface segment with the same object label"
-      const DatabaseSegment* nearest = nullptr;
-      for (int row : order[s]) {
-        if (impl_->labels[static_cast<std::size_t>(row)] == r.label) {
-          nearest = &impl_->db.segments[static_cast<std::size_t>(row)];
-          r.nearest_row = row;
-          break;
+    if (model == nullptr || features[s].descriptors.rows < 1) continue;
+    // "the most similar image of the surface segment with the same object label" (the paper: one;
+    // pose_candidates > 1, /top3: the nearest few, the best fitness kept).
+    std::vector<int> candidates;
+    for (int row : order[s]) {
+      if (static_cast<int>(candidates.size()) >= options_.pose_candidates) break;
+      if (impl_->labels[static_cast<std::size_t>(row)] == r.label) candidates.push_back(row);
+    }
+    std::vector<Eigen::Vector3d> points;  // the segment's, read once
+    std::optional<Posed> best;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      const DatabaseSegment& nearest = impl_->db.segments[static_cast<std::size_t>(candidates[c])];
+      if (nearest.descriptors.rows < 2) continue;
+      std::vector<Eigen::Vector3d> a, b;
+      RigidRansacResult fit;
+      {
+        StageTimer timer(&result.stage_times, "pose");
+        cv::BFMatcher matcher(cv::NORM_L2);
+        std::vector<std::vector<cv::DMatch>> matches;
+        matcher.knnMatch(features[s].descriptors, nearest.descriptors, matches, 2);
+        for (const std::vector<cv::DMatch>& m : matches) {
+          if (m.size() < 2 || !(m[0].distance < options_.ratio * m[1].distance)) continue;
+          const cv::Point2f& pt = features[s].keypoints[static_cast<std::size_t>(m[0].queryIdx)].pt;
+          const float z = MedianDepth3x3(obs.depth, static_cast<int>(std::lround(pt.x)),
+                                         static_cast<int>(std::lround(pt.y)));
+          if (z <= 0.0f) continue;
+          a.push_back(nearest.points_in_obj[static_cast<std::size_t>(m[0].trainIdx)]);
+          b.push_back(Unproject(camera, pt.x, pt.y, z));
         }
+        const std::uint64_t seed =
+            datasets::HashValues({static_cast<std::uint64_t>(obs.scene_id),
+                                  static_cast<std::uint64_t>(obs.im_id), s, c});
+        fit = EstimateRigidRansac(a, b, ransac, seed);
       }
-      if (nearest == nullptr || nearest->descriptors.rows < 2 || features[s].descriptors.rows < 1)
-        continue;
-      cv::BFMatcher matcher(cv::NORM_L2);
-      std::vector<std::vector<cv::DMatch>> matches;
-      matcher.knnMatch(features[s].descriptors, nearest->descriptors, matches, 2);
-      for (const std::vector<cv::DMatch>& m : matches) {
-        if (m.size() < 2 || !(m[0].distance < options_.ratio * m[1].distance)) continue;
-        const cv::Point2f& pt = features[s].keypoints[static_cast<std::size_t>(m[0].queryIdx)].pt;
-        const float z = MedianDepth3x3(obs.depth, static_cast<int>(std::lround(pt.x)),
-                                       static_cast<int>(std::lround(pt.y)));
-        if (z <= 0.0f) continue;
-        a.push_back(nearest->points_in_obj[static_cast<std::size_t>(m[0].trainIdx)]);
-        b.push_back(Unproject(camera, pt.x, pt.y, z));
+      if (c == 0 || (fit.found && !r.posed)) {  // the record keeps the first or the first posed
+        r.nearest_row = candidates[c];
+        r.matches = static_cast<int>(a.size());
+        r.pairs_in_obj = a;
+        r.pairs_in_cam = b;
+        r.inliers = static_cast<int>(fit.inliers.size());
+        r.spread_mm = fit.second_singular_m * 1000.0;
       }
-      r.matches = static_cast<int>(a.size());
-      r.pairs_in_obj = a;
-      r.pairs_in_cam = b;
+      if (!fit.found) continue;
+      r.posed = true;
+      if (points.empty())
+        points = SegmentPoints(obs.depth, segments[s].mask, segments[s].box, camera,
+                               options_.max_segment_points);
+      Posed p;
+      p.segment = static_cast<int>(s);
+      p.label = r.label;
+      p.cam_from_obj = fit.b_from_a;
+      if (options_.icp && !points.empty()) {
+        StageTimer timer(&result.stage_times, "icp");
+        const IcpResult ir =
+            model->target->Align(points, p.cam_from_obj.Inverse(), icp, Eigen::Vector3d::Zero());
+        p.cam_from_obj = ir.target_from_source.Inverse();
+      }
+      {
+        StageTimer timer(&result.stage_times, "fitness");
+        p.fitness_m = model->fitness->Mean(points, p.cam_from_obj);
+      }
+      if (!best || p.fitness_m < best->fitness_m) best = std::move(p);
     }
-    RigidRansacResult fit;
-    {
-      StageTimer timer(&result.stage_times, "pose");
-      const std::uint64_t seed = datasets::HashValues(
-          {static_cast<std::uint64_t>(obs.scene_id), static_cast<std::uint64_t>(obs.im_id), s});
-      fit = EstimateRigidRansac(a, b, ransac, seed);
-    }
-    r.inliers = static_cast<int>(fit.inliers.size());
-    r.spread_mm = fit.second_singular_m * 1000.0;
-    if (!fit.found) continue;
-    r.posed = true;
-    Posed p;
-    p.segment = static_cast<int>(s);
-    p.label = r.label;
-    p.cam_from_obj = fit.b_from_a;
-    p.points = SegmentPoints(obs.depth, segments[s].mask, segments[s].box, camera,
-                             options_.max_segment_points);
-    if (options_.icp && !p.points.empty()) {
-      StageTimer timer(&result.stage_times, "icp");
-      const IcpResult ir =
-          model->target->Align(p.points, p.cam_from_obj.Inverse(), icp, Eigen::Vector3d::Zero());
-      p.cam_from_obj = ir.target_from_source.Inverse();
-    }
-    {
-      StageTimer timer(&result.stage_times, "fitness");
-      p.fitness_m = model->fitness->Mean(p.points, p.cam_from_obj);
-    }
-    r.fitness_mm = p.fitness_m * 1000.0;
+    if (!best) continue;
+    best->points = std::move(points);
+    r.fitness_mm = best->fitness_m * 1000.0;
     if (!(r.fitness_mm <= options_.fitness_max_mm)) {
       r.gated = true;
       continue;
     }
-    posed.push_back(std::move(p));
+    posed.push_back(std::move(*best));
   }
 
   // S8: instances per label.
@@ -850,6 +860,9 @@ const OptionBinder<TengSurfaceOptions>& Binder() {
              [](O& o) -> int& { return o.min_inliers; })
         .Double("min_spread_m", 0.0, 1.0, "second singular value of the inliers a pose needs, m",
                 [](O& o) -> double& { return o.min_spread_m; })
+        .Int("pose_candidates", 1, 100,
+             "nearest same-label training segments tried for the pose (the paper: 1)",
+             [](O& o) -> int& { return o.pose_candidates; })
         .Bool("icp", "ICP refinement against the model (false: the RANSAC pose)",
               [](O& o) -> bool& { return o.icp; })
         .Int("icp_iterations", 1, 1000, "ICP iterations",
@@ -911,6 +924,10 @@ MethodEntry TengSurfaceMethod() {
       {"single-instance",
        "at most one instance per object, the best fitness",
        {{"single_instance", true}},
+       {}},
+      {"top3",
+       "improvement: the pose from the 3 nearest same-label training segments, the best fitness",
+       {{"pose_candidates", std::int64_t{3}}},
        {}},
       {"oracle-segments",
        "ORACLE: S1's segments inside the ground-truth visible masks",

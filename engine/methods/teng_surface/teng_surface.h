@@ -85,6 +85,11 @@ struct TengSurfaceOptions {
   double ransac_inlier_m = 0.01;
   int min_inliers = 6;
   double min_spread_m = 0.005;
+  // Training segments tried for a segment's pose: the nearest ones of its label by signature
+  // distance (1: the paper's "most similar image of the surface segment"; /top3: 3, the pose of
+  // the best fitness kept: an improvement, since a box's faces printed alike can make the nearest
+  // one a face that does not match geometrically).
+  int pose_candidates = 1;
   // ICP refinement (false: /no-icp): iterations, first and final correspondence distances (m).
   bool icp = true;
   int icp_iterations = 30;

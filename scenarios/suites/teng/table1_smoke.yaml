@@ -31,7 +31,8 @@ variants:
 reports:
   title: papers/004 Table I (smoke)
   formats: [md, json]
-  sections: [overview, detection, timing]
+  references: [papers/004/table1]
+  sections: [overview, detection, teng, timing]
   overlays: 0
 
 expectations:   # every method ran and was scored (no bound on a measurement of two images)
