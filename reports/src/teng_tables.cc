@@ -17,7 +17,9 @@ namespace glassbench::reports {
 namespace {
 
 Cell CountCell(int n) { return Cell::Number(n, 0); }
-Cell MaybeNumber(double v, int decimals) { return std::isnan(v) ? Cell{} : Cell::Number(v, decimals); }
+Cell MaybeNumber(double v, int decimals) {
+  return std::isnan(v) ? Cell{} : Cell::Number(v, decimals);
+}
 Cell RateOf(int successes, int trials) {
   if (trials == 0) return Cell{};
   const Rate r = MakeRate(successes, trials);
@@ -26,7 +28,8 @@ Cell RateOf(int successes, int trials) {
 
 // The fitness of each estimate (est_id -> mm): the method's side values, or teng_surface's score.
 std::map<int, double> FitnessOf(const MethodResults& method) {
-  if (!method.fitness_mm.empty() || !method.name.starts_with("teng-surface")) return method.fitness_mm;
+  if (!method.fitness_mm.empty() || !method.name.starts_with("teng-surface"))
+    return method.fitness_mm;
   std::map<int, double> fitness;
   for (std::size_t e = 0; e < method.estimates.size(); ++e) {
     const double score = method.estimates[e].score;
@@ -35,9 +38,10 @@ std::map<int, double> FitnessOf(const MethodResults& method) {
   return fitness;
 }
 
+// The paper's object names as the library's ("cup noodles" is the library's cup_noodle).
 std::string ObjectKey(std::string name) {
   std::replace(name.begin(), name.end(), ' ', '_');
-  return name;
+  return name == "cup_noodles" ? "cup_noodle" : name;
 }
 
 }  // namespace
@@ -48,32 +52,41 @@ Table TengTable1(const EvaluationData& data, const std::optional<ReferenceTable>
   table.title = "Table I (Teng 2014): detection and pose estimation per object";
   table.caption =
       "Per ground-truth instance (visib_fract >= 0.1): correct pose = ADD < 0.1 d (these boxes are "
-      "not symmetric; the paper judged by eye), wrong pose = an estimate assigned whose pose is not "
-      "correct, missing = no estimate. Rate with its Wilson 95 % interval. Mean fitness (eq. 1, mm) "
+      "not symmetric; the paper judged by eye), wrong pose = an estimate assigned whose pose is "
+      "not "
+      "correct, missing = no estimate. Rate with its Wilson 95 % interval. Mean fitness (eq. 1, "
+      "mm) "
       "over the correct instances (teng_surface: the fitness its score encodes). ADD-S and MSSD "
       "columns: the instances correct by ADD-S < 0.1 d and MSSD < 0.1 d. Published rows (Teng & "
       "Xiao 2014, Table I, k = 10) are the paper's counts; their rate interval is computed from "
       "them.";
-  table.columns = {"method",     "object",  "instances",       "correct pose (ADD)",
-                   "wrong pose", "missing", "correct rate",    "mean fitness (mm)",
-                   "correct by ADD-S", "correct by MSSD"};
+  table.columns = {
+      "method",           "object",         "instances",  "correct pose (ADD)", "wrong pose",
+      "missing",          "correct rate",   "wrong rate", "missing rate",       "mean fitness (mm)",
+      "correct by ADD-S", "correct by MSSD"};
   if (published) {
     int n = 0, c = 0, w = 0, m = 0;
     for (const ReferenceRow& row : published->rows) {
-      const auto v = [&](const char* col) { return published->Number(row.key, col).value_or(kNaN); };
+      const auto v = [&](const char* col) {
+        return published->Number(row.key, col).value_or(kNaN);
+      };
       const double ni = v("instances"), ci = v("correct PE"), wi = v("wrong PE"), mi = v("missing");
       n += static_cast<int>(ni);
       c += static_cast<int>(ci);
       w += static_cast<int>(wi);
       m += static_cast<int>(mi);
-      table.rows.push_back({Cell::Text("Teng & Xiao 2014 (published)"), Cell::Text(ObjectKey(row.key)),
-                            Cell::Published(ni, 0), Cell::Published(ci, 0), Cell::Published(wi, 0),
-                            Cell::Published(mi, 0), RateOf(static_cast<int>(ci), static_cast<int>(ni)),
+      table.rows.push_back({Cell::Text("Teng & Xiao 2014 (published)"),
+                            Cell::Text(ObjectKey(row.key)), Cell::Published(ni, 0),
+                            Cell::Published(ci, 0), Cell::Published(wi, 0), Cell::Published(mi, 0),
+                            RateOf(static_cast<int>(ci), static_cast<int>(ni)),
+                            RateOf(static_cast<int>(wi), static_cast<int>(ni)),
+                            RateOf(static_cast<int>(mi), static_cast<int>(ni)),
                             Cell::Published(v("mean fitness"), 1), Cell{}, Cell{}});
     }
     table.rows.push_back({Cell::Text("Teng & Xiao 2014 (published)"), Cell::Text("all"),
                           Cell::Published(n, 0), Cell::Published(c, 0), Cell::Published(w, 0),
-                          Cell::Published(m, 0), RateOf(c, n), Cell::Text("2.9-6.1"), Cell{}, Cell{}});
+                          Cell::Published(m, 0), RateOf(c, n), RateOf(w, n), RateOf(m, n),
+                          Cell::Text("2.9-6.1"), Cell{}, Cell{}});
   }
   for (const MethodResults& method : data.methods) {
     const std::map<int, double> fitness = FitnessOf(method);
@@ -83,13 +96,16 @@ Table TengTable1(const EvaluationData& data, const std::optional<ReferenceTable>
     adds.error = ErrorKind::kAddS;
     DetectionOptions mssd;
     mssd.error = ErrorKind::kMssd;
+    // Instances under 10 % visible are no targets (BOP's rule; the paper counts what it could see).
+    for (DetectionOptions* o : {&add, &adds, &mssd}) o->association.min_visib_fract = 0.1;
     const DetectionResult by_add = ScoreDetection(data, method.name, fitness, add);
     const DetectionResult by_adds = ScoreDetection(data, method.name, fitness, adds);
     const DetectionResult by_mssd = ScoreDetection(data, method.name, fitness, mssd);
     auto row = [&](const std::string& object, const DetectionCounts& c, int c_adds, int c_mssd) {
       table.rows.push_back({Cell::Text(method.name), Cell::Text(object), CountCell(c.instances),
                             CountCell(c.correct), CountCell(c.wrong), CountCell(c.missing),
-                            RateOf(c.correct, c.instances), MaybeNumber(c.mean_fitness_mm, 1),
+                            RateOf(c.correct, c.instances), RateOf(c.wrong, c.instances),
+                            RateOf(c.missing, c.instances), MaybeNumber(c.mean_fitness_mm, 1),
                             CountCell(c_adds), CountCell(c_mssd)});
     };
     for (const auto& [obj_id, c] : by_add.per_object) {
@@ -120,7 +136,8 @@ std::map<int, int> ParseSegmentLabel(const std::string& label, const std::string
   int value = 0;
   while (in >> k_text) {
     if (k_text.size() < 2 || k_text[0] != 'k' || !(in >> value))
-      throw Error(where, "malformed segment label '" + label + "' (expected: segment k1 L k3 L ...)");
+      throw Error(where,
+                  "malformed segment label '" + label + "' (expected: segment k1 L k3 L ...)");
     out[std::stoi(k_text.substr(1))] = value;
   }
   if (out.empty()) throw Error(where, "segment label without k values ('" + label + "')");
@@ -135,7 +152,8 @@ Table TengSegmentLabelTable(const EvaluationData& data, const std::filesystem::p
   table.id = "teng_segment_labels";
   table.title = "Segment labelling against k (Teng 2014, Fig. 8-9)";
   table.caption =
-      "Every surface segment of every test image (the method's segment side file): its true label is "
+      "Every surface segment of every test image (the method's segment side file): its true label "
+      "is "
       "the object whose visible mask covers >= 50 % of it, else background. Per object and k: "
       "precision = segments labelled right / segments labelled as the object, recall = segments "
       "labelled right / segments of the object, with Wilson 95 % intervals. The paper (Fig. 8-9, "
@@ -163,7 +181,8 @@ Table TengSegmentLabelTable(const EvaluationData& data, const std::filesystem::p
         const auto key = std::make_tuple(g.scene_id, g.im_id, g.gt_id);
         auto it = masks.find(key);
         if (it == masks.end()) {
-          const std::filesystem::path path = dataset->MaskFile(g.scene_id, "mask_visib", g.im_id, g.gt_id);
+          const std::filesystem::path path =
+              dataset->MaskFile(g.scene_id, "mask_visib", g.im_id, g.gt_id);
           cv::Mat m;
           if (std::filesystem::exists(path)) m = datasets::ReadGrayImage(path, &g.intrinsics);
           it = masks.emplace(key, m).first;
@@ -233,7 +252,8 @@ void AddTengSection(const EvaluationData& data, const std::vector<ReferenceTable
     if (r.id == "papers/004/table1") published = r;
   bool segments = false;
   for (const MethodResults& m : data.methods)
-    for (const datasets::Detection& d : m.detections) segments = segments || d.label.starts_with("segment");
+    for (const datasets::Detection& d : m.detections)
+      segments = segments || d.label.starts_with("segment");
   if (!published && !segments) return;
   Section section;
   section.title = "papers/004 Table I and segment labelling (Teng 2014)";
@@ -242,7 +262,8 @@ void AddTengSection(const EvaluationData& data, const std::vector<ReferenceTable
       "labelling precision and recall against k of Fig. 8-9.";
   section.tables.push_back(TengTable1(data, published));
   if (segments) {
-    const std::filesystem::path root = dataset_root.empty() ? std::filesystem::path(data.dataset) : dataset_root;
+    const std::filesystem::path root =
+        dataset_root.empty() ? std::filesystem::path(data.dataset) : dataset_root;
     section.tables.push_back(TengSegmentLabelTable(data, root, &section.line_plots));
   }
   doc->sections.push_back(std::move(section));

@@ -28,7 +28,9 @@ TEST(TengSmokeSuite, RunsEndToEndAndReportsTableIAndSegmentLabels) {
   EXPECT_TRUE(fs::is_directory(run / "dataset" / "train"));
   const std::string report = datasets::ReadFileToString(run / "report" / "report.md");
   EXPECT_TRUE(Contains(report, "## papers/004 Table I and segment labelling")) << report;
-  EXPECT_TRUE(Contains(report, "| Teng & Xiao 2014 (published) | all | *53* | *45* | *2* | *6* |"));
+  EXPECT_TRUE(Contains(
+      report,
+      "| Teng & Xiao 2014 (published) | all | *53* | *45* | *2* | *6* | 0.849 [0.729, 0.921] |"));
   EXPECT_TRUE(Contains(report, "| teng-surface | all |")) << report;
   EXPECT_TRUE(Contains(report, "| teng-surface | cereal\\_box | 10 |")) << report;
   // The segments are the method's pose-free side file, one per surface segment.

@@ -63,7 +63,7 @@ reports:
   title: papers/004 Table I reproduced (detection and pose estimation in clutter)
   references: [papers/004/table1]
   formats: [md, json, html]
-  sections: [overview, bop, detection, adds, timing]
+  sections: [overview, bop, detection, teng, adds, timing]
   overlays: 4
 
 expectations:
