@@ -48,8 +48,17 @@ const Clutter& Data() {
     for (const char* name : {"cereal_box", "cup_noodle", "milk_box_1", "milk_box_2"})
       c.models.push_back(datasets::MakeLibraryObject(name));
     for (std::size_t i = 0; i < c.models.size(); ++i) c.models[i].id = static_cast<int>(i) + 1;
-    const fs::path scene_file = fs::path(__FILE__).parent_path().parent_path().parent_path() /
-                                "scenarios/scenes/clutter_touching_boxes.yaml";
+    // The scene file beside the sources: __FILE__ (absolute, or relative to the build folder),
+    // else from the repository root or the build folder.
+    fs::path scene_file;
+    for (const fs::path& root : {fs::path(__FILE__).parent_path().parent_path().parent_path(),
+                                 fs::path("."), fs::path("..")}) {
+      if (fs::exists(root / "scenarios/scenes/clutter_touching_boxes.yaml")) {
+        scene_file = root / "scenarios/scenes/clutter_touching_boxes.yaml";
+        break;
+      }
+    }
+    GB_CHECK_MSG(!scene_file.empty(), "run from the repository root or the build folder");
     const sim::SceneDescription d = glassbench::scenarios::LoadSceneFile(scene_file);
     sim::RenderOptions options;
     options.samples_per_pixel = 1;
@@ -63,9 +72,8 @@ const Clutter& Data() {
       c.frames.push_back(r.observation);
     }
     // The largest S1 segment lying (>= 80 %) on one box's visible mask.
-    const engine::SurfaceSegmentation s =
-        engine::SegmentSurfaces(c.frames[0].depth, c.frames[0].intrinsics,
-                                engine::SurfaceSegmentationOptions::Teng2014());
+    const engine::SurfaceSegmentation s = engine::SegmentSurfaces(
+        c.frames[0].depth, c.frames[0].intrinsics, engine::SurfaceSegmentationOptions::Teng2014());
     int best = 0;
     for (std::size_t i = 0; i < s.segments.size(); ++i) {
       const cv::Mat m = s.Mask(static_cast<int>(i));
