@@ -1,0 +1,143 @@
+#include "methods/sift_motion/revolution.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace glassbench::engine {
+
+std::optional<Eigen::Vector3d> TriangulateVerticalAxis(const std::vector<AxisObservation>& views,
+                                                       const Eigen::Vector3d& up_in_world,
+                                                       const Eigen::Vector3d& origin_in_world) {
+  if (views.size() < 2) return std::nullopt;
+  const Eigen::Vector3d up = up_in_world.normalized();
+  // A basis (e1, e2) of the plane perpendicular to up.
+  Eigen::Vector3d e1 = up.unitOrthogonal();
+  Eigen::Vector3d e2 = up.cross(e1);
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(views.size()), 2);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(views.size()));
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const AxisObservation& v = views[i];
+    Eigen::Matrix<double, 3, 4> rt;
+    rt.leftCols<3>() = v.cam_from_world.rotation;
+    rt.col(3) = v.cam_from_world.translation;
+    const Eigen::Matrix<double, 3, 4> p = v.intrinsics.K() * rt;
+    const Eigen::Vector3d l(v.line[0], v.line[1], v.line[2]);
+    Eigen::Vector4d plane = p.transpose() * l;
+    const double norm = plane.head<3>().norm();
+    if (norm <= 0.0) return std::nullopt;
+    plane /= norm;
+    const Eigen::Vector3d n = plane.head<3>();
+    // n . (origin + x e1 + y e2) + d = 0.
+    const auto row = static_cast<Eigen::Index>(i);
+    a(row, 0) = n.dot(e1);
+    a(row, 1) = n.dot(e2);
+    b(row) = -(plane(3) + n.dot(origin_in_world));
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd s = svd.singularValues();
+  if (s.size() < 2 || s(1) < 1e-6 * std::max(1.0, s(0))) return std::nullopt;
+  const Eigen::Vector2d xy = svd.solve(b);
+  return origin_in_world + xy(0) * e1 + xy(1) * e2;
+}
+
+RadiusProfile ModelRadiusProfile(const datasets::ObjectModel& model, double bin_m) {
+  RadiusProfile profile;
+  profile.bin_m = bin_m;
+  const Eigen::Vector3d up = model.up_axis_in_obj.normalized();
+  for (const Eigen::Vector3d& v : model.mesh.vertices) {
+    const Eigen::Vector3d rel = v - model.base_point_in_obj;
+    const double h = rel.dot(up);
+    if (h < 0.0) continue;
+    const double r = (rel - h * up).norm();
+    const auto bin = static_cast<std::size_t>(h / bin_m);
+    if (bin >= profile.radius_m.size()) profile.radius_m.resize(bin + 1, -1.0);
+    profile.radius_m[bin] = std::max(profile.radius_m[bin], r);
+  }
+  // Bins between vertex rings: the wall between two rings of a tessellated surface of revolution
+  // lies between their radii; take the larger of the nearest ring below and above.
+  const std::size_t n = profile.radius_m.size();
+  std::vector<double> filled = profile.radius_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (filled[i] >= 0.0) continue;
+    double below = -1.0, above = -1.0;
+    for (std::size_t j = i; j-- > 0;) {
+      if (profile.radius_m[j] >= 0.0) {
+        below = profile.radius_m[j];
+        break;
+      }
+    }
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (profile.radius_m[j] >= 0.0) {
+        above = profile.radius_m[j];
+        break;
+      }
+    }
+    filled[i] = std::max(below, above);
+  }
+  profile.radius_m = filled;
+  return profile;
+}
+
+void AccumulateSideViewRadii(const std::vector<double>& row_v_px,
+                             const std::vector<double>& half_width_px, double v_base_px,
+                             double distance_m, const datasets::CameraIntrinsics& intrinsics,
+                             double bin_m, std::vector<double>* sum, std::vector<int>* count) {
+  for (std::size_t i = 0; i < row_v_px.size() && i < half_width_px.size(); ++i) {
+    const double h = (v_base_px - row_v_px[i]) * distance_m / intrinsics.fy;
+    if (h < 0.0) continue;
+    const double r = distance_m * std::sin(std::atan(half_width_px[i] / intrinsics.fx));
+    const auto bin = static_cast<std::size_t>(h / bin_m);
+    if (bin >= sum->size()) {
+      sum->resize(bin + 1, 0.0);
+      count->resize(bin + 1, 0);
+    }
+    (*sum)[bin] += r;
+    ++(*count)[bin];
+  }
+}
+
+RadiusProfile MeanProfile(const std::vector<double>& sum, const std::vector<int>& count,
+                          double bin_m) {
+  RadiusProfile p;
+  p.bin_m = bin_m;
+  p.radius_m.resize(sum.size(), -1.0);
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    if (count[i] > 0) p.radius_m[i] = sum[i] / count[i];
+  }
+  return p;
+}
+
+double ProfileDistance(const RadiusProfile& estimate, const RadiusProfile& model) {
+  const std::size_t n = std::max(estimate.radius_m.size(), model.radius_m.size());
+  double total = 0.0;
+  int bins = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r_est = i < estimate.radius_m.size() ? estimate.radius_m[i] : 0.0;
+    if (r_est < 0.0) continue;
+    const double r_m = i < model.radius_m.size() ? std::max(0.0, model.radius_m[i]) : 0.0;
+    total += std::abs(r_est - r_m);
+    ++bins;
+  }
+  return bins > 0 ? total / bins : std::numeric_limits<double>::infinity();
+}
+
+datasets::TriangleMesh RevolveProfile(const RadiusProfile& profile, double step_deg) {
+  datasets::TriangleMesh mesh;
+  const int steps = std::max(1, static_cast<int>(std::lround(360.0 / step_deg)));
+  for (std::size_t i = 0; i < profile.radius_m.size(); ++i) {
+    const double r = profile.radius_m[i];
+    if (r < 0.0) continue;
+    const double h = (static_cast<double>(i) + 0.5) * profile.bin_m;
+    for (int k = 0; k < steps; ++k) {
+      const double a = 2.0 * M_PI * k / steps;
+      mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), h);
+      mesh.normals.emplace_back(std::cos(a), std::sin(a), 0.0);
+    }
+  }
+  return mesh;
+}
+
+}  // namespace glassbench::engine
