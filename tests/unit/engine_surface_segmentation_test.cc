@@ -34,8 +34,8 @@ struct TwoBoxesAndACup {
   std::vector<Rigid3d> world_from_obj = {OnTable(-0.2, 0.05, 25.0 * kDeg),
                                          OnTable(0.05, -0.02, -35.0 * kDeg),
                                          OnTable(0.22, -0.1, 0.0)};
-  Rigid3d world_from_cam = testing::LookAt(Eigen::Vector3d(0.0, -0.77, 0.64),
-                                           Eigen::Vector3d(0.0, 0.0, 0.08));
+  Rigid3d world_from_cam =
+      testing::LookAt(Eigen::Vector3d(0.0, -0.77, 0.64), Eigen::Vector3d(0.0, 0.0, 0.08));
 };
 
 // Per segment, the pixel count of each owner (-1 = the table, k = object k).
@@ -131,8 +131,7 @@ TEST(SurfaceSegmentation, NormalsOfATiltedPlaneAreExactAndFaceTheCamera) {
   cv::Mat depth(camera.height, camera.width, CV_32FC1);
   for (int v = 0; v < depth.rows; ++v)
     for (int u = 0; u < depth.cols; ++u)
-      depth.at<float>(v, u) =
-          static_cast<float>(1.0 / (1.0 - (v - camera.cy) / camera.fy * slope));
+      depth.at<float>(v, u) = static_cast<float>(1.0 / (1.0 - (v - camera.cy) / camera.fy * slope));
   const cv::Vec3f expected = cv::normalize(cv::Vec3f(0.0f, static_cast<float>(slope), -1.0f));
   for (const auto& options : {SurfaceSegmentationOptions::Teng2014(),
                               SurfaceSegmentationOptions::Unmeasurable(580.0, 0.075)}) {

@@ -102,7 +102,8 @@ cv::Vec3d SilhouetteProfile::Line() const {
   return {a, b, -(a * axis_point_px.x + b * axis_point_px.y)};
 }
 
-std::optional<SilhouetteProfile> ProfileFromMask(const cv::Mat& mask, int min_rows) {
+std::optional<SilhouetteProfile> ProfileFromMask(const cv::Mat& mask, int min_rows,
+                                                 const std::optional<cv::Point2d>& known_dir_px) {
   std::vector<cv::Point2f> mids;
   for (int v = 0; v < mask.rows; ++v) {
     const std::uint8_t* row = mask.ptr<std::uint8_t>(v);
@@ -115,16 +116,36 @@ std::optional<SilhouetteProfile> ProfileFromMask(const cv::Mat& mask, int min_ro
     if (lo >= 0) mids.emplace_back(0.5f * static_cast<float>(lo + hi), static_cast<float>(v));
   }
   if (static_cast<int>(mids.size()) < min_rows) return std::nullopt;
-  cv::Vec4f line;
-  cv::fitLine(mids, line, cv::DIST_HUBER, 0, 0.01, 0.01);
   SilhouetteProfile profile;
-  cv::Point2d dir(line[0], line[1]);
-  if (dir.y < 0.0) dir = -dir;
-  profile.axis_dir_px = dir * (1.0 / cv::norm(dir));
-  profile.axis_point_px = cv::Point2d(line[2], line[3]);
+  if (known_dir_px && cv::norm(*known_dir_px) > 0.0) {
+    cv::Point2d dir = *known_dir_px * (1.0 / cv::norm(*known_dir_px));
+    if (dir.y < 0.0) dir = -dir;
+    const cv::Point2d normal(dir.y, -dir.x);
+    std::vector<double> offsets;
+    cv::Point2d mean(0.0, 0.0);
+    for (const cv::Point2f& m : mids) {
+      offsets.push_back(normal.dot(cv::Point2d(m)));
+      mean += cv::Point2d(m);
+    }
+    mean *= 1.0 / static_cast<double>(mids.size());
+    std::nth_element(offsets.begin(),
+                     offsets.begin() + static_cast<std::ptrdiff_t>(offsets.size() / 2),
+                     offsets.end());
+    const double median = offsets[offsets.size() / 2];
+    profile.axis_dir_px = dir;
+    profile.axis_point_px = mean + normal * (median - normal.dot(mean));
+  } else {
+    cv::Vec4f line;
+    cv::fitLine(mids, line, cv::DIST_HUBER, 0, 0.01, 0.01);
+    cv::Point2d dir(line[0], line[1]);
+    if (dir.y < 0.0) dir = -dir;
+    profile.axis_dir_px = dir * (1.0 / cv::norm(dir));
+    profile.axis_point_px = cv::Point2d(line[2], line[3]);
+  }
   // Rotate the mask so that the axis is vertical (about the axis point); rows of the rotated mask
   // are then perpendicular to the axis. The angle of the axis from the image's y axis:
-  const double angle_deg = std::atan2(-profile.axis_dir_px.x, profile.axis_dir_px.y) * 180.0 / CV_PI;
+  const double angle_deg =
+      std::atan2(-profile.axis_dir_px.x, profile.axis_dir_px.y) * 180.0 / CV_PI;
   cv::Mat rotated;
   if (std::abs(angle_deg) < 1e-3) {
     rotated = mask;

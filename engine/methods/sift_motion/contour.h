@@ -1,8 +1,8 @@
 #pragma once
-// The contour steps of papers/001 section 4.1 and the silhouette profile of 4.2 (specs/001.md S6-S8):
-// Gaussian smoothing of a closed contour (eq. 6), the merge of the RGB and IR contours ("the
-// maximum of the contours" after aligning their central moments), and the half-width profile of a
-// silhouette about its fitted axis. Everything in image pixels.
+// The contour steps of papers/001 section 4.1 and the silhouette profile of 4.2 (specs/001.md
+// S6-S8): Gaussian smoothing of a closed contour (eq. 6), the merge of the RGB and IR contours
+// ("the maximum of the contours" after aligning their central moments), and the half-width profile
+// of a silhouette about its fitted axis. Everything in image pixels.
 
 #include <optional>
 #include <vector>
@@ -51,8 +51,13 @@ struct SilhouetteProfile {
 };
 
 // Row midpoints of the mask (CV_8UC1), the axis by cv::fitLine (DIST_HUBER) through them, the mask
-// rotated so that the axis is vertical, then per rotated row the half-width. nullopt when the mask
-// has fewer than `min_rows` rows.
-std::optional<SilhouetteProfile> ProfileFromMask(const cv::Mat& mask, int min_rows = 5);
+// rotated so that the axis is vertical, then per rotated row the half-width. With `known_dir_px`
+// (the image direction of the table normal, known from the camera's pose) the axis takes that
+// direction and only its position is fitted: the median offset of the midpoints across it (a
+// free fit tilts by tens of degrees on ragged GrabCut rows). nullopt when the mask has fewer than
+// `min_rows` rows.
+std::optional<SilhouetteProfile> ProfileFromMask(
+    const cv::Mat& mask, int min_rows = 5,
+    const std::optional<cv::Point2d>& known_dir_px = std::nullopt);
 
 }  // namespace glassbench::engine

@@ -10,23 +10,23 @@ MotionStatistic ComputeMotionStatistic(const std::vector<FeatureTrack>& tracks,
   if (tracks.empty()) return out;
   const std::size_t positions = tracks.front().size();
   if (positions < 2) {
-    throw Error("ComputeMotionStatistic", "a track needs at least 2 positions (got " +
-                                              std::to_string(positions) + ")");
+    throw Error("ComputeMotionStatistic",
+                "a track needs at least 2 positions (got " + std::to_string(positions) + ")");
   }
   const std::size_t m = positions - 1;
   if (!step_scales.empty() && step_scales.size() != m) {
-    throw Error("ComputeMotionStatistic", "step_scales must be empty or hold one factor per "
-                                          "displacement (" +
-                                              std::to_string(m) + ", got " +
-                                              std::to_string(step_scales.size()) + ")");
+    throw Error("ComputeMotionStatistic",
+                "step_scales must be empty or hold one factor per "
+                "displacement (" +
+                    std::to_string(m) + ", got " + std::to_string(step_scales.size()) + ")");
   }
   out.num_features = static_cast<int>(tracks.size());
   out.num_displacements = static_cast<int>(m);
   for (const FeatureTrack& track : tracks) {
     if (track.size() != positions) {
       throw Error("ComputeMotionStatistic", "every track must hold " + std::to_string(positions) +
-                                                " positions (got " +
-                                                std::to_string(track.size()) + ")");
+                                                " positions (got " + std::to_string(track.size()) +
+                                                ")");
     }
     std::vector<cv::Point2d> dp(m);
     cv::Point2d mean(0.0, 0.0);

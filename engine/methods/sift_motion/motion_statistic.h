@@ -20,8 +20,8 @@ namespace glassbench::engine {
 using FeatureTrack = std::vector<cv::Point2f>;
 
 struct MotionStatistic {
-  int num_features = 0;       // N: tracks used
-  int num_displacements = 0;  // M: displacements per track
+  int num_features = 0;            // N: tracks used
+  int num_displacements = 0;       // M: displacements per track
   std::vector<double> sigma2_px2;  // sigma_s^2 of each track (eq. 4), px^2, in track order
   double mean_sigma2_px2 = 0.0;    // mean_s sigma_s^2, px^2 (the /mean-sigma variant's statistic)
   double k_px4 = 0.0;              // K (eq. 5), px^4

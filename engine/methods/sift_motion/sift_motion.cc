@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include "glassbench/datasets/bop_dataset.h"
@@ -163,8 +162,7 @@ std::vector<FeatureTrack> TrackDescriptors(const std::vector<cv::Mat>& frames,
                                            const std::vector<cv::KeyPoint>& first,
                                            const cv::Mat& first_desc, const cv::Rect& window,
                                            const SiftMotionOptions& o) {
-  cv::Ptr<cv::SIFT> sift =
-      cv::SIFT::create(0, 3, o.sift_contrast, o.sift_edge, o.sift_sigma);
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(0, 3, o.sift_contrast, o.sift_edge, o.sift_sigma);
   cv::BFMatcher matcher(cv::NORM_L2);
   std::vector<FeatureTrack> tracks(first.size());
   std::vector<int> alive;  // track index per row of prev_desc
@@ -236,8 +234,8 @@ bool SiftMotionOptions::IsValid(std::string* error) const {
   if (!(sigma_color > 0.0) || !(sigma_space_px > 0.0))
     return FailValidation(error, "sigma_color and sigma_space_px must be > 0");
   if (!(invalid_grey > 0.0 && invalid_grey < 64.0))
-    return FailValidation(error, "invalid_grey must lie in (0, 64) (got " +
-                                     std::to_string(invalid_grey) + ")");
+    return FailValidation(
+        error, "invalid_grey must lie in (0, 64) (got " + std::to_string(invalid_grey) + ")");
   std::string sub;
   if (!segmentation.IsValid(&sub)) return FailValidation(error, "segmentation." + sub);
   if (!support.IsValid(&sub)) return FailValidation(error, "support." + sub);
@@ -294,8 +292,7 @@ cv::Mat IrForGrabCut(const cv::Mat& ir) {
   double p99 = 1.0;
   if (!values.empty()) {
     const auto k = static_cast<std::size_t>(0.99 * static_cast<double>(values.size() - 1));
-    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k),
-                     values.end());
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
     p99 = std::max(static_cast<double>(values[k]), 1e-12);
   }
   cv::Mat grey(ir.size(), CV_8UC1);
@@ -380,10 +377,6 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
     }
     StageTimer t(times, "candidates");
     const cv::Mat cleaned = CleanInvalidMask(invalid, o.segmentation);
-    if (const char* dbg = std::getenv("GB_SIFT_DEBUG")) {  // TEMP
-      cv::imwrite(std::string(dbg) + "/invalid.png", invalid);
-      cv::imwrite(std::string(dbg) + "/cleaned.png", cleaned);
-    }
     for (const Segment& s : SegmentsFromMask(cleaned, o.segmentation.min_area_px)) {
       if (o.drop_border_candidates && TouchesBorder(s, size)) continue;
       if (table && !SegmentOnTable(s, *table)) continue;
@@ -454,8 +447,8 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
           std::vector<cv::KeyPoint> kp;
           cv::Mat desc;
           sift->detectAndCompute(burst_grey.front()(crop), inside(crop), kp, desc);
-          for (cv::KeyPoint& k : kp) k.pt += cv::Point2f(static_cast<float>(crop.x),
-                                                         static_cast<float>(crop.y));
+          for (cv::KeyPoint& k : kp)
+            k.pt += cv::Point2f(static_cast<float>(crop.x), static_cast<float>(crop.y));
           StageTimer tt(times, "tracking");
           if (o.descriptor_tracking) {
             const int reach = 40;
@@ -500,17 +493,21 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
       ++index;
       if (cand.label != "transparent") continue;
       const datasets::CameraIntrinsics& kr = ref.intrinsics;
-      // The base point: the lowest contour pixel on the table, moved back by the radius.
+      // The base point: the lowest pixel of the region near its centroid's column (the front of
+      // the object's foot; shadows beside it do not count), on the table, moved back by the
+      // radius.
       int v_low = -1;
-      double u_low = 0.0;
-      for (const cv::Point& p : cand.segment.contour) {
-        if (p.y > v_low) {
-          v_low = p.y;
-          u_low = p.x;
+      const double u_low = cand.segment.centroid_px.x;
+      {
+        const int uc = static_cast<int>(std::lround(u_low));
+        for (int v = cand.segment.box.y; v < cand.segment.box.y + cand.segment.box.height; ++v) {
+          for (int u = std::max(0, uc - 3); u <= std::min(size.width - 1, uc + 3); ++u) {
+            if (cand.segment.mask.at<std::uint8_t>(v, u)) v_low = std::max(v_low, v);
+          }
         }
       }
-      const std::optional<Eigen::Vector3d> front =
-          RayOnPlane(kr, u_low, v_low, table->plane);
+      if (v_low < 0) continue;
+      const std::optional<Eigen::Vector3d> front = RayOnPlane(kr, u_low, v_low, table->plane);
       if (!front) continue;
       const double radius_guess = 0.5 * cand.segment.box.width * front->z() / kr.fx;
       Eigen::Vector3d away = front->normalized();
@@ -533,83 +530,131 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
         if (std::abs(den) > 1e-12) height_guess = std::clamp((a * e - b * d) / den, 0.03, 0.4);
       }
       // Side views.
-      std::vector<AxisObservation> axis_obs;
       struct SideProfile {
         SilhouetteProfile profile;
         std::size_t view;
       };
+      std::vector<AxisObservation> axis_obs;
       std::vector<SideProfile> profiles;
-      for (std::size_t s = 0; s < plan.side.size(); ++s) {
-        const Observation& sv = views[plan.side[s]];
-        if (!sv.world_from_cam) continue;
-        const Rigid3d cam_from_world = sv.world_from_cam->Inverse();
-        // The projected cylinder.
-        Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
-        std::vector<cv::Point2f> proj;
-        bool behind = false;
-        for (int k = 0; k < 16; ++k) {
-          const double ang = 2.0 * M_PI * k / 16;
-          for (const double h : {0.0, height_guess}) {
-            const Eigen::Vector3d p = base_w + h * up +
-                                      radius_guess * (std::cos(ang) * e1 + std::sin(ang) * e2);
-            const Eigen::Vector3d pc = cam_from_world * p;
-            if (pc.z() <= 0.0) behind = true;
-            const Eigen::Vector2d px = sv.intrinsics.Project(pc);
-            proj.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()));
-          }
-        }
-        if (behind) continue;
-        const cv::Rect img(0, 0, sv.depth.cols, sv.depth.rows);
-        const cv::Rect cyl = cv::boundingRect(proj);
-        const cv::Rect window =
-            cv::Rect(cyl.x - o.side_window_margin_px, cyl.y - o.side_window_margin_px,
-                     cyl.width + 2 * o.side_window_margin_px,
-                     cyl.height + 2 * o.side_window_margin_px) &
-            img;
-        if (window.area() <= 0) continue;
-        cv::Mat mask = cv::Mat::zeros(sv.depth.size(), CV_8UC1);
-        side_invalid[s](window).copyTo(mask(window));
-        // Rows where the edge-on table behind the object lost its depth across the whole window's
-        // surroundings: there the silhouette is bounded by the projected cylinder [D].
-        for (int v = window.y; v < window.y + window.height; ++v) {
-          int outside = 0, outside_invalid = 0;
-          for (int u = std::max(0, window.x - 30); u < window.x; ++u, ++outside)
-            outside_invalid += side_invalid[s].at<std::uint8_t>(v, u) ? 1 : 0;
-          for (int u = window.x + window.width; u < std::min(img.width, window.x + window.width + 30);
-               ++u, ++outside)
-            outside_invalid += side_invalid[s].at<std::uint8_t>(v, u) ? 1 : 0;
-          if (outside > 0 && outside_invalid > 0.6 * outside) {
-            for (int u = window.x; u < window.x + window.width; ++u) {
-              if (u < cyl.x || u >= cyl.x + cyl.width) mask.at<std::uint8_t>(v, u) = 0;
+      auto segment_side_views = [&](const Eigen::Vector3d& base_w) {
+        axis_obs.clear();
+        profiles.clear();
+        for (std::size_t s = 0; s < plan.side.size(); ++s) {
+          const Observation& sv = views[plan.side[s]];
+          if (!sv.world_from_cam) continue;
+          const Rigid3d cam_from_world = sv.world_from_cam->Inverse();
+          // The projected cylinder.
+          Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+          std::vector<cv::Point2f> proj;
+          bool behind = false;
+          for (int k = 0; k < 16; ++k) {
+            const double ang = 2.0 * M_PI * k / 16;
+            for (const double h : {0.0, height_guess}) {
+              const Eigen::Vector3d p =
+                  base_w + h * up + radius_guess * (std::cos(ang) * e1 + std::sin(ang) * e2);
+              const Eigen::Vector3d pc = cam_from_world * p;
+              if (pc.z() <= 0.0) behind = true;
+              const Eigen::Vector2d px = sv.intrinsics.Project(pc);
+              proj.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()));
             }
           }
+          if (behind) continue;
+          const cv::Rect img(0, 0, sv.depth.cols, sv.depth.rows);
+          const cv::Rect cyl = cv::boundingRect(proj);
+          const cv::Rect window =
+              cv::Rect(cyl.x - o.side_window_margin_px, cyl.y - o.side_window_margin_px,
+                       cyl.width + 2 * o.side_window_margin_px,
+                       cyl.height + 2 * o.side_window_margin_px) &
+              img;
+          if (window.area() <= 0) continue;
+          cv::Mat mask = cv::Mat::zeros(sv.depth.size(), CV_8UC1);
+          side_invalid[s](window).copyTo(mask(window));
+          // Below the front of the projected base the table is in front of the object.
+          const int v_floor = std::min(window.y + window.height, cyl.y + cyl.height + 2);
+          if (v_floor < window.y + window.height) {
+            mask(cv::Rect(window.x, v_floor, window.width, window.y + window.height - v_floor))
+                .setTo(0);
+          }
+          // Rows where the edge-on table behind the object lost its depth across the window's
+          // surroundings too (a band between the horizon and the base): there the silhouette takes
+          // the column span of the nearest row above the band [D].
+          // Where the silhouette may lie: the window above the floor, narrowed in band rows.
+          cv::Mat allowed = cv::Mat::zeros(mask.size(), CV_8UC1);
+          allowed(cv::Rect(window.x, window.y, window.width, v_floor - window.y)).setTo(255);
+          int span_lo = -1, span_hi = -1;
+          for (int v = window.y; v < v_floor; ++v) {
+            int outside = 0, outside_invalid = 0;
+            for (int u = std::max(0, window.x - 30); u < window.x; ++u, ++outside)
+              outside_invalid += side_invalid[s].at<std::uint8_t>(v, u) ? 1 : 0;
+            for (int u = window.x + window.width;
+                 u < std::min(img.width, window.x + window.width + 30); ++u, ++outside)
+              outside_invalid += side_invalid[s].at<std::uint8_t>(v, u) ? 1 : 0;
+            const bool band = outside > 0 && outside_invalid > 0.6 * outside;
+            std::uint8_t* row = mask.ptr<std::uint8_t>(v);
+            if (!band) {
+              int lo = -1, hi = -1;
+              for (int u = window.x; u < window.x + window.width; ++u) {
+                if (!row[u]) continue;
+                if (lo < 0) lo = u;
+                hi = u;
+              }
+              if (lo >= 0) {
+                span_lo = lo;
+                span_hi = hi;
+              }
+              continue;
+            }
+            for (int u = window.x; u < window.x + window.width; ++u) {
+              const bool in_span = span_lo >= 0 && u >= span_lo && u <= span_hi;
+              row[u] = in_span ? 255 : 0;
+              allowed.at<std::uint8_t>(v, u) =
+                  span_lo >= 0 && u >= span_lo - 4 && u <= span_hi + 4 ? 255 : 0;
+            }
+          }
+          cv::Mat cleaned = CleanInvalidMask(mask, o.segmentation);
+          cv::Mat inside_window = cv::Mat::zeros(mask.size(), CV_8UC1);
+          inside_window(window).setTo(255);
+          cleaned = LargestComponent(cleaned & inside_window);
+          if (cv::countNonZero(cleaned) < o.segmentation.min_area_px) continue;
+          cv::Mat a_rgb = o.segmentation.use_grabcut
+                              ? CandidateGrabCut(sv.rgb, cleaned, o.segmentation)
+                              : cleaned;
+          if (cv::countNonZero(a_rgb) == 0) a_rgb = cleaned;
+          cv::Mat a_ir;
+          if (!side_ir[s].empty() && o.segmentation.use_grabcut)
+            a_ir = CandidateGrabCut(side_ir[s], cleaned, o.segmentation);
+          a_rgb &= allowed;
+          if (!a_ir.empty()) a_ir &= allowed;
+          cv::Mat merged = o.use_ir && !a_ir.empty() && cv::countNonZero(a_ir) > 0
+                                     ? MergedSilhouette(a_rgb, a_ir, o)
+                                     : FilledContour(SmoothedContour(a_rgb, o), a_rgb.size());
+          merged &= allowed;
+          const Eigen::Vector2d b0 = sv.intrinsics.Project(cam_from_world * base_w);
+          const Eigen::Vector2d b1 = sv.intrinsics.Project(cam_from_world * (base_w + 0.1 * up));
+          std::optional<SilhouetteProfile> profile =
+              ProfileFromMask(merged, 5, cv::Point2d(b0.x() - b1.x(), b0.y() - b1.y()));
+          if (!profile) continue;
+          axis_obs.push_back({sv.intrinsics, cam_from_world, profile->Line()});
+          profiles.push_back({*profile, plan.side[s]});
         }
-        cv::Mat cleaned = CleanInvalidMask(mask, o.segmentation);
-        cv::Mat inside_window = cv::Mat::zeros(mask.size(), CV_8UC1);
-        inside_window(window).setTo(255);
-        cleaned = LargestComponent(cleaned & inside_window);
-        if (cv::countNonZero(cleaned) < o.segmentation.min_area_px) continue;
-        cv::Mat a_rgb = o.segmentation.use_grabcut
-                            ? CandidateGrabCut(sv.rgb, cleaned, o.segmentation)
-                            : cleaned;
-        if (cv::countNonZero(a_rgb) == 0) a_rgb = cleaned;
-        cv::Mat a_ir;
-        if (!side_ir[s].empty() && o.segmentation.use_grabcut)
-          a_ir = CandidateGrabCut(side_ir[s], cleaned, o.segmentation);
-        const cv::Mat merged =
-            o.use_ir && !a_ir.empty() && cv::countNonZero(a_ir) > 0
-                ? MergedSilhouette(a_rgb, a_ir, o)
-                : FilledContour(SmoothedContour(a_rgb, o), a_rgb.size());
-        std::optional<SilhouetteProfile> profile = ProfileFromMask(merged);
-        if (!profile) continue;
-        axis_obs.push_back({sv.intrinsics, cam_from_world, profile->Line()});
-        profiles.push_back({*profile, plan.side[s]});
-      }
-      if (profiles.empty()) continue;
-      // The axis: triangulated, or the reference base point.
+      };
+      // The axis: triangulated, or the reference base point. The side views are segmented
+      // again about a triangulated axis that moved by more than 5 mm (the reference view's base
+      // point lies off the axis by the shadows in its region).
       const Eigen::Vector3d table_point_w = world_from_ref * table->plane.Project(base_in_ref);
+      segment_side_views(base_w);
+      if (profiles.empty()) continue;
       if (o.axis_from_side_views) {
-        if (const auto axis = TriangulateVerticalAxis(axis_obs, up, table_point_w)) base_w = *axis;
+        if (const auto axis = TriangulateVerticalAxis(axis_obs, up, table_point_w)) {
+          if ((*axis - base_w).norm() > 0.005) {
+            segment_side_views(*axis);
+            if (profiles.empty()) continue;
+            const auto again = TriangulateVerticalAxis(axis_obs, up, table_point_w);
+            base_w = again ? *again : *axis;
+          } else {
+            base_w = *axis;
+          }
+        }
       }
       // The base on the table.
       base_w -= up.dot(base_w - table_point_w) * up;
@@ -664,10 +709,10 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
         std::filesystem::create_directories(o.profile_dir);
         datasets::PlyWriteOptions ply;
         ply.scale = 0.001;
-        datasets::WritePly(std::filesystem::path(o.profile_dir) /
-                               (datasets::FormatId(ref.scene_id) + "_" +
-                                std::to_string(index) + ".ply"),
-                           RevolveProfile(cand.profile, o.revolution_step_deg), ply);
+        datasets::WritePly(
+            std::filesystem::path(o.profile_dir) /
+                (datasets::FormatId(ref.scene_id) + "_" + std::to_string(index) + ".ply"),
+            RevolveProfile(cand.profile, o.revolution_step_deg), ply);
       }
     }
   }
@@ -778,19 +823,26 @@ MethodEntry SiftMotionMethod() {
   OracleNeeds masks;
   masks.masks = true;
   m.variants = {
-      {"", "papers/001 as published: SIFT-motion classification, reconstruction by revolution",
+      {"",
+       "papers/001 as published: SIFT-motion classification, reconstruction by revolution",
        {},
        {}},
-      {"invalid-depth-only", "every invalid-depth candidate transparent (Table 1's baseline)",
+      {"invalid-depth-only",
+       "every invalid-depth candidate transparent (Table 1's baseline)",
        {{"invalid_depth_only", true}},
        {}},
       {"rgb-only", "no IR GrabCut, no RGB-IR merge", {{"use_ir", false}}, {}},
-      {"no-bilateral", "no depth filter (S1): the raw invalid mask", {{"use_bilateral", false}}, {}},
+      {"no-bilateral",
+       "no depth filter (S1): the raw invalid mask",
+       {{"use_bilateral", false}},
+       {}},
       {"mean-sigma", "threshold the mean sigma_s^2 instead of K", {{"use_mean_sigma", true}}, {}},
-      {"descriptor-tracking", "SIFT descriptor matching instead of Lucas-Kanade",
+      {"descriptor-tracking",
+       "SIFT descriptor matching instead of Lucas-Kanade",
        {{"descriptor_tracking", true}},
        {}},
-      {"plane-base", "the axis from the reference view's base point on the table",
+      {"plane-base",
+       "the axis from the reference view's base point on the table",
        {{"axis_from_side_views", false}},
        {}},
       {"oracle-candidates", "ORACLE: candidates are the ground-truth visible masks", {}, masks},

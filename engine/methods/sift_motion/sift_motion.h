@@ -111,7 +111,7 @@ struct SiftMotionOptions {
 
 // What the method found for one candidate of the reference view.
 struct SiftMotionCandidate {
-  Segment segment;  // reference view, the merged RGB (+ IR) region
+  Segment segment;    // reference view, the merged RGB (+ IR) region
   std::string label;  // "transparent", "opaque", "undecided"
   MotionStatistic statistic;
   bool located = false;
