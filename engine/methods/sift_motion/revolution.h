@@ -48,9 +48,9 @@ struct RadiusProfile {
 };
 
 // The largest distance from the up axis (through base_point_in_obj along up_axis_in_obj) of the
-// model's vertices in each bin of height above the base point (the spec's r_m). Bins without a
-// vertex take the larger neighbour's value below them (a cylinder's wall has vertices at its ends
-// only).
+// model's surface in each bin of height above the base point (the spec's r_m): its vertices and
+// points along its edges every half bin (the spec says vertices, but a straight glass's outer wall
+// has vertices at its two ends only, and the bins between would see only the inner wall).
 RadiusProfile ModelRadiusProfile(const datasets::ObjectModel& model, double bin_m);
 
 // The radii a side view gives (S8): per silhouette row at `along` px from the axis's base row

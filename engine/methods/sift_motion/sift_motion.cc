@@ -626,8 +626,8 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
           a_rgb &= allowed;
           if (!a_ir.empty()) a_ir &= allowed;
           cv::Mat merged = o.use_ir && !a_ir.empty() && cv::countNonZero(a_ir) > 0
-                                     ? MergedSilhouette(a_rgb, a_ir, o)
-                                     : FilledContour(SmoothedContour(a_rgb, o), a_rgb.size());
+                               ? MergedSilhouette(a_rgb, a_ir, o)
+                               : FilledContour(SmoothedContour(a_rgb, o), a_rgb.size());
           merged &= allowed;
           const Eigen::Vector2d b0 = sv.intrinsics.Project(cam_from_world * base_w);
           const Eigen::Vector2d b1 = sv.intrinsics.Project(cam_from_world * (base_w + 0.1 * up));

@@ -1,0 +1,305 @@
+// sift_motion (engine/methods/sift_motion/, papers/001) on analytic fixtures: the SIFT-motion
+// statistic (eq. 3-5) on synthetic tracks, the contour smoothing of eq. 6 on a circle, the radius
+// profile of a side view of a library object against the model's own, and the axis triangulated
+// from noise-free image lines.
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "glassbench/datasets/error.h"
+#include "glassbench/datasets/object_library.h"
+#include "glassbench/engine/registry.h"
+#include "methods/sift_motion/contour.h"
+#include "methods/sift_motion/motion_statistic.h"
+#include "methods/sift_motion/revolution.h"
+#include "methods/sift_motion/sift_motion.h"
+#include "synthetic_depth_scene.h"
+
+namespace glassbench::engine {
+namespace {
+
+using datasets::CameraIntrinsics;
+using datasets::Rigid3d;
+
+FeatureTrack Track(cv::Point2f start, const std::vector<cv::Point2f>& steps) {
+  FeatureTrack t = {start};
+  for (const cv::Point2f& d : steps) t.push_back(t.back() + d);
+  return t;
+}
+
+TEST(MotionStatistic, ConstantDisplacementGivesZero) {
+  // A Lambertian point under a translation parallel to the image plane: a constant displacement
+  // per track (different tracks, different depths, different displacements).
+  std::vector<FeatureTrack> tracks;
+  for (int s = 0; s < 10; ++s) {
+    const cv::Point2f d(3.0f + 0.5f * s, -0.25f * s);
+    tracks.push_back(Track({100.0f + 7 * s, 50.0f + 3 * s}, {d, d, d, d}));
+  }
+  const MotionStatistic m = ComputeMotionStatistic(tracks);
+  EXPECT_EQ(m.num_features, 10);
+  EXPECT_EQ(m.num_displacements, 4);
+  for (const double s2 : m.sigma2_px2) EXPECT_NEAR(s2, 0.0, 1e-9);
+  EXPECT_NEAR(m.k_px4, 0.0, 1e-12);
+  EXPECT_NEAR(m.mean_sigma2_px2, 0.0, 1e-9);
+}
+
+TEST(MotionStatistic, KnownScatterGivesAnalyticValue) {
+  // Track s alternates d and d + (e_s, 0): mean d + e_s / 2, every deviation e_s / 2, so
+  // sigma_s^2 = e_s^2 / 4 (eq. 4). With e = 0, 2, 4: sigma^2 = 0, 1, 4, mean 5/3,
+  // K = ((5/3)^2 + (2/3)^2 + (7/3)^2) / 3 = 78 / 27 (eq. 5).
+  std::vector<FeatureTrack> tracks;
+  for (const float e : {0.0f, 2.0f, 4.0f}) {
+    const cv::Point2f d(5.0f, 1.0f), d2(5.0f + e, 1.0f);
+    tracks.push_back(Track({10.0f, 10.0f}, {d, d2, d, d2}));
+  }
+  const MotionStatistic m = ComputeMotionStatistic(tracks);
+  ASSERT_EQ(m.sigma2_px2.size(), 3u);
+  EXPECT_NEAR(m.sigma2_px2[0], 0.0, 1e-9);
+  EXPECT_NEAR(m.sigma2_px2[1], 1.0, 1e-9);
+  EXPECT_NEAR(m.sigma2_px2[2], 4.0, 1e-9);
+  EXPECT_NEAR(m.mean_sigma2_px2, 5.0 / 3.0, 1e-9);
+  EXPECT_NEAR(m.k_px4, 78.0 / 27.0, 1e-9);
+}
+
+TEST(MotionStatistic, UnequalStepsAreScaledToTheFirst) {
+  // Camera steps of 1, 2, 1 cm: a Lambertian point moves 3, 6, 3 px; scaled by |dt_0| / |dt_i| it
+  // is constant again.
+  std::vector<FeatureTrack> tracks = {Track({0, 0}, {{3, 0}, {6, 0}, {3, 0}}),
+                                      Track({5, 5}, {{1, 1}, {2, 2}, {1, 1}})};
+  EXPECT_GT(ComputeMotionStatistic(tracks).sigma2_px2[0], 1.0);
+  const MotionStatistic m = ComputeMotionStatistic(tracks, {1.0, 0.5, 1.0});
+  EXPECT_NEAR(m.sigma2_px2[0], 0.0, 1e-9);
+  EXPECT_NEAR(m.sigma2_px2[1], 0.0, 1e-9);
+  EXPECT_NEAR(m.k_px4, 0.0, 1e-12);
+}
+
+TEST(MotionStatistic, MalformedTracksAreErrors) {
+  EXPECT_EQ(ComputeMotionStatistic({}).num_features, 0);
+  EXPECT_THROW(ComputeMotionStatistic({FeatureTrack{{0, 0}}}), Error);
+  EXPECT_THROW(ComputeMotionStatistic({Track({0, 0}, {{1, 0}}), Track({0, 0}, {{1, 0}, {1, 0}})}),
+               Error);
+  EXPECT_THROW(ComputeMotionStatistic({Track({0, 0}, {{1, 0}, {1, 0}})}, {1.0}), Error);
+}
+
+std::vector<cv::Point2d> Circle(double radius, cv::Point2d centre, double step_px) {
+  std::vector<cv::Point2d> c;
+  const int n = static_cast<int>(std::lround(2.0 * std::numbers::pi * radius / step_px));
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n;
+    c.push_back(centre + cv::Point2d(radius * std::cos(a), radius * std::sin(a)));
+  }
+  return c;
+}
+
+double MeanRadius(const std::vector<cv::Point2d>& c, cv::Point2d centre) {
+  double sum = 0.0;
+  for (const cv::Point2d& p : c) sum += cv::norm(p - centre);
+  return sum / static_cast<double>(c.size());
+}
+
+TEST(ContourSmoothing, CircleKeepsItsRadiusWithinTheStatedShrinkage) {
+  // Eq. 6 with sigma = 3 px over 7 sigma on a circle of radius 40 px sampled at 1 px: the
+  // Gaussian average of a rotating vector shrinks it to R exp(-sigma^2 / (2 R^2)), 0.112 px here
+  // (the spec's "about sigma^2 kappa" with kappa = 1 / R is twice that: an upper bound).
+  const cv::Point2d centre(100.0, 80.0);
+  for (const double radius : {20.0, 40.0, 80.0}) {
+    const std::vector<cv::Point2d> circle = Circle(radius, centre, 1.0);
+    const std::vector<cv::Point2d> smooth = SmoothClosedContour(circle, 3.0, 7.0);
+    ASSERT_EQ(smooth.size(), circle.size());
+    const double expected = radius * std::exp(-9.0 / (2.0 * radius * radius));
+    EXPECT_NEAR(MeanRadius(smooth, centre), expected, 0.01) << radius;
+    EXPECT_GT(MeanRadius(smooth, centre), radius - 9.0 / radius);
+    EXPECT_LT(MeanRadius(smooth, centre), radius);
+  }
+}
+
+TEST(ContourSmoothing, SuppressesNoiseOfTheContour) {
+  const cv::Point2d centre(100.0, 100.0);
+  std::vector<cv::Point2d> circle = Circle(50.0, centre, 1.0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (cv::Point2d& p : circle) p += (p - centre) * (noise(rng) / 50.0);
+  auto radius_sd = [&](const std::vector<cv::Point2d>& c) {
+    const double mean = MeanRadius(c, centre);
+    double ss = 0.0;
+    for (const cv::Point2d& p : c) ss += std::pow(cv::norm(p - centre) - mean, 2);
+    return std::sqrt(ss / static_cast<double>(c.size()));
+  };
+  const double before = radius_sd(circle);
+  const double after = radius_sd(SmoothClosedContour(circle, 3.0, 7.0));
+  EXPECT_GT(before, 0.8);
+  // White noise averaged by a Gaussian of sigma 3 taps: sd / sqrt(2 sqrt(pi) 3) = sd / 3.3.
+  EXPECT_LT(after, before / 2.5);
+  EXPECT_EQ(SmoothClosedContour(circle, 0.0).size(), circle.size());
+}
+
+TEST(ContourMerge, UnionAfterAligningCentroids) {
+  const cv::Size size(200, 200);
+  const std::vector<cv::Point2d> rgb = Circle(30.0, {100, 100}, 1.0);
+  const std::vector<cv::Point2d> ir_same = Circle(30.0, {103, 100}, 1.0);
+  // Shifted by 3 px (under the 5 px bound): moved back onto the RGB contour, the union is the
+  // RGB disc.
+  const cv::Mat merged = MergeContours(rgb, ir_same, size, 5.0);
+  const cv::Mat disc = FilledContour(rgb, size);
+  EXPECT_LE(cv::countNonZero(merged ^ disc), 10);
+  // A larger IR contour widens the union ("the maximum of the contours").
+  const cv::Mat wider = MergeContours(rgb, Circle(34.0, {100, 100}, 1.0), size, 5.0);
+  EXPECT_GT(cv::countNonZero(wider), cv::countNonZero(disc) + 500);
+}
+
+// The binary silhouette of a model seen by a camera (every face filled).
+cv::Mat Silhouette(const datasets::ObjectModel& model, const Rigid3d& cam_from_obj,
+                   const CameraIntrinsics& k) {
+  cv::Mat mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
+  constexpr int kSub = 8;  // fixed-point sub-pixel bits of cv::fillConvexPoly
+  for (const Eigen::Vector3i& f : model.mesh.faces) {
+    std::vector<cv::Point> tri;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector2d px = k.Project(cam_from_obj * model.mesh.vertices[f[i]]);
+      tri.emplace_back(static_cast<int>(std::lround(px.x() * (1 << kSub))),
+                       static_cast<int>(std::lround(px.y() * (1 << kSub))));
+    }
+    cv::fillConvexPoly(mask, tri, cv::Scalar(255), cv::LINE_8, kSub);
+  }
+  return mask;
+}
+
+TEST(Revolution, SideViewProfileReproducesTheLibraryObjectsRadius) {
+  // A level side camera 8 mm above the table, 0.6 m from the axis (the side views of specs/001.md,
+  // low enough that the top of a foot is seen edge-on): the half-widths of the silhouette give r = d sin(atan(w / f)) per row, which
+  // must match the model's largest vertex radius per 2 mm bin within 2 mm at every height.
+  const CameraIntrinsics k{850.0, 850.0, 639.5, 479.5, 1280, 960};
+  // (Not the goblet: seen from its mid-height, the top of its foot disc and the far half of its
+  // rim lie in rows of other heights, a limit of any silhouette profile; docs/reproductions/
+  // sift_motion.md.)
+  for (const char* name : {"beaker", "cup", "graduated_cylinder", "test_tube"}) {
+    SCOPED_TRACE(name);
+    const datasets::ObjectModel model = datasets::MakeLibraryObject(name);
+    // The estimate of a bin is the mean radius of the silhouette rows in it; so is the truth: the
+    // model's radius on 0.25 mm bins averaged over each 2 mm bin (the foot's rounded top changes
+    // the radius by 2 cm within one bin).
+    const RadiusProfile fine = ModelRadiusProfile(model, 0.00025);
+    // Bins where the radius steps by more than 5 mm (a foot's rim) are not compared: a row's
+    // silhouette there mixes the two radii by perspective.
+    RadiusProfile truth;
+    std::vector<bool> steep;
+    for (std::size_t i = 0; i + 8 <= fine.radius_m.size(); i += 8) {
+      double sum = 0.0, lo = 1e9, hi = 0.0;
+      for (std::size_t j = i; j < i + 8; ++j) {
+        sum += fine.radius_m[j];
+        lo = std::min(lo, fine.radius_m[j]);
+        hi = std::max(hi, fine.radius_m[j]);
+      }
+      truth.radius_m.push_back(sum / 8.0);
+      steep.push_back(hi - lo > 0.005);
+    }
+    int compared = 0;
+    const double mid = 0.008;
+    const Rigid3d world_from_obj = testing::OnTable(0.03, 0.02, 0.4);
+    // The model stands with its base point on z = 0 (library models stand on their base).
+    const Rigid3d world_from_cam = testing::LookAt({0.03, -0.58, mid}, {0.03, 0.02, mid});
+    const Rigid3d cam_from_obj = world_from_cam.Inverse() * world_from_obj;
+    const cv::Mat mask = Silhouette(model, cam_from_obj, k);
+    const std::optional<SilhouetteProfile> profile =
+        ProfileFromMask(mask, 5, cv::Point2d(0.0, 1.0));
+    ASSERT_TRUE(profile);
+    const Eigen::Vector3d base_in_cam =
+        world_from_cam.Inverse() * (world_from_obj * model.base_point_in_obj);
+    const double v_base = k.Project(base_in_cam).y();
+    std::vector<double> rows, sum;
+    std::vector<int> count;
+    for (const double a : profile->along_px) rows.push_back(profile->axis_point_px.y + a);
+    AccumulateSideViewRadii(rows, profile->half_width_px, v_base, 0.6, k, 0.002, &sum, &count);
+    const RadiusProfile estimate = MeanProfile(sum, count, 0.002);
+    ASSERT_GE(estimate.radius_m.size() + 1, truth.radius_m.size());
+    // Every bin but the first and last (the rim and the foot, where a bin is partly empty).
+    for (std::size_t i = 1; i + 1 < truth.radius_m.size(); ++i) {
+      if (steep[i]) continue;
+      ++compared;
+      ASSERT_GE(estimate.radius_m[i], 0.0) << "bin " << i;
+      EXPECT_NEAR(estimate.radius_m[i], truth.radius_m[i], 0.002) << "height " << i * 2 << " mm";
+    }
+    EXPECT_GE(compared, static_cast<int>(truth.radius_m.size()) - 4);
+    // The nearest trained profile is the object's own.
+    double best = 1e9;
+    std::string best_name;
+    for (const char* other : {"beaker", "cup", "graduated_cylinder", "goblet", "test_tube"}) {
+      const double d =
+          ProfileDistance(estimate, ModelRadiusProfile(datasets::MakeLibraryObject(other), 0.002));
+      if (d < best) {
+        best = d;
+        best_name = other;
+      }
+    }
+    EXPECT_EQ(best_name, name);
+    // The revolved surface has the profile's radius on every circle.
+    const datasets::TriangleMesh cloud = RevolveProfile(estimate, 5.0);
+    ASSERT_FALSE(cloud.vertices.empty());
+    for (std::size_t v = 0; v < cloud.vertices.size(); v += 72) {
+      const Eigen::Vector3d& p = cloud.vertices[v];
+      const auto bin = static_cast<std::size_t>(p.z() / 0.002);
+      EXPECT_NEAR(p.head<2>().norm(), estimate.radius_m[bin], 1e-12);
+    }
+  }
+}
+
+TEST(Revolution, AxisTriangulationIsExactOnNoiseFreeLines) {
+  const CameraIntrinsics k{425.0, 425.0, 423.5, 239.5, 848, 480};
+  const Eigen::Vector3d axis_point(0.07, 0.03, 0.0);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  auto observe = [&](const Rigid3d& world_from_cam) {
+    const Rigid3d cam_from_world = world_from_cam.Inverse();
+    const Eigen::Vector2d a = k.Project(cam_from_world * axis_point);
+    const Eigen::Vector2d b = k.Project(cam_from_world * (axis_point + 0.1 * up));
+    const Eigen::Vector3d l = Eigen::Vector3d(a.x(), a.y(), 1.0).cross(Eigen::Vector3d(b.x(), b.y(), 1.0));
+    return AxisObservation{k, cam_from_world, cv::Vec3d(l.x(), l.y(), l.z())};
+  };
+  // Two level side views 20 deg apart, and a third looking down (the line is then not vertical in
+  // the image, the plane formula holds all the same).
+  std::vector<AxisObservation> views = {observe(testing::LookAt({-0.1, -0.59, 0.08}, {0, 0, 0.08})),
+                                        observe(testing::LookAt({0.1, -0.59, 0.08}, {0, 0, 0.08}))};
+  const std::optional<Eigen::Vector3d> two =
+      TriangulateVerticalAxis(views, up, Eigen::Vector3d(0.0, 0.0, 0.0));
+  ASSERT_TRUE(two);
+  EXPECT_NEAR((*two - axis_point).norm(), 0.0, 1e-9);
+  views.push_back(observe(testing::LookAt({0.3, -0.4, 0.5}, {0, 0, 0.05})));
+  const std::optional<Eigen::Vector3d> three =
+      TriangulateVerticalAxis(views, up, Eigen::Vector3d(0.2, -0.1, 0.0));
+  ASSERT_TRUE(three);
+  EXPECT_NEAR((*three - axis_point).norm(), 0.0, 1e-9);
+  // One view, or two from the same place, cannot fix the axis.
+  EXPECT_FALSE(TriangulateVerticalAxis({views[0]}, up, Eigen::Vector3d::Zero()));
+  EXPECT_FALSE(TriangulateVerticalAxis({views[0], views[0]}, up, Eigen::Vector3d::Zero()));
+}
+
+TEST(SiftMotion, RegisteredWithItsVariants) {
+  const Registry& registry = Registry::Default();
+  const VariantInfo v = registry.Variant("sift_motion");
+  EXPECT_TRUE(v.needs.sequence);
+  EXPECT_TRUE(v.needs.ir);
+  EXPECT_FALSE(v.uses_oracle());
+  for (const char* row : {"invalid-depth-only", "rgb-only", "no-bilateral", "mean-sigma",
+                          "descriptor-tracking", "plane-base"}) {
+    EXPECT_FALSE(registry.Variant(std::string("sift_motion/") + row).uses_oracle()) << row;
+  }
+  EXPECT_TRUE(registry.Variant("sift_motion/oracle-candidates").uses_oracle());
+  MethodOptions options = registry.DefaultOptions("sift_motion");
+  options.Set("invalid_grey", 70.0 - 10.0);
+  EXPECT_THROW(options.Set("invalid_grey", 70.0), Error);
+}
+
+TEST(SiftMotion, DepthGreyMapsValidDepthAbove64) {
+  cv::Mat depth(10, 10, CV_32FC1, cv::Scalar(0.6f));
+  depth(cv::Rect(0, 0, 5, 10)).setTo(0.9f);
+  depth.at<float>(3, 3) = 0.0f;
+  const cv::Mat grey = DepthGrey(depth);
+  EXPECT_EQ(grey.at<std::uint8_t>(3, 3), 0);
+  EXPECT_EQ(grey.at<std::uint8_t>(0, 9), 64);
+  EXPECT_EQ(grey.at<std::uint8_t>(0, 0), 255);
+}
+
+}  // namespace
+}  // namespace glassbench::engine
