@@ -48,7 +48,7 @@ def scene(name, objects, seed, distance=0.6, factors=None):
         "    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}",
         "    background: {wall: true, distance: 0.6, texture: painting}",
         "    lighting: {preset: office}",
-        "    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}",
+        "    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}",
     ]
     return lines + camera(distance, 4)
 
@@ -105,8 +105,8 @@ def main():
     calib = [scene(f"c{k:02d}", objs, 20010 + k) for k, objs in combos() if k % 3 == 0]
     suite("scenarios/suites/sift_motion/calibration.yaml", "sift_motion/calibration",
           "The seed-disjoint suite K_thr is calibrated on (never the test scenes).",
-          "10 scenes like table1.yaml with other seeds (other placements); sift_motion only.",
-          2001, calib, ["sift_motion"],
+          "10 scenes like table1.yaml with other seeds (other placements); sift_motion and /mean-sigma.",
+          2001, calib, ["sift_motion", "sift_motion/mean-sigma"],
           "reports:\n  title: papers/001 threshold calibration\n  overlays: 0\n"
           "  sections: [overview, papers001, labels]\n", "")
     smoke = [scene("s1", ["goblet", "beaker", "cup", "black_mug"], 30011)]
@@ -116,15 +116,15 @@ def main():
           3001, smoke, ["sift_motion", "sift_motion/invalid-depth-only"],
           "reports:\n  title: papers/001 smoke\n  references: [papers/001/table1]\n  overlays: 1\n"
           "  sections: [overview, papers001, labels, timing]\n",
-          "expectations:   # every stage ran (one scene is no measurement)\n"
-          "  - variant: sift-motion\n    metric: mean_image_time_s\n    at_least: 0.0\n")
+          "expectations:   # every stage ran and was scored (one scene is no measurement)\n"
+          "  - variant: sift-motion\n    metric: success_rate\n    at_least: 0.0\n")
     # Fig. 11: the camera path at 45..75 cm from the objects (reference 60 cm), same placements.
     fig = []
     for k, objs in combos():
         if k % 3:
             continue
         for dcm in (45, 50, 55, 60, 65, 70, 75):
-            fig.append(scene(f"d{dcm}/t{k:02d}", objs, 10010 + k, dcm / 100.0,
+            fig.append(scene(f"d{dcm}-t{k:02d}", objs, 10010 + k, dcm / 100.0,
                              {"camera_distance_cm": dcm}))
     suite("scenarios/suites/sift_motion/fig11.yaml", "sift_motion/fig11",
           "papers/001 Fig. 11: location success against the camera's distance, 45-75 cm in 5 cm "

@@ -8,6 +8,7 @@
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/detection_labels.h"
 #include "glassbench/reports/overlay.h"
+#include "glassbench/reports/papers_001.h"
 #include "glassbench/reports/references.h"
 #include "glassbench/reports/report_writers.h"
 #include "glassbench/reports/scores.h"
@@ -125,10 +126,18 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
 // The key (StandardReportSections) of a section by its title.
 std::string SectionKey(const std::string& title) {
   static const std::vector<std::pair<std::string, std::string>> prefixes = {
-      {"Overview", "overview"},       {"BOP scores", "bop"},    {"Pose accuracy", "pose_accuracy"},
-      {"Recognition", "recognition"}, {"Material", "material"}, {"ADD-S", "adds"},
-      {"Detection", "detection"},     {"Timing", "timing"},     {"By factor", "factors"},
-      {"Examples", "examples"},       {"Labels", "labels"}};
+      {"Overview", "overview"},
+      {"BOP scores", "bop"},
+      {"Pose accuracy", "pose_accuracy"},
+      {"Recognition", "recognition"},
+      {"Material", "material"},
+      {"ADD-S", "adds"},
+      {"Detection", "detection"},
+      {"Timing", "timing"},
+      {"By factor", "factors"},
+      {"Examples", "examples"},
+      {"Labels", "labels"},
+      {"papers/001 Table 1", "papers001"}};
   for (const auto& [prefix, key] : prefixes) {
     if (title.starts_with(prefix)) return key;
   }
@@ -140,7 +149,7 @@ std::string SectionKey(const std::string& title) {
 const std::vector<std::string>& StandardReportSections() {
   static const std::vector<std::string> keys = {
       "overview",  "bop",    "pose_accuracy", "recognition", "material", "adds",
-      "detection", "timing", "factors",       "examples",    "labels"};
+      "detection", "timing", "factors",       "examples",    "labels",   "papers001"};
   return keys;
 }
 
@@ -317,6 +326,29 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
                             {},
                             {},
                             {}});
+  }
+
+  // papers/001 Table 1, grasp proxy and Fig. 11 (papers_001.h), for methods with detections.
+  if (!label_scores.empty()) {
+    const ReferenceTable* table1 = nullptr;
+    for (const ReferenceTable& ref : references) {
+      if (ref.id == "papers/001/table1") table1 = &ref;
+    }
+    try {
+      doc.sections.push_back(Papers001Section(
+          data,
+          options.dataset_root.empty() ? std::filesystem::path(data.dataset) : options.dataset_root,
+          table1));
+    } catch (const Error& e) {
+      doc.sections.push_back(
+          {"papers/001 Table 1: transparent object recognition",
+           "Left out: the dataset could not be opened (" + std::string(e.what()) + ").",
+           {},
+           {},
+           {},
+           {},
+           {}});
+    }
   }
 
   Section timing_section{

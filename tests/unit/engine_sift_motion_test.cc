@@ -169,8 +169,9 @@ cv::Mat Silhouette(const datasets::ObjectModel& model, const Rigid3d& cam_from_o
 
 TEST(Revolution, SideViewProfileReproducesTheLibraryObjectsRadius) {
   // A level side camera 8 mm above the table, 0.6 m from the axis (the side views of specs/001.md,
-  // low enough that the top of a foot is seen edge-on): the half-widths of the silhouette give r = d sin(atan(w / f)) per row, which
-  // must match the model's largest vertex radius per 2 mm bin within 2 mm at every height.
+  // low enough that the top of a foot is seen edge-on): the half-widths of the silhouette give r =
+  // d sin(atan(w / f)) per row, which must match the model's largest vertex radius per 2 mm bin
+  // within 2 mm at every height.
   const CameraIntrinsics k{850.0, 850.0, 639.5, 479.5, 1280, 960};
   // (Not the goblet: seen from its mid-height, the top of its foot disc and the far half of its
   // rim lie in rows of other heights, a limit of any silhouette profile; docs/reproductions/
@@ -254,7 +255,8 @@ TEST(Revolution, AxisTriangulationIsExactOnNoiseFreeLines) {
     const Rigid3d cam_from_world = world_from_cam.Inverse();
     const Eigen::Vector2d a = k.Project(cam_from_world * axis_point);
     const Eigen::Vector2d b = k.Project(cam_from_world * (axis_point + 0.1 * up));
-    const Eigen::Vector3d l = Eigen::Vector3d(a.x(), a.y(), 1.0).cross(Eigen::Vector3d(b.x(), b.y(), 1.0));
+    const Eigen::Vector3d l =
+        Eigen::Vector3d(a.x(), a.y(), 1.0).cross(Eigen::Vector3d(b.x(), b.y(), 1.0));
     return AxisObservation{k, cam_from_world, cv::Vec3d(l.x(), l.y(), l.z())};
   };
   // Two level side views 20 deg apart, and a third looking down (the line is then not vertical in

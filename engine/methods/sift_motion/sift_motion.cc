@@ -721,7 +721,9 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
   for (const SiftMotionCandidate& cand : out.candidates) {
     Detection det;
     det.label = cand.label;
-    det.score = cand.statistic.k_px4;
+    // The score is the statistic the label thresholds (K, or mean sigma^2 for /mean-sigma), so
+    // that a threshold can be calibrated from the detections side file alone.
+    det.score = o.use_mean_sigma ? cand.statistic.mean_sigma2_px2 : cand.statistic.k_px4;
     det.mask = cand.segment.mask;
     det.box = {cand.segment.box.x, cand.segment.box.y, cand.segment.box.width,
                cand.segment.box.height};

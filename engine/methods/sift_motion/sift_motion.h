@@ -20,8 +20,9 @@
 //  S9 the surface of revolution, the object frame on the table, cam_from_obj in the reference
 //     view, obj_id by the nearest trained radius profile.
 // Output on the reference view: a Detection per candidate (label transparent / opaque /
-// undecided, score = K in px^4, the candidate's mask and box; the position of a located object),
-// and a BOP row per located transparent candidate. The other views' results are empty.
+// undecided, score = K in px^4 (mean sigma_s^2 in px^2 for /mean-sigma), the candidate's mask and
+// box; the position of a located object), and a BOP row per located transparent candidate. The
+// other views' results are empty.
 
 #include <memory>
 #include <string>

@@ -9,14 +9,14 @@ sensor: {preset: realsense_d435}
 render: {samples_per_pixel: 2}
 
 scenes:
-  - name: d45/t00
+  - name: d45-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -27,14 +27,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t00
+  - name: d50-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -45,14 +45,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t00
+  - name: d55-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -63,14 +63,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t00
+  - name: d60-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -81,14 +81,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t00
+  - name: d65-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -99,14 +99,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t00
+  - name: d70-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -117,14 +117,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t00
+  - name: d75-t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -135,14 +135,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t03
+  - name: d45-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -153,14 +153,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t03
+  - name: d50-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -171,14 +171,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t03
+  - name: d55-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -189,14 +189,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t03
+  - name: d60-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -207,14 +207,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t03
+  - name: d65-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -225,14 +225,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t03
+  - name: d70-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -243,14 +243,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t03
+  - name: d75-t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -261,14 +261,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t06
+  - name: d45-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -279,14 +279,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t06
+  - name: d50-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -297,14 +297,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t06
+  - name: d55-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -315,14 +315,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t06
+  - name: d60-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -333,14 +333,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t06
+  - name: d65-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -351,14 +351,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t06
+  - name: d70-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -369,14 +369,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t06
+  - name: d75-t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -387,14 +387,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t09
+  - name: d45-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -405,14 +405,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t09
+  - name: d50-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -423,14 +423,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t09
+  - name: d55-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -441,14 +441,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t09
+  - name: d60-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -459,14 +459,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t09
+  - name: d65-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -477,14 +477,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t09
+  - name: d70-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -495,14 +495,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t09
+  - name: d75-t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -513,14 +513,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t12
+  - name: d45-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -531,14 +531,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t12
+  - name: d50-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -549,14 +549,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t12
+  - name: d55-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -567,14 +567,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t12
+  - name: d60-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -585,14 +585,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t12
+  - name: d65-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -603,14 +603,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t12
+  - name: d70-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -621,14 +621,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t12
+  - name: d75-t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -639,14 +639,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t15
+  - name: d45-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -657,14 +657,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t15
+  - name: d50-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -675,14 +675,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t15
+  - name: d55-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -693,14 +693,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t15
+  - name: d60-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -711,14 +711,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t15
+  - name: d65-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -729,14 +729,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t15
+  - name: d70-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -747,14 +747,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t15
+  - name: d75-t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -765,14 +765,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t18
+  - name: d45-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -783,14 +783,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t18
+  - name: d50-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -801,14 +801,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t18
+  - name: d55-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -819,14 +819,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t18
+  - name: d60-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -837,14 +837,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t18
+  - name: d65-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -855,14 +855,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t18
+  - name: d70-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -873,14 +873,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t18
+  - name: d75-t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -891,14 +891,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t21
+  - name: d45-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -909,14 +909,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t21
+  - name: d50-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -927,14 +927,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t21
+  - name: d55-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -945,14 +945,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t21
+  - name: d60-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -963,14 +963,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t21
+  - name: d65-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -981,14 +981,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t21
+  - name: d70-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -999,14 +999,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t21
+  - name: d75-t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -1017,14 +1017,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t24
+  - name: d45-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -1035,14 +1035,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t24
+  - name: d50-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -1053,14 +1053,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t24
+  - name: d55-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -1071,14 +1071,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t24
+  - name: d60-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -1089,14 +1089,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t24
+  - name: d65-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -1107,14 +1107,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t24
+  - name: d70-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1125,14 +1125,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t24
+  - name: d75-t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -1143,14 +1143,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45/t27
+  - name: d45-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -1161,14 +1161,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50/t27
+  - name: d50-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -1179,14 +1179,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55/t27
+  - name: d55-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -1197,14 +1197,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60/t27
+  - name: d60-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -1215,14 +1215,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65/t27
+  - name: d65-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -1233,14 +1233,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70/t27
+  - name: d70-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1251,14 +1251,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75/t27
+  - name: d75-t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.25, -0.05], [0.25, 0.05]], min_gap: 0.06, yaw: random}
+    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
