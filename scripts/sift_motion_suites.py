@@ -48,7 +48,7 @@ def scene(name, objects, seed, distance=0.6, factors=None):
         "    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}",
         "    background: {wall: true, distance: 0.6, texture: painting}",
         "    lighting: {preset: office}",
-        "    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}",
+        "    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}",
     ]
     return lines + camera(distance, 4)
 

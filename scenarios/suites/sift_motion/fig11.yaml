@@ -16,7 +16,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -34,7 +34,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -52,7 +52,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -70,7 +70,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -88,7 +88,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -106,7 +106,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -124,7 +124,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -142,7 +142,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -160,7 +160,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -178,7 +178,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -196,7 +196,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -214,7 +214,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -232,7 +232,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -250,7 +250,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -268,7 +268,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -286,7 +286,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -304,7 +304,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -322,7 +322,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -340,7 +340,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -358,7 +358,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -376,7 +376,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -394,7 +394,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -412,7 +412,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -430,7 +430,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -448,7 +448,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -466,7 +466,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -484,7 +484,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -502,7 +502,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -520,7 +520,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -538,7 +538,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -556,7 +556,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -574,7 +574,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -592,7 +592,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -610,7 +610,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -628,7 +628,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -646,7 +646,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -664,7 +664,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -682,7 +682,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -700,7 +700,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -718,7 +718,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -736,7 +736,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -754,7 +754,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -772,7 +772,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -790,7 +790,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -808,7 +808,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -826,7 +826,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -844,7 +844,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -862,7 +862,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -880,7 +880,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -898,7 +898,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -916,7 +916,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -934,7 +934,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -952,7 +952,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -970,7 +970,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -988,7 +988,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1006,7 +1006,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -1024,7 +1024,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -1042,7 +1042,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -1060,7 +1060,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -1078,7 +1078,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -1096,7 +1096,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -1114,7 +1114,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1132,7 +1132,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -1150,7 +1150,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -1168,7 +1168,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -1186,7 +1186,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -1204,7 +1204,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -1222,7 +1222,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -1240,7 +1240,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1258,7 +1258,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.3, -0.1], [0.3, 0.1]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
