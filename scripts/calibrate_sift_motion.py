@@ -7,7 +7,10 @@ scene_gt_info.json (depth-less = px_count_valid / px_count_visib < 0.5), and pri
 the threshold that maximises accuracy - miss (the midpoint between two neighbouring scores; ties:
 the smaller threshold) with its accuracy and miss. Usage:
 
-  scripts/calibrate_sift_motion.py RUN_FOLDER [--json OUT.json]
+  scripts/calibrate_sift_motion.py RUN_FOLDER [--json OUT.json] [--md OUT.md] [--list]
+
+--md writes the result as a Markdown table (docs/reproductions/sift_motion.md includes it);
+--list prints every instance's statistic.
 """
 import argparse
 import csv
@@ -25,6 +28,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run")
     ap.add_argument("--json", help="write the chosen thresholds here")
+    ap.add_argument("--md", help="write the result as a Markdown table here")
+    ap.add_argument("--list", action="store_true", help="print every instance's statistic")
     args = ap.parse_args()
     ev = os.path.join(args.run, "evaluation")
     meta = json.load(open(os.path.join(ev, "evaluation.json")))
@@ -81,10 +86,26 @@ def main():
                 best = (thr, acc, miss)
         print(f"{name}: {nt} transparent, {no} depth-less opaque instances; threshold {best[0]:.6g}: "
               f"accuracy {best[1]:.3f}, miss {best[2]:.3f}")
-        for k, s in sorted(samples, key=lambda x: (x[0], -1 if x[1] is None else x[1])):
-            print(f"  {k} {s}")
+        if args.list:
+            for k, s in sorted(samples, key=lambda x: (x[0], -1 if x[1] is None else x[1])):
+                print(f"  {k} {s}")
+        decided_t = sorted(s for k, s in samples if k == "t" and s is not None)
+        decided_o = sorted(s for k, s in samples if k == "o" and s is not None)
+        median = lambda v: v[len(v) // 2] if v else float("nan")
         out[name] = {"threshold": best[0], "accuracy": best[1], "miss": best[2],
-                     "transparent": nt, "depthless_opaque": no}
+                     "transparent": nt, "depthless_opaque": no,
+                     "transparent_decided": len(decided_t), "opaque_decided": len(decided_o),
+                     "transparent_median": median(decided_t), "opaque_median": median(decided_o)}
+    if args.md:
+        with open(args.md, "w") as f:
+            f.write("| variant | transparent instances (with a statistic) | depth-less opaque instances "
+                    "(with a statistic) | median statistic, transparent | median statistic, opaque | "
+                    "threshold | accuracy | miss |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n")
+            for name, r in out.items():
+                f.write(f"| {name} | {r['transparent']} ({r['transparent_decided']}) | "
+                        f"{r['depthless_opaque']} ({r['opaque_decided']}) | {r['transparent_median']:.3g} | "
+                        f"{r['opaque_median']:.3g} | {r['threshold']:.3g} | {r['accuracy']:.3f} | "
+                        f"{r['miss']:.3f} |\n")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=2, sort_keys=True)

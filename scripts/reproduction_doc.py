@@ -8,8 +8,11 @@ Every template line of the form
 is replaced by the section of RUNS_DIR/RUN/report/report.md under the heading HEADING (its caption,
 table and notes, up to the next heading), and every line
     {{expectations RUN}}
-by the PASS/FAIL lines of RUNS_DIR/RUN/results.json. No number is typed by hand: the tables are the
-ones `glassbench report` wrote. Everything else in the template is copied as it is.
+by the PASS/FAIL lines of RUNS_DIR/RUN/results.json, and every line
+    {{include RUN | FILE}}
+by the text of RUNS_DIR/RUN/FILE (what a script wrote from the run, e.g. a calibration). No number is
+typed by hand: the tables are the ones `glassbench report` wrote. Everything else in the template is
+copied as it is.
 """
 import json
 import re
@@ -43,7 +46,10 @@ def main():
     for line in open(template, encoding="utf-8").read().split("\n"):
         m = re.fullmatch(r"\{\{table (\S+) \| (.+)\}\}", line.strip())
         e = re.fullmatch(r"\{\{expectations (\S+)\}\}", line.strip())
-        if m:
+        i = re.fullmatch(r"\{\{include (\S+) \| (.+)\}\}", line.strip())
+        if i:
+            print(open(f"{runs}/{i.group(1)}/{i.group(2).strip()}", encoding="utf-8").read().strip())
+        elif m:
             print(section(f"{runs}/{m.group(1)}/report/report.md", m.group(2).strip()))
         elif e:
             print(expectations(f"{runs}/{e.group(1)}/results.json"))

@@ -48,7 +48,7 @@ def scene(name, objects, seed, distance=0.6, factors=None):
         "    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}",
         "    background: {wall: true, distance: 0.6, texture: painting}",
         "    lighting: {preset: office}",
-        "    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}",
+        "    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}",
     ]
     return lines + camera(distance, 4)
 
@@ -102,7 +102,8 @@ def main():
           "RealSense D435; sift_motion, its baseline (invalid-depth-only) and its variants.",
           1001, scenes, variants, reports, "")
     # Calibration: the same kind of scene, other seeds and arrangements (seed-disjoint).
-    calib = [scene(f"c{k:02d}", objs, 20010 + k) for k, objs in combos() if k % 3 == 0]
+    # One scene per triple, the depth-less object taking turns (each appears 3-4 times).
+    calib = [scene(f"c{k:02d}", objs, 20010 + k) for k, objs in combos() if k % 3 == (k // 3) % 3]
     suite("scenarios/suites/sift_motion/calibration.yaml", "sift_motion/calibration",
           "The seed-disjoint suite K_thr is calibrated on (never the test scenes).",
           "10 scenes like table1.yaml with other seeds (other placements); sift_motion and /mean-sigma.",
@@ -121,7 +122,7 @@ def main():
     # Fig. 11: the camera path at 45..75 cm from the objects (reference 60 cm), same placements.
     fig = []
     for k, objs in combos():
-        if k % 3:
+        if k % 3 != (k // 3) % 3:
             continue
         for dcm in (45, 50, 55, 60, 65, 70, 75):
             fig.append(scene(f"d{dcm}-t{k:02d}", objs, 10010 + k, dcm / 100.0,

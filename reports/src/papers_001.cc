@@ -83,7 +83,8 @@ std::vector<Papers001Score> ScorePapers001(const EvaluationData& data,
     score.method = method.name;
     std::map<std::tuple<int, int, int>, int> det_of;  // (scene, image, gt_id) -> det_id
     for (const DetectionMatch& m : data.detection_matches) {
-      if (m.method == method.name && m.gt_id >= 0) det_of[{m.scene_id, m.im_id, m.gt_id}] = m.det_id;
+      if (m.method == method.name && m.gt_id >= 0)
+        det_of[{m.scene_id, m.im_id, m.gt_id}] = m.det_id;
     }
     int transparent = 0, right = 0, depthless = 0, missed_as_transparent = 0, grasp = 0, near = 0;
     for (const GtRecord& g : data.gt) {
@@ -191,9 +192,9 @@ Section Papers001Section(const EvaluationData& data, const std::filesystem::path
       "method | transparent instances | accuracy | depth-less opaque instances | miss; the "
       "published column pairs the paper's 'Our method' with sift-motion and 'Method in [11]' "
       "with sift-motion-invalid-depth-only (every invalid-depth candidate called transparent).";
-  t.columns = {"method",         "transparent instances", "accuracy",
-               "depth-less opaque instances", "miss",    "published accuracy (%)",
-               "published miss (%)"};
+  t.columns = {
+      "method", "transparent instances",  "accuracy",          "depth-less opaque instances",
+      "miss",   "published accuracy (%)", "published miss (%)"};
   for (const Papers001Score& s : scores) {
     std::vector<Cell> row = {Cell::Text(s.method), Cell::Number(s.accuracy.trials, 0),
                              Cell::Rate(s.accuracy.value, s.accuracy.ci),
@@ -230,7 +231,8 @@ Section Papers001Section(const EvaluationData& data, const std::filesystem::path
   // Fig. 11: by the scenes' camera distance.
   bool has_distance = false;
   for (const Papers001Score& s : scores) {
-    for (const Papers001Instance& i : s.instances) has_distance |= i.factors.contains("camera_distance_cm");
+    for (const Papers001Instance& i : s.instances)
+      has_distance |= i.factors.contains("camera_distance_cm");
   }
   if (has_distance) {
     Table f;

@@ -29,8 +29,8 @@ namespace {
 
 namespace engine = glassbench::engine;
 namespace sim = glassbench::sim;
-using glassbench::datasets::Observation;
 using glassbench::datasets::ObjectModel;
+using glassbench::datasets::Observation;
 
 constexpr const char* kScene = R"(name: s1
 objects: [goblet, beaker, cup, black_mug]
@@ -38,7 +38,7 @@ seed: 30011
 table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
 background: {wall: true, distance: 0.6, texture: painting}
 lighting: {preset: office}
-placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
 sensor: {preset: realsense_d435}
 camera:
   segments:

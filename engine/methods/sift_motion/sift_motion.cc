@@ -776,6 +776,10 @@ const OptionBinder<SiftMotionOptions>& Binder() {
                 [](O& o) -> double& { return o.invalid_grey; })
         .Bool("use_grabcut", "S3: GrabCut refinement of the candidates",
               [](O& o) -> bool& { return o.segmentation.use_grabcut; })
+        .Int("closing_iterations", 0, 100, "S2: 3x3 closings of the invalid mask",
+             [](O& o) -> int& { return o.segmentation.closing_iterations; })
+        .Int("opening_iterations", 0, 100, "S2: 3x3 openings after the closing",
+             [](O& o) -> int& { return o.segmentation.opening_iterations; })
         .Double("min_area_px", 0, 1e7, "S2: smallest candidate, px",
                 [](O& o) -> double& { return o.segmentation.min_area_px; })
         .Bool("drop_border_candidates", "S2: drop candidates touching the image border",

@@ -15,7 +15,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -26,13 +26,13 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: c03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 20013
+  - name: c04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 20014
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -43,13 +43,13 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: c06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 20016
+  - name: c08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 20018
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -66,7 +66,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -77,13 +77,13 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: c12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 20022
+  - name: c13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 20023
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -94,13 +94,13 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: c15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 20025
+  - name: c17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 20027
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -117,7 +117,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -128,13 +128,13 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: c21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 20031
+  - name: c22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 20032
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -145,13 +145,13 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: c24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 20034
+  - name: c26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 20036
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -168,7 +168,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}

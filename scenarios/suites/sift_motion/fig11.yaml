@@ -16,7 +16,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -34,7 +34,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -52,7 +52,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -70,7 +70,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -88,7 +88,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -106,7 +106,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -124,7 +124,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -135,14 +135,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d45-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -153,14 +153,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d50-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -171,14 +171,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d55-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -189,14 +189,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d60-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -207,14 +207,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d65-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -225,14 +225,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d70-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -243,14 +243,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75-t03
-    objects: [goblet, beaker, graduated_cylinder, black_mug]
-    seed: 10013
+  - name: d75-t04
+    objects: [goblet, beaker, graduated_cylinder, chrome_can]
+    seed: 10014
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -261,14 +261,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d45-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -279,14 +279,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d50-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -297,14 +297,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d55-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -315,14 +315,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d60-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -333,14 +333,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d65-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -351,14 +351,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d70-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -369,14 +369,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75-t06
-    objects: [goblet, beaker, cup, black_mug]
-    seed: 10016
+  - name: d75-t08
+    objects: [goblet, beaker, cup, glossy_dark_bowl]
+    seed: 10018
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -394,7 +394,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -412,7 +412,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -430,7 +430,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -448,7 +448,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -466,7 +466,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -484,7 +484,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -502,7 +502,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -513,14 +513,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d45-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -531,14 +531,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d50-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -549,14 +549,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d55-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -567,14 +567,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d60-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -585,14 +585,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d65-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -603,14 +603,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d70-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -621,14 +621,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75-t12
-    objects: [goblet, test_tube, cup, black_mug]
-    seed: 10022
+  - name: d75-t13
+    objects: [goblet, test_tube, cup, chrome_can]
+    seed: 10023
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -639,14 +639,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d45-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -657,14 +657,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d50-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -675,14 +675,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d55-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -693,14 +693,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d60-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -711,14 +711,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d65-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -729,14 +729,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d70-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -747,14 +747,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75-t15
-    objects: [goblet, graduated_cylinder, cup, black_mug]
-    seed: 10025
+  - name: d75-t17
+    objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10027
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -772,7 +772,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -790,7 +790,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -808,7 +808,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -826,7 +826,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -844,7 +844,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -862,7 +862,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -880,7 +880,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -891,14 +891,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d45-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -909,14 +909,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d50-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -927,14 +927,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d55-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -945,14 +945,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d60-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -963,14 +963,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d65-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -981,14 +981,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d70-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -999,14 +999,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75-t21
-    objects: [beaker, test_tube, cup, black_mug]
-    seed: 10031
+  - name: d75-t22
+    objects: [beaker, test_tube, cup, chrome_can]
+    seed: 10032
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -1017,14 +1017,14 @@ scenes:
             - {eye: [-0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
-  - name: d45-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d45-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 45}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -1035,14 +1035,14 @@ scenes:
             - {eye: [-0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.4500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0781, -0.4432, 0.08], target: [0, 0, 0.08]}
-  - name: d50-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d50-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 50}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -1053,14 +1053,14 @@ scenes:
             - {eye: [-0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0868, -0.4924, 0.08], target: [0, 0, 0.08]}
-  - name: d55-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d55-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 55}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -1071,14 +1071,14 @@ scenes:
             - {eye: [-0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.5500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0955, -0.5416, 0.08], target: [0, 0, 0.08]}
-  - name: d60-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d60-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 60}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -1089,14 +1089,14 @@ scenes:
             - {eye: [-0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
-  - name: d65-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d65-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 65}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -1107,14 +1107,14 @@ scenes:
             - {eye: [-0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.6500, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1129, -0.6401, 0.08], target: [0, 0, 0.08]}
-  - name: d70-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d70-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 70}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1125,14 +1125,14 @@ scenes:
             - {eye: [-0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.0000, -0.7000, 0.08], target: [0, 0, 0.08]}
             - {eye: [0.1216, -0.6894, 0.08], target: [0, 0, 0.08]}
-  - name: d75-t24
-    objects: [beaker, graduated_cylinder, cup, black_mug]
-    seed: 10034
+  - name: d75-t26
+    objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
+    seed: 10036
     factors: {camera_distance_cm: 75}
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}
@@ -1150,7 +1150,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3182, 0.3782], target: [0, 0, 0.06], role: reference}
@@ -1168,7 +1168,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3536, 0.4136], target: [0, 0, 0.06], role: reference}
@@ -1186,7 +1186,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.3889, 0.4489], target: [0, 0, 0.06], role: reference}
@@ -1204,7 +1204,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -1222,7 +1222,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4596, 0.5196], target: [0, 0, 0.06], role: reference}
@@ -1240,7 +1240,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4950, 0.5550], target: [0, 0, 0.06], role: reference}
@@ -1258,7 +1258,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.5303, 0.5903], target: [0, 0, 0.06], role: reference}

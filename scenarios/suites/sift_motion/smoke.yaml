@@ -15,7 +15,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}

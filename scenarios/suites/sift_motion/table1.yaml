@@ -15,7 +15,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -32,7 +32,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -49,7 +49,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -66,7 +66,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -83,7 +83,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -100,7 +100,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -117,7 +117,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -134,7 +134,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -151,7 +151,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -168,7 +168,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -185,7 +185,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -202,7 +202,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -219,7 +219,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -236,7 +236,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -253,7 +253,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -270,7 +270,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -287,7 +287,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -304,7 +304,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -321,7 +321,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -338,7 +338,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -355,7 +355,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -372,7 +372,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -389,7 +389,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -406,7 +406,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -423,7 +423,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -440,7 +440,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -457,7 +457,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -474,7 +474,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -491,7 +491,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
@@ -508,7 +508,7 @@ scenes:
     table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
-    placement: {pose: upright, region: [[-0.4, -0.04], [0.4, 0.04]], min_gap: 0.05, yaw: random}
+    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
       segments:
         - {path: fixed, eye: [0, -0.4243, 0.4843], target: [0, 0, 0.06], role: reference}
