@@ -45,7 +45,7 @@ def scene(name, objects, seed, distance=0.6, factors=None):
     if factors:
         lines.append("    factors: {" + ", ".join(f"{k}: {v}" for k, v in factors.items()) + "}")
     lines += [
-        "    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}",
+        "    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}",
         "    background: {wall: true, distance: 0.6, texture: painting}",
         "    lighting: {preset: office}",
         "    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}",

@@ -209,9 +209,13 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
     for (int y = 0; y < height; ++y) {
       const auto* row = instance_map.ptr<std::int32_t>(y);
       auto* out = inst.mask_visib.ptr<std::uint8_t>(y);
+      const auto* silhouette = inst.mask.ptr<std::uint8_t>(y);
       for (int x = 0; x < width; ++x) {
         out[x] = 0;
-        if (row[x] == i) {
+        // Visible pixels lie in the silhouette: the instance map's ray (the whole scene) and the
+        // silhouette's (this instance alone) can disagree at a grazing edge, which gave
+        // px_count_visib > px_count_all (visib_fract 1.00016, rejected by the BOP reader).
+        if (row[x] == i && silhouette[x] != 0) {
           out[x] = 255;
           visib.Add(x, y);
         }

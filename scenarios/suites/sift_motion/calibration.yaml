@@ -12,7 +12,7 @@ scenes:
   - name: c00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 20010
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -29,7 +29,7 @@ scenes:
   - name: c04
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 20014
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -46,7 +46,7 @@ scenes:
   - name: c08
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 20018
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -63,7 +63,7 @@ scenes:
   - name: c09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 20019
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -80,7 +80,7 @@ scenes:
   - name: c13
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 20023
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -97,7 +97,7 @@ scenes:
   - name: c17
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 20027
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -114,7 +114,7 @@ scenes:
   - name: c18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 20028
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -131,7 +131,7 @@ scenes:
   - name: c22
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 20032
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -148,7 +148,7 @@ scenes:
   - name: c26
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 20036
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -165,7 +165,7 @@ scenes:
   - name: c27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 20037
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}

@@ -13,7 +13,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -31,7 +31,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -49,7 +49,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -67,7 +67,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -85,7 +85,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -103,7 +103,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -121,7 +121,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -139,7 +139,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -157,7 +157,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -175,7 +175,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -193,7 +193,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -211,7 +211,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -229,7 +229,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -247,7 +247,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -265,7 +265,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -283,7 +283,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -301,7 +301,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -319,7 +319,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -337,7 +337,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -355,7 +355,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -373,7 +373,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -391,7 +391,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -409,7 +409,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -427,7 +427,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -445,7 +445,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -463,7 +463,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -481,7 +481,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -499,7 +499,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -517,7 +517,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -535,7 +535,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -553,7 +553,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -571,7 +571,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -589,7 +589,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -607,7 +607,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -625,7 +625,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -643,7 +643,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -661,7 +661,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -679,7 +679,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -697,7 +697,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -715,7 +715,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -733,7 +733,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -751,7 +751,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -769,7 +769,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -787,7 +787,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -805,7 +805,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -823,7 +823,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -841,7 +841,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -859,7 +859,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -877,7 +877,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -895,7 +895,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -913,7 +913,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -931,7 +931,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -949,7 +949,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -967,7 +967,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -985,7 +985,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1003,7 +1003,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1021,7 +1021,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1039,7 +1039,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1057,7 +1057,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1075,7 +1075,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1093,7 +1093,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1111,7 +1111,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1129,7 +1129,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1147,7 +1147,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 45}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1165,7 +1165,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 50}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1183,7 +1183,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 55}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1201,7 +1201,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 60}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1219,7 +1219,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 65}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1237,7 +1237,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 70}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -1255,7 +1255,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     factors: {camera_distance_cm: 75}
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}

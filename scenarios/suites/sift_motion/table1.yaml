@@ -12,7 +12,7 @@ scenes:
   - name: t00
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -29,7 +29,7 @@ scenes:
   - name: t01
     objects: [goblet, beaker, test_tube, chrome_can]
     seed: 10011
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -46,7 +46,7 @@ scenes:
   - name: t02
     objects: [goblet, beaker, test_tube, glossy_dark_bowl]
     seed: 10012
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -63,7 +63,7 @@ scenes:
   - name: t03
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -80,7 +80,7 @@ scenes:
   - name: t04
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -97,7 +97,7 @@ scenes:
   - name: t05
     objects: [goblet, beaker, graduated_cylinder, glossy_dark_bowl]
     seed: 10015
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -114,7 +114,7 @@ scenes:
   - name: t06
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -131,7 +131,7 @@ scenes:
   - name: t07
     objects: [goblet, beaker, cup, chrome_can]
     seed: 10017
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -148,7 +148,7 @@ scenes:
   - name: t08
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -165,7 +165,7 @@ scenes:
   - name: t09
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -182,7 +182,7 @@ scenes:
   - name: t10
     objects: [goblet, test_tube, graduated_cylinder, chrome_can]
     seed: 10020
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -199,7 +199,7 @@ scenes:
   - name: t11
     objects: [goblet, test_tube, graduated_cylinder, glossy_dark_bowl]
     seed: 10021
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -216,7 +216,7 @@ scenes:
   - name: t12
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -233,7 +233,7 @@ scenes:
   - name: t13
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -250,7 +250,7 @@ scenes:
   - name: t14
     objects: [goblet, test_tube, cup, glossy_dark_bowl]
     seed: 10024
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -267,7 +267,7 @@ scenes:
   - name: t15
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -284,7 +284,7 @@ scenes:
   - name: t16
     objects: [goblet, graduated_cylinder, cup, chrome_can]
     seed: 10026
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -301,7 +301,7 @@ scenes:
   - name: t17
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -318,7 +318,7 @@ scenes:
   - name: t18
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -335,7 +335,7 @@ scenes:
   - name: t19
     objects: [beaker, test_tube, graduated_cylinder, chrome_can]
     seed: 10029
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -352,7 +352,7 @@ scenes:
   - name: t20
     objects: [beaker, test_tube, graduated_cylinder, glossy_dark_bowl]
     seed: 10030
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -369,7 +369,7 @@ scenes:
   - name: t21
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -386,7 +386,7 @@ scenes:
   - name: t22
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -403,7 +403,7 @@ scenes:
   - name: t23
     objects: [beaker, test_tube, cup, glossy_dark_bowl]
     seed: 10033
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -420,7 +420,7 @@ scenes:
   - name: t24
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -437,7 +437,7 @@ scenes:
   - name: t25
     objects: [beaker, graduated_cylinder, cup, chrome_can]
     seed: 10035
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -454,7 +454,7 @@ scenes:
   - name: t26
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -471,7 +471,7 @@ scenes:
   - name: t27
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -488,7 +488,7 @@ scenes:
   - name: t28
     objects: [test_tube, graduated_cylinder, cup, chrome_can]
     seed: 10038
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
@@ -505,7 +505,7 @@ scenes:
   - name: t29
     objects: [test_tube, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10039
-    table: {size: [1.2, 1.2], texture: painting, feature_size: 0.01}
+    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
     background: {wall: true, distance: 0.6, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
