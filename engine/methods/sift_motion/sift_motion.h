@@ -81,12 +81,14 @@ struct SiftMotionOptions {
   // Fewer tracks through every burst frame: undecided (counts as not transparent). 8 [D].
   int min_features = 8;
   // Transparent when K > k_threshold_px4 (px^4). The paper gives no value; calibrated on the
-  // seed-disjoint suite scenarios/suites/sift_motion/calibration.yaml (docs/reproductions/
-  // sift_motion.md), never on the test scenes.
-  double k_threshold_px4 = 0.02;
+  // seed-disjoint suite scenarios/suites/sift_motion/calibration.yaml by
+  // scripts/calibrate_sift_motion.py (the maximum of accuracy - miss; docs/reproductions/
+  // sift_motion.md), never on the test scenes: 0.0189 px^4.
+  double k_threshold_px4 = 0.0189;
   // Threshold mean_s sigma_s^2 (px^2) instead of K ("/mean-sigma").
   bool use_mean_sigma = false;
-  double mean_sigma_threshold_px2 = 0.05;
+  // Calibrated the same way: 0.0706 px^2.
+  double mean_sigma_threshold_px2 = 0.0706;
 
   // ---- S5-S9 location
   bool reconstruct = true;
