@@ -121,16 +121,15 @@ def main():
           "  - variant: sift-motion\n    metric: success_rate\n    at_least: 0.0\n")
     # Fig. 11: the camera path at 45..75 cm from the objects (reference 60 cm), same placements.
     fig = []
-    for k, objs in combos():
-        if k % 3 != (k // 3) % 3:
-            continue
+    placements = [(k, objs) for k, objs in combos() if k % 3 == (k // 3) % 3][:4]
+    for k, objs in placements:
         for dcm in (45, 50, 55, 60, 65, 70, 75):
             fig.append(scene(f"d{dcm}-t{k:02d}", objs, 10010 + k, dcm / 100.0,
                              {"camera_distance_cm": dcm}))
     suite("scenarios/suites/sift_motion/fig11.yaml", "sift_motion/fig11",
           "papers/001 Fig. 11: location success against the camera's distance, 45-75 cm in 5 cm "
-          "steps (the paper: +-15 cm about 60 cm), 10 of table1's placements at each distance.",
-          "Ten table1 scenes at seven camera distances; sift_motion.",
+          "steps (the paper: +-15 cm about 60 cm), 4 of table1's placements at each distance.",
+          "Four table1 scenes at seven camera distances; sift_motion.",
           1101, fig, ["sift_motion"],
           "reports:\n  title: papers/001 Fig. 11 (success against camera distance)\n  overlays: 0\n"
           "  sections: [overview, papers001, factors]\n", "")
