@@ -35,7 +35,8 @@ TEST(SiftMotionSuite, SmokeRunsScoresAndReportsTable1) {
   EXPECT_NE(report.find("| sift-motion-invalid-depth-only |"), std::string::npos);
   // The Table 1 CSV: the baseline's accuracy is at least the method's (it calls every candidate
   // transparent), and both count the same instances.
-  const std::string csv = datasets::ReadFileToString(dir.path() / "one/report/tables/papers001_table1.csv");
+  const std::string csv =
+      datasets::ReadFileToString(dir.path() / "one/report/tables/papers001_table1.csv");
   EXPECT_NE(csv.find("\nsift-motion,3,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nsift-motion-invalid-depth-only,3,"), std::string::npos) << csv;
   auto accuracy = [&](const std::string& method) {
@@ -50,8 +51,10 @@ TEST(SiftMotionSuite, SmokeRunsScoresAndReportsTable1) {
   ASSERT_EQ(two.exit_code, 0) << two.output;
   EXPECT_EQ(datasets::ReadFileToString(dir.path() / "one/results.json"),
             datasets::ReadFileToString(dir.path() / "two/results.json"));
-  EXPECT_EQ(datasets::ReadFileToString(dir.path() / "one/results/sift-motion_glassbench-test.detections.csv"),
-            datasets::ReadFileToString(dir.path() / "two/results/sift-motion_glassbench-test.detections.csv"));
+  EXPECT_EQ(datasets::ReadFileToString(dir.path() /
+                                       "one/results/sift-motion_glassbench-test.detections.csv"),
+            datasets::ReadFileToString(dir.path() /
+                                       "two/results/sift-motion_glassbench-test.detections.csv"));
 }
 
 }  // namespace
