@@ -328,12 +328,16 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
                             {}});
   }
 
-  // papers/001 Table 1, grasp proxy and Fig. 11 (papers_001.h), for methods with detections.
-  if (!label_scores.empty()) {
-    const ReferenceTable* table1 = nullptr;
-    for (const ReferenceTable& ref : references) {
-      if (ref.id == "papers/001/table1") table1 = &ref;
-    }
+  // papers/001 Table 1, grasp proxy and Fig. 11 (papers_001.h), for methods with detections, when
+  // the report asks for papers/001's table or names the section.
+  const ReferenceTable* table1 = nullptr;
+  for (const ReferenceTable& ref : references) {
+    if (ref.id == "papers/001/table1") table1 = &ref;
+  }
+  const bool papers001_wanted =
+      table1 != nullptr || std::find(options.sections.begin(), options.sections.end(),
+                                     "papers001") != options.sections.end();
+  if (!label_scores.empty() && papers001_wanted) {
     try {
       doc.sections.push_back(Papers001Section(
           data,
