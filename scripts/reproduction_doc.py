@@ -10,8 +10,10 @@ table and notes, up to the next heading), and every line
     {{expectations RUN}}
 by the PASS/FAIL lines of RUNS_DIR/RUN/results.json, and every line
     {{verbatim PATH}}
-by the text file RUNS_DIR/PATH as an indented block (a benchmark's output, as it printed it). No number
-is typed by hand: the tables are the ones `glassbench report` wrote. Everything else in the template is
+by the text file RUNS_DIR/PATH as an indented block (a benchmark's output, as it printed it), every line
+    {{include RUN | FILE}}
+by the text of RUNS_DIR/RUN/FILE (what a script wrote from the run, e.g. a calibration). No number is
+typed by hand: the tables are the ones `glassbench report` wrote. Everything else in the template is
 copied as it is.
 """
 import json
@@ -47,9 +49,12 @@ def main():
         m = re.fullmatch(r"\{\{table (\S+) \| (.+)\}\}", line.strip())
         e = re.fullmatch(r"\{\{expectations (\S+)\}\}", line.strip())
         v = re.fullmatch(r"\{\{verbatim (\S+)\}\}", line.strip())
+        i = re.fullmatch(r"\{\{include (\S+) \| (.+)\}\}", line.strip())
         if v:
             text = open(f"{runs}/{v.group(1)}", encoding="utf-8").read().rstrip("\n")
             print("\n".join("    " + t for t in text.split("\n")))
+        elif i:
+            print(open(f"{runs}/{i.group(1)}/{i.group(2).strip()}", encoding="utf-8").read().strip())
         elif m:
             print(section(f"{runs}/{m.group(1)}/report/report.md", m.group(2).strip()))
         elif e:

@@ -6,6 +6,7 @@
 #include "methods/linemod/linemod.h"
 #include "methods/lysenkov2012/lysenkov2012.h"
 #include "methods/ppf/ppf.h"
+#include "methods/sift_motion/sift_motion.h"
 #include "methods/teng_surface/teng_surface.h"
 
 namespace glassbench::engine {
@@ -16,6 +17,7 @@ void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(PpfMethod());
   registry->Register(LinemodMethod());
   registry->Register(TengSurfaceMethod());
+  registry->Register(SiftMotionMethod());
 }
 
 }  // namespace glassbench::engine

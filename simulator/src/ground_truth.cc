@@ -209,9 +209,13 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
     for (int y = 0; y < height; ++y) {
       const auto* row = instance_map.ptr<std::int32_t>(y);
       auto* out = inst.mask_visib.ptr<std::uint8_t>(y);
+      const auto* silhouette = inst.mask.ptr<std::uint8_t>(y);
       for (int x = 0; x < width; ++x) {
         out[x] = 0;
-        if (row[x] == i) {
+        // Visible pixels lie in the silhouette: the instance map's ray (the whole scene) and the
+        // silhouette's (this instance alone) can disagree at a grazing edge, which gave
+        // px_count_visib > px_count_all (visib_fract 1.00016, rejected by the BOP reader).
+        if (row[x] == i && silhouette[x] != 0) {
           out[x] = 255;
           visib.Add(x, y);
         }
@@ -219,13 +223,8 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
     }
     inst.px_count_visib = static_cast<int>(visib.count);
     inst.bbox_visib = visib.Box();
-    // The lone silhouette and the scene's instance map are traced separately, so a box seen whole
-    // can have a few more visible than silhouette pixels at its edges (papers/004's touching
-    // boxes: 1.000076); the fraction is a fraction (BOP readers refuse > 1).
     inst.visib_fract =
-        inst.px_count_all > 0
-            ? std::min(1.0, static_cast<double>(inst.px_count_visib) / inst.px_count_all)
-            : 0.0;
+        inst.px_count_all > 0 ? static_cast<double>(inst.px_count_visib) / inst.px_count_all : 0.0;
     gt.instances.push_back(std::move(inst));
   }
   return gt;
