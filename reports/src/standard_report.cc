@@ -127,18 +127,10 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
 // The key (StandardReportSections) of a section by its title.
 std::string SectionKey(const std::string& title) {
   static const std::vector<std::pair<std::string, std::string>> prefixes = {
-      {"Overview", "overview"},
-      {"BOP scores", "bop"},
-      {"Pose accuracy", "pose_accuracy"},
-      {"Recognition", "recognition"},
-      {"Material", "material"},
-      {"ADD-S", "adds"},
-      {"Detection", "detection"},
-      {"Timing", "timing"},
-      {"By factor", "factors"},
-      {"Examples", "examples"},
-      {"Labels", "labels"},
-      {"papers/001 Table 1", "papers001"},
+      {"Overview", "overview"},       {"BOP scores", "bop"},    {"Pose accuracy", "pose_accuracy"},
+      {"Recognition", "recognition"}, {"Material", "material"}, {"ADD-S", "adds"},
+      {"Detection", "detection"},     {"Timing", "timing"},     {"By factor", "factors"},
+      {"Examples", "examples"},       {"Labels", "labels"},     {"papers/001 Table 1", "papers001"},
       {"papers/004 Table I", "teng"}};
   for (const auto& [prefix, key] : prefixes) {
     if (title.starts_with(prefix)) return key;
@@ -150,8 +142,8 @@ std::string SectionKey(const std::string& title) {
 
 const std::vector<std::string>& StandardReportSections() {
   static const std::vector<std::string> keys = {
-      "overview",  "bop",    "pose_accuracy", "recognition", "material", "adds",
-      "detection", "timing", "factors",       "examples",    "labels",   "papers001", "teng"};
+      "overview", "bop",     "pose_accuracy", "recognition", "material",  "adds", "detection",
+      "timing",   "factors", "examples",      "labels",      "papers001", "teng"};
   return keys;
 }
 
