@@ -6,6 +6,7 @@
 #include "methods/linemod/linemod.h"
 #include "methods/lysenkov2012/lysenkov2012.h"
 #include "methods/ppf/ppf.h"
+#include "methods/unmeasurable_area/unmeasurable_area.h"
 
 namespace glassbench::engine {
 
@@ -14,6 +15,7 @@ void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(DepthIcpMethod());
   registry->Register(PpfMethod());
   registry->Register(LinemodMethod());
+  registry->Register(UnmeasurableAreaMethod());
 }
 
 }  // namespace glassbench::engine

@@ -37,7 +37,8 @@ void CheckInputs(const char* where, const cv::Mat& depth, const datasets::Camera
   if (!options.IsValid(&why)) throw Error(where, "invalid SurfaceSegmentationOptions: " + why);
   if (depth.empty()) throw Error(where, "depth must not be empty");
   if (depth.type() != CV_32FC1)
-    throw Error(where, "depth must be CV_32FC1 metres (got " + cv::typeToString(depth.type()) + ")");
+    throw Error(where,
+                "depth must be CV_32FC1 metres (got " + cv::typeToString(depth.type()) + ")");
   if (!camera.IsValid(&why)) throw Error(where, "invalid camera: " + why);
   if (camera.width != depth.cols || camera.height != depth.rows) {
     std::ostringstream what;
@@ -81,8 +82,7 @@ cv::Mat Normals(const cv::Mat& depth, const cv::Mat& points, const datasets::Cam
   if (o.normal_method == SurfaceNormalMethod::kFals) {
     cv::Matx33f k(static_cast<float>(cam.fx), 0.0f, static_cast<float>(cam.cx), 0.0f,
                   static_cast<float>(cam.fy), static_cast<float>(cam.cy), 0.0f, 0.0f, 1.0f);
-    cv::rgbd::RgbdNormals estimator(depth.rows, depth.cols, CV_32F, cv::Mat(k),
-                                    o.normal_window_px,
+    cv::rgbd::RgbdNormals estimator(depth.rows, depth.cols, CV_32F, cv::Mat(k), o.normal_window_px,
                                     cv::rgbd::RgbdNormals::RGBD_NORMALS_METHOD_FALS);
     cv::Mat raw;
     estimator(points, raw);
@@ -90,8 +90,7 @@ cv::Mat Normals(const cv::Mat& depth, const cv::Mat& points, const datasets::Cam
     // nothing, the table's far edge) that fit is skewed, so those normals count as undefined.
     cv::Mat near_invalid;
     cv::dilate(depth <= 0.0f, near_invalid,
-               cv::getStructuringElement(cv::MORPH_RECT,
-                                         {o.normal_window_px, o.normal_window_px}));
+               cv::getStructuringElement(cv::MORPH_RECT, {o.normal_window_px, o.normal_window_px}));
     for (int v = 0; v < depth.rows; ++v) {
       for (int u = 0; u < depth.cols; ++u) {
         if (near_invalid.at<std::uint8_t>(v, u) != 0) continue;

@@ -9,6 +9,7 @@
 // with Registry::Register before use. Nothing outside a method's folder names its options struct:
 // scenarios/ sets options through MethodOptions and creates estimators through Create.
 
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -74,11 +75,20 @@ EstimatorFactory BoundFactory(const OptionBinder<Options>& binder) {
   };
 }
 
+// A method that learns from observations of a known set-up in advance (papers/003's table of
+// unmeasured areas, V-A) rather than from object models: given the observations of a suite's
+// `learn:` scenes (never their ground truth) and the method's options, it writes what it learned
+// to `out` (a file the method's path option then names).
+using MethodLearner =
+    std::function<void(const std::vector<datasets::Observation>& observations,
+                       const MethodOptions& options, const std::filesystem::path& out)>;
+
 struct MethodEntry {
   MethodInfo info;
   std::vector<OptionSpec> options;
   std::vector<VariantSpec> variants;  // the first row should be the method itself (row "")
   EstimatorFactory factory;
+  MethodLearner learner;  // empty for methods without a learning stage
 };
 
 // One variant as `glassbench list variants` shows it.

@@ -78,10 +78,10 @@ struct SurfaceSegmentationOptions {
 };
 
 struct SurfaceSegment {
-  int label = 0;           // the segment's value in SurfaceSegmentation::labels (index + 1)
-  int area_px = 0;         // pixels
-  cv::Rect box;            // bounding box, px
-  cv::Point2d centroid_px; // mean pixel coordinate
+  int label = 0;            // the segment's value in SurfaceSegmentation::labels (index + 1)
+  int area_px = 0;          // pixels
+  cv::Rect box;             // bounding box, px
+  cv::Point2d centroid_px;  // mean pixel coordinate
 };
 
 struct SurfaceSegmentation {
