@@ -30,10 +30,11 @@ def cells(frames, objects=OBJECTS):
 
 def learning(frames):
     out = []
-    for w in WALLS:
+    for i, w in enumerate(WALLS):
         out.append(
             f"    - name: wall-{w:.2f}\n"
             f"      objects: [wooden_cube]\n"
+            f"      seed: {3003 + 100 * i}\n"
             f"      frames: {frames}\n" + RIG.replace("    ", "      ") +
             f"      background: {{wall: true, distance: {w}, height: 0.5, width: 4.0, "
             f"texture: uniform}}\n"
@@ -76,10 +77,14 @@ def main():
     fig12 = suite(
         "unmeasurable/fig12",
         "papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, "
-        "30 depth frames per cell and object (the paper: 150), the learned and the analytic table.",
-        30, 170, VARIANTS,
+        "50 depth frames per cell and object (the paper: 150), the learned and the analytic table.",
+        50, 170, VARIANTS + """  - name: unmeasurable_area/learned-sigma
+    options: {table: "{learn:table}"}
+  - name: unmeasurable_area/both-sides
+    options: {table: "{learn:table}"}
+""",
         "\nexpectations:  # the two '> 0.90' cells of the paper (own gates, spec 5)\n"
-        "  - variant: unmeasurable_area\n    metric: success_rate\n    at_least: 0.0\n",
+        "  - variant: unmeasurable-area\n    metric: success_rate\n    at_least: 0.0\n",
         reports)
     (root / "fig12.yaml").write_text(fig12)
     smoke = suite(
@@ -87,7 +92,7 @@ def main():
         "The Fig. 12 suite in CI size: one frame per cell and object, 4 learning frames per wall.",
         1, 4, VARIANTS,
         "\nexpectations:  # every stage ran (no bound on a measurement of 27 frames)\n"
-        "  - variant: unmeasurable_area\n    metric: success_rate\n    at_least: 0.0\n",
+        "  - variant: unmeasurable-area\n    metric: success_rate\n    at_least: 0.0\n",
         reports.replace("Fig. 12 reproduced", "smoke"))
     (root / "smoke.yaml").write_text(smoke)
 

@@ -84,13 +84,13 @@ struct Expansion {
   int seed_index = 0;  // the for_each_object index: a sweep keeps it (same viewpoints)
 };
 
-// The scene entries of `scenes`, expanded by for_each_object and sweep.
-void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
-  if (!top.Has("scenes")) top.ThrowMissing("scenes", "a list of scene entries");
-  const YAML::Node list = top.Node("scenes");
+// The scene entries of a list (`scenes`, or a learn entry's `scenes`: `key` names it in
+// messages), expanded by for_each_object and sweep, appended to *out (scene ids 1, 2, ... of out).
+void ParseSceneList(const Context& ctx, const YAML::Node& list, const std::string& list_where,
+                    const std::string& key, const YAML::Node& suite_sensor, const Suite* suite,
+                    std::vector<SuiteScene>* out) {
   if (!list.IsSequence() || list.size() == 0)
-    throw Error(top.Where("scenes"),
-                "expected a non-empty list of scenes (got " + Show(list) + ")");
+    throw Error(list_where, "expected a non-empty list of scenes (got " + Show(list) + ")");
   std::set<std::string> extra;  // the models from files
   for (const datasets::ObjectModel& m : suite->user_models) extra.insert(m.name);
   std::set<std::string> names;
@@ -99,7 +99,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
   // they differ in the swept factor only).
   std::uint64_t seed_offset = 0;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = "scenes[" + std::to_string(i) + "]";
+    const std::string path = key + "[" + std::to_string(i) + "]";
     const YAML::Node entry = list[i];
     Map m(ctx, entry, path);
     const std::string name = m.String("name", "scene" + std::to_string(i + 1));
@@ -243,7 +243,7 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
     m.Finish();
     for (std::size_t k = 0; k < expansions.size(); ++k) {
       SuiteScene scene;
-      scene.scene_id = static_cast<int>(suite->scenes.size()) + 1;
+      scene.scene_id = static_cast<int>(out->size()) + 1;
       scene.name = name + expansions[k].name_suffix;
       scene.where = LineOf(ctx, entry);
       scene.description = descriptions[k];
@@ -251,26 +251,89 @@ void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, S
       const auto index = static_cast<std::uint64_t>(expansions[k].seed_index);
       scene.description.seed = seed ? *seed + index : suite->seed + seed_offset + index;
       scene.factors = expansions[k].factors;
-      suite->scenes.push_back(std::move(scene));
+      out->push_back(std::move(scene));
     }
     if (!seed) seed_offset += static_cast<std::uint64_t>(expansions.back().seed_index) + 1;
   }
   // One camera.json for the dataset: a scene's `sensor` or a sweep of sensor keys may change the
   // depth options, not the camera nor the depth PNGs' scale (z_max beyond 6.5 m makes it 1 mm).
-  const datasets::BopCamera first = DatasetCameraOf(suite->scenes.front().description);
-  for (const SuiteScene& s : suite->scenes) {
+  const datasets::BopCamera first = DatasetCameraOf(out->front().description);
+  for (const SuiteScene& s : *out) {
     const datasets::BopCamera camera = DatasetCameraOf(s.description);
     if (!(camera.intrinsics == first.intrinsics)) {
       throw Error(s.where + ": scenes", "scene \"" + s.name + "\" has another camera than \"" +
-                                            suite->scenes.front().name +
+                                            out->front().name +
                                             "\" (a suite is one dataset with one camera)");
     }
     if (camera.depth_scale != first.depth_scale) {
       throw Error(s.where + ": scenes",
-                  "scene \"" + s.name + "\" needs another depth scale than \"" +
-                      suite->scenes.front().name +
+                  "scene \"" + s.name + "\" needs another depth scale than \"" + out->front().name +
                       "\" (sensor.z_max on both sides of 6.5 m; a suite is one dataset with one "
                       "camera.json)");
+    }
+  }
+}
+
+void ParseScenes(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
+  if (!top.Has("scenes")) top.ThrowMissing("scenes", "a list of scene entries");
+  ParseSceneList(ctx, top.Node("scenes"), top.Where("scenes"), "scenes", suite_sensor, suite,
+                 &suite->scenes);
+}
+
+// `learn:` (docs/suites.md, "Learning stages"): entries {name, method, scenes}, each rendered into
+// a dataset of its own and given to the method's learner before anything is estimated.
+void ParseLearn(const Context& ctx, Map& top, const YAML::Node& suite_sensor, Suite* suite) {
+  if (!top.Has("learn")) return;
+  const YAML::Node list = top.Node("learn");
+  if (!list.IsSequence() || list.size() == 0)
+    throw Error(top.Where("learn"),
+                "expected a non-empty list of learn entries (got " + Show(list) + ")");
+  const engine::Registry& registry = engine::Registry::Default();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "learn[" + std::to_string(i) + "]";
+    Map m(ctx, list[i], path);
+    SuiteLearn learn;
+    learn.where = LineOf(ctx, list[i]);
+    learn.name = m.String("name", "");
+    if (learn.name.empty() || !ValidLabel(learn.name))
+      throw Error(ctx.Where(list[i], path + ".name"),
+                  "expected a name of letters, digits, '-' and '.' (got \"" + learn.name + "\")");
+    for (const SuiteLearn& other : suite->learn) {
+      if (other.name == learn.name)
+        throw Error(m.Where("name"), "name \"" + learn.name + "\" is used twice");
+    }
+    if (!m.Has("method")) throw Error(ctx.Where(list[i], path + ".method"), "missing");
+    learn.method = m.String("method", "");
+    try {
+      if (!registry.Method(learn.method).learner) {
+        throw Error("method " + learn.method,
+                    "has no learning stage (only methods that learn in advance may be named)");
+      }
+    } catch (const Error& e) {
+      throw Error(m.Where("method"), e.what());
+    }
+    if (!m.Has("scenes")) throw Error(ctx.Where(list[i], path + ".scenes"), "missing");
+    ParseSceneList(ctx, m.Node("scenes"), m.Where("scenes"), path + ".scenes", suite_sensor, suite,
+                   &learn.scenes);
+    m.Finish();
+    suite->learn.push_back(std::move(learn));
+  }
+}
+
+// A variant option "{learn:NAME}" must name a learn entry.
+void CheckLearnReferences(const Suite& suite) {
+  for (const SuiteVariant& v : suite.variants) {
+    for (const engine::OptionSpec& o : v.options.specs()) {
+      if (o.type != engine::OptionType::kPath) continue;
+      const std::string& value = v.options.GetString(o.name);
+      if (value.rfind("{learn:", 0) != 0) continue;
+      const std::string name = value.substr(7, value.size() - 8);
+      const bool known =
+          value.back() == '}' && std::any_of(suite.learn.begin(), suite.learn.end(),
+                                             [&](const SuiteLearn& l) { return l.name == name; });
+      if (!known)
+        throw Error(v.where, v.name + "." + o.name + ": \"" + value +
+                                 "\" names no entry of the suite's learn: list");
     }
   }
 }
@@ -574,6 +637,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
   }
   const YAML::Node sensor = top.Has("sensor") ? top.Node("sensor") : YAML::Node();
   ParseScenes(ctx, top, sensor, &suite);
+  ParseLearn(ctx, top, sensor, &suite);
   // estimate.models must name objects of the suite's scenes (they are the dataset's models).
   const std::vector<std::string> objects = suite.ObjectNames();
   for (std::size_t i = 0; i < suite.models.size(); ++i) {
@@ -606,6 +670,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
     }
   }
   ParseVariants(ctx, top, &suite);
+  CheckLearnReferences(suite);
   CheckVariantInputs(suite);
   ParseReports(ctx, top, &suite);
   ParseExpectations(ctx, top, &suite);
@@ -647,6 +712,19 @@ std::string SuiteToJson(const Suite& suite) {
       train.push_back(
           {{"scene_id", s.scene_id}, {"name", s.name}, {"frames", s.description.frames}});
     j["train"] = train;
+  }
+  if (!suite.learn.empty()) {
+    J learn = J::array();
+    for (const SuiteLearn& l : suite.learn) {
+      J scenes = J::array();
+      for (const SuiteScene& s : l.scenes)
+        scenes.push_back({{"scene_id", s.scene_id},
+                          {"name", s.name},
+                          {"frames", s.description.frames},
+                          {"seed", s.description.seed}});
+      learn.push_back({{"name", l.name}, {"method", l.method}, {"scenes", scenes}});
+    }
+    j["learn"] = learn;
   }
   J scenes = J::array();
   for (const SuiteScene& s : suite.scenes) {

@@ -119,6 +119,13 @@ struct ScenePlan {
   std::string render_key, render_hash;
 };
 
+// A learn entry (Suite::learn): its dataset, the file its method's learner writes, its hash.
+struct LearnPlan {
+  const SuiteLearn* learn = nullptr;
+  fs::path dataset, table;
+  std::string key, hash;
+};
+
 struct VariantPlan {
   const SuiteVariant* variant = nullptr;
   std::vector<std::string> estimate_keys, estimate_hashes;  // per scene
@@ -133,9 +140,34 @@ struct Plan {
   // The train split (Suite::train_scenes): every shard renders all of it, estimates depend on it.
   std::vector<ScenePlan> train_scenes;
   std::string train_hash;  // empty without a train split
+  std::vector<LearnPlan> learn;
   std::vector<VariantPlan> variants;
   std::string evaluate_hash, report_hash;
 };
+
+// The variant's options with every "{learn:NAME}" path replaced by the learned file (absolute).
+engine::MethodOptions ResolveLearnPaths(const Plan& plan, const engine::MethodOptions& options) {
+  engine::MethodOptions resolved = options;
+  for (const engine::OptionSpec& o : options.specs()) {
+    if (o.type != engine::OptionType::kPath) continue;
+    const std::string& value = options.GetString(o.name);
+    for (const LearnPlan& lp : plan.learn) {
+      if (value == "{learn:" + lp.learn->name + "}")
+        resolved.Set(o.name, fs::absolute(lp.table).string());
+    }
+  }
+  return resolved;
+}
+
+// The hashes of the learn stages a variant's options name.
+std::string LearnHashesOf(const Plan& plan, const engine::MethodOptions& options) {
+  std::string hashes;
+  const std::string text = options.CanonicalText();
+  for (const LearnPlan& lp : plan.learn) {
+    if (text.find("{learn:" + lp.learn->name + "}") != std::string::npos) hashes += lp.hash;
+  }
+  return hashes;
+}
 
 fs::path ResultsFile(const Plan& plan, const SuiteVariant& v) {
   return plan.results_dir / (v.label + "_" + kDatasetName + "-" + kSplit + ".csv");
@@ -256,6 +288,21 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
     }
     plan.train_hash = train.Hex();
   }
+  for (const SuiteLearn& l : suite.learn) {
+    LearnPlan lp;
+    lp.learn = &l;
+    lp.dataset = out / "learn" / l.name / "dataset";
+    lp.table = out / "learn" / l.name / "table.csv";
+    lp.key = "learn-" + l.name;
+    Hasher h;
+    h.Add(program).Add("learn").Add(l.method);
+    h.Add(engine::Registry::Default().DefaultOptions(l.method).CanonicalText());
+    for (const SuiteScene& s : l.scenes) {
+      h.Add(SuiteSceneJson(suite, s)).Add(std::to_string(s.description.frames));
+    }
+    lp.hash = h.Hex();
+    plan.learn.push_back(std::move(lp));
+  }
   Hasher evaluate;
   evaluate.Add(program).Add("evaluate").Add(plan.models_hash);
   for (const ScenePlan& sp : plan.scenes) {
@@ -283,6 +330,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
       Hasher h;
       h.Add(program).Add("estimate").Add(sp.render_hash).Add(v.name).Add(v.label).Add(options);
       if (!plan.train_hash.empty()) h.Add(plan.train_hash);  // what a method may learn from
+      h.Add(LearnHashesOf(plan, v.options));                 // the learned files it reads
       // The models it trains: the named ones, or all of the dataset's.
       if (suite.models.empty()) h.Add(plan.models_hash);
       for (const std::string& m : suite.models) h.Add(m);
@@ -556,6 +604,62 @@ bool ExternalStage(const Plan& plan, const VariantPlan& vp, const SuiteRunOption
   return true;
 }
 
+// ---- learn --------------------------------------------------------------------------------------
+
+// Renders each learn entry's scenes into its own dataset and runs the method's learner on their
+// observations (never their ground truth). Returns true when it learned anything.
+bool LearnStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
+                std::ostream& progress) {
+  bool ran = false;
+  const Suite& suite = *plan.suite;
+  for (const LearnPlan& lp : plan.learn) {
+    if (IsCurrent(plan.out, lp.key, lp.hash) && fs::exists(lp.table)) continue;
+    ran = true;
+    const auto start = std::chrono::steady_clock::now();
+    WriteStamp(plan.out, lp.key, {lp.hash, false});
+    if (fs::exists(lp.dataset)) fs::remove_all(lp.dataset);
+    const std::vector<SuiteScene>& scenes = lp.learn->scenes;
+    datasets::DatasetWriter(lp.dataset, DatasetCameraOf(scenes.front().description));
+    std::vector<std::string> names;
+    for (const SuiteScene& s : scenes) {
+      for (const std::string& n : s.description.ModelNames()) {
+        if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+      }
+    }
+    datasets::WriteModels(lp.dataset, SceneModels(names, &suite.user_models));
+    int frames = 0;
+    for (const SuiteScene& s : scenes) {
+      RenderSceneOptions r;
+      r.scene_id = s.scene_id;
+      r.samples_per_pixel = suite.samples_per_pixel;
+      r.area_light_rays = suite.area_light_rays;
+      r.threads = options.jobs;
+      r.progress = options.progress;
+      r.user_models = &suite.user_models;
+      r.progress_label = "learn " + lp.learn->name + " " + s.name;
+      for (int f = 0; f < s.description.frames; ++f) r.frames.push_back(f);
+      frames += RenderSceneFrames(s.description, lp.dataset, r, progress);
+    }
+    const datasets::BopDataset dataset = datasets::BopDataset::Open(lp.dataset, kSplit);
+    std::vector<datasets::Observation> observations;
+    for (const SuiteScene& s : scenes) {
+      for (int f = 0; f < s.description.frames; ++f)
+        observations.push_back(dataset.LoadObservation(s.scene_id, f));
+    }
+    const engine::Registry& registry = engine::Registry::Default();
+    registry.Method(lp.learn->method)
+        .learner(observations, registry.DefaultOptions(lp.learn->method), lp.table);
+    WriteStamp(plan.out, lp.key, {lp.hash, true});
+    out << "learned " << lp.learn->name << " (" << lp.learn->method << ") from "
+        << observations.size() << " frames in "
+        << FormatDuration(
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+        << std::endl;  // a line per stage as it ends (CI logs)
+    (void)frames;
+  }
+  return ran;
+}
+
 // Returns true when it estimated anything.
 bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
                    std::ostream& progress) {
@@ -594,7 +698,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
       if (!images.empty()) {
         EstimateImagesOptions e;
         e.variant = vp.variant->name;
-        e.options = vp.variant->options;
+        e.options = ResolveLearnPaths(plan, vp.variant->options);
         e.models = suite.models;
         e.threads = options.jobs;
         e.progress = options.progress;
@@ -774,8 +878,10 @@ int RunPlan(const Plan& plan, const SuiteRunOptions& options, std::ostream& out,
   // A stage that ran (even to finish an interrupted one of the same hash) makes the later ones run.
   bool changed = false;
   if (wants(SuiteStage::kRender)) changed = RenderStage(plan, options, out, progress);
-  if (wants(SuiteStage::kEstimate))
+  if (wants(SuiteStage::kEstimate)) {
+    changed = LearnStage(plan, options, out, progress) || changed;
     changed = EstimateStage(plan, options, out, progress) || changed;
+  }
   if (options.shard) {
     out << "shard " << ShardText(options.shard) << " of " << plan.suite->name
         << " rendered and estimated in " << plan.out.string()

@@ -23,6 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kKeyRange = 0.05;  // m per scaled key unit
 constexpr double kKeyAngle = 5.0;   // deg per scaled key unit
 constexpr int kBackgroundSamples = 5;
+constexpr int kFringePx = 3;
 
 float At(const cv::Mat& depth, int v, int u) {
   const float z = depth.at<float>(v, u);
@@ -32,7 +33,9 @@ float At(const cv::Mat& depth, int v, int u) {
 struct KeyCloud {
   std::vector<Eigen::Vector3d> points;
   std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][static_cast<int>(d)]; }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return points[i][static_cast<int>(d)];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
@@ -177,7 +180,8 @@ double AnalyticShadowWidthPx(double f_px, double baseline_m, double r1_m, double
 // ---- measurements -------------------------------------------------------------------------------
 
 double DepthThreshold(const SurfaceSegmentationOptions& o, double z_m) {
-  return std::max({o.depth_jump_min_m, o.depth_jump_relative * z_m, o.depth_jump_per_m2 * z_m * z_m});
+  return std::max(
+      {o.depth_jump_min_m, o.depth_jump_relative * z_m, o.depth_jump_per_m2 * z_m * z_m});
 }
 
 namespace {
@@ -207,6 +211,17 @@ EdgeMeasurement MeasureEdge(const cv::Mat& depth, const cv::Mat& key_depth,
   const int half = options.window_px / 2;
   // Scan outwards past an invalid run of at most m/2 + extra px to the first valid pixel.
   const int max_run = half + options.max_extra_run_px;
+  // The surface's own fringe: up to kFringePx valid pixels of the edge's depth that the growing
+  // left out (their normals undefined); the edge is the outermost of them.
+  const double thr_edge = DepthThreshold(growing, z_edge_sensor);
+  for (int k = 0; k < kFringePx; ++k) {
+    const int next = u_edge + dir;
+    if (next < 0 || next >= width) break;
+    const double z = At(depth, v_c, next);
+    if (z <= 0.0 || std::abs(z - z_edge_sensor) > thr_edge) break;
+    u_edge = next;
+  }
+  m.u_edge = u_edge;
   int u = u_edge + dir, run = 0;
   while (u >= 0 && u < width && At(depth, v_c, u) <= 0.0f && run <= max_run) {
     u += dir;
@@ -214,7 +229,7 @@ EdgeMeasurement MeasureEdge(const cv::Mat& depth, const cv::Mat& key_depth,
   }
   if (u < 0 || u >= width || run > max_run) return m;
   const double z_first = At(depth, v_c, u);
-  if (!(z_first > z_edge_sensor + DepthThreshold(growing, z_edge_sensor))) return m;
+  if (!(z_first > z_edge_sensor + thr_edge)) return m;
   // The background: the median range of the next valid pixels beyond the run (key depth).
   std::vector<double> ranges;
   for (int k = u; k >= 0 && k < width && static_cast<int>(ranges.size()) < kBackgroundSamples;
@@ -248,8 +263,10 @@ EdgeMeasurement MeasureEdge(const cv::Mat& depth, const cv::Mat& key_depth,
 
 SurfaceSegmentationOptions GrowingOptions(const UnmeasurableOptions& options,
                                           const datasets::CameraIntrinsics& camera) {
-  SurfaceSegmentationOptions g = SurfaceSegmentationOptions::Unmeasurable(camera.fx, options.baseline_m);
+  SurfaceSegmentationOptions g =
+      SurfaceSegmentationOptions::Unmeasurable(camera.fx, options.baseline_m);
   g.min_segment_px = options.min_cluster_px;
+  g.bilateral_diameter_px = options.bilateral_diameter_px;
   if (!options.use_normals) g.max_normal_angle_deg = 180.0;
   return g;
 }
@@ -284,10 +301,10 @@ std::vector<ClusterMeasurement> MeasureClusters(const cv::Mat& depth, const cv::
     }
     if (n > 0) c.centroid_in_cam = sum / n;
     if (!c.background) {
-      c.left = MeasureEdge(depth, key_depth, camera, seg.labels, s.label, c.v_c, -1, growing,
-                           options);
-      c.right = MeasureEdge(depth, key_depth, camera, seg.labels, s.label, c.v_c, +1, growing,
-                            options);
+      c.left =
+          MeasureEdge(depth, key_depth, camera, seg.labels, s.label, c.v_c, -1, growing, options);
+      c.right =
+          MeasureEdge(depth, key_depth, camera, seg.labels, s.label, c.v_c, +1, growing, options);
     }
     out.push_back(c);
   }
@@ -299,11 +316,11 @@ std::vector<ClusterMeasurement> MeasureClusters(const cv::Mat& depth, const cv::
 std::vector<ShadowEntry> LearnShadowEntries(const datasets::Observation& observation,
                                             const UnmeasurableOptions& options) {
   const SurfaceSegmentationOptions growing = GrowingOptions(options, observation.intrinsics);
-  const SurfaceSegmentation seg = SegmentSurfaces(observation.depth, observation.intrinsics, growing);
+  const SurfaceSegmentation seg =
+      SegmentSurfaces(observation.depth, observation.intrinsics, growing);
   std::vector<ShadowEntry> entries;
-  for (const ClusterMeasurement& c : MeasureClusters(observation.depth, observation.depth,
-                                                     observation.intrinsics, seg, growing,
-                                                     options)) {
+  for (const ClusterMeasurement& c : MeasureClusters(
+           observation.depth, observation.depth, observation.intrinsics, seg, growing, options)) {
     if (c.background || !c.left.qualifies) continue;
     ShadowEntry e;
     e.r1_m = c.left.r1_m;
@@ -411,9 +428,9 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
   SurfaceSegmentation seg;
   {
     StageTimer t(&result.stage_times, "region_growing");
-    seg = SegmentSurfaces(depth, camera, growing, observation.depth_ignore_mask.empty()
-                                                      ? cv::Mat()
-                                                      : (observation.depth_ignore_mask == 0));
+    seg = SegmentSurfaces(
+        depth, camera, growing,
+        observation.depth_ignore_mask.empty() ? cv::Mat() : (observation.depth_ignore_mask == 0));
   }
   std::vector<ClusterMeasurement> clusters;
   {
@@ -427,8 +444,8 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
     x.sigma = sigma_fixed;
     if (options_.analytic_table) {
       const double w = right ? 0.0
-                             : AnalyticShadowWidthPx(camera.fx, options_.baseline_m, e.r1_m,
-                                                     e.r2_m, e.theta_deg);
+                             : AnalyticShadowWidthPx(camera.fx, options_.baseline_m, e.r1_m, e.r2_m,
+                                                     e.theta_deg);
       x.mu = e.rows_px * std::min(w + options_.band_px, n / 2);
       return x;
     }
@@ -517,8 +534,8 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
     cv::morphologyEx(unexplained, unexplained, cv::MORPH_OPEN, kernel, {-1, -1}, 2);
     cv::morphologyEx(unexplained, unexplained, cv::MORPH_CLOSE, kernel, {-1, -1}, 4);
     cv::Mat components, stats, centroids;
-    const int count = cv::connectedComponentsWithStats(unexplained, components, stats, centroids, 8,
-                                                       CV_32S);
+    const int count =
+        cv::connectedComponentsWithStats(unexplained, components, stats, centroids, 8, CV_32S);
     std::optional<SupportPlane> support;
     if (count > 1) support = FindSupportPlane(depth, camera, SupportPlaneOptions{});
     for (int k = 1; k < count && support; ++k) {
@@ -527,8 +544,8 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
       const int area = stats.at<int>(k, cv::CC_STAT_AREA);
       if (area < options_.min_candidate_px) continue;
       if (x == 0 || y == 0 || x + w >= depth.cols || y + h >= depth.rows) continue;
-      const int uc = std::clamp(static_cast<int>(std::lround(centroids.at<double>(k, 0))), x,
-                                x + w - 1);
+      const int uc =
+          std::clamp(static_cast<int>(std::lround(centroids.at<double>(k, 0))), x, x + w - 1);
       int v_low = -1;
       for (int v = y + h - 1; v >= y && v_low < 0; --v)
         if (components.at<int>(v, uc) == k) v_low = v;
@@ -573,6 +590,9 @@ const OptionBinder<UnmeasurableOptions>& Binder() {
                 [](O& o) -> double& { return o.baseline_m; })
         .Int("band_px", 0, 100, "pixels lost beside a disparity jump (half a window), px",
              [](O& o) -> int& { return o.band_px; })
+        .Int("bilateral_diameter_px", 0, 31,
+             "bilateral smoothing of the depth before normals and growing, px (0: none)",
+             [](O& o) -> int& { return o.bilateral_diameter_px; })
         .Bool("use_normals", "region growing by depth and normals (false: depth only)",
               [](O& o) -> bool& { return o.use_normals; })
         .Bool("both_sides", "judge the right edge too", [](O& o) -> bool& { return o.both_sides; })
@@ -609,16 +629,26 @@ MethodEntry UnmeasurableAreaMethod() {
   ideal.ideal_depth = true;
   m.variants = {
       {"", "papers/003 V: learned table (option table), n 24, sigma 0.5 n", {}, {}},
-      {"analytic-table", "the shadow formula instead of the learned table",
-       {{"analytic_table", true}}, {}},
-      {"oracle-keys", "ORACLE: R1, R2, theta from the ideal depth (the spec's /gt-keys)",
-       {{"oracle_keys", true}}, ideal},
-      {"depth-only-growing", "region growing on depth alone (no normal rule)",
-       {{"use_normals", false}}, {}},
-      {"both-sides", "the right edge judged too (why the paper drops it)",
-       {{"both_sides", true}}, {}},
-      {"learned-sigma", "sigma per table cell (the paper's future work)",
-       {{"learned_sigma", true}}, {}},
+      {"analytic-table",
+       "the shadow formula instead of the learned table",
+       {{"analytic_table", true}},
+       {}},
+      {"oracle-keys",
+       "ORACLE: R1, R2, theta from the ideal depth (the spec's /gt-keys)",
+       {{"oracle_keys", true}},
+       ideal},
+      {"depth-only-growing",
+       "region growing on depth alone (no normal rule)",
+       {{"use_normals", false}},
+       {}},
+      {"both-sides",
+       "the right edge judged too (why the paper drops it)",
+       {{"both_sides", true}},
+       {}},
+      {"learned-sigma",
+       "sigma per table cell (the paper's future work)",
+       {{"learned_sigma", true}},
+       {}},
   };
   m.factory = BoundFactory<UnmeasurableAreaEstimator>(Binder());
   m.learner = [](const std::vector<datasets::Observation>& observations,

@@ -66,6 +66,13 @@ struct UnmeasurableOptions {
   double baseline_m = 0.075;
   // Pixels lost on the far side of a disparity jump (half a 9 px correlation window, SENSORS.md).
   int band_px = 4;
+  // Bilateral smoothing before normals and growing (SurfaceSegmentationOptions, over the
+  // preset's 0). A measured departure from spec 2.1: on the simulated Kinect depth (1/8 px
+  // disparity steps, 3.5 mm at 1.1 m, over the 4 px of a k = 2 central difference) raw normals
+  // scatter by more than the 20 deg rule between neighbours and the board fragments (the front-left
+  // Fig. 12 frame: no segment on the wall at all, the largest segment 22k px); with a 5 px
+  // bilateral filter (sigma 10 mm, 3 px) the wall is one segment of 164k px and the cube its own.
+  int bilateral_diameter_px = 5;
   // Region growing: the normal rule (false: `/depth-only-growing`, depth continuity alone).
   bool use_normals = true;
   // `/both-sides`: the right edge is judged too (a cluster is opaque only when both sides agree);
@@ -152,8 +159,8 @@ struct EdgeMeasurement {
   bool qualifies = false;  // a background lies beyond the edge (else no decision)
   int u_edge = -1;         // px, on row v_c
   double r1_m = 0.0, r2_m = 0.0, theta_deg = 0.0;
-  int g_px = 0;         // unmeasured pixels in the window
-  int rows_px = 0;      // window rows the cluster occupies
+  int g_px = 0;     // unmeasured pixels in the window
+  int rows_px = 0;  // window rows the cluster occupies
   double z_edge_m = 0.0;
 };
 

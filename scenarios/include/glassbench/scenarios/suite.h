@@ -47,6 +47,17 @@ struct SuiteVariant {
   std::string where;
 };
 
+// A learning stage (`learn:`): scenes of a known set-up rendered into a dataset of their own
+// (OUT/learn/NAME/dataset) whose observations the method's learner (engine::MethodEntry::learner)
+// turns into a file, OUT/learn/NAME/table.csv, that variant path options name as "{learn:NAME}".
+// Content-hashed like the other stages; the estimates that name it depend on it.
+struct SuiteLearn {
+  std::string name;
+  std::string method;  // a registered method with a learner
+  std::string where;
+  std::vector<SuiteScene> scenes;  // scene ids 1, 2, ... of the learn dataset
+};
+
 struct SuiteReport {
   std::string title;  // default: the suite's name
   std::vector<reports::ReportFormat> formats = reports::AllReportFormats();
@@ -78,6 +89,7 @@ struct Suite {
   // the object (its arrangement too, with `clutter: true`).
   std::optional<sim::TrainingViewGrid> train;
   std::vector<SuiteScene> train_scenes;
+  std::vector<SuiteLearn> learn;
   std::vector<SuiteVariant> variants;
   SuiteReport report;
   std::vector<reports::Expectation> expectations;
