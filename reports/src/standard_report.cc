@@ -12,6 +12,7 @@
 #include "glassbench/reports/report_writers.h"
 #include "glassbench/reports/scores.h"
 #include "glassbench/reports/tables.h"
+#include "glassbench/reports/unmeasurable_report.h"
 
 namespace glassbench::reports {
 namespace {
@@ -125,10 +126,18 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
 // The key (StandardReportSections) of a section by its title.
 std::string SectionKey(const std::string& title) {
   static const std::vector<std::pair<std::string, std::string>> prefixes = {
-      {"Overview", "overview"},       {"BOP scores", "bop"},    {"Pose accuracy", "pose_accuracy"},
-      {"Recognition", "recognition"}, {"Material", "material"}, {"ADD-S", "adds"},
-      {"Detection", "detection"},     {"Timing", "timing"},     {"By factor", "factors"},
-      {"Examples", "examples"},       {"Labels", "labels"}};
+      {"Overview", "overview"},
+      {"BOP scores", "bop"},
+      {"Pose accuracy", "pose_accuracy"},
+      {"Recognition", "recognition"},
+      {"Material", "material"},
+      {"ADD-S", "adds"},
+      {"Detection", "detection"},
+      {"Timing", "timing"},
+      {"By factor", "factors"},
+      {"Examples", "examples"},
+      {"Labels", "labels"},
+      {"Classification per grid cell", "classification"}};
   for (const auto& [prefix, key] : prefixes) {
     if (title.starts_with(prefix)) return key;
   }
@@ -140,7 +149,7 @@ std::string SectionKey(const std::string& title) {
 const std::vector<std::string>& StandardReportSections() {
   static const std::vector<std::string> keys = {
       "overview",  "bop",    "pose_accuracy", "recognition", "material", "adds",
-      "detection", "timing", "factors",       "examples",    "labels"};
+      "detection", "timing", "factors",       "examples",    "labels",   "classification"};
   return keys;
 }
 
@@ -360,6 +369,7 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   }
   references_of("papers/003", factors);
   doc.sections.push_back(std::move(factors));
+  AddUnmeasurableSection(data, references, &doc);  // papers/003 Fig. 12 (unmeasurable_report.h)
 
   if (options.overlays > 0 && !data.methods.empty()) {
     Section examples{

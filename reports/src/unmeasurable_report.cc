@@ -1,0 +1,199 @@
+#include "glassbench/reports/unmeasurable_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "glassbench/datasets/error.h"
+#include "glassbench/reports/report_writers.h"
+#include "glassbench/reports/tables.h"
+
+namespace glassbench::reports {
+namespace {
+
+// The rows and columns of papers/003/fig12 ("front left" ...: grid_row 0 = front, grid_col 0 =
+// left as seen from the sensor).
+const char* kRowNames[] = {"front", "middle", "back"};
+const char* kColNames[] = {"left", "centre", "right"};
+
+// The reference's row key of a material class.
+std::string ReferenceRowOf(datasets::MaterialClass c) {
+  switch (c) {
+    case datasets::MaterialClass::kOpaque:
+      return "non-transparent";
+    case datasets::MaterialClass::kPartlyTransparent:
+      return "partly transparent";
+    case datasets::MaterialClass::kTransparent:
+      return "transparent";
+  }
+  return "";
+}
+
+bool HasGrid(const EvaluationData& data) {
+  return std::any_of(data.gt.begin(), data.gt.end(), [](const GtRecord& g) {
+    return g.factors.contains("grid_row") && g.factors.contains("grid_col");
+  });
+}
+
+}  // namespace
+
+std::vector<JudgedInstance> ScoreClassification(const EvaluationData& data,
+                                                const std::string& method,
+                                                const ClassificationOptions& options,
+                                                std::vector<std::string>* labels) {
+  const auto m = std::find_if(data.methods.begin(), data.methods.end(),
+                              [&](const MethodResults& r) { return r.name == method; });
+  if (m == data.methods.end()) throw Error("ScoreClassification", "unknown method " + method);
+  std::map<std::pair<int, int>, std::vector<const datasets::Detection*>> by_image;
+  for (const datasets::Detection& d : m->detections) {
+    if (d.position_in_cam) by_image[{d.scene_id, d.im_id}].push_back(&d);
+  }
+  std::vector<JudgedInstance> out;
+  if (labels) labels->clear();
+  for (const GtRecord& g : data.gt) {
+    JudgedInstance j;
+    j.outcome.method = method;
+    j.outcome.gt = g;
+    j.outcome.object_name = ObjectLabel(data, g.obj_id);
+    const auto info = data.objects.find(g.obj_id);
+    if (info != data.objects.end()) j.outcome.diameter = info->second.diameter;
+    const Eigen::Vector3d axis_in_cam = g.cam_from_obj.translation;
+    double best = std::numeric_limits<double>::infinity();
+    const datasets::Detection* nearest = nullptr;
+    for (const datasets::Detection* d : by_image[{g.scene_id, g.im_id}]) {
+      double distance = 0.0;
+      if (g.world_from_cam) {
+        const Eigen::Vector3d a = *g.world_from_cam * axis_in_cam;
+        const Eigen::Vector3d b = *g.world_from_cam * *d->position_in_cam;
+        distance = std::hypot(a.x() - b.x(), a.y() - b.y());  // in the table plane z = 0
+      } else {
+        distance = (axis_in_cam - *d->position_in_cam).norm();
+      }
+      if (distance < best) {
+        best = distance;
+        nearest = d;
+      }
+    }
+    std::string label;
+    if (nearest != nullptr) j.value = best;
+    if (nearest != nullptr && best <= options.max_axis_distance_m) {
+      label = nearest->label;
+      j.success = info != data.objects.end() &&
+                  label == datasets::ToString(info->second.material_class);
+    }
+    if (labels) labels->push_back(label);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+void AddUnmeasurableSection(const EvaluationData& data,
+                            const std::vector<ReferenceTable>& references, ReportDocument* doc) {
+  if (!HasGrid(data)) return;
+  const ReferenceTable* published = nullptr;
+  for (const ReferenceTable& r : references) {
+    if (r.id == "papers/003/fig12") published = &r;
+  }
+  Section section{
+      "Classification per grid cell (papers/003, Fig. 12)",
+      "Success: the detection nearest the object's axis in the table plane, within 0.10 m, has "
+      "the object's material class (own criterion: the paper defines none); no detection there "
+      "is a failure. Rows front (nearest the sensor) to back, columns left to right as seen "
+      "from the sensor; rates with Wilson 95 % intervals. Published cells (papers/003/fig12) are "
+      "the three statements of the paper's text; the rest of its bar graphs is unreadable.",
+      {},
+      {},
+      {},
+      {},
+      {}};
+  const datasets::MaterialClass classes[] = {datasets::MaterialClass::kOpaque,
+                                             datasets::MaterialClass::kPartlyTransparent,
+                                             datasets::MaterialClass::kTransparent};
+  for (const MethodResults& m : data.methods) {
+    if (m.detections.empty()) continue;
+    std::vector<std::string> labels;
+    const std::vector<JudgedInstance> judged = ScoreClassification(data, m.name, {}, &labels);
+    Table table;
+    table.id = "fig12_" + IdSafe(m.name);
+    table.title = "Fig. 12 cells: " + m.name;
+    table.caption =
+        "Success rate per cell and object class [Wilson 95 %]; 'published' rows: the paper's "
+        "text.";
+    table.columns = {"class"};
+    for (const char* r : kRowNames)
+      for (const char* c : kColNames) table.columns.push_back(std::string(r) + " " + c);
+    for (const datasets::MaterialClass cls : classes) {
+      std::vector<JudgedInstance> of_class;
+      for (const JudgedInstance& j : judged) {
+        const auto info = data.objects.find(j.outcome.gt.obj_id);
+        if (info != data.objects.end() && info->second.material_class == cls)
+          of_class.push_back(j);
+      }
+      if (of_class.empty()) continue;
+      Heatmap h = GridSuccessHeatmap(of_class, "fig12_" + IdSafe(m.name) + "_" +
+                                                   std::string(datasets::ToString(cls)),
+                                     "Success per cell, " + ReferenceRowOf(cls) + ": " + m.name,
+                                     m.name);
+      section.heatmaps.push_back(std::move(h));
+      std::vector<Cell> row = {Cell::Text(ReferenceRowOf(cls))};
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+          int successes = 0, trials = 0;
+          for (const JudgedInstance& j : of_class) {
+            const auto& f = j.outcome.gt.factors;
+            if (f.contains("grid_row") && f.contains("grid_col") &&
+                f.at("grid_row") == std::to_string(r) && f.at("grid_col") == std::to_string(c)) {
+              ++trials;
+              successes += j.success ? 1 : 0;
+            }
+          }
+          const Rate rate = MakeRate(successes, trials);
+          row.push_back(trials == 0 ? Cell::Text("") : Cell::Rate(rate.value, rate.ci));
+        }
+      }
+      table.rows.push_back(std::move(row));
+      if (published) {
+        if (const ReferenceRow* ref = published->FindRow(ReferenceRowOf(cls))) {
+          std::vector<Cell> prow = {Cell::Text(ReferenceRowOf(cls) + " (published)")};
+          for (const ReferenceValue& v : ref->values) {
+            Cell cell = v.number ? Cell::Published(*v.number, v.decimals) : Cell::Text(v.text);
+            cell.published = v.number.has_value() || !v.text.empty();
+            prow.push_back(cell);
+          }
+          prow.resize(table.columns.size(), Cell::Text(""));
+          table.rows.push_back(std::move(prow));
+        }
+      }
+    }
+    // What the detections nearest the axis said, per class (the confusion behind the rates).
+    Table confusion;
+    confusion.id = "fig12_labels_" + IdSafe(m.name);
+    confusion.title = "Labels of the detection nearest the axis: " + m.name;
+    confusion.caption = "Instances per object class and label ('none': no detection within 0.10 m).";
+    confusion.columns = {"class", "instances", "opaque", "partly_transparent", "transparent",
+                         "none"};
+    for (const datasets::MaterialClass cls : classes) {
+      std::map<std::string, int> counts;
+      int n = 0;
+      for (std::size_t i = 0; i < judged.size(); ++i) {
+        const auto info = data.objects.find(judged[i].outcome.gt.obj_id);
+        if (info == data.objects.end() || info->second.material_class != cls) continue;
+        ++n;
+        ++counts[labels[i].empty() ? "none" : labels[i]];
+      }
+      if (n == 0) continue;
+      std::vector<Cell> row = {Cell::Text(ReferenceRowOf(cls)), Cell::Number(n, 0)};
+      for (const char* l : {"opaque", "partly_transparent", "transparent", "none"})
+        row.push_back(Cell::Number(counts[l], 0));
+      confusion.rows.push_back(std::move(row));
+    }
+    section.tables.push_back(std::move(table));
+    section.tables.push_back(std::move(confusion));
+  }
+  if (section.tables.empty()) return;
+  doc->sections.push_back(std::move(section));
+}
+
+}  // namespace glassbench::reports
