@@ -261,8 +261,10 @@ EdgeMeasurement MeasureEdge(const cv::Mat& depth, const cv::Mat& key_depth,
   return m;
 }
 
-SurfaceSegmentationOptions GrowingOptions(const UnmeasurableOptions& options,
-                                          const datasets::CameraIntrinsics& camera) {
+}  // namespace
+
+SurfaceSegmentationOptions UnmeasurableGrowingOptions(const UnmeasurableOptions& options,
+                                                      const datasets::CameraIntrinsics& camera) {
   SurfaceSegmentationOptions g =
       SurfaceSegmentationOptions::Unmeasurable(camera.fx, options.baseline_m);
   g.min_segment_px = options.min_cluster_px;
@@ -270,8 +272,6 @@ SurfaceSegmentationOptions GrowingOptions(const UnmeasurableOptions& options,
   if (!options.use_normals) g.max_normal_angle_deg = 180.0;
   return g;
 }
-
-}  // namespace
 
 std::vector<ClusterMeasurement> MeasureClusters(const cv::Mat& depth, const cv::Mat& key_depth,
                                                 const datasets::CameraIntrinsics& camera,
@@ -315,7 +315,8 @@ std::vector<ClusterMeasurement> MeasureClusters(const cv::Mat& depth, const cv::
 
 std::vector<ShadowEntry> LearnShadowEntries(const datasets::Observation& observation,
                                             const UnmeasurableOptions& options) {
-  const SurfaceSegmentationOptions growing = GrowingOptions(options, observation.intrinsics);
+  const SurfaceSegmentationOptions growing =
+      UnmeasurableGrowingOptions(options, observation.intrinsics);
   const SurfaceSegmentation seg =
       SegmentSurfaces(observation.depth, observation.intrinsics, growing);
   std::vector<ShadowEntry> entries;
@@ -424,7 +425,7 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
       throw Error(name_, "the oracle row needs OracleInputs::depth_ideal");
     key_depth = oracle.depth_ideal;
   }
-  const SurfaceSegmentationOptions growing = GrowingOptions(options_, camera);
+  const SurfaceSegmentationOptions growing = UnmeasurableGrowingOptions(options_, camera);
   SurfaceSegmentation seg;
   {
     StageTimer t(&result.stage_times, "region_growing");
@@ -446,7 +447,9 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
       const double w = right ? 0.0
                              : AnalyticShadowWidthPx(camera.fx, options_.baseline_m, e.r1_m, e.r2_m,
                                                      e.theta_deg);
-      x.mu = e.rows_px * std::min(w + options_.band_px, n / 2);
+      // The band only beside a disparity jump (w is the jump) of more than band_min_jump_px.
+      const double band = w > options_.band_min_jump_px ? options_.band_px : 0.0;
+      x.mu = e.rows_px * std::min(w + band, n / 2);
       return x;
     }
     const ShadowEntry* entry = right ? table_.NearestRight(e.r1_m, e.r2_m, e.theta_deg)
@@ -593,6 +596,9 @@ const OptionBinder<UnmeasurableOptions>& Binder() {
         .Int("bilateral_diameter_px", 0, 31,
              "bilateral smoothing of the depth before normals and growing, px (0: none)",
              [](O& o) -> int& { return o.bilateral_diameter_px; })
+        .Double("band_min_jump_px", 0.0, 100.0,
+                "disparity jump beyond which the band is lost (analytic table), px",
+                [](O& o) -> double& { return o.band_min_jump_px; })
         .Bool("use_normals", "region growing by depth and normals (false: depth only)",
               [](O& o) -> bool& { return o.use_normals; })
         .Bool("both_sides", "judge the right edge too", [](O& o) -> bool& { return o.both_sides; })

@@ -66,6 +66,9 @@ struct UnmeasurableOptions {
   double baseline_m = 0.075;
   // Pixels lost on the far side of a disparity jump (half a 9 px correlation window, SENSORS.md).
   int band_px = 4;
+  // The band is lost only beside a disparity jump larger than this, px (a structured-light
+  // matcher bridges smaller steps; the simulator's jump_px, 1 px): a shadow w <= 1 px has no band.
+  double band_min_jump_px = 1.0;
   // Bilateral smoothing before normals and growing (SurfaceSegmentationOptions, over the
   // preset's 0). A measured departure from spec 2.1: on the simulated Kinect depth (1/8 px
   // disparity steps, 3.5 mm at 1.1 m, over the 4 px of a k = 2 central difference) raw normals
@@ -172,6 +175,12 @@ struct ClusterMeasurement {
   Eigen::Vector3d centroid_in_cam = Eigen::Vector3d::Zero();  // x_c: 3D centroid, metres
   int area_px = 0;
 };
+
+// The region growing the method runs: the preset SurfaceSegmentationOptions::Unmeasurable(fx,
+// baseline_m) with the method's min_cluster_px, bilateral_diameter_px and (use_normals false) no
+// normal rule.
+SurfaceSegmentationOptions UnmeasurableGrowingOptions(const UnmeasurableOptions& options,
+                                                      const datasets::CameraIntrinsics& camera);
 
 // The largest |z_p - z_q| of the region growing at depth z (the preset's rule), metres.
 double DepthThreshold(const SurfaceSegmentationOptions& options, double z_m);
