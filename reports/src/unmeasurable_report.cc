@@ -80,8 +80,8 @@ std::vector<JudgedInstance> ScoreClassification(const EvaluationData& data,
     if (nearest != nullptr) j.value = best;
     if (nearest != nullptr && best <= options.max_axis_distance_m) {
       label = nearest->label;
-      j.success = info != data.objects.end() &&
-                  label == datasets::ToString(info->second.material_class);
+      j.success =
+          info != data.objects.end() && label == datasets::ToString(info->second.material_class);
     }
     if (labels) labels->push_back(label);
     out.push_back(std::move(j));
@@ -128,14 +128,12 @@ void AddUnmeasurableSection(const EvaluationData& data,
       std::vector<JudgedInstance> of_class;
       for (const JudgedInstance& j : judged) {
         const auto info = data.objects.find(j.outcome.gt.obj_id);
-        if (info != data.objects.end() && info->second.material_class == cls)
-          of_class.push_back(j);
+        if (info != data.objects.end() && info->second.material_class == cls) of_class.push_back(j);
       }
       if (of_class.empty()) continue;
-      Heatmap h = GridSuccessHeatmap(of_class, "fig12_" + IdSafe(m.name) + "_" +
-                                                   std::string(datasets::ToString(cls)),
-                                     "Success per cell, " + ReferenceRowOf(cls) + ": " + m.name,
-                                     m.name);
+      Heatmap h = GridSuccessHeatmap(
+          of_class, "fig12_" + IdSafe(m.name) + "_" + std::string(datasets::ToString(cls)),
+          "Success per cell, " + ReferenceRowOf(cls) + ": " + m.name, m.name);
       section.heatmaps.push_back(std::move(h));
       std::vector<Cell> row = {Cell::Text(ReferenceRowOf(cls))};
       for (int r = 0; r < 3; ++r) {
@@ -171,9 +169,10 @@ void AddUnmeasurableSection(const EvaluationData& data,
     Table confusion;
     confusion.id = "fig12_labels_" + IdSafe(m.name);
     confusion.title = "Labels of the detection nearest the axis: " + m.name;
-    confusion.caption = "Instances per object class and label ('none': no detection within 0.10 m).";
-    confusion.columns = {"class", "instances", "opaque", "partly_transparent", "transparent",
-                         "none"};
+    confusion.caption =
+        "Instances per object class and label ('none': no detection within 0.10 m).";
+    confusion.columns = {"class",       "instances", "opaque", "partly_transparent",
+                         "transparent", "none"};
     for (const datasets::MaterialClass cls : classes) {
       std::map<std::string, int> counts;
       int n = 0;
