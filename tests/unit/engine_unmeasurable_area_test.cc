@@ -21,8 +21,8 @@ namespace {
 
 constexpr double kBaseline = 0.075;
 
-// A wall at z2 and a square of `side_px` at z1 whose left edge is pixel column u0 (rows v0..v0+side),
-// with the projector shadow and band (rounded) left of it set to 0.
+// A wall at z2 and a square of `side_px` at z1 whose left edge is pixel column u0 (rows
+// v0..v0+side), with the projector shadow and band (rounded) left of it set to 0.
 struct EdgeScene {
   datasets::CameraIntrinsics camera = testing::KinectLikeCamera();
   cv::Mat depth;
@@ -72,7 +72,8 @@ TEST(UnmeasurableArea, KeysOfAnAnalyticEdgeWithinOneMillimetreAndATenthOfADegree
     const int ub = u0 - s.run_px - 3;
     const double xb = s.z2 * (ub - s.camera.cx) / s.camera.fx;
     EXPECT_NEAR(c->left.r2_m, std::hypot(xb, s.z2) - r1, 1e-6) << u0;
-    if (u0 == 320) EXPECT_NEAR(c->left.r2_m, (s.z2 - s.z1) / std::cos(theta * std::numbers::pi / 180.0), 0.001);
+    if (u0 == 320)
+      EXPECT_NEAR(c->left.r2_m, (s.z2 - s.z1) / std::cos(theta * std::numbers::pi / 180.0), 0.001);
     // g: the run, as far as the window's left half (m / 2 px) reaches, in each of its 25 rows.
     EXPECT_EQ(c->left.g_px, (options.window_px + 1) * std::min(s.run_px, options.window_px / 2))
         << u0;
@@ -135,7 +136,8 @@ TEST(UnmeasurableArea, LearnedTableRoundTripsAndItsLookupIsTheExactNearestNeighb
         double best_d = 1e300;
         for (std::size_t i = 0; i < back.entries().size(); ++i) {
           const ShadowEntry& e = back.entries()[i];
-          const double d = (ScaledKey(e.r1_m, e.r2_m, e.theta_deg) - ScaledKey(r1, r2, th)).squaredNorm();
+          const double d =
+              (ScaledKey(e.r1_m, e.r2_m, e.theta_deg) - ScaledKey(r1, r2, th)).squaredNorm();
           if (d < best_d) best_d = d, best = i;
         }
         EXPECT_EQ(&back.Nearest(r1, r2, th) - back.entries().data(), static_cast<long>(best));
@@ -167,11 +169,13 @@ TEST(UnmeasurableArea, MalformedTablesAreClearErrors) {
   std::filesystem::remove(path);
 }
 
-// DISABLED: fails as measured (session of issue 19): with the method's 5 px bilateral smoothing
-// (needed on the sensor's quantised depth, unmeasurable_area.h) the cereal box's front face joins
-// the table through the smoothed crease at its base on this ideal depth (one segment of 185k px,
-// 95 % table); the preset without smoothing passes the block's own test
-// (SurfaceSegmentation.SplitsTwoBoxesAndACupIntoTheirSmoothSurfacesUnmeasurable). Open.
+// DISABLED: fails as measured (issue 19). In this layout the cereal box's front face joins the
+// table through the crease at its base (one segment of 195k px) with the method's options (5 px
+// bilateral) and with the preset alone (no smoothing) too; the block's own layout passes
+// (SurfaceSegmentation.SplitsTwoBoxesAndACupIntoTheirSmoothSurfacesUnmeasurable). Comparing normals
+// 3 px apart (normal_offset_px 3) separates the boxes here but leaves 14 instead of 20 qualifying
+// left edges on the 27 frames of scenarios/suites/unmeasurable/smoke.yaml (small back-row cubes
+// fragment), so the default stays the preset's 2. Open.
 TEST(UnmeasurableArea, DISABLED_RegionGrowingWithTheMethodsOptionsSeparatesTwoBoxesOnATable) {
   const std::vector<datasets::ObjectModel> models = {datasets::MakeLibraryObject("cereal_box"),
                                                      datasets::MakeLibraryObject("milk_box_1")};
@@ -179,9 +183,9 @@ TEST(UnmeasurableArea, DISABLED_RegionGrowingWithTheMethodsOptionsSeparatesTwoBo
       models, {testing::OnTable(-0.15, 0.05, 0.4), testing::OnTable(0.12, -0.02, -0.6)},
       testing::LookAt({0.0, -0.77, 0.64}, {0.0, 0.0, 0.08}));
   const UnmeasurableOptions options;
-  const SurfaceSegmentation seg = SegmentSurfaces(
-      scene.observation.depth, scene.observation.intrinsics,
-      UnmeasurableGrowingOptions(options, scene.observation.intrinsics));
+  const SurfaceSegmentation seg =
+      SegmentSurfaces(scene.observation.depth, scene.observation.intrinsics,
+                      UnmeasurableGrowingOptions(options, scene.observation.intrinsics));
   // Every segment lies on one owner (>= 95 %), and each box is covered by segments of its own.
   std::vector<std::map<int, int>> owners(seg.segments.size());
   for (int v = 0; v < seg.labels.rows; ++v)

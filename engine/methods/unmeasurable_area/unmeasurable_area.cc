@@ -269,6 +269,8 @@ SurfaceSegmentationOptions UnmeasurableGrowingOptions(const UnmeasurableOptions&
       SurfaceSegmentationOptions::Unmeasurable(camera.fx, options.baseline_m);
   g.min_segment_px = options.min_cluster_px;
   g.bilateral_diameter_px = options.bilateral_diameter_px;
+  if (options.difference_step_px > 0) g.difference_step_px = options.difference_step_px;
+  if (options.normal_offset_px > 0) g.normal_offset_px = options.normal_offset_px;
   if (!options.use_normals) g.max_normal_angle_deg = 180.0;
   return g;
 }
@@ -596,6 +598,12 @@ const OptionBinder<UnmeasurableOptions>& Binder() {
         .Int("bilateral_diameter_px", 0, 31,
              "bilateral smoothing of the depth before normals and growing, px (0: none)",
              [](O& o) -> int& { return o.bilateral_diameter_px; })
+        .Int("difference_step_px", 0, 50,
+             "normals: central difference step k, px (0: the preset's 2)",
+             [](O& o) -> int& { return o.difference_step_px; })
+        .Int("normal_offset_px", 0, 50,
+             "growing: normals compared this many px apart (0: the preset's 2)",
+             [](O& o) -> int& { return o.normal_offset_px; })
         .Double("band_min_jump_px", 0.0, 100.0,
                 "disparity jump beyond which the band is lost (analytic table), px",
                 [](O& o) -> double& { return o.band_min_jump_px; })

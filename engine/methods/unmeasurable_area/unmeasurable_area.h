@@ -76,6 +76,9 @@ struct UnmeasurableOptions {
   // Fig. 12 frame: no segment on the wall at all, the largest segment 22k px); with a 5 px
   // bilateral filter (sigma 10 mm, 3 px) the wall is one segment of 164k px and the cube its own.
   int bilateral_diameter_px = 5;
+  // Central-difference step k and the normal comparison offset (0: the preset's 2 and 2).
+  int difference_step_px = 0;
+  int normal_offset_px = 0;
   // Region growing: the normal rule (false: `/depth-only-growing`, depth continuity alone).
   bool use_normals = true;
   // `/both-sides`: the right edge is judged too (a cluster is opaque only when both sides agree);
