@@ -412,6 +412,30 @@ struct Expectation {
   double mu = 0.0, sigma = 0.0;
 };
 
+// The table: the largest plane whose normal points up in the image (n_y < -0.5, camera y down). At
+// papers/003's rig the board facing the camera is the largest plane (FindSupportPlane's first
+// answer); its pixels are removed and the next plane tried, up to three planes (own).
+std::optional<SupportPlane> FindTable(const cv::Mat& depth,
+                                      const datasets::CameraIntrinsics& camera) {
+  cv::Mat rest = depth.clone();
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    std::optional<SupportPlane> plane = FindSupportPlane(rest, camera, SupportPlaneOptions{});
+    if (!plane) return std::nullopt;
+    if (plane->plane.normal.y() < -0.5) return plane;
+    const double tolerance = SupportPlaneOptions{}.ransac.inlier_threshold_m;
+    for (int v = 0; v < rest.rows; ++v) {
+      float* row = rest.ptr<float>(v);
+      for (int u = 0; u < rest.cols; ++u) {
+        if (!(row[u] > 0.0f)) continue;
+        const Eigen::Vector3d p((u - camera.cx) / camera.fx * row[u],
+                                (v - camera.cy) / camera.fy * row[u], row[u]);
+        if (std::abs(plane->plane.SignedDistance(p)) < tolerance) row[u] = 0.0f;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation& observation,
@@ -542,7 +566,7 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
     const int count =
         cv::connectedComponentsWithStats(unexplained, components, stats, centroids, 8, CV_32S);
     std::optional<SupportPlane> support;
-    if (count > 1) support = FindSupportPlane(depth, camera, SupportPlaneOptions{});
+    if (count > 1) support = FindTable(depth, camera);
     for (int k = 1; k < count && support; ++k) {
       const int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
       const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
