@@ -77,8 +77,8 @@ def main():
     fig12 = suite(
         "unmeasurable/fig12",
         "papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, "
-        "100 depth frames per cell and object (the paper: 150), the learned and the analytic table.",
-        100, 170, VARIANTS + """  - name: unmeasurable_area/learned-sigma
+        "150 depth frames per cell and object (as the paper), the learned and the analytic table.",
+        150, 170, VARIANTS + """  - name: unmeasurable_area/learned-sigma
     options: {table: "{learn:table}"}
   - name: unmeasurable_area/both-sides
     options: {table: "{learn:table}"}

@@ -4,7 +4,7 @@
 # (0, 0.83, 0.1); the board (a wall, 0.5 m high) 0.20 m behind the object.
 suite: unmeasurable/fig12
 description: >
-  papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, 100 depth frames per cell and object (the paper: 150), the learned and the analytic table.
+  papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, 150 depth frames per cell and object (as the paper), the learned and the analytic table.
 seed: 2003
 
 sensor: {preset: kinect_v1, rgb: false}
@@ -76,7 +76,7 @@ learn:
 scenes:
   - name: front-left
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "0", grid_col: "0"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -84,7 +84,7 @@ scenes:
     placement: {region: [[-0.42, 0.41], [-0.42, 0.41]], yaw: 0}
   - name: front-centre
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "0", grid_col: "1"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -92,7 +92,7 @@ scenes:
     placement: {region: [[0.0, 0.41], [0.0, 0.41]], yaw: 0}
   - name: front-right
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "0", grid_col: "2"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -100,7 +100,7 @@ scenes:
     placement: {region: [[0.42, 0.41], [0.42, 0.41]], yaw: 0}
   - name: middle-left
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "1", grid_col: "0"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -108,7 +108,7 @@ scenes:
     placement: {region: [[-0.42, 0.83], [-0.42, 0.83]], yaw: 0}
   - name: middle-centre
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "1", grid_col: "1"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -116,7 +116,7 @@ scenes:
     placement: {region: [[0.0, 0.83], [0.0, 0.83]], yaw: 0}
   - name: middle-right
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "1", grid_col: "2"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -124,7 +124,7 @@ scenes:
     placement: {region: [[0.42, 0.83], [0.42, 0.83]], yaw: 0}
   - name: back-left
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "2", grid_col: "0"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -132,7 +132,7 @@ scenes:
     placement: {region: [[-0.42, 1.25], [-0.42, 1.25]], yaw: 0}
   - name: back-centre
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "2", grid_col: "1"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
@@ -140,7 +140,7 @@ scenes:
     placement: {region: [[0.0, 1.25], [0.0, 1.25]], yaw: 0}
   - name: back-right
     for_each_object: [wooden_cube, labelled_bottle, plastic_bottle]
-    frames: 100
+    frames: 150
     factors: {grid_row: "2", grid_col: "2"}
     table: {size: [4.0, 4.0], texture: uniform, color: [0.6, 0.6, 0.6], ir_albedo: 0.6}
     camera: {path: fixed, eye: [0, -0.5, 0.3], target: [0, 0.83, 0.1]}
