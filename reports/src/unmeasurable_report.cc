@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
+
+#include "glassbench/datasets/csv.h"
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/report_writers.h"
@@ -35,6 +38,79 @@ bool HasGrid(const EvaluationData& data) {
   return std::any_of(data.gt.begin(), data.gt.end(), [](const GtRecord& g) {
     return g.factors.contains("grid_row") && g.factors.contains("grid_col");
   });
+}
+
+// papers/003 Fig. 6 analog from a learned table (OUT/learn/NAME/table.csv beside the run's
+// dataset): mean g left and right per R2 bin of 0.1 m for R1 bins of +-0.15 m about 0.9, 1.2, 1.5,
+// 1.8 m, |theta| < 5 deg; the analytic (n + 1) min(w + 4, n / 2), w = f b R2 / (R1 (R1 + R2)) at
+// the bin's R1 (f of the dataset, b = 0.075 m: the Kinect v1 preset) overlaid.
+std::optional<LinePlot> ShadowTablePlot(const std::filesystem::path& table, double f_px,
+                                        const std::string& name) {
+  if (!std::filesystem::exists(table)) return std::nullopt;
+  datasets::CsvReader reader(
+      table,
+      {{"r1_m,r2_m,theta_deg,window_px,g_left_px,g_right_px,sigma_left_px,sigma_right_px"}, false});
+  struct Row {
+    double r1, r2, theta, g_left, g_right;
+  };
+  std::vector<Row> rows;
+  int window = 24;
+  datasets::CsvRow row;
+  while (reader.Next(&row)) {
+    datasets::CheckCsvFieldCount(row, 8);
+    Row r;
+    r.r1 = datasets::ParseCsvDouble(row.fields[0], row.where, "r1_m");
+    r.r2 = datasets::ParseCsvDouble(row.fields[1], row.where, "r2_m");
+    r.theta = datasets::ParseCsvDouble(row.fields[2], row.where, "theta_deg");
+    window = datasets::ParseCsvInt(row.fields[3], row.where, "window_px");
+    r.g_left = datasets::ParseCsvDouble(row.fields[4], row.where, "g_left_px");
+    r.g_right = row.fields[5].empty()
+                    ? std::nan("")
+                    : datasets::ParseCsvDouble(row.fields[5], row.where, "g_right_px");
+    rows.push_back(r);
+  }
+  LinePlot plot;
+  plot.id = "fig6_" + IdSafe(name);
+  plot.title = "Fig. 6 analog: unmeasured pixels g against R2 (" + name + ")";
+  plot.x_label = "R2 (m)";
+  plot.y_label = "g (px)";
+  const double bin = 0.1;
+  for (const double r1 : {0.9, 1.2, 1.5, 1.8}) {
+    std::map<int, std::pair<double, int>> left, right;
+    for (const Row& r : rows) {
+      if (std::abs(r.r1 - r1) > 0.15 || std::abs(r.theta) >= 5.0) continue;
+      const int k = static_cast<int>(std::floor(r.r2 / bin));
+      left[k].first += r.g_left;
+      ++left[k].second;
+      if (std::isfinite(r.g_right)) {
+        right[k].first += r.g_right;
+        ++right[k].second;
+      }
+    }
+    char label[64];
+    std::snprintf(label, sizeof(label), "R1 %.1f m", r1);
+    Series l{std::string("learned left, ") + label, {}, {}};
+    Series rr{std::string("learned right, ") + label, {}, {}};
+    Series a{std::string("analytic left, ") + label, {}, {}};
+    for (const auto& [k, v] : left) {
+      l.x.push_back((k + 0.5) * bin);
+      l.y.push_back(v.first / v.second);
+    }
+    for (const auto& [k, v] : right) {
+      rr.x.push_back((k + 0.5) * bin);
+      rr.y.push_back(v.first / v.second);
+    }
+    for (int k = 0; k < 14; ++k) {
+      const double r2 = (k + 0.5) * bin;
+      const double w = f_px * 0.075 * r2 / (r1 * (r1 + r2));
+      a.x.push_back(r2);
+      a.y.push_back((window + 1) * std::min(w + (w > 1.0 ? 4.0 : 0.0), window / 2.0));
+    }
+    if (!l.x.empty()) plot.series.push_back(std::move(l));
+    if (!rr.x.empty()) plot.series.push_back(std::move(rr));
+    plot.series.push_back(std::move(a));
+  }
+  return plot;
 }
 
 }  // namespace
@@ -192,6 +268,19 @@ void AddUnmeasurableSection(const EvaluationData& data,
     section.tables.push_back(std::move(confusion));
   }
   if (section.tables.empty()) return;
+  // The learned tables of the run (learn stages) beside its dataset: the Fig. 6 analog.
+  const std::filesystem::path learn = std::filesystem::path(data.dataset).parent_path() / "learn";
+  if (std::filesystem::is_directory(learn) && !data.gt.empty()) {
+    std::vector<std::filesystem::path> tables;
+    for (const auto& entry : std::filesystem::directory_iterator(learn))
+      if (std::filesystem::exists(entry.path() / "table.csv")) tables.push_back(entry.path());
+    std::sort(tables.begin(), tables.end());
+    for (const std::filesystem::path& t : tables) {
+      if (auto plot = ShadowTablePlot(t / "table.csv", data.gt.front().intrinsics.fx,
+                                      t.filename().string()))
+        section.line_plots.push_back(std::move(*plot));
+    }
+  }
   doc->sections.push_back(std::move(section));
 }
 
