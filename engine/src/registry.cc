@@ -98,7 +98,8 @@ std::vector<VariantInfo> Registry::ListVariants() const {
   std::vector<VariantInfo> list;
   for (const auto& m : methods_) {
     for (const VariantSpec& v : m->variants) {
-      list.push_back({VariantName(*m, v), m->info.name, v.description, v.oracle, m->info.needs});
+      list.push_back({VariantName(*m, v), m->info.name, v.description, v.oracle,
+                      v.needs.value_or(m->info.needs)});
     }
   }
   return list;
@@ -121,7 +122,8 @@ const MethodEntry& Registry::Method(std::string_view method) const {
 
 VariantInfo Registry::Variant(std::string_view variant) const {
   const auto [m, v] = FindVariant(variant);
-  return {VariantName(*m, *v), m->info.name, v->description, v->oracle, m->info.needs};
+  return {VariantName(*m, *v), m->info.name, v->description, v->oracle,
+          v->needs.value_or(m->info.needs)};
 }
 
 MethodOptions Registry::DefaultOptions(std::string_view variant) const {

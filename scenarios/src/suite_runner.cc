@@ -145,8 +145,10 @@ struct Plan {
   std::string evaluate_hash, report_hash;
 };
 
-// The variant's options with every "{learn:NAME}" path replaced by the learned file (absolute).
-engine::MethodOptions ResolveLearnPaths(const Plan& plan, const engine::MethodOptions& options) {
+// The variant's options with every "{learn:NAME}" path replaced by the learned file (absolute),
+// and "{occupancy}" by the run's occupancy/LABEL folder (absolute).
+engine::MethodOptions ResolveLearnPaths(const Plan& plan, const SuiteVariant& variant) {
+  const engine::MethodOptions& options = variant.options;
   engine::MethodOptions resolved = options;
   for (const engine::OptionSpec& o : options.specs()) {
     if (o.type != engine::OptionType::kPath) continue;
@@ -155,6 +157,9 @@ engine::MethodOptions ResolveLearnPaths(const Plan& plan, const engine::MethodOp
       if (value == "{learn:" + lp.learn->name + "}")
         resolved.Set(o.name, fs::absolute(lp.table).string());
     }
+    // A method's own output folder in the run (papers/003's occupancy grids).
+    if (value == "{occupancy}")
+      resolved.Set(o.name, fs::absolute(plan.out / "occupancy" / variant.label).string());
   }
   return resolved;
 }
@@ -698,7 +703,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
       if (!images.empty()) {
         EstimateImagesOptions e;
         e.variant = vp.variant->name;
-        e.options = ResolveLearnPaths(plan, vp.variant->options);
+        e.options = ResolveLearnPaths(plan, *vp.variant);
         e.models = suite.models;
         e.threads = options.jobs;
         e.progress = options.progress;

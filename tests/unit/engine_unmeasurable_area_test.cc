@@ -3,9 +3,12 @@
 // keys (R1, R2, theta) and unmeasured count g are known; the table round trip and its exact
 // nearest neighbour; region growing with the method's options on two boxes; the classification
 // rule on either side of 2 sigma.
+#include "methods/unmeasurable_area/occupancy_grid.h"
 #include "methods/unmeasurable_area/unmeasurable_area.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -210,6 +213,106 @@ TEST(UnmeasurableArea, DISABLED_RegionGrowingWithTheMethodsOptionsSeparatesTwoBo
   for (int k : {0, 1})
     EXPECT_GE(covered[k], 0.8 * cv::countNonZero(scene.masks[static_cast<std::size_t>(k)]))
         << models[static_cast<std::size_t>(k)].name;
+}
+
+}  // namespace
+}  // namespace glassbench::engine
+
+namespace glassbench::engine {
+namespace {
+
+// A transparent cylinder (radius 4 cm, 20 cm tall) on the table at the origin: every ray that
+// meets it has no depth and is a candidate; every other ray reads the table (or nothing).
+struct TransparentCylinderView {
+  cv::Mat depth, candidates;
+  datasets::Rigid3d world_from_cam;
+};
+TransparentCylinderView RenderCylinderView(const datasets::CameraIntrinsics& k, double azimuth_deg,
+                                           double radius, double height) {
+  const double a = azimuth_deg * std::numbers::pi / 180.0, e = 25.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d target(0, 0, 0.1);
+  const Eigen::Vector3d eye =
+      target + Eigen::Vector3d(std::sin(a) * std::cos(e), -std::cos(a) * std::cos(e), std::sin(e));
+  TransparentCylinderView view;
+  view.world_from_cam = testing::LookAt(eye, target);
+  view.depth = cv::Mat(k.height, k.width, CV_32FC1, cv::Scalar(0.0f));
+  view.candidates = cv::Mat(k.height, k.width, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector3d ray_cam((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+      const Eigen::Vector3d d = view.world_from_cam.rotation * ray_cam;
+      // The side: |(o + s d)_xy| = r, 0 <= z <= h; the top cap z = h.
+      bool hit = false;
+      const double qa = d.x() * d.x() + d.y() * d.y();
+      const double qb = 2 * (eye.x() * d.x() + eye.y() * d.y());
+      const double qc = eye.x() * eye.x() + eye.y() * eye.y() - radius * radius;
+      const double disc = qb * qb - 4 * qa * qc;
+      if (disc >= 0 && qa > 0) {
+        const double s = (-qb - std::sqrt(disc)) / (2 * qa);
+        const double z = eye.z() + s * d.z();
+        hit = s > 0 && z >= 0 && z <= height;
+      }
+      if (!hit && d.z() < 0) {
+        const double s = (height - eye.z()) / d.z();
+        const Eigen::Vector3d p = eye + s * d;
+        hit = s > 0 && p.head<2>().norm() <= radius;
+      }
+      if (hit) {
+        view.candidates.at<unsigned char>(v, u) = 255;
+      } else if (d.z() < 0) {
+        const double s = -eye.z() / d.z();  // the table z = 0; z_cam = s (ray_cam has z = 1)
+        const Eigen::Vector3d p = eye + s * d;
+        if (std::abs(p.x()) < 1.5 && std::abs(p.y()) < 1.5)
+          view.depth.at<float>(v, u) = static_cast<float>(s);
+      }
+    }
+  }
+  return view;
+}
+
+double IoUWithCylinder(const OccupancyGrid& grid, double radius, double height) {
+  int inter = 0, uni = 0;
+  for (int i = 0; i < grid.size(); ++i) {
+    const Eigen::Vector3d c = grid.Centre(i);
+    const bool solid = c.head<2>().norm() <= radius && c.z() <= height;
+    const bool found = grid.Transparent(i);
+    inter += solid && found;
+    uni += solid || found;
+  }
+  return uni == 0 ? 0.0 : static_cast<double>(inter) / uni;
+}
+
+TEST(OccupancyGrid, NoiseFreeOrbitOfATransparentCylinderConvergesToTheSolid) {
+  const datasets::CameraIntrinsics k = testing::KinectLikeCamera();
+  const double radius = 0.04, height = 0.20;
+  std::vector<TransparentCylinderView> views;
+  std::vector<datasets::Rigid3d> poses;
+  for (int i = 0; i < 12; ++i) {
+    views.push_back(RenderCylinderView(k, 30.0 * i, radius, height));
+    poses.push_back(views.back().world_from_cam);
+  }
+  // The orbit's centre from the axes alone: the look-at point.
+  const Eigen::Vector3d centre = AxesCentre(poses);
+  EXPECT_NEAR((centre - Eigen::Vector3d(0, 0, 0.1)).norm(), 0.0, 1e-6);
+  OccupancyGrid grid(centre.head<2>(), OccupancyGridOptions{});
+  std::vector<double> iou;
+  for (int i = 0; i < 12; ++i) {
+    grid.Integrate(views[i].depth, views[i].candidates, k, views[i].world_from_cam);
+    iou.push_back(IoUWithCylinder(grid, radius, height));
+  }
+  EXPECT_LT(iou[2], iou[11]);  // more views narrow it down (3 views: the first that may count)
+  EXPECT_GE(iou[11], 0.8) << "IoU after 12 views";
+  // A voxel well outside the solid but seen through it from the first view is carved.
+  EXPECT_FALSE(grid.Transparent(grid.IndexOf(Eigen::Vector3d(0.0, 0.12, 0.05))));
+  EXPECT_TRUE(grid.Transparent(grid.IndexOf(Eigen::Vector3d(0.0, 0.0, 0.10))));
+  // The spec's own free evidence, log(0.35 / 0.65), keeps a shell of voxels near the surface
+  // (they are candidates in about 60 % of the views): measured IoU 0.63 here.
+  OccupancyGridOptions spec;
+  spec.l_free = std::log(0.35 / 0.65);
+  OccupancyGrid weak(centre.head<2>(), spec);
+  for (int i = 0; i < 12; ++i)
+    weak.Integrate(views[i].depth, views[i].candidates, k, views[i].world_from_cam);
+  EXPECT_LT(IoUWithCylinder(weak, radius, height), 0.7);
 }
 
 }  // namespace

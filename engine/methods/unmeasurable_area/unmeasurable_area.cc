@@ -4,16 +4,19 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <tuple>
 
 #include <nanoflann.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <nlohmann/json.hpp>
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/csv.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/engine/support_plane.h"
+#include "methods/unmeasurable_area/occupancy_grid.h"
 
 namespace glassbench::engine {
 namespace {
@@ -440,6 +443,13 @@ std::optional<SupportPlane> FindTable(const cv::Mat& depth,
 
 EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation& observation,
                                                      const OracleInputs& oracle) const {
+  return Analyse(observation, oracle, nullptr, nullptr);
+}
+
+EstimationResult UnmeasurableAreaEstimator::Analyse(const datasets::Observation& observation,
+                                                    const OracleInputs& oracle,
+                                                    cv::Mat* candidate_mask,
+                                                    std::vector<PartlyWindow>* partly) const {
   if (!trained_) throw Error(name_, "Estimate before Train");
   RequireValid(observation.intrinsics, name_ + " observation intrinsics");
   EstimationResult result;
@@ -510,6 +520,14 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
       const SurfaceSegment& s = seg.segments[static_cast<std::size_t>(c.segment)];
       d.box = {s.box.x, s.box.y, s.box.width, s.box.height};
       d.position_in_cam = c.centroid_in_cam;
+      if (!opaque && partly != nullptr) {
+        const int half = options_.window_px / 2;
+        partly->push_back({result.detections.size(),
+                           cv::Rect(c.left.u_edge - half, c.v_c - half, options_.window_px + 1,
+                                    options_.window_px + 1) &
+                               cv::Rect(0, 0, depth.cols, depth.rows),
+                           c.left.z_edge_m});
+      }
       result.detections.push_back(d);
       DebugPrimitive text;
       text.kind = DebugPrimitive::Kind::kText;
@@ -521,7 +539,7 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
       result.debug.push_back(text);
     }
   }
-  if (options_.transparent_candidates) {
+  if (options_.transparent_candidates || candidate_mask != nullptr) {
     StageTimer t(&result.stage_times, "transparent_candidates");
     // Unexplained invalid pixels: a run of invalid pixels on a row is explained when it lies left
     // of a nearer surface and is no wider than the predicted shadow and band (+2 px), or when it
@@ -565,8 +583,19 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
     cv::Mat components, stats, centroids;
     const int count =
         cv::connectedComponentsWithStats(unexplained, components, stats, centroids, 8, CV_32S);
+    if (candidate_mask != nullptr) {
+      *candidate_mask = cv::Mat(depth.size(), CV_8UC1, cv::Scalar(0));
+      for (int k = 1; k < count; ++k) {
+        const int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
+        const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+        if (stats.at<int>(k, cv::CC_STAT_AREA) < options_.min_candidate_px) continue;
+        if (x == 0 || y == 0 || x + w >= depth.cols || y + h >= depth.rows) continue;
+        // Only the invalid pixels of the component (the closing filled some valid ones).
+        candidate_mask->setTo(255, (components == k) & (depth <= 0.0f));
+      }
+    }
     std::optional<SupportPlane> support;
-    if (count > 1) support = FindTable(depth, camera);
+    if (count > 1 && options_.transparent_candidates) support = FindTable(depth, camera);
     for (int k = 1; k < count && support; ++k) {
       const int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
       const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
@@ -596,6 +625,104 @@ EstimationResult UnmeasurableAreaEstimator::Estimate(const datasets::Observation
   FinishResult(&result);
   if (!result.detections.empty()) result.status = EstimationStatus::kOk;
   return result;
+}
+
+// ---- multi-view --------------------------------------------------------------------------------
+
+std::vector<EstimationResult> UnmeasurableAreaEstimator::EstimateSequence(
+    const std::vector<datasets::Observation>& views,
+    const std::vector<OracleInputs>& oracle) const {
+  if (!options_.multiview) return PoseEstimator::EstimateSequence(views, oracle);
+  std::vector<datasets::Rigid3d> poses;
+  for (const datasets::Observation& v : views) {
+    if (!v.world_from_cam)
+      throw Error(name_, "view " + std::to_string(v.im_id) + " of scene " +
+                             std::to_string(v.scene_id) +
+                             " has no world_from_cam (the multi-view grid needs the camera poses)");
+    poses.push_back(*v.world_from_cam);
+  }
+  std::vector<EstimationResult> results;
+  if (views.empty()) return results;
+  OccupancyGridOptions grid_options;
+  grid_options.voxel_m = options_.voxel_m;
+  grid_options.min_candidate_views = options_.min_candidate_views;
+  const Eigen::Vector3d centre = AxesCentre(poses);
+  OccupancyGrid grid(centre.head<2>(), grid_options);
+  std::vector<std::vector<PartlyWindow>> windows(views.size());
+  nlohmann::ordered_json snapshots = nlohmann::ordered_json::object();
+  const std::vector<int> snapshot_views = {1, 2, 3, 4, 6, 12};
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    cv::Mat candidates;
+    results.push_back(Analyse(views[i], i < oracle.size() ? oracle[i] : OracleInputs{}, &candidates,
+                              &windows[i]));
+    StageTimer t(&results.back().stage_times, "occupancy");
+    grid.Integrate(views[i].depth, candidates, views[i].intrinsics, poses[i]);
+    const int k = static_cast<int>(i) + 1;
+    if (std::find(snapshot_views.begin(), snapshot_views.end(), k) != snapshot_views.end())
+      snapshots[std::to_string(k)] = grid.TransparentVoxels();
+  }
+  // Revision (VI): the voxels behind a partly transparent cluster's invalid window pixels.
+  int revised = 0;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const datasets::Observation& view = views[i];
+    const datasets::CameraIntrinsics& k = view.intrinsics;
+    for (const PartlyWindow& w : windows[i]) {
+      std::set<int> voxels;
+      for (int v = w.window.y; v < w.window.y + w.window.height; ++v) {
+        for (int u = w.window.x; u < w.window.x + w.window.width; ++u) {
+          if (At(view.depth, v, u) > 0.0f) continue;
+          const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+          for (double z = w.z_edge_m - 0.03; z <= w.z_edge_m + 0.06; z += 0.5 * options_.voxel_m) {
+            const int index = grid.IndexOf(poses[i] * (z * ray));
+            if (index >= 0) voxels.insert(index);
+          }
+        }
+      }
+      if (voxels.empty()) continue;
+      int opaque = 0;
+      for (int index : voxels) opaque += grid.OpaqueProbability(index) > 0.7 ? 1 : 0;
+      if (2 * opaque >= static_cast<int>(voxels.size())) {
+        results[i].detections[w.detection].label = "opaque";
+        ++revised;
+      }
+    }
+  }
+  // The transparent region, in the last view's camera frame.
+  const std::vector<int> region = grid.TransparentVoxels();
+  if (!region.empty()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double p = 0.0;
+    for (int index : region) {
+      sum += grid.Centre(index);
+      p += grid.TransparentProbability(index);
+    }
+    Detection d;
+    d.label = "transparent";
+    d.score = p / static_cast<double>(region.size());
+    d.position_in_cam = poses.back().Inverse() * (sum / static_cast<double>(region.size()));
+    results.back().detections.push_back(d);
+    results.back().status = EstimationStatus::kOk;
+  }
+  if (!options_.occupancy_dir.empty()) {
+    const std::filesystem::path dir(options_.occupancy_dir);
+    std::filesystem::create_directories(dir);
+    char scene[16];
+    std::snprintf(scene, sizeof(scene), "%06d", views.front().scene_id);
+    grid.WritePly(dir / (std::string(scene) + ".ply"));
+    nlohmann::ordered_json j;
+    j["format"] = "glassbench-occupancy";
+    j["scene_id"] = views.front().scene_id;
+    j["views"] = static_cast<int>(views.size());
+    j["origin"] = {grid.origin().x(), grid.origin().y(), grid.origin().z()};
+    j["voxel_m"] = options_.voxel_m;
+    j["dims"] = {grid.nx(), grid.ny(), grid.nz()};
+    j["min_candidate_views"] = options_.min_candidate_views;
+    j["revised_partly_to_opaque"] = revised;
+    j["transparent_after_views"] = snapshots;
+    j["transparent"] = region;
+    datasets::WriteFileAtomically(dir / (std::string(scene) + ".json"), j.dump() + "\n");
+  }
+  return results;
 }
 
 // ---- registration -------------------------------------------------------------------------------
@@ -648,7 +775,17 @@ const OptionBinder<UnmeasurableOptions>& Binder() {
         .Int("min_candidate_px", 1, 10000000, "smallest transparent candidate, px",
              [](O& o) -> int& { return o.min_candidate_px; })
         .Bool("transparent_candidates", "report transparent candidates (unexplained invalid areas)",
-              [](O& o) -> bool& { return o.transparent_candidates; });
+              [](O& o) -> bool& { return o.transparent_candidates; })
+        .Bool("multiview", "fuse a camera sequence into the occupancy grid (eq. 2) and revise",
+              [](O& o) -> bool& { return o.multiview; })
+        .String(
+            "occupancy_dir",
+            "where the grids are written (SCENE.ply, .json); in a suite {occupancy}",
+            [](O& o) -> std::string& { return o.occupancy_dir; }, true)
+        .Double("voxel_m", 0.0005, 0.1, "occupancy voxel edge, m",
+                [](O& o) -> double& { return o.voxel_m; })
+        .Int("min_candidate_views", 1, 1000, "views with a candidate a transparent voxel needs",
+             [](O& o) -> int& { return o.min_candidate_views; });
     return b;
   }();
   return binder;

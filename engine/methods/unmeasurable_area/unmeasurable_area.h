@@ -101,6 +101,16 @@ struct UnmeasurableOptions {
   int min_candidate_px = 300;
   // Classify transparent candidates at all (false: opaque / partly transparent only).
   bool transparent_candidates = true;
+  // `/multiview` (section IV-C, VI; occupancy_grid.h): a camera sequence fused into the log-odds
+  // grid over the point nearest every camera's axis, with the revision rule (a partly transparent
+  // cluster turns opaque when later views make the voxels behind its unexplained invalid pixels
+  // opaque, P > 0.7, in at least half of them); the last view gets the transparent region as a
+  // detection. occupancy_dir: where SCENE.ply and SCENE.json are written ("" = nowhere; in a
+  // suite "{occupancy}", the run's occupancy/LABEL).
+  bool multiview = false;
+  std::string occupancy_dir;
+  double voxel_m = 0.005;
+  int min_candidate_views = 3;
 
   bool IsValid(std::string* error) const;
 };
@@ -213,6 +223,20 @@ class UnmeasurableAreaEstimator : public PoseEstimator {
   void Train(const TrainingData& data) override;
   EstimationResult Estimate(const datasets::Observation& observation,
                             const OracleInputs& oracle = {}) const override;
+  // `/multiview`: the grid over the sequence (else every view alone).
+  std::vector<EstimationResult> EstimateSequence(
+      const std::vector<datasets::Observation>& views,
+      const std::vector<OracleInputs>& oracle) const override;
+
+  // One view's analysis: the result, the cleaned candidate mask (CV_8UC1) and the windows of its
+  // partly transparent detections (for the revision rule).
+  struct PartlyWindow {
+    std::size_t detection = 0;
+    cv::Rect window;
+    double z_edge_m = 0.0;
+  };
+  EstimationResult Analyse(const datasets::Observation& observation, const OracleInputs& oracle,
+                           cv::Mat* candidates, std::vector<PartlyWindow>* partly) const;
 
   const UnmeasurableOptions& options() const { return options_; }
 

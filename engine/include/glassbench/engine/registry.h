@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,6 +54,9 @@ struct VariantSpec {
   std::string description;                 // one line
   std::map<std::string, OptionValue> set;  // option name -> value
   OracleNeeds oracle;                      // a row reading oracle inputs must say "oracle"
+  // What the row reads when it differs from the method's MethodInfo::needs (a row that consumes
+  // whole sequences, papers/003's /multiview); empty: the method's.
+  std::optional<MethodNeeds> needs;
 };
 
 // What the factory receives: the variant's full name and its resolved options (the method's
