@@ -7,6 +7,9 @@
 #include <map>
 #include <set>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/csv.h"
 
 #include "glassbench/datasets/error.h"
@@ -113,6 +116,130 @@ std::optional<LinePlot> ShadowTablePlot(const std::filesystem::path& table, doub
   return plot;
 }
 
+// The occupancy grids of a run (OUT/occupancy/LABEL/SCENE.json beside its dataset, written by
+// unmeasurable_area/multiview) against the ground-truth solid: voxel centres within r_outer(z) of
+// the object's profile of revolution (the largest vertex radius about its up axis in 2 mm slabs),
+// placed by the scene's first image (world_from_cam x cam_from_obj).
+void AddOccupancy(const EvaluationData& data, Section* section) {
+  const std::filesystem::path root =
+      std::filesystem::path(data.dataset).parent_path() / "occupancy";
+  if (!std::filesystem::is_directory(root)) return;
+  std::vector<std::filesystem::path> files;
+  for (const auto& label : std::filesystem::directory_iterator(root)) {
+    if (!label.is_directory()) continue;
+    for (const auto& f : std::filesystem::directory_iterator(label.path()))
+      if (f.path().extension() == ".json") files.push_back(f.path());
+  }
+  if (files.empty()) return;
+  std::sort(files.begin(), files.end());
+  std::optional<datasets::BopDataset> dataset;
+  try {
+    dataset = datasets::BopDataset::Open(data.dataset);
+  } catch (const Error&) {
+    return;
+  }
+  Table table;
+  table.id = "fig13_occupancy";
+  table.title = "Fig. 13 analog: the occupancy grid against the ground-truth solid";
+  table.caption =
+      "IoU of the transparent voxels (P > 0.5, a candidate in >= min_candidate_views views) with "
+      "the solid after k views, and the distance in the table plane from their centroid to the "
+      "object's axis after all views (mm).";
+  const std::vector<int> ks = {1, 2, 3, 4, 6, 12};
+  table.columns = {"method", "scene", "views"};
+  for (int k : ks) table.columns.push_back("IoU k=" + std::to_string(k));
+  table.columns.insert(table.columns.end(),
+                       {"voxels found", "voxels solid", "centroid error (mm)", "revised"});
+  LinePlot plot;
+  plot.id = "fig13_iou_views";
+  plot.title = "Occupancy IoU against the number of views";
+  plot.x_label = "views";
+  plot.y_label = "IoU";
+  plot.y_min = 0.0;
+  plot.y_max = 1.0;
+  for (const std::filesystem::path& file : files) {
+    nlohmann::json j;
+    std::ifstream(file) >> j;
+    const int scene = j.at("scene_id").get<int>();
+    const auto gt = std::find_if(data.gt.begin(), data.gt.end(),
+                                 [&](const GtRecord& g) { return g.scene_id == scene; });
+    if (gt == data.gt.end() || !gt->world_from_cam) continue;
+    const datasets::Rigid3d world_from_obj = *gt->world_from_cam * gt->cam_from_obj;
+    const datasets::Rigid3d obj_from_world = world_from_obj.Inverse();
+    const datasets::ObjectModel model = dataset->LoadModel(gt->obj_id);
+    const Eigen::Vector3d up = model.up_axis_in_obj.normalized();
+    const double slab = 0.002;
+    std::map<int, double> r_outer;
+    for (const Eigen::Vector3d& v : model.mesh.vertices) {
+      const double h = v.dot(up);
+      const double r = (v - h * up).norm();
+      const int s = static_cast<int>(std::floor(h / slab));
+      r_outer[s] = std::max(r_outer[s], r);
+    }
+    const Eigen::Vector3d origin(j.at("origin")[0].get<double>(), j.at("origin")[1].get<double>(),
+                                 j.at("origin")[2].get<double>());
+    const double voxel = j.at("voxel_m").get<double>();
+    const int nx = j.at("dims")[0].get<int>(), ny = j.at("dims")[1].get<int>(),
+              nz = j.at("dims")[2].get<int>();
+    auto centre = [&](int i) {
+      return Eigen::Vector3d(
+          origin + voxel * Eigen::Vector3d(i % nx + 0.5, (i / nx) % ny + 0.5, i / (nx * ny) + 0.5));
+    };
+    std::vector<char> solid(static_cast<std::size_t>(nx) * ny * nz, 0);
+    int solid_n = 0;
+    for (int i = 0; i < nx * ny * nz; ++i) {
+      const Eigen::Vector3d p = obj_from_world * centre(i);
+      const double h = p.dot(up);
+      const auto it = r_outer.find(static_cast<int>(std::floor(h / slab)));
+      if (it != r_outer.end() && (p - h * up).norm() <= it->second) {
+        solid[static_cast<std::size_t>(i)] = 1;
+        ++solid_n;
+      }
+    }
+    auto iou = [&](const nlohmann::json& list) {
+      int inter = 0, n = 0;
+      for (const auto& v : list) {
+        ++n;
+        inter += solid[v.get<std::size_t>()];
+      }
+      const int uni = n + solid_n - inter;
+      return uni == 0 ? std::nan("") : static_cast<double>(inter) / uni;
+    };
+    const std::string label = file.parent_path().filename().string();
+    std::vector<Cell> row = {Cell::Text(label), Cell::Number(scene, 0),
+                             Cell::Number(j.at("views").get<int>(), 0)};
+    Series series{label + " scene " + std::to_string(scene), {}, {}};
+    for (int k : ks) {
+      const std::string key = std::to_string(k);
+      if (j.at("transparent_after_views").contains(key)) {
+        const double value = iou(j.at("transparent_after_views").at(key));
+        row.push_back(Cell::Number(value));
+        series.x.push_back(k);
+        series.y.push_back(value);
+      } else {
+        row.push_back(Cell::Text(""));
+      }
+    }
+    const nlohmann::json& found = j.at("transparent");
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto& v : found) sum += centre(v.get<int>());
+    const Eigen::Vector3d axis = world_from_obj.translation;
+    row.push_back(Cell::Number(static_cast<double>(found.size()), 0));
+    row.push_back(Cell::Number(solid_n, 0));
+    row.push_back(
+        found.empty()
+            ? Cell::Text("none")
+            : Cell::Number(
+                  1000.0 * (sum / static_cast<double>(found.size()) - axis).head<2>().norm(), 1));
+    row.push_back(Cell::Number(j.at("revised_partly_to_opaque").get<int>(), 0));
+    table.rows.push_back(std::move(row));
+    plot.series.push_back(std::move(series));
+  }
+  if (table.rows.empty()) return;
+  section->tables.push_back(std::move(table));
+  section->line_plots.push_back(std::move(plot));
+}
+
 }  // namespace
 
 std::vector<JudgedInstance> ScoreClassification(const EvaluationData& data,
@@ -167,7 +294,19 @@ std::vector<JudgedInstance> ScoreClassification(const EvaluationData& data,
 
 void AddUnmeasurableSection(const EvaluationData& data,
                             const std::vector<ReferenceTable>& references, ReportDocument* doc) {
-  if (!HasGrid(data)) return;
+  if (!HasGrid(data)) {
+    Section occupancy{"Classification per grid cell (papers/003): multi-view occupancy",
+                      "papers/003 section VI, eq. 2: the transparent region of the multi-view "
+                      "occupancy grid against the ground-truth solid.",
+                      {},
+                      {},
+                      {},
+                      {},
+                      {}};
+    AddOccupancy(data, &occupancy);
+    if (!occupancy.tables.empty()) doc->sections.push_back(std::move(occupancy));
+    return;
+  }
   const ReferenceTable* published = nullptr;
   for (const ReferenceTable& r : references) {
     if (r.id == "papers/003/fig12") published = &r;
@@ -267,6 +406,7 @@ void AddUnmeasurableSection(const EvaluationData& data,
     section.tables.push_back(std::move(table));
     section.tables.push_back(std::move(confusion));
   }
+  AddOccupancy(data, &section);
   if (section.tables.empty()) return;
   // The learned tables of the run (learn stages) beside its dataset: the Fig. 6 analog.
   const std::filesystem::path learn = std::filesystem::path(data.dataset).parent_path() / "learn";

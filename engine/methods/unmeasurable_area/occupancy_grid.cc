@@ -119,8 +119,8 @@ Eigen::Vector3d AxesCentre(const std::vector<datasets::Rigid3d>& world_from_cam)
     a += m;
     b += m * w.translation;
   }
-  if (world_from_cam.size() < 2) return world_from_cam.empty() ? Eigen::Vector3d::Zero()
-                                                                : world_from_cam.front().translation;
+  if (world_from_cam.size() < 2)
+    return world_from_cam.empty() ? Eigen::Vector3d::Zero() : world_from_cam.front().translation;
   return a.ldlt().solve(b);
 }
 

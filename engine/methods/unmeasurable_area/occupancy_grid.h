@@ -1,9 +1,9 @@
 #pragma once
 // papers/003 section IV-C and VI, eq. 2: the multi-view log-odds occupancy grid that narrows down
 // where a transparent object is (specs/003.md section 4). Cells are independent,
-// P(y | z_1:i, a_1:i) = prod_k P(y_k | z_1:i, a_1:i); per cell log-odds l_k += l(z_i, a_i), l_0 = 0,
-// P = 1 / (1 + e^-l). Per view (a_i = world_from_cam) and voxel centre X projected to pixel (u, v)
-// at camera depth z_X with measured depth d:
+// P(y | z_1:i, a_1:i) = prod_k P(y_k | z_1:i, a_1:i); per cell log-odds l_k += l(z_i, a_i), l_0 =
+// 0, P = 1 / (1 + e^-l). Per view (a_i = world_from_cam) and voxel centre X projected to pixel (u,
+// v) at camera depth z_X with measured depth d:
 //  - d > 0 and z_X < d - surface_tolerance_m: free (l_free);
 //  - |z_X - d| <= surface_tolerance_m: an opaque surface (a second grid, l_opaque);
 //  - d = 0 and (u, v) in a transparent candidate: l_transparent, for z_X in front of the table

@@ -824,6 +824,11 @@ MethodEntry UnmeasurableAreaMethod() {
        "sigma per table cell (the paper's future work)",
        {{"learned_sigma", true}},
        {}},
+      {"multiview",
+       "a camera sequence fused into the occupancy grid, with the revision rule",
+       {{"multiview", true}},
+       {},
+       MethodNeeds{.rgb = false, .depth = true, .sequence = true}},
   };
   m.factory = BoundFactory<UnmeasurableAreaEstimator>(Binder());
   m.learner = [](const std::vector<datasets::Observation>& observations,
