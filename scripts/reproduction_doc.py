@@ -8,7 +8,9 @@ Every template line of the form
 is replaced by the section of RUNS_DIR/RUN/report/report.md under the heading HEADING (its caption,
 table and notes, up to the next heading), and every line
     {{expectations RUN}}
-by the PASS/FAIL lines of RUNS_DIR/RUN/results.json. No number is typed by hand: the tables are the
+by the PASS/FAIL lines of RUNS_DIR/RUN/results.json, and every line
+    {{include FILE}}
+by the text of RUNS_DIR/FILE (a table a script wrote from a run). No number is typed by hand: the tables are the
 ones `glassbench report` wrote. Everything else in the template is copied as it is.
 """
 import json
@@ -43,10 +45,13 @@ def main():
     for line in open(template, encoding="utf-8").read().split("\n"):
         m = re.fullmatch(r"\{\{table (\S+) \| (.+)\}\}", line.strip())
         e = re.fullmatch(r"\{\{expectations (\S+)\}\}", line.strip())
+        inc = re.fullmatch(r"\{\{include (\S+)\}\}", line.strip())
         if m:
             print(section(f"{runs}/{m.group(1)}/report/report.md", m.group(2).strip()))
         elif e:
             print(expectations(f"{runs}/{e.group(1)}/results.json"))
+        elif inc:
+            print(open(f"{runs}/{inc.group(1)}", encoding="utf-8").read().rstrip("\n"))
         else:
             print(line)
 

@@ -86,16 +86,15 @@ def main():
   - name: unmeasurable_area/both-sides
     options: {table: "{learn:table}"}
 """,
-        "\nexpectations:  # the two '> 0.90' cells of the paper (own gates, spec 5)\n"
-        "  - variant: unmeasurable-area\n    metric: success_rate\n    at_least: 0.0\n",
+        "\n# No expectations: the spec's gates (the paper's two '> 0.90' cells) need a per-cell\n"
+        "# classification metric that reports/gates.h does not have yet.\n",
         reports)
     (root / "fig12.yaml").write_text(fig12)
     smoke = suite(
         "unmeasurable/smoke",
         "The Fig. 12 suite in CI size: one frame per cell and object, 4 learning frames per wall.",
         1, 4, VARIANTS,
-        "\nexpectations:  # every stage ran (no bound on a measurement of 27 frames)\n"
-        "  - variant: unmeasurable-area\n    metric: success_rate\n    at_least: 0.0\n",
+        "\n# No expectations: a measurement of 27 frames (the e2e test checks the run's files).\n",
         reports.replace("Fig. 12 reproduced", "smoke"))
     (root / "smoke.yaml").write_text(smoke)
     mismatch = suite(
@@ -105,8 +104,7 @@ def main():
         "0.075 m baseline, tested on the Fig. 12 cells with noise and a 0.073 m baseline "
         "(another calibration), 50 frames per cell and object.",
         50, 170, VARIANTS,
-        "\nexpectations:  # a measurement, no bound\n"
-        "  - variant: unmeasurable-area\n    metric: success_rate\n    at_least: 0.0\n",
+        "\n# No expectations: a measurement.\n",
         reports.replace("Fig. 12 reproduced", "mismatch study"),
         learn_sensor="{noise: false}", test_sensor="{baseline: 0.073}")
     (root / "mismatch.yaml").write_text(mismatch)

@@ -161,7 +161,5 @@ reports:
   references: [papers/003/fig12]
   overlays: 0
 
-expectations:  # the two '> 0.90' cells of the paper (own gates, spec 5)
-  - variant: unmeasurable-area
-    metric: success_rate
-    at_least: 0.0
+# No expectations: the spec's gates (the paper's two '> 0.90' cells) need a per-cell
+# classification metric that reports/gates.h does not have yet.

@@ -31,7 +31,4 @@ reports:
   formats: [md, json, html]
   overlays: 0
 
-expectations:  # a measurement, no bound
-  - variant: unmeasurable-area-multiview
-    metric: success_rate
-    at_least: 0.0
+# No expectations: a measurement (the grid is scored in the report).

@@ -173,7 +173,4 @@ reports:
   references: [papers/003/fig12]
   overlays: 0
 
-expectations:  # a measurement, no bound
-  - variant: unmeasurable-area
-    metric: success_rate
-    at_least: 0.0
+# No expectations: a measurement.

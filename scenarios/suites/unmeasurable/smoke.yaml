@@ -157,7 +157,4 @@ reports:
   references: [papers/003/fig12]
   overlays: 0
 
-expectations:  # every stage ran (no bound on a measurement of 27 frames)
-  - variant: unmeasurable-area
-    metric: success_rate
-    at_least: 0.0
+# No expectations: a measurement of 27 frames (the e2e test checks the run's files).
