@@ -33,8 +33,8 @@ TEST(UnmeasurableSuite, SmokeLearnsEstimatesAndReportsDeterministically) {
   const std::string table_text = datasets::ReadFileToString(table);
   EXPECT_GT(std::count(table_text.begin(), table_text.end(), '\n'), 10) << table_text;
   for (const char* label : {"unmeasurable-area", "unmeasurable-area-analytic-table"}) {
-    const fs::path detections = dir.path() / "one" / "results" /
-                                (std::string(label) + "_glassbench-test.detections.csv");
+    const fs::path detections =
+        dir.path() / "one" / "results" / (std::string(label) + "_glassbench-test.detections.csv");
     ASSERT_TRUE(fs::exists(detections)) << label;
     const std::string text = datasets::ReadFileToString(detections);
     EXPECT_TRUE(Contains(text, ",opaque,") || Contains(text, ",partly_transparent,")) << label;
