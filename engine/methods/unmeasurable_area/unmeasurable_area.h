@@ -8,9 +8,11 @@
 //  1. normals from depth and region growing on depth and normals (surface_segmentation.h, preset
 //     SurfaceSegmentationOptions::Unmeasurable(f, b); `/depth-only-growing` drops the normal rule);
 //  2. per cluster (not the background: more than background_fraction of the image) its left edge
-//     u_le on the row v_c of its 2D centre (P(e|z) = 1 there, V-C); it qualifies when, scanning
-//     left past an invalid run of at most m/2 + 16 px, the first valid pixel lies farther than
-//     z_le + d_thr (a background; else no decision: a crease, an occluder in front);
+//     u_le on the row v_c of its 2D centre (P(e|z) = 1 there, V-C; moved out over up to 3 valid
+//     pixels of the edge's own depth that the growing left out: a measured departure, the Kinect
+//     edge's fringe pixels have undefined normals and would stop every scan); it qualifies when,
+//     scanning left past an invalid run of at most m/2 + 16 px, the first valid pixel lies farther
+//     than z_le + d_thr (a background; else no decision: a crease, an occluder in front);
 //  3. keys (V-D, the sign of the paper's "u_le + u_0" fixed): x_le = z_le (u_le - c_x) / f,
 //     R1 = |(x_le, z_le)|, theta = atan2(x_le, z_le), background B = the median range of the next
 //     5 valid pixels left of the run, R2 = |B| - R1;
@@ -21,9 +23,13 @@
 //     L = exp(-(g - mu)^2 / 2 sigma^2), sigma = sigma_rows * n (normalised Gaussian, eq. 1);
 //  6. L >= e^-2 (|g - mu| <= 2 sigma): opaque, else partly transparent, at the cluster's 3D
 //     centroid;
-//  7. transparent candidates: the invalid pixels no shadow explains (spec 2.8, own details below),
-//     cleaned by morphology, on the table (support_plane.h); position = the ray through the
-//     component's lowest centre pixel met with the table plane.
+//  7. transparent candidates: the invalid pixels no shadow explains (spec 2.8; own: a row's invalid
+//     run is explained when it lies left of a nearer surface and is no wider than the formula's
+//     shadow + band + 2 px, or no wider than band + 2 px beside any depth jump), opened 2x and
+//     closed 4x (3x3), components >= min_candidate_px off the image border whose lowest centre
+//     pixel lies on the table: the largest plane facing up in the image (support_plane.h; own: at
+//     the papers/003 rig the board is the largest plane, so it is removed and the next tried);
+//     position = that pixel's ray met with the table plane.
 // The output is pose-free Detections (label "opaque", "partly_transparent", "transparent").
 //
 // Frames: the observation's camera frame (OpenCV: x right, y down, z forward), metres; the
