@@ -605,8 +605,12 @@ EstimationResult UnmeasurableAreaEstimator::Analyse(const datasets::Observation&
       const int uc =
           std::clamp(static_cast<int>(std::lround(centroids.at<double>(k, 0))), x, x + w - 1);
       int v_low = -1;
-      for (int v = y + h - 1; v >= y && v_low < 0; --v)
-        if (components.at<int>(v, uc) == k) v_low = v;
+      if (options_.candidate_box_bottom) {
+        v_low = y + h - 1;  // the component's lowest row, under its centre
+      } else {
+        for (int v = y + h - 1; v >= y && v_low < 0; --v)
+          if (components.at<int>(v, uc) == k) v_low = v;
+      }
       if (v_low < 0) continue;
       if (!PointOnTable(cv::Point2d(uc, v_low), *support)) continue;
       const Eigen::Vector3d ray((uc - camera.cx) / camera.fx, (v_low - camera.cy) / camera.fy, 1.0);
@@ -776,6 +780,10 @@ const OptionBinder<UnmeasurableOptions>& Binder() {
              [](O& o) -> int& { return o.min_candidate_px; })
         .Bool("transparent_candidates", "report transparent candidates (unexplained invalid areas)",
               [](O& o) -> bool& { return o.transparent_candidates; })
+        .Bool("candidate_box_bottom",
+              "a candidate's table point under its centre at its lowest row (not the centre "
+              "column's lowest pixel)",
+              [](O& o) -> bool& { return o.candidate_box_bottom; })
         .Bool("multiview", "fuse a camera sequence into the occupancy grid (eq. 2) and revise",
               [](O& o) -> bool& { return o.multiview; })
         .String(
@@ -823,6 +831,10 @@ MethodEntry UnmeasurableAreaMethod() {
       {"learned-sigma",
        "sigma per table cell (the paper's future work)",
        {{"learned_sigma", true}},
+       {}},
+      {"box-bottom-candidates",
+       "improvement: a transparent candidate's table point at its lowest row under its centre",
+       {{"candidate_box_bottom", true}},
        {}},
       {"multiview",
        "a camera sequence fused into the occupancy grid, with the revision rule",

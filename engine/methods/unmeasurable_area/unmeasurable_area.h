@@ -107,6 +107,11 @@ struct UnmeasurableOptions {
   int min_candidate_px = 300;
   // Classify transparent candidates at all (false: opaque / partly transparent only).
   bool transparent_candidates = true;
+  // `/box-bottom-candidates` (an improvement, named apart): the candidate's table point is the ray
+  // under its centre column at its lowest row, not the centre column's lowest invalid pixel (the
+  // simulated bottle keeps the floor's depth where its axis is seen straight through, so the
+  // centre column's lowest invalid pixel lies above the base and its table point far behind it).
+  bool candidate_box_bottom = false;
   // `/multiview` (section IV-C, VI; occupancy_grid.h): a camera sequence fused into the log-odds
   // grid over the point nearest every camera's axis, with the revision rule (a partly transparent
   // cluster turns opaque when later views make the voxels behind its unexplained invalid pixels
