@@ -11,10 +11,10 @@ table and notes, up to the next heading), and every line
 by the PASS/FAIL lines of RUNS_DIR/RUN/results.json, and every line
     {{verbatim PATH}}
 by the text file RUNS_DIR/PATH as an indented block (a benchmark's output, as it printed it), every line
-    {{include RUN | FILE}}
-by the text of RUNS_DIR/RUN/FILE (what a script wrote from the run, e.g. a calibration). No number is
-typed by hand: the tables are the ones `glassbench report` wrote. Everything else in the template is
-copied as it is.
+    {{include PATH}}  or  {{include RUN | FILE}}
+by the text of RUNS_DIR/PATH or RUNS_DIR/RUN/FILE (what a script wrote from a run: a calibration, a
+table). No number is typed by hand: the tables are the ones `glassbench report` wrote. Everything else in
+the template is copied as it is.
 """
 import json
 import re
@@ -49,12 +49,13 @@ def main():
         m = re.fullmatch(r"\{\{table (\S+) \| (.+)\}\}", line.strip())
         e = re.fullmatch(r"\{\{expectations (\S+)\}\}", line.strip())
         v = re.fullmatch(r"\{\{verbatim (\S+)\}\}", line.strip())
-        i = re.fullmatch(r"\{\{include (\S+) \| (.+)\}\}", line.strip())
+        inc = re.fullmatch(r"\{\{include (\S+)(?: \| (.+))?\}\}", line.strip())
         if v:
             text = open(f"{runs}/{v.group(1)}", encoding="utf-8").read().rstrip("\n")
             print("\n".join("    " + t for t in text.split("\n")))
-        elif i:
-            print(open(f"{runs}/{i.group(1)}/{i.group(2).strip()}", encoding="utf-8").read().strip())
+        elif inc:
+            path = f"{runs}/{inc.group(1)}" + (f"/{inc.group(2).strip()}" if inc.group(2) else "")
+            print(open(path, encoding="utf-8").read().strip())
         elif m:
             print(section(f"{runs}/{m.group(1)}/report/report.md", m.group(2).strip()))
         elif e:

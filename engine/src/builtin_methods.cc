@@ -8,6 +8,7 @@
 #include "methods/ppf/ppf.h"
 #include "methods/sift_motion/sift_motion.h"
 #include "methods/teng_surface/teng_surface.h"
+#include "methods/unmeasurable_area/unmeasurable_area.h"
 
 namespace glassbench::engine {
 
@@ -18,6 +19,7 @@ void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(LinemodMethod());
   registry->Register(TengSurfaceMethod());
   registry->Register(SiftMotionMethod());
+  registry->Register(UnmeasurableAreaMethod());
 }
 
 }  // namespace glassbench::engine

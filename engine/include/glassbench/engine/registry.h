@@ -9,10 +9,12 @@
 // with Registry::Register before use. Nothing outside a method's folder names its options struct:
 // scenarios/ sets options through MethodOptions and creates estimators through Create.
 
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -52,6 +54,9 @@ struct VariantSpec {
   std::string description;                 // one line
   std::map<std::string, OptionValue> set;  // option name -> value
   OracleNeeds oracle;                      // a row reading oracle inputs must say "oracle"
+  // What the row reads when it differs from the method's MethodInfo::needs (a row that consumes
+  // whole sequences, papers/003's /multiview); empty: the method's.
+  std::optional<MethodNeeds> needs;
 };
 
 // What the factory receives: the variant's full name and its resolved options (the method's
@@ -74,11 +79,20 @@ EstimatorFactory BoundFactory(const OptionBinder<Options>& binder) {
   };
 }
 
+// A method that learns from observations of a known set-up in advance (papers/003's table of
+// unmeasured areas, V-A) rather than from object models: given the observations of a suite's
+// `learn:` scenes (never their ground truth) and the method's options, it writes what it learned
+// to `out` (a file the method's path option then names).
+using MethodLearner =
+    std::function<void(const std::vector<datasets::Observation>& observations,
+                       const MethodOptions& options, const std::filesystem::path& out)>;
+
 struct MethodEntry {
   MethodInfo info;
   std::vector<OptionSpec> options;
   std::vector<VariantSpec> variants;  // the first row should be the method itself (row "")
   EstimatorFactory factory;
+  MethodLearner learner;  // empty for methods without a learning stage
 };
 
 // One variant as `glassbench list variants` shows it.
