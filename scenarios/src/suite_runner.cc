@@ -151,7 +151,7 @@ struct Plan {
 };
 
 // The variant's options with every "{learn:NAME}" path replaced by the learned file (absolute),
-// and "{occupancy}" by the run's occupancy/LABEL folder (absolute).
+// "{occupancy}" by the run's occupancy/LABEL folder and "{cache}" by its cache folder (absolute).
 engine::MethodOptions ResolveLearnPaths(const Plan& plan, const SuiteVariant& variant) {
   const engine::MethodOptions& options = variant.options;
   engine::MethodOptions resolved = options;
@@ -165,6 +165,9 @@ engine::MethodOptions ResolveLearnPaths(const Plan& plan, const SuiteVariant& va
     // A method's own output folder in the run (papers/003's occupancy grids).
     if (value == "{occupancy}")
       resolved.Set(o.name, fs::absolute(plan.out / "occupancy" / variant.label).string());
+    // The run's cache folder, shared by its variants (papers/004's training database): inside
+    // the run folder, never the working folder.
+    if (value == "{cache}") resolved.Set(o.name, fs::absolute(plan.out / "cache").string());
   }
   return resolved;
 }

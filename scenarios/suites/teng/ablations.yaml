@@ -49,23 +49,23 @@ scenes:
 
 variants:
   - name: teng_surface
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/hsv-only
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/asift-only
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/sift
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/no-icp
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/no-fitness-gate
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/single-instance
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/top3
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - name: teng_surface/oracle-segments
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
 
 reports:
   title: papers/004 ablations (teng_surface variants in clutter)

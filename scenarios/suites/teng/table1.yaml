@@ -53,7 +53,7 @@ scenes:
 
 variants:
   - name: teng_surface
-    options: {database_cache_dir: out/teng-cache}
+    options: {database_cache_dir: "{cache}"}
   - lysenkov2012
   - depth_icp
   - ppf
