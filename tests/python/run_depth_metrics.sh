@@ -8,12 +8,7 @@ glassbench=$1
 out=$2
 source_dir=$3
 here=$(cd "$(dirname "$0")" && pwd)
-python=python3
-if [ -x /usr/bin/python3 ]; then python=/usr/bin/python3; fi
-if ! "$python" -c 'import numpy, cv2' 2>/dev/null; then
-  echo "python3 with numpy and cv2 (python3-numpy, python3-opencv) is missing: skipped"
-  exit 77
-fi
+source "$here/find_python.sh"
 rm -rf "$out"
 "$glassbench" import cleargrasp "$source_dir" --sensor realsense_d435 --out "$out/dataset" >/dev/null
 "$glassbench" inspect "$out/dataset" --json > "$out/inspect.json"
