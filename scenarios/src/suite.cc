@@ -84,10 +84,10 @@ struct Expansion {
   int seed_index = 0;  // the for_each_object index: a sweep keeps it (same viewpoints)
 };
 
-// The scene entries of a list (`scenes`, or a learn entry's `scenes`: `key` names it in
+// The scene entries of a list (`scenes`, or a learn entry's `scenes`: `list_key` names it in
 // messages), expanded by for_each_object and sweep, appended to *out (scene ids 1, 2, ... of out).
 void ParseSceneList(const Context& ctx, const YAML::Node& list, const std::string& list_where,
-                    const std::string& key, const YAML::Node& suite_sensor, const Suite* suite,
+                    const std::string& list_key, const YAML::Node& suite_sensor, const Suite* suite,
                     std::vector<SuiteScene>* out) {
   if (!list.IsSequence() || list.size() == 0)
     throw Error(list_where, "expected a non-empty list of scenes (got " + Show(list) + ")");
@@ -112,7 +112,7 @@ void ParseSceneList(const Context& ctx, const YAML::Node& list, const std::strin
     return node;
   };
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = key + "[" + std::to_string(i) + "]";
+    const std::string path = list_key + "[" + std::to_string(i) + "]";
     const YAML::Node entry = list[i];
     Map m(ctx, entry, path);
     const std::string name = m.String("name", "scene" + std::to_string(i + 1));

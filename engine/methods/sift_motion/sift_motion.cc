@@ -536,7 +536,7 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
       };
       std::vector<AxisObservation> axis_obs;
       std::vector<SideProfile> profiles;
-      auto segment_side_views = [&](const Eigen::Vector3d& base_w) {
+      auto segment_side_views = [&](const Eigen::Vector3d& base) {
         axis_obs.clear();
         profiles.clear();
         for (std::size_t s = 0; s < plan.side.size(); ++s) {
@@ -551,7 +551,7 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
             const double ang = 2.0 * M_PI * k / 16;
             for (const double h : {0.0, height_guess}) {
               const Eigen::Vector3d p =
-                  base_w + h * up + radius_guess * (std::cos(ang) * e1 + std::sin(ang) * e2);
+                  base + h * up + radius_guess * (std::cos(ang) * e1 + std::sin(ang) * e2);
               const Eigen::Vector3d pc = cam_from_world * p;
               if (pc.z() <= 0.0) behind = true;
               const Eigen::Vector2d px = sv.intrinsics.Project(pc);
@@ -629,8 +629,8 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
                                ? MergedSilhouette(a_rgb, a_ir, o)
                                : FilledContour(SmoothedContour(a_rgb, o), a_rgb.size());
           merged &= allowed;
-          const Eigen::Vector2d b0 = sv.intrinsics.Project(cam_from_world * base_w);
-          const Eigen::Vector2d b1 = sv.intrinsics.Project(cam_from_world * (base_w + 0.1 * up));
+          const Eigen::Vector2d b0 = sv.intrinsics.Project(cam_from_world * base);
+          const Eigen::Vector2d b1 = sv.intrinsics.Project(cam_from_world * (base + 0.1 * up));
           std::optional<SilhouetteProfile> profile =
               ProfileFromMask(merged, 5, cv::Point2d(b0.x() - b1.x(), b0.y() - b1.y()));
           if (!profile) continue;
