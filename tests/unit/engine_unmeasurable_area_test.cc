@@ -75,8 +75,9 @@ TEST(UnmeasurableArea, KeysOfAnAnalyticEdgeWithinOneMillimetreAndATenthOfADegree
     const int ub = u0 - s.run_px - 3;
     const double xb = s.z2 * (ub - s.camera.cx) / s.camera.fx;
     EXPECT_NEAR(c->left.r2_m, std::hypot(xb, s.z2) - r1, 1e-6) << u0;
-    if (u0 == 320)
+    if (u0 == 320) {
       EXPECT_NEAR(c->left.r2_m, (s.z2 - s.z1) / std::cos(theta * std::numbers::pi / 180.0), 0.001);
+    }
     // g: the run, as far as the window's left half (m / 2 px) reaches, in each of its 25 rows.
     EXPECT_EQ(c->left.g_px, (options.window_px + 1) * std::min(s.run_px, options.window_px / 2))
         << u0;
