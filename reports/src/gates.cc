@@ -403,7 +403,7 @@ double NumberOrNull(const Json& v, const std::string& where, const std::string& 
 void TestCase(std::string& xml, const std::string& classname, const std::string& name,
               const std::optional<std::string>& failure, const std::string& body) {
   xml += "    <testcase classname=\"" + svg::EscapeXml(classname) + "\" name=\"" +
-         svg::EscapeXml(name) + "\"";
+         svg::EscapeXml(name) + "\" time=\"0\"";
   if (!failure) {
     xml += "/>\n";
     return;
@@ -755,7 +755,7 @@ std::vector<MetricValue> ReadSuiteMetrics(const std::filesystem::path& results_j
   return out;
 }
 
-std::string JUnitXml(const SuiteResults& results) {
+std::string JUnitXml(const SuiteResults& results, double seconds) {
   int tests = 0, failures = 0;
   for (const ExpectationOutcome& o : results.expectations) {
     ++tests;
@@ -765,8 +765,10 @@ std::string JUnitXml(const SuiteResults& results) {
     ++tests;
     failures += c.regressed ? 1 : 0;
   }
-  const std::string counts =
-      " tests=\"" + std::to_string(tests) + "\" failures=\"" + std::to_string(failures) + "\"";
+  char time[32];
+  std::snprintf(time, sizeof time, "%.3f", std::max(0.0, seconds));
+  const std::string counts = " tests=\"" + std::to_string(tests) + "\" failures=\"" +
+                             std::to_string(failures) + "\" time=\"" + time + "\"";
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   xml += "<testsuites name=\"" + svg::EscapeXml(results.suite) + "\"" + counts + ">\n";
   xml += "  <testsuite name=\"" + svg::EscapeXml(results.suite) + "\"" + counts +

@@ -138,6 +138,8 @@ struct VariantPlan {
 
 struct Plan {
   const Suite* suite = nullptr;
+  // When the plan was made, at the start of run or merge: JUnit's time attribute.
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   fs::path out, dataset, results_dir, evaluation, report;
   std::string suite_json;
   std::string dataset_hash, models_hash;
@@ -810,7 +812,9 @@ int Gates(const Plan& plan, const SuiteRunOptions& options, std::ostream& out) {
   }
   datasets::WriteFileAtomically(plan.out / "results.json", reports::SuiteResultsJson(results));
   const fs::path junit = options.junit.empty() ? plan.out / "junit.xml" : options.junit;
-  datasets::WriteFileAtomically(junit, reports::JUnitXml(results));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - plan.started).count();
+  datasets::WriteFileAtomically(junit, reports::JUnitXml(results, seconds));
   for (const reports::ExpectationOutcome& o : results.expectations) out << o.summary << "\n";
   int regressions = 0;
   for (const reports::BaselineComparison& c : results.baseline) {

@@ -808,13 +808,16 @@ TEST(GatesJUnitXml, CountsFailuresAndEscapesNames) {
   worse[0].value = 0.0;  // success_rate all regressed
   results.baseline = CompareToBaseline({results.metrics[0], results.metrics[1]}, worse);
   ASSERT_EQ(results.baseline.size(), 2u);
-  const std::string xml = JUnitXml(results);
+  const std::string xml = JUnitXml(results, 12.3456);
 
   EXPECT_EQ(xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0), 0u);
   EXPECT_EQ(Count(xml, "<testsuite "), 1u);
-  EXPECT_NE(xml.find("<testsuite name=\"glass&lt;&amp;suite\" tests=\"5\" failures=\"3\""),
+  EXPECT_NE(xml.find("<testsuite name=\"glass&lt;&amp;suite\" tests=\"5\" failures=\"3\" "
+                     "time=\"12.346\""),
             std::string::npos)
       << xml;
+  EXPECT_EQ(Count(xml, "time=\"12.346\""), 2u);  // <testsuites> and <testsuite>
+  EXPECT_EQ(Count(xml, "time=\"0\""), 5u);       // every testcase
   EXPECT_EQ(Count(xml, "<testcase "), 5u);
   EXPECT_EQ(Count(xml, "<failure "), 3u);
   EXPECT_EQ(Count(xml, "classname=\"glass&lt;&amp;suite.expectations\""), 3u);

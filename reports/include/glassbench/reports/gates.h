@@ -205,6 +205,9 @@ std::vector<MetricValue> ReadSuiteMetrics(const std::filesystem::path& results_j
 // name=Describe(e)> per expectation (with <failure message=summary> when it failed) and one
 // <testcase classname="SUITE.baseline" name="METHOD METRIC OBJECT"> per comparison given (failure
 // when regressed). Every text is XML-escaped (& < > " '; characters XML 1.0 forbids become '?').
-std::string JUnitXml(const SuiteResults& results);
+// `seconds`: the run's wall time, the time attribute of <testsuites> and <testsuite> (a testcase,
+// a check of metrics already computed, has time="0"). Not in results.json, which stays the same
+// from run to run.
+std::string JUnitXml(const SuiteResults& results, double seconds = 0.0);
 
 }  // namespace glassbench::reports
