@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include "glassbench/datasets/atomic_file.h"
@@ -83,6 +85,15 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success, 1 an expectation failed, 2 bad input or configuration, 3 internal "
       "error (a bug: please report it).");
 
+  // Progress bars redraw one line with \r: on a terminal. In a log (CI, a pipe, a file) they would
+  // be noise, so they are off there unless --progress asks for them; --quiet turns them off always.
+  bool force_progress = false;
+  app.add_flag("--progress", force_progress,
+               "Progress bars even when stderr is not a terminal (by default they are drawn on a "
+               "terminal only; a command's --quiet turns them off)");
+  app.fallthrough();  // --progress may follow the subcommand (subcommands made after this inherit
+                      // it)
+
   // ---- validate / run / merge ----
   CLI::App* validate = app.add_subcommand(
       "validate",
@@ -108,7 +119,9 @@ int main(int argc, char** argv) {
                   "Threads (0: all cores; the results never depend on it)")
       ->capture_default_str()
       ->check(kThreads);
-  run->add_flag("--quiet", run_quiet, "No progress bars (CI logs)");
+  run->add_flag(
+      "--quiet", run_quiet,
+      "No progress bars, even on a terminal (in a log or pipe there are none unless --progress)");
   run->add_option("--shard", run_shard,
                   "Render and estimate only shard INDEX/COUNT (0 <= INDEX < COUNT) of the frames "
                   "(frame k of the suite goes to shard k mod COUNT); combine the shards' folders "
@@ -417,6 +430,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
 
+  const bool show_progress = force_progress || ::isatty(STDERR_FILENO) != 0;
   try {
     // Every command's output folder (or file) is checked for links that would lead its writes out.
     const std::vector<std::pair<const CLI::App*, std::filesystem::path>> outputs = {
@@ -437,19 +451,19 @@ int main(int argc, char** argv) {
       gs::SuiteRunOptions o;
       o.out = out;
       o.jobs = jobs;
-      o.progress = !quiet;
+      o.progress = !quiet && show_progress;
       o.stages = {stage};
       if (!shard.empty()) o.shard = gs::ParseShard(shard);
       return gs::RunSuite(gs::LoadSuiteFile(file), o, std::cout, std::cerr);
     };
     if (*validate) return gs::ValidateSuite(gs::LoadSuiteFile(validate_suite), std::cout);
     if (*run) {
-      run_options.progress = !run_quiet;
+      run_options.progress = !run_quiet && show_progress;
       if (!run_shard.empty()) run_options.shard = gs::ParseShard(run_shard);
       return gs::RunSuite(gs::LoadSuiteFile(run_suite), run_options, std::cout, std::cerr);
     }
     if (*merge) {
-      merge_options.progress = !merge_quiet;
+      merge_options.progress = !merge_quiet && show_progress;
       std::vector<std::filesystem::path> dirs(merge_dirs.begin(), merge_dirs.end());
       return gs::MergeShards(gs::LoadSuiteFile(merge_suite), dirs, merge_options, std::cout,
                              std::cerr);
@@ -489,7 +503,7 @@ int main(int argc, char** argv) {
       RejectShardWithoutSuite(*estimate);
       if (estimate_options.dataset.empty())
         throw glassbench::Error("--dataset", "required (or give a suite file)");
-      estimate_options.progress = !estimate_quiet;
+      estimate_options.progress = !estimate_quiet && show_progress;
       return gs::EstimateCommand(estimate_options, std::cout, std::cerr);
     }
     if (*import) return gs::ImportCommand(import_options, std::cout);
@@ -506,7 +520,7 @@ int main(int argc, char** argv) {
                            render_shard);
       }
       RejectShardWithoutSuite(*render);
-      render_options.scene.progress = !render_quiet;
+      render_options.scene.progress = !render_quiet && show_progress;
       render_options.scene.adaptive = render_adaptive == "on";
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);

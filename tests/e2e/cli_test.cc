@@ -30,6 +30,27 @@ using testing::FilesUnder;
 using testing::RunGlassbench;
 using RunResult = testing::CommandResult;
 
+// Progress bars are drawn on a terminal only: into a pipe (CI logs) only with --progress, before
+// or after the subcommand; --quiet wins.
+TEST(Cli, ProgressBarsOnlyOnATerminalOrWhenAsked) {
+  testing::ScratchDir dir("cli-progress");
+  testing::WriteText(dir / "scene.yaml",
+                     "objects: [glass]\nframes: 1\nsensor: {preset: kinect_v1, resolution: [80, "
+                     "60]}\n");
+  const std::string render = "render " + (dir / "scene.yaml").string() + " --spp 1 --out ";
+  const RunResult piped = RunGlassbench(render + (dir / "a").string());
+  ASSERT_EQ(piped.exit_code, 0) << piped.output;
+  EXPECT_EQ(piped.output.find("ETA"), std::string::npos) << piped.output;
+  EXPECT_NE(piped.output.find("rendered 1 frames"), std::string::npos) << piped.output;
+  const RunResult asked = RunGlassbench(render + (dir / "b").string() + " --progress");
+  ASSERT_EQ(asked.exit_code, 0) << asked.output;
+  EXPECT_NE(asked.output.find("render [####"), std::string::npos) << asked.output;
+  const RunResult before = RunGlassbench("--progress " + render + (dir / "c").string());
+  EXPECT_NE(before.output.find("render [####"), std::string::npos) << before.output;
+  const RunResult quiet = RunGlassbench(render + (dir / "d").string() + " --progress --quiet");
+  EXPECT_EQ(quiet.output.find("ETA"), std::string::npos) << quiet.output;
+}
+
 TEST(Cli, RendersASceneWithAModelFromAFile) {
   testing::ScratchDir dir("cli-file-model");
   // The library's bank exported as a BOP PLY (millimetres), used as a model from a file.
