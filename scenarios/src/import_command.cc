@@ -24,6 +24,7 @@
 #include "glassbench/datasets/exr.h"
 #include "glassbench/datasets/model_file.h"
 #include "glassbench/scenarios/commands.h"
+#include "glassbench/scenarios/scene_yaml.h"
 
 namespace glassbench::scenarios {
 namespace {
@@ -133,10 +134,7 @@ Capture ReadWg(const fs::path& source) {
     options.name = model.stem().string();
     // The format is the authors' recogniser's input: its models are glasses (transparent), of
     // revolution about +z.
-    datasets::Material glass;
-    glass.name = "glass";
-    glass.kind = datasets::SurfaceKind::kDielectric;
-    options.material = glass;
+    options.material = FileGlassMaterial();
     options.symmetry.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
     capture.models.push_back(datasets::LoadModelFile(model, options));
   }
@@ -264,7 +262,7 @@ int ImportCommand(const ImportCommandOptions& options, std::ostream& out) {
     cv::minMaxLoc(f.depth, &lo, &hi);
     z_max = std::max(z_max, hi);
   }
-  camera.depth_scale = z_max * 1e4 < 65000.0 ? 0.1 : 1.0;  // 0.1 mm steps when they fit 16 bits
+  camera.depth_scale = DepthScaleFor(z_max);
   datasets::DatasetWriter writer(options.out, camera);
   for (std::size_t i = 0; i < capture.frames.size(); ++i) {
     datasets::Observation f = capture.frames[i];

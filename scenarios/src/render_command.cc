@@ -266,11 +266,12 @@ std::vector<datasets::ObjectModel> SceneModels(const std::vector<std::string>& n
   return models;
 }
 
+double DepthScaleFor(double z_max_m) { return z_max_m * 1e4 < 65000.0 ? 0.1 : 1.0; }
+
 datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description) {
   datasets::BopCamera camera;
   camera.intrinsics = description.sensor.camera;
-  // 0.1 mm steps when the sensor's far limit fits 16 bits (6.5 m), else 1 mm.
-  camera.depth_scale = description.sensor.depth.z_max * 1e4 < 65000.0 ? 0.1 : 1.0;
+  camera.depth_scale = DepthScaleFor(description.sensor.depth.z_max);
   return camera;
 }
 

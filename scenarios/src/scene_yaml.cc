@@ -229,10 +229,7 @@ void ParseModelFiles(const Context& ctx, const YAML::Node& list, const std::stri
     options.scale = m.Number("scale", 1e-6, 1e6, 1.0);
     const std::string material = m.String("material", "");
     if (material == "glass") {
-      datasets::Material glass;
-      glass.name = "glass";
-      glass.kind = datasets::SurfaceKind::kDielectric;  // soda-lime glass, n = 1.517 / 1.510
-      options.material = glass;
+      options.material = FileGlassMaterial();
     } else if (material == "opaque") {
       options.material = datasets::Material{};
     } else if (!material.empty()) {
@@ -579,6 +576,13 @@ nlohmann::ordered_json TextureJson(const sim::SurfaceTexture& t) {
 }
 
 }  // namespace
+
+datasets::Material FileGlassMaterial() {
+  datasets::Material glass;
+  glass.name = "glass";
+  glass.kind = datasets::SurfaceKind::kDielectric;  // soda-lime glass, n = 1.517 / 1.510
+  return glass;
+}
 
 namespace yaml {
 

@@ -49,8 +49,13 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& description,
 std::vector<datasets::ObjectModel> SceneModels(
     const std::vector<std::string>& names,
     const std::vector<datasets::ObjectModel>* user_models = nullptr);
-// The camera.json of a dataset of `description`'s sensor (intrinsics, depth scale 0.1 mm when
-// z_max fits 16 bits, else 1 mm).
+// The glass of a model file without materials of its own (`material: glass`, importers' glasses):
+// a dielectric of soda-lime glass.
+datasets::Material FileGlassMaterial();
+// The depth PNGs' scale for depths up to `z_max_m`: 0.1 mm steps when they fit 16 bits (6.5 m),
+// else 1 mm.
+double DepthScaleFor(double z_max_m);
+// The camera.json of a dataset of `description`'s sensor (intrinsics, DepthScaleFor(z_max)).
 datasets::BopCamera DatasetCameraOf(const sim::SceneDescription& description);
 // SceneDescriptionToJson with the description's first frame.
 std::string ResolvedSceneJson(const sim::SceneDescription& description,
