@@ -277,6 +277,88 @@ TEST(Revolution, AxisTriangulationIsExactOnNoiseFreeLines) {
   EXPECT_FALSE(TriangulateVerticalAxis({views[0], views[0]}, up, Eigen::Vector3d::Zero()));
 }
 
+TEST(OcclusionBand, TrimsTheStereoBandLeftOfTheSilhouetteOnly) {
+  // A glass 0.6 m away in front of a wall 1.2 m away, seen by a D435 (f 425 px, b 50 mm): left of
+  // the glass the wall has no depth over f b (1/0.6 - 1/1.2) = 17.7 px; inside the glass some wall
+  // depth is seen through it. Only the band goes, the glass stays whole.
+  const int band_start = 30, glass_start = 48, glass_end = 80;
+  cv::Mat depth(40, 100, CV_32FC1, cv::Scalar(1.2f));
+  depth(cv::Range::all(), cv::Range(band_start, glass_end)).setTo(0.0f);
+  depth(cv::Range::all(), cv::Range(60, 63)).setTo(1.2f);
+  cv::Mat mask = cv::Mat::zeros(depth.size(), CV_8UC1);
+  mask(cv::Range::all(), cv::Range(band_start, glass_end)).setTo(255);
+  const cv::Mat original = mask.clone();
+  const cv::Mat cleared =
+      TrimOcclusionBand(&mask, depth, cv::Rect(0, 0, 100, 40), 425.0, 0.05, 0.6);
+  const int width = static_cast<int>(std::lround(425.0 * 0.05 * (1.0 / 0.6 - 1.0 / 1.2)));
+  EXPECT_EQ(width, glass_start - band_start);
+  for (int v = 0; v < mask.rows; ++v) {
+    for (int u = 0; u < mask.cols; ++u) {
+      const bool in_band = u >= band_start && u < band_start + width;
+      ASSERT_EQ(cleared.at<std::uint8_t>(v, u) != 0, in_band) << v << "," << u;
+      ASSERT_EQ(mask.at<std::uint8_t>(v, u) != 0, !in_band && original.at<std::uint8_t>(v, u) != 0)
+          << v << "," << u;
+    }
+  }
+  // No baseline, or no valid depth left of the run (a neighbour's region): nothing cleared.
+  cv::Mat same = original.clone();
+  EXPECT_EQ(
+      cv::countNonZero(TrimOcclusionBand(&same, depth, cv::Rect(0, 0, 100, 40), 425.0, 0.0, 0.6)),
+      0);
+  cv::Mat blind = depth.clone();
+  blind(cv::Range::all(), cv::Range(0, band_start)).setTo(0.0f);
+  EXPECT_EQ(
+      cv::countNonZero(TrimOcclusionBand(&same, blind, cv::Rect(0, 0, 100, 40), 425.0, 0.05, 0.6)),
+      0);
+  EXPECT_EQ(cv::countNonZero(same != original), 0);
+  // A background nearer than the object (the table in front): no band.
+  cv::Mat near = depth.clone();
+  near(cv::Range::all(), cv::Range(0, band_start)).setTo(0.5f);
+  EXPECT_EQ(
+      cv::countNonZero(TrimOcclusionBand(&same, near, cv::Rect(0, 0, 100, 40), 425.0, 0.05, 0.6)),
+      0);
+}
+
+TEST(Revolution, RobustAxisDropsTheViewThatDisagrees) {
+  // Three level side views at -10, 0, +10 deg; the third's line moved by 30 px (its silhouette
+  // merged with a neighbour's region): the least squares axis is centimetres off, the robust one
+  // drops that view and is exact again.
+  const CameraIntrinsics k{425.0, 425.0, 423.5, 239.5, 848, 480};
+  const Eigen::Vector3d axis_point(-0.18, 0.0, 0.0);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  auto observe = [&](const Rigid3d& world_from_cam, double shift_px) {
+    const Rigid3d cam_from_world = world_from_cam.Inverse();
+    const Eigen::Vector2d a = k.Project(cam_from_world * axis_point);
+    const Eigen::Vector2d b = k.Project(cam_from_world * (axis_point + 0.1 * up));
+    const Eigen::Vector3d l = Eigen::Vector3d(a.x() + shift_px, a.y(), 1.0)
+                                  .cross(Eigen::Vector3d(b.x() + shift_px, b.y(), 1.0));
+    return AxisObservation{k, cam_from_world, cv::Vec3d(l.x(), l.y(), l.z())};
+  };
+  const std::vector<AxisObservation> views = {
+      observe(testing::LookAt({-0.1042, -0.5909, 0.08}, {0, 0, 0.08}), 0.0),
+      observe(testing::LookAt({0.0, -0.6, 0.08}, {0, 0, 0.08}), 0.0),
+      observe(testing::LookAt({0.1042, -0.5909, 0.08}, {0, 0, 0.08}), -30.0)};
+  const auto plain = TriangulateVerticalAxis(views, up, Eigen::Vector3d::Zero());
+  ASSERT_TRUE(plain);
+  EXPECT_GT((*plain - axis_point).norm(), 0.02);
+  std::vector<std::size_t> used;
+  // The prior: a guess 3 cm off the axis (the reference view's base point).
+  const Eigen::Vector3d prior = axis_point + Eigen::Vector3d(0.02, -0.02, 0.0);
+  const auto robust =
+      TriangulateVerticalAxisRobust(views, up, Eigen::Vector3d::Zero(), 4.0, prior, &used);
+  ASSERT_TRUE(robust);
+  EXPECT_NEAR((*robust - axis_point).norm(), 0.0, 1e-9);
+  EXPECT_EQ(used, (std::vector<std::size_t>{0, 1}));
+  const std::vector<double> r = AxisResidualsPx(views, axis_point);
+  EXPECT_NEAR(r[0], 0.0, 1e-9);
+  EXPECT_NEAR(r[2], 30.0, 1e-6);
+  // Consistent views are all kept.
+  const auto all = TriangulateVerticalAxisRobust({views[0], views[1]}, up, Eigen::Vector3d::Zero(),
+                                                 4.0, prior, &used);
+  ASSERT_TRUE(all);
+  EXPECT_EQ(used.size(), 2u);
+}
+
 TEST(SiftMotion, RegisteredWithItsVariants) {
   const Registry& registry = Registry::Default();
   const VariantInfo v = registry.Variant("sift_motion");

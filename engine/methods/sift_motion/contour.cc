@@ -102,6 +102,43 @@ cv::Vec3d SilhouetteProfile::Line() const {
   return {a, b, -(a * axis_point_px.x + b * axis_point_px.y)};
 }
 
+cv::Mat TrimOcclusionBand(cv::Mat* mask, const cv::Mat& depth, const cv::Rect& roi, double fx_px,
+                          double baseline_m, double z_object_m) {
+  CV_Assert(mask->type() == CV_8UC1 && depth.type() == CV_32FC1 && mask->size() == depth.size());
+  cv::Mat cleared = cv::Mat::zeros(mask->size(), CV_8UC1);
+  if (!(baseline_m > 0.0) || !(z_object_m > 0.0)) return cleared;
+  const cv::Rect r = roi & cv::Rect(0, 0, mask->cols, mask->rows);
+  constexpr int kReach = 10;
+  std::vector<float> bg;
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    std::uint8_t* row = mask->ptr<std::uint8_t>(v);
+    std::uint8_t* out = cleared.ptr<std::uint8_t>(v);
+    const float* z = depth.ptr<float>(v);
+    for (int u = std::max(r.x, 1); u < r.x + r.width; ++u) {
+      if (!row[u] || row[u - 1]) continue;
+      // A run starts at u: the background left of it.
+      bg.clear();
+      for (int k = u - 1; k >= std::max(0, u - kReach); --k) {
+        if (std::isfinite(z[k]) && z[k] > 0.0f) bg.push_back(z[k]);
+      }
+      if (bg.empty()) continue;
+      std::nth_element(bg.begin(), bg.begin() + static_cast<std::ptrdiff_t>(bg.size() / 2),
+                       bg.end());
+      const double z_bg = bg[bg.size() / 2];
+      if (z_bg <= z_object_m) continue;
+      const int w =
+          static_cast<int>(std::lround(fx_px * baseline_m * (1.0 / z_object_m - 1.0 / z_bg)));
+      int k = u;
+      for (; k < std::min(u + w, r.x + r.width) && row[k]; ++k) {
+        row[k] = 0;
+        out[k] = 255;
+      }
+      break;  // the leftmost run only (depth seen through the glass is the wall's too)
+    }
+  }
+  return cleared;
+}
+
 std::optional<SilhouetteProfile> ProfileFromMask(const cv::Mat& mask, int min_rows,
                                                  const std::optional<cv::Point2d>& known_dir_px) {
   std::vector<cv::Point2f> mids;

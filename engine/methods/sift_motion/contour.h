@@ -38,6 +38,18 @@ cv::Mat FilledContour(const std::vector<cv::Point2d>& contour, cv::Size size);
 cv::Mat MergeContours(const std::vector<cv::Point2d>& rgb, const std::vector<cv::Point2d>& ir,
                       cv::Size size, double max_shift_px);
 
+// The occlusion band of an active stereo sensor (SENSORS.md): left of a foreground edge at depth
+// z_object the background at depth z_bg (> z_object) is seen by one viewpoint only and has no
+// depth over w = f_x b (1 / z_object - 1 / z_bg) px, b the baseline (the second viewpoint at +x).
+// In a side view the wall lies far behind the object, so the band is wide (18 px for a D435 at 0.6
+// m with the wall 0.6 m behind) and the invalid mask of a glass would be that much too wide on its
+// left. In each row of `roi`, when the left neighbour pixels (up to 10 px) of the leftmost run of
+// `mask` (CV_8UC1; a filled silhouette: depth seen through a glass is the wall's as well) have
+// valid depth z_bg, clears the first w px of the run (all of it when shorter). Returns the cleared
+// pixels (CV_8UC1, 255). baseline_m <= 0 clears nothing.
+cv::Mat TrimOcclusionBand(cv::Mat* mask, const cv::Mat& depth, const cv::Rect& roi, double fx_px,
+                          double baseline_m, double z_object_m);
+
 // The silhouette profile of a surface of revolution seen from the side (S8).
 struct SilhouetteProfile {
   cv::Point2d axis_point_px;  // a point of the fitted axis line

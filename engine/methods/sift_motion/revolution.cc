@@ -43,6 +43,65 @@ std::optional<Eigen::Vector3d> TriangulateVerticalAxis(const std::vector<AxisObs
   return origin_in_world + xy(0) * e1 + xy(1) * e2;
 }
 
+std::vector<double> AxisResidualsPx(const std::vector<AxisObservation>& views,
+                                    const Eigen::Vector3d& point_in_world) {
+  std::vector<double> out;
+  for (const AxisObservation& v : views) {
+    const Eigen::Vector3d c = v.cam_from_world * point_in_world;
+    if (c.z() <= 0.0) {
+      out.push_back(std::numeric_limits<double>::infinity());
+      continue;
+    }
+    const Eigen::Vector2d px = v.intrinsics.Project(c);
+    const double n = std::hypot(v.line[0], v.line[1]);
+    out.push_back(n > 0.0 ? std::abs(v.line[0] * px.x() + v.line[1] * px.y() + v.line[2]) / n
+                          : std::numeric_limits<double>::infinity());
+  }
+  return out;
+}
+
+std::optional<Eigen::Vector3d> TriangulateVerticalAxisRobust(
+    const std::vector<AxisObservation>& views, const Eigen::Vector3d& up_in_world,
+    const Eigen::Vector3d& origin_in_world, double max_residual_px,
+    const Eigen::Vector3d& prior_in_world, std::vector<std::size_t>* used) {
+  const Eigen::Vector3d up = up_in_world.normalized();
+  auto solve = [&](const std::vector<std::size_t>& keep) {
+    std::vector<AxisObservation> subset;
+    for (const std::size_t i : keep) subset.push_back(views[i]);
+    return TriangulateVerticalAxis(subset, up, origin_in_world);
+  };
+  std::vector<std::size_t> keep(views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) keep[i] = i;
+  std::optional<Eigen::Vector3d> axis = solve(keep);
+  while (axis && keep.size() > 2) {
+    std::vector<AxisObservation> subset;
+    for (const std::size_t i : keep) subset.push_back(views[i]);
+    const std::vector<double> r = AxisResidualsPx(subset, *axis);
+    if (*std::max_element(r.begin(), r.end()) <= max_residual_px) break;
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<std::size_t> best_keep;
+    std::optional<Eigen::Vector3d> best_axis;
+    for (std::size_t drop = 0; drop < keep.size(); ++drop) {
+      std::vector<std::size_t> k = keep;
+      k.erase(k.begin() + static_cast<std::ptrdiff_t>(drop));
+      const std::optional<Eigen::Vector3d> a = solve(k);
+      if (!a) continue;
+      Eigen::Vector3d d = *a - prior_in_world;
+      d -= d.dot(up) * up;
+      if (d.norm() < best) {
+        best = d.norm();
+        best_keep = k;
+        best_axis = a;
+      }
+    }
+    if (!best_axis) break;
+    keep = best_keep;
+    axis = best_axis;
+  }
+  if (axis && used) *used = keep;
+  return axis;
+}
+
 RadiusProfile ModelRadiusProfile(const datasets::ObjectModel& model, double bin_m) {
   RadiusProfile profile;
   profile.bin_m = bin_m;

@@ -39,6 +39,23 @@ std::optional<Eigen::Vector3d> TriangulateVerticalAxis(const std::vector<AxisObs
                                                        const Eigen::Vector3d& up_in_world,
                                                        const Eigen::Vector3d& origin_in_world);
 
+// The image distance (px) of the vertical line through `point_in_world` from each view's axis line,
+// measured at the projection of that point.
+std::vector<double> AxisResidualsPx(const std::vector<AxisObservation>& views,
+                                    const Eigen::Vector3d& point_in_world);
+
+// TriangulateVerticalAxis, then, while more than two views remain and the largest residual exceeds
+// max_residual_px, one view dropped and the axis solved again (one side view's silhouette merged
+// with a neighbour's region moves its line by tens of px). Least squares spreads one view's error
+// over all residuals, and one redundant view can tell that a view is wrong but not which: the view
+// dropped is the one whose removal puts the axis nearest (across `up`) to `prior_in_world`, an
+// independent guess (the reference view's base point). `used` (optional) gets the indices of the
+// views kept.
+std::optional<Eigen::Vector3d> TriangulateVerticalAxisRobust(
+    const std::vector<AxisObservation>& views, const Eigen::Vector3d& up_in_world,
+    const Eigen::Vector3d& origin_in_world, double max_residual_px,
+    const Eigen::Vector3d& prior_in_world, std::vector<std::size_t>* used = nullptr);
+
 // A radius profile r(h) on bins of `bin_m` from the base (h = (i + 0.5) bin_m); r < 0 marks a bin
 // without data.
 struct RadiusProfile {

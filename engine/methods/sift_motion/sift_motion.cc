@@ -493,23 +493,39 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
       ++index;
       if (cand.label != "transparent") continue;
       const datasets::CameraIntrinsics& kr = ref.intrinsics;
-      // The base point: the lowest pixel of the region near its centroid's column (the front of
-      // the object's foot; shadows beside it do not count), on the table, moved back by the
-      // radius.
-      int v_low = -1;
-      const double u_low = cand.segment.centroid_px.x;
-      {
-        const int uc = static_cast<int>(std::lround(u_low));
-        for (int v = cand.segment.box.y; v < cand.segment.box.y + cand.segment.box.height; ++v) {
-          for (int u = std::max(0, uc - 3); u <= std::min(size.width - 1, uc + 3); ++u) {
-            if (cand.segment.mask.at<std::uint8_t>(v, u)) v_low = std::max(v_low, v);
+      // The base point: the front of the object's foot, the lowest rows of the region (the mean
+      // column of its pixels in the lowest 3 rows; a leaning off-centre silhouette's centroid
+      // column misses the foot), on the table, moved back by the radius. The radius: half the
+      // widest row of the region (the rim; the box of a leaning silhouette is wider).
+      int v_low = -1, widest = 0;
+      for (int v = cand.segment.box.y; v < cand.segment.box.y + cand.segment.box.height; ++v) {
+        const std::uint8_t* row = cand.segment.mask.ptr<std::uint8_t>(v);
+        int lo = -1, hi = -1;
+        for (int u = cand.segment.box.x; u < cand.segment.box.x + cand.segment.box.width; ++u) {
+          if (!row[u]) continue;
+          if (lo < 0) lo = u;
+          hi = u;
+        }
+        if (lo < 0) continue;
+        v_low = v;
+        widest = std::max(widest, hi - lo + 1);
+      }
+      if (v_low < 0) continue;
+      double u_sum = 0.0;
+      int u_count = 0;
+      for (int v = std::max(cand.segment.box.y, v_low - 2); v <= v_low; ++v) {
+        const std::uint8_t* row = cand.segment.mask.ptr<std::uint8_t>(v);
+        for (int u = cand.segment.box.x; u < cand.segment.box.x + cand.segment.box.width; ++u) {
+          if (row[u]) {
+            u_sum += u;
+            ++u_count;
           }
         }
       }
-      if (v_low < 0) continue;
+      const double u_low = u_sum / std::max(1, u_count);
       const std::optional<Eigen::Vector3d> front = RayOnPlane(kr, u_low, v_low, table->plane);
       if (!front) continue;
-      const double radius_guess = 0.5 * cand.segment.box.width * front->z() / kr.fx;
+      const double radius_guess = 0.5 * widest * front->z() / kr.fx;
       Eigen::Vector3d away = front->normalized();
       away -= away.dot(table->plane.normal) * table->plane.normal;
       if (away.norm() > 1e-9) away.normalize();
@@ -615,6 +631,11 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
           cv::Mat inside_window = cv::Mat::zeros(mask.size(), CV_8UC1);
           inside_window(window).setTo(255);
           cleaned = LargestComponent(cleaned & inside_window);
+          const cv::Mat band =
+              TrimOcclusionBand(&cleaned, sv.depth, window, sv.intrinsics.fx,
+                                o.occlusion_band_baseline_m, (cam_from_world * base).z());
+          allowed.setTo(0, band);
+          cleaned = LargestComponent(cleaned);
           if (cv::countNonZero(cleaned) < o.segmentation.min_area_px) continue;
           cv::Mat a_rgb = o.segmentation.use_grabcut
                               ? CandidateGrabCut(sv.rgb, cleaned, o.segmentation)
@@ -645,14 +666,25 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
       segment_side_views(base_w);
       if (profiles.empty()) continue;
       if (o.axis_from_side_views) {
-        if (const auto axis = TriangulateVerticalAxis(axis_obs, up, table_point_w)) {
+        std::vector<std::size_t> used;
+        if (const auto axis = TriangulateVerticalAxisRobust(
+                axis_obs, up, table_point_w, o.axis_max_residual_px, base_w, &used)) {
           if ((*axis - base_w).norm() > 0.005) {
             segment_side_views(*axis);
             if (profiles.empty()) continue;
-            const auto again = TriangulateVerticalAxis(axis_obs, up, table_point_w);
+            const auto again = TriangulateVerticalAxisRobust(axis_obs, up, table_point_w,
+                                                             o.axis_max_residual_px, base_w, &used);
             base_w = again ? *again : *axis;
           } else {
             base_w = *axis;
+          }
+          // The profile from the views that agree with the axis.
+          if (used.size() < profiles.size()) {
+            std::vector<SideProfile> kept;
+            for (const std::size_t i : used) {
+              if (i < profiles.size()) kept.push_back(profiles[i]);
+            }
+            profiles = std::move(kept);
           }
         }
       }
@@ -805,6 +837,13 @@ const OptionBinder<SiftMotionOptions>& Binder() {
                 [](O& o) -> double& { return o.mean_sigma_threshold_px2; })
         .Bool("reconstruct", "S5-S9: locate transparent candidates from the side views",
               [](O& o) -> bool& { return o.reconstruct; })
+        .Double("occlusion_band_baseline_m", 0.0, 1.0,
+                "S5: stereo baseline whose occlusion band is trimmed from side-view candidates, m "
+                "(0: none)",
+                [](O& o) -> double& { return o.occlusion_band_baseline_m; })
+        .Double("axis_max_residual_px", 0.0, 1000,
+                "S8: side views farther from the triangulated axis are dropped, px",
+                [](O& o) -> double& { return o.axis_max_residual_px; })
         .Double("smoothing_sigma_px", 0.0, 100, "S6: contour smoothing sigma (eq. 6), px",
                 [](O& o) -> double& { return o.smoothing_sigma_px; })
         .Bool("axis_from_side_views", "S8: triangulate the axis (false: reference base point)",

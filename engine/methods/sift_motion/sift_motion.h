@@ -94,6 +94,11 @@ struct SiftMotionOptions {
   bool reconstruct = true;
   // Side-view window: the projected cylinder of the candidate plus this margin, px. 30 [D].
   int side_window_margin_px = 30;
+  // The active stereo sensor's baseline (m; the D435's 50 mm, SENSORS.md): the occlusion band left
+  // of each side-view candidate, w = f b (1 / z_object - 1 / z_background) px, is cleared from its
+  // invalid mask and kept out of its GrabCut (the wall behind a side view's object is far, so the
+  // band is as wide as a third of a glass and shifted its axis by 8 px). 0: no trim [D].
+  double occlusion_band_baseline_m = 0.05;
   // Eq. 6: sigma (px) and window (in sigmas). 3 px, 7 sigma [D].
   double smoothing_sigma_px = 3.0;
   double smoothing_window_sigmas = 7.0;
@@ -102,6 +107,9 @@ struct SiftMotionOptions {
   // The axis triangulated from the side views (false: "/plane-base", the reference view's base
   // point on the table).
   bool axis_from_side_views = true;
+  // Side views whose axis line lies farther than this from the triangulated axis are dropped
+  // one by one (the worst first) while more than two remain, px. 4 [D].
+  double axis_max_residual_px = 4.0;
   // Profile bins (m) and the revolution's angular step (deg). 2 mm, 5 deg.
   double profile_bin_m = 0.002;
   double revolution_step_deg = 5.0;
