@@ -46,7 +46,9 @@ def scene(name, objects, seed, distance=0.6, factors=None):
         lines.append("    factors: {" + ", ".join(f"{k}: {v}" for k, v in factors.items()) + "}")
     lines += [
         "    table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}",
-        "    background: {wall: true, distance: 0.6, texture: painting}",
+        # 4 m wide: the side views of an object at x = +-0.4 look past a 2 m wall's end, into
+        # a background without depth that merges with the glass's invalid region.
+        "    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}",
         "    lighting: {preset: office}",
         "    placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}",
     ]

@@ -318,8 +318,16 @@ SiftMotionEstimator::SiftMotionEstimator(std::string name, const SiftMotionOptio
 SiftMotionEstimator::~SiftMotionEstimator() = default;
 
 void SiftMotionEstimator::Train(const TrainingData& data) {
+  // A located object was labelled transparent, so its obj_id is chosen among the trained
+  // transparent models (the catalogue's material, not the scene's: a depth-less black mug has the
+  // profile of a cup) when there are any.
   models_.clear();
+  const bool any_transparent =
+      std::any_of(data.models.begin(), data.models.end(), [](const datasets::ObjectModel& m) {
+        return m.material_class != datasets::MaterialClass::kOpaque;
+      });
   for (const datasets::ObjectModel& m : data.models) {
+    if (any_transparent && m.material_class == datasets::MaterialClass::kOpaque) continue;
     models_.push_back({m.id, m, ModelRadiusProfile(m, options_.profile_bin_m)});
   }
 }

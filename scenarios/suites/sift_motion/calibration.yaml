@@ -13,7 +13,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 20010
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -30,7 +30,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 20014
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -47,7 +47,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 20018
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -64,7 +64,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 20019
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -81,7 +81,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 20023
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -98,7 +98,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 20027
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -115,7 +115,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 20028
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -132,7 +132,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 20032
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -149,7 +149,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 20036
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -166,7 +166,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 20037
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:

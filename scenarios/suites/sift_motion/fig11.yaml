@@ -14,7 +14,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 45}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -32,7 +32,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 50}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -50,7 +50,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 55}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -68,7 +68,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 60}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -86,7 +86,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 65}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -104,7 +104,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 70}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -122,7 +122,7 @@ scenes:
     seed: 10010
     factors: {camera_distance_cm: 75}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -140,7 +140,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 45}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -158,7 +158,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 50}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -176,7 +176,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 55}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -194,7 +194,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 60}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -212,7 +212,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 65}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -230,7 +230,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 70}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -248,7 +248,7 @@ scenes:
     seed: 10014
     factors: {camera_distance_cm: 75}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -266,7 +266,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 45}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -284,7 +284,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 50}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -302,7 +302,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 55}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -320,7 +320,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 60}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -338,7 +338,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 65}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -356,7 +356,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 70}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -374,7 +374,7 @@ scenes:
     seed: 10018
     factors: {camera_distance_cm: 75}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -392,7 +392,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 45}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -410,7 +410,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 50}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -428,7 +428,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 55}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -446,7 +446,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 60}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -464,7 +464,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 65}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -482,7 +482,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 70}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -500,7 +500,7 @@ scenes:
     seed: 10019
     factors: {camera_distance_cm: 75}
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:

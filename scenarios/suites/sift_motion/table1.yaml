@@ -13,7 +13,7 @@ scenes:
     objects: [goblet, beaker, test_tube, black_mug]
     seed: 10010
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -30,7 +30,7 @@ scenes:
     objects: [goblet, beaker, test_tube, chrome_can]
     seed: 10011
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -47,7 +47,7 @@ scenes:
     objects: [goblet, beaker, test_tube, glossy_dark_bowl]
     seed: 10012
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -64,7 +64,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, black_mug]
     seed: 10013
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -81,7 +81,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, chrome_can]
     seed: 10014
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -98,7 +98,7 @@ scenes:
     objects: [goblet, beaker, graduated_cylinder, glossy_dark_bowl]
     seed: 10015
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -115,7 +115,7 @@ scenes:
     objects: [goblet, beaker, cup, black_mug]
     seed: 10016
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -132,7 +132,7 @@ scenes:
     objects: [goblet, beaker, cup, chrome_can]
     seed: 10017
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -149,7 +149,7 @@ scenes:
     objects: [goblet, beaker, cup, glossy_dark_bowl]
     seed: 10018
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -166,7 +166,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, black_mug]
     seed: 10019
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -183,7 +183,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, chrome_can]
     seed: 10020
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -200,7 +200,7 @@ scenes:
     objects: [goblet, test_tube, graduated_cylinder, glossy_dark_bowl]
     seed: 10021
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -217,7 +217,7 @@ scenes:
     objects: [goblet, test_tube, cup, black_mug]
     seed: 10022
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -234,7 +234,7 @@ scenes:
     objects: [goblet, test_tube, cup, chrome_can]
     seed: 10023
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -251,7 +251,7 @@ scenes:
     objects: [goblet, test_tube, cup, glossy_dark_bowl]
     seed: 10024
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -268,7 +268,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, black_mug]
     seed: 10025
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -285,7 +285,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, chrome_can]
     seed: 10026
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -302,7 +302,7 @@ scenes:
     objects: [goblet, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10027
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -319,7 +319,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, black_mug]
     seed: 10028
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -336,7 +336,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, chrome_can]
     seed: 10029
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -353,7 +353,7 @@ scenes:
     objects: [beaker, test_tube, graduated_cylinder, glossy_dark_bowl]
     seed: 10030
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -370,7 +370,7 @@ scenes:
     objects: [beaker, test_tube, cup, black_mug]
     seed: 10031
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -387,7 +387,7 @@ scenes:
     objects: [beaker, test_tube, cup, chrome_can]
     seed: 10032
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -404,7 +404,7 @@ scenes:
     objects: [beaker, test_tube, cup, glossy_dark_bowl]
     seed: 10033
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -421,7 +421,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, black_mug]
     seed: 10034
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -438,7 +438,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, chrome_can]
     seed: 10035
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -455,7 +455,7 @@ scenes:
     objects: [beaker, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10036
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -472,7 +472,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, black_mug]
     seed: 10037
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -489,7 +489,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, chrome_can]
     seed: 10038
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -506,7 +506,7 @@ scenes:
     objects: [test_tube, graduated_cylinder, cup, glossy_dark_bowl]
     seed: 10039
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
