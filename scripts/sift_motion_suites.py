@@ -10,6 +10,7 @@ import sys
 
 TRANSPARENT = ["goblet", "beaker", "test_tube", "graduated_cylinder", "cup"]
 DEPTHLESS = ["black_mug", "chrome_can", "glossy_dark_bowl"]
+PROFILES = ["sift_motion", "sift_motion/invalid-depth-only"]
 
 
 def camera(distance, indent):
@@ -73,7 +74,12 @@ def suite(path, suite_name, what, description, seed, scenes, variants, reports, 
     out = [HEADER.format(what=what, suite=suite_name, description=description, seed=seed)]
     for s in scenes:
         out.append("\n".join(s) + "\n")
-    out.append("\nvariants:\n" + "".join(f"  - {v}\n" for v in variants))
+    # The method and its baseline write each located object's profile (PLY) for the report.
+    def entry(v):
+        if v in PROFILES:
+            return f"  - name: {v}\n    options: {{profile_dir: \"{{profiles}}\"}}\n"
+        return f"  - {v}\n"
+    out.append("\nvariants:\n" + "".join(entry(v) for v in variants))
     out.append("\n" + reports)
     if expectations:
         out.append("\n" + expectations)

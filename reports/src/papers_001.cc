@@ -7,8 +7,10 @@
 #include <sstream>
 #include <tuple>
 
+#include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/ground_truth.h"
+#include "glassbench/datasets/ply.h"
 #include "glassbench/reports/report_writers.h"
 
 namespace glassbench::reports {
@@ -19,6 +21,43 @@ constexpr double kDepthlessValidFract = 0.5;
 constexpr double kGraspHorizontalM = 0.01;
 constexpr double kGraspVerticalM = 0.02;
 constexpr double kGraspRadiusM = 0.005;
+
+// The model's largest distance from its up axis per `bin_m` of height above its base (vertices and
+// points along the edges every half bin), m; -1 for a bin without surface.
+std::vector<double> ModelRadii(const datasets::ObjectModel& model, double bin_m) {
+  const Eigen::Vector3d up = model.up_axis_in_obj.normalized();
+  std::vector<double> radii;
+  auto add = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d rel = p - model.base_point_in_obj;
+    const double h = rel.dot(up);
+    if (h < 0.0) return;
+    const auto bin = static_cast<std::size_t>(h / bin_m);
+    if (bin >= radii.size()) radii.resize(bin + 1, -1.0);
+    radii[bin] = std::max(radii[bin], (rel - h * up).norm());
+  };
+  for (const Eigen::Vector3d& v : model.mesh.vertices) add(v);
+  for (const Eigen::Vector3i& f : model.mesh.faces) {
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector3d& a = model.mesh.vertices[static_cast<std::size_t>(f[e])];
+      const Eigen::Vector3d& b = model.mesh.vertices[static_cast<std::size_t>(f[(e + 1) % 3])];
+      const int steps = static_cast<int>(std::abs((b - a).dot(up)) / (0.5 * bin_m));
+      for (int k = 1; k <= steps; ++k) add(a + (b - a) * (static_cast<double>(k) / (steps + 1)));
+    }
+  }
+  return radii;
+}
+
+// The radius per `bin_m` of height of a revolved profile's points (object frame, z up), m.
+std::vector<double> CloudRadii(const datasets::TriangleMesh& cloud, double bin_m) {
+  std::vector<double> radii;
+  for (const Eigen::Vector3d& p : cloud.vertices) {
+    if (p.z() < 0.0) continue;
+    const auto bin = static_cast<std::size_t>(p.z() / bin_m);
+    if (bin >= radii.size()) radii.resize(bin + 1, -1.0);
+    radii[bin] = std::max(radii[bin], p.head<2>().norm());
+  }
+  return radii;
+}
 
 // The model's largest distance from its up axis within 2 mm of its mid-height (vertices and
 // points along the edges every millimetre).
@@ -82,6 +121,15 @@ std::vector<Papers001Score> ScorePapers001(const EvaluationData& data,
     Papers001Score score;
     score.method = method.name;
     std::map<std::tuple<int, int, int>, int> det_of;  // (scene, image, gt_id) -> det_id
+    // det_id -> its 1-based index among its image's detections.
+    std::vector<int> in_image(method.detections.size(), 0);
+    {
+      std::map<std::pair<int, int>, int> count;
+      for (std::size_t i = 0; i < method.detections.size(); ++i) {
+        const datasets::Detection& d = method.detections[i];
+        in_image[i] = ++count[{d.scene_id, d.im_id}];
+      }
+    }
     for (const DetectionMatch& m : data.detection_matches) {
       if (m.method == method.name && m.gt_id >= 0)
         det_of[{m.scene_id, m.im_id, m.gt_id}] = m.det_id;
@@ -115,6 +163,7 @@ std::vector<Papers001Score> ScorePapers001(const EvaluationData& data,
       if (d != det_of.end()) {
         const datasets::Detection& det = method.detections.at(static_cast<std::size_t>(d->second));
         inst.label = det.label;
+        inst.detection_in_image = in_image[static_cast<std::size_t>(d->second)];
         if (det.position_in_cam) {
           inst.located = true;
           const Eigen::Vector3d delta = *det.position_in_cam - g.cam_from_obj.translation;
@@ -122,6 +171,7 @@ std::vector<Papers001Score> ScorePapers001(const EvaluationData& data,
           const double vertical = std::abs(delta.dot(up));
           const double horizontal = (delta - delta.dot(up) * up).norm();
           inst.within_2cm = delta.norm() < 0.02;
+          inst.location_error_m = delta.norm();
           // The BOP row at the detection's position gives the model.
           std::optional<int> est_obj;
           for (const datasets::Estimate& e : method.estimates) {
@@ -131,6 +181,7 @@ std::vector<Papers001Score> ScorePapers001(const EvaluationData& data,
               break;
             }
           }
+          inst.est_obj_id = est_obj.value_or(0);
           const bool radius_ok =
               est_obj && std::abs(radius_of(*est_obj) - radius_of(g.obj_id)) < kGraspRadiusM;
           inst.grasp = inst.label == "transparent" && horizontal < kGraspHorizontalM &&
@@ -227,6 +278,72 @@ Section Papers001Section(const EvaluationData& data, const std::filesystem::path
                       Cell::Rate(s.within_2cm.value, s.within_2cm.ci)});
   }
   section.tables.push_back(std::move(g));
+
+  // The reconstructed profiles (OUT/profiles/METHOD/*.ply, written by sift_motion's profile_dir
+  // "{profiles}") of the first located transparent instances, beside the true model's.
+  {
+    const std::filesystem::path profiles = dataset_root.parent_path() / "profiles";
+    const datasets::AnnotatedDataset annotated = datasets::AnnotatedDataset::Open(dataset_root);
+    constexpr double kBin = 0.002;
+    constexpr int kExamples = 3;
+    for (const Papers001Score& s : scores) {
+      if (s.method != "sift-motion-invalid-depth-only" && s.method != "sift-motion") continue;
+      int shown = 0;
+      Table list;
+      list.id = "papers001_profiles_" + IdSafe(s.method);
+      list.title = "Reconstructed profiles: " + s.method;
+      list.caption =
+          "The located transparent instances whose surface of revolution is plotted below: the "
+          "PLY file in the run folder (object frame, mm), the true object, the BOP row's model, "
+          "the located origin's error and the mean |r_est - r_true| over the heights both have.";
+      list.columns = {"PLY", "true obj_id", "BOP row obj_id", "origin error (mm)",
+                      "mean radius error (mm)"};
+      for (const Papers001Instance& i : s.instances) {
+        if (shown >= kExamples) break;
+        if (!i.transparent || !i.located || i.label != "transparent") continue;
+        const std::string name = datasets::FormatId(i.scene_id) + "_" +
+                                 datasets::FormatId(i.im_id) + "_" +
+                                 std::to_string(i.detection_in_image) + ".ply";
+        const std::filesystem::path file = profiles / s.method / name;
+        if (!std::filesystem::exists(file)) continue;
+        const std::vector<double> est =
+            CloudRadii(datasets::ReadPly(file, datasets::PlyReadOptions{.scale = 1e-3}), kBin);
+        const std::vector<double> truth = ModelRadii(annotated.dataset().LoadModel(i.obj_id), kBin);
+        LinePlot plot;
+        plot.id = "papers001_profile_" + IdSafe(s.method) + "_" + std::to_string(shown);
+        plot.title = "Profile r(h), scene " + std::to_string(i.scene_id) + " image " +
+                     std::to_string(i.im_id) + " obj " + std::to_string(i.obj_id) + ": " + s.method;
+        plot.x_label = "height above the table (mm)";
+        plot.y_label = "radius (mm)";
+        Series e{"reconstructed", {}, {}}, t{"true model", {}, {}};
+        double err = 0.0;
+        int both = 0;
+        for (std::size_t b = 0; b < est.size(); ++b) {
+          if (est[b] < 0.0) continue;
+          e.x.push_back((b + 0.5) * kBin * 1000.0);
+          e.y.push_back(est[b] * 1000.0);
+          if (b < truth.size() && truth[b] >= 0.0) {
+            err += std::abs(est[b] - truth[b]);
+            ++both;
+          }
+        }
+        for (std::size_t b = 0; b < truth.size(); ++b) {
+          if (truth[b] < 0.0) continue;
+          t.x.push_back((b + 0.5) * kBin * 1000.0);
+          t.y.push_back(truth[b] * 1000.0);
+        }
+        plot.series = {e, t};
+        plot.y_min = 0.0;
+        section.line_plots.push_back(std::move(plot));
+        list.rows.push_back({Cell::Text("profiles/" + s.method + "/" + name),
+                             Cell::Number(i.obj_id, 0), Cell::Number(i.est_obj_id, 0),
+                             Cell::Number(i.location_error_m * 1000.0, 1),
+                             both > 0 ? Cell::Number(err / both * 1000.0, 1) : Cell::Text("")});
+        ++shown;
+      }
+      if (!list.rows.empty()) section.tables.push_back(std::move(list));
+    }
+  }
 
   // Fig. 11: by the scenes' camera distance.
   bool has_distance = false;

@@ -167,6 +167,9 @@ engine::MethodOptions ResolveLearnPaths(const Plan& plan, const SuiteVariant& va
     // A method's own output folder in the run (papers/003's occupancy grids).
     if (value == "{occupancy}")
       resolved.Set(o.name, fs::absolute(plan.out / "occupancy" / variant.label).string());
+    // papers/001's reconstructed profiles (PLY), where its report reads them.
+    if (value == "{profiles}")
+      resolved.Set(o.name, fs::absolute(plan.out / "profiles" / variant.label).string());
     // The run's cache folder, shared by its variants (papers/004's training database): inside
     // the run folder, never the working folder.
     if (value == "{cache}") resolved.Set(o.name, fs::absolute(plan.out / "cache").string());

@@ -606,6 +606,7 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
           cv::Mat allowed = cv::Mat::zeros(mask.size(), CV_8UC1);
           allowed(cv::Rect(window.x, window.y, window.width, v_floor - window.y)).setTo(255);
           int span_lo = -1, span_hi = -1;
+          std::vector<bool> band_row(static_cast<std::size_t>(mask.rows), false);
           for (int v = window.y; v < v_floor; ++v) {
             int outside = 0, outside_invalid = 0;
             for (int u = std::max(0, window.x - 30); u < window.x; ++u, ++outside)
@@ -614,6 +615,7 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
                  u < std::min(img.width, window.x + window.width + 30); ++u, ++outside)
               outside_invalid += side_invalid[s].at<std::uint8_t>(v, u) ? 1 : 0;
             const bool band = outside > 0 && outside_invalid > 0.6 * outside;
+            band_row[static_cast<std::size_t>(v)] = band;
             std::uint8_t* row = mask.ptr<std::uint8_t>(v);
             if (!band) {
               int lo = -1, hi = -1;
@@ -644,6 +646,49 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
                                 o.occlusion_band_baseline_m, (cam_from_world * base).z());
           allowed.setTo(0, band);
           cleaned = LargestComponent(cleaned);
+          // The band rows again, from the trimmed silhouette: the median span of the 10 rows
+          // that end 4 rows above the band (the raw rows held the occlusion band too, and the
+          // closing widens the rows next to the band).
+          span_lo = span_hi = -1;
+          std::vector<std::pair<int, int>> spans;  // of the non-band rows so far, (lo, hi)
+          bool in_band = false;
+          for (int v = window.y; v < v_floor; ++v) {
+            std::uint8_t* row = cleaned.ptr<std::uint8_t>(v);
+            if (!band_row[static_cast<std::size_t>(v)]) {
+              in_band = false;
+              int lo = -1, hi = -1;
+              for (int u = window.x; u < window.x + window.width; ++u) {
+                if (!row[u]) continue;
+                if (lo < 0) lo = u;
+                hi = u;
+              }
+              if (lo >= 0) spans.emplace_back(lo, hi);
+              continue;
+            }
+            if (!in_band) {
+              in_band = true;
+              span_lo = span_hi = -1;
+              const std::size_t end = spans.size() > 4 ? spans.size() - 4 : spans.size();
+              const std::size_t begin = end > 10 ? end - 10 : 0;
+              if (end > begin) {
+                std::vector<int> los, his;
+                for (std::size_t i = begin; i < end; ++i) {
+                  los.push_back(spans[i].first);
+                  his.push_back(spans[i].second);
+                }
+                std::nth_element(los.begin(), los.begin() + los.size() / 2, los.end());
+                std::nth_element(his.begin(), his.begin() + his.size() / 2, his.end());
+                span_lo = los[los.size() / 2];
+                span_hi = his[his.size() / 2];
+              }
+            }
+            for (int u = window.x; u < window.x + window.width; ++u) {
+              const bool in_span = span_lo >= 0 && u >= span_lo && u <= span_hi;
+              row[u] = in_span ? 255 : 0;
+              allowed.at<std::uint8_t>(v, u) =
+                  span_lo >= 0 && u >= span_lo - 4 && u <= span_hi + 4 ? 255 : 0;
+            }
+          }
           if (cv::countNonZero(cleaned) < o.segmentation.min_area_px) continue;
           cv::Mat a_rgb = o.segmentation.use_grabcut
                               ? CandidateGrabCut(sv.rgb, cleaned, o.segmentation)
@@ -751,7 +796,8 @@ SiftMotionResult SiftMotionEstimator::Run(const std::vector<Observation>& views,
         ply.scale = 0.001;
         datasets::WritePly(
             std::filesystem::path(o.profile_dir) /
-                (datasets::FormatId(ref.scene_id) + "_" + std::to_string(index) + ".ply"),
+                (datasets::FormatId(ref.scene_id) + "_" + datasets::FormatId(ref.im_id) + "_" +
+                 std::to_string(index) + ".ply"),
             RevolveProfile(cand.profile, o.revolution_step_deg), ply);
       }
     }

@@ -114,7 +114,9 @@ struct SiftMotionOptions {
   double profile_bin_m = 0.002;
   double revolution_step_deg = 5.0;
   // When not empty: a folder where each located candidate's surface of revolution is written as
-  // PLY (SCENE_CANDIDATE.ply, object frame, mm), for the report's examples.
+  // PLY (SCENE_IMAGE_CANDIDATE.ply, CANDIDATE the 1-based index of its detection in the image's
+  // detections; object frame, mm), for the report's examples. A suite names "{profiles}": the
+  // run's profiles/VARIANT folder, where the papers/001 report finds them.
   std::string profile_dir;
 
   bool IsValid(std::string* error) const;

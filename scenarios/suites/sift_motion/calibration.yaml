@@ -181,7 +181,8 @@ scenes:
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
 
 variants:
-  - sift_motion
+  - name: sift_motion
+    options: {profile_dir: "{profiles}"}
   - sift_motion/mean-sigma
 
 reports:

@@ -515,7 +515,8 @@ scenes:
             - {eye: [0.1302, -0.7386, 0.08], target: [0, 0, 0.08]}
 
 variants:
-  - sift_motion
+  - name: sift_motion
+    options: {profile_dir: "{profiles}"}
 
 reports:
   title: papers/001 Fig. 11 (success against camera distance)

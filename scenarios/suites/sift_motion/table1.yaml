@@ -521,8 +521,10 @@ scenes:
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
 
 variants:
-  - sift_motion
-  - sift_motion/invalid-depth-only
+  - name: sift_motion
+    options: {profile_dir: "{profiles}"}
+  - name: sift_motion/invalid-depth-only
+    options: {profile_dir: "{profiles}"}
   - sift_motion/rgb-only
   - sift_motion/no-bilateral
   - sift_motion/mean-sigma

@@ -35,11 +35,16 @@ struct Papers001Instance {
   int scene_id = 0, im_id = 0, gt_id = 0, obj_id = 0;
   bool transparent = false;
   bool depthless_opaque = false;
-  double valid_fract = 1.0;  // px_count_valid / px_count_visib
-  std::string label;         // of the matched detection, or "missed"
-  bool located = false;      // the detection has a position
-  bool grasp = false;        // the grasp proxy holds
-  bool within_2cm = false;   // the located origin lies within 2 cm of the true one
+  double valid_fract = 1.0;        // px_count_valid / px_count_visib
+  std::string label;               // of the matched detection, or "missed"
+  bool located = false;            // the detection has a position
+  bool grasp = false;              // the grasp proxy holds
+  bool within_2cm = false;         // the located origin lies within 2 cm of the true one
+  double location_error_m = -1.0;  // |located origin - true origin| when located
+  int est_obj_id = 0;              // the BOP row's obj_id at the located position, 0 if none
+  // The 1-based index of the matched detection among its image's detections (the name of its
+  // reconstructed profile, OUT/profiles/METHOD/SCENE_IMAGE_INDEX.ply); 0 when unmatched.
+  int detection_in_image = 0;
   std::map<std::string, std::string> factors;
 };
 
