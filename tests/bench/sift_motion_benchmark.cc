@@ -36,7 +36,7 @@ constexpr const char* kScene = R"(name: s1
 objects: [goblet, beaker, cup, black_mug]
 seed: 30011
 table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-background: {wall: true, distance: 0.6, texture: painting}
+background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
 lighting: {preset: office}
 placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
 sensor: {preset: realsense_d435}
