@@ -144,6 +144,7 @@ SurfaceSegmentationOptions SurfaceSegmentationOptions::Unmeasurable(double f_px,
   o.normal_offset_px = 2;
   o.connectivity = 4;
   o.min_segment_px = 150;
+  o.crease_stops_growth = true;
   return o;
 }
 
@@ -245,6 +246,31 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
     return np.dot(nq) >= cos_max;
   };
 
+  // Whether p grows its segment (and may seed one): its normal is defined and, with
+  // crease_stops_growth, within the angle of the normals offset px away along +-u and +-v.
+  cv::Mat grows(depth.size(), CV_8UC1, cv::Scalar(1));
+  if (check_normals) {
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        const cv::Vec3f& n = out.normals.at<cv::Vec3f>(v, u);
+        if (!Defined(n)) {
+          grows.at<std::uint8_t>(v, u) = 0;
+          continue;
+        }
+        if (!options.crease_stops_growth) continue;
+        for (int d = 0; d < 4; ++d) {
+          const int uo = u + offset * kDu[d], vo = v + offset * kDv[d];
+          if (uo < 0 || vo < 0 || uo >= cols || vo >= rows) continue;
+          const cv::Vec3f& m = out.normals.at<cv::Vec3f>(vo, uo);
+          if (Defined(m) && n.dot(m) < cos_max) {
+            grows.at<std::uint8_t>(v, u) = 0;
+            break;
+          }
+        }
+      }
+    }
+  }
+
   cv::Mat labels(depth.size(), CV_32SC1, cv::Scalar(0));
   std::vector<cv::Point> members;
   std::deque<cv::Point> queue;
@@ -252,7 +278,7 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
   for (int v0 = 0; v0 < rows; ++v0) {
     for (int u0 = 0; u0 < cols; ++u0) {
       if (labels.at<int>(v0, u0) != 0 || out.depth.at<float>(v0, u0) <= 0.0f) continue;
-      if (check_normals && !Defined(out.normals.at<cv::Vec3f>(v0, u0))) continue;
+      if (grows.at<std::uint8_t>(v0, u0) == 0) continue;
       // -1 marks "visited, dropped": a small region is grown once and then left out.
       members.clear();
       queue.clear();
@@ -265,7 +291,8 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
         // A pixel without a normal (beside a depth jump or an invalid pixel) joins on depth alone
         // but grows nothing: growth through such pixels would leak across the crease where an
         // object stands on the table, whose silhouette meets the table's depth at the contact.
-        if (check_normals && !Defined(out.normals.at<cv::Vec3f>(p))) continue;
+        // A crease pixel (crease_stops_growth) likewise.
+        if (grows.at<std::uint8_t>(p) == 0) continue;
         for (int d = 0; d < directions; ++d) {
           const int u = p.x + kDu[d], v = p.y + kDv[d];
           if (u < 0 || v < 0 || u >= cols || v >= rows || labels.at<int>(v, u) != 0) continue;

@@ -125,6 +125,34 @@ TEST(SurfaceSegmentation, SplitsTwoBoxesAndACupIntoTheirSmoothSurfacesUnmeasurab
   ExpectTheAnalyticSegments(SurfaceSegmentationOptions::Unmeasurable(580.0, 0.075), false);
 }
 
+// A box at 23 deg on the table: its base line runs oblique in the image (about 1 row in 4
+// columns), where the k = 2 normals blend across it and turn slowly along the rows. With the
+// Unmeasurable preset the crease pixels grow nothing and the box keeps its own segments; without
+// the crease rule the table and the box's front face become one segment.
+TEST(SurfaceSegmentation, ACreaseObliqueInTheImageLeaksWithoutTheCreaseRule) {
+  const std::vector<ObjectModel> models = {MakeLibraryObject("cereal_box")};
+  const auto scene =
+      RenderDepthScene(models, {OnTable(-0.15, 0.05, 0.4)}, TwoBoxesAndACup().world_from_cam);
+  const int box_px = cv::countNonZero(scene.masks[0]);
+  // The largest share of the box's pixels that any one table-dominated segment holds.
+  auto box_in_table_segments = [&](const SurfaceSegmentationOptions& options) {
+    const SurfaceSegmentation seg =
+        SegmentSurfaces(scene.observation.depth, scene.observation.intrinsics, options);
+    int leaked = 0;
+    for (const auto& owners : OwnersOfSegments(seg, scene.masks)) {
+      const int table = owners.count(-1) ? owners.at(-1) : 0;
+      const int box = owners.count(0) ? owners.at(0) : 0;
+      if (table > box) leaked += box;
+    }
+    return leaked;
+  };
+  SurfaceSegmentationOptions options = SurfaceSegmentationOptions::Unmeasurable(580.0, 0.075);
+  ASSERT_TRUE(options.crease_stops_growth);
+  EXPECT_LE(box_in_table_segments(options), 0.05 * box_px);
+  options.crease_stops_growth = false;
+  EXPECT_GE(box_in_table_segments(options), 0.5 * box_px);
+}
+
 TEST(SurfaceSegmentation, NormalsOfATiltedPlaneAreExactAndFaceTheCamera) {
   const datasets::CameraIntrinsics camera = testing::KinectLikeCamera();
   const double slope = std::tan(30.0 * kDeg);  // z = 1 + y tan(30)

@@ -173,14 +173,12 @@ TEST(UnmeasurableArea, MalformedTablesAreClearErrors) {
   std::filesystem::remove(path);
 }
 
-// DISABLED: fails as measured (issue 19). In this layout the cereal box's front face joins the
-// table through the crease at its base (one segment of 195k px) with the method's options (5 px
-// bilateral) and with the preset alone (no smoothing) too; the block's own layout passes
-// (SurfaceSegmentation.SplitsTwoBoxesAndACupIntoTheirSmoothSurfacesUnmeasurable). Comparing normals
-// 3 px apart (normal_offset_px 3) separates the boxes here but leaves 14 instead of 20 qualifying
-// left edges on the 27 frames of scenarios/suites/unmeasurable/smoke.yaml (small back-row cubes
-// fragment), so the default stays the preset's 2. Open.
-TEST(UnmeasurableArea, DISABLED_RegionGrowingWithTheMethodsOptionsSeparatesTwoBoxesOnATable) {
+// The cereal box stands at 23 deg, so its base line lies oblique in the image; the k = 2
+// central-difference normals blend over 4 px across it and turn by only ~11 deg per 2 px along
+// the image rows there. Without SurfaceSegmentationOptions::crease_stops_growth the box's front
+// face joins the table along that line (one segment of 185k px, 175k of them table); the
+// SurfaceSegmentation test ACreaseObliqueInTheImageLeaksWithoutTheCreaseRule measures that.
+TEST(UnmeasurableArea, RegionGrowingWithTheMethodsOptionsSeparatesTwoBoxesOnATable) {
   const std::vector<datasets::ObjectModel> models = {datasets::MakeLibraryObject("cereal_box"),
                                                      datasets::MakeLibraryObject("milk_box_1")};
   const auto scene = testing::RenderDepthScene(

@@ -14,7 +14,9 @@
 //     depth_jump_per_m2 z_p^2) and the angle between n_p and the normal of the pixel
 //     `normal_offset_px` steps from p towards q is at most max_normal_angle_deg. A pixel whose
 //     normal is undefined joins on depth alone but grows nothing further and seeds no segment (so
-//     segments keep their edge pixels, yet cannot leak through them across a crease).
+//     segments keep their edge pixels, yet cannot leak through them across a crease); with
+//     crease_stops_growth the same holds for a pixel whose normal turns by more than the angle
+//     within normal_offset_px in any axis direction.
 //  4. Segments with fewer than min_segment_px pixels are dropped (their pixels get label 0).
 //
 // Frames and units: the camera frame of OpenCV (x right, y down, z forward), metres; pixels.
@@ -58,6 +60,15 @@ struct SurfaceSegmentationOptions {
   // 48 mm cylinder at 1 m ~4 deg). 180 = depth alone.
   double max_normal_angle_deg = 10.0;
   int normal_offset_px = 2;
+  // Crease pixels grow nothing: a pixel whose normal differs by more than max_normal_angle_deg
+  // from the normal normal_offset_px away in any of the four axis directions (+-u, +-v; undefined
+  // ones skipped) joins a segment like a pixel without a normal but neither grows it nor seeds
+  // one. Without it growth runs along a crease that lies oblique in the image: the normals of a
+  // central difference blend over the crease's 2k px across it, so along an image axis nearly
+  // parallel to it they turn by only a few degrees per step (a box standing at 23 deg on the table
+  // joins it; tests/unit/engine_unmeasurable_area_test.cc). Off for papers/004 (its measured
+  // numbers were taken without it), on for papers/003.
+  bool crease_stops_growth = false;
 
   int connectivity = 4;  // 4 or 8
   int min_segment_px = 300;
@@ -66,11 +77,12 @@ struct SurfaceSegmentationOptions {
   static SurfaceSegmentationOptions Teng2014();
   // papers/003 spec §2: no smoothing, central differences k = 2, depth threshold
   // max(15 mm, 3 z^2 / (8 f b)) for a sensor of focal length `f_px` and baseline `baseline_m`,
-  // 20 deg, clusters of at least 150 px. Two departures from the spec, both measured on the
-  // analytic scene of tests/unit/engine_surface_segmentation_test.cc: the normals compared are two
-  // pixels apart (the spec: neighbours; k = 2 normals blend over a crease, so neighbours differ by
-  // under 20 deg all the way round a cup's foot and the cup joins the table), and 4-neighbours
-  // (the spec: 8; diagonal steps still leak there).
+  // 20 deg, clusters of at least 150 px. Three departures from the spec, measured on the analytic
+  // scenes of tests/unit/engine_surface_segmentation_test.cc and engine_unmeasurable_area_test.cc:
+  // the normals compared are two pixels apart (the spec: neighbours; k = 2 normals blend over a
+  // crease, so neighbours differ by under 20 deg all the way round a cup's foot and the cup joins
+  // the table), 4-neighbours (the spec: 8; diagonal steps still leak there), and crease pixels grow
+  // nothing (crease_stops_growth: a box's oblique base line leaks otherwise).
   static SurfaceSegmentationOptions Unmeasurable(double f_px, double baseline_m);
 
   // Ceres-style validator: false with "field must ... (got value)" in *error when unusable.
