@@ -80,10 +80,13 @@ def main():
     fig12 = suite(
         "unmeasurable/fig12",
         "papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, "
-        "150 depth frames per cell and object (as the paper), the learned and the analytic table.",
+        "150 depth frames per cell and object (as the paper), the learned and the analytic table, "
+        "and the improvement box-bottom-candidates.",
         150, 170, VARIANTS + """  - name: unmeasurable_area/learned-sigma
     options: {table: "{learn:table}"}
   - name: unmeasurable_area/both-sides
+    options: {table: "{learn:table}"}
+  - name: unmeasurable_area/box-bottom-candidates
     options: {table: "{learn:table}"}
 """,
         "\n# No expectations: the spec's gates (the paper's two '> 0.90' cells) need a per-cell\n"

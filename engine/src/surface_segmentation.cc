@@ -144,7 +144,8 @@ SurfaceSegmentationOptions SurfaceSegmentationOptions::Unmeasurable(double f_px,
   o.normal_offset_px = 2;
   o.connectivity = 4;
   o.min_segment_px = 150;
-  o.crease_stops_growth = true;
+  o.crease_angle_deg = 40.0;
+  o.fringe_steps = 1;
   return o;
 }
 
@@ -171,6 +172,10 @@ bool SurfaceSegmentationOptions::IsValid(std::string* error) const {
                 depth_jump_min_m);
   if (!(max_normal_angle_deg >= 0.0 && max_normal_angle_deg <= 180.0))
     return Fail(error, "max_normal_angle_deg", "be in [0, 180]", max_normal_angle_deg);
+  if (fringe_steps < 0 || fringe_steps > 16)
+    return Fail(error, "fringe_steps", "be in [0, 16]", fringe_steps);
+  if (!(crease_angle_deg >= 0.0 && crease_angle_deg <= 180.0))
+    return Fail(error, "crease_angle_deg", "be in [0, 180]", crease_angle_deg);
   if (normal_offset_px < 1 || normal_offset_px > 16)
     return Fail(error, "normal_offset_px", "be in [1, 16]", normal_offset_px);
   if (connectivity != 4 && connectivity != 8)
@@ -246,8 +251,10 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
     return np.dot(nq) >= cos_max;
   };
 
-  // Whether p grows its segment (and may seed one): its normal is defined and, with
-  // crease_stops_growth, within the angle of the normals offset px away along +-u and +-v.
+  // Whether p grows its segment (and may seed one): its normal is defined and, when creases are
+  // checked, within crease_angle_deg of the normals offset px away along +-u and +-v.
+  const bool creases = options.crease_angle_deg < 180.0;
+  const double crease_cos = std::cos(options.crease_angle_deg * kPi / 180.0);
   cv::Mat grows(depth.size(), CV_8UC1, cv::Scalar(1));
   if (check_normals) {
     for (int v = 0; v < rows; ++v) {
@@ -257,12 +264,12 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
           grows.at<std::uint8_t>(v, u) = 0;
           continue;
         }
-        if (!options.crease_stops_growth) continue;
+        if (!creases) continue;
         for (int d = 0; d < 4; ++d) {
           const int uo = u + offset * kDu[d], vo = v + offset * kDv[d];
           if (uo < 0 || vo < 0 || uo >= cols || vo >= rows) continue;
           const cv::Vec3f& m = out.normals.at<cv::Vec3f>(vo, uo);
-          if (Defined(m) && n.dot(m) < cos_max) {
+          if (Defined(m) && n.dot(m) < crease_cos) {
             grows.at<std::uint8_t>(v, u) = 0;
             break;
           }
@@ -270,6 +277,11 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
       }
     }
   }
+
+  // The fringe: per pixel its L1 distance in px to the nearest growing pixel.
+  cv::Mat fringe_distance;
+  if (options.fringe_steps > 0)
+    cv::distanceTransform(grows == 0, fringe_distance, cv::DIST_L1, 3, CV_32F);
 
   cv::Mat labels(depth.size(), CV_32SC1, cv::Scalar(0));
   std::vector<cv::Point> members;
@@ -291,11 +303,19 @@ SurfaceSegmentation SegmentSurfaces(const cv::Mat& depth, const datasets::Camera
         // A pixel without a normal (beside a depth jump or an invalid pixel) joins on depth alone
         // but grows nothing: growth through such pixels would leak across the crease where an
         // object stands on the table, whose silhouette meets the table's depth at the contact.
-        // A crease pixel (crease_stops_growth) likewise.
-        if (grows.at<std::uint8_t>(p) == 0) continue;
+        // A crease pixel (crease_angle_deg) likewise. The one exception, fringe_steps: a pixel
+        // without a normal adds its neighbours without a normal that lie within fringe_steps + 1
+        // px (L1) of a growing pixel (the rest of the fringe), never one with a normal.
+        const bool fringe = grows.at<std::uint8_t>(p) == 0;
+        if (fringe &&
+            (options.fringe_steps == 0 || !check_normals || Defined(out.normals.at<cv::Vec3f>(p))))
+          continue;
         for (int d = 0; d < directions; ++d) {
           const int u = p.x + kDu[d], v = p.y + kDv[d];
           if (u < 0 || v < 0 || u >= cols || v >= rows || labels.at<int>(v, u) != 0) continue;
+          if (fringe && (Defined(out.normals.at<cv::Vec3f>(v, u)) ||
+                         fringe_distance.at<float>(v, u) > options.fringe_steps + 1.0f))
+            continue;
           if (!joins(p.x, p.y, kDu[d], kDv[d])) continue;
           labels.at<int>(v, u) = next_label;
           queue.emplace_back(u, v);

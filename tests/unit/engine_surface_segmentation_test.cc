@@ -147,9 +147,9 @@ TEST(SurfaceSegmentation, ACreaseObliqueInTheImageLeaksWithoutTheCreaseRule) {
     return leaked;
   };
   SurfaceSegmentationOptions options = SurfaceSegmentationOptions::Unmeasurable(580.0, 0.075);
-  ASSERT_TRUE(options.crease_stops_growth);
+  ASSERT_LT(options.crease_angle_deg, 180.0);
   EXPECT_LE(box_in_table_segments(options), 0.05 * box_px);
-  options.crease_stops_growth = false;
+  options.crease_angle_deg = 180.0;
   EXPECT_GE(box_in_table_segments(options), 0.5 * box_px);
 }
 
@@ -211,6 +211,9 @@ TEST(SurfaceSegmentation, RejectsBadInputsAndOptions) {
   options = {};
   options.connectivity = 6;
   GB_EXPECT_ERROR(SegmentSurfaces(depth, camera, options), "connectivity must be 4 or 8");
+  options = {};
+  options.crease_angle_deg = -1.0;
+  GB_EXPECT_ERROR(SegmentSurfaces(depth, camera, options), "crease_angle_deg must be in [0, 180]");
   GB_EXPECT_ERROR(SegmentSurfaces(depth, camera, {}).Mask(5), "out of range");
 }
 

@@ -175,7 +175,7 @@ TEST(UnmeasurableArea, MalformedTablesAreClearErrors) {
 
 // The cereal box stands at 23 deg, so its base line lies oblique in the image; the k = 2
 // central-difference normals blend over 4 px across it and turn by only ~11 deg per 2 px along
-// the image rows there. Without SurfaceSegmentationOptions::crease_stops_growth the box's front
+// the image rows there. Without SurfaceSegmentationOptions::crease_angle_deg the box's front
 // face joins the table along that line (one segment of 185k px, 175k of them table); the
 // SurfaceSegmentation test ACreaseObliqueInTheImageLeaksWithoutTheCreaseRule measures that.
 TEST(UnmeasurableArea, RegionGrowingWithTheMethodsOptionsSeparatesTwoBoxesOnATable) {

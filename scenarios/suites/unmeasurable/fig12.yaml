@@ -4,7 +4,7 @@
 # (0, 0.83, 0.1); the board (a wall, 0.5 m high) 0.20 m behind the object.
 suite: unmeasurable/fig12
 description: >
-  papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, 150 depth frames per cell and object (as the paper), the learned and the analytic table.
+  papers/003 Fig. 12: wooden_cube, labelled_bottle, plastic_bottle at the nine cells, 150 depth frames per cell and object (as the paper), the learned and the analytic table, and the improvement box-bottom-candidates.
 seed: 2003
 
 sensor: {preset: kinect_v1, rgb: false}
@@ -154,6 +154,8 @@ variants:
   - name: unmeasurable_area/learned-sigma
     options: {table: "{learn:table}"}
   - name: unmeasurable_area/both-sides
+    options: {table: "{learn:table}"}
+  - name: unmeasurable_area/box-bottom-candidates
     options: {table: "{learn:table}"}
 
 reports:

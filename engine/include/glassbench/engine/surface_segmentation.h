@@ -15,8 +15,10 @@
 //     `normal_offset_px` steps from p towards q is at most max_normal_angle_deg. A pixel whose
 //     normal is undefined joins on depth alone but grows nothing further and seeds no segment (so
 //     segments keep their edge pixels, yet cannot leak through them across a crease); with
-//     crease_stops_growth the same holds for a pixel whose normal turns by more than the angle
-//     within normal_offset_px in any axis direction.
+//     crease_angle_deg < 180 the same holds for a pixel whose normal turns by more than that
+//     within normal_offset_px in any axis direction; with fringe_steps > 0 a fringe pixel adds
+//     the rest of the fringe (pixels without a normal within fringe_steps + 1 px of a growing
+//     pixel).
 //  4. Segments with fewer than min_segment_px pixels are dropped (their pixels get label 0).
 //
 // Frames and units: the camera frame of OpenCV (x right, y down, z forward), metres; pixels.
@@ -60,15 +62,23 @@ struct SurfaceSegmentationOptions {
   // 48 mm cylinder at 1 m ~4 deg). 180 = depth alone.
   double max_normal_angle_deg = 10.0;
   int normal_offset_px = 2;
-  // Crease pixels grow nothing: a pixel whose normal differs by more than max_normal_angle_deg
-  // from the normal normal_offset_px away in any of the four axis directions (+-u, +-v; undefined
-  // ones skipped) joins a segment like a pixel without a normal but neither grows it nor seeds
-  // one. Without it growth runs along a crease that lies oblique in the image: the normals of a
-  // central difference blend over the crease's 2k px across it, so along an image axis nearly
-  // parallel to it they turn by only a few degrees per step (a box standing at 23 deg on the table
-  // joins it; tests/unit/engine_unmeasurable_area_test.cc). Off for papers/004 (its measured
-  // numbers were taken without it), on for papers/003.
-  bool crease_stops_growth = false;
+  // Crease pixels grow nothing: a pixel whose normal differs by more than crease_angle_deg from
+  // the normal normal_offset_px away in any of the four axis directions (+-u, +-v; undefined ones
+  // skipped) joins a segment like a pixel without a normal but neither grows it nor seeds one.
+  // Without it growth runs along a crease that lies oblique in the image: the normals of a central
+  // difference blend over the crease's 2k px across it, so along an image axis nearly parallel to
+  // it they turn by only ~11 deg per 2 px (a box standing at 23 deg on the table joins it;
+  // tests/unit/engine_unmeasurable_area_test.cc). 180 = off (papers/004: its measured numbers were
+  // taken without it).
+  double crease_angle_deg = 180.0;
+  // The fringe: with central differences the k px beside an invalid pixel or a depth jump have no
+  // normal, and a pixel without a normal grows nothing, so a segment reaches only the innermost
+  // ring of its fringe and loses the outer k - 1 (an opaque cube 1.75 m from a Kinect, 12 x 16
+  // valid px, keeps 129 px: under papers/003's 150). A pixel without a normal adds its
+  // neighbours without a normal (on depth alone) that lie within fringe_steps + 1 px (L1) of a
+  // growing pixel, never one with a normal: 1 = k - 1 for k = 2 (the Unmeasurable preset);
+  // 0 = none.
+  int fringe_steps = 0;
 
   int connectivity = 4;  // 4 or 8
   int min_segment_px = 300;
@@ -82,7 +92,11 @@ struct SurfaceSegmentationOptions {
   // the normals compared are two pixels apart (the spec: neighbours; k = 2 normals blend over a
   // crease, so neighbours differ by under 20 deg all the way round a cup's foot and the cup joins
   // the table), 4-neighbours (the spec: 8; diagonal steps still leak there), and crease pixels grow
-  // nothing (crease_stops_growth: a box's oblique base line leaks otherwise).
+  // nothing (crease_angle_deg 40: a box's oblique base line leaks otherwise). 40 deg, twice the
+  // joining angle, measured: 20 splits the simulated Kinect's front faces at 1.3 m into fragments
+  // under 150 px (its k = 2 normals scatter by more than 20 deg there), 50 lets the box of
+  // UnmeasurableArea.RegionGrowingWithTheMethodsOptionsSeparatesTwoBoxesOnATable leak again with
+  // the method's 5 px bilateral smoothing.
   static SurfaceSegmentationOptions Unmeasurable(double f_px, double baseline_m);
 
   // Ceres-style validator: false with "field must ... (got value)" in *error when unusable.
