@@ -9,6 +9,7 @@
 #include "methods/sift_motion/sift_motion.h"
 #include "methods/teng_surface/teng_surface.h"
 #include "methods/unmeasurable_area/unmeasurable_area.h"
+#include "methods/xu2020/xu2020.h"
 
 namespace glassbench::engine {
 
@@ -20,6 +21,7 @@ void RegisterBuiltinMethods(Registry* registry) {
   registry->Register(TengSurfaceMethod());
   registry->Register(SiftMotionMethod());
   registry->Register(UnmeasurableAreaMethod());
+  registry->Register(Xu2020Method());
 }
 
 }  // namespace glassbench::engine

@@ -49,8 +49,16 @@ void Registry::Register(MethodEntry entry) {
   MethodOptions defaults(entry.info.name, entry.options);
   std::set<std::string> rows;
   for (const VariantSpec& v : entry.variants) {
-    if (!v.row.empty() && !ValidName(v.row, true)) {
-      throw Error(where, "row name \"" + v.row + "\" is not letters, digits, '-' and '_'");
+    // A row may be a path of names ("oracle-mask-oracle-normals/no-uv": an ablation of a row).
+    bool row_ok = true;
+    for (std::size_t begin = 0; !v.row.empty() && begin <= v.row.size();) {
+      const std::size_t end = std::min(v.row.find('/', begin), v.row.size());
+      row_ok = row_ok && ValidName(std::string_view(v.row).substr(begin, end - begin), true);
+      begin = end + 1;
+    }
+    if (!row_ok) {
+      throw Error(where, "row name \"" + v.row +
+                             "\" is not letters, digits, '-' and '_' (names joined by '/')");
     }
     if (!rows.insert(v.row).second) throw Error(where, "row \"" + v.row + "\" is given twice");
     const std::string full = VariantName(entry, v);

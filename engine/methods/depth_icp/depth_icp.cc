@@ -106,8 +106,25 @@ void DepthIcpEstimator::Train(const TrainingData& data) {
 }
 
 EstimationResult DepthIcpEstimator::Estimate(const datasets::Observation& observation,
-                                             const OracleInputs&) const {
-  return EstimateWithFits(observation).result;
+                                             const OracleInputs& oracle) const {
+  return EstimateWithFits(observation, oracle).result;
+}
+
+DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& observation,
+                                                   const OracleInputs& oracle) const {
+  if (!options_.use_oracle_ideal_depth) return EstimateWithFits(observation);
+  if (!oracle.provided || oracle.depth_ideal.empty()) {
+    throw Error(name_,
+                "use_oracle_ideal_depth needs the oracle ideal depth (only a variant named "
+                "oracle that declares it gets it)");
+  }
+  if (oracle.depth_ideal.size() != observation.depth.size() ||
+      oracle.depth_ideal.type() != CV_32FC1) {
+    throw Error(name_, "the oracle ideal depth must be CV_32FC1 of the depth's size");
+  }
+  datasets::Observation ideal = observation;
+  ideal.depth = oracle.depth_ideal;
+  return EstimateWithFits(ideal);
 }
 
 DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& obs) const {
@@ -271,6 +288,9 @@ const OptionBinder<DepthIcpOptions>& Binder() {
               [](O& o) -> bool& { return o.point_to_plane; })
         .Bool("report_every_model", "write every model's fit of a recognised cluster",
               [](O& o) -> bool& { return o.report_every_model; })
+        .Bool("use_oracle_ideal_depth",
+              "read the ORACLE ideal depth instead of the sensor's (the oracle row only)",
+              [](O& o) -> bool& { return o.use_oracle_ideal_depth; })
         .Double("model_sample_spacing_m", 0.0005, 0.1,
                 "spacing of the model surface samples (ICP target, depth check), m",
                 [](O& o) -> double& { return o.model_sample_spacing_m; })
@@ -315,6 +335,11 @@ MethodEntry DepthIcpMethod() {
        "depth_icp with point-to-point ICP (Besl & McKay) instead of point-to-plane",
        {{"point_to_plane", false}},
        {}},
+      {"oracle-ideal-depth",
+       "depth_icp on the ORACLE ideal depth (glass measured perfectly): a perfect depth "
+       "completion, the upper bound of papers/002's ClearGrasp + DenseFusion family",
+       {{"use_oracle_ideal_depth", true}},
+       {.ideal_depth = true}},
   };
   m.factory = BoundFactory<DepthIcpEstimator>(Binder());
   return m;

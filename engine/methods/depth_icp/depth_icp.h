@@ -71,6 +71,10 @@ struct DepthIcpOptions {
   // (their scores keep the recognised one first), so that recognition and the pose accuracy of
   // each model given its identity can both be scored. False: one estimate per recognised cluster.
   bool report_every_model = false;
+  // Read OracleInputs::depth_ideal (the true depth, glass included) instead of the sensor's: a
+  // perfect depth completion, the upper bound of the depth-completion family (ClearGrasp +
+  // DenseFusion, papers/002 Table 1). Only the "/oracle-ideal-depth" row declares that input.
+  bool use_oracle_ideal_depth = false;
 
   bool IsValid(std::string* error) const;
   // The ICP options of the refinement that these fields give.
@@ -107,6 +111,9 @@ class DepthIcpEstimator final : public PoseEstimator {
   EstimationResult Estimate(const datasets::Observation& observation,
                             const OracleInputs& oracle = {}) const override;
   DepthIcpResult EstimateWithFits(const datasets::Observation& observation) const;
+  // The same with the oracle's ideal depth in place of the sensor's when use_oracle_ideal_depth.
+  DepthIcpResult EstimateWithFits(const datasets::Observation& observation,
+                                  const OracleInputs& oracle) const;
 
   const DepthIcpOptions& options() const { return options_; }
 
@@ -117,7 +124,7 @@ class DepthIcpEstimator final : public PoseEstimator {
   std::vector<std::unique_ptr<Model>> models_;
 };
 
-// The registry entry of depth_icp and its rows (no-plane, point-to-point).
+// The registry entry of depth_icp and its rows (no-plane, point-to-point, oracle-ideal-depth).
 MethodEntry DepthIcpMethod();
 
 }  // namespace glassbench::engine

@@ -1,0 +1,399 @@
+#include "methods/xu2020/pose_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <opencv2/imgproc.hpp>
+
+#include "glassbench/datasets/error.h"
+#include "methods/xu2020/energy.h"
+
+namespace glassbench::engine::xu2020 {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Samples of a cell of the visibility z-buffer within this depth of the cell's front-most sample
+// are visible (own: the wall of a glass, not its far side).
+constexpr double kVisibilityDepthM = 0.005;
+
+struct Pose {
+  double angle_axis[3] = {0.0, 0.0, 0.0};
+  double translation[3] = {0.0, 0.0, 0.0};
+};
+
+Pose ToPose(const datasets::Rigid3d& r) {
+  Pose p;
+  ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(r.rotation.data()), p.angle_axis);
+  for (int i = 0; i < 3; ++i) p.translation[i] = r.translation[i];
+  return p;
+}
+
+datasets::Rigid3d ToRigid(const Pose& p) {
+  datasets::Rigid3d r;
+  ceres::AngleAxisToRotationMatrix(p.angle_axis, ceres::ColumnMajorAdapter3x3(r.rotation.data()));
+  r.translation = Eigen::Vector3d(p.translation[0], p.translation[1], p.translation[2]);
+  return r;
+}
+
+// Ceres' Huber(1) of a squared norm: the rho the energy sums.
+double Huber(double s) { return s <= 1.0 ? s : 2.0 * std::sqrt(s) - 1.0; }
+
+// What the model looks like at one pose.
+struct View {
+  std::vector<int> visible;               // camera-facing front-most samples
+  std::vector<Eigen::Vector2d> projected;  // of every sample, px
+  std::vector<Eigen::Vector3d> normals;   // R n_k of every sample
+  std::vector<int> contour;               // samples on the projected outline
+  double iou = 0.0;                       // silhouette vs the mask
+};
+
+// Everything of an instance that does not change with the pose.
+struct Context {
+  const FitModel& model;
+  const FitInput& input;
+  const FitOptions& options;
+  cv::Rect mask_box;
+  double mask_area = 0.0;
+  cv::Mat distance;  // CV_32FC1: px outside the mask (0 inside)
+  std::unique_ptr<DistanceGrid> grid;
+  std::unique_ptr<DistanceInterpolator> interpolator;
+  bool use_normals = false;
+
+  Context(const FitModel& m, const FitInput& in, const FitOptions& o)
+      : model(m), input(in), options(o) {
+    mask_box = cv::boundingRect(in.mask);
+    mask_area = cv::countNonZero(in.mask);
+    cv::Mat outside = in.mask == 0;
+    cv::distanceTransform(outside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    grid = std::make_unique<DistanceGrid>(distance.ptr<float>(), 0, distance.rows, 0,
+                                          distance.cols);
+    interpolator = std::make_unique<DistanceInterpolator>(*grid);
+    use_normals = o.use_normal && !in.points.empty() && in.points.front().normal.squaredNorm() > 0;
+  }
+};
+
+View ComputeView(const Context& c, const datasets::Rigid3d& pose) {
+  const FitModel& m = c.model;
+  const datasets::CameraIntrinsics& k = c.input.camera;
+  View view;
+  const std::size_t n = m.samples.size();
+  view.projected.resize(n);
+  view.normals.resize(n);
+  std::vector<double> depth(n);
+  std::vector<bool> facing(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = pose.rotation * m.samples.points[i] + pose.translation;
+    view.normals[i] = pose.rotation * m.samples.normals[i];
+    depth[i] = q.z();
+    facing[i] = q.z() > 1e-6 && view.normals[i].dot(q) < 0.0;
+    view.projected[i] = q.z() > 1e-6 ? k.Project(q) : Eigen::Vector2d(-1e6, -1e6);
+  }
+  const Eigen::Vector3d centre = pose.rotation * m.box_centre + pose.translation;
+  if (!(centre.z() > 1e-3)) return view;
+  const double spacing_px = m.sample_spacing_m * k.fx / centre.z();
+  // Visibility: a z-buffer of cells 1.5 sample spacings wide (own: points, not a mesh).
+  const double cell = std::max(1.0, 1.5 * spacing_px);
+  std::unordered_map<std::int64_t, double> front;
+  auto key = [&](const Eigen::Vector2d& uv) {
+    return (static_cast<std::int64_t>(std::floor(uv.y() / cell)) << 32) ^
+           static_cast<std::int64_t>(static_cast<std::uint32_t>(std::floor(uv.x() / cell)));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!facing[i]) continue;
+    auto [it, inserted] = front.emplace(key(view.projected[i]), depth[i]);
+    if (!inserted) it->second = std::min(it->second, depth[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (facing[i] && depth[i] <= front[key(view.projected[i])] + kVisibilityDepthM)
+      view.visible.push_back(static_cast<int>(i));
+  }
+  // The silhouette: every sample drawn as a disc of one spacing, in a window over it and the mask.
+  const int radius = std::max(1, static_cast<int>(std::lround(spacing_px)));
+  cv::Rect2d box(c.mask_box);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& p = view.projected[i];
+    if (std::abs(p.x()) > 1e5) continue;
+    box |= cv::Rect2d(p.x(), p.y(), 1.0, 1.0);
+  }
+  const cv::Rect image(0, 0, c.input.mask.cols, c.input.mask.rows);
+  const cv::Rect window =
+      cv::Rect(cv::Point(static_cast<int>(std::floor(box.x)) - radius - 1,
+                         static_cast<int>(std::floor(box.y)) - radius - 1),
+               cv::Point(static_cast<int>(std::ceil(box.x + box.width)) + radius + 2,
+                         static_cast<int>(std::ceil(box.y + box.height)) + radius + 2)) &
+      cv::Rect(-image.width, -image.height, 3 * image.width, 3 * image.height);
+  if (window.area() <= 0) return view;
+  cv::Mat silhouette(window.size(), CV_8UC1, cv::Scalar(0));
+  cv::Mat owner(window.size(), CV_32SC1, cv::Scalar(-1));
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Point p(static_cast<int>(std::lround(view.projected[i].x())) - window.x,
+                      static_cast<int>(std::lround(view.projected[i].y())) - window.y);
+    cv::circle(silhouette, p, radius, cv::Scalar(255), cv::FILLED);
+    cv::circle(owner, p, radius, cv::Scalar(static_cast<double>(i)), cv::FILLED);
+  }
+  // IoU with the mask (the part of the window inside the image).
+  const cv::Rect inside = window & image;
+  double intersection = 0.0, model_area = cv::countNonZero(silhouette);
+  if (inside.area() > 0) {
+    cv::Mat both;
+    cv::bitwise_and(silhouette(inside - window.tl()), c.input.mask(inside), both);
+    intersection = cv::countNonZero(both);
+  }
+  const double united = model_area + c.mask_area - intersection;
+  view.iou = united > 0.0 ? intersection / united : 0.0;
+  // The outline's samples: the owner of every second pixel of the outer contours.
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(silhouette, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<bool> taken(n, false);
+  for (const std::vector<cv::Point>& contour : contours) {
+    for (std::size_t j = 0; j < contour.size(); j += 2) {
+      const int i = owner.at<int>(contour[j]);
+      if (i >= 0 && !taken[static_cast<std::size_t>(i)]) {
+        taken[static_cast<std::size_t>(i)] = true;
+        view.contour.push_back(i);
+      }
+    }
+  }
+  std::sort(view.contour.begin(), view.contour.end());
+  return view;
+}
+
+// c(i): the visible sample projecting nearest to x_i, or (by_normal) whose rotated normal is
+// nearest to n_i. -1 when nothing is visible.
+std::vector<int> Correspondences(const Context& c, const View& view, bool by_normal) {
+  std::vector<int> out(c.input.points.size(), -1);
+  for (std::size_t i = 0; i < c.input.points.size(); ++i) {
+    const ExtendedPoint& e = c.input.points[i];
+    double best = kInf;
+    for (int k : view.visible) {
+      const double d = by_normal ? (view.normals[k] - e.normal).squaredNorm()
+                                 : (view.projected[k] - e.pixel).squaredNorm();
+      if (d < best) {
+        best = d;
+        out[i] = k;
+      }
+    }
+  }
+  return out;
+}
+
+bool ByNormal(const FitOptions& o) { return !o.use_uv; }
+
+// The residual blocks of E at the correspondences of `view`.
+void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, Pose* pose,
+              ceres::Problem* problem) {
+  const FitOptions& o = c.options;
+  const FitModel& m = c.model;
+  const double n_points = static_cast<double>(c.input.points.size());
+  for (std::size_t i = 0; i < corr.size(); ++i) {
+    if (corr[i] < 0) continue;
+    const ExtendedPoint& e = c.input.points[i];
+    const std::size_t k = static_cast<std::size_t>(corr[i]);
+    if (o.use_uv) {
+      problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<UvResidual, 2, 3, 3>(
+              new UvResidual(m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px)),
+          new ceres::ScaledLoss(new ceres::HuberLoss(1.0), o.w_uv, ceres::TAKE_OWNERSHIP),
+          pose->angle_axis, pose->translation);
+    }
+    if (c.use_normals) {
+      problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<NormalResidual, 3, 3, 3>(
+              new NormalResidual(m.samples.normals[k], e.normal, o.sigma_normal)),
+          new ceres::ScaledLoss(new ceres::HuberLoss(1.0), o.w_normal, ceres::TAKE_OWNERSHIP),
+          pose->angle_axis, pose->translation);
+    }
+  }
+  if (o.use_uv && o.use_silhouette && !view.contour.empty()) {
+    const double weight = o.w_silhouette * n_points / static_cast<double>(view.contour.size());
+    for (int k : view.contour) {
+      problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(new SilhouetteResidual(
+              m.samples.points[static_cast<std::size_t>(k)], c.interpolator.get(),
+              c.input.camera, o.sigma_uv_px)),
+          new ceres::ScaledLoss(new ceres::HuberLoss(1.0), weight, ceres::TAKE_OWNERSHIP),
+          pose->angle_axis, pose->translation);
+    }
+  }
+  if (o.use_plane && c.input.plane) {
+    auto* functor = new PlaneContactResidual(m.base, *c.input.plane, o.sigma_plane_m,
+                                             o.softmin_tau_m, o.contact_margin_m,
+                                             std::sqrt(o.w_plane * n_points));
+    const int residuals = functor->num_residuals();
+    problem->AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PlaneContactResidual, ceres::DYNAMIC, 3, 3>(functor,
+                                                                                    residuals),
+        nullptr, pose->angle_axis, pose->translation);
+  }
+}
+
+double EnergyAt(const Context& c, const datasets::Rigid3d& rigid) {
+  const View view = ComputeView(c, rigid);
+  const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
+  Pose pose = ToPose(rigid);
+  ceres::Problem::Options po;
+  ceres::Problem problem(po);
+  AddTerms(c, view, corr, &pose, &problem);
+  if (problem.NumResidualBlocks() == 0) return kInf;
+  double cost = 0.0;
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+    return kInf;
+  return 2.0 * cost;  // Ceres' cost is half the sum
+}
+
+// The box centre on `ray` (z = 1) at depth z.
+datasets::Rigid3d OnRay(const FitModel& m, const Eigen::Matrix3d& rotation,
+                        const Eigen::Vector3d& ray, double z) {
+  datasets::Rigid3d r;
+  r.rotation = rotation;
+  r.translation = z * ray - rotation * m.box_centre;
+  return r;
+}
+
+// Slides the box centre along `ray` until the lowest contact point touches the plane.
+void SlideToContact(const FitModel& m, const Plane3d& plane, const Eigen::Vector3d& ray,
+                    datasets::Rigid3d* pose) {
+  const double along = plane.normal.dot(ray);
+  if (!(along < -1e-3)) return;
+  double lowest = kInf;
+  for (const Eigen::Vector3d& b : m.base)
+    lowest = std::min(lowest, plane.normal.dot(pose->rotation * (b - m.box_centre)));
+  const double s = -(plane.offset + lowest) / along;
+  if (s > 0.0) *pose = OnRay(m, pose->rotation, ray, s);
+}
+
+// The start of an anchor: on the mask centroid's ray at sqrt(A(1 m) / |S|), slid into contact.
+// Without UV: at the samples' median plane depth on the principal ray.
+datasets::Rigid3d Start(const Context& c, const Eigen::Matrix3d& rotation) {
+  const FitModel& m = c.model;
+  const datasets::CameraIntrinsics& k = c.input.camera;
+  Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();
+  if (c.options.use_uv) {
+    const cv::Moments mo = cv::moments(c.input.mask, true);
+    if (mo.m00 > 0.0) {
+      ray = Eigen::Vector3d((mo.m10 / mo.m00 - k.cx) / k.fx, (mo.m01 / mo.m00 - k.cy) / k.fy, 1.0);
+    }
+  }
+  // Projected area at 1 m: the convex hull of the samples' projections.
+  std::vector<cv::Point2f> projected;
+  for (const Eigen::Vector3d& p : m.samples.points) {
+    const Eigen::Vector3d q = rotation * (p - m.box_centre) + Eigen::Vector3d(0, 0, 1);
+    projected.emplace_back(static_cast<float>(k.fx * q.x() / q.z()),
+                           static_cast<float>(k.fy * q.y() / q.z()));
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(projected, hull);
+  const double area_1m = cv::contourArea(hull);
+  double z = std::sqrt(area_1m / std::max(1.0, c.mask_area));
+  if (!c.options.use_uv && c.input.plane) {
+    std::vector<double> depths;
+    for (const ExtendedPoint& e : c.input.points)
+      if (std::isfinite(e.plane_depth)) depths.push_back(e.plane_depth);
+    if (!depths.empty()) {
+      std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+      z = depths[depths.size() / 2];
+    }
+  }
+  datasets::Rigid3d pose = OnRay(m, rotation, ray, z);
+  if (c.options.use_plane && c.input.plane) SlideToContact(m, *c.input.plane, ray, &pose);
+  return pose;
+}
+
+// The cheap anchor score: the normal term (per point) + 1 - silhouette IoU.
+double AnchorScore(const Context& c, const datasets::Rigid3d& pose) {
+  const View view = ComputeView(c, pose);
+  double score = c.options.use_uv ? 1.0 - view.iou : 0.0;
+  if (c.use_normals) {
+    const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
+    double sum = 0.0;
+    for (std::size_t i = 0; i < corr.size(); ++i) {
+      if (corr[i] < 0) {
+        sum += Huber(4.0 / (c.options.sigma_normal * c.options.sigma_normal));
+        continue;
+      }
+      const double r = (view.normals[static_cast<std::size_t>(corr[i])] -
+                        c.input.points[i].normal).norm() / c.options.sigma_normal;
+      sum += Huber(r * r);
+    }
+    score += sum / static_cast<double>(corr.size());
+  }
+  return score;
+}
+
+datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start) {
+  Pose pose = ToPose(start);
+  for (int outer = 0; outer < c.options.outer_iterations; ++outer) {
+    const datasets::Rigid3d before = ToRigid(pose);
+    const View view = ComputeView(c, before);
+    const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
+    ceres::Problem problem;
+    AddTerms(c, view, corr, &pose, &problem);
+    if (problem.NumResidualBlocks() == 0) break;
+    if (!c.options.use_uv) problem.SetParameterBlockConstant(pose.translation);
+    ceres::Solver::Options so;
+    so.max_num_iterations = c.options.inner_iterations;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    datasets::Rigid3d after = ToRigid(pose);
+    if (!c.options.use_uv) {
+      // Without UV the translation comes from the plane only (Start), the rotation from the fit.
+      after = Start(c, after.rotation);
+      pose = ToPose(after);
+    }
+    const double moved = (after.translation - before.translation).norm() +
+                         (after.rotation - before.rotation).norm() * 0.05;
+    if (moved < 1e-6) break;
+  }
+  return ToRigid(pose);
+}
+
+}  // namespace
+
+double Energy(const FitModel& model, const FitInput& input, const FitOptions& options,
+              const datasets::Rigid3d& cam_from_obj) {
+  const Context c(model, input, options);
+  return EnergyAt(c, cam_from_obj);
+}
+
+FitResult FitPose(const FitModel& model, const FitInput& input, const FitOptions& options) {
+  FitResult result;
+  if (input.points.size() < 3 || model.anchors.empty()) return result;
+  const Context c(model, input, options);
+  std::vector<std::pair<double, std::size_t>> scored;
+  std::vector<datasets::Rigid3d> starts;
+  for (std::size_t j = 0; j < model.anchors.size(); ++j) {
+    starts.push_back(Start(c, model.anchors[j]));
+    scored.emplace_back(AnchorScore(c, starts.back()), j);
+  }
+  result.anchors_scored = static_cast<int>(scored.size());
+  std::stable_sort(scored.begin(), scored.end());
+  const std::size_t refined =
+      std::min(scored.size(), static_cast<std::size_t>(std::max(1, options.num_refined)));
+  double best = kInf;
+  for (std::size_t r = 0; r < refined; ++r) {
+    const datasets::Rigid3d pose = Refine(c, starts[scored[r].second]);
+    const double e = EnergyAt(c, pose);
+    if (e < best) {
+      best = e;
+      result.cam_from_obj = pose;
+      result.ok = true;
+    }
+  }
+  if (result.ok) {
+    result.energy = best;
+    result.score = 1.0 / (1.0 + best / static_cast<double>(input.points.size()));
+  }
+  return result;
+}
+
+}  // namespace glassbench::engine::xu2020

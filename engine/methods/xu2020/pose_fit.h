@@ -1,0 +1,59 @@
+#pragma once
+// The pose fit of papers/002's analog (specs/002.md section 2): from the 60 anchors (merged under
+// the model's symmetry), each started on the mask centroid's ray at the depth its projected area
+// gives and slid along the ray into contact with the plane, a cheap score (normal term + 1 -
+// silhouette IoU) picks the best few, which Levenberg-Marquardt (Ceres) refines with
+// correspondences re-selected each outer iteration; the least energy wins.
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "glassbench/datasets/camera.h"
+#include "glassbench/datasets/rigid.h"
+#include "glassbench/engine/plane.h"
+#include "methods/xu2020/extended_cloud.h"
+
+namespace glassbench::engine::xu2020 {
+
+struct FitOptions {
+  bool use_uv = true;          // the UV term (and the silhouette term goes with it)
+  bool use_silhouette = true;  // the silhouette term
+  bool use_normal = true;      // the normal term (and in the anchor score)
+  bool use_plane = true;       // the plane term and the contact slide
+  double sigma_uv_px = 1.5;
+  double sigma_normal = 0.2;
+  double sigma_plane_m = 0.003;
+  double softmin_tau_m = 0.002;
+  double contact_margin_m = 0.001;
+  double w_uv = 1.0, w_normal = 1.0, w_silhouette = 1.0, w_plane = 1.0;
+  int num_refined = 5;         // best anchors refined
+  int outer_iterations = 10;   // correspondence re-selections
+  int inner_iterations = 10;   // LM iterations per outer iteration
+};
+
+struct FitInput {
+  std::vector<ExtendedPoint> points;  // the extended point cloud of the instance
+  cv::Mat mask;                       // CV_8UC1 full frame: the instance's segment S
+  datasets::CameraIntrinsics camera;
+  std::optional<Plane3d> plane;
+};
+
+struct FitResult {
+  bool ok = false;
+  datasets::Rigid3d cam_from_obj;
+  double energy = 0.0;  // E at the result
+  double score = 0.0;   // 1 / (1 + E / N)
+  int anchors_scored = 0;
+};
+
+// Fits `model` to `input`. Deterministic. Needs at least 3 points.
+FitResult FitPose(const FitModel& model, const FitInput& input, const FitOptions& options);
+
+// E (as specs/002.md section 2, correspondences chosen at the pose) of a pose: what FitPose
+// minimises; for tests.
+double Energy(const FitModel& model, const FitInput& input, const FitOptions& options,
+              const datasets::Rigid3d& cam_from_obj);
+
+}  // namespace glassbench::engine::xu2020
