@@ -363,7 +363,7 @@ ObjectConfusion ScoreObjectConfusion(const EvaluationData& data, const std::stri
         a.errors = e->second;
       } else {
         a.errors.add = a.errors.adds = a.errors.mssd = a.errors.mspd_px = a.errors.re_deg =
-            a.errors.te = a.errors.up_angle_deg = kInfiniteError;
+            a.errors.te = a.errors.up_angle_deg = a.errors.adds_rotation = kInfiniteError;
       }
       o.estimate = a;
     }
@@ -470,7 +470,9 @@ AddSResult ScoreAddS(const EvaluationData& data, const std::string& method,
   for (InstanceOutcome& o : AssociateInstances(data, method, options.association)) {
     const double diameter = RequireDiameter(o, "ScoreAddS");
     JudgedInstance j;
-    j.value = o.estimate ? o.estimate->errors.adds : kInfiniteError;
+    j.value = !o.estimate             ? kInfiniteError
+              : options.rotation_only ? o.estimate->errors.adds_rotation
+                                      : o.estimate->errors.adds;
     // Normalised first, as the toolkit's eval_calc_scores.py does (error / diameter < 0.1).
     j.success = j.value / diameter < options.relative_threshold;
     const int obj_id = o.gt.obj_id;

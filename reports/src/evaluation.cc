@@ -42,6 +42,10 @@ constexpr const char* kGtHeader =
     "world_from_cam_t,image_width,fx,fy,cx,cy,width,height,factors";
 constexpr const char* kErrorsHeader =
     "method,scene_id,im_id,obj_id,est_id,gt_id,score,time_s,add,adds,mssd,mspd_px,re_deg,te,"
+    "up_angle_deg,adds_rotation";
+// errors.csv before the rotation-only ADD-S (read as NaN).
+constexpr const char* kErrorsHeaderV1 =
+    "method,scene_id,im_id,obj_id,est_id,gt_id,score,time_s,add,adds,mssd,mspd_px,re_deg,te,"
     "up_angle_deg";
 constexpr const char* kEstimatesHeader = "method,est_id,scene_id,im_id,obj_id,score,R,t,time_s";
 // The side files beside a results file (ReadMethodLabels, ReadStageTimes) and their copies in the
@@ -52,7 +56,7 @@ constexpr const char* kExtrasLabelsHeader = "est_id,material_class,fitness_mm";
 constexpr const char* kDetectionMatchesHeader = "method,scene_id,im_id,det_id,gt_id,overlap";
 constexpr std::size_t kExtrasLabelsColumns = 3;
 constexpr std::size_t kGtColumns = 17;
-constexpr std::size_t kErrorsColumns = 15;
+constexpr std::size_t kErrorsColumns = 16;
 constexpr std::size_t kEstimatesColumns = 9;
 
 // ---- text fields
@@ -575,7 +579,7 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
            << ',' << r.gt_id << ',' << NumberText(r.score) << ',' << NumberText(r.time_s) << ','
            << NumberText(e.add) << ',' << NumberText(e.adds) << ',' << NumberText(e.mssd) << ','
            << NumberText(e.mspd_px) << ',' << NumberText(e.re_deg) << ',' << NumberText(e.te) << ','
-           << NumberText(e.up_angle_deg) << "\n";
+           << NumberText(e.up_angle_deg) << ',' << NumberText(e.adds_rotation) << "\n";
   }
   datasets::WriteFileAtomically(dir / "errors.csv", errors.str());
 
@@ -826,10 +830,11 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
   for (const GtRecord& r : data.gt) gt_objects[{r.scene_id, r.im_id, r.gt_id}] = r.obj_id;
 
   const fs::path errors_path = dir / "errors.csv";
-  CsvReader errors_csv(errors_path, {.headers = {kErrorsHeader}});
+  CsvReader errors_csv(errors_path, {.headers = {kErrorsHeader, kErrorsHeaderV1}});
   for (CsvRow row; errors_csv.Next(&row);) {
     const std::string& where = row.where;
-    datasets::CheckCsvFieldCount(row, kErrorsColumns);
+    const bool v1 = row.fields.size() == kErrorsColumns - 1;
+    datasets::CheckCsvFieldCount(row, v1 ? kErrorsColumns - 1 : kErrorsColumns);
     const std::vector<std::string>& f = row.fields;
     ErrorRecord r;
     r.method = f[0];
@@ -866,6 +871,8 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     r.errors.re_deg = ParseNumber(f[12], where, "re_deg");
     r.errors.te = ParseNumber(f[13], where, "te");
     r.errors.up_angle_deg = ParseNumber(f[14], where, "up_angle_deg");
+    r.errors.adds_rotation =
+        v1 ? std::numeric_limits<double>::quiet_NaN() : ParseNumber(f[15], where, "adds_rotation");
     data.errors.push_back(std::move(r));
   }
   return data;

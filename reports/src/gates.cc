@@ -59,6 +59,7 @@ constexpr MetricName kMetricNames[] = {
     {SuiteMetric::kBop24Map, "bop24_map", true, true},
     {SuiteMetric::kBop24MapMssd, "bop24_map_mssd", true, true},
     {SuiteMetric::kBop24MapMspd, "bop24_map_mspd", true, true},
+    {SuiteMetric::kAddsRotationAccuracy, "adds_rotation_accuracy", true, true},
 };
 
 const MetricName& Entry(SuiteMetric m) {
@@ -455,6 +456,9 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
     const ObjectConfusion confusion = ScoreObjectConfusion(data, method);
     const AddSOptions adds_options;
     const AddSResult adds = ScoreAddS(data, method, adds_options);
+    AddSOptions rotation_options;
+    rotation_options.rotation_only = true;
+    const AddSResult adds_rotation = ScoreAddS(data, method, rotation_options);
 
     const auto accuracy_of = [&](std::optional<int> obj_id) {
       if (!obj_id) return lysenkov.overall;
@@ -586,6 +590,15 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
             if (obj_id) {
               const auto it = adds.per_object.find(*obj_id);
               rate = it == adds.per_object.end() ? MakeRate(0, 0) : it->second;
+            }
+            out.push_back(FromRate(method, object, metric, rate));
+            break;
+          }
+          case SuiteMetric::kAddsRotationAccuracy: {
+            Rate rate = adds_rotation.overall;
+            if (obj_id) {
+              const auto it = adds_rotation.per_object.find(*obj_id);
+              rate = it == adds_rotation.per_object.end() ? MakeRate(0, 0) : it->second;
             }
             out.push_back(FromRate(method, object, metric, rate));
             break;

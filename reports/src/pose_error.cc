@@ -565,6 +565,9 @@ PoseErrors ComputePoseErrors(const ErrorModel& model, const CameraIntrinsics& k,
     e.adds = AddS(model, est, gt);
     e.mssd = Mssd(model, est, gt);
   }
+  Rigid3d rotated = est;
+  rotated.translation = gt.translation;
+  e.adds_rotation = AddS(model, rotated, gt);
   return e;
 }
 

@@ -41,7 +41,8 @@ bool NeedsDiameter(ErrorKind kind) {
 
 PoseErrors InfiniteErrors() {
   PoseErrors e;
-  e.add = e.adds = e.mssd = e.mspd_px = e.re_deg = e.te = e.up_angle_deg = kInfiniteError;
+  e.add = e.adds = e.mssd = e.mspd_px = e.re_deg = e.te = e.up_angle_deg = e.adds_rotation =
+      kInfiniteError;
   return e;
 }
 
@@ -110,17 +111,21 @@ std::string_view ToString(ErrorKind kind) {
       return "te";
     case ErrorKind::kUpAngle:
       return "up_angle";
+    case ErrorKind::kAddSRotation:
+      return "adds_rotation";
   }
   return "unknown";
 }
 
 ErrorKind ParseErrorKind(std::string_view text) {
-  for (ErrorKind k : {ErrorKind::kAdd, ErrorKind::kAddS, ErrorKind::kMssd, ErrorKind::kMspd,
-                      ErrorKind::kRe, ErrorKind::kTe, ErrorKind::kUpAngle}) {
+  for (ErrorKind k :
+       {ErrorKind::kAdd, ErrorKind::kAddS, ErrorKind::kMssd, ErrorKind::kMspd, ErrorKind::kRe,
+        ErrorKind::kTe, ErrorKind::kUpAngle, ErrorKind::kAddSRotation}) {
     if (ToString(k) == text) return k;
   }
-  throw Error("error kind", "expected add, adds, mssd, mspd, re, te or up_angle (got '" +
-                                std::string(text) + "')");
+  throw Error("error kind",
+              "expected add, adds, mssd, mspd, re, te, up_angle or adds_rotation (got '" +
+                  std::string(text) + "')");
 }
 
 double ErrorOf(const PoseErrors& errors, ErrorKind kind) {
@@ -139,6 +144,8 @@ double ErrorOf(const PoseErrors& errors, ErrorKind kind) {
       return errors.te;
     case ErrorKind::kUpAngle:
       return errors.up_angle_deg;
+    case ErrorKind::kAddSRotation:
+      return errors.adds_rotation;
   }
   return kInfiniteError;
 }

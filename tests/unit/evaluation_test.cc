@@ -397,8 +397,20 @@ TEST_F(EvaluateTest, WriteReadRoundTripIsExact) {
   const std::string errors = datasets::ReadFileToString(out / "errors.csv");
   EXPECT_EQ(errors.substr(0, errors.find('\n')),
             "method,scene_id,im_id,obj_id,est_id,gt_id,score,time_s,add,adds,mssd,mspd_px,re_deg,"
-            "te,up_angle_deg");
-  EXPECT_NE(errors.find(",inf,inf,inf,inf,inf,inf,inf\n"), std::string::npos);
+            "te,up_angle_deg,adds_rotation");
+  EXPECT_NE(errors.find(",inf,inf,inf,inf,inf,inf,inf,"), std::string::npos);
+  // A folder written before adds_rotation (15 columns) reads, adds_rotation NaN.
+  std::string old_errors;
+  for (std::size_t begin = 0; begin < errors.size();) {
+    const std::size_t end = errors.find('\n', begin);
+    const std::string line = errors.substr(begin, end - begin);
+    old_errors += line.substr(0, line.rfind(',')) + "\n";
+    begin = end + 1;
+  }
+  datasets::WriteFileAtomically(out / "errors.csv", old_errors);
+  const EvaluationData old = ReadEvaluation(out.path());
+  ASSERT_EQ(old.errors.size(), data.errors.size());
+  for (const ErrorRecord& r : old.errors) EXPECT_TRUE(std::isnan(r.errors.adds_rotation));
 }
 
 TEST_F(EvaluateTest, UnknownObjectIsAnError) {

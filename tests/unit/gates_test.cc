@@ -98,7 +98,7 @@ bool SameDouble(double a, double b) { return (std::isnan(a) && std::isnan(b)) ||
 // ---- names --------------------------------------------------------------------------------------
 
 TEST(GatesSuiteMetric, NamesRoundTripAndUnknownListsTheKnown) {
-  ASSERT_EQ(AllSuiteMetrics().size(), 14u);
+  ASSERT_EQ(AllSuiteMetrics().size(), 15u);
   for (const SuiteMetric m : AllSuiteMetrics()) EXPECT_EQ(ParseSuiteMetric(ToString(m)), m);
   EXPECT_EQ(ToString(SuiteMetric::kMeanAbsTranslationErrorFoundM),
             "mean_abs_translation_error_found_m");

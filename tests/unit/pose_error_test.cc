@@ -223,6 +223,24 @@ TEST(PoseErrors, TranslationOffsetHandComputed) {
   EXPECT_DOUBLE_EQ(UpAxisAngleDeg(Eigen::Vector3d::UnitZ(), est, gt), 0.0);
 }
 
+// papers/002's rotation-only ADD-S (t^ := t-): blind to a translation error, equal to ADD-S of the
+// estimate's rotation at the true translation, and not prefiltered by te >= d.
+TEST(PoseErrors, RotationOnlyAddSIgnoresTheTranslation) {
+  const ErrorModel em(Bar());
+  const Rigid3d gt = InFront();
+  Rigid3d est = InFront(AxisAngle(Eigen::Vector3d::UnitY(), 0.3));
+  est.translation.x() += 5.0;  // far beyond the diameter: ADD-S is prefiltered to +inf
+  const PoseErrors e = ComputePoseErrors(em, SimpleK(), est, gt);
+  EXPECT_TRUE(std::isinf(e.adds));
+  Rigid3d rotated = est;
+  rotated.translation = gt.translation;
+  EXPECT_DOUBLE_EQ(e.adds_rotation, AddS(em, rotated, gt));
+  EXPECT_GT(e.adds_rotation, 0.0);
+  Rigid3d shifted = gt;
+  shifted.translation.z() += 0.05;
+  EXPECT_DOUBLE_EQ(ComputePoseErrors(em, SimpleK(), shifted, gt).adds_rotation, 0.0);
+}
+
 TEST(PoseErrors, HalfTurnSwapsThePoints) {
   const ErrorModel em(Bar());
   const Rigid3d gt = InFront();

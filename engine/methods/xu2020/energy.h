@@ -2,7 +2,8 @@
 // The terms of the extended-point-cloud energy of specs/002.md section 2, one Ceres functor each
 // (autodiff), over the pose parameters (angle-axis a of R, translation t: cam_from_obj):
 //
-//   E(R,t) = w_uv sum_i rho(|pi(R p_c(i) + t) - x_i| / s_uv) + w_n sum_i rho(|R n_c(i) - n_i| / s_n)
+//   E(R,t) = w_uv sum_i rho(|pi(R p_c(i) + t) - x_i| / s_uv) + w_n sum_i rho(|R n_c(i) - n_i| /
+//   s_n)
 //          + w_sil (N / |C|) sum_{q in C} rho(DT_S(q) / s_uv)
 //          + w_pl N [ (softmin_k d_k / s_pl)^2 + sum_k (max(0, -d_k - 1 mm) / s_pl)^2 ]
 //
@@ -14,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/cubic_interpolation.h>
 #include <ceres/rotation.h>
+#include <Eigen/Core>
 
 #include "glassbench/datasets/camera.h"
 #include "glassbench/engine/plane.h"
@@ -34,7 +35,12 @@ void TransformPoint(const T* angle_axis, const T* translation, const Eigen::Vect
 struct UvResidual {
   UvResidual(const Eigen::Vector3d& p, const Eigen::Vector2d& x,
              const datasets::CameraIntrinsics& camera, double sigma_px)
-      : p_(p), x_(x), fx_(camera.fx), fy_(camera.fy), cx_(camera.cx), cy_(camera.cy),
+      : p_(p),
+        x_(x),
+        fx_(camera.fx),
+        fy_(camera.fy),
+        cx_(camera.cx),
+        cy_(camera.cy),
         inverse_sigma_(1.0 / sigma_px) {}
   template <typename T>
   bool operator()(const T* angle_axis, const T* translation, T* residual) const {
@@ -77,8 +83,13 @@ using DistanceInterpolator = ceres::BiCubicInterpolator<DistanceGrid>;
 struct SilhouetteResidual {
   SilhouetteResidual(const Eigen::Vector3d& p, const DistanceInterpolator* distance,
                      const datasets::CameraIntrinsics& camera, double sigma_px)
-      : p_(p), distance_(distance), fx_(camera.fx), fy_(camera.fy), cx_(camera.cx),
-        cy_(camera.cy), inverse_sigma_(1.0 / sigma_px) {}
+      : p_(p),
+        distance_(distance),
+        fx_(camera.fx),
+        fy_(camera.fy),
+        cx_(camera.cx),
+        cy_(camera.cy),
+        inverse_sigma_(1.0 / sigma_px) {}
   template <typename T>
   bool operator()(const T* angle_axis, const T* translation, T* residual) const {
     T q[3];
@@ -103,8 +114,12 @@ struct SilhouetteResidual {
 struct PlaneContactResidual {
   PlaneContactResidual(std::vector<Eigen::Vector3d> base, const Plane3d& plane, double sigma_m,
                        double tau_m, double margin_m, double scale)
-      : base_(std::move(base)), plane_(plane), inverse_sigma_(1.0 / sigma_m), tau_(tau_m),
-        margin_(margin_m), scale_(scale) {}
+      : base_(std::move(base)),
+        plane_(plane),
+        inverse_sigma_(1.0 / sigma_m),
+        tau_(tau_m),
+        margin_(margin_m),
+        scale_(scale) {}
   int num_residuals() const { return 1 + static_cast<int>(base_.size()); }
   template <typename T>
   bool operator()(const T* angle_axis, const T* translation, T* residual) const {

@@ -59,8 +59,7 @@ std::vector<ExtendedPoint> BuildExtendedCloud(const cv::Mat& mask, const cv::Mat
   } else {
     chosen = pixels;
     for (std::size_t i = n; i < wanted; ++i) {
-      chosen.push_back(
-          pixels[std::min(n - 1, static_cast<std::size_t>(stream.Uniform(i) * n))]);
+      chosen.push_back(pixels[std::min(n - 1, static_cast<std::size_t>(stream.Uniform(i) * n))]);
     }
   }
   for (const cv::Point& p : chosen) {
@@ -133,8 +132,10 @@ std::vector<Eigen::Matrix3d> IcosahedralRotations() {
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
   const Eigen::Vector3d five = Eigen::Vector3d(0.0, 1.0, phi).normalized();
   const Eigen::Vector3d three = Eigen::Vector3d(1.0, 1.0, 1.0).normalized();
-  const Eigen::Matrix3d a = Eigen::AngleAxisd(2.0 * std::numbers::pi / 5.0, five).toRotationMatrix();
-  const Eigen::Matrix3d b = Eigen::AngleAxisd(2.0 * std::numbers::pi / 3.0, three).toRotationMatrix();
+  const Eigen::Matrix3d a =
+      Eigen::AngleAxisd(2.0 * std::numbers::pi / 5.0, five).toRotationMatrix();
+  const Eigen::Matrix3d b =
+      Eigen::AngleAxisd(2.0 * std::numbers::pi / 3.0, three).toRotationMatrix();
   std::vector<Eigen::Matrix3d> group = {Eigen::Matrix3d::Identity()};
   // Closure under the two generators (breadth first): 60 elements.
   for (std::size_t i = 0; i < group.size() && group.size() < 60; ++i) {

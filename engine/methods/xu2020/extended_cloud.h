@@ -33,7 +33,7 @@ double PlaneDepth(const Plane3d& plane, const datasets::CameraIntrinsics& camera
 struct ExtendedPoint {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();   // (u, v), px
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, camera frame; zero without normals
-  double plane_depth = 0.0;  // Z_pl(u, v), metres; NaN without a plane
+  double plane_depth = 0.0;                          // Z_pl(u, v), metres; NaN without a plane
 };
 
 // `count` pixels of `mask` (CV_8UC1, non-zero = set), each with its normal from `normals` (CV_32FC3
@@ -64,7 +64,7 @@ struct FitModel {
   PointCloud samples;                 // obj frame, area-weighted, outward face normals
   std::vector<Eigen::Vector3d> base;  // contact set B: support points of the hull, obj frame
   Eigen::Vector3d box_centre = Eigen::Vector3d::Zero();  // centre of the bounding box, obj frame
-  double sample_spacing_m = 0.0;  // sqrt(area / samples): the mean distance between samples
+  double sample_spacing_m = 0.0;         // sqrt(area / samples): the mean distance between samples
   std::vector<Eigen::Matrix3d> anchors;  // the icosahedral rotations, merged under the symmetry
   double diameter_m = 0.0;
 };

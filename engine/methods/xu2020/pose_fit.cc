@@ -47,11 +47,11 @@ double Huber(double s) { return s <= 1.0 ? s : 2.0 * std::sqrt(s) - 1.0; }
 
 // What the model looks like at one pose.
 struct View {
-  std::vector<int> visible;               // camera-facing front-most samples
+  std::vector<int> visible;                // camera-facing front-most samples
   std::vector<Eigen::Vector2d> projected;  // of every sample, px
-  std::vector<Eigen::Vector3d> normals;   // R n_k of every sample
-  std::vector<int> contour;               // samples on the projected outline
-  double iou = 0.0;                       // silhouette vs the mask
+  std::vector<Eigen::Vector3d> normals;    // R n_k of every sample
+  std::vector<int> contour;                // samples on the projected outline
+  double iou = 0.0;                        // silhouette vs the mask
 };
 
 // Everything of an instance that does not change with the pose.
@@ -72,8 +72,8 @@ struct Context {
     mask_area = cv::countNonZero(in.mask);
     cv::Mat outside = in.mask == 0;
     cv::distanceTransform(outside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    grid = std::make_unique<DistanceGrid>(distance.ptr<float>(), 0, distance.rows, 0,
-                                          distance.cols);
+    grid =
+        std::make_unique<DistanceGrid>(distance.ptr<float>(), 0, distance.rows, 0, distance.cols);
     interpolator = std::make_unique<DistanceInterpolator>(*grid);
     use_normals = o.use_normal && !in.points.empty() && in.points.front().normal.squaredNorm() > 0;
   }
@@ -215,17 +215,17 @@ void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, 
     const double weight = o.w_silhouette * n_points / static_cast<double>(view.contour.size());
     for (int k : view.contour) {
       problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(new SilhouetteResidual(
-              m.samples.points[static_cast<std::size_t>(k)], c.interpolator.get(),
-              c.input.camera, o.sigma_uv_px)),
+          new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(
+              new SilhouetteResidual(m.samples.points[static_cast<std::size_t>(k)],
+                                     c.interpolator.get(), c.input.camera, o.sigma_uv_px)),
           new ceres::ScaledLoss(new ceres::HuberLoss(1.0), weight, ceres::TAKE_OWNERSHIP),
           pose->angle_axis, pose->translation);
     }
   }
   if (o.use_plane && c.input.plane) {
-    auto* functor = new PlaneContactResidual(m.base, *c.input.plane, o.sigma_plane_m,
-                                             o.softmin_tau_m, o.contact_margin_m,
-                                             std::sqrt(o.w_plane * n_points));
+    auto* functor =
+        new PlaneContactResidual(m.base, *c.input.plane, o.sigma_plane_m, o.softmin_tau_m,
+                                 o.contact_margin_m, std::sqrt(o.w_plane * n_points));
     const int residuals = functor->num_residuals();
     problem->AddResidualBlock(
         new ceres::AutoDiffCostFunction<PlaneContactResidual, ceres::DYNAMIC, 3, 3>(functor,
@@ -318,8 +318,9 @@ double AnchorScore(const Context& c, const datasets::Rigid3d& pose) {
         sum += Huber(4.0 / (c.options.sigma_normal * c.options.sigma_normal));
         continue;
       }
-      const double r = (view.normals[static_cast<std::size_t>(corr[i])] -
-                        c.input.points[i].normal).norm() / c.options.sigma_normal;
+      const double r =
+          (view.normals[static_cast<std::size_t>(corr[i])] - c.input.points[i].normal).norm() /
+          c.options.sigma_normal;
       sum += Huber(r * r);
     }
     score += sum / static_cast<double>(corr.size());
@@ -339,7 +340,8 @@ datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start) {
     if (!c.options.use_uv) problem.SetParameterBlockConstant(pose.translation);
     ceres::Solver::Options so;
     so.max_num_iterations = c.options.inner_iterations;
-    so.linear_solver_type = ceres::DENSE_QR;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    so.function_tolerance = 1e-5;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;

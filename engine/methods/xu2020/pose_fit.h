@@ -28,9 +28,9 @@ struct FitOptions {
   double softmin_tau_m = 0.002;
   double contact_margin_m = 0.001;
   double w_uv = 1.0, w_normal = 1.0, w_silhouette = 1.0, w_plane = 1.0;
-  int num_refined = 5;         // best anchors refined
-  int outer_iterations = 10;   // correspondence re-selections
-  int inner_iterations = 10;   // LM iterations per outer iteration
+  int num_refined = 5;        // best anchors refined
+  int outer_iterations = 10;  // correspondence re-selections
+  int inner_iterations = 10;  // LM iterations per outer iteration
 };
 
 struct FitInput {

@@ -28,7 +28,8 @@ bool Xu2020Options::IsValid(std::string* error) const {
   if (normals != "oracle" && normals != "noisy" && normals != "none")
     return FailValidation(error, "normals must be oracle, noisy or none (got " + normals + ")");
   if (num_points < 3)
-    return FailValidation(error, "num_points must be >= 3 (got " + std::to_string(num_points) + ")");
+    return FailValidation(error,
+                          "num_points must be >= 3 (got " + std::to_string(num_points) + ")");
   if (model_samples < 10)
     return FailValidation(
         error, "model_samples must be >= 10 (got " + std::to_string(model_samples) + ")");
@@ -61,9 +62,9 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
   const datasets::CameraIntrinsics& camera = obs.intrinsics;
   const std::string image =
       "scene " + std::to_string(obs.scene_id) + " image " + std::to_string(obs.im_id);
-  const std::uint64_t image_seed = datasets::HashValues(
-      {static_cast<std::uint64_t>(options_.seed), static_cast<std::uint64_t>(obs.scene_id),
-       static_cast<std::uint64_t>(obs.im_id)});
+  const std::uint64_t image_seed = datasets::HashValues({static_cast<std::uint64_t>(options_.seed),
+                                                         static_cast<std::uint64_t>(obs.scene_id),
+                                                         static_cast<std::uint64_t>(obs.im_id)});
 
   // S1. The instances.
   std::vector<Instance> instances;
@@ -71,8 +72,9 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
     StageTimer timer(&result.stage_times, "segmentation");
     if (options_.segmentation == "oracle") {
       if (!oracle.provided) {
-        throw Error(name_, "segmentation: oracle needs the oracle instance masks (only a variant "
-                           "named oracle that declares them gets them)");
+        throw Error(name_,
+                    "segmentation: oracle needs the oracle instance masks (only a variant "
+                    "named oracle that declares them gets them)");
       }
       for (const OracleInstance& i : oracle.instances) {
         if (cv::countNonZero(i.mask_visib) >= options_.min_segment_px)
@@ -92,7 +94,8 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
     if (!oracle.provided || oracle.normals.empty()) {
       throw Error(name_, "normals: " + options_.normals +
                              " needs the oracle normals (only a variant named oracle that "
-                             "declares them gets them), " + image);
+                             "declares them gets them), " +
+                             image);
     }
     normals = options_.normals == "oracle"
                   ? oracle.normals
@@ -157,7 +160,8 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
       if (s.instance != i || !s.fit.ok) continue;
       if (&s != best && !options_.report_every_model) continue;
       // A non-recognised model's fit scores below the recognised one.
-      const double score = &s == best ? s.fit.score : std::min(s.fit.score, best->fit.score * 0.999);
+      const double score =
+          &s == best ? s.fit.score : std::min(s.fit.score, best->fit.score * 0.999);
       result.estimates.push_back({obs.scene_id, obs.im_id, models_[s.model].obj_id,
                                   std::max(score, 1e-9), s.fit.cam_from_obj, -1.0});
     }
@@ -201,8 +205,7 @@ const OptionBinder<Xu2020Options>& Binder() {
              [](O& o) -> int& { return o.mask_dilation_px; })
         .Double("min_segment_px", 0.0, 1e7, "smaller instances or segments are not fitted, px",
                 [](O& o) -> double& { return o.min_segment_px; })
-        .Bool("use_uv", "the UV term (pixel positions)",
-              [](O& o) -> bool& { return o.fit.use_uv; })
+        .Bool("use_uv", "the UV term (pixel positions)", [](O& o) -> bool& { return o.fit.use_uv; })
         .Bool("use_silhouette", "the silhouette term",
               [](O& o) -> bool& { return o.fit.use_silhouette; })
         .Bool("use_normal", "the normal term", [](O& o) -> bool& { return o.fit.use_normal; })
@@ -259,28 +262,24 @@ MethodEntry Xu2020Method() {
   m.variants = {
       {"", "the honest analog: classical segmentation, no normals (= xu2020/no-normals)", {}, {}},
       {"oracle-mask-oracle-normals",
-       "ORACLE masks and normals, every term: the paper-equivalent upper bound",
-       full,
+       "ORACLE masks and normals, every term: the paper-equivalent upper bound", full,
        masks_normals},
       {"oracle-mask-oracle-normals/no-uv",
        "Table 3 w/o UV on the oracle inputs: no UV, no silhouette; translation from the plane",
-       with({{"use_uv", false}, {"use_silhouette", false}}),
-       masks_normals},
+       with({{"use_uv", false}, {"use_silhouette", false}}), masks_normals},
       {"oracle-mask-oracle-normals/no-normal", "Table 3 w/o normal on the oracle inputs",
-       with({{"use_normal", false}}),
-       masks_normals},
+       with({{"use_normal", false}}), masks_normals},
       {"oracle-mask-oracle-normals/no-plane", "Table 3 w/o plane on the oracle inputs",
-       with({{"use_plane", false}}),
-       masks_normals},
+       with({{"use_plane", false}}), masks_normals},
       {"oracle-mask-noisy-normals",
        "ORACLE masks, ORACLE normals turned by smooth noise of normal_noise_deg",
-       with({{"normals", std::string("noisy")}}),
-       masks_normals},
+       with({{"normals", std::string("noisy")}}), masks_normals},
       {"oracle-normals",
        "classical segmentation (every model fitted), ORACLE normals",
        {{"normals", std::string("oracle")}},
        {.normals = true}},
-      {"no-normals", "fully honest: classical segmentation, no normals (UV, silhouette, plane)",
+      {"no-normals",
+       "fully honest: classical segmentation, no normals (UV, silhouette, plane)",
        {},
        {}},
   };

@@ -33,16 +33,16 @@ struct Xu2020Options {
   std::string segmentation = "classical";
   // "oracle", "noisy" (the oracle's turned by normal_noise_deg) or "none".
   std::string normals = "none";
-  double normal_noise_deg = 10.0;       // RMS angle of the noise field (specs: 5, 10, 20, 30)
+  double normal_noise_deg = 10.0;            // RMS angle of the noise field (specs: 5, 10, 20, 30)
   double normal_noise_correlation_px = 5.0;  // Gaussian correlation length of the field (own)
-  int num_points = 500;                 // N, sampled mask pixels (the paper's)
-  int model_samples = 3000;             // surface samples of each model (own)
-  int mask_dilation_px = 5;             // the masks removed from the plane's depth, grown (own)
-  double min_segment_px = 100.0;        // smaller instances / segments are not fitted (own)
+  int num_points = 500;                      // N, sampled mask pixels (the paper's)
+  int model_samples = 3000;                  // surface samples of each model (own)
+  int mask_dilation_px = 5;       // the masks removed from the plane's depth, grown (own)
+  double min_segment_px = 100.0;  // smaller instances / segments are not fitted (own)
   xu2020::FitOptions fit;
   SegmentationOptions segmentation_options;
-  int seed = 2020;                      // root seed of the samples, the noise and the RANSAC
-  bool report_every_model = false;      // classical: every model's fit of each segment
+  int seed = 2020;                  // root seed of the samples, the noise and the RANSAC
+  bool report_every_model = false;  // classical: every model's fit of each segment
 
   bool IsValid(std::string* error) const;
 };

@@ -262,6 +262,9 @@ struct AddSOptions {
   double relative_threshold = 0.1;
   double curve_max = 0.10;  // metres (papers/002 Fig. 8 x axis)
   int curve_points = 101;
+  // Score the rotation-only ADD-S (PoseErrors::adds_rotation: t^ := t-, papers/002's 3DoF
+  // accuracy) instead of ADD-S.
+  bool rotation_only = false;
   AssociationOptions association;
 };
 

@@ -61,6 +61,9 @@ enum class SuiteMetric {
   kBop24MapMssd,
   // [bop24_map_mspd] BOP24 mAP_MSPD.
   kBop24MapMspd,
+  // [adds_rotation_accuracy] papers/002 section 4.5's 3DoF accuracy: ADD-S < 0.1 d with the
+  // estimated translation replaced by the ground truth's (ScoreAddS rotation_only). Appended.
+  kAddsRotationAccuracy,
 };
 std::string_view ToString(SuiteMetric m);
 // Throws Error listing the known names on an unknown one.

@@ -81,6 +81,10 @@ struct PoseErrors {
   double add = 0.0, adds = 0.0, mssd = 0.0;  // metres
   double mspd_px = 0.0;
   double re_deg = 0.0, te = 0.0, up_angle_deg = 0.0;
+  // ADD-S of the estimate with its translation replaced by the ground truth's (t^ := t-): the
+  // rotation-only ("3DoF") error of papers/002 section 4.5, metres; never prefiltered. NaN in
+  // evaluation folders written before it existed.
+  double adds_rotation = 0.0;
 };
 
 // Every error of one estimate / ground-truth pair. With `prefilter` (the toolkit's

@@ -23,8 +23,9 @@ namespace glassbench::reports {
 // ---- errors -------------------------------------------------------------------------------------
 
 // One field of PoseErrors.
-enum class ErrorKind { kAdd, kAddS, kMssd, kMspd, kRe, kTe, kUpAngle };
-std::string_view ToString(ErrorKind kind);  // "add", "adds", "mssd", "mspd", "re", "te", "up_angle"
+enum class ErrorKind { kAdd, kAddS, kMssd, kMspd, kRe, kTe, kUpAngle, kAddSRotation };
+// "add", "adds", "mssd", "mspd", "re", "te", "up_angle", "adds_rotation"
+std::string_view ToString(ErrorKind kind);
 ErrorKind ParseErrorKind(std::string_view text);  // throws Error on an unknown name
 // The field `kind` of `errors` in its PoseErrors unit (metres, pixels or degrees).
 double ErrorOf(const PoseErrors& errors, ErrorKind kind);
