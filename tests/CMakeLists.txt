@@ -28,7 +28,7 @@ if(GLASSBENCH_BUILD_TESTS)
                          WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
   endfunction()
 
-  glassbench_test_folder(unit unit glassbench::scenarios nanoflann::nanoflann opencv_imgproc opencv_imgcodecs
+  glassbench_test_folder(unit unit glassbench::scenarios nanoflann::nanoflann Ceres::ceres opencv_imgproc opencv_imgcodecs
                        nlohmann_json::nlohmann_json TBB::tbb)
   glassbench_test_folder(io io glassbench::datasets glassbench::ground_truth nlohmann_json::nlohmann_json opencv_imgcodecs TinyGLTF::TinyGLTF)
   glassbench_test_folder(e2e e2e glassbench::scenarios)

@@ -155,7 +155,7 @@ std::vector<Eigen::Matrix3d> IcosahedralRotations() {
   return group;
 }
 
-FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples) {
+FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples, int anchor_grids) {
   FitModel out;
   out.obj_id = model.id;
   out.diameter_m = model.diameter;
@@ -200,7 +200,15 @@ FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples) {
   // The anchors, one per class of rotations equal up to a symmetry (within 3 degrees).
   const std::vector<datasets::Rigid3d> symmetries =
       datasets::SymmetryTransforms(model.symmetry, 0.02);
-  for (const Eigen::Matrix3d& r : IcosahedralRotations()) {
+  std::vector<Eigen::Matrix3d> candidates = IcosahedralRotations();
+  if (anchor_grids == 2) {
+    // The group again, turned by half its spacing about a generic axis: the cells' centres.
+    const Eigen::Matrix3d offset =
+        Eigen::AngleAxisd(22.0 * std::numbers::pi / 180.0, Eigen::Vector3d(1, 2, 3).normalized())
+            .toRotationMatrix();
+    for (std::size_t i = 0; i < 60; ++i) candidates.push_back(candidates[i] * offset);
+  }
+  for (const Eigen::Matrix3d& r : candidates) {
     bool merged = false;
     for (const Eigen::Matrix3d& kept : out.anchors) {
       for (const datasets::Rigid3d& s : symmetries) {

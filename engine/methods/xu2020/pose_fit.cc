@@ -352,9 +352,10 @@ datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start) {
       after = Start(c, after.rotation);
       pose = ToPose(after);
     }
+    // Converged: under 0.1 mm and about 0.1 degree.
     const double moved = (after.translation - before.translation).norm() +
                          (after.rotation - before.rotation).norm() * 0.05;
-    if (moved < 1e-6) break;
+    if (moved < 1e-4) break;
   }
   return ToRigid(pose);
 }

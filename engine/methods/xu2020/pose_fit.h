@@ -25,12 +25,18 @@ struct FitOptions {
   double sigma_uv_px = 1.5;
   double sigma_normal = 0.2;
   double sigma_plane_m = 0.003;
-  double softmin_tau_m = 0.002;
+  // Softmin temperature of the contact, metres. The spec proposed 2 mm, but softmin = min - tau
+  // log(sum exp(-(d_k - min) / tau)) lies tau log(m) below the lowest point when m contact points
+  // touch at once (a flat base: m ~ 50, -7.8 mm at 2 mm, 2.6 sigma_pl at the true pose); 0.2 mm
+  // keeps that under 1 mm (own).
+  double softmin_tau_m = 0.0002;
   double contact_margin_m = 0.001;
   double w_uv = 1.0, w_normal = 1.0, w_silhouette = 1.0, w_plane = 1.0;
-  int num_refined = 5;        // best anchors refined
-  int outer_iterations = 10;  // correspondence re-selections
-  int inner_iterations = 10;  // LM iterations per outer iteration
+  int num_refined = 5;  // best anchors refined
+  // Correspondence re-selections and LM iterations in each: the spec's 10 x 10 converges from about
+  // 15 degrees, 30 x 5 from about 30 (the anchors lie up to ~40 apart; own).
+  int outer_iterations = 30;
+  int inner_iterations = 5;
 };
 
 struct FitInput {
