@@ -15,6 +15,7 @@
 #include "glassbench/reports/tables.h"
 #include "glassbench/reports/teng_tables.h"
 #include "glassbench/reports/unmeasurable_report.h"
+#include "glassbench/reports/xu2020_tables.h"
 
 namespace glassbench::reports {
 namespace {
@@ -141,6 +142,7 @@ std::string SectionKey(const std::string& title) {
       {"Labels", "labels"},
       {"papers/001 Table 1", "papers001"},
       {"papers/004 Table I", "teng"},
+      {"papers/002 Tables 1 and 3", "xu2020"},
       {"Classification per grid cell", "classification"}};
   for (const auto& [prefix, key] : prefixes) {
     if (title.starts_with(prefix)) return key;
@@ -152,8 +154,9 @@ std::string SectionKey(const std::string& title) {
 
 const std::vector<std::string>& StandardReportSections() {
   static const std::vector<std::string> keys = {
-      "overview", "bop",     "pose_accuracy", "recognition", "material",  "adds", "detection",
-      "timing",   "factors", "examples",      "labels",      "papers001", "teng", "classification"};
+      "overview", "bop",       "pose_accuracy", "recognition",    "material",
+      "adds",     "detection", "timing",        "factors",        "examples",
+      "labels",   "papers001", "teng",          "classification", "xu2020"};
   return keys;
 }
 
@@ -315,6 +318,10 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
   if (!any_labels) references_of("papers/001", detection_section);
   doc.sections.push_back(std::move(detection_section));
   AddTengSection(data, references, options.dataset_root, &doc);  // papers/004 (teng_tables.h)
+  AddXu2020Section(data, references,
+                   std::find(options.sections.begin(), options.sections.end(), "xu2020") !=
+                       options.sections.end(),
+                   &doc);  // papers/002 (xu2020_tables.h)
 
   // Pose-free detections (labels, masks, positions), only for methods that give them.
   std::vector<DetectionLabelScore> label_scores;

@@ -179,7 +179,7 @@ FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples, int a
   out.box_centre = 0.5 * (lo + hi);
   // The contact set: the support points of the hull in 200 Fibonacci directions.
   std::set<int> chosen;
-  const int directions = 200;
+  const int directions = 100;
   for (int i = 0; i < directions; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / directions;
     const double r = std::sqrt(std::max(0.0, 1.0 - z * z));

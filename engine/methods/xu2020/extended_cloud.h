@@ -70,7 +70,7 @@ struct FitModel {
 };
 
 // The model's samples (SampleModelSurface, `num_samples`, seeded by obj_id), the contact set (for
-// 200 Fibonacci directions the vertex farthest along it, de-duplicated) and the anchors (one of
+// 100 Fibonacci directions the vertex farthest along it, de-duplicated) and the anchors (one of
 // each set of anchors equal up to a symmetry of the model within 3 degrees): the 60 icosahedral
 // rotations (anchor_grids 1, the paper's count) or those and the same turned by 22 degrees about
 // a generic axis (2: 120, own; LM converges from about 30 degrees, the 60 lie up to ~40 degrees

@@ -61,6 +61,7 @@ struct Context {
   const FitOptions& options;
   cv::Rect mask_box;
   double mask_area = 0.0;
+  Eigen::Vector2d mask_centroid = Eigen::Vector2d::Zero();
   cv::Mat distance;  // CV_32FC1: px outside the mask (0 inside)
   std::unique_ptr<DistanceGrid> grid;
   std::unique_ptr<DistanceInterpolator> interpolator;
@@ -70,6 +71,9 @@ struct Context {
       : model(m), input(in), options(o) {
     mask_box = cv::boundingRect(in.mask);
     mask_area = cv::countNonZero(in.mask);
+    const cv::Moments mo = cv::moments(in.mask(mask_box), true);
+    if (mo.m00 > 0.0)
+      mask_centroid = Eigen::Vector2d(mask_box.x + mo.m10 / mo.m00, mask_box.y + mo.m01 / mo.m00);
     cv::Mat outside = in.mask == 0;
     cv::distanceTransform(outside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
     grid =
@@ -276,9 +280,9 @@ datasets::Rigid3d Start(const Context& c, const Eigen::Matrix3d& rotation) {
   const datasets::CameraIntrinsics& k = c.input.camera;
   Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();
   if (c.options.use_uv) {
-    const cv::Moments mo = cv::moments(c.input.mask, true);
-    if (mo.m00 > 0.0) {
-      ray = Eigen::Vector3d((mo.m10 / mo.m00 - k.cx) / k.fx, (mo.m01 / mo.m00 - k.cy) / k.fy, 1.0);
+    if (c.mask_area > 0.0) {
+      ray = Eigen::Vector3d((c.mask_centroid.x() - k.cx) / k.fx,
+                            (c.mask_centroid.y() - k.cy) / k.fy, 1.0);
     }
   }
   // Projected area at 1 m: the convex hull of the samples' projections.

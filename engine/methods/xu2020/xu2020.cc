@@ -50,7 +50,7 @@ void Xu2020Estimator::Train(const TrainingData& data) {
   if (data.models.empty()) throw Error(name_, "no models to train (got an empty model list)");
   std::vector<xu2020::FitModel> models;
   for (const datasets::ObjectModel& m : data.models)
-    models.push_back(xu2020::MakeFitModel(m, options_.model_samples));
+    models.push_back(xu2020::MakeFitModel(m, options_.model_samples, options_.anchor_grids));
   models_ = std::move(models);
 }
 
@@ -199,6 +199,8 @@ const OptionBinder<Xu2020Options>& Binder() {
                 [](O& o) -> double& { return o.normal_noise_correlation_px; })
         .Int("num_points", 3, 100000, "sampled mask pixels N of the extended point cloud",
              [](O& o) -> int& { return o.num_points; })
+        .Int("anchor_grids", 1, 2, "1: the 60 icosahedral anchors; 2: and 60 between them",
+             [](O& o) -> int& { return o.anchor_grids; })
         .Int("model_samples", 10, 1000000, "surface samples of each model",
              [](O& o) -> int& { return o.model_samples; })
         .Int("mask_dilation_px", 0, 100, "growth of the masks removed from the plane's depth, px",
