@@ -50,7 +50,8 @@ TEST(Xu2020PlaneDepth, FrontoParallelPlaneIsItsDistance) {
 }
 
 TEST(Xu2020PlaneDepth, TiltedPlaneHoldsTheBackProjectedPointAndMissesBehind) {
-  const Eigen::Vector3d n = Eigen::Vector3d(0.0, -0.8, -0.6).normalized();  // a table seen from above
+  const Eigen::Vector3d n =
+      Eigen::Vector3d(0.0, -0.8, -0.6).normalized();  // a table seen from above
   const Plane3d plane{n, 0.5};
   const datasets::CameraIntrinsics k = D435();
   for (double v : {300.0, 400.0, 479.0}) {
@@ -93,10 +94,10 @@ const Rendered& RenderOne(const std::string& name) {
   sim::Scene scene = sim::SceneSampler(models, d).Sample(0);
   const Eigen::Vector3d target = scene.objects[0].world_from_obj * Eigen::Vector3d(0, 0, 0.04);
   const double el = 50.0 * kDeg, az = 20.0 * kDeg;
-  scene.world_from_cam = sim::LookAt(
-      target + 0.6 * Eigen::Vector3d(std::sin(az) * std::cos(el), -std::cos(az) * std::cos(el),
-                                     std::sin(el)),
-      target);
+  scene.world_from_cam =
+      sim::LookAt(target + 0.6 * Eigen::Vector3d(std::sin(az) * std::cos(el),
+                                                 -std::cos(az) * std::cos(el), std::sin(el)),
+                  target);
   sim::RenderOptions options;
   options.samples_per_pixel = 1;
   const sim::Renderer renderer(models, options);
@@ -148,8 +149,7 @@ TEST(Xu2020ExtendedCloud, RenderedGlassMatchesTheGroundTruth) {
     ASSERT_GT(r.mask.at<std::uint8_t>(y, x), 0);
     EXPECT_NEAR(e.normal.norm(), 1.0, 1e-6);
     // The normal is the model's outward normal at the first surface the pixel sees.
-    const Eigen::Vector3d p =
-        obj_from_cam * k.Unproject(x, y, r.truth.depth_ideal.at<float>(y, x));
+    const Eigen::Vector3d p = obj_from_cam * k.Unproject(x, y, r.truth.depth_ideal.at<float>(y, x));
     std::size_t nearest = 0;
     double best = 1e9;
     for (std::size_t s = 0; s < samples.size(); ++s) {
@@ -219,8 +219,7 @@ TEST(Xu2020Anchors, SixtyRotationsMergedBySymmetry) {
     }
   // The cup's continuous symmetry about z (a 5-fold axis) leaves the 12 directions of z.
   EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500, 1).anchors.size(), 12u);
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500, 1).anchors.size(),
-            60u);
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500, 1).anchors.size(), 60u);
   // The second grid (the default) adds 60 more; turned off the 5-fold axis, its z directions are
   // 60 distinct ones, so the cup keeps 12 + 60.
   EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500).anchors.size(), 72u);
@@ -239,14 +238,14 @@ void ExpectRecovers(const std::string& name, bool symmetric) {
   input.camera = r.observation.intrinsics;
   input.plane = IdealPlane(r);
   ASSERT_TRUE(input.plane.has_value());
-  input.points = xu2020::BuildExtendedCloud(r.mask, r.truth.normals, input.plane, input.camera,
-                                            500, 11);
+  input.points =
+      xu2020::BuildExtendedCloud(r.mask, r.truth.normals, input.plane, input.camera, 500, 11);
   const xu2020::FitResult fit = xu2020::FitPose(model, input, xu2020::FitOptions{});
   ASSERT_TRUE(fit.ok);
   const Rigid3d& est = fit.cam_from_obj;
   const Rigid3d& gt = r.cam_from_obj;
-  EXPECT_LT((est.translation + est.rotation * model.box_centre -
-             gt.translation - gt.rotation * model.box_centre)
+  EXPECT_LT((est.translation + est.rotation * model.box_centre - gt.translation -
+             gt.rotation * model.box_centre)
                 .norm(),
             0.1 * r.model.diameter)
       << name;
@@ -313,13 +312,13 @@ TEST(Xu2020Energy, EveryTermsGradientMatchesNumericDifferentiation) {
   }
   {
     // A contact set partly below the plane, away from the hinge of max(0, .).
-    std::vector<Eigen::Vector3d> base = {{0.0, 0.0, 0.0}, {0.03, 0.0, 0.01}, {0.0, 0.04, -0.02},
-                                         {-0.02, -0.01, 0.03}};
+    std::vector<Eigen::Vector3d> base = {
+        {0.0, 0.0, 0.0}, {0.03, 0.0, 0.01}, {0.0, 0.04, -0.02}, {-0.02, -0.01, 0.03}};
     const Plane3d plane{Eigen::Vector3d(0.0, -0.6, -0.8), 0.47};
     auto* functor = new xu2020::PlaneContactResidual(base, plane, 0.003, 0.002, 0.001, 10.0);
     const int residuals = functor->num_residuals();
-    ceres::AutoDiffCostFunction<xu2020::PlaneContactResidual, ceres::DYNAMIC, 3, 3> cost(
-        functor, residuals);
+    ceres::AutoDiffCostFunction<xu2020::PlaneContactResidual, ceres::DYNAMIC, 3, 3> cost(functor,
+                                                                                         residuals);
     ExpectGradientMatches(&cost, angle_axis, translation);
   }
 }

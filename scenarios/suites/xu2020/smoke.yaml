@@ -1,6 +1,6 @@
 # papers/002 in CI size (tests/e2e runs it): the ClearGrasp-like scenes of table3.yaml (three copies
 # of one object, mixed resting poses, occlusion, a RealSense D435), one frame of each of two
-# objects (one frame each); the paper-equivalent oracle variant beside the fully honest one. It checks that the
+# objects; the paper-equivalent oracle variant beside the fully honest one. It checks that the
 # pipeline runs end to end through a suite and reaches the papers/002 section; it is not a
 # measurement.
 suite: xu2020/smoke

@@ -1,0 +1,117 @@
+// Cost of xu2020 (engine/methods/xu2020/, papers/002) on 1 thread, on one simulated RealSense D435
+// frame of the xu2020 suites' kind: three copies of the heart (no symmetry: every anchor is kept)
+// in mixed resting poses, with the ground truth's instance masks and normals as the oracle inputs:
+//  - BM_Xu2020OracleImage: xu2020/oracle-mask-oracle-normals per image (target <= 0.5 s; the
+//    paper: 0.223 s on a GPU), with the stage times (segmentation, normals, support_plane,
+//    pose_fit) and the time per instance as counters;
+//  - BM_Xu2020FitInstance: the pose fit of one instance (its extended point cloud and the fit;
+//    target <= 0.15 s; the paper: 0.069 s), /1 with the paper's 60 anchors, /2 with 120 (default);
+//  - BM_Xu2020ClassicalImage: xu2020/no-normals per image (classical segmentation, every model).
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "glassbench/datasets/object_library.h"
+#include "glassbench/engine/registry.h"
+#include "glassbench/engine/support_plane.h"
+#include "glassbench/simulator/renderer.h"
+#include "glassbench/simulator/sampler.h"
+#include "methods/xu2020/extended_cloud.h"
+#include "methods/xu2020/pose_fit.h"
+
+namespace {
+
+namespace engine = glassbench::engine;
+namespace sim = glassbench::sim;
+namespace datasets = glassbench::datasets;
+
+constexpr std::uint64_t kSeed = 2020;
+
+struct Frame {
+  std::vector<datasets::ObjectModel> models;
+  datasets::Observation observation;
+  engine::OracleInputs oracle;
+};
+
+const Frame& Data() {
+  static const Frame frame = [] {
+    Frame f;
+    f.models = {datasets::MakeLibraryObject("heart")};
+    f.models[0].id = 1;
+    sim::SceneDescription d;
+    d.name = "xu2020_bench";
+    d.objects = {"heart", "heart", "heart"};
+    d.seed = kSeed;
+    d.table.texture.kind = sim::TextureKind::kUniform;
+    d.placement.region_min = Eigen::Vector2d(-0.18, -0.12);
+    d.placement.region_max = Eigen::Vector2d(0.18, 0.12);
+    d.sensor = sim::MakeSensorPreset("realsense_d435");
+    d.camera.distance = Eigen::Vector2d(0.6, 0.7);
+    d.placement.pose = sim::PlacementPose::kMixed;
+    sim::RenderOptions options;
+    options.samples_per_pixel = 1;
+    const sim::Renderer renderer(f.models, options);
+    const sim::RenderedFrame r = renderer.Render(sim::SceneSampler(f.models, d).Sample(0), 1, 0, kSeed);
+    f.observation = r.observation;
+    f.oracle.provided = true;
+    for (const datasets::GtInstance& i : r.ground_truth.instances)
+      f.oracle.instances.push_back({i.obj_id, i.mask_visib});
+    f.oracle.normals = r.ground_truth.normals;
+    return f;
+  }();
+  return frame;
+}
+
+void RunImage(benchmark::State& state, const std::string& variant) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const Frame& f = Data();
+  std::unique_ptr<engine::PoseEstimator> e = engine::Registry::Default().Create(variant);
+  e->Train({f.models, f.observation.intrinsics, {}});
+  std::map<std::string, double> stages;
+  std::size_t estimates = 0;
+  for (auto _ : state) {
+    const engine::EstimationResult r = e->Estimate(f.observation, f.oracle);
+    estimates += r.estimates.size();
+    for (const datasets::StageTime& s : r.stage_times) stages[s.stage] += s.seconds;
+  }
+  const double n = static_cast<double>(state.iterations());
+  for (const auto& [stage, seconds] : stages) state.counters["s_" + stage] = seconds / n;
+  state.counters["instances"] = static_cast<double>(f.oracle.instances.size());
+  state.counters["estimates"] = static_cast<double>(estimates) / n;
+}
+
+void BM_Xu2020OracleImage(benchmark::State& state) {
+  RunImage(state, "xu2020/oracle-mask-oracle-normals");
+}
+BENCHMARK(BM_Xu2020OracleImage)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+void BM_Xu2020ClassicalImage(benchmark::State& state) { RunImage(state, "xu2020/no-normals"); }
+BENCHMARK(BM_Xu2020ClassicalImage)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+void BM_Xu2020FitInstance(benchmark::State& state) {
+  const Frame& f = Data();
+  const engine::xu2020::FitModel model =
+      engine::xu2020::MakeFitModel(f.models[0], 3000, static_cast<int>(state.range(0)));
+  engine::SupportPlaneOptions plane_options;
+  const std::optional<engine::SupportPlane> plane =
+      engine::FindSupportPlane(f.observation.depth, f.observation.intrinsics, plane_options);
+  engine::xu2020::FitInput input;
+  input.mask = f.oracle.instances.at(0).mask_visib;
+  input.camera = f.observation.intrinsics;
+  if (plane) input.plane = plane->plane;
+  for (auto _ : state) {
+    input.points = engine::xu2020::BuildExtendedCloud(input.mask, f.oracle.normals, input.plane,
+                                                      input.camera, 500, 1);
+    benchmark::DoNotOptimize(engine::xu2020::FitPose(model, input, engine::xu2020::FitOptions{}));
+  }
+  state.counters["anchors"] = static_cast<double>(model.anchors.size());
+}
+BENCHMARK(BM_Xu2020FitInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
