@@ -40,7 +40,8 @@ Table Xu2020AccuracyTable(const EvaluationData& data, const ReferenceTable* publ
     scores.push_back(ScoreAddS(data, m.name));
   }
   std::vector<std::pair<std::string, std::optional<int>>> rows;
-  for (const auto& [obj_id, info] : data.objects) rows.emplace_back(ObjectName(data, obj_id), obj_id);
+  for (const auto& [obj_id, info] : data.objects)
+    rows.emplace_back(ObjectName(data, obj_id), obj_id);
   rows.emplace_back("all", std::nullopt);
   for (const auto& [name, obj_id] : rows) {
     bool has = !obj_id.has_value();
@@ -76,8 +77,8 @@ Table Xu2020RotationTable(const EvaluationData& data) {
       "92.0 % w/o plane), in % with Wilson 95 % intervals; AUC of the ADD-S accuracy over "
       "absolute thresholds 0-0.10 m (published: 0.89 full, 0.86 w/o normal, 0.86 w/o plane, 0.76 "
       "w/o UV).";
-  table.columns = {"method", "instances", "ADD-S < 0.1 d [%]", "3DoF: rotation-only ADD-S < 0.1 d [%]",
-                   "AUC (ADD-S 0-0.10 m)"};
+  table.columns = {"method", "instances", "ADD-S < 0.1 d [%]",
+                   "3DoF: rotation-only ADD-S < 0.1 d [%]", "AUC (ADD-S 0-0.10 m)"};
   AddSOptions rotation;
   rotation.rotation_only = true;
   for (const MethodResults& m : data.methods) {
@@ -108,7 +109,8 @@ void AddXu2020Section(const EvaluationData& data, const std::vector<ReferenceTab
       "between columns, not absolute values.";
   if (table1) section.tables.push_back(Xu2020AccuracyTable(data, table1, "xu2020_table1"));
   if (table3) section.tables.push_back(Xu2020AccuracyTable(data, table3, "xu2020_table3"));
-  if (!table1 && !table3) section.tables.push_back(Xu2020AccuracyTable(data, nullptr, "xu2020_accuracy"));
+  if (!table1 && !table3)
+    section.tables.push_back(Xu2020AccuracyTable(data, nullptr, "xu2020_accuracy"));
   section.tables.push_back(Xu2020RotationTable(data));
   doc->sections.push_back(std::move(section));
 }

@@ -55,7 +55,8 @@ const Frame& Data() {
     sim::RenderOptions options;
     options.samples_per_pixel = 1;
     const sim::Renderer renderer(f.models, options);
-    const sim::RenderedFrame r = renderer.Render(sim::SceneSampler(f.models, d).Sample(0), 1, 0, kSeed);
+    const sim::RenderedFrame r =
+        renderer.Render(sim::SceneSampler(f.models, d).Sample(0), 1, 0, kSeed);
     f.observation = r.observation;
     f.oracle.provided = true;
     for (const datasets::GtInstance& i : r.ground_truth.instances)
@@ -110,7 +111,12 @@ void BM_Xu2020FitInstance(benchmark::State& state) {
   }
   state.counters["anchors"] = static_cast<double>(model.anchors.size());
 }
-BENCHMARK(BM_Xu2020FitInstance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Xu2020FitInstance)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace
 

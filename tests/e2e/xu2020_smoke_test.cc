@@ -24,8 +24,8 @@ TEST(Xu2020SmokeSuite, RunsEndToEndAndReportsTables1And3) {
   testing::ScratchDir dir("suite-xu2020");
   const fs::path run = dir.path() / "run";
   const testing::CommandResult r = testing::RunGlassbench(
-      "run " + (testing::SourceDir() / "scenarios/suites/xu2020/smoke.yaml").string() +
-      " --out " + run.string() + " --quiet");
+      "run " + (testing::SourceDir() / "scenarios/suites/xu2020/smoke.yaml").string() + " --out " +
+      run.string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string report = datasets::ReadFileToString(run / "report" / "report.md");
   EXPECT_TRUE(Contains(report, "## papers/002 Tables 1 and 3 (Xu 2020)")) << report;
@@ -34,8 +34,8 @@ TEST(Xu2020SmokeSuite, RunsEndToEndAndReportsTables1And3) {
   EXPECT_TRUE(Contains(report, "xu2020-oracle-mask-oracle-normals")) << report;
   EXPECT_TRUE(Contains(report, "3DoF rotation accuracy")) << report;
   const std::string errors = datasets::ReadFileToString(run / "evaluation" / "errors.csv");
-  EXPECT_TRUE(errors.starts_with("method,") && Contains(errors.substr(0, errors.find('\n')),
-                                                        ",adds_rotation"));
+  EXPECT_TRUE(errors.starts_with("method,") &&
+              Contains(errors.substr(0, errors.find('\n')), ",adds_rotation"));
   // On exact oracle masks and normals the fit finds most of the six instances; the rotation-only
   // accuracy is a metric of the run.
   const nlohmann::json results =

@@ -59,9 +59,9 @@ constexpr const char* kValidFile = R"({
 
 TEST(References, EveryPaperTableIsListedAndLoads) {
   const std::vector<std::string> expected = {
-      "papers/000/fig8",   "papers/000/fig9",   "papers/000/fig12",
-      "papers/001/table1", "papers/002/table1", "papers/002/table2",
-      "papers/002/table3", "papers/003/fig12",  "papers/004/table1"};
+      "papers/000/fig8",   "papers/000/fig9",  "papers/000/fig12",  "papers/001/table1",
+      "papers/002/fig8",   "papers/002/fig9",  "papers/002/table1", "papers/002/table2",
+      "papers/002/table3", "papers/003/fig12", "papers/004/table1"};
   EXPECT_EQ(ListReferenceTables(), expected);
   for (const std::string& id : ListReferenceTables()) {
     const ReferenceTable table = LoadReferenceTable(id);
@@ -156,6 +156,13 @@ TEST(References, OtherPapersMatchTheirText) {
   EXPECT_EQ(At(t3, "all", "w/o Normal"), 68.8);
   EXPECT_EQ(At(t3, "all", "w/o Plane"), 71.5);
   EXPECT_EQ(At(t3, "all", "Ours"), At(t1, "all", "Ours"));  // the same model in both tables
+  // Fig. 8 (f) and Fig. 9's legends: the AUCs over 0-0.1 m.
+  const ReferenceTable f8 = LoadReferenceTable("papers/002/fig8");
+  EXPECT_EQ(At(f8, "all", "Ours"), 0.89);
+  EXPECT_EQ(At(f8, "all", "CG + RA"), 0.82);
+  const ReferenceTable f9 = LoadReferenceTable("papers/002/fig9");
+  EXPECT_EQ(At(f9, "all", "w/o UV Code"), 0.76);
+  EXPECT_EQ(At(f9, "all", "Ours"), At(f8, "all", "Ours"));
 
   // papers/003 gives no numbers for Fig. 12 beyond three statements, kept as printed.
   const ReferenceTable t003 = LoadReferenceTable("papers/003/fig12");
