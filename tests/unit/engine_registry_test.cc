@@ -189,6 +189,18 @@ TEST(Registry, AMethodRegisteredByTheTestRunsAndMalformedEntriesAreRefused) {
   MethodEntry range = ToyMethod("toy4");
   range.variants.push_back({"x", "out of range", {{"z_m", 100.0}}, {}});
   GB_EXPECT_ERROR(registry.Register(range), "toy4.z_m", "[0.1, 10]");
+  // A row may be a path of names (an ablation of a row), found by its full name; empty parts are
+  // refused.
+  MethodEntry path = ToyMethod("toy5");
+  path.variants.push_back({"far/nearer", "an ablation of far", {{"z_m", 2.0}}, {}});
+  registry.Register(path);
+  EXPECT_EQ(registry.Variant("toy5/far/nearer").name, "toy5/far/nearer");
+  EXPECT_EQ(registry.DefaultOptions("toy5/far/nearer").GetDouble("z_m"), 2.0);
+  for (const char* bad : {"far//x", "/far", "far/", "far/x y"}) {
+    MethodEntry m = ToyMethod(std::string("toy6"));
+    m.variants.push_back({bad, "malformed", {}, {}});
+    GB_EXPECT_ERROR(registry.Register(m), "row name", bad);
+  }
 }
 
 }  // namespace
