@@ -5,6 +5,8 @@ project(glassbench VERSION 0.1.0 LANGUAGES CXX)
 option(GLASSBENCH_BUILD_TESTS "Build the GoogleTest suites (ctest)" ON)
 option(GLASSBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(GLASSBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (fail on any report)" OFF)
+option(GLASSBENCH_FUZZ "Clang only: ASan + UBSan + libFuzzer coverage; tests/fuzz targets link libFuzzer" OFF)
+option(GLASSBENCH_TSAN "Build with ThreadSanitizer (the suite runner's parallel stages)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -28,6 +30,19 @@ target_compile_options(glassbench_warnings INTERFACE -Wall -Wextra -Wpedantic -W
 if(GLASSBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(GLASSBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GLASSBENCH_FUZZ needs clang (scripts/fuzz.sh sets CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GLASSBENCH_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 include(cmake/GlassbenchDependencies.cmake)

@@ -51,6 +51,9 @@ if(GLASSBENCH_BUILD_TESTS)
     set_tests_properties(depth_completion_metrics_python PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
   endif()
 
+  # The fuzz targets of every reader; ctest replays their corpora (label fuzz).
+  add_subdirectory(fuzz)
+
   # The layer rules of DESIGN.md that links cannot enforce (scripts/check_layers.sh).
   add_test(NAME layer_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Fuzzes one reader with libFuzzer (clang-14, ASan + UBSan; docs/reliability.md):
+#   scripts/fuzz.sh TARGET SECONDS     e.g. scripts/fuzz.sh ply 600
+#   scripts/fuzz.sh --list             the targets (tests/fuzz/*_fuzz.cc)
+#   scripts/fuzz.sh --replay           every corpus and regression input once, no fuzzing
+# Builds into build-fuzz/ (GLASSBENCH_FUZZ=ON), starts from tests/fuzz/corpus/TARGET (never modified:
+# new inputs go to build-fuzz/corpus/TARGET) and writes a crashing input to build-fuzz/findings/TARGET/.
+# A finding exits non-zero; add the input to tests/fuzz/regressions/TARGET/ with the fix.
+# GLASSBENCH_FUZZ_JOBS runs that many fuzzing processes of the target at once (default 1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+list() { for f in tests/fuzz/*_fuzz.cc; do basename "$f" _fuzz.cc; done; }
+if [ "${1:-}" = --list ]; then list; exit 0; fi
+if [ $# -lt 1 ] || { [ "$1" != --replay ] && [ $# -ne 2 ]; }; then
+  echo "usage: scripts/fuzz.sh TARGET SECONDS | --replay | --list" >&2
+  exit 2
+fi
+command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 is needed (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
+generator=()
+if command -v ninja >/dev/null 2>&1 && [ ! -f build-fuzz/Makefile ]; then generator=(-G Ninja); fi
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DGLASSBENCH_FUZZ=ON -DGLASSBENCH_BUILD_BENCHMARKS=OFF >/dev/null
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export GLASSBENCH_ABORT_ON_CHECK=1
+jobs=${GLASSBENCH_JOBS:-$(nproc)}
+
+if [ "$1" = --replay ]; then
+  targets=()
+  for t in $(list); do targets+=("fuzz_$t"); done
+  cmake --build build-fuzz -j "$jobs" --target "${targets[@]}"
+  ctest --test-dir build-fuzz -L fuzz --output-on-failure -j "$jobs"
+  exit 0
+fi
+
+target=$1 seconds=$2
+[ -f "tests/fuzz/${target}_fuzz.cc" ] || { echo "fuzz.sh: no target '$target' (scripts/fuzz.sh --list)" >&2; exit 2; }
+cmake --build build-fuzz -j "$jobs" --target "fuzz_$target"
+work=build-fuzz/corpus/$target findings=build-fuzz/findings/$target
+mkdir -p "$work" "$findings"
+seeds=(tests/fuzz/corpus/"$target")
+[ -d "tests/fuzz/regressions/$target" ] && seeds+=("tests/fuzz/regressions/$target")
+dict=()
+[ -f "tests/fuzz/dictionaries/$target.dict" ] && dict=(-dict="tests/fuzz/dictionaries/$target.dict")
+fork=()
+[ "${GLASSBENCH_FUZZ_JOBS:-1}" -gt 1 ] && fork=(-fork="$GLASSBENCH_FUZZ_JOBS")
+echo "fuzz.sh: fuzz_$target for ${seconds} s (corpus $work, findings $findings)"
+"build-fuzz/tests/fuzz/fuzz_$target" "$work" "${seeds[@]}" "${dict[@]}" "${fork[@]}" \
+  -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=65536 \
+  -artifact_prefix="$findings/" -print_final_stats=1

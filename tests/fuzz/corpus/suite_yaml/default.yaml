@@ -1,0 +1,45 @@
+# What the README's first command runs: a few minutes on two cores and a real report. The five
+# objects of papers/000 section VI-A, one at a time on a uniform table, eight Kinect v1 frames each,
+# the full method beside its no-plane ablation; pose accuracy (Fig. 8) and recognition among the
+# five (Fig. 9) printed beside the published tables. For the paper's full experiment run
+# lysenkov2012/pose_accuracy.yaml.
+suite: default
+description: >
+  Five transparent objects, one at a time, on a uniform table before a wall, eight Kinect v1
+  viewpoints each; lysenkov2012 and lysenkov2012/no-plane.
+seed: 2012
+
+sensor: {preset: kinect_v1}
+render: {samples_per_pixel: 2}
+estimate: {every_model: true}   # every model's fit per segment: Fig. 8 and Fig. 9 from one run
+
+scenes:
+  - name: pose
+    for_each_object: [bank, bottle, bucket, glass, wine_glass]
+    frames: 8
+    table: {size: [1.4, 1.0], texture: uniform, color: [0.62, 0.60, 0.56]}
+    background: {wall: true, distance: 0.5, texture: uniform, color: [0.75, 0.75, 0.72]}
+    lighting: {preset: office}
+    placement: {pose: upright, region: [[-0.05, -0.05], [0.05, 0.05]], yaw: random}
+    camera: {distance: [0.85, 1.15], elevation_deg: [30, 60], azimuth_deg: [-60, 60], look_at_jitter: 0.02}
+
+variants:
+  - lysenkov2012
+  - lysenkov2012/no-plane
+
+reports:
+  title: glassbench default suite (papers/000 section VI-A, small)
+  formats: [md, tex, csv, json, html]
+  references: [papers/000/fig8, papers/000/fig9]
+  overlays: 4
+
+expectations:
+  - variant: lysenkov2012
+    metric: success_rate
+    at_least: 0.8
+  - variant: lysenkov2012
+    metric: recognition_rate
+    at_least: 0.7
+  - variant: lysenkov2012
+    metric: mean_abs_translation_error_m
+    at_most: 0.01
