@@ -9,7 +9,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev libembree-dev
   libopenexr-dev libimath-dev libtinygltf-dev libgtest-dev googletest libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libnanoflann-dev libssl-dev
-  chromium python3-numpy python3-opencv
+  chromium python3-numpy python3-opencv clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -49,6 +49,11 @@ if(GLASSBENCH_BUILD_TESTS)
                      ${PROJECT_BINARY_DIR}/depth_metrics_python
                      ${GLASSBENCH_SHARED_DIR}/data/real/cleargrasp_real_val_d435)
     set_tests_properties(depth_completion_metrics_python PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+    # A full disk (a small tmpfs; skipped without root or where mounting is refused).
+    add_test(NAME full_disk
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/full_disk_test.sh $<TARGET_FILE:glassbench>
+                     ${PROJECT_SOURCE_DIR}/scenarios/suites/smoke.yaml ${PROJECT_BINARY_DIR}/full_disk)
+    set_tests_properties(full_disk PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
   endif()
 
   # The fuzz targets of every reader; ctest replays their corpora (label fuzz).

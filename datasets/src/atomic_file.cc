@@ -1,7 +1,9 @@
 #include "glassbench/datasets/atomic_file.h"
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -28,26 +30,38 @@ void WriteFileAtomically(const fs::path& path, std::string_view content) {
   const fs::path tmp =
       path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error(path.string(), "cannot create temporary file " + tmp.string());
+  if (fd < 0) {
+    throw Error(path.string(), "cannot create temporary file " + tmp.string() + " (" +
+                                   std::strerror(errno) + ")");
+  }
+  // On any failure the temporary file goes: a full disk leaves no half-written file behind.
+  const auto fail = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw Error(path.string(), what + " (" + reason + ")");
+  };
   std::size_t written = 0;
   while (written < content.size()) {
     const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
+      if (n == 0) errno = ENOSPC;
+      const int saved = errno;
       ::close(fd);
-      ::unlink(tmp.c_str());
-      throw Error(path.string(), "write failed (disk full?)");
+      errno = saved;
+      fail("write failed");
     }
     written += static_cast<std::size_t>(n);
   }
   // fsync before rename: after a crash the file is either the old one or the complete new one.
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    throw Error(path.string(), "cannot flush temporary file");
+  if (::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    fail("cannot flush temporary file");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    throw Error(path.string(), "cannot rename temporary file into place");
-  }
+  if (::close(fd) != 0) fail("cannot flush temporary file");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename temporary file into place");
 }
 
 void WriteImageAtomically(const fs::path& path, const cv::Mat& image) {

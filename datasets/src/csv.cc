@@ -129,12 +129,18 @@ bool CsvReader::NextLine(std::string* line) {
 bool CsvReader::Next(CsvRow* row) {
   if (pending_) {
     pending_ = false;
+    ++rows_;
     *row = std::move(first_);
     return true;
   }
   std::string line;
   while (NextLine(&line)) {
     if (line.find_first_not_of(kBlank) == std::string::npos) continue;
+    if (++rows_ > kMaxCsvRows) {
+      throw Error(path_ + ":" + std::to_string(line_),
+                  "more than " + std::to_string(kMaxCsvRows) +
+                      " data rows, the limit for a CSV file (split the file)");
+    }
     row->line = line_;
     row->where = path_ + ":" + std::to_string(line_);
     row->fields = SplitFields(line);

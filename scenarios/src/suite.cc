@@ -228,6 +228,12 @@ void ParseSceneList(const Context& ctx, const YAML::Node& list, const std::strin
                     "placement, camera, sensor (got \"" +
                         key + "\")");
       }
+      if (out->size() + expansions.size() * values.size() > kMaxSuiteScenes) {
+        throw Error(s.Where("values"),
+                    std::to_string(expansions.size()) + " scenes x " +
+                        std::to_string(values.size()) + " values would take the suite past " +
+                        std::to_string(kMaxSuiteScenes) + " scenes, the limit for one suite");
+      }
       std::vector<Expansion> swept_expansions;
       std::vector<sim::SceneDescription> swept;
       for (std::size_t e = 0; e < expansions.size(); ++e) {
@@ -254,6 +260,11 @@ void ParseSceneList(const Context& ctx, const YAML::Node& list, const std::strin
       descriptions = std::move(swept);
     }
     m.Finish();
+    if (out->size() + expansions.size() > kMaxSuiteScenes) {
+      throw Error(LineOf(ctx, entry), "the suite would have more than " +
+                                          std::to_string(kMaxSuiteScenes) +
+                                          " scenes, the limit for one suite");
+    }
     for (std::size_t k = 0; k < expansions.size(); ++k) {
       SuiteScene scene;
       scene.scene_id = static_cast<int>(out->size()) + 1;

@@ -2,6 +2,7 @@
 #include "glassbench/datasets/dataset_writer.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdlib>
@@ -727,7 +728,10 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
         EstimateImages(*dataset, images, e, progress, [&](std::vector<ImageEstimates> batch) {
           for (const ImageEstimates& image : batch) append << ImageToJson(image).dump() << "\n";
           append.flush();
-          if (!append) throw Error(journal.string(), "cannot write the journal");
+          if (!append) {
+            throw Error(journal.string(),
+                        "cannot write the journal (" + std::string(std::strerror(errno)) + ")");
+          }
         });
         out << "estimated " << images.size() << " images of " << sp.scene->name << " with "
             << vp.variant->label << (done.empty() ? "" : " (resumed)") << " in "

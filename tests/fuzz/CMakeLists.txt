@@ -13,7 +13,12 @@ foreach(source ${fuzz_sources})
   string(REGEX REPLACE "_fuzz$" "" name ${stem})
   set(target fuzz_${name})
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE glassbench_fuzz_support glassbench::scenarios
+  # The file readers need the lower modules only (so that they build first); the suite and scene
+  # files need the scenarios module.
+  if(name MATCHES "_yaml$")
+    target_link_libraries(${target} PRIVATE glassbench::scenarios)
+  endif()
+  target_link_libraries(${target} PRIVATE glassbench_fuzz_support glassbench::reports
                         glassbench_warnings)
   if(GLASSBENCH_FUZZ)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -16,6 +16,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/random.h"
 #include "glassbench/engine/icp.h"
@@ -310,31 +311,27 @@ cv::Mat TakeMat(std::istream& in) {
 }
 
 void WriteDatabase(const fs::path& path, std::uint64_t hash, const Database& db) {
-  fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error(tmp.string(), "cannot write the teng_surface database cache");
-    Put<std::uint64_t>(out, kCacheVersion);
-    Put<std::uint64_t>(out, hash);
-    PutMat(out, db.vocabulary);
-    Put<std::uint64_t>(out, db.segments.size());
-    for (const DatabaseSegment& s : db.segments) {
-      Put<std::int32_t>(out, s.label);
-      Put<std::int32_t>(out, s.view);
-      PutMat(out, s.hsv);
-      PutMat(out, s.words);
-      PutMat(out, s.descriptors);
-      Put<std::uint64_t>(out, s.points_in_obj.size());
-      for (const Eigen::Vector3d& p : s.points_in_obj) {
-        Put(out, p.x());
-        Put(out, p.y());
-        Put(out, p.z());
-      }
+  // Built in memory, then written atomically (a unique temporary file, fsync, rename): a full disk
+  // or two shards writing the same cache never leave a truncated file under the cache's name.
+  std::ostringstream out(std::ios::binary);
+  Put<std::uint64_t>(out, kCacheVersion);
+  Put<std::uint64_t>(out, hash);
+  PutMat(out, db.vocabulary);
+  Put<std::uint64_t>(out, db.segments.size());
+  for (const DatabaseSegment& s : db.segments) {
+    Put<std::int32_t>(out, s.label);
+    Put<std::int32_t>(out, s.view);
+    PutMat(out, s.hsv);
+    PutMat(out, s.words);
+    PutMat(out, s.descriptors);
+    Put<std::uint64_t>(out, s.points_in_obj.size());
+    for (const Eigen::Vector3d& p : s.points_in_obj) {
+      Put(out, p.x());
+      Put(out, p.y());
+      Put(out, p.z());
     }
-    if (!out) throw Error(tmp.string(), "cannot write the teng_surface database cache");
   }
-  fs::rename(tmp, path);
+  datasets::WriteFileAtomically(path, out.view());
 }
 
 Database ReadDatabase(const fs::path& path, std::uint64_t hash) {

@@ -41,7 +41,6 @@ void WriteBopCamera(const std::filesystem::path& path, const BopCamera& camera);
 struct IrCameraEntry {
   CameraIntrinsics intrinsics;
   Rigid3d rgb_from_ir;
-  bool operator==(const IrCameraEntry&) const = default;
 };
 struct SceneCameraEntry {
   CameraIntrinsics intrinsics;  // cam_K, with width and height from camera.json

@@ -16,6 +16,11 @@
 
 namespace glassbench::datasets {
 
+// The most data rows one CSV file may have (results, side files, evaluation tables; docs/datasets.md
+// Limits): ten times the largest BOP results file of the BOP challenges, and what 2 GiB of memory
+// holds as estimates. CsvReader::Next throws Error naming FILE:LINE beyond it.
+inline constexpr std::size_t kMaxCsvRows = 10'000'000;
+
 struct CsvReadOptions {
   // The headers the file may have (compared field by field after trimming); not empty.
   std::vector<std::string> headers;
@@ -56,6 +61,7 @@ class CsvReader {
   std::string text_;
   std::size_t position_ = 0;
   int line_ = 0;
+  std::size_t rows_ = 0;  // data rows returned by Next
   std::size_t header_ = kNoHeader;
   bool pending_ = false;  // line 1 was a data row (header_optional): Next returns it first
   CsvRow first_;

@@ -99,6 +99,11 @@ struct Suite {
   std::vector<std::string> ObjectNames() const;
 };
 
+// The most scenes a suite may expand to (for_each_object x sweep values, every entry of `scenes`):
+// an Error naming the entry's line beyond it, raised before the scenes are made (docs/datasets.md
+// Limits). BOP's six-digit scene folders allow 999,999; expanding one scene takes ~35 KB.
+inline constexpr std::size_t kMaxSuiteScenes = 100'000;
+
 // Parses a suite file; `text` is its content and `file_name` what messages call it.
 Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_name);
 Suite LoadSuiteFile(const std::filesystem::path& path);
