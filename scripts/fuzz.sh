@@ -26,9 +26,7 @@ export GLASSBENCH_ABORT_ON_CHECK=1
 jobs=${GLASSBENCH_JOBS:-$(nproc)}
 
 if [ "$1" = --replay ]; then
-  targets=()
-  for t in $(list); do targets+=("fuzz_$t"); done
-  cmake --build build-fuzz -j "$jobs" --target "${targets[@]}"
+  cmake --build build-fuzz -j "$jobs" --target fuzz_targets
   ctest --test-dir build-fuzz -L fuzz --output-on-failure -j "$jobs"
   exit 0
 fi

@@ -31,8 +31,8 @@ void WriteFileAtomically(const fs::path& path, std::string_view content) {
       path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw Error(path.string(), "cannot create temporary file " + tmp.string() + " (" +
-                                   std::strerror(errno) + ")");
+    throw Error(path.string(),
+                "cannot create temporary file " + tmp.string() + " (" + std::strerror(errno) + ")");
   }
   // On any failure the temporary file goes: a full disk leaves no half-written file behind.
   const auto fail = [&](const std::string& what) {

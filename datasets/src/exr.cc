@@ -47,6 +47,73 @@ class MemoryOStream : public Imf::OStream {
   std::size_t pos_ = 0;
 };
 
+// The file's bytes as an OpenEXR input stream (the file is read once, checked, then parsed).
+class MemoryIStream : public Imf::IStream {
+ public:
+  MemoryIStream(const std::string& data, const std::string& name)
+      : Imf::IStream(name.c_str()), data_(data) {}
+
+  bool read(char c[], int n) override {
+    if (n < 0 || pos_ + static_cast<std::size_t>(n) > data_.size()) {
+      throw Iex::InputExc("unexpected end of file");
+    }
+    std::memcpy(c, data_.data() + pos_, static_cast<std::size_t>(n));
+    pos_ += static_cast<std::size_t>(n);
+    return pos_ < data_.size();
+  }
+  uint64_t tellg() override { return pos_; }
+  void seekg(uint64_t pos) override {
+    pos_ = static_cast<std::size_t>(std::min<uint64_t>(pos, data_.size()));
+  }
+
+ private:
+  const std::string& data_;
+  std::size_t pos_ = 0;
+};
+
+// Walks the header's attributes (name, type, int32 size, value) before OpenEXR does: an attribute
+// claiming more bytes than the file holds made OpenEXR allocate (and under ASan clear) that much,
+// 1.9 GB for a 754-byte file found by tests/fuzz/image_fuzz.cc. Refuses multi-part and deep files,
+// which glassbench neither writes nor reads.
+void CheckExrHeader(const std::string& data, const std::string& where) {
+  constexpr std::uint32_t kMagic = 20000630;
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, data.data() + at, 4);
+    return v;
+  };
+  if (data.size() < 8 || u32(0) != kMagic)
+    throw Error(where, "not an OpenEXR file (bad magic number)");
+  const std::uint32_t flags = u32(4);
+  if ((flags & 0xff) != 2)
+    throw Error(where, "unsupported OpenEXR version " + std::to_string(flags & 0xff));
+  if (flags & 0x1800) throw Error(where, "multi-part and deep OpenEXR files are not supported");
+  std::size_t at = 8;
+  auto name = [&](const char* what) {
+    const std::size_t end = data.find('\0', at);
+    if (end == std::string::npos || end - at > 255) {
+      throw Error(where, std::string("truncated or overlong attribute ") + what + " in the header");
+    }
+    const std::string text = data.substr(at, end - at);
+    at = end + 1;
+    return text;
+  };
+  for (;;) {
+    const std::string attribute = name("name");
+    if (attribute.empty()) return;  // the end of the header
+    name("type");
+    if (at + 4 > data.size())
+      throw Error(where, "truncated header at attribute '" + attribute + "'");
+    const std::uint32_t size = u32(at);
+    at += 4;
+    if (size > data.size() - at) {
+      throw Error(where, "header attribute '" + attribute + "' claims " + std::to_string(size) +
+                             " bytes, more than the file holds");
+    }
+    at += size;
+  }
+}
+
 std::string ChannelNames(const Imf::ChannelList& channels) {
   std::string names;
   for (auto it = channels.begin(); it != channels.end(); ++it) {
@@ -57,7 +124,10 @@ std::string ChannelNames(const Imf::ChannelList& channels) {
 
 cv::Mat ReadExrUnchecked(const std::filesystem::path& path) {
   const std::string where = path.string();
-  Imf::InputFile file(path.c_str());
+  const std::string data = ReadFileToString(path);
+  CheckExrHeader(data, where);
+  MemoryIStream stream(data, where);
+  Imf::InputFile file(stream);
   const Imf::Header& header = file.header();
   const Imath::Box2i window = header.dataWindow();
   const std::int64_t width = std::int64_t{window.max.x} - window.min.x + 1;

@@ -8,11 +8,13 @@ add_library(glassbench_fuzz_support STATIC fuzz_support.cc)
 target_include_directories(glassbench_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(glassbench_fuzz_support PUBLIC glassbench::datasets PRIVATE glassbench_warnings)
 
+add_custom_target(fuzz_targets)  # every target (scripts/fuzz.sh --replay builds it)
 foreach(source ${fuzz_sources})
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "_fuzz$" "" name ${stem})
   set(target fuzz_${name})
   add_executable(${target} ${source})
+  add_dependencies(fuzz_targets ${target})
   # The file readers need the lower modules only (so that they build first); the suite and scene
   # files need the scenarios module.
   if(name MATCHES "_yaml$")

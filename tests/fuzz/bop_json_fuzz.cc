@@ -13,13 +13,27 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       "input.json", glassbench::fuzz::AsText(data + 1, size - 1));
   ExpectCleanOutcome([&] {
     switch (data[0] % 7) {
-      case 0: gd::ReadBopCamera(path); break;
-      case 1: gd::ReadSceneCamera(path, 64, 48); break;
-      case 2: gd::ReadModelsInfo(path); break;
-      case 3: gd::ReadTestTargets(path); break;
-      case 4: gd::ReadSceneMeta(path); break;
-      case 5: gd::ReadSceneGt(path); break;
-      default: gd::ReadSceneGtInfo(path); break;
+      case 0:
+        gd::ReadBopCamera(path);
+        break;
+      case 1:
+        gd::ReadSceneCamera(path, 64, 48);
+        break;
+      case 2:
+        gd::ReadModelsInfo(path);
+        break;
+      case 3:
+        gd::ReadTestTargets(path);
+        break;
+      case 4:
+        gd::ReadSceneMeta(path);
+        break;
+      case 5:
+        gd::ReadSceneGt(path);
+        break;
+      default:
+        gd::ReadSceneGtInfo(path);
+        break;
     }
   });
   return 0;

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   glassbench::fuzz::ExpectCleanOutcome([&] {
     const gd::AnnotatedDataset annotated = gd::AnnotatedDataset::Open(root, "test");
     const gd::BopDataset& dataset = annotated.dataset();
-    for (const auto& [scene_id, scene] : dataset.scenes()) {
+    for (const auto& [id, scene] : dataset.scenes()) {
+      const int scene_id = id;  // clang 14 lambdas cannot capture a structured binding
       for (const int im_id : scene.image_ids) {
         glassbench::fuzz::ExpectCleanOutcome([&] { dataset.LoadObservation(scene_id, im_id); });
         glassbench::fuzz::ExpectCleanOutcome(

@@ -66,8 +66,8 @@ std::vector<std::pair<std::string, std::string>> SplitArchive(std::string_view i
   if (pos != 0 && pos != std::string_view::npos) ++pos;
   while (pos != std::string_view::npos && pos < input.size()) {
     const std::size_t line_end = input.find('\n', pos);
-    const std::string_view name =
-        input.substr(pos + 3, (line_end == std::string_view::npos ? input.size() : line_end) - pos - 3);
+    const std::string_view name = input.substr(
+        pos + 3, (line_end == std::string_view::npos ? input.size() : line_end) - pos - 3);
     const std::size_t body = line_end == std::string_view::npos ? input.size() : line_end + 1;
     const std::size_t next = input.find("\n@@ ", body == 0 ? 0 : body - 1);
     const std::size_t body_end = next == std::string_view::npos ? input.size() : next;

@@ -1,11 +1,12 @@
 #pragma once
 // The shared half of the libFuzzer targets in tests/fuzz/ (docs/reliability.md).
 //
-// Every glassbench reader takes a path, so a target writes the fuzzer's bytes into a private scratch
-// folder and reads them back through the same function the commands call. The one accepted outcome
-// of a bad input is glassbench::Error (the "file: what" message the CLI prints with exit 2); any
-// other exception escapes the target (libFuzzer reports it as a crash), a GB_CHECK failure ends the
-// process (exit 3, or abort with GLASSBENCH_ABORT_ON_CHECK=1), and the sanitizers report the rest.
+// Every glassbench reader takes a path, so a target writes the fuzzer's bytes into a private
+// scratch folder and reads them back through the same function the commands call. The one accepted
+// outcome of a bad input is glassbench::Error (the "file: what" message the CLI prints with exit
+// 2); any other exception escapes the target (libFuzzer reports it as a crash), a GB_CHECK failure
+// ends the process (exit 3, or abort with GLASSBENCH_ABORT_ON_CHECK=1), and the sanitizers report
+// the rest.
 //
 // Inputs that are several files (a dataset, an evaluation folder) use a plain archive: sections
 // that each start with a line "@@ RELATIVE/PATH", the rest of the section being the file's bytes

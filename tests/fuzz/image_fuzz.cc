@@ -17,14 +17,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         [&] { gd::DecodeMaskRuns(bytes, "fuzz.detections.csv:2: mask"); });
     return 0;
   }
-  const auto path = glassbench::fuzz::WriteScratchFile(reader == 4 ? "image.exr" : "image.png", bytes);
+  const auto path =
+      glassbench::fuzz::WriteScratchFile(reader == 4 ? "image.exr" : "image.png", bytes);
   glassbench::fuzz::ExpectCleanOutcome([&] {
     switch (reader) {
-      case 0: gd::ReadDepthPng(path, 0.1); break;
-      case 1: gd::ReadGrayImage(path); break;
-      case 2: gd::ReadGray16Image(path); break;
-      case 3: gd::ReadColorImage(path); break;
-      default: gd::ReadExr(path); break;
+      case 0:
+        gd::ReadDepthPng(path, 0.1);
+        break;
+      case 1:
+        gd::ReadGrayImage(path);
+        break;
+      case 2:
+        gd::ReadGray16Image(path);
+        break;
+      case 3:
+        gd::ReadColorImage(path);
+        break;
+      default:
+        gd::ReadExr(path);
+        break;
     }
   });
   return 0;

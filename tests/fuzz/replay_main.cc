@@ -47,9 +47,10 @@ int main(int argc, char** argv) {
       std::printf("%s: rejected: %s\n", input.c_str(), rejections.last_message.c_str());
     }
   }
-  std::printf("replay: %zu inputs, no finding (%zu rejected with an error; GLASSBENCH_FUZZ_VERBOSE=1 "
-              "names them)\n",
-              inputs.size(), rejections.count);
+  std::printf(
+      "replay: %zu inputs, no finding (%zu rejected with an error; GLASSBENCH_FUZZ_VERBOSE=1 "
+      "names them)\n",
+      inputs.size(), rejections.count);
   if (expect_accepted && rejections.count > 0) {
     std::fprintf(stderr, "replay: %zu seed inputs were rejected (expected none); last: %s\n",
                  rejections.count, rejections.last_message.c_str());

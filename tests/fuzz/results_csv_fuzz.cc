@@ -21,9 +21,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const auto path = glassbench::fuzz::WriteScratchFile("input.csv", bytes);
     switch (reader) {
-      case 0: gd::ReadBopResults(path, gd::ResultsReadOptions{}); break;
-      case 1: gd::ReadStageTimes(path); break;
-      default: gd::ReadDetections(path); break;
+      case 0:
+        gd::ReadBopResults(path, gd::ResultsReadOptions{});
+        break;
+      case 1:
+        gd::ReadStageTimes(path);
+        break;
+      default:
+        gd::ReadDetections(path);
+        break;
     }
   });
   return 0;

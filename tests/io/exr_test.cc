@@ -1,5 +1,7 @@
 #include "glassbench/datasets/exr.h"
 
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -133,13 +135,35 @@ TEST(ExrReadErrors, NotAnExrFile) {
   const auto path = dir / "text.exr";
   WriteText(path,
             "this is not an OpenEXR file, just some text that is long enough to hold a header\n");
-  GB_EXPECT_ERROR(ReadExr(path), path.string(), "cannot read EXR");
+  GB_EXPECT_ERROR(ReadExr(path), path.string(), "not an OpenEXR file");
   const auto png = dir / "image.exr";
   std::vector<uchar> bytes;
   cv::imencode(".png", cv::Mat(4, 4, CV_8UC1, cv::Scalar(7)), bytes);
   WriteText(png, std::string(bytes.begin(), bytes.end()));
   GB_EXPECT_ERROR(ReadExr(png), png.string());
   GB_EXPECT_ERROR(ReadExr(dir / "absent.exr"), (dir / "absent.exr").string());
+}
+
+// Found by tests/fuzz/image_fuzz.cc: a 754-byte file whose "channels" attribute claims 1.9 GB
+// made OpenEXR allocate that much before failing (and time out under ASan). The header is walked
+// first now; multi-part and deep files are refused by name.
+TEST(ExrReadErrors, AHeaderAttributeLargerThanTheFileIsRefusedBeforeAllocating) {
+  ScratchDir dir("exr");
+  WriteExr(dir / "good.exr", RandomImage(8, 8, CV_32FC1, 2));
+  std::string bytes = ReadFileToString(dir / "good.exr");
+  const std::size_t channels = bytes.find("channels");
+  ASSERT_NE(channels, std::string::npos);
+  const std::size_t size_at = bytes.find('\0', bytes.find('\0', channels) + 1) + 1;
+  const std::uint32_t huge = 1936286720u;
+  std::memcpy(bytes.data() + size_at, &huge, 4);
+  WriteText(dir / "huge.exr", bytes);
+  GB_EXPECT_ERROR(ReadExr(dir / "huge.exr"), (dir / "huge.exr").string(),
+                  "attribute 'channels' claims 1936286720 bytes, more than the file holds");
+  std::string deep = ReadFileToString(dir / "good.exr");
+  deep[5] = static_cast<char>(deep[5] | 0x10);  // the multi-part flag, bit 12 of the version field
+  WriteText(dir / "multipart.exr", deep);
+  GB_EXPECT_ERROR(ReadExr(dir / "multipart.exr"), (dir / "multipart.exr").string(),
+                  "multi-part and deep");
 }
 
 TEST(ExrReadErrors, UnsupportedChannelLayoutListsChannels) {

@@ -26,8 +26,9 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 // A suite whose one entry expands to `objects` x `values` scenes.
 std::string SweptSuite(int objects, int values) {
-  std::string text = "suite: big\nvariants: [lysenkov2012]\nscenes:\n  - name: s\n    frames: 1\n"
-                     "    for_each_object: [";
+  std::string text =
+      "suite: big\nvariants: [lysenkov2012]\nscenes:\n  - name: s\n    frames: 1\n"
+      "    for_each_object: [";
   for (int i = 0; i < objects; ++i) text += (i ? ", " : "") + std::string(i % 2 ? "glass" : "bank");
   text += "]\n    sweep:\n      key: camera.distance\n      values: [";
   for (int i = 0; i < values; ++i) text += (i ? ", " : "") + std::to_string(0.8 + 1e-4 * i);
@@ -59,8 +60,7 @@ TEST(Limits, ACsvFileBeyondTheRowLimitIsRefusedNamingTheLine) {
     while (reader.Next(&row)) ++rows;
   });
   EXPECT_EQ(rows, datasets::kMaxCsvRows);
-  EXPECT_NE(message.find("big.csv:" + std::to_string(datasets::kMaxCsvRows + 2)),
-            std::string::npos)
+  EXPECT_NE(message.find("big.csv:" + std::to_string(datasets::kMaxCsvRows + 2)), std::string::npos)
       << message;
   EXPECT_NE(message.find("more than 10000000 data rows"), std::string::npos) << message;
 }

@@ -16,9 +16,9 @@
 
 namespace glassbench::datasets {
 
-// The most data rows one CSV file may have (results, side files, evaluation tables; docs/datasets.md
-// Limits): ten times the largest BOP results file of the BOP challenges, and what 2 GiB of memory
-// holds as estimates. CsvReader::Next throws Error naming FILE:LINE beyond it.
+// The most data rows one CSV file may have (results, side files, evaluation tables;
+// docs/datasets.md Limits): ten times the largest BOP results file of the BOP challenges, and what
+// 2 GiB of memory holds as estimates. CsvReader::Next throws Error naming FILE:LINE beyond it.
 inline constexpr std::size_t kMaxCsvRows = 10'000'000;
 
 struct CsvReadOptions {
