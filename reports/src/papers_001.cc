@@ -315,7 +315,7 @@ Section Papers001Section(const EvaluationData& data, const std::filesystem::path
                      std::to_string(i.im_id) + " obj " + std::to_string(i.obj_id) + ": " + s.method;
         plot.x_label = "height above the table (mm)";
         plot.y_label = "radius (mm)";
-        Series e{"reconstructed", {}, {}}, t{"true model", {}, {}};
+        Series e{"reconstructed", {}, {}}, model{"true model", {}, {}};
         double err = 0.0;
         int both = 0;
         for (std::size_t b = 0; b < est.size(); ++b) {
@@ -329,10 +329,10 @@ Section Papers001Section(const EvaluationData& data, const std::filesystem::path
         }
         for (std::size_t b = 0; b < truth.size(); ++b) {
           if (truth[b] < 0.0) continue;
-          t.x.push_back((b + 0.5) * kBin * 1000.0);
-          t.y.push_back(truth[b] * 1000.0);
+          model.x.push_back((b + 0.5) * kBin * 1000.0);
+          model.y.push_back(truth[b] * 1000.0);
         }
-        plot.series = {e, t};
+        plot.series = {e, model};
         plot.y_min = 0.0;
         section.line_plots.push_back(std::move(plot));
         list.rows.push_back({Cell::Text("profiles/" + s.method + "/" + name),
