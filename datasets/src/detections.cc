@@ -14,6 +14,7 @@
 namespace glassbench::datasets {
 namespace {
 
+constexpr double kMaxBoxPixels = 1e6;  // far beyond any camera; keeps the int cast defined
 constexpr const char* kHeader = "scene_id,im_id,obj_id,label,score,box,position,mask";
 
 bool ValidLabel(std::string_view label) {
@@ -148,6 +149,12 @@ std::vector<Detection> ReadDetections(const std::filesystem::path& path,
       const std::vector<double> box = ParseCsvNumbers(f[5], 4, where, "box");
       for (double v : box) {
         if (v != std::floor(v)) throw Error(where, "field box: expected whole pixels");
+        // Beyond int the cast below is undefined (found by tests/fuzz/results_csv_fuzz.cc).
+        if (std::abs(v) > kMaxBoxPixels) {
+          throw Error(where, "field box: expected pixels within +-" +
+                                 std::to_string(static_cast<int>(kMaxBoxPixels)) + " (got " +
+                                 NumberText(v) + ")");
+        }
       }
       if (box[2] < 0 || box[3] < 0) throw Error(where, "field box: negative width or height");
       d.box = {static_cast<int>(box[0]), static_cast<int>(box[1]), static_cast<int>(box[2]),

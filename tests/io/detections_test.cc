@@ -77,6 +77,8 @@ TEST(Detections, MalformedFilesAreErrorsNamingLineAndField) {
       {header + "1,0,0,gl\"ass,0.5,,,\n", {":2", "field label"}},
       {header + "1,0,0,glass,0.5,1 2 3,,\n", {":2", "field box", "4"}},
       {header + "1,0,0,glass,0.5,1 2 -3 4,,\n", {":2", "field box", "negative"}},
+      // Found by tests/fuzz/results_csv_fuzz.cc: a box beyond int was an undefined cast.
+      {header + "1,0,0,glass,0.5,6.66667e+32 2 3 4,,\n", {":2", "field box", "+-1000000"}},
       {header + "1,0,0,glass,0.5,,1 2,\n", {":2", "field position", "3"}},
       {header + "1,0,0,glass,0.5,,,4x2:3 3\n", {":2", "field mask", "6 of 8"}},
       {header + "1,0,0,glass,0.5,,,4x2:3 9\n", {":2", "field mask", "exceed"}},
