@@ -9,6 +9,7 @@ target_include_directories(glassbench_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(glassbench_fuzz_support PUBLIC glassbench::datasets PRIVATE glassbench_warnings)
 
 add_custom_target(fuzz_targets)  # every target (scripts/fuzz.sh --replay builds it)
+add_custom_target(fuzz_file_targets)  # the file readers only: no simulator or engine to build (CI)
 foreach(source ${fuzz_sources})
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "_fuzz$" "" name ${stem})
@@ -19,6 +20,8 @@ foreach(source ${fuzz_sources})
   # files need the scenarios module.
   if(name MATCHES "_yaml$")
     target_link_libraries(${target} PRIVATE glassbench::scenarios)
+  else()
+    add_dependencies(fuzz_file_targets ${target})
   endif()
   target_link_libraries(${target} PRIVATE glassbench_fuzz_support glassbench::reports
                         glassbench_warnings)
