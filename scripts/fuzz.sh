@@ -3,6 +3,8 @@
 #   scripts/fuzz.sh TARGET SECONDS     e.g. scripts/fuzz.sh ply 600
 #   scripts/fuzz.sh --list             the targets (tests/fuzz/*_fuzz.cc)
 #   scripts/fuzz.sh --replay           every corpus and regression input once, no fuzzing
+#   scripts/fuzz.sh --ci SECONDS       CI: the file-reader targets only (no simulator or engine to build):
+#                                      their inputs replayed, then each fuzzed for SECONDS
 # Builds into build-fuzz/ (GLASSBENCH_FUZZ=ON), starts from tests/fuzz/corpus/TARGET (never modified:
 # new inputs go to build-fuzz/corpus/TARGET) and writes a crashing input to build-fuzz/findings/TARGET/.
 # A finding exits non-zero; add the input to tests/fuzz/regressions/TARGET/ with the fix.
@@ -12,7 +14,7 @@ cd "$(dirname "$0")/.."
 list() { for f in tests/fuzz/*_fuzz.cc; do basename "$f" _fuzz.cc; done; }
 if [ "${1:-}" = --list ]; then list; exit 0; fi
 if [ $# -lt 1 ] || { [ "$1" != --replay ] && [ $# -ne 2 ]; }; then
-  echo "usage: scripts/fuzz.sh TARGET SECONDS | --replay | --list" >&2
+  echo "usage: scripts/fuzz.sh TARGET SECONDS | --ci SECONDS | --replay | --list" >&2
   exit 2
 fi
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 is needed (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
@@ -28,6 +30,23 @@ jobs=${GLASSBENCH_JOBS:-$(nproc)}
 if [ "$1" = --replay ]; then
   cmake --build build-fuzz -j "$jobs" --target fuzz_targets
   ctest --test-dir build-fuzz -L fuzz --output-on-failure -j "$jobs"
+  exit 0
+fi
+
+if [ "$1" = --ci ]; then
+  cmake --build build-fuzz -j "$jobs" --target fuzz_file_targets
+  file_targets=$(list | grep -v '_yaml$')
+  ctest --test-dir build-fuzz -L fuzz --output-on-failure -j "$jobs" \
+    -R "^fuzz_replay_($(echo $file_targets | tr ' ' '|'))\$"
+  for t in $file_targets; do
+    log=build-fuzz/fuzz-$t.log
+    if ! "$0" "$t" "$2" >"$log" 2>&1; then
+      tail -60 "$log"
+      echo "fuzz.sh: fuzz_$t found a failure (input in build-fuzz/findings/$t/)" >&2
+      exit 1
+    fi
+    echo "fuzz_$t: $(grep -h 'stat::number_of_executed_units' "$log" | awk '{print $2}') inputs in $2 s, no finding"
+  done
   exit 0
 fi
 
