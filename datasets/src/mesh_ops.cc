@@ -359,4 +359,27 @@ Aabb ComputeBounds(const std::vector<Eigen::Vector3d>& points) {
   return box;
 }
 
+std::vector<double> ModelRadiusProfile(const ObjectModel& model, double bin_m) {
+  const Eigen::Vector3d up = model.up_axis_in_obj.normalized();
+  std::vector<double> radii;
+  auto add = [&](const Eigen::Vector3d& v) {
+    const Eigen::Vector3d rel = v - model.base_point_in_obj;
+    const double h = rel.dot(up);
+    if (h < 0.0) return;
+    const auto bin = static_cast<std::size_t>(h / bin_m);
+    if (bin >= radii.size()) radii.resize(bin + 1, -1.0);
+    radii[bin] = std::max(radii[bin], (rel - h * up).norm());
+  };
+  for (const Eigen::Vector3d& v : model.mesh.vertices) add(v);
+  for (const Eigen::Vector3i& f : model.mesh.faces) {
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector3d& a = model.mesh.vertices[static_cast<std::size_t>(f[e])];
+      const Eigen::Vector3d& b = model.mesh.vertices[static_cast<std::size_t>(f[(e + 1) % 3])];
+      const int steps = static_cast<int>(std::abs((b - a).dot(up)) / (0.5 * bin_m));
+      for (int k = 1; k <= steps; ++k) add(a + (b - a) * (static_cast<double>(k) / (steps + 1)));
+    }
+  }
+  return radii;
+}
+
 }  // namespace glassbench::datasets

@@ -10,6 +10,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/ground_truth.h"
+#include "glassbench/datasets/mesh_ops.h"
 #include "glassbench/datasets/ply.h"
 #include "glassbench/reports/report_writers.h"
 
@@ -21,31 +22,6 @@ constexpr double kDepthlessValidFract = 0.5;
 constexpr double kGraspHorizontalM = 0.01;
 constexpr double kGraspVerticalM = 0.02;
 constexpr double kGraspRadiusM = 0.005;
-
-// The model's largest distance from its up axis per `bin_m` of height above its base (vertices and
-// points along the edges every half bin), m; -1 for a bin without surface.
-std::vector<double> ModelRadii(const datasets::ObjectModel& model, double bin_m) {
-  const Eigen::Vector3d up = model.up_axis_in_obj.normalized();
-  std::vector<double> radii;
-  auto add = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d rel = p - model.base_point_in_obj;
-    const double h = rel.dot(up);
-    if (h < 0.0) return;
-    const auto bin = static_cast<std::size_t>(h / bin_m);
-    if (bin >= radii.size()) radii.resize(bin + 1, -1.0);
-    radii[bin] = std::max(radii[bin], (rel - h * up).norm());
-  };
-  for (const Eigen::Vector3d& v : model.mesh.vertices) add(v);
-  for (const Eigen::Vector3i& f : model.mesh.faces) {
-    for (int e = 0; e < 3; ++e) {
-      const Eigen::Vector3d& a = model.mesh.vertices[static_cast<std::size_t>(f[e])];
-      const Eigen::Vector3d& b = model.mesh.vertices[static_cast<std::size_t>(f[(e + 1) % 3])];
-      const int steps = static_cast<int>(std::abs((b - a).dot(up)) / (0.5 * bin_m));
-      for (int k = 1; k <= steps; ++k) add(a + (b - a) * (static_cast<double>(k) / (steps + 1)));
-    }
-  }
-  return radii;
-}
 
 // The radius per `bin_m` of height of a revolved profile's points (object frame, z up), m.
 std::vector<double> CloudRadii(const datasets::TriangleMesh& cloud, double bin_m) {
@@ -308,7 +284,8 @@ Section Papers001Section(const EvaluationData& data, const std::filesystem::path
         if (!std::filesystem::exists(file)) continue;
         const std::vector<double> est =
             CloudRadii(datasets::ReadPly(file, datasets::PlyReadOptions{.scale = 1e-3}), kBin);
-        const std::vector<double> truth = ModelRadii(annotated.dataset().LoadModel(i.obj_id), kBin);
+        const std::vector<double> truth =
+            datasets::ModelRadiusProfile(annotated.dataset().LoadModel(i.obj_id), kBin);
         LinePlot plot;
         plot.id = "papers001_profile_" + IdSafe(s.method) + "_" + std::to_string(shown);
         plot.title = "Profile r(h), scene " + std::to_string(i.scene_id) + " image " +

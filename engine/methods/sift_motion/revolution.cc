@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "glassbench/datasets/mesh_ops.h"
+
 namespace glassbench::engine {
 
 std::optional<Eigen::Vector3d> TriangulateVerticalAxis(const std::vector<AxisObservation>& views,
@@ -105,27 +107,7 @@ std::optional<Eigen::Vector3d> TriangulateVerticalAxisRobust(
 RadiusProfile ModelRadiusProfile(const datasets::ObjectModel& model, double bin_m) {
   RadiusProfile profile;
   profile.bin_m = bin_m;
-  const Eigen::Vector3d up = model.up_axis_in_obj.normalized();
-  auto add = [&](const Eigen::Vector3d& v) {
-    const Eigen::Vector3d rel = v - model.base_point_in_obj;
-    const double h = rel.dot(up);
-    if (h < 0.0) return;
-    const double r = (rel - h * up).norm();
-    const auto bin = static_cast<std::size_t>(h / bin_m);
-    if (bin >= profile.radius_m.size()) profile.radius_m.resize(bin + 1, -1.0);
-    profile.radius_m[bin] = std::max(profile.radius_m[bin], r);
-  };
-  for (const Eigen::Vector3d& v : model.mesh.vertices) add(v);
-  // A wall between two vertex rings far apart (a straight glass's outer wall has vertices at its
-  // ends only) has no vertex in the bins between them: its edges are sampled every half bin.
-  for (const Eigen::Vector3i& f : model.mesh.faces) {
-    for (int e = 0; e < 3; ++e) {
-      const Eigen::Vector3d& a = model.mesh.vertices[static_cast<std::size_t>(f[e])];
-      const Eigen::Vector3d& b = model.mesh.vertices[static_cast<std::size_t>(f[(e + 1) % 3])];
-      const int steps = static_cast<int>(std::abs((b - a).dot(up)) / (0.5 * bin_m));
-      for (int k = 1; k <= steps; ++k) add(a + (b - a) * (static_cast<double>(k) / (steps + 1)));
-    }
-  }
+  profile.radius_m = datasets::ModelRadiusProfile(model, bin_m);
   for (double& r : profile.radius_m) r = std::max(r, 0.0);
   return profile;
 }

@@ -40,6 +40,12 @@ MeshTopologyReport AnalyzeTopology(const TriangleMesh& mesh, double weld_toleran
 // keeps everything else.
 void FinalizeModel(ObjectModel& model, int eval_point_count = 4096, std::uint64_t seed = 0);
 
+// The model's largest distance from its up axis (through base_point_in_obj along up_axis_in_obj)
+// in each bin of `bin_m` metres of height above the base point: its vertices and points along its
+// edges every half bin (a straight glass's outer wall has vertices at its ends only); -1 for a bin
+// without surface. papers/001's r_m (the method's trained profiles and the report's true ones).
+std::vector<double> ModelRadiusProfile(const ObjectModel& model, double bin_m);
+
 // The largest |coordinate| of a model vertex, metres: models are table-top objects, and a vertex
 // farther out (a unit slip, a corrupt file) would put the scene's bounds and the renderer's ray
 // arithmetic out of range. Documented in docs/simulator.md (limits).
