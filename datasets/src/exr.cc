@@ -5,6 +5,7 @@
 #include <cstring>
 #include <exception>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <OpenEXR/IexBaseExc.h>
@@ -73,8 +74,9 @@ class MemoryIStream : public Imf::IStream {
 
 // Walks the header's attributes (name, type, int32 size, value) before OpenEXR does: an attribute
 // claiming more bytes than the file holds made OpenEXR allocate (and under ASan clear) that much,
-// 1.9 GB for a 754-byte file found by tests/fuzz/image_fuzz.cc. Refuses multi-part and deep files,
-// which glassbench neither writes nor reads.
+// 1.9 GB for a 754-byte file found by tests/fuzz/image_fuzz.cc. Every size is checked against the
+// file, and the attributes OpenEXR parses by content must fill their size exactly. Refuses
+// multi-part and deep files, which glassbench neither writes nor reads.
 void CheckExrHeader(const std::string& data, const std::string& where) {
   constexpr std::uint32_t kMagic = 20000630;
   auto u32 = [&](std::size_t at) {
@@ -101,14 +103,39 @@ void CheckExrHeader(const std::string& data, const std::string& where) {
   for (;;) {
     const std::string attribute = name("name");
     if (attribute.empty()) return;  // the end of the header
-    name("type");
-    if (at + 4 > data.size())
+    const std::string type = name("type");
+    if (at + 4 > data.size()) {
       throw Error(where, "truncated header at attribute '" + attribute + "'");
+    }
     const std::uint32_t size = u32(at);
     at += 4;
     if (size > data.size() - at) {
       throw Error(where, "header attribute '" + attribute + "' claims " + std::to_string(size) +
                              " bytes, more than the file holds");
+    }
+    // OpenEXR reads these two by their content, not their size: a channel list whose end is not
+    // where its size says (a fuzzed file then had OpenEXR read a 1.8 GB attribute from the
+    // middle of it), and a preview image whose pixels are not its size, are refused here.
+    const std::string_view value(data.data() + at, size);
+    if (type == "chlist") {
+      std::size_t c = 0;
+      while (c < value.size() && value[c] != '\0') {
+        const std::size_t end = value.find('\0', c);
+        if (end == std::string_view::npos || end + 1 + 16 > value.size()) {
+          throw Error(where, "malformed channel list in attribute '" + attribute + "'");
+        }
+        c = end + 1 + 16;  // name, pixel type, pLinear + reserved, x and y sampling
+      }
+      if (c + 1 != value.size()) {
+        throw Error(where, "channel list of attribute '" + attribute + "' does not end where its " +
+                               std::to_string(size) + " bytes do");
+      }
+    } else if (type == "preview") {
+      const std::uint64_t w = size >= 8 ? u32(at) : 0, h = size >= 8 ? u32(at + 4) : 0;
+      if (size < 8 || 8 + 4 * w * h != size) {
+        throw Error(where, "preview image of attribute '" + attribute + "' does not fill its " +
+                               std::to_string(size) + " bytes");
+      }
     }
     at += size;
   }
