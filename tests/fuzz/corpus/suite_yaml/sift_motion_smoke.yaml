@@ -13,7 +13,7 @@ scenes:
     objects: [goblet, beaker, cup, black_mug]
     seed: 30011
     table: {size: [2.0, 1.2], texture: painting, feature_size: 0.01}
-    background: {wall: true, distance: 0.6, texture: painting}
+    background: {wall: true, distance: 0.6, width: 4.0, texture: painting}
     lighting: {preset: office}
     placement: {pose: upright, region: [[-0.4, -0.01], [0.4, 0.01]], min_gap: 0.05, yaw: random}
     camera:
@@ -28,8 +28,10 @@ scenes:
             - {eye: [0.1042, -0.5909, 0.08], target: [0, 0, 0.08]}
 
 variants:
-  - sift_motion
-  - sift_motion/invalid-depth-only
+  - name: sift_motion
+    options: {profile_dir: "{profiles}"}
+  - name: sift_motion/invalid-depth-only
+    options: {profile_dir: "{profiles}"}
 
 reports:
   title: papers/001 smoke
