@@ -102,6 +102,18 @@ cv::Mat ReadImage(const fs::path& path, int flags, const CameraIntrinsics* expec
   // imread prints warnings and returns an empty Mat for truncated files; decode from memory instead
   // so the failure is ours to report.
   const std::string bytes = ReadFileToString(path);
+  // OpenCV decodes whatever format the bytes are in (EXR, JPEG 2000, TIFF, ...): only PNG and
+  // JPEG go to it, by their signatures. A "PNG" holding an EXR header whose channel list overran
+  // its size had OpenEXR allocate 1.7 GB through imdecode (found by tests/fuzz/image_fuzz.cc).
+  const bool png = bytes.rfind("\x89PNG\r\n\x1a\n", 0) == 0;
+  const bool jpeg = bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xff &&
+                    static_cast<unsigned char>(bytes[1]) == 0xd8 &&
+                    static_cast<unsigned char>(bytes[2]) == 0xff;
+  if (!png && !jpeg) {
+    throw Error(path.string(),
+                "not a PNG or JPEG file (its first bytes are neither signature; glassbench reads "
+                "dataset images in these two formats)");
+  }
   cv::Mat image;
   try {
     image = cv::imdecode(

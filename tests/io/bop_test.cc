@@ -495,6 +495,15 @@ TEST_F(BopMalformed, ImagesOfTheWrongKindSizeOrTruncated) {
     GB_EXPECT_ERROR(ReadDepthPng(dir_ / "cut.png", 1.0, &k), "cut.png");
   }
   GB_EXPECT_ERROR(ReadGrayImage(dir_ / "none.png"), "none.png", "not found");
+  // Only PNG and JPEG reach OpenCV's decoder: a TIFF or an EXR named .png is refused by its
+  // signature (an EXR header through imdecode made OpenEXR allocate 1.7 GB: tests/fuzz).
+  cv::imwrite((dir_ / "tiff.tif").string(), depth16);
+  WriteText(dir_ / "tiff.png", ReadFileToString(dir_ / "tiff.tif"));
+  GB_EXPECT_ERROR(ReadDepthPng(dir_ / "tiff.png", 1.0, &k), "tiff.png", "not a PNG or JPEG");
+  cv::imwrite((dir_ / "jpeg.jpg").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3)));
+  EXPECT_EQ(ReadColorImage(dir_ / "jpeg.jpg", &k).cols, 64);
+  WriteText(dir_ / "exr.png", "\x76\x2f\x31\x01\x02\x00\x00\x00channels");
+  GB_EXPECT_ERROR(ReadGrayImage(dir_ / "exr.png"), "exr.png", "not a PNG or JPEG");
 }
 
 TEST_F(BopMalformed, DatasetLevelErrors) {
