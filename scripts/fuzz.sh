@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Fuzzes one reader with libFuzzer (clang-14, ASan + UBSan; docs/reliability.md):
-#   scripts/fuzz.sh TARGET SECONDS     e.g. scripts/fuzz.sh ply 600
+#   scripts/fuzz.sh TARGET SECONDS     e.g. scripts/fuzz.sh model 600
 #   scripts/fuzz.sh --list             the targets (tests/fuzz/*_fuzz.cc)
 #   scripts/fuzz.sh --replay           every corpus and regression input once, no fuzzing
 #   scripts/fuzz.sh --ci SECONDS       CI: the file-reader targets only (no simulator or engine to build):
-#                                      their inputs replayed, then each fuzzed for SECONDS
+#                                      their inputs replayed, then each fuzzed for SECONDS with the
+#                                      fixed seed 1 (the same inputs in the same order on every run)
 # Builds into build-fuzz/ (GLASSBENCH_FUZZ=ON), starts from tests/fuzz/corpus/TARGET (never modified:
 # new inputs go to build-fuzz/corpus/TARGET) and writes a crashing input to build-fuzz/findings/TARGET/.
 # A finding exits non-zero; add the input to tests/fuzz/regressions/TARGET/ with the fix.
-# GLASSBENCH_FUZZ_JOBS runs that many fuzzing processes of the target at once (default 1).
+# GLASSBENCH_FUZZ_JOBS runs that many fuzzing processes of the target at once (default 1);
+# GLASSBENCH_FUZZ_SEED fixes libFuzzer's seed (default: from the clock).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 list() { for f in tests/fuzz/*_fuzz.cc; do basename "$f" _fuzz.cc; done; }
@@ -40,7 +42,7 @@ if [ "$1" = --ci ]; then
     -R "^fuzz_replay_($(echo $file_targets | tr ' ' '|'))\$"
   for t in $file_targets; do
     log=build-fuzz/fuzz-$t.log
-    if ! "$0" "$t" "$2" >"$log" 2>&1; then
+    if ! GLASSBENCH_FUZZ_SEED=1 "$0" "$t" "$2" >"$log" 2>&1; then
       tail -60 "$log"
       echo "fuzz.sh: fuzz_$t found a failure (input in build-fuzz/findings/$t/)" >&2
       exit 1
@@ -61,6 +63,7 @@ dict=()
 [ -f "tests/fuzz/dictionaries/$target.dict" ] && dict=(-dict="tests/fuzz/dictionaries/$target.dict")
 fork=()
 [ "${GLASSBENCH_FUZZ_JOBS:-1}" -gt 1 ] && fork=(-fork="$GLASSBENCH_FUZZ_JOBS")
+[ -n "${GLASSBENCH_FUZZ_SEED:-}" ] && fork+=(-seed="$GLASSBENCH_FUZZ_SEED")
 echo "fuzz.sh: fuzz_$target for ${seconds} s (corpus $work, findings $findings)"
 "build-fuzz/tests/fuzz/fuzz_$target" "$work" "${seeds[@]}" "${dict[@]}" "${fork[@]}" \
   -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=65536 \
