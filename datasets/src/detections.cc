@@ -14,7 +14,8 @@
 namespace glassbench::datasets {
 namespace {
 
-constexpr double kMaxBoxPixels = 1e6;  // far beyond any camera; keeps the int cast defined
+constexpr double kMaxBoxPixels = 1e6;
+constexpr long kMaxMaskPixels = 4096L * 4096L;  // far beyond any camera; keeps the int cast defined
 constexpr const char* kHeader = "scene_id,im_id,obj_id,label,score,box,position,mask";
 
 bool ValidLabel(std::string_view label) {
@@ -68,6 +69,13 @@ cv::Mat DecodeMaskRuns(std::string_view text, const std::string& where, cv::Size
   const int w = ParseCsvInt(std::string(text.substr(0, x)), where, "mask width");
   const int h = ParseCsvInt(std::string(text.substr(x + 1, colon - x - 1)), where, "mask height");
   if (w <= 0 || h <= 0) throw Error(where, "field mask: the size must be positive");
+  // A size is allocated before the runs are read: 40000x30000 took 1.2 GB (found by
+  // tests/fuzz/image_fuzz.cc). No camera glassbench reads comes near the cap.
+  if (static_cast<long>(w) * h > kMaxMaskPixels) {
+    throw Error(where, "field mask: " + std::to_string(w) + "x" + std::to_string(h) +
+                           " is more than " + std::to_string(kMaxMaskPixels) +
+                           " pixels (4096 x 4096), the limit for a mask");
+  }
   if (!expected.empty() && cv::Size(w, h) != expected) {
     throw Error(where, "field mask: " + std::to_string(w) + "x" + std::to_string(h) +
                            " differs from the image size " + std::to_string(expected.width) + "x" +

@@ -83,6 +83,8 @@ TEST(Detections, MalformedFilesAreErrorsNamingLineAndField) {
       {header + "1,0,0,glass,0.5,,,4x2:3 3\n", {":2", "field mask", "6 of 8"}},
       {header + "1,0,0,glass,0.5,,,4x2:3 9\n", {":2", "field mask", "exceed"}},
       {header + "1,0,0,glass,0.5,,,42\n", {":2", "field mask", "WxH"}},
+      // Found by tests/fuzz/image_fuzz.cc: the size was allocated before the runs were read.
+      {header + "1,0,0,glass,0.5,,,40000x30000:1200000000\n", {":2", "field mask", "16777216"}},
       {header + "\n1,9,0,glass,0.5,,,\n", {":3", "scene 1 image 9", "not in the dataset"}},
   };
   for (const Case& c : cases) {
