@@ -25,6 +25,7 @@ namespace {
 // A corrupt header can claim any data window; refuse images above this many pixels before
 // allocating.
 constexpr std::int64_t kMaxPixels = std::int64_t{1} << 28;
+constexpr std::int64_t kMaxSide = 16384;
 
 // Collects what OpenEXR writes, so that the finished file can go through WriteFileAtomically (fsync
 // and rename, like every other output) instead of OpenEXR writing the target path in place.
@@ -119,7 +120,13 @@ void CheckExrHeader(const std::string& data, const std::string& where) {
     const std::string_view value(data.data() + at, size);
     if (type == "chlist") {
       std::size_t c = 0;
+      int count = 0;
       while (c < value.size() && value[c] != '\0') {
+        // OpenEXR sizes its line buffers by channels x width before reading a pixel.
+        if (++count > 4) {
+          throw Error(where, "more than 4 channels in attribute '" + attribute +
+                                 "' (glassbench reads R, G, B or a single channel)");
+        }
         const std::size_t end = value.find('\0', c);
         if (end == std::string_view::npos || end + 1 + 16 > value.size()) {
           throw Error(where, "malformed channel list in attribute '" + attribute + "'");
@@ -129,6 +136,18 @@ void CheckExrHeader(const std::string& data, const std::string& where) {
       if (c + 1 != value.size()) {
         throw Error(where, "channel list of attribute '" + attribute + "' does not end where its " +
                                std::to_string(size) + " bytes do");
+      }
+    } else if (attribute == "dataWindow" && type == "box2i" && size == 16) {
+      // The decompressor's buffers are sized by the width before the pixel check of
+      // ReadExrUnchecked (a fuzzed 754-byte file had OpenEXR allocate 520 MB).
+      std::int32_t box[4];
+      std::memcpy(box, value.data(), 16);
+      const std::int64_t width = std::int64_t{box[2]} - box[0] + 1;
+      const std::int64_t height = std::int64_t{box[3]} - box[1] + 1;
+      if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide) {
+        throw Error(where, "implausible data window " + std::to_string(width) + "x" +
+                               std::to_string(height) + " (at most " + std::to_string(kMaxSide) +
+                               " pixels a side)");
       }
     } else if (type == "preview") {
       const std::uint64_t w = size >= 8 ? u32(at) : 0, h = size >= 8 ? u32(at + 4) : 0;

@@ -159,6 +159,16 @@ TEST(ExrReadErrors, AHeaderAttributeLargerThanTheFileIsRefusedBeforeAllocating) 
   WriteText(dir / "huge.exr", bytes);
   GB_EXPECT_ERROR(ReadExr(dir / "huge.exr"), (dir / "huge.exr").string(),
                   "attribute 'channels' claims 1936286720 bytes, more than the file holds");
+  // A data window millions of pixels wide sized OpenEXR's line buffers (520 MB) before any check.
+  std::string wide = ReadFileToString(dir / "good.exr");
+  const std::size_t window = wide.find("dataWindow");
+  ASSERT_NE(window, std::string::npos);
+  const std::size_t box_at = wide.find('\0', wide.find('\0', window) + 1) + 1 + 4;
+  const std::int32_t x_max = 8126479;
+  std::memcpy(wide.data() + box_at + 8, &x_max, 4);
+  WriteText(dir / "wide.exr", wide);
+  GB_EXPECT_ERROR(ReadExr(dir / "wide.exr"), (dir / "wide.exr").string(),
+                  "implausible data window 8126480x8");
   std::string deep = ReadFileToString(dir / "good.exr");
   deep[5] = static_cast<char>(deep[5] | 0x10);  // the multi-part flag, bit 12 of the version field
   WriteText(dir / "multipart.exr", deep);
