@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -114,9 +115,41 @@ void CheckExrHeader(const std::string& data, const std::string& where) {
       throw Error(where, "header attribute '" + attribute + "' claims " + std::to_string(size) +
                              " bytes, more than the file holds");
     }
-    // OpenEXR reads these two by their content, not their size: a channel list whose end is not
-    // where its size says (a fuzzed file then had OpenEXR read a 1.8 GB attribute from the
-    // middle of it), and a preview image whose pixels are not its size, are refused here.
+    // OpenEXR reads a typed attribute by its type, not by its size: a box2i declared 122 bytes
+    // long was read as 16 and the rest taken for the next attribute (which then claimed 1.8 GB).
+    static const std::map<std::string, std::uint32_t> kFixedSizes = {{"box2i", 16},
+                                                                     {"box2f", 16},
+                                                                     {"v2i", 8},
+                                                                     {"v2f", 8},
+                                                                     {"v2d", 16},
+                                                                     {"v3i", 12},
+                                                                     {"v3f", 12},
+                                                                     {"v3d", 24},
+                                                                     {"m33f", 36},
+                                                                     {"m33d", 72},
+                                                                     {"m44f", 64},
+                                                                     {"m44d", 128},
+                                                                     {"int", 4},
+                                                                     {"float", 4},
+                                                                     {"double", 8},
+                                                                     {"rational", 8},
+                                                                     {"timecode", 8},
+                                                                     {"keycode", 28},
+                                                                     {"tiledesc", 9},
+                                                                     {"envmap", 1},
+                                                                     {"lineOrder", 1},
+                                                                     {"compression", 1},
+                                                                     {"chromaticities", 32},
+                                                                     {"deepImageState", 1}};
+    if (const auto fixed = kFixedSizes.find(type);
+        fixed != kFixedSizes.end() && fixed->second != size) {
+      throw Error(where, "header attribute '" + attribute + "' of type " + type + " is " +
+                             std::to_string(size) + " bytes (a " + type + " is " +
+                             std::to_string(fixed->second) + ")");
+    }
+    // These two have a size of their own, but OpenEXR reads them by their content: a channel list
+    // whose end is not where its size says (a fuzzed file then had OpenEXR read a 1.8 GB attribute
+    // from the middle of it), and a preview image whose pixels are not its size, are refused here.
     const std::string_view value(data.data() + at, size);
     if (type == "chlist") {
       std::size_t c = 0;
@@ -137,7 +170,7 @@ void CheckExrHeader(const std::string& data, const std::string& where) {
         throw Error(where, "channel list of attribute '" + attribute + "' does not end where its " +
                                std::to_string(size) + " bytes do");
       }
-    } else if (attribute == "dataWindow" && type == "box2i" && size == 16) {
+    } else if (attribute == "dataWindow" && type == "box2i") {
       // The decompressor's buffers are sized by the width before the pixel check of
       // ReadExrUnchecked (a fuzzed 754-byte file had OpenEXR allocate 520 MB).
       std::int32_t box[4];

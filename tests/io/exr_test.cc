@@ -169,6 +169,14 @@ TEST(ExrReadErrors, AHeaderAttributeLargerThanTheFileIsRefusedBeforeAllocating) 
   WriteText(dir / "wide.exr", wide);
   GB_EXPECT_ERROR(ReadExr(dir / "wide.exr"), (dir / "wide.exr").string(),
                   "implausible data window 8126480x8");
+  // A typed attribute whose declared size is not its type's: OpenEXR reads the type's size and
+  // takes the rest for the next attribute.
+  std::string drift = ReadFileToString(dir / "good.exr");
+  const std::uint32_t declared = 20;
+  std::memcpy(drift.data() + box_at - 4, &declared, 4);
+  WriteText(dir / "drift.exr", drift);
+  GB_EXPECT_ERROR(ReadExr(dir / "drift.exr"), (dir / "drift.exr").string(),
+                  "'dataWindow' of type box2i is 20 bytes (a box2i is 16)");
   std::string deep = ReadFileToString(dir / "good.exr");
   deep[5] = static_cast<char>(deep[5] | 0x10);  // the multi-part flag, bit 12 of the version field
   WriteText(dir / "multipart.exr", deep);
