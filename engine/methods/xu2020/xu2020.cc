@@ -249,7 +249,8 @@ const OptionBinder<Xu2020Options>& Binder() {
 MethodEntry Xu2020Method() {
   MethodEntry m;
   m.info = {"xu2020", "papers/002",
-            "extended point cloud (pixel, normal, plane depth) pose fit over 60 rotation anchors "
+            "extended point cloud (pixel, normal, plane depth) pose fit over icosahedral rotation "
+            "anchors "
             "(Ceres), the networks replaced by classical stages or named oracles",
             MethodNeeds{.rgb = true, .depth = true}};
   m.options = Binder().Specs(Xu2020Options{});
