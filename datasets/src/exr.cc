@@ -256,9 +256,7 @@ cv::Mat ReadExrUnchecked(const std::filesystem::path& path) {
 
 cv::Mat ReadExr(const std::filesystem::path& path) {
   const std::string where = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw Error(where, "cannot open file (no such file)");
+  // A missing or non-regular file is ReadFileToString's error (inside ReadExrUnchecked).
   // OpenEXR reports everything by exception (Iex::BaseExc derives from std::exception); none may
   // escape as anything but glassbench::Error.
   try {

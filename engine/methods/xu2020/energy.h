@@ -31,31 +31,42 @@ void TransformPoint(const T* angle_axis, const T* translation, const Eigen::Vect
   for (int i = 0; i < 3; ++i) out[i] += translation[i];
 }
 
+// pi(R p + t) of the two image-space terms; false behind the camera.
+struct Pinhole {
+  explicit Pinhole(const datasets::CameraIntrinsics& camera)
+      : fx(camera.fx), fy(camera.fy), cx(camera.cx), cy(camera.cy) {}
+  template <typename T>
+  bool Project(const T* angle_axis, const T* translation, const Eigen::Vector3d& p, T* u,
+               T* v) const {
+    T q[3];
+    TransformPoint(angle_axis, translation, p, q);
+    if (!(q[2] > T(1e-6))) return false;
+    *u = T(fx) * q[0] / q[2] + T(cx);
+    *v = T(fy) * q[1] / q[2] + T(cy);
+    return true;
+  }
+  double fx, fy, cx, cy;
+};
+
 // (pi(R p + t) - x) / s_uv: 2 residuals.
 struct UvResidual {
   UvResidual(const Eigen::Vector3d& p, const Eigen::Vector2d& x,
              const datasets::CameraIntrinsics& camera, double sigma_px)
-      : p_(p),
-        x_(x),
-        fx_(camera.fx),
-        fy_(camera.fy),
-        cx_(camera.cx),
-        cy_(camera.cy),
-        inverse_sigma_(1.0 / sigma_px) {}
+      : p_(p), x_(x), camera_(camera), inverse_sigma_(1.0 / sigma_px) {}
   template <typename T>
   bool operator()(const T* angle_axis, const T* translation, T* residual) const {
-    T q[3];
-    TransformPoint(angle_axis, translation, p_, q);
-    if (!(q[2] > T(1e-6))) return false;
-    residual[0] = (T(fx_) * q[0] / q[2] + T(cx_) - T(x_.x())) * T(inverse_sigma_);
-    residual[1] = (T(fy_) * q[1] / q[2] + T(cy_) - T(x_.y())) * T(inverse_sigma_);
+    T u, v;
+    if (!camera_.Project(angle_axis, translation, p_, &u, &v)) return false;
+    residual[0] = (u - T(x_.x())) * T(inverse_sigma_);
+    residual[1] = (v - T(x_.y())) * T(inverse_sigma_);
     return true;
   }
 
  private:
   Eigen::Vector3d p_;
   Eigen::Vector2d x_;
-  double fx_, fy_, cx_, cy_, inverse_sigma_;
+  Pinhole camera_;
+  double inverse_sigma_;
 };
 
 // (R n - n_obs) / s_n: 3 residuals (translation unused but kept for one parameter layout).
@@ -83,20 +94,11 @@ using DistanceInterpolator = ceres::BiCubicInterpolator<DistanceGrid>;
 struct SilhouetteResidual {
   SilhouetteResidual(const Eigen::Vector3d& p, const DistanceInterpolator* distance,
                      const datasets::CameraIntrinsics& camera, double sigma_px)
-      : p_(p),
-        distance_(distance),
-        fx_(camera.fx),
-        fy_(camera.fy),
-        cx_(camera.cx),
-        cy_(camera.cy),
-        inverse_sigma_(1.0 / sigma_px) {}
+      : p_(p), distance_(distance), camera_(camera), inverse_sigma_(1.0 / sigma_px) {}
   template <typename T>
   bool operator()(const T* angle_axis, const T* translation, T* residual) const {
-    T q[3];
-    TransformPoint(angle_axis, translation, p_, q);
-    if (!(q[2] > T(1e-6))) return false;
-    const T u = T(fx_) * q[0] / q[2] + T(cx_);
-    const T v = T(fy_) * q[1] / q[2] + T(cy_);
+    T u, v;
+    if (!camera_.Project(angle_axis, translation, p_, &u, &v)) return false;
     T d;
     distance_->Evaluate(v, u, &d);
     residual[0] = d * T(inverse_sigma_);
@@ -106,7 +108,8 @@ struct SilhouetteResidual {
  private:
   Eigen::Vector3d p_;
   const DistanceInterpolator* distance_;
-  double fx_, fy_, cx_, cy_, inverse_sigma_;
+  Pinhole camera_;
+  double inverse_sigma_;
 };
 
 // The plane contact: residual 0 = softmin_tau(d_k) / s_pl, residual 1 + k = max(0, -d_k - margin)
