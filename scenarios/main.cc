@@ -165,7 +165,8 @@ int main(int argc, char** argv) {
       "export",
       "Write library objects as a BOP models folder: DIR/models/obj_XXXXXX.ply (mm), "
       "models_info.json, "
-      "models_glassbench.json (materials), DIR/models_eval/ (evaluation points)");
+      "models_glassbench.json (materials), DIR/models_eval/ (the eval meshes: the evaluation "
+      "points with faces, and their models_info.json)");
   std::string export_dir;
   std::vector<std::string> export_names;
   models_export->add_option("DIR", export_dir, "Output folder (created if needed)")

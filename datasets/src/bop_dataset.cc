@@ -263,9 +263,13 @@ ObjectModel LoadBopModel(const fs::path& root, int obj_id, const ModelInfo& info
 
   const fs::path eval_path = root / "models_eval" / ModelFileName(obj_id);
   if (fs::exists(eval_path)) {
-    model.eval_points_in_obj = ReadPly(eval_path, PlyReadOptions{.scale = 1e-3}).vertices;
+    // Older glassbench folders hold a point cloud here; BOP's (and today's) a mesh with faces.
+    TriangleMesh eval = ReadPly(eval_path, PlyReadOptions{.scale = 1e-3});
+    model.eval_points_in_obj = std::move(eval.vertices);
+    model.eval_faces = std::move(eval.faces);
   } else {
     model.eval_points_in_obj = model.mesh.vertices;
+    model.eval_faces = model.mesh.faces;
   }
   return model;
 }
@@ -308,10 +312,18 @@ void WriteModels(const fs::path& root, const std::vector<ObjectModel>& models) {
     ply.scale = 1e-3;
     ply.write_materials = !model.mesh.face_materials.empty();
     WritePly(models_dir / ModelFileName(model.id), model.mesh, ply);
-    if (!model.eval_points_in_obj.empty()) {
-      TriangleMesh cloud;
-      cloud.vertices = model.eval_points_in_obj;
-      WritePly(root / "models_eval" / ModelFileName(model.id), cloud,
+    {
+      // BOP's eval model: a mesh (the toolkit renders it for VSD) whose vertices are the points M.
+      TriangleMesh eval;
+      if (model.eval_points_in_obj.empty()) {
+        eval.vertices = model.mesh.vertices;
+        eval.faces = model.mesh.faces;
+      } else {
+        eval.vertices = model.eval_points_in_obj;
+        eval.faces = model.eval_faces.empty() ? MakeEvalFaces(model.mesh, model.eval_points_in_obj)
+                                              : model.eval_faces;
+      }
+      WritePly(root / "models_eval" / ModelFileName(model.id), eval,
                PlyWriteOptions{.scale = 1e-3});
     }
     infos[model.id] = MakeModelInfo(model);
@@ -335,6 +347,9 @@ void WriteModels(const fs::path& root, const std::vector<ObjectModel>& models) {
              {"materials", materials}};
   }
   WriteModelsInfo(models_dir / "models_info.json", infos);
+  // The toolkit reads the eval models' own models_info.json (dataset_params model_type "eval"): the
+  // same diameters, boxes and symmetries, so that its thresholds are glassbench's.
+  WriteModelsInfo(root / "models_eval" / "models_info.json", infos);
   json_util::WriteFile(
       models_dir / kModelsMetaFile,
       Json{{"format", "glassbench-models"}, {"version", 1}, {"models", meta_models}});

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <queue>
 #include <random>
 #include <sstream>
 #include <string>
@@ -231,6 +232,178 @@ std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count,
                       s * r * mesh.vertices[t[2]]);
   }
   return samples;
+}
+
+namespace {
+
+// The point of triangle (a, b, c) closest to p as barycentric weights (Ericson, Real-Time Collision
+// Detection, 5.1.5).
+Eigen::Vector3d ClosestBarycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return {1.0, 0.0, 0.0};
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return {0.0, 1.0, 0.0};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    const double v = d1 / (d1 - d3);
+    return {1.0 - v, v, 0.0};
+  }
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return {0.0, 0.0, 1.0};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    const double w = d2 / (d2 - d6);
+    return {1.0 - w, 0.0, w};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0.0, 1.0 - w, w};
+  }
+  const double denom = va + vb + vc;
+  if (!(denom > 0.0)) return {1.0, 0.0, 0.0};  // a degenerate triangle: its first corner
+  const double v = vb / denom, w = vc / denom;
+  return {1.0 - v - w, v, w};
+}
+
+Eigen::Vector3d FromBarycentric(const Eigen::Vector3d& bary, const Eigen::Vector3d& a,
+                                const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return bary[0] * a + bary[1] * b + bary[2] * c;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3i> MakeEvalFaces(const TriangleMesh& mesh,
+                                           const std::vector<Eigen::Vector3d>& points) {
+  if (mesh.faces.empty() || points.empty()) return {};
+  const int nv = static_cast<int>(mesh.vertices.size());
+  const int np = static_cast<int>(points.size());
+  // Split-mesh vertices: the mesh's (0..nv-1), then the points (nv..nv+np-1), at their projections.
+  std::vector<Eigen::Vector3d> position = mesh.vertices;
+  position.resize(static_cast<std::size_t>(nv + np));
+
+  // Nearest face of each point; faces whose bounding sphere is farther than the best are skipped.
+  const std::size_t nf = mesh.faces.size();
+  std::vector<Eigen::Vector3d> centre(nf);
+  std::vector<double> radius(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Eigen::Vector3i& t = mesh.faces[f];
+    centre[f] = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    radius[f] = 0.0;
+    for (int k = 0; k < 3; ++k)
+      radius[f] = std::max(radius[f], (mesh.vertices[t[k]] - centre[f]).norm());
+  }
+  std::vector<std::vector<int>> points_of_face(nf);
+  for (int i = 0; i < np; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_face = 0;
+    for (std::size_t f = 0; f < nf; ++f) {
+      if ((points[i] - centre[f]).norm() - radius[f] >= best) continue;
+      const Eigen::Vector3i& t = mesh.faces[f];
+      const Eigen::Vector3d& a = mesh.vertices[t[0]];
+      const Eigen::Vector3d& b = mesh.vertices[t[1]];
+      const Eigen::Vector3d& c = mesh.vertices[t[2]];
+      const double d =
+          (FromBarycentric(ClosestBarycentric(points[i], a, b, c), a, b, c) - points[i]).norm();
+      if (d < best) {
+        best = d;
+        best_face = f;
+      }
+    }
+    points_of_face[best_face].push_back(i);
+  }
+
+  // Insert the points face by face; a point on a corner of its sub-triangle takes that corner over.
+  std::vector<int> label(static_cast<std::size_t>(nv + np), -1);  // the point a vertex merges into
+  std::vector<double> dist(static_cast<std::size_t>(nv + np),
+                           std::numeric_limits<double>::infinity());
+  std::vector<Eigen::Vector3i> split;
+  for (std::size_t f = 0; f < nf; ++f) {
+    std::vector<Eigen::Vector3i> sub = {mesh.faces[f]};
+    for (int i : points_of_face[f]) {
+      const int vi = nv + i;
+      std::size_t best_sub = 0;
+      double best = std::numeric_limits<double>::infinity();
+      Eigen::Vector3d best_bary;
+      for (std::size_t s = 0; s < sub.size(); ++s) {
+        const Eigen::Vector3d& a = position[sub[s][0]];
+        const Eigen::Vector3d& b = position[sub[s][1]];
+        const Eigen::Vector3d& c = position[sub[s][2]];
+        const Eigen::Vector3d bary = ClosestBarycentric(points[i], a, b, c);
+        const double d = (FromBarycentric(bary, a, b, c) - points[i]).norm();
+        if (d < best) {
+          best = d;
+          best_sub = s;
+          best_bary = bary;
+        }
+      }
+      const Eigen::Vector3i t = sub[best_sub];
+      position[vi] = FromBarycentric(best_bary, position[t[0]], position[t[1]], position[t[2]]);
+      int corner = -1;
+      for (int k = 0; k < 3; ++k) {
+        if (best_bary[k] == 1.0 || (position[t[k]] - position[vi]).norm() == 0.0) corner = k;
+      }
+      if (corner >= 0) {
+        const int v = t[corner];
+        if (v < nv && label[v] < 0) {
+          label[v] = i;
+          dist[v] = 0.0;
+        }
+        continue;  // a point on a point already inserted stays a vertex without faces
+      }
+      sub[best_sub] = Eigen::Vector3i(t[0], t[1], vi);
+      sub.emplace_back(t[1], t[2], vi);
+      sub.emplace_back(t[2], t[0], vi);
+    }
+    split.insert(split.end(), sub.begin(), sub.end());
+  }
+
+  // Every mesh vertex merges into the point nearest along the split mesh's edges.
+  std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(nv + np));
+  for (const Eigen::Vector3i& t : split) {
+    for (int k = 0; k < 3; ++k) {
+      neighbours[t[k]].push_back(t[(k + 1) % 3]);
+      neighbours[t[(k + 1) % 3]].push_back(t[k]);
+    }
+  }
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (int v = 0; v < nv + np; ++v) {
+    if (v >= nv) {
+      label[v] = v - nv;
+      dist[v] = 0.0;
+    }
+    if (label[v] >= 0) queue.emplace(0.0, v);
+  }
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (int w : neighbours[v]) {
+      const double dw = d + (position[v] - position[w]).norm();
+      // Ties go to the smaller point index, whatever the order of the queue.
+      if (dw < dist[w] || (dw == dist[w] && label[v] < label[w] && w < nv)) {
+        if (w >= nv) continue;  // points keep themselves
+        dist[w] = dw;
+        label[w] = label[v];
+        queue.emplace(dw, w);
+      }
+    }
+  }
+
+  std::vector<Eigen::Vector3i> faces;
+  faces.reserve(split.size());
+  for (const Eigen::Vector3i& t : split) {
+    const Eigen::Vector3i m(label[t[0]], label[t[1]], label[t[2]]);
+    if (m[0] < 0 || m[1] < 0 || m[2] < 0) continue;  // a part of the mesh without points
+    if (m[0] == m[1] || m[1] == m[2] || m[0] == m[2]) continue;
+    faces.push_back(m);
+  }
+  return faces;
 }
 
 MeshTopologyReport AnalyzeTopology(const TriangleMesh& mesh, double weld_tolerance) {

@@ -11,6 +11,7 @@
 #include "glassbench/datasets/mesh_ops.h"
 #include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
+#include "glassbench/datasets/ply.h"
 #include "test_support.h"
 
 namespace glassbench::datasets {
@@ -80,6 +81,26 @@ TEST(LoadModelFile, RejectsUnknownTypesAndMissingFiles) {
   GB_EXPECT_ERROR(LoadModelFile(dir / "absent.ply"), "absent.ply");
 }
 
+TEST(ModelsExport, OlderEvalPointCloudsAreStillRead) {
+  std::vector<ObjectModel> models = {MakeLibraryObject("glass")};
+  models[0].id = 3;
+  testing::ScratchDir dir("models-export-old");
+  WriteModels(dir.path(), models);
+  // A folder of an older glassbench: models_eval/ held the points alone.
+  TriangleMesh cloud;
+  cloud.vertices = models[0].eval_points_in_obj;
+  WritePly(dir / "models_eval" / ModelFileName(3), cloud, PlyWriteOptions{.scale = 1e-3});
+  const std::vector<ObjectModel> back = LoadBopModels(dir.path());
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].eval_points_in_obj.size(), models[0].eval_points_in_obj.size());
+  EXPECT_TRUE(back[0].eval_faces.empty());
+  // Written again, the folder is BOP's: the same points with faces.
+  WriteModels(dir.path(), back);
+  const TriangleMesh eval = ReadPly(dir / "models_eval" / ModelFileName(3));
+  EXPECT_EQ(eval.vertices.size(), models[0].eval_points_in_obj.size());
+  EXPECT_FALSE(eval.faces.empty());
+}
+
 TEST(ModelsExport, LibraryRoundTripsThroughTheBopReader) {
   std::vector<ObjectModel> models;
   for (const ObjectLibraryEntry& e : ListLibraryObjects())
@@ -112,6 +133,18 @@ TEST(ModelsExport, LibraryRoundTripsThroughTheBopReader) {
     }
     EXPECT_LT(worst, 1e-7);  // float millimetres: ~1e-5 mm relative
     ASSERT_EQ(b.eval_points_in_obj.size(), a.eval_points_in_obj.size());
+    // models_eval/ is BOP's eval model: a mesh whose vertices are the eval points (float mm) and
+    // whose faces cover them; the reader keeps both.
+    {
+      double eval_worst = 0.0;
+      for (std::size_t v = 0; v < a.eval_points_in_obj.size(); ++v)
+        eval_worst =
+            std::max(eval_worst, (a.eval_points_in_obj[v] - b.eval_points_in_obj[v]).norm());
+      EXPECT_LT(eval_worst, 1e-7);
+      EXPECT_EQ(b.eval_faces, MakeEvalFaces(a.mesh, a.eval_points_in_obj));
+      EXPECT_GT(b.eval_faces.size(),
+                a.eval_points_in_obj.size());  // about 2 per point on a closed surface
+    }
     ASSERT_EQ(b.materials.size(), a.materials.size());
     for (std::size_t m = 0; m < a.materials.size(); ++m) {
       EXPECT_EQ(b.materials[m].kind, a.materials[m].kind);
@@ -132,6 +165,9 @@ TEST(ModelsExport, LibraryRoundTripsThroughTheBopReader) {
     }
     expected_info[a.id] = MakeModelInfo(a);
   }
+  // The toolkit reads the eval models' own models_info.json: the same file.
+  EXPECT_EQ(ReadFileToString(dir / "models_eval/models_info.json"),
+            ReadFileToString(dir / "models/models_info.json"));
   // models_info.json equals the one written from the in-memory models, and rewriting it gives the
   // same bytes.
   const ModelsInfo info = ReadModelsInfo(dir / "models/models_info.json");

@@ -210,6 +210,40 @@ TEST(SampleSurface, FaceFractionsFollowArea) {
   }
 }
 
+TEST(MakeEvalFaces, SurfaceSamplesGiveAClosedBoxOfTheSameSize) {
+  const TriangleMesh box = Box(1, 2, 3);
+  const auto points = SampleSurface(box, 3000, 5);
+  TriangleMesh eval;
+  eval.vertices = points;
+  eval.faces = MakeEvalFaces(box, points);
+  ASSERT_FALSE(eval.faces.empty());
+  std::set<int> used;
+  for (const Eigen::Vector3i& f : eval.faces) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_GE(f[k], 0);
+      ASSERT_LT(f[k], static_cast<int>(points.size()));
+      used.insert(f[k]);
+    }
+  }
+  EXPECT_EQ(used.size(), points.size());  // every point is a vertex of the surface
+  const MeshTopologyReport report = AnalyzeTopology(eval, 0.0);
+  // The corners are cut off where they merge into their nearest samples (spacing ~0.09).
+  EXPECT_NEAR(report.area, 22.0, 0.03 * 22.0);
+  EXPECT_NEAR(report.volume, 6.0, 0.05 * 6.0);
+}
+
+TEST(MakeEvalFaces, TheMeshVerticesGiveTheMeshFaces) {
+  const TriangleMesh sphere = MakeGeodesicSphere(0.1, 2);
+  EXPECT_EQ(MakeEvalFaces(sphere, sphere.vertices), sphere.faces);
+}
+
+TEST(MakeEvalFaces, APointCloudHasNoFaces) {
+  TriangleMesh cloud;
+  cloud.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_TRUE(MakeEvalFaces(cloud, cloud.vertices).empty());
+  EXPECT_TRUE(MakeEvalFaces(Box(), {}).empty());
+}
+
 TEST(SampleSurface, PointCloudKeepsOrSubsetsItsPoints) {
   TriangleMesh cloud;
   for (int i = 0; i < 100; ++i) cloud.vertices.emplace_back(i, 0, 0);

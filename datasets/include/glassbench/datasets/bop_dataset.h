@@ -92,7 +92,8 @@ class BopDataset {
 
 // The models folder of a dataset on its own (ROOT/models, ROOT/models_eval), as `glassbench models
 // export` writes it: the model of obj_id from models/obj_XXXXXX.ply (mm -> m) with the diameter and
-// symmetry of its models_info entry, the eval points from models_eval/ (or the vertices) and, when
+// symmetry of its models_info entry, the eval points and eval faces from models_eval/ (a mesh, or
+// an older folder's point cloud; without models_eval/ the mesh's vertices and faces) and, when
 // models_glassbench.json is there, its name, materials (and textures), upright axis and base point.
 // Throws Error for malformed files.
 ObjectModel LoadBopModel(const std::filesystem::path& root, int obj_id, const ModelInfo& info);
@@ -102,7 +103,9 @@ std::vector<ObjectModel> LoadBopModels(const std::filesystem::path& root);
 // Writes the models of a dataset: models/obj_XXXXXX.ply (binary, mm, with normals, uvs and face
 // materials), models/models_info.json, models/models_glassbench.json with each model's name,
 // material class, materials (textures as PNG beside them), upright axis and base point, and
-// models_eval/obj_XXXXXX.ply holding the eval points. Atomic per file.
+// models_eval/obj_XXXXXX.ply, the eval model as BOP has it: a mesh (vertices, faces; no other
+// property, mm) whose vertices are the eval points (faces from model.eval_faces, else
+// MakeEvalFaces), and models_eval/models_info.json (the same entries as models/). Atomic per file.
 void WriteModels(const std::filesystem::path& root, const std::vector<ObjectModel>& models);
 
 // "000003" style names: six digits, zero padded.

@@ -23,6 +23,17 @@ double ComputeDiameter(const std::vector<Eigen::Vector3d>& points);
 // (all of them when it has no more than `count`, else a seeded subset).
 std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count, std::uint64_t seed);
 
+// Triangles over `points` (points on or near the surface of `mesh`, such as SampleSurface's) that
+// follow the mesh: each point is inserted into its nearest face (that face is split at the point's
+// projection), then every vertex of the mesh is merged into the point nearest to it along the
+// edges of the split mesh (a multi-source Dijkstra) and faces that collapse are dropped. The
+// vertices of the result are `points`, unchanged and in their order (BOP's models_eval/ mesh, all
+// of whose vertices are the point set M of the pose errors); the surface moves by at most about the
+// spacing of the points at the mesh's vertices. Empty for a point cloud or no points.
+// Deterministic; cost O(points * faces) for the point location.
+std::vector<Eigen::Vector3i> MakeEvalFaces(const TriangleMesh& mesh,
+                                           const std::vector<Eigen::Vector3d>& points);
+
 struct MeshTopologyReport {
   bool watertight = false;             // every (welded) edge shared by exactly two faces
   bool consistently_oriented = false;  // each such edge is used once in each direction

@@ -87,6 +87,10 @@ struct ObjectModel {
   Eigen::Vector3d base_point_in_obj = Eigen::Vector3d::Zero();  // the point it stands on, metres
   std::vector<Eigen::Vector3d>
       eval_points_in_obj;  // pose errors are computed on these (METRICS.md's M)
+  // Triangles over eval_points_in_obj: the surface of the eval model (BOP's models_eval/ mesh,
+  // which VSD renders). Empty when unknown (a point cloud, or an older models_eval/ without faces):
+  // MakeEvalFaces builds them from the mesh.
+  std::vector<Eigen::Vector3i> eval_faces;
 };
 
 // The material class implied by the materials the faces use (a point cloud takes materials[0]).
