@@ -383,6 +383,14 @@ void WriteTestTargets(const fs::path& path, const std::vector<TestTarget>& targe
   json_util::WriteFile(path, root);
 }
 
+void WriteTestTargetsBop24(const fs::path& path,
+                           const std::vector<std::pair<int, int>>& scene_im_ids) {
+  Json root = Json::array();
+  for (const auto& [scene_id, im_id] : scene_im_ids)
+    root.push_back(Json{{"im_id", im_id}, {"scene_id", scene_id}});
+  json_util::WriteFile(path, root);
+}
+
 void AppendBop19Targets(int scene_id, int im_id,
                         const std::vector<std::pair<int, double>>& instances,
                         std::vector<TestTarget>* targets) {
@@ -484,6 +492,23 @@ cv::Mat ReadDepthPng(const fs::path& path, double depth_scale, const CameraIntri
       out[x] = static_cast<float>(MillimetresToMetres(in[x] * depth_scale));
   }
   return depth_m;
+}
+
+cv::Mat ReadDepthPngMillimetres(const fs::path& path, double depth_scale,
+                                const CameraIntrinsics* expected) {
+  const cv::Mat raw = ReadImage(path, cv::IMREAD_UNCHANGED, expected);
+  if (raw.type() != CV_16UC1) {
+    throw Error(path.string(), "expected a 16-bit single-channel depth PNG (got OpenCV type " +
+                                   std::to_string(raw.type()) + ")");
+  }
+  const auto scale = static_cast<float>(depth_scale);
+  cv::Mat depth_mm(raw.size(), CV_32FC1);
+  for (int y = 0; y < raw.rows; ++y) {
+    const auto* in = raw.ptr<std::uint16_t>(y);
+    float* out = depth_mm.ptr<float>(y);
+    for (int x = 0; x < raw.cols; ++x) out[x] = static_cast<float>(in[x]) * scale;
+  }
+  return depth_mm;
 }
 
 void WriteDepthPng(const fs::path& path, const cv::Mat& depth_m, double depth_scale) {

@@ -436,7 +436,7 @@ int RenderSceneFile(const RenderCommandOptions& options, std::ostream& out,
   }
   datasets::WriteModels(options.out, all_models);
   // The targets file lists what is on disk: gone while frames are added, written after.
-  std::filesystem::remove(options.out / "test_targets_bop19.json");
+  datasets::RemoveTestTargets(options.out);
   RenderSceneOptions scene_options = options.scene;
   scene_options.user_models = &scene_file.models;
   RenderOneScene(description, options.scene_file.string(), scene_options, options.out, out,

@@ -402,7 +402,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     WriteStamp(plan.out, "models", {plan.models_hash, true});
   }
   // The targets file lists what is on disk: gone while frames are added, written after.
-  const fs::path targets = plan.dataset / "test_targets_bop19.json";
+  const fs::path targets = plan.dataset / datasets::kTestTargetsBop19File;
   std::vector<const ScenePlan*> scene_plans;
   for (const ScenePlan& sp : plan.scenes) scene_plans.push_back(&sp);
   for (const ScenePlan& sp : plan.train_scenes) scene_plans.push_back(&sp);
@@ -411,7 +411,7 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     const fs::path scene_dir = plan.dataset / sp.split / datasets::FormatId(sp.scene->scene_id);
     const StageStart stage_start = BeginStage(plan.out, sp.render_key, sp.render_hash, sp.frames);
     if (stage_start == StageStart::kSkip) continue;
-    fs::remove(targets);
+    datasets::RemoveTestTargets(plan.dataset);
     RenderSceneOptions r;
     r.split = sp.split;
     r.scene_id = sp.scene->scene_id;
@@ -447,7 +447,8 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     }
     WriteStamp(plan.out, sp.render_key, {sp.render_hash, true, sp.frames});
   }
-  if (!fs::exists(targets)) datasets::WriteTestTargetsOfSplit(plan.dataset);
+  if (!fs::exists(targets) || !fs::exists(plan.dataset / datasets::kTestTargetsBop24File))
+    datasets::WriteTestTargetsOfSplit(plan.dataset);
   return ran;
 }
 

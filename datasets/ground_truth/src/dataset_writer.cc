@@ -107,16 +107,19 @@ void DatasetWriter::SetSceneMeta(int scene_id, const SceneMeta& meta) {
   WriteSceneMeta(SceneDir(scene_id) / "scene_meta.json", meta);
 }
 
+void RemoveTestTargets(const std::filesystem::path& root) {
+  std::filesystem::remove(root / kTestTargetsBop19File);
+  std::filesystem::remove(root / kTestTargetsBop24File);
+}
+
 void WriteTestTargetsOfSplit(const std::filesystem::path& root) {
-  const std::filesystem::path path = root / "test_targets_bop19.json";
-  if (!std::filesystem::is_directory(root / "test")) {
-    std::filesystem::remove(path);
-    return;
-  }
-  std::filesystem::remove(path);  // BopDataset::Open would read a stale one
+  const std::filesystem::path path = root / kTestTargetsBop19File;
+  RemoveTestTargets(root);  // BopDataset::Open would read a stale one
+  if (!std::filesystem::is_directory(root / "test")) return;
   const AnnotatedDataset annotated = AnnotatedDataset::Open(root, "test");
   const BopDataset& dataset = annotated.dataset();
   std::vector<TestTarget> targets;
+  std::vector<std::pair<int, int>> images;  // BOP24: (scene_id, im_id) of every image scored
   for (const auto& [scene_id, scene] : dataset.scenes()) {
     const SceneAnnotations& annotations = annotated.annotations(scene_id);
     bool has_target_role = false;
@@ -131,6 +134,7 @@ void WriteTestTargetsOfSplit(const std::filesystem::path& root) {
       }
       const auto gt = annotations.gt.find(im_id);
       if (gt == annotations.gt.end()) continue;
+      images.emplace_back(scene_id, im_id);
       std::vector<std::pair<int, double>> instances;
       for (std::size_t g = 0; g < gt->second.size() && g < infos.size(); ++g)
         instances.emplace_back(gt->second[g].obj_id, infos[g].visib_fract);
@@ -139,6 +143,7 @@ void WriteTestTargetsOfSplit(const std::filesystem::path& root) {
   }
   if (dataset.scenes().empty()) return;
   WriteTestTargets(path, targets);
+  WriteTestTargetsBop24(root / kTestTargetsBop24File, images);
 }
 
 }  // namespace glassbench::datasets

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -76,7 +77,12 @@ ModelInfo MakeModelInfo(const ObjectModel& model);
 struct TestTarget {
   int scene_id = 0, im_id = 0, obj_id = 0, inst_count = 0;
 };
+inline constexpr const char* kTestTargetsBop19File = "test_targets_bop19.json";
+inline constexpr const char* kTestTargetsBop24File = "test_targets_bop24.json";
 std::vector<TestTarget> ReadTestTargets(const std::filesystem::path& path);
+// test_targets_bop24.json: a list of {im_id, scene_id}, one per image, in the order given.
+void WriteTestTargetsBop24(const std::filesystem::path& path,
+                           const std::vector<std::pair<int, int>>& scene_im_ids);
 void WriteTestTargets(const std::filesystem::path& path, const std::vector<TestTarget>& targets);
 // BOP19's rule for the targets of one image: per object (ascending obj_id) the number of its
 // instances with visib_fract >= kBop19MinVisibFract; an object without such an instance is no
@@ -112,6 +118,10 @@ void WriteSceneMeta(const std::filesystem::path& path, const SceneMeta& meta);
 // `expected` is given, the size must match it.
 cv::Mat ReadDepthPng(const std::filesystem::path& path, double depth_scale,
                      const CameraIntrinsics* expected = nullptr);
+// The same file as the BOP toolkit loads it for VSD (inout.load_depth, then `*= depth_scale`):
+// CV_32FC1 millimetres, float(value) * float(depth_scale) in float32.
+cv::Mat ReadDepthPngMillimetres(const std::filesystem::path& path, double depth_scale,
+                                const CameraIntrinsics* expected = nullptr);
 // Writes CV_32FC1 metres as 16-bit PNG: value = round(depth_mm / depth_scale), 0 for 0 / NaN /
 // negative; depths beyond the 16-bit range are an Error (choose a larger depth_scale).
 void WriteDepthPng(const std::filesystem::path& path, const cv::Mat& depth_m, double depth_scale);

@@ -53,12 +53,16 @@ class DatasetWriter {
 // (scene_meta.json image_roles): the rest of the path is the method's input.
 inline constexpr const char* kTargetRole = "reference";
 
-// ROOT/test_targets_bop19.json for the test split as it is on disk: per image the BOP19 rule
+// ROOT/test_targets_bop19.json and ROOT/test_targets_bop24.json for the test split as it is on
+// disk. BOP19's lists per image the BOP19 rule
 // (AppendBop19Targets) over scene_gt.json and scene_gt_info.json, for the images of
 // scene_gt_info.json (those whose files are complete); in a scene with images of role
-// kTargetRole only those. Removes the file when the split has no scene. Writers of a test split
-// remove the file before they add frames and call this after (a stale file never survives an
+// kTargetRole only those. BOP24's (the toolkit's detection targets, eval_bop24_pose.py) lists
+// {scene_id, im_id} for each of the same images, whether an object in it is visible or not.
+// Removes both files when the split has no scene. Writers of a test split remove the files
+// (RemoveTestTargets) before they add frames and call this after (a stale file never survives an
 // interrupted render: without one, evaluation applies the same rule itself).
 void WriteTestTargetsOfSplit(const std::filesystem::path& root);
+void RemoveTestTargets(const std::filesystem::path& root);
 
 }  // namespace glassbench::datasets
