@@ -42,6 +42,10 @@ constexpr const char* kGtHeader =
     "world_from_cam_t,image_width,fx,fy,cx,cy,width,height,factors";
 constexpr const char* kErrorsHeader =
     "method,scene_id,im_id,obj_id,est_id,gt_id,score,time_s,add,adds,mssd,mspd_px,re_deg,te,"
+    "up_angle_deg,adds_rotation,vsd";
+// errors.csv before VSD (read as not computed).
+constexpr const char* kErrorsHeaderV2 =
+    "method,scene_id,im_id,obj_id,est_id,gt_id,score,time_s,add,adds,mssd,mspd_px,re_deg,te,"
     "up_angle_deg,adds_rotation";
 // errors.csv before the rotation-only ADD-S (read as NaN).
 constexpr const char* kErrorsHeaderV1 =
@@ -56,7 +60,7 @@ constexpr const char* kExtrasLabelsHeader = "est_id,material_class,fitness_mm";
 constexpr const char* kDetectionMatchesHeader = "method,scene_id,im_id,det_id,gt_id,overlap";
 constexpr std::size_t kExtrasLabelsColumns = 3;
 constexpr std::size_t kGtColumns = 17;
-constexpr std::size_t kErrorsColumns = 16;
+constexpr std::size_t kErrorsColumns = 17;
 constexpr std::size_t kEstimatesColumns = 9;
 
 // ---- text fields
@@ -434,7 +438,27 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
         ObjectInfo{m.name, m.diameter, m.material_class, !m.symmetry.continuous.empty()};
     model_of[ids[i]] = &*models[i];
   }
-  object_models.clear();
+
+  // VSD: the renderer over the models, and each image's test depth (only images with estimates).
+  std::unique_ptr<ModelDepthRenderer> renderer;
+  std::map<std::pair<int, int>, cv::Mat> test_depth_mm;
+  if (options.depth_renderer) {
+    renderer = options.depth_renderer(object_models);
+    for (const MethodResults& method : methods) {
+      for (const datasets::Estimate& est : method.estimates) {
+        const std::pair<int, int> key{est.scene_id, est.im_id};
+        if (test_depth_mm.count(key)) continue;
+        const fs::path file = dataset.DepthFile(est.scene_id, est.im_id);
+        cv::Mat depth;
+        if (!file.empty()) {
+          const datasets::SceneCameraEntry& camera =
+              dataset.scene(est.scene_id).camera.at(est.im_id);
+          depth = datasets::ReadDepthPngMillimetres(file, camera.depth_scale, &camera.intrinsics);
+        }
+        test_depth_mm[key] = depth;
+      }
+    }
+  }
 
   // One job per estimate, its records at a fixed offset: the output never depends on the thread
   // count.
@@ -463,42 +487,51 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
   }
   data.errors.resize(total);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size()),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t j = r.begin(); j < r.end(); ++j) {
-                          const Job& job = jobs[j];
-                          const datasets::Estimate& est = job.method->estimates[job.est_id];
-                          const ErrorModel& model = *model_of.at(est.obj_id);
-                          ErrorRecord base;
-                          base.method = job.method->name;
-                          base.scene_id = est.scene_id;
-                          base.im_id = est.im_id;
-                          base.obj_id = est.obj_id;
-                          base.est_id = job.est_id;
-                          base.score = est.score;
-                          base.time_s = est.time_s;
-                          std::size_t slot = job.offset;
-                          for (std::size_t g = job.first_gt; g < job.last_gt; ++g) {
-                            const GtRecord& gt = data.gt[g];
-                            if (gt.obj_id != est.obj_id) continue;
-                            ErrorRecord& record = data.errors[slot++];
-                            record = base;
-                            record.gt_id = gt.gt_id;
-                            record.errors =
-                                ComputePoseErrors(model, gt.intrinsics, est.cam_from_obj,
-                                                  gt.cam_from_obj, options.prefilter);
-                          }
-                          if (slot == job.offset) {  // no instance of the object in the image
-                            ErrorRecord& record = data.errors[slot++];
-                            record = base;
-                            record.gt_id = -1;
-                            record.errors = PoseErrors{
-                                kInfiniteError, kInfiniteError, kInfiniteError, kInfiniteError,
-                                kInfiniteError, kInfiniteError, kInfiniteError};
-                          }
-                          GB_CHECK(slot == job.offset + job.count);
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, jobs.size()),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t j = r.begin(); j < r.end(); ++j) {
+            const Job& job = jobs[j];
+            const datasets::Estimate& est = job.method->estimates[job.est_id];
+            const ErrorModel& model = *model_of.at(est.obj_id);
+            ErrorRecord base;
+            base.method = job.method->name;
+            base.scene_id = est.scene_id;
+            base.im_id = est.im_id;
+            base.obj_id = est.obj_id;
+            base.est_id = job.est_id;
+            base.score = est.score;
+            base.time_s = est.time_s;
+            std::size_t slot = job.offset;
+            for (std::size_t g = job.first_gt; g < job.last_gt; ++g) {
+              const GtRecord& gt = data.gt[g];
+              if (gt.obj_id != est.obj_id) continue;
+              ErrorRecord& record = data.errors[slot++];
+              record = base;
+              record.gt_id = gt.gt_id;
+              record.errors = ComputePoseErrors(model, gt.intrinsics, est.cam_from_obj,
+                                                gt.cam_from_obj, options.prefilter);
+              if (renderer) {
+                const cv::Mat& depth = test_depth_mm.at({est.scene_id, est.im_id});
+                if (!depth.empty()) {
+                  record.errors.vsd = Vsd(*renderer, est.obj_id, model.diameter(), est.cam_from_obj,
+                                          gt.cam_from_obj, depth, gt.intrinsics, options.vsd);
+                }
+              }
+            }
+            if (slot == job.offset) {  // no instance of the object in the image
+              ErrorRecord& record = data.errors[slot++];
+              record = base;
+              record.gt_id = -1;
+              record.errors =
+                  PoseErrors{kInfiniteError, kInfiniteError, kInfiniteError, kInfiniteError,
+                             kInfiniteError, kInfiniteError, kInfiniteError};
+              if (renderer && !test_depth_mm.at({est.scene_id, est.im_id}).empty())
+                record.errors.vsd.fill(kInfiniteError);
+            }
+            GB_CHECK(slot == job.offset + job.count);
+          }
+        });
   });
 
   bool any_detections = false;
@@ -579,7 +612,12 @@ void WriteEvaluation(const fs::path& dir, const EvaluationData& data) {
            << ',' << r.gt_id << ',' << NumberText(r.score) << ',' << NumberText(r.time_s) << ','
            << NumberText(e.add) << ',' << NumberText(e.adds) << ',' << NumberText(e.mssd) << ','
            << NumberText(e.mspd_px) << ',' << NumberText(e.re_deg) << ',' << NumberText(e.te) << ','
-           << NumberText(e.up_angle_deg) << ',' << NumberText(e.adds_rotation) << "\n";
+           << NumberText(e.up_angle_deg) << ',' << NumberText(e.adds_rotation) << ',';
+    // The VSD errors per tau, space separated; empty when not computed.
+    if (IsComputed(e.vsd)) {
+      for (int i = 0; i < kVsdTauCount; ++i) errors << (i ? " " : "") << NumberText(e.vsd[i]);
+    }
+    errors << "\n";
   }
   datasets::WriteFileAtomically(dir / "errors.csv", errors.str());
 
@@ -830,11 +868,14 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
   for (const GtRecord& r : data.gt) gt_objects[{r.scene_id, r.im_id, r.gt_id}] = r.obj_id;
 
   const fs::path errors_path = dir / "errors.csv";
-  CsvReader errors_csv(errors_path, {.headers = {kErrorsHeader, kErrorsHeaderV1}});
+  CsvReader errors_csv(errors_path, {.headers = {kErrorsHeader, kErrorsHeaderV2, kErrorsHeaderV1}});
   for (CsvRow row; errors_csv.Next(&row);) {
     const std::string& where = row.where;
-    const bool v1 = row.fields.size() == kErrorsColumns - 1;
-    datasets::CheckCsvFieldCount(row, v1 ? kErrorsColumns - 1 : kErrorsColumns);
+    const bool v1 = row.fields.size() == kErrorsColumns - 2;
+    const bool v2 = row.fields.size() == kErrorsColumns - 1;
+    datasets::CheckCsvFieldCount(row, v1   ? kErrorsColumns - 2
+                                      : v2 ? kErrorsColumns - 1
+                                           : kErrorsColumns);
     const std::vector<std::string>& f = row.fields;
     ErrorRecord r;
     r.method = f[0];
@@ -873,6 +914,17 @@ EvaluationData ReadEvaluation(const fs::path& dir) {
     r.errors.up_angle_deg = ParseNumber(f[14], where, "up_angle_deg");
     r.errors.adds_rotation =
         v1 ? std::numeric_limits<double>::quiet_NaN() : ParseNumber(f[15], where, "adds_rotation");
+    if (!v1 && !v2 && !f[16].empty()) {
+      std::istringstream values(f[16]);
+      std::vector<std::string> words;
+      for (std::string w; values >> w;) words.push_back(w);
+      if (words.size() != static_cast<std::size_t>(kVsdTauCount)) {
+        throw Error(where, "field vsd: expected " + std::to_string(kVsdTauCount) +
+                               " space-separated numbers, one per tau, or nothing (got '" + f[16] +
+                               "')");
+      }
+      for (int i = 0; i < kVsdTauCount; ++i) r.errors.vsd[i] = ParseNumber(words[i], where, "vsd");
+    }
     data.errors.push_back(std::move(r));
   }
   return data;

@@ -60,6 +60,8 @@ constexpr MetricName kMetricNames[] = {
     {SuiteMetric::kBop24MapMssd, "bop24_map_mssd", true, true},
     {SuiteMetric::kBop24MapMspd, "bop24_map_mspd", true, true},
     {SuiteMetric::kAddsRotationAccuracy, "adds_rotation_accuracy", true, true},
+    {SuiteMetric::kBop19ArVsd, "bop19_ar_vsd", true, true},
+    {SuiteMetric::kBop19ArMssdMspd, "bop19_ar_mssd_mspd", true, true},
 };
 
 const MetricName& Entry(SuiteMetric m) {
@@ -492,8 +494,9 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
       const auto it = score.per_object.find(*obj_id);
       return it == score.per_object.end() ? kNaN : it->second.average_recall;
     };
-    // The instances' shares: of AR_MSSD (`mssd`), of AR_MSPD (`mspd`), or both averaged.
-    const auto shares_of = [&](std::optional<int> obj_id, bool mssd, bool mspd) {
+    // The instances' shares: of AR_VSD (`vsd`: over every tau and threshold), of AR_MSSD
+    // (`mssd`), of AR_MSPD (`mspd`), or the mean of those asked for.
+    const auto shares_of = [&](std::optional<int> obj_id, bool vsd, bool mssd, bool mspd) {
       std::vector<double> shares;
       for (size_t i = 0; i < bop19.mssd.instances.size(); ++i) {
         const Bop19Instance& a = bop19.mssd.instances[i];
@@ -501,8 +504,18 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
         GB_CHECK(a.scene_id == b.scene_id && a.im_id == b.im_id && a.obj_id == b.obj_id &&
                  a.gt_id == b.gt_id);
         if (obj_id && a.obj_id != *obj_id) continue;
-        const double s = Share(a, bop19.mssd), t = Share(b, bop19.mspd);
-        shares.push_back(mssd && mspd ? 0.5 * (s + t) : mssd ? s : t);
+        double sum = 0.0;
+        int terms = 0;
+        if (vsd && bop19.vsd.computed) {
+          double v = 0.0;
+          for (const Bop19Score& per_tau : bop19.vsd.per_tau)
+            v += Share(per_tau.instances[i], per_tau);
+          sum += v / static_cast<double>(bop19.vsd.per_tau.size());
+          ++terms;
+        }
+        if (mssd) sum += Share(a, bop19.mssd), ++terms;
+        if (mspd) sum += Share(b, bop19.mspd), ++terms;
+        shares.push_back(sum / terms);
       }
       return shares;
     };
@@ -510,11 +523,22 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
                                  std::optional<int> obj_id) {
       const double mssd = average_recall_of(bop19.mssd, obj_id);
       const double mspd = average_recall_of(bop19.mspd, obj_id);
-      const bool both = metric == SuiteMetric::kBop19Ar;
-      const bool of_mssd = both || metric == SuiteMetric::kBop19ArMssd;
-      const bool of_mspd = both || metric == SuiteMetric::kBop19ArMspd;
-      const double value = both ? 0.5 * (mssd + mspd) : of_mssd ? mssd : mspd;
-      MetricValue v = FromAr(method, object, metric, value, shares_of(obj_id, of_mssd, of_mspd));
+      const bool all = metric == SuiteMetric::kBop19Ar;
+      const bool of_vsd = all || metric == SuiteMetric::kBop19ArVsd;
+      const bool of_mssd =
+          all || metric == SuiteMetric::kBop19ArMssd || metric == SuiteMetric::kBop19ArMssdMspd;
+      const bool of_mspd =
+          all || metric == SuiteMetric::kBop19ArMspd || metric == SuiteMetric::kBop19ArMssdMspd;
+      const double value = all                                       ? bop19.Ar(obj_id)
+                           : metric == SuiteMetric::kBop19ArVsd      ? bop19.ArVsd(obj_id)
+                           : metric == SuiteMetric::kBop19ArMssdMspd ? 0.5 * (mssd + mspd)
+                           : of_mssd                                 ? mssd
+                                                                     : mspd;
+      // Without VSD the AR terms with VSD have no value (and no interval); n stays the targets.
+      const bool vsd_missing = of_vsd && !bop19.vsd.computed;
+      MetricValue v = FromAr(method, object, metric, value,
+                             shares_of(obj_id, of_vsd, of_mssd || vsd_missing, of_mspd));
+      if (vsd_missing) v.value = v.ci_low = v.ci_high = kNaN;
       const auto curve = obj_id ? bop19.mssd.per_object.find(*obj_id) : bop19.mssd.per_object.end();
       const int targets = !obj_id                                ? bop19.mssd.overall.target_count
                           : curve == bop19.mssd.per_object.end() ? 0
@@ -619,6 +643,8 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
           case SuiteMetric::kBop19Ar:
           case SuiteMetric::kBop19ArMssd:
           case SuiteMetric::kBop19ArMspd:
+          case SuiteMetric::kBop19ArVsd:
+          case SuiteMetric::kBop19ArMssdMspd:
             out.push_back(bop19_value(metric, object, obj_id));
             break;
           case SuiteMetric::kBop24Map:

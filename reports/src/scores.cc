@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
@@ -278,10 +280,77 @@ std::vector<ImageObjectView> CollectImageObjects(const EvaluationData& data,
 
 // ---- BOP19 --------------------------------------------------------------------------------------
 
+namespace {
+
+// The error matrix [estimate][gt] of one view that a BOP19 score thresholds.
+using ViewErrors =
+    std::function<std::vector<std::vector<double>>(const ImageObjectView& view, double diameter)>;
+
+Bop19Score ScoreBop19With(const EvaluationData& data, const std::string& method, ErrorKind error,
+                          const std::vector<double>& thresholds, bool needs_diameter,
+                          const ViewErrors& errors_of);
+
+}  // namespace
+
 Bop19Score ScoreBop19(const EvaluationData& data, const std::string& method, ErrorKind error,
                       const BopScoreOptions& options) {
   const std::vector<double> thresholds =
       options.thresholds.empty() ? BopThresholds(error) : options.thresholds;
+  return ScoreBop19With(data, method, error, thresholds, NeedsDiameter(error),
+                        [error](const ImageObjectView& view, double diameter) {
+                          return NormalizedErrors(view, error, diameter);
+                        });
+}
+
+Bop19VsdScore ScoreBop19Vsd(const EvaluationData& data, const std::string& method) {
+  Bop19VsdScore score;
+  // VSD is known when every error record of the method has it (an image without depth, or an
+  // evaluation without a renderer, leaves it NaN).
+  bool any = false;
+  for (const ErrorRecord& r : data.errors) {
+    if (r.method != method) continue;
+    any = true;
+    if (!IsComputed(r.errors.vsd)) return score;
+  }
+  if (!any) {
+    bool computed_elsewhere = false;
+    for (const ErrorRecord& r : data.errors) computed_elsewhere |= IsComputed(r.errors.vsd);
+    if (!computed_elsewhere) return score;
+  }
+  score.computed = true;
+  // eval_bop19_pose.py: one score per tau over the thresholds 0.05 ... 0.50 (VSD is already a
+  // fraction), AR_VSD the mean recall over every (tau, threshold).
+  const std::vector<double> thresholds = NumpyArange(0.05, 0.51, 0.05);
+  std::vector<double> recalls;
+  std::map<int, std::vector<double>> object_recalls;
+  for (int tau = 0; tau < kVsdTauCount; ++tau) {
+    score.per_tau.push_back(ScoreBop19With(data, method, ErrorKind::kMssd, thresholds, false,
+                                           [tau](const ImageObjectView& view, double) {
+                                             std::vector<std::vector<double>> errors(
+                                                 view.estimates.size());
+                                             for (size_t e = 0; e < view.estimates.size(); ++e) {
+                                               for (const PoseErrors& pe : view.estimates[e].errors)
+                                                 errors[e].push_back(pe.vsd[tau]);
+                                             }
+                                             return errors;
+                                           }));
+    const Bop19Score& s = score.per_tau.back();
+    recalls.insert(recalls.end(), s.overall.recalls.begin(), s.overall.recalls.end());
+    for (const auto& [obj_id, curve] : s.per_object) {
+      auto& r = object_recalls[obj_id];
+      r.insert(r.end(), curve.recalls.begin(), curve.recalls.end());
+    }
+  }
+  score.average_recall = Mean(recalls);
+  for (const auto& [obj_id, r] : object_recalls) score.per_object_average_recall[obj_id] = Mean(r);
+  return score;
+}
+
+namespace {
+
+Bop19Score ScoreBop19With(const EvaluationData& data, const std::string& method, ErrorKind error,
+                          const std::vector<double>& thresholds, bool needs_diameter,
+                          const ViewErrors& errors_of) {
   const std::vector<ImageObjectView> views = CollectImageObjects(data, method);
 
   std::map<ImageObjectKey, int> inst_count;
@@ -343,9 +412,8 @@ Bop19Score ScoreBop19(const EvaluationData& data, const std::string& method, Err
       score.instances.push_back({view.scene_id, view.im_id, view.obj_id, view.gts[g]->gt_id, 0});
     }
     if (view.estimates.empty()) continue;
-    const double diameter =
-        NeedsDiameter(error) ? DiameterOf(data, view.obj_id, "ScoreBop19") : 1.0;
-    const std::vector<std::vector<double>> errors = NormalizedErrors(view, error, diameter);
+    const double diameter = needs_diameter ? DiameterOf(data, view.obj_id, "ScoreBop19") : 1.0;
+    const std::vector<std::vector<double>> errors = errors_of(view, diameter);
     const std::vector<double> scores = ScoresOf(view);
     for (size_t t = 0; t < thresholds.size(); ++t) {
       // eval_calc_errors.py keeps the inst_count highest-scoring estimates (n_top = -1).
@@ -366,9 +434,34 @@ Bop19Score ScoreBop19(const EvaluationData& data, const std::string& method, Err
   return score;
 }
 
+}  // namespace
+
 Bop19Summary ScoreBop19Summary(const EvaluationData& data, const std::string& method) {
   return {method, ScoreBop19(data, method, ErrorKind::kMssd),
-          ScoreBop19(data, method, ErrorKind::kMspd)};
+          ScoreBop19(data, method, ErrorKind::kMspd), ScoreBop19Vsd(data, method)};
+}
+
+double Bop19Summary::ArMssdMspd(std::optional<int> obj_id) const {
+  const auto of = [&](const Bop19Score& score) {
+    if (!obj_id) return score.overall.average_recall;
+    const auto it = score.per_object.find(*obj_id);
+    return it == score.per_object.end() ? std::numeric_limits<double>::quiet_NaN()
+                                        : it->second.average_recall;
+  };
+  return 0.5 * (of(mssd) + of(mspd));
+}
+
+double Bop19Summary::ArVsd(std::optional<int> obj_id) const {
+  if (!vsd.computed) return std::numeric_limits<double>::quiet_NaN();
+  if (!obj_id) return vsd.average_recall;
+  const auto it = vsd.per_object_average_recall.find(*obj_id);
+  return it == vsd.per_object_average_recall.end() ? std::numeric_limits<double>::quiet_NaN()
+                                                   : it->second;
+}
+
+double Bop19Summary::Ar(std::optional<int> obj_id) const {
+  const double two = ArMssdMspd(obj_id);
+  return (ArVsd(obj_id) + 2.0 * two) / 3.0;  // mean(AR_VSD, AR_MSSD, AR_MSPD); NaN without VSD
 }
 
 // ---- BOP24 --------------------------------------------------------------------------------------

@@ -206,9 +206,8 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
 
   Section bop{
       "BOP scores",
-      "BOP19 6D localisation (AR_MSSD, AR_MSPD: mean recall over the toolkit's thresholds; AR_VSD "
-      "needs "
-      "rendering and is not computed) and BOP24 6D detection (mAP), exactly as the BOP toolkit.",
+      "BOP19 6D localisation (AR_VSD, AR_MSSD, AR_MSPD: mean recall over the toolkit's "
+      "thresholds; BOP19 AR their mean) and BOP24 6D detection (mAP), exactly as the BOP toolkit.",
       {Bop19Table(bop19, data.objects), Bop24Table(bop24, data.objects)},
       {},
       {},

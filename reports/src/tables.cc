@@ -108,25 +108,33 @@ Table Bop19Table(const std::vector<Bop19Summary>& results, const ObjectInfos& ob
   table.id = "bop19";
   table.title = "BOP19 6D localisation";
   table.caption =
-      "Average recall as the BOP toolkit computes it: AR_MSSD over thresholds 0.05-0.50 of the "
-      "object diameter, AR_MSPD over 5-50 px (MSPD scaled to 640 px image width); the inst_count "
-      "most visible instances of each target are valid. 'all' pools every target. BOP19's AR "
-      "also averages AR_VSD, which needs rendering and is not computed here.";
-  table.columns = {"method", "object", "targets", "AR_MSSD", "AR_MSPD", "mean of AR_MSSD, AR_MSPD"};
+      "Average recall as the BOP toolkit computes it: AR_VSD over tau 0.05-0.50 of the object "
+      "diameter and VSD thresholds 0.05-0.50 (delta 15 mm, the eval models rendered with Embree, "
+      "the dataset's depth), AR_MSSD over thresholds 0.05-0.50 of the diameter, AR_MSPD over 5-50 "
+      "px (MSPD scaled to 640 px image width); the inst_count most visible instances of each "
+      "target are valid. 'all' pools every target. BOP19 AR = mean of AR_VSD, AR_MSSD, AR_MSPD "
+      "(the leaderboard's number; '-' where an image has no depth for VSD); the mean of AR_MSSD "
+      "and AR_MSPD alone is what glassbench reported as the BOP19 AR before VSD.";
+  table.columns = {"method",  "object",  "targets",  "AR_VSD",
+                   "AR_MSSD", "AR_MSPD", "BOP19 AR", "mean of AR_MSSD, AR_MSPD"};
   for (const Bop19Summary& r : results) {
-    const auto row = [&](const std::string& object, const RecallCurve& mssd,
-                         const RecallCurve& mspd) {
+    const auto row = [&](const std::string& object, std::optional<int> obj_id,
+                         const RecallCurve& mssd, const RecallCurve& mspd) {
+      const double vsd = r.ArVsd(obj_id);
+      const double two = 0.5 * (mssd.average_recall + mspd.average_recall);
       return std::vector<Cell>{Cell::Text(r.method),
                                Cell::Text(object),
                                Count(mssd.target_count),
+                               Cell::Number(vsd),
                                Cell::Number(mssd.average_recall),
                                Cell::Number(mspd.average_recall),
-                               Cell::Number(0.5 * (mssd.average_recall + mspd.average_recall))};
+                               Cell::Number((vsd + 2.0 * two) / 3.0),
+                               Cell::Number(two)};
     };
-    table.rows.push_back(row("all", r.mssd.overall, r.mspd.overall));
+    table.rows.push_back(row("all", std::nullopt, r.mssd.overall, r.mspd.overall));
     for (const auto& [obj_id, mssd] : r.mssd.per_object) {
       const auto mspd = r.mspd.per_object.find(obj_id);
-      table.rows.push_back(row(ObjectName(objects, obj_id), mssd,
+      table.rows.push_back(row(ObjectName(objects, obj_id), obj_id, mssd,
                                mspd == r.mspd.per_object.end() ? RecallCurve{} : mspd->second));
     }
   }

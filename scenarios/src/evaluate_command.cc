@@ -10,6 +10,7 @@
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/evaluation.h"
 #include "glassbench/scenarios/commands.h"
+#include "glassbench/scenarios/vsd_renderer.h"
 
 namespace glassbench::scenarios {
 
@@ -89,6 +90,8 @@ reports::EvaluationData EvaluateMethods(const datasets::AnnotatedDataset& datase
                                         int threads, const std::filesystem::path& out_dir) {
   reports::EvaluateOptions eval_options;
   eval_options.threads = threads;
+  // VSD renders the eval models with Embree (the reports module cannot see the simulator).
+  eval_options.depth_renderer = EmbreeDepthRendererFactory();
   reports::EvaluationData data = reports::Evaluate(dataset, methods, eval_options);
   reports::WriteEvaluation(out_dir, data);
   return data;

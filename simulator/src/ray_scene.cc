@@ -446,6 +446,40 @@ void RayScene::Intersect16(const Eigen::Vector3d origins[16], const Eigen::Vecto
   }
 }
 
+void RayScene::IntersectModel16(int obj_id, const Eigen::Vector3d origins_in_obj[16],
+                                const Eigen::Vector3d directions_in_obj[16], const bool valid[16],
+                                double t[16], double t_min) const {
+  const Impl& m = *impl_;
+  const auto it = m.model_index_of_id.find(obj_id);
+  if (it == m.model_index_of_id.end())
+    throw Error("RayScene::IntersectModel16", "no model has obj_id " + std::to_string(obj_id));
+  const datasets::TriangleMesh& mesh = (*m.models)[static_cast<std::size_t>(it->second)].mesh;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) int valid_mask[16];
+  alignas(64) RTCRayHit16 rh;
+  for (int i = 0; i < 16; ++i) {
+    valid_mask[i] = valid[i] ? -1 : 0;
+    InitRayLane(origins_in_obj[i], directions_in_obj[i], valid[i], static_cast<float>(t_min),
+                3.0e38f, i, &rh.ray);
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid_mask, m.model_scenes[static_cast<std::size_t>(it->second)], &context, &rh);
+  for (int i = 0; i < 16; ++i) {
+    t[i] = std::numeric_limits<double>::infinity();
+    if (!valid[i] || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+    // The ray's plane intersection with the hit triangle in double: Embree's float t is only good
+    // to about 1e-7 of the distance.
+    const Eigen::Vector3i& f = mesh.faces[rh.hit.primID[i]];
+    const Eigen::Vector3d& a = mesh.vertices[f[0]];
+    const Eigen::Vector3d n = (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a);
+    const double denom = n.dot(directions_in_obj[i]);
+    const double exact = denom != 0.0 ? n.dot(a - origins_in_obj[i]) / denom : 0.0;
+    t[i] = std::isfinite(exact) && exact > 0.0 ? exact : static_cast<double>(rh.ray.tfar[i]);
+  }
+}
+
 void RayScene::OccludedInstance16(int instance, const Eigen::Vector3d origins[16],
                                   const Eigen::Vector3d directions[16], const bool valid[16],
                                   bool occluded[16], double t_min, double t_max) const {

@@ -6,7 +6,9 @@
 // files (WriteEvaluation), so any number can be traced to the poses behind it.
 
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "glassbench/datasets/frame.h"
 #include "glassbench/datasets/ground_truth.h"
 #include "glassbench/reports/pose_error.h"
+#include "glassbench/reports/vsd.h"
 
 namespace glassbench::reports {
 
@@ -93,10 +96,19 @@ struct EvaluationData {
   std::vector<DetectionMatch> detection_matches;
 };
 
+// Builds the renderer VSD needs over the models being evaluated (which outlive it).
+using DepthRendererFactory = std::function<std::unique_ptr<ModelDepthRenderer>(
+    const std::vector<datasets::ObjectModel>& models)>;
+
 struct EvaluateOptions {
   int threads = 0;  // 0: all cores; the result never depends on it
   ErrorModelOptions error_model;
   bool prefilter = true;  // the toolkit's te >= diameter pre-filter
+  // VSD (vsd.h) of every pair whose image has a depth file, when set (scenarios'
+  // MakeEmbreeDepthRendererFactory: the reports module cannot render); else VSD is not computed
+  // (NaN). The test depth is the dataset's depth PNG as the toolkit reads it.
+  DepthRendererFactory depth_renderer;
+  VsdOptions vsd;
 };
 
 // Computes every error of every method against the dataset's ground truth (read once, by

@@ -45,9 +45,9 @@ enum class SuiteMetric {
   // numbers of ScoreBop19Summary / ScoreBop24Summary (scores.h, as the BOP toolkit computes them),
   // in [0, 1]. Per object: the toolkit's per-object recall (BOP19) or AP (BOP24) of that object's
   // targets. Appended after the metrics above so that older results.json files keep their order.
-  // [bop19_ar] BOP19 AR over the errors glassbench computes: (AR_MSSD + AR_MSPD) / 2, the report's
-  // "mean of AR_MSSD, AR_MSPD". The BOP19 AR proper also averages AR_VSD, which needs rendering
-  // and is not computed, so this is not the BOP leaderboard's number.
+  // [bop19_ar] The BOP leaderboard's BOP19 AR: (AR_VSD + AR_MSSD + AR_MSPD) / 3 (Bop19Summary::Ar).
+  // NaN where VSD is not computed (an image without depth); bop19_ar_mssd_mspd is then the
+  // number. Before VSD this name meant (AR_MSSD + AR_MSPD) / 2.
   kBop19Ar,
   // [bop19_ar_mssd] BOP19 AR_MSSD: recall averaged over MSSD < 0.05 .. 0.50 d (Bop19Score
   // overall / per_object average_recall).
@@ -64,6 +64,11 @@ enum class SuiteMetric {
   // [adds_rotation_accuracy] papers/002 section 4.5's 3DoF accuracy: ADD-S < 0.1 d with the
   // estimated translation replaced by the ground truth's (ScoreAddS rotation_only). Appended.
   kAddsRotationAccuracy,
+  // [bop19_ar_vsd] BOP19 AR_VSD: recall averaged over tau 0.05 .. 0.50 d and VSD < 0.05 .. 0.50
+  // (Bop19VsdScore). NaN where VSD is not computed. Appended.
+  kBop19ArVsd,
+  // [bop19_ar_mssd_mspd] (AR_MSSD + AR_MSPD) / 2: what bop19_ar meant before VSD. Appended.
+  kBop19ArMssdMspd,
 };
 std::string_view ToString(SuiteMetric m);
 // Throws Error listing the known names on an unknown one.

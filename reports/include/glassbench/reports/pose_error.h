@@ -13,6 +13,7 @@
 #include "glassbench/datasets/camera.h"
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/datasets/rigid.h"
+#include "glassbench/reports/vsd.h"
 
 namespace glassbench::reports {
 
@@ -85,6 +86,9 @@ struct PoseErrors {
   // rotation-only ("3DoF") error of papers/002 section 4.5, metres; never prefiltered. NaN in
   // evaluation folders written before it existed.
   double adds_rotation = 0.0;
+  // VSD (vsd.h), one error per tau of VsdTaus(); NaN where it was not computed (no depth image, no
+  // renderer, or an evaluation folder written before it existed).
+  VsdErrors vsd = NotComputedVsd();
 };
 
 // Every error of one estimate / ground-truth pair. With `prefilter` (the toolkit's

@@ -10,7 +10,9 @@
 // Every function is a pure function of its arguments; results are ordered by ids, never by hash
 // order.
 
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -135,9 +137,26 @@ Bop19Score ScoreBop19(const EvaluationData& data, const std::string& method, Err
                       const BopScoreOptions& options = {});
 
 // AR_MSSD and AR_MSPD of one method (AR_VSD needs rendering; glassbench does not compute it).
+// BOP19 AR_VSD (eval_bop19_pose.py): a Bop19Score per tau of VsdTaus() with the thresholds
+// 0.05 ... 0.50 on VSD, AR_VSD = the mean recall over every (tau, threshold). `computed` is false
+// when some error record of the method has no VSD (an image without depth, no renderer).
+struct Bop19VsdScore {
+  bool computed = false;
+  std::vector<Bop19Score> per_tau;
+  double average_recall = std::numeric_limits<double>::quiet_NaN();
+  std::map<int, double> per_object_average_recall;  // objects with a target
+};
+Bop19VsdScore ScoreBop19Vsd(const EvaluationData& data, const std::string& method);
+
 struct Bop19Summary {
   std::string method;
   Bop19Score mssd, mspd;
+  Bop19VsdScore vsd;
+  // The leaderboard's BOP19 AR = mean(AR_VSD, AR_MSSD, AR_MSPD); NaN where VSD is not computed.
+  double Ar(std::optional<int> obj_id = std::nullopt) const;
+  // The mean of AR_MSSD and AR_MSPD alone (what glassbench reported as "bop19_ar" before VSD).
+  double ArMssdMspd(std::optional<int> obj_id = std::nullopt) const;
+  double ArVsd(std::optional<int> obj_id = std::nullopt) const;  // NaN where not computed
 };
 Bop19Summary ScoreBop19Summary(const EvaluationData& data, const std::string& method);
 

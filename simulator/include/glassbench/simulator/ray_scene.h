@@ -123,6 +123,14 @@ class RayScene {
   bool VisitDielectricHits(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                            double t_min, double t_max, int max_hits, HitVisitor visit,
                            void* user) const;
+  // ---- additions of the VSD work ----
+  // 16 rays against the model of obj_id alone, in the model's own frame (no SetScene needed; safe
+  // to call from several threads): t[i] of the closest hit with t > t_min (directions unit, so
+  // metres), recomputed in double precision on the triangle Embree found, or +inf when the ray
+  // misses or valid[i] is false. Throws Error for an obj_id without a model.
+  void IntersectModel16(int obj_id, const Eigen::Vector3d origins_in_obj[16],
+                        const Eigen::Vector3d directions_in_obj[16], const bool valid[16],
+                        double t[16], double t_min = 1e-6) const;
 
  private:
   struct Impl;
