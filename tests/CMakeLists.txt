@@ -43,6 +43,16 @@ if(GLASSBENCH_BUILD_TESTS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_bop_reader.sh $<TARGET_FILE:glassbench>
                      ${PROJECT_BINARY_DIR}/bop_python_reader)
     set_tests_properties(bop_python_reader PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+    # glassbench's VSD against an independent numpy VSD on the real LM-O image with depth, on the
+    # same Embree renderings of the eval models (vsd_dump writes them).
+    add_executable(vsd_dump python/vsd_dump.cc)
+    target_link_libraries(vsd_dump PRIVATE glassbench::scenarios nlohmann_json::nlohmann_json
+                          glassbench_warnings)
+    add_test(NAME vsd_python
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_vsd_check.sh $<TARGET_FILE:vsd_dump>
+                     ${PROJECT_BINARY_DIR}/vsd_python
+                     ${GLASSBENCH_SHARED_DIR}/data/real/lmo_bop_scene2_im3)
+    set_tests_properties(vsd_python PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
     # The depth-completion metrics of `inspect` on the imported real ClearGrasp frames against numpy.
     add_test(NAME depth_completion_metrics_python
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_depth_metrics.sh $<TARGET_FILE:glassbench>

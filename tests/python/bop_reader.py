@@ -2,7 +2,8 @@
 """An independent reader of a glassbench dataset, written from the BOP format's documentation and the
 BOP toolkit's inout.py conventions (file names, JSON keys with integer ids as strings, millimetres,
 cam_R_m2c / cam_t_m2c, cam_R_w2c / cam_t_w2c, 16-bit depth times depth_scale in mm), sharing no code
-with glassbench. It checks the train and test splits and test_targets_bop19.json by their geometry:
+with glassbench. It checks the train and test splits, test_targets_bop19.json and test_targets_bop24.json,
+models_eval/ (meshes with faces, read as inout.load_ply reads them, and their models_info.json) by their geometry:
 objects stay fixed in the world while the camera moves, measured table points lie on z = 0, masks and
 their counts agree, the training views lie on their rings. Usage: bop_reader.py DATASET_DIR
 """
@@ -28,6 +29,94 @@ def load_json(path, keys_to_int=False):
     if keys_to_int:
         content = {int(k): v for k, v in content.items()}
     return content
+
+
+def load_ply(path):
+    """A binary or ASCII PLY as the BOP toolkit's inout.load_ply reads it: the vertex properties by their
+    declared types (float, double, int, uint, uchar), faces as `property list uchar|int int|uint
+    vertex_indices` with three corners; any other face property is a failure here (the toolkit skips
+    its declaration but not its bytes, so it would misread every face after the first)."""
+    formats = {"float": ("<f4", 4), "double": ("<f8", 8), "int": ("<i4", 4), "uint": ("<u4", 4),
+               "uchar": ("u1", 1)}
+    with open(path, "rb") as f:
+        n_pts = n_faces = 0
+        pt_props, face_list, section, binary, problems = [], None, None, False, []
+        while True:
+            line = f.readline().decode("utf8").rstrip("\r\n")
+            words = line.split()
+            if line.startswith("format"):
+                binary = "binary" in line
+                if binary and "little" not in line:
+                    problems.append("not little endian")
+            elif line.startswith("element vertex"):
+                n_pts, section = int(words[-1]), "vertex"
+            elif line.startswith("element face"):
+                n_faces, section = int(words[-1]), "face"
+            elif line.startswith("element"):
+                section = "other"
+                problems.append(f"element the toolkit does not read: {line}")
+            elif line.startswith("property list") and section == "face":
+                if words[-1] not in ("vertex_indices", "vertex_index"):
+                    problems.append(f"face list the toolkit does not read: {line}")
+                face_list = (words[2], words[3])
+            elif line.startswith("property") and section == "vertex":
+                if words[1] not in formats:
+                    problems.append(f"vertex property type the toolkit cannot read: {line}")
+                pt_props.append((words[-1], words[1]))
+            elif line.startswith("property") and section == "face":
+                problems.append(f"face property the toolkit would misread: {line}")
+            elif line == "end_header":
+                break
+        if problems:
+            return None, problems
+        names = [p[0] for p in pt_props]
+        if binary:
+            dtype = np.dtype([(n, formats[t][0]) for n, t in pt_props])
+            verts = np.frombuffer(f.read(n_pts * dtype.itemsize), dtype=dtype, count=n_pts)
+            pts = np.stack([verts["x"], verts["y"], verts["z"]], axis=1).astype(np.float64)
+            faces = np.zeros((n_faces, 3), np.int64)
+            if n_faces:
+                cnt_t, idx_t = formats[face_list[0]], formats[face_list[1]]
+                fdtype = np.dtype([("n", cnt_t[0]), ("i", idx_t[0], (3,))])
+                rows = np.frombuffer(f.read(n_faces * fdtype.itemsize), dtype=fdtype, count=n_faces)
+                if np.any(rows["n"] != 3):
+                    return None, ["a face that is not a triangle"]
+                faces = rows["i"].astype(np.int64)
+        else:
+            rows = [f.readline().split() for _ in range(n_pts)]
+            pts = np.array([[float(r[names.index(a)]) for a in "xyz"] for r in rows])
+            faces = np.array([[int(v) for v in f.readline().split()[1:4]] for _ in range(n_faces)], np.int64)
+        return {"pts": pts, "faces": faces}, []
+
+
+def load_ply_any(path):
+    """models/ PLYs (glassbench writes face materials there, which only models_eval/ must not have)."""
+    with open(path, "rb") as f:
+        header = []
+        while True:
+            line = f.readline().decode("utf8").rstrip("\r\n")
+            header.append(line)
+            if line == "end_header":
+                break
+        body = f.read()
+    n_pts = next(int(l.split()[-1]) for l in header if l.startswith("element vertex"))
+    n_faces = next(int(l.split()[-1]) for l in header if l.startswith("element face"))
+    types = {"float": "<f4", "double": "<f8", "int": "<i4", "uint": "<u4", "uchar": "u1"}
+    section, vprops, fprops = None, [], []
+    for l in header:
+        w = l.split()
+        if l.startswith("element"):
+            section = w[1]
+        elif l.startswith("property list"):
+            fprops.append(("n", types[w[2]]))
+            fprops.append(("i", types[w[3]], (3,)))
+        elif l.startswith("property"):
+            (vprops if section == "vertex" else fprops).append((w[-1], types[w[1]]))
+    vdt, fdt = np.dtype(vprops), np.dtype(fprops)
+    verts = np.frombuffer(body, dtype=vdt, count=n_pts)
+    faces = np.frombuffer(body, dtype=fdt, count=n_faces, offset=n_pts * vdt.itemsize)
+    return {"pts": np.stack([verts["x"], verts["y"], verts["z"]], 1).astype(np.float64),
+            "faces": faces["i"].astype(np.int64)}, []
 
 
 def rigid(R, t):
@@ -127,7 +216,47 @@ def main(root):
               f"models_info {obj_id}")
         check(os.path.exists(os.path.join(root, "models", f"obj_{obj_id:06d}.ply")), f"obj_{obj_id:06d}.ply")
 
+    # models_eval/: the toolkit's eval models (meshes with faces, mm) and their own models_info.json,
+    # the same entries as models/models_info.json (diameters, boxes, symmetries).
+    eval_info = load_json(os.path.join(root, "models_eval", "models_info.json"), True)
+    check(eval_info == models_info, "models_eval/models_info.json differs from models/models_info.json")
+    for obj_id, info in models_info.items():
+        model, problems = load_ply(os.path.join(root, "models_eval", f"obj_{obj_id:06d}.ply"))
+        check(not problems, f"models_eval/obj_{obj_id:06d}.ply: {problems}")
+        if model is None:
+            continue
+        pts, faces = model["pts"], model["faces"]
+        check(len(faces) > 0, f"models_eval/obj_{obj_id:06d}.ply has no faces")
+        check(faces.min() >= 0 and faces.max() < len(pts), f"models_eval/obj_{obj_id:06d}.ply: face index range")
+        used = np.zeros(len(pts), bool)
+        used[faces.ravel()] = True
+        check(used.mean() > 0.95, f"models_eval/obj_{obj_id:06d}.ply: {used.mean():.3f} of the points on a face")
+        lo, size = np.array([info["min_x"], info["min_y"], info["min_z"]]), np.array(
+            [info["size_x"], info["size_y"], info["size_z"]])
+        check(np.all(pts.min(0) >= lo - 0.01) and np.all(pts.max(0) <= lo + size + 0.01),
+              f"models_eval/obj_{obj_id:06d}.ply: points outside models_info's box (mm)")
+        # The diameter (largest vertex distance of models/, mm) bounds the eval points' spread.
+        spread = np.linalg.norm(pts.max(0) - pts.min(0))
+        check(0.5 * info["diameter"] < spread < 1.8 * info["diameter"],
+              f"models_eval/obj_{obj_id:06d}.ply: box diagonal {spread:.1f} mm vs diameter {info['diameter']:.1f}")
+        # Faces follow the surface: their total area is about the models/ mesh's.
+        a, b, c = pts[faces[:, 0]], pts[faces[:, 1]], pts[faces[:, 2]]
+        area_eval = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
+        full, full_problems = load_ply_any(os.path.join(root, "models", f"obj_{obj_id:06d}.ply"))
+        a, b, c = full["pts"][full["faces"][:, 0]], full["pts"][full["faces"][:, 1]], full["pts"][full["faces"][:, 2]]
+        area_full = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
+        check(abs(area_eval / area_full - 1.0) < 0.1,
+              f"models_eval/obj_{obj_id:06d}.ply: area {area_eval:.0f} mm2 vs models/ {area_full:.0f} mm2")
+
     test = read_split(root, "test", camera)
+    for scene_id, (cams, _, infos, _) in test.items():
+        for im_id, cam in cams.items():
+            check(len(cam["cam_K"]) == 9 and "depth_scale" in cam, f"test/{scene_id:06d}/{im_id}: cam_K, depth_scale")
+        for im_id, im_infos in infos.items():
+            for info in im_infos:
+                check(all(k in info for k in ("bbox_obj", "bbox_visib", "px_count_all", "px_count_valid",
+                                              "px_count_visib", "visib_fract")),
+                      f"test/{scene_id:06d}/{im_id}: scene_gt_info keys")
     for scene_id, scene in test.items():
         check_images("test", scene_id, scene, camera)
         check_static_objects("test", scene_id, scene)
@@ -144,6 +273,13 @@ def main(root):
                     want[key] = want.get(key, 0) + 1
     got = {(t["scene_id"], t["im_id"], t["obj_id"]): t["inst_count"] for t in targets}
     check(got == want, f"test_targets_bop19.json: {got} but the ground truth gives {want}")
+
+    # BOP24's targets (eval_bop24_pose.py): {scene_id, im_id} once per test image.
+    targets24 = load_json(os.path.join(root, "test_targets_bop24.json"))
+    got24 = [(t["scene_id"], t["im_id"]) for t in targets24]
+    want24 = sorted((scene_id, im_id) for scene_id, (_, gts, _, _) in test.items() for im_id in gts)
+    check(got24 == want24 and all(set(t) == {"scene_id", "im_id"} for t in targets24),
+          f"test_targets_bop24.json: {got24} but the test split has {want24}")
 
     # The train split: one scene per object (scene_id = obj_id), the object alone, its views on
     # rings at a fixed distance from its box centre.
@@ -171,7 +307,8 @@ def main(root):
             print("FAIL:", f)
         print(f"{len(failures)} failures")
         return 1
-    print(f"ok: {len(test)} test scenes, {len(train)} train scenes, {len(targets)} targets")
+    print(f"ok: {len(test)} test scenes, {len(train)} train scenes, {len(targets)} BOP19 targets, "
+          f"{len(targets24)} BOP24 targets, {len(models_info)} eval models")
     return 0
 
 
