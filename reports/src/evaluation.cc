@@ -443,7 +443,7 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
   std::unique_ptr<ModelDepthRenderer> renderer;
   std::map<std::pair<int, int>, cv::Mat> test_depth_mm;
   if (options.depth_renderer) {
-    renderer = options.depth_renderer(object_models);
+    bool any_depth = false;
     for (const MethodResults& method : methods) {
       for (const datasets::Estimate& est : method.estimates) {
         const std::pair<int, int> key{est.scene_id, est.im_id};
@@ -455,9 +455,11 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
               dataset.scene(est.scene_id).camera.at(est.im_id);
           depth = datasets::ReadDepthPngMillimetres(file, camera.depth_scale, &camera.intrinsics);
         }
+        any_depth |= !depth.empty();
         test_depth_mm[key] = depth;
       }
     }
+    if (any_depth) renderer = options.depth_renderer(object_models);
   }
 
   // One job per estimate, its records at a fixed offset: the output never depends on the thread
@@ -513,7 +515,7 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
                                                 gt.cam_from_obj, options.prefilter);
               if (renderer) {
                 const cv::Mat& depth = test_depth_mm.at({est.scene_id, est.im_id});
-                if (!depth.empty()) {
+                if (!depth.empty() && renderer->CanRender(est.obj_id)) {
                   record.errors.vsd = Vsd(*renderer, est.obj_id, model.diameter(), est.cam_from_obj,
                                           gt.cam_from_obj, depth, gt.intrinsics, options.vsd);
                 }
@@ -526,7 +528,8 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
               record.errors =
                   PoseErrors{kInfiniteError, kInfiniteError, kInfiniteError, kInfiniteError,
                              kInfiniteError, kInfiniteError, kInfiniteError};
-              if (renderer && !test_depth_mm.at({est.scene_id, est.im_id}).empty())
+              if (renderer && !test_depth_mm.at({est.scene_id, est.im_id}).empty() &&
+                  renderer->CanRender(est.obj_id))
                 record.errors.vsd.fill(kInfiniteError);
             }
             GB_CHECK(slot == job.offset + job.count);

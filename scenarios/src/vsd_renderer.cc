@@ -27,15 +27,14 @@ class EmbreeDepthRenderer final : public reports::ModelDepthRenderer {
                               ? datasets::MakeEvalFaces(model.mesh, model.eval_points_in_obj)
                               : model.eval_faces;
       }
-      if (eval.mesh.faces.empty()) {
-        throw Error(
-            "VSD", "model " + std::to_string(model.id) + " has no faces to render (a point cloud)");
-      }
+      if (eval.mesh.faces.empty()) continue;  // a point cloud: CanRender is false
       boxes_[model.id] = datasets::ComputeBounds(eval.mesh.vertices);
       eval_models_.push_back(std::move(eval));
     }
     rays_ = std::make_unique<sim::RayScene>(eval_models_);
   }
+
+  bool CanRender(int obj_id) const override { return boxes_.count(obj_id) > 0; }
 
   cv::Mat RenderDepth(int obj_id, const datasets::Rigid3d& cam_from_obj,
                       const datasets::CameraIntrinsics& k) const override {

@@ -180,6 +180,10 @@ void ExpectSameErrors(const PoseErrors& a, const PoseErrors& b) {
   EXPECT_EQ(a.re_deg, b.re_deg);
   EXPECT_EQ(a.te, b.te);
   EXPECT_EQ(a.up_angle_deg, b.up_angle_deg);
+  for (int i = 0; i < kVsdTauCount; ++i) {
+    EXPECT_TRUE(a.vsd[i] == b.vsd[i] || (std::isnan(a.vsd[i]) && std::isnan(b.vsd[i])))
+        << "vsd " << i << ": " << a.vsd[i] << " vs " << b.vsd[i];
+  }
 }
 
 void ExpectSameData(const EvaluationData& a, const EvaluationData& b) {
@@ -363,6 +367,11 @@ TEST_F(EvaluateTest, WriteReadRoundTripIsExact) {
   ASSERT_EQ(data.methods[0].labels.size(), 3u);  // carried through Evaluate
   ASSERT_EQ(data.methods[0].stage_times.size(), 4u);
   data.gt[0].factors = {{"background", "wood, dark"}, {"a=b;c", "50%\n"}};
+  // VSD on some records (no renderer here): values text with few digits would not give back, and
+  // an infinite one; the others stay not computed (NaN, an empty field).
+  data.errors[0].errors.vsd.fill(1.0 / 3.0);
+  data.errors[1].errors.vsd.fill(0.0);
+  data.errors[1].errors.vsd[9] = kInfiniteError;
   const ScratchDir out("evaluation-out");
   WriteEvaluation(out.path(), data);
   EXPECT_TRUE(std::filesystem::exists(out / "estimates/noisy.csv"));
@@ -397,20 +406,29 @@ TEST_F(EvaluateTest, WriteReadRoundTripIsExact) {
   const std::string errors = datasets::ReadFileToString(out / "errors.csv");
   EXPECT_EQ(errors.substr(0, errors.find('\n')),
             "method,scene_id,im_id,obj_id,est_id,gt_id,score,time_s,add,adds,mssd,mspd_px,re_deg,"
-            "te,up_angle_deg,adds_rotation");
+            "te,up_angle_deg,adds_rotation,vsd");
   EXPECT_NE(errors.find(",inf,inf,inf,inf,inf,inf,inf,"), std::string::npos);
-  // A folder written before adds_rotation (15 columns) reads, adds_rotation NaN.
-  std::string old_errors;
-  for (std::size_t begin = 0; begin < errors.size();) {
-    const std::size_t end = errors.find('\n', begin);
-    const std::string line = errors.substr(begin, end - begin);
-    old_errors += line.substr(0, line.rfind(',')) + "\n";
-    begin = end + 1;
+  EXPECT_NE(errors.find(",0 0 0 0 0 0 0 0 0 inf\n"), std::string::npos);
+  // Folders written before VSD (16 columns) and before adds_rotation (15) read, the missing
+  // columns as not computed (NaN).
+  std::string before_vsd = errors;
+  for (int dropped = 1; dropped <= 2; ++dropped) {
+    std::string old_errors;
+    for (std::size_t begin = 0; begin < before_vsd.size();) {
+      const std::size_t end = before_vsd.find('\n', begin);
+      const std::string line = before_vsd.substr(begin, end - begin);
+      old_errors += line.substr(0, line.rfind(',')) + "\n";
+      begin = end + 1;
+    }
+    datasets::WriteFileAtomically(out / "errors.csv", old_errors);
+    const EvaluationData old = ReadEvaluation(out.path());
+    ASSERT_EQ(old.errors.size(), data.errors.size());
+    for (const ErrorRecord& r : old.errors) {
+      EXPECT_FALSE(IsComputed(r.errors.vsd));
+      if (dropped == 2) EXPECT_TRUE(std::isnan(r.errors.adds_rotation));
+    }
+    before_vsd = old_errors;
   }
-  datasets::WriteFileAtomically(out / "errors.csv", old_errors);
-  const EvaluationData old = ReadEvaluation(out.path());
-  ASSERT_EQ(old.errors.size(), data.errors.size());
-  for (const ErrorRecord& r : old.errors) EXPECT_TRUE(std::isnan(r.errors.adds_rotation));
 }
 
 TEST_F(EvaluateTest, UnknownObjectIsAnError) {
@@ -454,6 +472,9 @@ TEST_F(EvaluateTest, MalformedFilesNameFileAndLine) {
   fresh();
   replace_line("errors.csv", 2, "other,1,0,1,0,0,1,0.25,0,0,0,0,0,0,0");
   GB_EXPECT_ERROR(ReadEvaluation(out.path()), "errors.csv:2", "'other'");
+  fresh();
+  replace_line("errors.csv", 2, "oracle,1,0,1,0,0,1,0.25,0,0,0,0,0,0,0,0,0.1 0.2");
+  GB_EXPECT_ERROR(ReadEvaluation(out.path()), "errors.csv:2", "field vsd", "10", "'0.1 0.2'");
   fresh();
   replace_line("errors.csv", 1, "method,scene");
   GB_EXPECT_ERROR(ReadEvaluation(out.path()), "errors.csv:1", "header");

@@ -98,7 +98,7 @@ bool SameDouble(double a, double b) { return (std::isnan(a) && std::isnan(b)) ||
 // ---- names --------------------------------------------------------------------------------------
 
 TEST(GatesSuiteMetric, NamesRoundTripAndUnknownListsTheKnown) {
-  ASSERT_EQ(AllSuiteMetrics().size(), 15u);
+  ASSERT_EQ(AllSuiteMetrics().size(), 17u);
   for (const SuiteMetric m : AllSuiteMetrics()) EXPECT_EQ(ParseSuiteMetric(ToString(m)), m);
   EXPECT_EQ(ToString(SuiteMetric::kMeanAbsTranslationErrorFoundM),
             "mean_abs_translation_error_found_m");
@@ -124,7 +124,10 @@ TEST(GatesSuiteMetric, NamesRoundTripAndUnknownListsTheKnown) {
                                           "bop19_ar_mspd",
                                           "bop24_map",
                                           "bop24_map_mssd",
-                                          "bop24_map_mspd"};
+                                          "bop24_map_mspd",
+                                          "adds_rotation_accuracy",
+                                          "bop19_ar_vsd",
+                                          "bop19_ar_mssd_mspd"};
   for (size_t i = 0; i < names.size(); ++i) EXPECT_EQ(ToString(AllSuiteMetrics()[i]), names[i]);
   for (size_t i = 8; i < names.size(); ++i) {
     EXPECT_TRUE(HigherIsBetter(AllSuiteMetrics()[i])) << names[i];
@@ -220,30 +223,36 @@ TEST(GatesComputeSuiteMetrics, AucIsTheCurvesWithADeterministicBootstrapInterval
 // truth. Perturbed: image 0 exact; image 1 MSSD 0.0125 m = 0.125 d (a true positive at 8 of the
 // thresholds 0.05, ..., 0.50), MSPD 2.5 px (at all 10 of 5, ..., 50 px); image 2 MSSD 0.375 d (3
 // of 10), MSPD 100 px (none); image 3 missing. AR_MSSD = (10 + 8 + 3 + 0) / 40 = 0.525, AR_MSPD =
-// (10 + 10 + 0 + 0) / 40 = 0.5.
+// (10 + 10 + 0 + 0) / 40 = 0.5. VSD (with_vsd) the same at every tau: 0, 0.22 (a true positive at
+// 6 of the thresholds 0.05, ..., 0.50), 0.48 (1 of 10): AR_VSD = (10 + 6 + 1 + 0) / 40 = 0.425 and
+// BOP19 AR = (0.425 + 0.525 + 0.5) / 3; without VSD it is NaN.
 class BopFixture : public testing::EvaluationBuilder {
  public:
-  explicit BopFixture(bool exact) {
+  explicit BopFixture(bool exact, bool with_vsd = true) {
     data.objects[1] = ObjectInfo{"cup", 0.1, MaterialClass::kTransparent, true};
     const double mssd[] = {0.0, 0.0125, 0.0375};
     const double mspd_px[] = {0.0, 2.5, 100.0};
+    const double vsd[] = {0.0, 0.22, 0.48};
     for (int im = 0; im < 4; ++im) {
       AddGt(1, im, 0, 1).cam_from_obj.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
       Target(1, im, 1, 1);
       if (!exact && im == 3) continue;
       PoseErrors e;  // all 0: the ground truth
+      if (with_vsd) e.vsd.fill(0.0);
       if (!exact) {
         e.add = e.adds = e.mssd = e.te = mssd[im];
         e.mspd_px = mspd_px[im];
+        if (with_vsd) e.vsd.fill(vsd[im]);
       }
       EstimateWithError(1, im, 1, 1.0, 0, e);
     }
   }
 };
 
-constexpr SuiteMetric kBopMetrics[] = {SuiteMetric::kBop19Ar,      SuiteMetric::kBop19ArMssd,
-                                       SuiteMetric::kBop19ArMspd,  SuiteMetric::kBop24Map,
-                                       SuiteMetric::kBop24MapMssd, SuiteMetric::kBop24MapMspd};
+constexpr SuiteMetric kBopMetrics[] = {SuiteMetric::kBop19Ar,         SuiteMetric::kBop19ArMssd,
+                                       SuiteMetric::kBop19ArMspd,     SuiteMetric::kBop19ArVsd,
+                                       SuiteMetric::kBop19ArMssdMspd, SuiteMetric::kBop24Map,
+                                       SuiteMetric::kBop24MapMssd,    SuiteMetric::kBop24MapMspd};
 
 bool IsBop24(SuiteMetric m) {
   return m == SuiteMetric::kBop24Map || m == SuiteMetric::kBop24MapMssd ||
@@ -269,18 +278,36 @@ TEST(GatesBopMetrics, GroundTruthAsEstimateScoresOne) {
   }
 }
 
+TEST(GatesBopMetrics, WithoutVsdTheBop19ArIsUnknownNotTheTwoTermMean) {
+  const BopFixture f(false, false);
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  for (const char* object : {"all", "cup"}) {
+    for (SuiteMetric metric : {SuiteMetric::kBop19Ar, SuiteMetric::kBop19ArVsd}) {
+      const MetricValue& v = Find(m, "m", object, metric);
+      EXPECT_TRUE(std::isnan(v.value) && std::isnan(v.ci_low) && std::isnan(v.ci_high))
+          << ToString(metric) << " " << object << " " << v.value;
+      EXPECT_EQ(v.n, 4);
+    }
+    EXPECT_NEAR(Find(m, "m", object, SuiteMetric::kBop19ArMssdMspd).value, 0.5125, 1e-12);
+  }
+}
+
 TEST(GatesBopMetrics, KnownPerturbationGivesTheHandComputedAr) {
   const BopFixture f(false);
   const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
   for (const char* object : {"all", "cup"}) {
     const MetricValue& mssd = Find(m, "m", object, SuiteMetric::kBop19ArMssd);
     const MetricValue& mspd = Find(m, "m", object, SuiteMetric::kBop19ArMspd);
+    const MetricValue& vsd = Find(m, "m", object, SuiteMetric::kBop19ArVsd);
+    const MetricValue& two = Find(m, "m", object, SuiteMetric::kBop19ArMssdMspd);
     const MetricValue& ar = Find(m, "m", object, SuiteMetric::kBop19Ar);
     EXPECT_NEAR(mssd.value, 0.525, 1e-12) << object;
     EXPECT_NEAR(mspd.value, 0.5, 1e-12) << object;
-    EXPECT_NEAR(ar.value, 0.5125, 1e-12) << object;
-    EXPECT_EQ(ar.value, 0.5 * (mssd.value + mspd.value)) << object;
-    for (const MetricValue* v : {&mssd, &mspd, &ar}) {
+    EXPECT_NEAR(vsd.value, 0.425, 1e-12) << object;
+    EXPECT_NEAR(two.value, 0.5125, 1e-12) << object;
+    EXPECT_EQ(two.value, 0.5 * (mssd.value + mspd.value)) << object;
+    EXPECT_NEAR(ar.value, (0.425 + 0.525 + 0.5) / 3.0, 1e-12) << object;
+    for (const MetricValue* v : {&mssd, &mspd, &vsd, &two, &ar}) {
       EXPECT_EQ(v->n, 4);
       EXPECT_LE(v->ci_low, v->value) << ToString(v->metric);
       EXPECT_GE(v->ci_high, v->value) << ToString(v->metric);
@@ -502,7 +529,7 @@ TEST(GatesExpectations, BopMetricsPassAndFail) {
   EXPECT_TRUE(o[0].passed) << o[0].summary;
   EXPECT_EQ(o[0].summary.rfind("PASS m bop19_ar >= ", 0), 0u) << o[0].summary;
   EXPECT_FALSE(o[1].passed) << o[1].summary;
-  EXPECT_NE(o[1].summary.find(": all 0.5125"), std::string::npos) << o[1].summary;
+  EXPECT_NE(o[1].summary.find(": all 0.48333"), std::string::npos) << o[1].summary;
   EXPECT_TRUE(o[2].passed) << o[2].summary;
   EXPECT_EQ(o[2].summary, "PASS m bop19_ar_mssd >= 0.5 per object (min 0.525 cup)");
   EXPECT_FALSE(o[3].passed) << o[3].summary;

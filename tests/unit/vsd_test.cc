@@ -125,6 +125,7 @@ class NoRenderer final : public ModelDepthRenderer {
     ADD_FAILURE() << "rendered although the sphere projections do not overlap";
     return {};
   }
+  bool CanRender(int) const override { return true; }
 };
 
 TEST(Vsd, FarPosesAreOneWithoutRendering) {
@@ -188,6 +189,8 @@ TEST(EmbreeDepthRenderer, BoxFaceDepthIsThePlane) {
   }
   EXPECT_GT(hits, 1000);
   GB_EXPECT_ERROR(renderer->RenderDepth(8, cam_from_obj, SmallK()), "obj_id 8");
+  EXPECT_TRUE(renderer->CanRender(7));
+  EXPECT_FALSE(renderer->CanRender(8));
 }
 
 TEST(EmbreeDepthRenderer, VsdOfTheTruePoseIsZeroAndOfAShiftedOneGrows) {

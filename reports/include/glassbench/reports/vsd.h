@@ -46,6 +46,8 @@ class ModelDepthRenderer {
   virtual ~ModelDepthRenderer() = default;
   virtual cv::Mat RenderDepth(int obj_id, const datasets::Rigid3d& cam_from_obj,
                               const datasets::CameraIntrinsics& k) const = 0;
+  // False for a model it cannot render (a point cloud without faces): VSD stays not computed.
+  virtual bool CanRender(int obj_id) const = 0;
 };
 
 // The VSD kernel (pose_error.vsd after its two renderings): depth images CV_32FC1 in mm (0 = no
