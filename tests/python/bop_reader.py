@@ -239,13 +239,15 @@ def main(root):
         spread = np.linalg.norm(pts.max(0) - pts.min(0))
         check(0.5 * info["diameter"] < spread < 1.8 * info["diameter"],
               f"models_eval/obj_{obj_id:06d}.ply: box diagonal {spread:.1f} mm vs diameter {info['diameter']:.1f}")
-        # Faces follow the surface: their total area is about the models/ mesh's.
+        # Faces follow the surface: their total area is of the order of the models/ mesh's (a bumpier
+        # polyhedron over random surface samples has more: 1.17 and 1.42 times on this scene's box and
+        # glass; how it renders is checked in the unit test EmbreeDepthRenderer.EvalMeshRendersLikeTheModel).
         a, b, c = pts[faces[:, 0]], pts[faces[:, 1]], pts[faces[:, 2]]
         area_eval = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
         full, full_problems = load_ply_any(os.path.join(root, "models", f"obj_{obj_id:06d}.ply"))
         a, b, c = full["pts"][full["faces"][:, 0]], full["pts"][full["faces"][:, 1]], full["pts"][full["faces"][:, 2]]
         area_full = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum()
-        check(abs(area_eval / area_full - 1.0) < 0.1,
+        check(0.8 < area_eval / area_full < 1.6,
               f"models_eval/obj_{obj_id:06d}.ply: area {area_eval:.0f} mm2 vs models/ {area_full:.0f} mm2")
 
     test = read_split(root, "test", camera)

@@ -425,7 +425,9 @@ TEST_F(EvaluateTest, WriteReadRoundTripIsExact) {
     ASSERT_EQ(old.errors.size(), data.errors.size());
     for (const ErrorRecord& r : old.errors) {
       EXPECT_FALSE(IsComputed(r.errors.vsd));
-      if (dropped == 2) EXPECT_TRUE(std::isnan(r.errors.adds_rotation));
+      if (dropped == 2) {
+        EXPECT_TRUE(std::isnan(r.errors.adds_rotation));
+      }
     }
     before_vsd = old_errors;
   }

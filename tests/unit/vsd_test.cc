@@ -1,5 +1,6 @@
 #include "glassbench/reports/vsd.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -7,6 +8,7 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/mesh_ops.h"
+#include "glassbench/datasets/object_library.h"
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/scenarios/vsd_renderer.h"
 #include "test_support.h"
@@ -210,6 +212,47 @@ TEST(EmbreeDepthRenderer, VsdOfTheTruePoseIsZeroAndOfAShiftedOneGrows) {
   EXPECT_GT(a[0], 0.0);
   EXPECT_LT(a[0], b[0]);
   EXPECT_LE(b[0], 1.0);
+}
+
+// The eval mesh (MakeEvalFaces over the 4096 eval points) renders as the model does: the
+// silhouettes agree and the depths differ by about the point spacing at most, for every library
+// object, thin glass walls included.
+TEST(EmbreeDepthRenderer, EvalMeshRendersLikeTheModel) {
+  CameraIntrinsics k;
+  k.fx = k.fy = 570.0;
+  k.cx = 159.5;
+  k.cy = 119.5;
+  k.width = 320;
+  k.height = 240;
+  for (const datasets::ObjectLibraryEntry& entry : datasets::ListLibraryObjects()) {
+    SCOPED_TRACE(entry.name);
+    const datasets::ObjectModel model = datasets::MakeLibraryObject(entry.name);
+    datasets::ObjectModel full = model;
+    full.eval_points_in_obj.clear();  // renders the mesh itself
+    const auto eval_renderer = scenarios::MakeEmbreeDepthRenderer({model});
+    const auto full_renderer = scenarios::MakeEmbreeDepthRenderer({full});
+    Rigid3d pose(datasets::AxisAngle(Eigen::Vector3d(1.0, 0.3, 0.2).normalized(), 2.2),
+                 Eigen::Vector3d(0.01, -0.01, 0.6));
+    const cv::Mat a = eval_renderer->RenderDepth(model.id, pose, k);
+    const cv::Mat b = full_renderer->RenderDepth(model.id, pose, k);
+    int both = 0, either = 0;
+    std::vector<double> diffs;
+    for (int v = 0; v < k.height; ++v) {
+      for (int u = 0; u < k.width; ++u) {
+        const double x = a.at<double>(v, u), y = b.at<double>(v, u);
+        either += (x > 0 || y > 0) ? 1 : 0;
+        if (x > 0 && y > 0) {
+          ++both;
+          diffs.push_back(std::abs(x - y));
+        }
+      }
+    }
+    ASSERT_GT(either, 100);
+    EXPECT_GT(static_cast<double>(both) / either, 0.9);
+    std::sort(diffs.begin(), diffs.end());
+    EXPECT_LT(diffs[diffs.size() / 2], 0.002);         // median, m
+    EXPECT_LT(diffs[diffs.size() * 95 / 100], 0.015);  // 95th percentile: within VSD's delta
+  }
 }
 
 }  // namespace
