@@ -348,8 +348,11 @@ TEST(GatesBopMetrics, EqualTheBopScorersBitForBit) {
               bop19.mssd.overall.average_recall);
     EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19ArMspd).value,
               bop19.mspd.overall.average_recall);
-    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19Ar).value,
+    EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19ArMssdMspd).value,
               0.5 * (bop19.mssd.overall.average_recall + bop19.mspd.overall.average_recall));
+    // No VSD in this fixture: the BOP19 AR is unknown, its targets counted.
+    EXPECT_TRUE(std::isnan(Find(m, method, "all", SuiteMetric::kBop19Ar).value));
+    EXPECT_TRUE(std::isnan(bop19.Ar()));
     EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop19Ar).n, 15);
     EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop24MapMssd).value, bop24.mssd.map);
     EXPECT_EQ(Find(m, method, "all", SuiteMetric::kBop24MapMspd).value, bop24.mspd.map);
@@ -361,7 +364,7 @@ TEST(GatesBopMetrics, EqualTheBopScorersBitForBit) {
       const RecallCurve& mspd = bop19.mspd.per_object.at(obj_id);
       EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19ArMssd).value, mssd.average_recall);
       EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19ArMspd).value, mspd.average_recall);
-      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19Ar).value,
+      EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19ArMssdMspd).value,
                 0.5 * (mssd.average_recall + mspd.average_recall));
       EXPECT_EQ(Find(m, method, object, SuiteMetric::kBop19Ar).n, mssd.target_count);
       const ObjectAp& ap_mssd = bop24.mssd.per_object.at(obj_id);
@@ -392,7 +395,9 @@ TEST(GatesBopMetrics, NothingScoredIsUndefined) {
     const MetricValue& cup = Find(m, "m", "cup", metric);
     EXPECT_TRUE(std::isnan(cup.value)) << ToString(metric);
     EXPECT_EQ(cup.n, 0);
-    EXPECT_FALSE(std::isnan(Find(m, "m", "all", metric).value)) << ToString(metric);
+    // The fixture has no VSD: the terms with AR_VSD are unknown for "all" too.
+    const bool needs_vsd = metric == SuiteMetric::kBop19Ar || metric == SuiteMetric::kBop19ArVsd;
+    EXPECT_EQ(std::isnan(Find(m, "m", "all", metric).value), needs_vsd) << ToString(metric);
   }
   // No target at all: undefined, not the toolkit's 0 (and an expectation on it fails).
   f.data.targets.clear();
@@ -663,7 +668,7 @@ TEST(GatesCompareToBaseline, BopMetricsRegressAndNot) {
   // at all.
   const std::vector<BaselineComparison> worse =
       bop_comparisons(CompareToBaseline(exact, perturbed));
-  ASSERT_EQ(worse.size(), 12u);  // 6 metrics, "all" and "cup"
+  ASSERT_EQ(worse.size(), 16u);  // 8 metrics, "all" and "cup"
   for (const BaselineComparison& c : worse) {
     EXPECT_TRUE(c.regressed) << c.summary;
     EXPECT_NE(c.summary.find(" below baseline 1"), std::string::npos) << c.summary;
@@ -674,7 +679,7 @@ TEST(GatesCompareToBaseline, BopMetricsRegressAndNot) {
   }
   const std::vector<BaselineComparison> same =
       bop_comparisons(CompareToBaseline(perturbed, perturbed));
-  ASSERT_EQ(same.size(), 12u);
+  ASSERT_EQ(same.size(), 16u);
   for (const BaselineComparison& c : same) EXPECT_FALSE(c.regressed) << c.summary;
   // Within the baseline's bootstrap interval: no regression.
   std::vector<MetricValue> slightly = perturbed;

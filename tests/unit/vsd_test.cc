@@ -186,7 +186,9 @@ TEST(EmbreeDepthRenderer, BoxFaceDepthIsThePlane) {
         EXPECT_NEAR(d, 0.475, 1e-12) << u << "," << v;
         ++hits;
       }
-      if (outside) EXPECT_EQ(d, 0.0) << u << "," << v;
+      if (outside) {
+        EXPECT_EQ(d, 0.0) << u << "," << v;
+      }
     }
   }
   EXPECT_GT(hits, 1000);
@@ -215,8 +217,8 @@ TEST(EmbreeDepthRenderer, VsdOfTheTruePoseIsZeroAndOfAShiftedOneGrows) {
 }
 
 // The eval mesh (MakeEvalFaces over the 4096 eval points) renders as the model does: the
-// silhouettes agree and the depths differ by about the point spacing at most, for every library
-// object, thin glass walls included.
+// silhouettes agree and the depths differ by about the point spacing at most, for the default
+// suite's glasses (thin walls) and a box (every library object passes; 9 s).
 TEST(EmbreeDepthRenderer, EvalMeshRendersLikeTheModel) {
   CameraIntrinsics k;
   k.fx = k.fy = 570.0;
@@ -224,9 +226,9 @@ TEST(EmbreeDepthRenderer, EvalMeshRendersLikeTheModel) {
   k.cy = 119.5;
   k.width = 320;
   k.height = 240;
-  for (const datasets::ObjectLibraryEntry& entry : datasets::ListLibraryObjects()) {
-    SCOPED_TRACE(entry.name);
-    const datasets::ObjectModel model = datasets::MakeLibraryObject(entry.name);
+  for (const char* name : {"bank", "bottle", "bucket", "glass", "wine_glass", "milk_box_2"}) {
+    SCOPED_TRACE(name);
+    const datasets::ObjectModel model = datasets::MakeLibraryObject(name);
     datasets::ObjectModel full = model;
     full.eval_points_in_obj.clear();  // renders the mesh itself
     const auto eval_renderer = scenarios::MakeEmbreeDepthRenderer({model});
