@@ -328,7 +328,7 @@ std::vector<Eigen::Vector3i> MakeEvalFaces(const TriangleMesh& mesh,
       const int vi = nv + i;
       std::size_t best_sub = 0;
       double best = std::numeric_limits<double>::infinity();
-      Eigen::Vector3d best_bary;
+      Eigen::Vector3d best_bary = Eigen::Vector3d::UnitX();
       for (std::size_t s = 0; s < sub.size(); ++s) {
         const Eigen::Vector3d& a = position[sub[s][0]];
         const Eigen::Vector3d& b = position[sub[s][1]];
