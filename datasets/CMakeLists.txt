@@ -6,3 +6,7 @@ glassbench_module(datasets
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json OpenEXR::OpenEXR Imath::Imath
                TinyGLTF::TinyGLTF nanoflann::nanoflann TBB::tbb)
 add_subdirectory(ground_truth)
+if(GLASSBENCH_TSAN)
+  # datasets/parallel.h's loops on std::thread (ThreadSanitizer cannot see inside Debian's libtbb).
+  set_source_files_properties(src/parallel.cc PROPERTIES COMPILE_DEFINITIONS GLASSBENCH_PARALLEL_STD_THREAD)
+endif()

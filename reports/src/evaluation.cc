@@ -15,8 +15,6 @@
 #include <utility>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +24,7 @@
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/library_message.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/reports/detection_labels.h"
 
 namespace glassbench::reports {
@@ -422,7 +421,7 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
   std::vector<std::optional<ErrorModel>> models(ids.size());
   std::vector<datasets::ObjectModel> object_models(ids.size());
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, ids.size(), [&](std::size_t i) {
+    datasets::ParallelFor(std::size_t{0}, ids.size(), [&](std::size_t i) {
       object_models[i] = dataset.LoadModel(ids[i]);
       models[i].emplace(object_models[i], options.error_model);
     });
@@ -463,42 +462,41 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
   }
   data.errors.resize(total);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size()),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t j = r.begin(); j < r.end(); ++j) {
-                          const Job& job = jobs[j];
-                          const datasets::Estimate& est = job.method->estimates[job.est_id];
-                          const ErrorModel& model = *model_of.at(est.obj_id);
-                          ErrorRecord base;
-                          base.method = job.method->name;
-                          base.scene_id = est.scene_id;
-                          base.im_id = est.im_id;
-                          base.obj_id = est.obj_id;
-                          base.est_id = job.est_id;
-                          base.score = est.score;
-                          base.time_s = est.time_s;
-                          std::size_t slot = job.offset;
-                          for (std::size_t g = job.first_gt; g < job.last_gt; ++g) {
-                            const GtRecord& gt = data.gt[g];
-                            if (gt.obj_id != est.obj_id) continue;
-                            ErrorRecord& record = data.errors[slot++];
-                            record = base;
-                            record.gt_id = gt.gt_id;
-                            record.errors =
-                                ComputePoseErrors(model, gt.intrinsics, est.cam_from_obj,
-                                                  gt.cam_from_obj, options.prefilter);
-                          }
-                          if (slot == job.offset) {  // no instance of the object in the image
-                            ErrorRecord& record = data.errors[slot++];
-                            record = base;
-                            record.gt_id = -1;
-                            record.errors = PoseErrors{
-                                kInfiniteError, kInfiniteError, kInfiniteError, kInfiniteError,
-                                kInfiniteError, kInfiniteError, kInfiniteError};
-                          }
-                          GB_CHECK(slot == job.offset + job.count);
-                        }
-                      });
+    datasets::ParallelForRanges(
+        std::size_t{0}, jobs.size(), [&](std::size_t jobs_begin, std::size_t jobs_end) {
+          for (std::size_t j = jobs_begin; j < jobs_end; ++j) {
+            const Job& job = jobs[j];
+            const datasets::Estimate& est = job.method->estimates[job.est_id];
+            const ErrorModel& model = *model_of.at(est.obj_id);
+            ErrorRecord base;
+            base.method = job.method->name;
+            base.scene_id = est.scene_id;
+            base.im_id = est.im_id;
+            base.obj_id = est.obj_id;
+            base.est_id = job.est_id;
+            base.score = est.score;
+            base.time_s = est.time_s;
+            std::size_t slot = job.offset;
+            for (std::size_t g = job.first_gt; g < job.last_gt; ++g) {
+              const GtRecord& gt = data.gt[g];
+              if (gt.obj_id != est.obj_id) continue;
+              ErrorRecord& record = data.errors[slot++];
+              record = base;
+              record.gt_id = gt.gt_id;
+              record.errors = ComputePoseErrors(model, gt.intrinsics, est.cam_from_obj,
+                                                gt.cam_from_obj, options.prefilter);
+            }
+            if (slot == job.offset) {  // no instance of the object in the image
+              ErrorRecord& record = data.errors[slot++];
+              record = base;
+              record.gt_id = -1;
+              record.errors =
+                  PoseErrors{kInfiniteError, kInfiniteError, kInfiniteError, kInfiniteError,
+                             kInfiniteError, kInfiniteError, kInfiniteError};
+            }
+            GB_CHECK(slot == job.offset + job.count);
+          }
+        });
   });
 
   bool any_detections = false;

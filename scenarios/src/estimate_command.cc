@@ -15,7 +15,6 @@
 #include <vector>
 
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/atomic_file.h"
@@ -24,6 +23,7 @@
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/ground_truth.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/engine/registry.h"
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/progress.h"
@@ -348,7 +348,7 @@ void EstimateImages(const datasets::BopDataset& dataset,
     for (std::size_t b = begin; b < group_end; b += batch) {
       const std::size_t e = std::min(group_end, b + batch);
       std::vector<ImageEstimates> outcomes(e - b);
-      tbb::parallel_for(b, e, [&](std::size_t i) {
+      datasets::ParallelFor(b, e, [&](std::size_t i) {
         const auto [scene_id, im_id] = images[i];
         const datasets::Observation obs = dataset.LoadObservation(scene_id, im_id);
         const engine::OracleInputs oracle =

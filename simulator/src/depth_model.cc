@@ -9,13 +9,12 @@
 #include <sstream>
 #include <utility>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/frame.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/simulator/random.h"
 #include "threading.h"
 
@@ -658,9 +657,9 @@ void MeasureRelief(const RayTracer& tracer, const Rig& rig,
                    const DepthSensorOptions& sensor, const DepthModelOptions& options,
                    std::vector<PixelRecord>& records) {
   const int half = sensor.window_px / 2;
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+  datasets::ParallelForRanges(0, height, [&](int rows_begin, int rows_end) {
     internal::ScopedFlushToZero ftz;
-    for (int y = rows.begin(); y < rows.end(); ++y) {
+    for (int y = rows_begin; y < rows_end; ++y) {
       for (int x = 0; x < width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * width + x;
         if (samples[i].instance < 0 || records[i].reason == DepthFailReason::kSpecularGlint)
@@ -884,9 +883,9 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
   // previous frame left in the workspace is never read.
   std::vector<PixelRecord>& records = workspace->buffers().records;
   records.resize(static_cast<std::size_t>(width) * height);
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+  datasets::ParallelForRanges(0, height, [&](int rows_begin, int rows_end) {
     internal::ScopedFlushToZero ftz;
-    for (int y = rows.begin(); y < rows.end(); ++y) {
+    for (int y = rows_begin; y < rows_end; ++y) {
       for (int x = 0; x < width; ++x) {
         records[static_cast<std::size_t>(y) * width + x] =
             GeometricPass(tracer, rig, scene, x, y, sensor, options);
@@ -896,9 +895,9 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
   if (sensor.kind == DepthSensorKind::kActiveStereo && options.relief_min_normal_scatter > 0.0) {
     std::vector<ReliefSample>& samples = workspace->buffers().samples;
     samples.resize(records.size());
-    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    datasets::ParallelForRanges(0, height, [&](int rows_begin, int rows_end) {
       internal::ScopedFlushToZero ftz;
-      for (int y = rows.begin(); y < rows.end(); ++y) {
+      for (int y = rows_begin; y < rows_end; ++y) {
         for (int x = 0; x < width; ++x)
           samples[static_cast<std::size_t>(y) * width + x] = SampleRelief(tracer, rig, x, y);
       }
@@ -914,9 +913,9 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
   images.disparity = cv::Mat(height, width, CV_32FC1, cv::Scalar(0.0));
   const double fb = rig.focal * rig.baseline;
   const double nguyen_angle = options.nguyen_angle_deg * std::numbers::pi / 180.0;
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+  datasets::ParallelForRanges(0, height, [&](int rows_begin, int rows_end) {
     internal::ScopedFlushToZero ftz;
-    for (int y = rows.begin(); y < rows.end(); ++y) {
+    for (int y = rows_begin; y < rows_end; ++y) {
       for (int x = 0; x < width; ++x) {
         PixelRecord& record = records[static_cast<std::size_t>(y) * width + x];
         images.ir.at<float>(y, x) = record.ir;

@@ -1,8 +1,6 @@
 #include "glassbench/datasets/ground_truth.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/simulator/ground_truth.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -65,12 +63,12 @@ BoxAccumulator Silhouette(const RayScene& rays, const Camera& cam, int instance,
   const int bands = (y1 - y0 + 3) / 4;
   std::vector<BoxAccumulator> band_boxes(static_cast<std::size_t>(std::max(bands, 0)));
   const int width = cam.k.width, height = cam.k.height;
-  tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& r) {
+  datasets::ParallelForRanges(0, bands, [&](int band_begin, int band_end) {
     internal::ScopedFlushToZero ftz;
     Eigen::Vector3d origins[16], dirs[16];
     bool valid[16], hit[16];
     for (int i = 0; i < 16; ++i) origins[i] = cam.centre;
-    for (int b = r.begin(); b < r.end(); ++b) {
+    for (int b = band_begin; b < band_end; ++b) {
       BoxAccumulator& acc = band_boxes[static_cast<std::size_t>(b)];
       const int py = y0 + 4 * b;
       for (int px = x0; px < x1; px += 4) {
@@ -122,51 +120,50 @@ datasets::GroundTruth ComputeGroundTruth(const RayScene& rays, int scene_id, int
     gt.material_class = cv::Mat(height, width, CV_8UC1);
   }
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
-        internal::ScopedFlushToZero ftz;
-        Eigen::Vector3d origins[16], dirs[16];
-        bool valid[16];
-        SurfaceHit hits[16];
-        for (int i = 0; i < 16; ++i) origins[i] = cam.centre;
-        for (int tile = r.begin(); tile < r.end(); ++tile) {
-          const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
-          for (int py = ty; py < ty + kTile; py += 4) {
-            for (int px = tx; px < tx + kTile; px += 4) {
-              for (int i = 0; i < 16; ++i) {
-                const int x = px + i % 4, y = py + i / 4;
-                valid[i] = x < width && y < height;
-                if (valid[i]) dirs[i] = cam.Direction(x, y);
-              }
-              rays.Intersect16(origins, dirs, valid, hits);
-              for (int i = 0; i < 16; ++i) {
-                if (!valid[i]) continue;
-                const int x = px + i % 4, y = py + i / 4;
-                const SurfaceHit& h = hits[i];
-                instance_map.at<std::int32_t>(y, x) = h.kind == HitKind::kObject ? h.instance : -1;
-                if (!options.per_pixel) continue;
-                if (!h.hit()) {
-                  gt.depth_ideal.at<float>(y, x) = 0.0f;
-                  gt.normals.at<cv::Vec3f>(y, x) = cv::Vec3f(0.0f, 0.0f, 0.0f);
-                  gt.material_class.at<std::uint8_t>(y, x) = kMaterialBackground;
-                  continue;
-                }
-                const Eigen::Vector3d p_in_cam = cam_from_world * h.point;
-                gt.depth_ideal.at<float>(y, x) = static_cast<float>(p_in_cam.z());
-                const Eigen::Vector3d n_in_cam = cam_from_world.rotation * h.shading_normal;
-                gt.normals.at<cv::Vec3f>(y, x) =
-                    cv::Vec3f(static_cast<float>(n_in_cam.x()), static_cast<float>(n_in_cam.y()),
-                              static_cast<float>(n_in_cam.z()));
-                gt.material_class.at<std::uint8_t>(y, x) =
-                    h.kind != HitKind::kObject ? kMaterialBackground
-                    : h.material->IsTransparent()
-                        ? static_cast<std::uint8_t>(datasets::MaterialClass::kTransparent)
-                        : static_cast<std::uint8_t>(datasets::MaterialClass::kOpaque);
-              }
+  datasets::ParallelForRanges(0, tiles_x * tiles_y, [&](int tile_begin, int tile_end) {
+    internal::ScopedFlushToZero ftz;
+    Eigen::Vector3d origins[16], dirs[16];
+    bool valid[16];
+    SurfaceHit hits[16];
+    for (int i = 0; i < 16; ++i) origins[i] = cam.centre;
+    for (int tile = tile_begin; tile < tile_end; ++tile) {
+      const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
+      for (int py = ty; py < ty + kTile; py += 4) {
+        for (int px = tx; px < tx + kTile; px += 4) {
+          for (int i = 0; i < 16; ++i) {
+            const int x = px + i % 4, y = py + i / 4;
+            valid[i] = x < width && y < height;
+            if (valid[i]) dirs[i] = cam.Direction(x, y);
+          }
+          rays.Intersect16(origins, dirs, valid, hits);
+          for (int i = 0; i < 16; ++i) {
+            if (!valid[i]) continue;
+            const int x = px + i % 4, y = py + i / 4;
+            const SurfaceHit& h = hits[i];
+            instance_map.at<std::int32_t>(y, x) = h.kind == HitKind::kObject ? h.instance : -1;
+            if (!options.per_pixel) continue;
+            if (!h.hit()) {
+              gt.depth_ideal.at<float>(y, x) = 0.0f;
+              gt.normals.at<cv::Vec3f>(y, x) = cv::Vec3f(0.0f, 0.0f, 0.0f);
+              gt.material_class.at<std::uint8_t>(y, x) = kMaterialBackground;
+              continue;
             }
+            const Eigen::Vector3d p_in_cam = cam_from_world * h.point;
+            gt.depth_ideal.at<float>(y, x) = static_cast<float>(p_in_cam.z());
+            const Eigen::Vector3d n_in_cam = cam_from_world.rotation * h.shading_normal;
+            gt.normals.at<cv::Vec3f>(y, x) =
+                cv::Vec3f(static_cast<float>(n_in_cam.x()), static_cast<float>(n_in_cam.y()),
+                          static_cast<float>(n_in_cam.z()));
+            gt.material_class.at<std::uint8_t>(y, x) =
+                h.kind != HitKind::kObject ? kMaterialBackground
+                : h.material->IsTransparent()
+                    ? static_cast<std::uint8_t>(datasets::MaterialClass::kTransparent)
+                    : static_cast<std::uint8_t>(datasets::MaterialClass::kOpaque);
           }
         }
-      });
+      }
+    }
+  });
 
   if (!options.instances) return gt;
   const int mx = static_cast<int>(std::lround(options.canvas_margin * width));

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <string>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/simulator/random.h"
 #include "threading.h"
 
@@ -119,9 +118,9 @@ IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, 
   IrCameraImages images;
   images.pattern = cv::Mat(height, width, CV_16UC1, cv::Scalar(0));
   images.signal = cv::Mat(height, width, CV_32FC1, cv::Scalar(0.0));
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+  datasets::ParallelForRanges(0, height, [&](int rows_begin, int rows_end) {
     internal::ScopedFlushToZero ftz;
-    for (int y = rows.begin(); y < rows.end(); ++y) {
+    for (int y = rows_begin; y < rows_end; ++y) {
       for (int x = 0; x < width; ++x) {
         const Eigen::Vector3d direction = CameraRayDirection(k, world_from_ir, x, y);
         const DominantPath path =

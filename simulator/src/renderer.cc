@@ -1,13 +1,13 @@
 #include "glassbench/simulator/renderer.h"
 #include "glassbench/datasets/ground_truth.h"
 
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 #include <opencv2/core.hpp>
 
 #include <string>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/simulator/ir_camera.h"
 #include "glassbench/simulator/random.h"
 
@@ -86,7 +86,7 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
     // The oracle sensor (DepthSensorOptions::ideal_depth) reads the ground truth's ideal depth.
     const bool ideal_depth = options_.render_depth && scene.sensor.depth.ideal_depth;
     cv::Mat ideal;  // its depth when the ground truth has none
-    tbb::parallel_invoke(
+    datasets::ParallelInvoke(
         [&] {
           if (options_.render_rgb && scene.sensor.rgb) {
             obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}),

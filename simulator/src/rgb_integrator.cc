@@ -9,11 +9,10 @@
 #include <type_traits>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/parallel.h"
 #include "threading.h"
 
 namespace glassbench::sim {
@@ -580,29 +579,28 @@ cv::Mat RenderRgbLinear(const RayTracer& tracer, const Scene& scene, const RgbOp
   const int grid = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(spp))));
   const Eigen::Vector3d origin = scene.world_from_cam.translation;
   const std::vector<AreaLightGeometry> area_geometry = AreaLightGeometries(scene);
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, camera.height), [&](const tbb::blocked_range<int>& rows) {
-        internal::ScopedFlushToZero ftz;
-        std::vector<LightQuery> queries;
-        for (int y = rows.begin(); y < rows.end(); ++y) {
-          cv::Vec3f* row = image.ptr<cv::Vec3f>(y);
-          for (int x = 0; x < camera.width; ++x) {
-            const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * camera.width + x;
-            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-            for (int s = 0; s < spp; ++s) {
-              const std::uint64_t prefix = SamplePrefix(seed, pixel_key, s);
-              const Eigen::Vector3d direction =
-                  SampleDirection(camera, scene.world_from_cam, prefix, x, y, s, spp, grid);
-              Whitted<RayTracer> whitted(tracer, scene, area_geometry, options, seed, pixel_key, s,
-                                         prefix, &queries);
-              sum += whitted.Radiance(origin, direction, 0, 1.0, true);
-            }
-            sum /= spp;
-            row[x] = cv::Vec3f(static_cast<float>(sum.z()), static_cast<float>(sum.y()),
-                               static_cast<float>(sum.x()));
-          }
+  datasets::ParallelForRanges(0, camera.height, [&](int rows_begin, int rows_end) {
+    internal::ScopedFlushToZero ftz;
+    std::vector<LightQuery> queries;
+    for (int y = rows_begin; y < rows_end; ++y) {
+      cv::Vec3f* row = image.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < camera.width; ++x) {
+        const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * camera.width + x;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (int s = 0; s < spp; ++s) {
+          const std::uint64_t prefix = SamplePrefix(seed, pixel_key, s);
+          const Eigen::Vector3d direction =
+              SampleDirection(camera, scene.world_from_cam, prefix, x, y, s, spp, grid);
+          Whitted<RayTracer> whitted(tracer, scene, area_geometry, options, seed, pixel_key, s,
+                                     prefix, &queries);
+          sum += whitted.Radiance(origin, direction, 0, 1.0, true);
         }
-      });
+        sum /= spp;
+        row[x] = cv::Vec3f(static_cast<float>(sum.z()), static_cast<float>(sum.y()),
+                           static_cast<float>(sum.x()));
+      }
+    }
+  });
   return image;
 }
 
@@ -738,19 +736,14 @@ void ForEachBlock(const RayScene& rays, const RgbOptions& options, std::uint64_t
   const CameraIntrinsics& camera = rays.scene().sensor.camera;
   const int width = camera.width, height = camera.height;
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
-      [&](const tbb::blocked_range<int>& range) {
-        internal::ScopedFlushToZero ftz;
-        BlockTracer tracer(rays, options, seed, area_geometry);
-        for (int tile = range.begin(); tile < range.end(); ++tile) {
-          const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
-          for (int py = ty; py < std::min(ty + kTile, height); py += 4) {
-            for (int px = tx; px < std::min(tx + kTile, width); px += 4) body(tracer, px, py);
-          }
-        }
-      },
-      tbb::simple_partitioner());
+  datasets::ParallelFor(0, tiles_x * tiles_y, [&](int tile) {
+    internal::ScopedFlushToZero ftz;
+    BlockTracer tracer(rays, options, seed, area_geometry);
+    const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
+    for (int py = ty; py < std::min(ty + kTile, height); py += 4) {
+      for (int px = tx; px < std::min(tx + kTile, width); px += 4) body(tracer, px, py);
+    }
+  });
 }
 
 // The Embree path of RenderRgbLinear; `store(x, y, linear_bgr)` receives each pixel's value once
@@ -820,8 +813,8 @@ void TraceRgb(const RayScene& rays, const RgbOptions& options, std::uint64_t see
   // decides the same).
   std::vector<std::uint8_t> refine(static_cast<std::size_t>(pixels));
   const float threshold = static_cast<float>(options.adaptive_threshold);
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y) {
+  datasets::ParallelForRanges(0, height, [&](int rows_begin, int rows_end) {
+    for (int y = rows_begin; y < rows_end; ++y) {
       for (int x = 0; x < width; ++x) {
         const std::size_t p = index(x, y);
         float contrast = 0.0f;
@@ -900,17 +893,16 @@ cv::Mat EncodeRgb(const cv::Mat& linear_bgr, const RgbOptions& options, std::uin
   std::string error;
   if (!options.IsValid(&error)) throw Error("RgbOptions", error);
   cv::Mat out(linear_bgr.rows, linear_bgr.cols, CV_8UC3);
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, linear_bgr.rows), [&](const tbb::blocked_range<int>& rows) {
-        for (int y = rows.begin(); y < rows.end(); ++y) {
-          const cv::Vec3f* in = linear_bgr.ptr<cv::Vec3f>(y);
-          cv::Vec3b* row = out.ptr<cv::Vec3b>(y);
-          for (int x = 0; x < linear_bgr.cols; ++x) {
-            const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * linear_bgr.cols + x;
-            row[x] = EncodePixel(in[x], options, seed, pixel_key);
-          }
-        }
-      });
+  datasets::ParallelForRanges(0, linear_bgr.rows, [&](int rows_begin, int rows_end) {
+    for (int y = rows_begin; y < rows_end; ++y) {
+      const cv::Vec3f* in = linear_bgr.ptr<cv::Vec3f>(y);
+      cv::Vec3b* row = out.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < linear_bgr.cols; ++x) {
+        const std::uint64_t pixel_key = static_cast<std::uint64_t>(y) * linear_bgr.cols + x;
+        row[x] = EncodePixel(in[x], options, seed, pixel_key);
+      }
+    }
+  });
   return out;
 }
 

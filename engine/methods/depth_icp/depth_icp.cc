@@ -5,10 +5,10 @@
 #include <numbers>
 #include <tuple>
 
-#include <tbb/parallel_for.h>
 #include <Eigen/Geometry>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/engine/depth_agreement.h"
 
 namespace glassbench::engine {
@@ -158,7 +158,7 @@ DepthIcpResult DepthIcpEstimator::EstimateWithFits(const datasets::Observation& 
     fine.max_correspondence_m =
         std::min(fine.max_correspondence_m, 2.0 * fine.min_correspondence_m);
     const Eigen::Vector3d camera_centre = Eigen::Vector3d::Zero();
-    tbb::parallel_for(std::size_t{0}, fits.size(), [&](std::size_t slot) {
+    datasets::ParallelFor(std::size_t{0}, fits.size(), [&](std::size_t slot) {
       const std::size_t c = slot / num_models;
       const Model& model = *models_[slot % num_models];
       const PointCloud cluster = SelectPoints(out.cloud, out.clusters[c]);

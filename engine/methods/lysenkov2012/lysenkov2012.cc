@@ -8,10 +8,10 @@
 #include <sstream>
 #include <tuple>
 
-#include <tbb/parallel_for.h>
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/parallel.h"
 
 namespace glassbench::engine {
 namespace {
@@ -116,7 +116,7 @@ void Lysenkov2012Estimator::Train(const TrainingData& data) {
   }
   // Models train independently, in parallel, each into its own slot (the order stays the models').
   std::vector<TrainedObject> trained(models.size());
-  tbb::parallel_for(std::size_t{0}, models.size(), [&](std::size_t i) {
+  datasets::ParallelFor(std::size_t{0}, models.size(), [&](std::size_t i) {
     trained[i] = TrainObject(models[i], camera, options_.training);
   });
   trained_ = std::move(trained);
@@ -288,7 +288,7 @@ LysenkovResult Lysenkov2012Estimator::EstimateWithFits(const datasets::Observati
     // own slot and stage times, merged in model order, so the result never depends on threads.
     std::vector<std::optional<SegmentFit>> slots(trained_.size());
     std::vector<std::vector<datasets::StageTime>> slot_times(trained_.size());
-    tbb::parallel_for(std::size_t{0}, trained_.size(), [&](std::size_t mi) {
+    datasets::ParallelFor(std::size_t{0}, trained_.size(), [&](std::size_t mi) {
       slots[mi] = FitModel(trained_[mi], segment, maps, camera, support ? &support->plane : nullptr,
                            &slot_times[mi]);
       if (slots[mi]) slots[mi]->segment_index = static_cast<int>(si);

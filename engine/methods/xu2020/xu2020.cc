@@ -4,10 +4,10 @@
 #include <cmath>
 #include <optional>
 
-#include <tbb/parallel_for.h>
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/datasets/random.h"
 #include "glassbench/engine/support_plane.h"
 
@@ -136,7 +136,7 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
   }
   {
     StageTimer timer(&result.stage_times, "pose_fit");
-    tbb::parallel_for(std::size_t{0}, slots.size(), [&](std::size_t s) {
+    datasets::ParallelFor(std::size_t{0}, slots.size(), [&](std::size_t s) {
       Slot& slot = slots[s];
       xu2020::FitInput input;
       input.mask = instances[slot.instance].mask;

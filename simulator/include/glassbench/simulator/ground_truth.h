@@ -18,8 +18,8 @@
 // fail_reason is left empty (the depth model fills it); px_count_valid needs the sensor depth:
 // CountValidDepth sets it afterwards.
 //
-// Runs tbb::parallel_for over tiles into pre-sized buffers: the result does not depend on the
-// number of threads. Call it inside a tbb::task_arena to bound the threads.
+// Runs datasets::ParallelForRanges over tiles into pre-sized buffers: the result does not depend on
+// the number of threads. Call it inside a tbb::task_arena to bound the threads.
 
 #include "glassbench/datasets/frame.h"
 #include "glassbench/datasets/ground_truth.h"

@@ -6,9 +6,9 @@
 // constructor, and instanced per frame.
 //
 // Determinism (DESIGN.md): every random number is a pure function of (seed, scene_id, im_id, pixel,
-// sample, dimension), work is split into tiles with tbb::parallel_for into pre-sized buffers, and
-// every rendering thread runs with flush-to-zero / denormals-are-zero; the same scene and seed give
-// the same bytes with any number of threads.
+// sample, dimension), work is split into tiles with datasets::ParallelFor into pre-sized buffers,
+// and every rendering thread runs with flush-to-zero / denormals-are-zero; the same scene and seed
+// give the same bytes with any number of threads.
 
 #include <cstdint>
 #include <memory>

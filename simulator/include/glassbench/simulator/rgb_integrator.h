@@ -15,8 +15,8 @@
 //
 // Every random number (sub-pixel jitter, area-light samples, sensor noise) is a pure function of
 // (seed, pixel, sample, dimension): the same seed gives the same image whatever the number of
-// threads. Rows (RayTracer) or 16x16 tiles (RayScene) are rendered with tbb::parallel_for, with
-// flush-to-zero and denormals-are-zero on every thread.
+// threads. Rows (RayTracer) or 16x16 tiles (RayScene) are rendered with
+// datasets::ParallelFor(Ranges), with flush-to-zero and denormals-are-zero on every thread.
 
 #include <cstdint>
 #include <string>
