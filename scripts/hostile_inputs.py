@@ -86,6 +86,45 @@ def run(glassbench, args, cwd, timeout, memory_gb):
         return None, ""
 
 
+def gltf_json(buffer_uri, byte_length):
+    """The tetrahedron of PLY as glTF 2.0: one mesh, float positions, uint16 indices, in metres."""
+    return {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "buffers": [dict({"byteLength": byte_length}, **({"uri": buffer_uri} if buffer_uri else {}))],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                        {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [0.05, 0.05, 0.05]},
+                      {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"}]}
+
+
+def tetra_buffer():
+    import struct
+    positions = [0, 0, 0, 0.05, 0, 0, 0, 0.05, 0, 0, 0, 0.05]
+    faces = [0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3]
+    return struct.pack("<12f", *positions) + struct.pack("<12H", *faces)
+
+
+def gltf_text():
+    import base64
+    data = tetra_buffer()
+    uri = "data:application/octet-stream;base64," + base64.b64encode(data).decode()
+    return json.dumps(gltf_json(uri, len(data)), indent=1)
+
+
+def glb_bytes():
+    import struct
+    data = tetra_buffer()
+    text = json.dumps(gltf_json(None, len(data))).encode()
+    text += b" " * (-len(text) % 4)
+    data += b"\0" * (-len(data) % 4)
+    chunks = (struct.pack("<II", len(text), 0x4E4F534A) + text +
+              struct.pack("<II", len(data), 0x004E4942) + data)
+    return struct.pack("<III", 0x46546C67, 2, 12 + len(chunks)) + chunks
+
+
 def mutate_text(rng, text):
     """One structural or byte-level mutation of a text file."""
     kind = rng.randrange(9)
@@ -175,9 +214,12 @@ class Campaign:
         (self.base / "scene.yaml").write_text(SCENE)
         (self.base / "suite.yaml").write_text(SUITE)
         (self.base / "tetra.ply").write_text(PLY)
-        (self.base / "model_scene.yaml").write_text(
-            "models:\n  - name: tetra\n    file: tetra.ply\nobjects: [tetra]\nframes: 1\n"
-            "sensor: {preset: kinect_v1, resolution: [160, 120]}\n")
+        (self.base / "tetra.gltf").write_text(gltf_text())
+        (self.base / "tetra.glb").write_bytes(glb_bytes())
+        for ext in ("ply", "gltf", "glb"):
+            (self.base / ("model_scene_%s.yaml" % ext)).write_text(
+                "models:\n  - name: tetra\n    file: tetra.%s\nobjects: [tetra]\nframes: 1\n"
+                "sensor: {preset: kinect_v1, resolution: [160, 120]}\n" % ext)
         steps = [["render", "scene.yaml", "--out", "data", "--spp", "1", "--quiet"],
                  ["oracle", "--dataset", "data", "--out", "oracle_data-test.csv", "--noise", "0.01"],
                  ["evaluate", "--dataset", "data", "--results", "oracle_data-test.csv", "--out", "eval"]]
@@ -189,24 +231,34 @@ class Campaign:
     def targets(self):
         """(file relative to a case folder, kind, the command that reads it)."""
         data_files = sorted(str(p.relative_to(self.base)) for p in (self.base / "data").rglob("*")
-                            if p.is_file() and p.suffix in (".json", ".png", ".ply"))
+                            if p.is_file() and p.suffix in (".json", ".png", ".ply", ".exr"))
         eval_files = sorted(str(p.relative_to(self.base)) for p in (self.base / "eval").rglob("*")
                             if p.is_file())
         out = []
+        evaluate = ["evaluate", "--dataset", "data", "--results", "oracle_data-test.csv", "--out", "OUT"]
         for f in data_files:
-            kind = "bytes" if f.endswith((".png", ".ply")) and "models_eval" not in f else "text"
-            if f.endswith(".png"):
-                kind = "bytes"
-            cmd = ["inspect", "data"] if "/test/" in f else ["evaluate", "--dataset", "data", "--results",
-                                                               "oracle_data-test.csv", "--out", "OUT"]
-            out.append((f, kind, cmd))
+            kind = "bytes" if f.endswith((".png", ".exr")) or (f.endswith(".ply") and
+                                                              "models_eval" not in f) else "text"
+            if "/test/" not in f:
+                out.append((f, kind, evaluate))
+                continue
+            out.append((f, kind, ["inspect", "data"]))
+            # The engine's read path: the observation, and the oracle inputs that name ground truth.
+            variant = ("depth_icp/oracle-ideal-depth" if "/depth_gt/" in f else
+                       "xu2020/oracle-mask-oracle-normals" if "/normals/" in f else "depth_icp")
+            out.append((f, kind, ["estimate", "--dataset", "data", "--variant", variant, "--quiet",
+                                  "--out", "OUT.csv"]))
         for f in eval_files:
             out.append((f, "text", ["report", "eval", "--out", "OUT"]))
         out.append(("oracle_data-test.csv", "text",
                     ["evaluate", "--dataset", "data", "--results", "oracle_data-test.csv", "--out", "OUT"]))
         out.append(("scene.yaml", "text", ["render", "scene.yaml", "--out", "OUT", "--spp", "1", "--quiet"]))
         out.append(("suite.yaml", "text", ["validate", "suite.yaml"]))
-        out.append(("tetra.ply", "text", ["render", "model_scene.yaml", "--out", "OUT", "--spp", "1", "--quiet"]))
+        out.append(("suite.yaml", "text", ["run", "suite.yaml", "--out", "OUT", "--quiet"]))
+        for name, kind in (("tetra.ply", "text"), ("tetra.gltf", "text"), ("tetra.glb", "bytes")):
+            ext = name.split(".")[1]
+            out.append((name, kind, ["render", "model_scene_%s.yaml" % ext, "--out", "OUT", "--spp", "1",
+                                     "--quiet"]))
         return out
 
     def one_case(self, index, target):
@@ -229,9 +281,10 @@ class Campaign:
         cwd = case / "cwd"
         cwd.mkdir()
         # Names of the case folder's files and folders become their paths; OUT a fresh folder.
-        args = [str(case / "out") if a == "OUT" else
+        args = [str(case / "out") if a == "OUT" else str(case / "out.csv") if a == "OUT.csv" else
                 str(case / a) if os.path.lexists(case / a) else a for a in command]
-        code, output = run(self.glassbench, args, cwd, self.args.timeout, self.args.memory_gb)
+        timeout = self.args.timeout * (3 if command[0] == "run" else 1)
+        code, output = run(self.glassbench, args, cwd, timeout, self.args.memory_gb)
         if code is None:
             verdict = "hang"
         elif code < 0:

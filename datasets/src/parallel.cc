@@ -32,19 +32,24 @@ std::size_t Concurrency() {
 }
 
 // Runs chunk(c) for c in [0, chunks) on up to Concurrency() threads (the caller's among them),
-// each thread taking the next chunk from a shared counter; the first exception is rethrown.
+// each thread taking the next chunk from a shared counter; the first exception is rethrown. The
+// counter is relaxed on purpose: it hands out indices and orders nothing, so the only
+// happens-before edges TSan sees are the ones a TBB loop guarantees too (the fork at thread start,
+// the join at the end), and two bodies that touch the same memory are reported whichever thread
+// took which chunk.
 void RunChunks(std::size_t chunks, const std::function<void(std::size_t)>& chunk) {
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  auto take = [&] { return next.fetch_add(1, std::memory_order_relaxed); };
   auto work = [&] {
-    for (std::size_t c = next++; c < chunks; c = next++) {
+    for (std::size_t c = take(); c < chunks; c = take()) {
       try {
         chunk(c);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
-        next = chunks;
+        next.store(chunks, std::memory_order_relaxed);
       }
     }
   };
@@ -67,9 +72,8 @@ void RunParallelForRanges(std::size_t begin, std::size_t end,
                           const std::function<void(std::size_t, std::size_t)>& body) {
   const std::size_t n = end - begin;
   const std::size_t size = std::max<std::size_t>(1, n / (4 * Concurrency()));
-  RunChunks((n + size - 1) / size, [&](std::size_t c) {
-    body(begin + c * size, std::min(end, begin + (c + 1) * size));
-  });
+  RunChunks((n + size - 1) / size,
+            [&](std::size_t c) { body(begin + c * size, std::min(end, begin + (c + 1) * size)); });
 }
 
 void RunParallelInvoke(const std::function<void()>* tasks, std::size_t count) {

@@ -173,7 +173,9 @@ Capture ReadCleargrasp(const fs::path& source) {
     frames.emplace_back(id, prefix);
   }
   std::sort(frames.begin(), frames.end());
-  for (const auto& [id, prefix] : frames) {
+  for (const auto& frame : frames) {
+    const int id = frame.first;
+    const std::string& prefix = frame.second;  // a plain name: clang 14 cannot capture a binding
     datasets::Observation obs;
     obs.scene_id = 1;
     obs.im_id = id;

@@ -1,7 +1,8 @@
-// datasets/parallel.h: every index runs exactly once, the chunks of ParallelForRanges tile the range
-// without overlap, the first exception reaches the caller after the other bodies finished, loops
-// nest, and the thread count (a tbb::task_arena of 1, 2 or 4) changes nothing that a loop computes.
-// In a GLASSBENCH_TSAN build these run on the std::thread backend and are the first thing TSan sees.
+// datasets/parallel.h: every index runs exactly once, the chunks of ParallelForRanges tile the
+// range without overlap, the first exception reaches the caller after the other bodies finished,
+// loops nest, and the thread count (a tbb::task_arena of 1, 2 or 4) changes nothing that a loop
+// computes. In a GLASSBENCH_TSAN build these run on the std::thread backend and are the first thing
+// TSan sees.
 
 #include <algorithm>
 #include <atomic>
@@ -20,9 +21,8 @@ namespace {
 
 std::vector<int> CountsOfEach(int threads, std::size_t n) {
   std::vector<std::atomic<int>> counts(n);
-  tbb::task_arena(threads).execute([&] {
-    ParallelFor(std::size_t{0}, n, [&](std::size_t i) { ++counts[i]; });
-  });
+  tbb::task_arena(threads).execute(
+      [&] { ParallelFor(std::size_t{0}, n, [&](std::size_t i) { ++counts[i]; }); });
   std::vector<int> out(n);
   for (std::size_t i = 0; i < n; ++i) out[i] = counts[i];
   return out;
@@ -39,7 +39,8 @@ TEST(Parallel, ForRunsEveryIndexExactlyOnceWhateverTheThreadCount) {
 TEST(Parallel, ForHonoursAnOffsetRangeAndAnEmptyOne) {
   std::vector<int> seen(20, 0);
   ParallelFor(5, 12, [&](int i) { seen[static_cast<std::size_t>(i)] = i; });
-  for (int i = 0; i < 20; ++i) EXPECT_EQ(seen[static_cast<std::size_t>(i)], i >= 5 && i < 12 ? i : 0);
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(seen[static_cast<std::size_t>(i)], i >= 5 && i < 12 ? i : 0);
   bool called = false;
   ParallelFor(3, 3, [&](int) { called = true; });
   ParallelForRanges(7, 2, [&](int, int) { called = true; });
@@ -109,7 +110,8 @@ TEST(Parallel, LoopsNestAndInvokeRunsEveryTask) {
     });
   });
   for (std::size_t r = 0; r < grid.size(); ++r) {
-    for (std::size_t c = 0; c < grid[r].size(); ++c) ASSERT_EQ(grid[r][c], static_cast<int>(r * 100 + c));
+    for (std::size_t c = 0; c < grid[r].size(); ++c)
+      ASSERT_EQ(grid[r][c], static_cast<int>(r * 100 + c));
   }
   int a = 0, b = 0, c = 0, d = 0;
   ParallelInvoke([&] { a = 1; }, [&] { b = 2; }, [&] { c = 3; }, [&] { d = 4; });

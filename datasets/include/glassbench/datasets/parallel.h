@@ -6,8 +6,8 @@
 // on oneTBB (inside the caller's tbb::task_arena, bounded by tbb::global_control), and rethrow the
 // first exception a body throws once every started body has finished.
 //
-// A GLASSBENCH_TSAN build runs the same loops on std::thread workers instead: Debian's libtbb is not
-// built with ThreadSanitizer, so TSan cannot see the synchronisation inside TBB's scheduler and
+// A GLASSBENCH_TSAN build runs the same loops on std::thread workers instead: Debian's libtbb is
+// not built with ThreadSanitizer, so TSan cannot see the synchronisation inside TBB's scheduler and
 // reports TBB's own task objects as races. std::thread's creation and join are what TSan models,
 // so there every report is a race in glassbench's code.
 
