@@ -44,6 +44,12 @@ if(GLASSBENCH_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
+# The clang sanitizer builds (scripts/sanitize.sh and fuzz.sh share build-fuzz/, tsan.sh build-tsan/)
+# as RelWithDebInfo: -O1 and line tables only, which is all a sanitizer's stack trace needs and
+# compiles faster than -O2 -g (their cold builds are part of CI's budget).
+if((GLASSBENCH_FUZZ OR GLASSBENCH_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only -DNDEBUG")
+endif()
 
 include(cmake/GlassbenchDependencies.cmake)
 

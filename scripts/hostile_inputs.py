@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A hostile-input campaign against the glassbench CLI (issue 23): seeded mutations of every file kind
-glassbench reads (dataset JSON, PLY models, PNG images, results and evaluation CSVs, scene and suite
-YAML, paths that are FIFOs, devices, folders and links), each run under a time limit and an
+glassbench reads (dataset JSON, PLY / glTF / GLB models, PNG and EXR images, results and evaluation
+CSVs, scene and suite YAML, paths that are FIFOs, devices, folders and links), each read by the commands
+that read it (inspect, estimate, evaluate, report, render, validate, run), each run under a time limit and an
 address-space limit, classified as
 
   clean      exit 0, 1 or 2, and an exit-2 message that names the mutated file (or its folder)

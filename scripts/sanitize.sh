@@ -4,9 +4,11 @@
 # every ctest test there; any sanitizer report fails the test it is in.
 #   scripts/sanitize.sh                      every test (the nightly size: about an hour on 2 cores)
 #   GLASSBENCH_SANITIZE_QUICK=1 scripts/sanitize.sh
-#                                            CI's size: the suite-run e2e tests (minutes each under the
-#                                            sanitizers) are left out and one run of the smoke suite
-#                                            by the sanitized binary takes their place
+#                                            CI's size: the tests that run whole suites (minutes each
+#                                            under the sanitizers; tests/slow_under_sanitizers.regex,
+#                                            run in the Release build by scripts/test.sh) are left out
+#                                            and one run of the smoke suite by the sanitized binary
+#                                            takes their place
 # Extra arguments go to ctest (e.g. -R Ply).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +25,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 exclude=()
 if [ "${GLASSBENCH_SANITIZE_QUICK:-0}" = 1 ]; then
-  exclude=(-E '^(SuiteRun|UnmeasurableSuite|SiftMotionSuite|TengSmokeSuite)\.|^full_disk$')
+  exclude=(-E "$(cat tests/slow_under_sanitizers.regex)")
 fi
 ctest --test-dir build-fuzz -LE format --output-on-failure -j "$jobs" "${exclude[@]}" "$@"
 if [ "${GLASSBENCH_SANITIZE_QUICK:-0}" = 1 ]; then

@@ -1,27 +1,40 @@
 #!/usr/bin/env bash
-# The README's second command: builds (incrementally) and runs every test.
-#   1. the Release build: ctest runs the unit, io, e2e and format tests;
+# The README's second command: builds (incrementally) and runs every test, each once, timing each step.
+#   1. the Release build (build/): everything, benchmarks included; the format and layer checks, and
+#      the tests that run whole suites (tests/slow_under_sanitizers.regex: minutes each under ASan);
 #   2. the smoke suite end to end (scenarios/suites/smoke.yaml: render, estimate, evaluate, report, gates);
-#   3. the io tests again, built with AddressSanitizer + UBSan (any report fails the run);
-#   4. the fuzz targets of the file readers (clang-14, ASan + UBSan + libFuzzer; docs/reliability.md): their
-#      corpora and regression inputs replayed, then each fuzzed for GLASSBENCH_FUZZ_SECONDS (default 10).
-#      The whole suite under the sanitizers is scripts/sanitize.sh (too long for CI; see docs/reliability.md).
-# GLASSBENCH_SKIP_SANITIZERS=1 skips steps 3 and 4 (for a quick local loop; CI always runs them).
+#   3. every other ctest test (unit, io, e2e, fuzz replays) under AddressSanitizer + UBSan, clang-14,
+#      build-fuzz/ (scripts/sanitize.sh at CI size: one smoke run of the sanitized binary stands in for
+#      the suite-running tests);
+#   4. the file readers' fuzz targets, built there: corpora and regression inputs replayed, each fuzzed
+#      for GLASSBENCH_FUZZ_SECONDS (default 10; scripts/fuzz.sh --ci);
+#   5. the suite runner's parallel stages under ThreadSanitizer (scripts/tsan.sh, build-tsan/).
+# GLASSBENCH_SKIP_SANITIZERS=1 runs steps 1-2 only, with every test in the Release build (a quick local
+# loop; CI always runs all five). docs/reliability.md has the sizes and times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${GLASSBENCH_JOBS:-$(nproc)}
+start=$SECONDS
+step() { echo "== test.sh: $1 ($(( (SECONDS - start) / 60 )) min $(( (SECONDS - start) % 60 )) s so far)"; }
+
+step "1. Release build"
 ./scripts/build.sh
-ctest --test-dir build --output-on-failure -j "$jobs"
+if [ "${GLASSBENCH_SKIP_SANITIZERS:-0}" = 1 ]; then
+  ctest --test-dir build --output-on-failure -j "$jobs"
+else
+  ctest --test-dir build --output-on-failure -j "$jobs" -L format
+  ctest --test-dir build --output-on-failure -j "$jobs" -R "$(cat tests/slow_under_sanitizers.regex)"
+fi
+step "2. smoke suite"
 rm -rf build/smoke_run
 ./build/glassbench run scenarios/suites/smoke.yaml --out build/smoke_run --quiet
 
 if [ "${GLASSBENCH_SKIP_SANITIZERS:-0}" != 1 ]; then
-  generator=()
-  if command -v ninja >/dev/null 2>&1 && [ ! -f build-asan/Makefile ]; then generator=(-G Ninja); fi
-  cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGLASSBENCH_SANITIZE=ON \
-        -DGLASSBENCH_BUILD_BENCHMARKS=OFF >/dev/null
-  cmake --build build-asan -j "$jobs" --target io_tests
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan -L io --output-on-failure -j "$jobs"
+  step "3. ctest under ASan + UBSan"
+  GLASSBENCH_SANITIZE_QUICK=1 ./scripts/sanitize.sh
+  step "4. fuzz targets"
   ./scripts/fuzz.sh --ci "${GLASSBENCH_FUZZ_SECONDS:-10}"
+  step "5. ThreadSanitizer"
+  ./scripts/tsan.sh
 fi
+step "done"
