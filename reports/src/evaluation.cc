@@ -15,8 +15,6 @@
 #include <utility>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +24,7 @@
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/library_message.h"
+#include "glassbench/datasets/parallel.h"
 #include "glassbench/reports/detection_labels.h"
 
 namespace glassbench::reports {
@@ -426,7 +425,7 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
   std::vector<std::optional<ErrorModel>> models(ids.size());
   std::vector<datasets::ObjectModel> object_models(ids.size());
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, ids.size(), [&](std::size_t i) {
+    datasets::ParallelFor(std::size_t{0}, ids.size(), [&](std::size_t i) {
       object_models[i] = dataset.LoadModel(ids[i]);
       models[i].emplace(object_models[i], options.error_model);
     });
@@ -489,10 +488,9 @@ EvaluationData Evaluate(const datasets::AnnotatedDataset& annotated,
   }
   data.errors.resize(total);
   arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, jobs.size()),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t j = r.begin(); j < r.end(); ++j) {
+    datasets::ParallelForRanges(
+        std::size_t{0}, jobs.size(), [&](std::size_t jobs_begin, std::size_t jobs_end) {
+          for (std::size_t j = jobs_begin; j < jobs_end; ++j) {
             const Job& job = jobs[j];
             const datasets::Estimate& est = job.method->estimates[job.est_id];
             const ErrorModel& model = *model_of.at(est.obj_id);
