@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's second command: builds (incrementally) and runs every test, each once, timing each step.
 #   1. the Release build (build/): everything, benchmarks included; the format and layer checks, and
-#      the tests that run whole suites (tests/slow_under_sanitizers.regex: minutes each under ASan);
+#      the tests that run whole suites or take over 20 s under ASan (tests/slow_under_sanitizers.regex);
 #   2. the smoke suite end to end (scenarios/suites/smoke.yaml: render, estimate, evaluate, report, gates);
 #   3. every other ctest test (unit, io, e2e, fuzz replays) under AddressSanitizer + UBSan, clang-14,
 #      build-fuzz/ (scripts/sanitize.sh at CI size: one smoke run of the sanitized binary stands in for

@@ -32,6 +32,8 @@ if(GLASSBENCH_BUILD_TESTS)
                        nlohmann_json::nlohmann_json TBB::tbb)
   glassbench_test_folder(io io glassbench::datasets glassbench::ground_truth nlohmann_json::nlohmann_json opencv_imgcodecs TinyGLTF::TinyGLTF)
   glassbench_test_folder(e2e e2e glassbench::scenarios)
+  # datasets/parallel.h alone: small, so that scripts/tsan.sh builds it beside the CLI and no more.
+  glassbench_test_folder(parallel unit glassbench::datasets TBB::tbb)
   if(TARGET e2e_tests)
     add_dependencies(e2e_tests glassbench)
   endif()

@@ -91,8 +91,9 @@ TEST(UnmeasurableArea, EdgeWithoutABackgroundBeyondItGivesNoDecision) {
   EdgeScene s(320, 1.4, 1.0, 60, false);
   const SurfaceSegmentationOptions growing = UnmeasurableGrowingOptions(options, s.camera);
   const SurfaceSegmentation seg = SegmentSurfaces(s.depth, s.camera, growing);
-  const ClusterMeasurement* c =
-      TheSquare(MeasureClusters(s.depth, s.depth, s.camera, seg, growing, options));
+  const std::vector<ClusterMeasurement> clusters =
+      MeasureClusters(s.depth, s.depth, s.camera, seg, growing, options);
+  const ClusterMeasurement* c = TheSquare(clusters);  // points into `clusters`
   ASSERT_NE(c, nullptr);
   EXPECT_FALSE(c->left.qualifies);
 }
