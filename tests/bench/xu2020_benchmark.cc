@@ -5,7 +5,10 @@
 //    paper: 0.223 s on a GPU), with the stage times (segmentation, normals, support_plane,
 //    pose_fit) and the time per instance as counters;
 //  - BM_Xu2020FitInstance: the pose fit of one instance (its extended point cloud and the fit;
-//    target <= 0.15 s; the paper: 0.069 s), /1 with the paper's 60 anchors, /2 with 120 (default);
+//    target <= 0.15 s; the paper: 0.069 s), /1 with the paper's 60 anchors, /2 with 120 (default),
+//    with the anchor-score and refinement seconds and the outer iterations as counters;
+//  - BM_Xu2020FitInstanceReference: the same with autodiff terms and without the stall rule (the
+//    reference for the ratio);
 //  - BM_Xu2020ClassicalImage: xu2020/no-normals per image (classical segmentation, every model).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -93,7 +96,9 @@ BENCHMARK(BM_Xu2020OracleImage)->Unit(benchmark::kMillisecond)->UseRealTime()->I
 void BM_Xu2020ClassicalImage(benchmark::State& state) { RunImage(state, "xu2020/no-normals"); }
 BENCHMARK(BM_Xu2020ClassicalImage)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
-void BM_Xu2020FitInstance(benchmark::State& state) {
+// The fit of instance 0 with `options`; counters: the anchors, the outer iterations and the
+// seconds of the anchor scores and of the refinements per fit.
+void RunFit(benchmark::State& state, const engine::xu2020::FitOptions& options) {
   const Frame& f = Data();
   const engine::xu2020::FitModel model =
       engine::xu2020::MakeFitModel(f.models[0], 3000, static_cast<int>(state.range(0)));
@@ -104,14 +109,41 @@ void BM_Xu2020FitInstance(benchmark::State& state) {
   input.mask = f.oracle.instances.at(0).mask_visib;
   input.camera = f.observation.intrinsics;
   if (plane) input.plane = plane->plane;
+  double outer = 0.0, anchors_s = 0.0, refine_s = 0.0;
   for (auto _ : state) {
     input.points = engine::xu2020::BuildExtendedCloud(input.mask, f.oracle.normals, input.plane,
                                                       input.camera, 500, 1);
-    benchmark::DoNotOptimize(engine::xu2020::FitPose(model, input, engine::xu2020::FitOptions{}));
+    const engine::xu2020::FitResult r = engine::xu2020::FitPose(model, input, options);
+    benchmark::DoNotOptimize(r);
+    outer += r.outer_iterations;
+    anchors_s += r.seconds_anchors;
+    refine_s += r.seconds_refine;
   }
+  const double n = static_cast<double>(state.iterations());
   state.counters["anchors"] = static_cast<double>(model.anchors.size());
+  state.counters["outer_its"] = outer / n;
+  state.counters["s_anchors"] = anchors_s / n;
+  state.counters["s_refine"] = refine_s / n;
 }
+
+void BM_Xu2020FitInstance(benchmark::State& state) { RunFit(state, {}); }
 BENCHMARK(BM_Xu2020FitInstance)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+// The reference in the same run: autodiff terms and no stall rule (the fit before the speed-ups of
+// those two; the z-buffer, the k-d tree correspondences, the stamped silhouette and the cached
+// anchor areas are exact and shared by both).
+void BM_Xu2020FitInstanceReference(benchmark::State& state) {
+  engine::xu2020::FitOptions options;
+  options.analytic_jacobians = false;
+  options.stall_iterations = 0;
+  RunFit(state, options);
+}
+BENCHMARK(BM_Xu2020FitInstanceReference)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)

@@ -240,27 +240,34 @@ void ExpectRecovers(const std::string& name, bool symmetric) {
   ASSERT_TRUE(input.plane.has_value());
   input.points =
       xu2020::BuildExtendedCloud(r.mask, r.truth.normals, input.plane, input.camera, 500, 11);
-  const xu2020::FitResult fit = xu2020::FitPose(model, input, xu2020::FitOptions{});
-  ASSERT_TRUE(fit.ok);
-  const Rigid3d& est = fit.cam_from_obj;
-  const Rigid3d& gt = r.cam_from_obj;
-  EXPECT_LT((est.translation + est.rotation * model.box_centre - gt.translation -
-             gt.rotation * model.box_centre)
-                .norm(),
-            0.1 * r.model.diameter)
-      << name;
-  const Eigen::Vector3d up_est = est.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d up_gt = gt.rotation * Eigen::Vector3d::UnitZ();
-  EXPECT_LT(std::acos(std::clamp(up_est.dot(up_gt), -1.0, 1.0)) / kDeg, 10.0) << name;
-  if (!symmetric) {
-    const Eigen::Matrix3d delta = est.rotation.transpose() * gt.rotation;
-    EXPECT_LT(std::acos(std::clamp((delta.trace() - 1.0) / 2.0, -1.0, 1.0)) / kDeg, 10.0) << name;
+  // The default fit and the reference one (autodiff terms, no stall rule: the slower path).
+  xu2020::FitOptions reference;
+  reference.analytic_jacobians = false;
+  reference.stall_iterations = 0;
+  for (const xu2020::FitOptions& options : {xu2020::FitOptions{}, reference}) {
+    SCOPED_TRACE(options.analytic_jacobians ? "default" : "reference");
+    const xu2020::FitResult fit = xu2020::FitPose(model, input, options);
+    ASSERT_TRUE(fit.ok);
+    const Rigid3d& est = fit.cam_from_obj;
+    const Rigid3d& gt = r.cam_from_obj;
+    EXPECT_LT((est.translation + est.rotation * model.box_centre - gt.translation -
+               gt.rotation * model.box_centre)
+                  .norm(),
+              0.1 * r.model.diameter)
+        << name;
+    const Eigen::Vector3d up_est = est.rotation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d up_gt = gt.rotation * Eigen::Vector3d::UnitZ();
+    EXPECT_LT(std::acos(std::clamp(up_est.dot(up_gt), -1.0, 1.0)) / kDeg, 10.0) << name;
+    if (!symmetric) {
+      const Eigen::Matrix3d delta = est.rotation.transpose() * gt.rotation;
+      EXPECT_LT(std::acos(std::clamp((delta.trace() - 1.0) / 2.0, -1.0, 1.0)) / kDeg, 10.0) << name;
+    }
+    // The energy at the truth is no higher than a pose 2 cm off.
+    Rigid3d off = gt;
+    off.translation.x() += 0.02;
+    EXPECT_LT(xu2020::Energy(model, input, xu2020::FitOptions{}, gt),
+              xu2020::Energy(model, input, xu2020::FitOptions{}, off));
   }
-  // The energy at the truth is no higher than a pose 2 cm off.
-  Rigid3d off = gt;
-  off.translation.x() += 0.02;
-  EXPECT_LT(xu2020::Energy(model, input, xu2020::FitOptions{}, gt),
-            xu2020::Energy(model, input, xu2020::FitOptions{}, off));
 }
 
 TEST(Xu2020PoseFit, RecoversTheSymmetricCup) { ExpectRecovers("cup", true); }
@@ -311,6 +318,24 @@ TEST(Xu2020Energy, EveryTermsGradientMatchesNumericDifferentiation) {
     ExpectGradientMatches(&cost, angle_axis, translation);
   }
   {
+    // The analytic UV, normal and silhouette cost functions (the fit's default), one shared cache.
+    xu2020::RotationCache cache;
+    xu2020::UvCost uv(&cache, p, Eigen::Vector2d(400.0, 250.0), k, 1.5);
+    ExpectGradientMatches(&uv, angle_axis, translation);
+    xu2020::NormalCost normal(&cache, Eigen::Vector3d(0.6, 0.0, 0.8),
+                              Eigen::Vector3d(0.0, 0.0, -1.0), 0.2);
+    ExpectGradientMatches(&normal, angle_axis, translation);
+    cv::Mat mask = cv::Mat::zeros(480, 848, CV_8UC1);
+    cv::circle(mask, cv::Point(300, 200), 30, cv::Scalar(255), cv::FILLED);
+    cv::Mat distance;
+    cv::distanceTransform(mask == 0, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    cv::GaussianBlur(distance, distance, cv::Size(0, 0), 3.0);
+    xu2020::DistanceGrid grid(distance.ptr<float>(), 0, distance.rows, 0, distance.cols);
+    xu2020::DistanceInterpolator interpolator(grid);
+    xu2020::SilhouetteCost silhouette(&cache, p, &interpolator, k, 1.5);
+    ExpectGradientMatches(&silhouette, angle_axis, translation);
+  }
+  {
     // A contact set partly below the plane, away from the hinge of max(0, .).
     std::vector<Eigen::Vector3d> base = {
         {0.0, 0.0, 0.0}, {0.03, 0.0, 0.01}, {0.0, 0.04, -0.02}, {-0.02, -0.01, 0.03}};
@@ -321,6 +346,47 @@ TEST(Xu2020Energy, EveryTermsGradientMatchesNumericDifferentiation) {
                                                                                          residuals);
     ExpectGradientMatches(&cost, angle_axis, translation);
   }
+}
+
+TEST(Xu2020Energy, AnalyticTermsEqualTheAutodiffFunctorsAndTheCacheFollowsTheAngle) {
+  const datasets::CameraIntrinsics k = D435();
+  const Eigen::Vector3d p(0.01, 0.02, -0.015), n(0.6, 0.0, 0.8);
+  xu2020::RotationCache cache;
+  // The cache must recompute R when a changes (tiny and large angles, the small-angle branch).
+  for (const Eigen::Vector3d a : {Eigen::Vector3d(0.3, -0.7, 0.2), Eigen::Vector3d(1e-9, 0, 0),
+                                  Eigen::Vector3d(-2.5, 0.4, 1.0)}) {
+    const double angle_axis[3] = {a.x(), a.y(), a.z()};
+    const double translation[3] = {0.02, -0.03, 0.6};
+    const double* parameters[] = {angle_axis, translation};
+    auto compare = [&](const ceres::CostFunction& analytic, const ceres::CostFunction& automatic,
+                       int m) {
+      std::vector<double> r1(m), r2(m), ja1(3 * m), jt1(3 * m), ja2(3 * m), jt2(3 * m);
+      double* j1[] = {ja1.data(), jt1.data()};
+      double* j2[] = {ja2.data(), jt2.data()};
+      ASSERT_TRUE(analytic.Evaluate(parameters, r1.data(), j1));
+      ASSERT_TRUE(automatic.Evaluate(parameters, r2.data(), j2));
+      for (int i = 0; i < m; ++i) EXPECT_NEAR(r1[i], r2[i], 1e-9);
+      for (int i = 0; i < 3 * m; ++i) {
+        EXPECT_NEAR(ja1[i], ja2[i], 1e-7 * (1.0 + std::abs(ja2[i])));
+        EXPECT_NEAR(jt1[i], jt2[i], 1e-7 * (1.0 + std::abs(jt2[i])));
+      }
+    };
+    compare(xu2020::UvCost(&cache, p, Eigen::Vector2d(400.0, 250.0), k, 1.5),
+            ceres::AutoDiffCostFunction<xu2020::UvResidual, 2, 3, 3>(
+                new xu2020::UvResidual(p, Eigen::Vector2d(400.0, 250.0), k, 1.5)),
+            2);
+    compare(xu2020::NormalCost(&cache, n, Eigen::Vector3d(0.0, 0.0, -1.0), 0.2),
+            ceres::AutoDiffCostFunction<xu2020::NormalResidual, 3, 3, 3>(
+                new xu2020::NormalResidual(n, Eigen::Vector3d(0.0, 0.0, -1.0), 0.2)),
+            3);
+  }
+  // Behind the camera both fail.
+  const double angle_axis[3] = {0.0, 0.0, 0.0};
+  const double behind[3] = {0.0, 0.0, -1.0};
+  const double* parameters[] = {angle_axis, behind};
+  double r[2];
+  EXPECT_FALSE(
+      xu2020::UvCost(&cache, p, Eigen::Vector2d(1, 1), k, 1.5).Evaluate(parameters, r, nullptr));
 }
 
 // ---- the estimator ------------------------------------------------------------------------------

@@ -9,6 +9,10 @@
 //
 // with d_k = n_pl^T (R p_k + t) + o_pl. The weights and the Huber loss rho are applied where the
 // residual blocks are added (pose_fit.cc); the functors give the scaled residuals.
+//
+// The UV, normal and silhouette terms come twice: as autodiff functors (the reference) and as
+// analytic cost functions (the fit's default, the same residuals) that share one RotationCache:
+// R(a) and dR/da are computed once per parameter value instead of once per residual block.
 
 #include <cmath>
 #include <limits>
@@ -16,7 +20,9 @@
 #include <vector>
 
 #include <ceres/cubic_interpolation.h>
+#include <ceres/jet.h>
 #include <ceres/rotation.h>
+#include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
 
 #include "glassbench/datasets/camera.h"
@@ -152,6 +158,181 @@ struct PlaneContactResidual {
   std::vector<Eigen::Vector3d> base_;
   Plane3d plane_;
   double inverse_sigma_, tau_, margin_, scale_;
+};
+
+// R(a) (column-major, as ceres::AngleAxisToRotationMatrix) and its derivatives dR/da_j, cached
+// for the last angle-axis a asked for. One per Ceres problem; not thread safe (Ceres evaluates a
+// problem on one thread here).
+class RotationCache {
+ public:
+  void Update(const double* angle_axis) {
+    if (valid_ && angle_axis[0] == a_[0] && angle_axis[1] == a_[1] && angle_axis[2] == a_[2])
+      return;
+    using Jet3 = ceres::Jet<double, 3>;
+    const Jet3 a[3] = {Jet3(angle_axis[0], 0), Jet3(angle_axis[1], 1), Jet3(angle_axis[2], 2)};
+    Jet3 r[9];
+    ceres::AngleAxisToRotationMatrix(a, ceres::ColumnMajorAdapter3x3(r));
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) {
+        const Jet3& e = r[col * 3 + row];
+        rotation_(row, col) = e.a;
+        for (int j = 0; j < 3; ++j) derivative_[j](row, col) = e.v[j];
+      }
+    }
+    for (int i = 0; i < 3; ++i) a_[i] = angle_axis[i];
+    valid_ = true;
+  }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  // dR/da_j
+  const Eigen::Matrix3d& derivative(int j) const { return derivative_[j]; }
+  // d(R p)/da: column j is dR/da_j p.
+  Eigen::Matrix3d PointJacobian(const Eigen::Vector3d& p) const {
+    Eigen::Matrix3d out;
+    for (int j = 0; j < 3; ++j) out.col(j) = derivative_[j] * p;
+    return out;
+  }
+
+ private:
+  bool valid_ = false;
+  double a_[3] = {0.0, 0.0, 0.0};
+  Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d derivative_[3];
+};
+
+namespace internal {
+
+// q = R p + t and (unless null) d(pixel)/dq of the pinhole, rows u and v, each times `scale`;
+// false behind the camera (as Pinhole::Project).
+inline bool ProjectAnalytic(const RotationCache& cache, const double* translation,
+                            const Eigen::Vector3d& p, const Pinhole& camera, double scale,
+                            Eigen::Vector2d* uv, Eigen::Matrix<double, 2, 3>* duv_dq) {
+  const Eigen::Vector3d q =
+      cache.rotation() * p + Eigen::Vector3d(translation[0], translation[1], translation[2]);
+  if (!(q.z() > 1e-6)) return false;
+  const double inverse_z = 1.0 / q.z();
+  *uv = Eigen::Vector2d(camera.fx * q.x() * inverse_z + camera.cx,
+                        camera.fy * q.y() * inverse_z + camera.cy);
+  if (duv_dq != nullptr) {
+    *duv_dq << camera.fx * inverse_z, 0.0, -camera.fx * q.x() * inverse_z * inverse_z, 0.0,
+        camera.fy * inverse_z, -camera.fy * q.y() * inverse_z * inverse_z;
+    *duv_dq *= scale;
+  }
+  return true;
+}
+
+// Writes d/dq (rows x 3) chained to the row-major jacobians of (a, t), either may be null.
+template <int Rows>
+void WriteJacobians(const RotationCache& cache, const Eigen::Vector3d& p,
+                    const Eigen::Matrix<double, Rows, 3>& d_dq, double** jacobians) {
+  if (jacobians == nullptr) return;
+  using Jacobian = Eigen::Map<Eigen::Matrix<double, Rows, 3, Eigen::RowMajor>>;
+  if (jacobians[0] != nullptr) {
+    Jacobian da(jacobians[0]);
+    da = d_dq * cache.PointJacobian(p);
+  }
+  if (jacobians[1] != nullptr) {
+    Jacobian dt(jacobians[1]);
+    dt = d_dq;
+  }
+}
+
+}  // namespace internal
+
+// UvResidual with analytic jacobians.
+class UvCost final : public ceres::SizedCostFunction<2, 3, 3> {
+ public:
+  UvCost(RotationCache* cache, const Eigen::Vector3d& p, const Eigen::Vector2d& x,
+         const datasets::CameraIntrinsics& camera, double sigma_px)
+      : cache_(cache), p_(p), x_(x), camera_(camera), inverse_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    cache_->Update(parameters[0]);
+    Eigen::Vector2d uv;
+    Eigen::Matrix<double, 2, 3> duv_dq;
+    if (!internal::ProjectAnalytic(*cache_, parameters[1], p_, camera_, inverse_sigma_, &uv,
+                                   jacobians != nullptr ? &duv_dq : nullptr))
+      return false;
+    residuals[0] = (uv.x() - x_.x()) * inverse_sigma_;
+    residuals[1] = (uv.y() - x_.y()) * inverse_sigma_;
+    if (jacobians != nullptr) internal::WriteJacobians<2>(*cache_, p_, duv_dq, jacobians);
+    return true;
+  }
+
+ private:
+  RotationCache* cache_;
+  Eigen::Vector3d p_;
+  Eigen::Vector2d x_;
+  Pinhole camera_;
+  double inverse_sigma_;
+};
+
+// NormalResidual with analytic jacobians.
+class NormalCost final : public ceres::SizedCostFunction<3, 3, 3> {
+ public:
+  NormalCost(RotationCache* cache, const Eigen::Vector3d& n_obj, const Eigen::Vector3d& n_observed,
+             double sigma)
+      : cache_(cache), n_(n_obj), observed_(n_observed), inverse_sigma_(1.0 / sigma) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    cache_->Update(parameters[0]);
+    const Eigen::Vector3d r = (cache_->rotation() * n_ - observed_) * inverse_sigma_;
+    for (int i = 0; i < 3; ++i) residuals[i] = r[i];
+    if (jacobians != nullptr) {
+      using Jacobian = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+      if (jacobians[0] != nullptr) {
+        Jacobian da(jacobians[0]);
+        da = cache_->PointJacobian(n_) * inverse_sigma_;
+      }
+      if (jacobians[1] != nullptr) {
+        Jacobian dt(jacobians[1]);
+        dt.setZero();
+      }
+    }
+    return true;
+  }
+
+ private:
+  RotationCache* cache_;
+  Eigen::Vector3d n_, observed_;
+  double inverse_sigma_;
+};
+
+// SilhouetteResidual with analytic jacobians.
+class SilhouetteCost final : public ceres::SizedCostFunction<1, 3, 3> {
+ public:
+  SilhouetteCost(RotationCache* cache, const Eigen::Vector3d& p,
+                 const DistanceInterpolator* distance, const datasets::CameraIntrinsics& camera,
+                 double sigma_px)
+      : cache_(cache),
+        p_(p),
+        distance_(distance),
+        camera_(camera),
+        inverse_sigma_(1.0 / sigma_px) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    cache_->Update(parameters[0]);
+    Eigen::Vector2d uv;
+    Eigen::Matrix<double, 2, 3> duv_dq;
+    if (!internal::ProjectAnalytic(*cache_, parameters[1], p_, camera_, 1.0, &uv,
+                                   jacobians != nullptr ? &duv_dq : nullptr))
+      return false;
+    double d = 0.0, dd_dv = 0.0, dd_du = 0.0;
+    distance_->Evaluate(uv.y(), uv.x(), &d, &dd_dv, &dd_du);
+    residuals[0] = d * inverse_sigma_;
+    if (jacobians != nullptr) {
+      const Eigen::Matrix<double, 1, 3> d_dq =
+          (dd_du * duv_dq.row(0) + dd_dv * duv_dq.row(1)) * inverse_sigma_;
+      internal::WriteJacobians<1>(*cache_, p_, d_dq, jacobians);
+    }
+    return true;
+  }
+
+ private:
+  RotationCache* cache_;
+  Eigen::Vector3d p_;
+  const DistanceInterpolator* distance_;
+  Pinhole camera_;
+  double inverse_sigma_;
 };
 
 }  // namespace glassbench::engine::xu2020

@@ -223,7 +223,22 @@ FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples, int a
     }
     if (!merged) out.anchors.push_back(r);
   }
+  for (const Eigen::Matrix3d& r : out.anchors)
+    out.anchor_area_1m.push_back(ProjectedAreaAt1m(out, r));
   return out;
+}
+
+double ProjectedAreaAt1m(const FitModel& model, const Eigen::Matrix3d& rotation) {
+  std::vector<cv::Point2f> projected;
+  projected.reserve(model.samples.points.size());
+  for (const Eigen::Vector3d& p : model.samples.points) {
+    const Eigen::Vector3d q = rotation * (p - model.box_centre) + Eigen::Vector3d(0, 0, 1);
+    projected.emplace_back(static_cast<float>(q.x() / q.z()), static_cast<float>(q.y() / q.z()));
+  }
+  if (projected.size() < 3) return 0.0;
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(projected, hull);
+  return cv::contourArea(hull);
 }
 
 }  // namespace glassbench::engine::xu2020

@@ -66,6 +66,7 @@ struct FitModel {
   Eigen::Vector3d box_centre = Eigen::Vector3d::Zero();  // centre of the bounding box, obj frame
   double sample_spacing_m = 0.0;         // sqrt(area / samples): the mean distance between samples
   std::vector<Eigen::Matrix3d> anchors;  // the icosahedral rotations, merged under the symmetry
+  std::vector<double> anchor_area_1m;    // ProjectedAreaAt1m of each anchor
   double diameter_m = 0.0;
 };
 
@@ -75,6 +76,11 @@ struct FitModel {
 // rotations (anchor_grids 1, the paper's count) or those and the same turned by 22 degrees about
 // a generic axis (2: 120, own; LM converges from about 30 degrees, the 60 lie up to ~40 degrees
 // from a pose). Throws Error for a model without faces.
+// The area of the convex hull of the samples' projections in normalised image units (fx = fy = 1,
+// no principal point), with `rotation` applied about the box centre placed 1 m along the optical
+// axis: times fx fy, a camera's projected area at 1 m.
+double ProjectedAreaAt1m(const FitModel& model, const Eigen::Matrix3d& rotation);
+
 FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples, int anchor_grids = 2);
 
 }  // namespace glassbench::engine::xu2020

@@ -1,11 +1,13 @@
 #include "methods/xu2020/pose_fit.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <tuple>
+#include <type_traits>
 #include <unordered_map>
 
 #include <ceres/ceres.h>
@@ -13,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/kd_tree.h"
 #include "methods/xu2020/energy.h"
 
 namespace glassbench::engine::xu2020 {
@@ -83,7 +86,8 @@ struct Context {
   }
 };
 
-View ComputeView(const Context& c, const datasets::Rigid3d& pose) {
+// `with_contour` false: no outline (the anchor score needs none).
+View ComputeView(const Context& c, const datasets::Rigid3d& pose, bool with_contour = true) {
   const FitModel& m = c.model;
   const datasets::CameraIntrinsics& k = c.input.camera;
   View view;
@@ -102,21 +106,47 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose) {
   const Eigen::Vector3d centre = pose.rotation * m.box_centre + pose.translation;
   if (!(centre.z() > 1e-3)) return view;
   const double spacing_px = m.sample_spacing_m * k.fx / centre.z();
-  // Visibility: a z-buffer of cells 1.5 sample spacings wide (own: points, not a mesh).
+  // Visibility: a z-buffer of cells 1.5 sample spacings wide (own: points, not a mesh), dense over
+  // the facing samples' cells.
   const double cell = std::max(1.0, 1.5 * spacing_px);
-  std::unordered_map<std::int64_t, double> front;
-  auto key = [&](const Eigen::Vector2d& uv) {
-    return (static_cast<std::int64_t>(std::floor(uv.y() / cell)) << 32) ^
-           static_cast<std::int64_t>(static_cast<std::uint32_t>(std::floor(uv.x() / cell)));
-  };
+  std::vector<std::int64_t> cx(n), cy(n);
+  std::int64_t x0 = std::numeric_limits<std::int64_t>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!facing[i]) continue;
-    auto [it, inserted] = front.emplace(key(view.projected[i]), depth[i]);
-    if (!inserted) it->second = std::min(it->second, depth[i]);
+    // Clamped so that a sample projecting far off the image keeps an integer cell.
+    cx[i] =
+        static_cast<std::int64_t>(std::floor(std::clamp(view.projected[i].x() / cell, -1e9, 1e9)));
+    cy[i] =
+        static_cast<std::int64_t>(std::floor(std::clamp(view.projected[i].y() / cell, -1e9, 1e9)));
+    x0 = std::min(x0, cx[i]);
+    x1 = std::max(x1, cx[i]);
+    y0 = std::min(y0, cy[i]);
+    y1 = std::max(y1, cy[i]);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (facing[i] && depth[i] <= front[key(view.projected[i])] + kVisibilityDepthM)
-      view.visible.push_back(static_cast<int>(i));
+  if (x0 <= x1) {
+    const std::int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
+    if (w * h <= 4 * static_cast<std::int64_t>(n) + 4096) {
+      std::vector<double> front(static_cast<std::size_t>(w * h), kInf);
+      auto at = [&](std::size_t i) -> double& {
+        return front[static_cast<std::size_t>((cy[i] - y0) * w + (cx[i] - x0))];
+      };
+      for (std::size_t i = 0; i < n; ++i)
+        if (facing[i]) at(i) = std::min(at(i), depth[i]);
+      for (std::size_t i = 0; i < n; ++i)
+        if (facing[i] && depth[i] <= at(i) + kVisibilityDepthM)
+          view.visible.push_back(static_cast<int>(i));
+    } else {  // spread over far more cells than samples: a hash map
+      std::unordered_map<std::int64_t, double> sparse;
+      auto key = [&](std::size_t i) { return cy[i] * (std::int64_t{1} << 31) + cx[i]; };
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!facing[i]) continue;
+        auto [it, inserted] = sparse.emplace(key(i), depth[i]);
+        if (!inserted) it->second = std::min(it->second, depth[i]);
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        if (facing[i] && depth[i] <= sparse[key(i)] + kVisibilityDepthM)
+          view.visible.push_back(static_cast<int>(i));
+    }
   }
   // The silhouette: every sample drawn as a disc of one spacing, in a window over it and the mask.
   const int radius = std::max(1, static_cast<int>(std::lround(spacing_px)));
@@ -134,14 +164,32 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose) {
                          static_cast<int>(std::ceil(box.y + box.height)) + radius + 2)) &
       cv::Rect(-image.width, -image.height, 3 * image.width, 3 * image.height);
   if (window.area() <= 0) return view;
-  cv::Mat silhouette(window.size(), CV_8UC1, cv::Scalar(0));
+  // The owner of a pixel is the last sample whose disc covers it; the disc's pixels are those
+  // cv::circle fills (drawn once, stamped at every sample).
+  std::vector<cv::Point> disc;
+  {
+    cv::Mat one(2 * radius + 3, 2 * radius + 3, CV_8UC1, cv::Scalar(0));
+    cv::circle(one, cv::Point(radius + 1, radius + 1), radius, cv::Scalar(255), cv::FILLED);
+    for (int y = 0; y < one.rows; ++y)
+      for (int x = 0; x < one.cols; ++x)
+        if (one.at<std::uint8_t>(y, x) != 0) disc.emplace_back(x - radius - 1, y - radius - 1);
+  }
   cv::Mat owner(window.size(), CV_32SC1, cv::Scalar(-1));
   for (std::size_t i = 0; i < n; ++i) {
-    const cv::Point p(static_cast<int>(std::lround(view.projected[i].x())) - window.x,
-                      static_cast<int>(std::lround(view.projected[i].y())) - window.y);
-    cv::circle(silhouette, p, radius, cv::Scalar(255), cv::FILLED);
-    cv::circle(owner, p, radius, cv::Scalar(static_cast<double>(i)), cv::FILLED);
+    const Eigen::Vector2d& q = view.projected[i];
+    if (!(std::abs(q.x()) < 1e7 && std::abs(q.y()) < 1e7)) continue;  // never in the window
+    const int px = static_cast<int>(std::lround(q.x())) - window.x;
+    const int py = static_cast<int>(std::lround(q.y())) - window.y;
+    if (px + radius < 0 || py + radius < 0 || px - radius >= owner.cols ||
+        py - radius >= owner.rows)
+      continue;
+    for (const cv::Point& d : disc) {
+      const int x = px + d.x, y = py + d.y;
+      if (x >= 0 && y >= 0 && x < owner.cols && y < owner.rows)
+        owner.at<int>(y, x) = static_cast<int>(i);
+    }
   }
+  const cv::Mat silhouette = owner >= 0;
   // IoU with the mask (the part of the window inside the image).
   const cv::Rect inside = window & image;
   double intersection = 0.0, model_area = cv::countNonZero(silhouette);
@@ -152,6 +200,7 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose) {
   }
   const double united = model_area + c.mask_area - intersection;
   view.iou = united > 0.0 ? intersection / united : 0.0;
+  if (!with_contour) return view;
   // The outline's samples: the owner of every second pixel of the outer contours.
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(silhouette, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -173,27 +222,62 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose) {
 // nearest to n_i. -1 when nothing is visible.
 std::vector<int> Correspondences(const Context& c, const View& view, bool by_normal) {
   std::vector<int> out(c.input.points.size(), -1);
-  for (std::size_t i = 0; i < c.input.points.size(); ++i) {
-    const ExtendedPoint& e = c.input.points[i];
-    double best = kInf;
-    for (int k : view.visible) {
-      const double d = by_normal ? (view.normals[k] - e.normal).squaredNorm()
-                                 : (view.projected[k] - e.pixel).squaredNorm();
-      if (d < best) {
-        best = d;
-        out[i] = k;
-      }
+  if (view.visible.empty()) return out;
+  auto nearest = [&](auto dim, auto key) {
+    constexpr int kDim = decltype(dim)::value;
+    std::vector<Eigen::Matrix<double, kDim, 1>> points;
+    points.reserve(view.visible.size());
+    for (int k : view.visible) points.push_back(key(view, static_cast<std::size_t>(k)));
+    datasets::PointsAdaptor<kDim> adaptor{&points};
+    datasets::KdTree<kDim> tree(kDim, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    tree.buildIndex();
+    for (std::size_t i = 0; i < c.input.points.size(); ++i) {
+      const ExtendedPoint& e = c.input.points[i];
+      const Eigen::Matrix<double, kDim, 1> query = [&] {
+        if constexpr (kDim == 3)
+          return e.normal;
+        else
+          return e.pixel;
+      }();
+      std::uint32_t index = 0;
+      double d2 = 0.0;
+      if (tree.knnSearch(query.data(), 1, &index, &d2) == 1) out[i] = view.visible[index];
     }
+  };
+  if (by_normal) {
+    nearest(std::integral_constant<int, 3>{},
+            [](const View& v, std::size_t k) { return v.normals[k]; });
+  } else {
+    nearest(std::integral_constant<int, 2>{},
+            [](const View& v, std::size_t k) { return v.projected[k]; });
   }
   return out;
 }
 
 bool ByNormal(const FitOptions& o) { return !o.use_uv; }
 
+// What the residual blocks of one problem share, declared before the problem (which must not own
+// the losses: ProblemOptions): R(a) of the analytic terms and one robust loss per term.
+struct Shared {
+  RotationCache cache;
+  std::unique_ptr<ceres::LossFunction> uv, normal, silhouette;
+};
+
+ceres::Problem::Options ProblemOptions() {
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return po;
+}
+
 // The residual blocks of E at the correspondences of `view`.
 void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, Pose* pose,
-              ceres::Problem* problem) {
+              Shared* shared, ceres::Problem* problem) {
   const FitOptions& o = c.options;
+  RotationCache* cache = &shared->cache;
+  shared->uv =
+      std::make_unique<ceres::ScaledLoss>(new ceres::HuberLoss(1.0), o.w_uv, ceres::TAKE_OWNERSHIP);
+  shared->normal = std::make_unique<ceres::ScaledLoss>(new ceres::HuberLoss(1.0), o.w_normal,
+                                                       ceres::TAKE_OWNERSHIP);
   const FitModel& m = c.model;
   const double n_points = static_cast<double>(c.input.points.size());
   for (std::size_t i = 0; i < corr.size(); ++i) {
@@ -201,29 +285,38 @@ void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, 
     const ExtendedPoint& e = c.input.points[i];
     const std::size_t k = static_cast<std::size_t>(corr[i]);
     if (o.use_uv) {
-      problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<UvResidual, 2, 3, 3>(
-              new UvResidual(m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px)),
-          new ceres::ScaledLoss(new ceres::HuberLoss(1.0), o.w_uv, ceres::TAKE_OWNERSHIP),
-          pose->angle_axis, pose->translation);
+      ceres::CostFunction* cost =
+          o.analytic_jacobians
+              ? static_cast<ceres::CostFunction*>(
+                    new UvCost(cache, m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px))
+              : new ceres::AutoDiffCostFunction<UvResidual, 2, 3, 3>(
+                    new UvResidual(m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px));
+      problem->AddResidualBlock(cost, shared->uv.get(), pose->angle_axis, pose->translation);
     }
     if (c.use_normals) {
-      problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<NormalResidual, 3, 3, 3>(
-              new NormalResidual(m.samples.normals[k], e.normal, o.sigma_normal)),
-          new ceres::ScaledLoss(new ceres::HuberLoss(1.0), o.w_normal, ceres::TAKE_OWNERSHIP),
-          pose->angle_axis, pose->translation);
+      ceres::CostFunction* cost =
+          o.analytic_jacobians
+              ? static_cast<ceres::CostFunction*>(
+                    new NormalCost(cache, m.samples.normals[k], e.normal, o.sigma_normal))
+              : new ceres::AutoDiffCostFunction<NormalResidual, 3, 3, 3>(
+                    new NormalResidual(m.samples.normals[k], e.normal, o.sigma_normal));
+      problem->AddResidualBlock(cost, shared->normal.get(), pose->angle_axis, pose->translation);
     }
   }
   if (o.use_uv && o.use_silhouette && !view.contour.empty()) {
     const double weight = o.w_silhouette * n_points / static_cast<double>(view.contour.size());
+    shared->silhouette = std::make_unique<ceres::ScaledLoss>(new ceres::HuberLoss(1.0), weight,
+                                                             ceres::TAKE_OWNERSHIP);
     for (int k : view.contour) {
-      problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(
-              new SilhouetteResidual(m.samples.points[static_cast<std::size_t>(k)],
-                                     c.interpolator.get(), c.input.camera, o.sigma_uv_px)),
-          new ceres::ScaledLoss(new ceres::HuberLoss(1.0), weight, ceres::TAKE_OWNERSHIP),
-          pose->angle_axis, pose->translation);
+      const Eigen::Vector3d& p = m.samples.points[static_cast<std::size_t>(k)];
+      ceres::CostFunction* cost =
+          o.analytic_jacobians
+              ? static_cast<ceres::CostFunction*>(new SilhouetteCost(cache, p, c.interpolator.get(),
+                                                                     c.input.camera, o.sigma_uv_px))
+              : new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(
+                    new SilhouetteResidual(p, c.interpolator.get(), c.input.camera, o.sigma_uv_px));
+      problem->AddResidualBlock(cost, shared->silhouette.get(), pose->angle_axis,
+                                pose->translation);
     }
   }
   if (o.use_plane && c.input.plane) {
@@ -242,9 +335,9 @@ double EnergyAt(const Context& c, const datasets::Rigid3d& rigid) {
   const View view = ComputeView(c, rigid);
   const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
   Pose pose = ToPose(rigid);
-  ceres::Problem::Options po;
-  ceres::Problem problem(po);
-  AddTerms(c, view, corr, &pose, &problem);
+  Shared shared;
+  ceres::Problem problem(ProblemOptions());
+  AddTerms(c, view, corr, &pose, &shared, &problem);
   if (problem.NumResidualBlocks() == 0) return kInf;
   double cost = 0.0;
   if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
@@ -274,8 +367,10 @@ void SlideToContact(const FitModel& m, const Plane3d& plane, const Eigen::Vector
 }
 
 // The start of an anchor: on the mask centroid's ray at sqrt(A(1 m) / |S|), slid into contact.
-// Without UV: at the samples' median plane depth on the principal ray.
-datasets::Rigid3d Start(const Context& c, const Eigen::Matrix3d& rotation) {
+// Without UV: at the samples' median plane depth on the principal ray. `area_1m_normalised`:
+// ProjectedAreaAt1m of `rotation` when known (an anchor's).
+datasets::Rigid3d Start(const Context& c, const Eigen::Matrix3d& rotation,
+                        std::optional<double> area_1m_normalised = std::nullopt) {
   const FitModel& m = c.model;
   const datasets::CameraIntrinsics& k = c.input.camera;
   Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();
@@ -286,15 +381,8 @@ datasets::Rigid3d Start(const Context& c, const Eigen::Matrix3d& rotation) {
     }
   }
   // Projected area at 1 m: the convex hull of the samples' projections.
-  std::vector<cv::Point2f> projected;
-  for (const Eigen::Vector3d& p : m.samples.points) {
-    const Eigen::Vector3d q = rotation * (p - m.box_centre) + Eigen::Vector3d(0, 0, 1);
-    projected.emplace_back(static_cast<float>(k.fx * q.x() / q.z()),
-                           static_cast<float>(k.fy * q.y() / q.z()));
-  }
-  std::vector<cv::Point2f> hull;
-  cv::convexHull(projected, hull);
-  const double area_1m = cv::contourArea(hull);
+  const double area_1m =
+      k.fx * k.fy * (area_1m_normalised ? *area_1m_normalised : ProjectedAreaAt1m(m, rotation));
   double z = std::sqrt(area_1m / std::max(1.0, c.mask_area));
   if (!c.options.use_uv && c.input.plane) {
     std::vector<double> depths;
@@ -312,7 +400,7 @@ datasets::Rigid3d Start(const Context& c, const Eigen::Matrix3d& rotation) {
 
 // The cheap anchor score: the normal term (per point) + 1 - silhouette IoU.
 double AnchorScore(const Context& c, const datasets::Rigid3d& pose) {
-  const View view = ComputeView(c, pose);
+  const View view = ComputeView(c, pose, false);
   double score = c.options.use_uv ? 1.0 - view.iou : 0.0;
   if (c.use_normals) {
     const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
@@ -332,14 +420,19 @@ double AnchorScore(const Context& c, const datasets::Rigid3d& pose) {
   return score;
 }
 
-datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start) {
+// `outer_done`: the outer iterations run.
+datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start, int* outer_done) {
   Pose pose = ToPose(start);
+  double best_cost = kInf;
+  int stalled = 0;
   for (int outer = 0; outer < c.options.outer_iterations; ++outer) {
+    *outer_done = outer + 1;
     const datasets::Rigid3d before = ToRigid(pose);
     const View view = ComputeView(c, before);
     const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
-    ceres::Problem problem;
-    AddTerms(c, view, corr, &pose, &problem);
+    Shared shared;
+    ceres::Problem problem(ProblemOptions());
+    AddTerms(c, view, corr, &pose, &shared, &problem);
     if (problem.NumResidualBlocks() == 0) break;
     if (!c.options.use_uv) problem.SetParameterBlockConstant(pose.translation);
     ceres::Solver::Options so;
@@ -360,6 +453,15 @@ datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start) {
     const double moved = (after.translation - before.translation).norm() +
                          (after.rotation - before.rotation).norm() * 0.05;
     if (moved < 1e-4) break;
+    // Stalled: the correspondences' re-selection only moves the pose about (own).
+    if (c.options.stall_iterations > 0) {
+      if (summary.final_cost < best_cost * (1.0 - c.options.stall_tolerance)) {
+        best_cost = summary.final_cost;
+        stalled = 0;
+      } else if (++stalled >= c.options.stall_iterations) {
+        break;
+      }
+    }
   }
   return ToRigid(pose);
 }
@@ -375,20 +477,29 @@ double Energy(const FitModel& model, const FitInput& input, const FitOptions& op
 FitResult FitPose(const FitModel& model, const FitInput& input, const FitOptions& options) {
   FitResult result;
   if (input.points.size() < 3 || model.anchors.empty()) return result;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point begin = Clock::now();
   const Context c(model, input, options);
   std::vector<std::pair<double, std::size_t>> scored;
   std::vector<datasets::Rigid3d> starts;
   for (std::size_t j = 0; j < model.anchors.size(); ++j) {
-    starts.push_back(Start(c, model.anchors[j]));
+    starts.push_back(Start(c, model.anchors[j],
+                           j < model.anchor_area_1m.size()
+                               ? std::optional<double>(model.anchor_area_1m[j])
+                               : std::nullopt));
     scored.emplace_back(AnchorScore(c, starts.back()), j);
   }
   result.anchors_scored = static_cast<int>(scored.size());
   std::stable_sort(scored.begin(), scored.end());
   const std::size_t refined =
       std::min(scored.size(), static_cast<std::size_t>(std::max(1, options.num_refined)));
+  const Clock::time_point scored_at = Clock::now();
+  result.seconds_anchors = std::chrono::duration<double>(scored_at - begin).count();
   double best = kInf;
   for (std::size_t r = 0; r < refined; ++r) {
-    const datasets::Rigid3d pose = Refine(c, starts[scored[r].second]);
+    int outer = 0;
+    const datasets::Rigid3d pose = Refine(c, starts[scored[r].second], &outer);
+    result.outer_iterations += outer;
     const double e = EnergyAt(c, pose);
     if (e < best) {
       best = e;
@@ -396,6 +507,7 @@ FitResult FitPose(const FitModel& model, const FitInput& input, const FitOptions
       result.ok = true;
     }
   }
+  result.seconds_refine = std::chrono::duration<double>(Clock::now() - scored_at).count();
   if (result.ok) {
     result.energy = best;
     result.score = 1.0 / (1.0 + best / static_cast<double>(input.points.size()));

@@ -37,6 +37,15 @@ struct FitOptions {
   // 15 degrees, 30 x 5 from about 30 (the anchors lie up to ~40 apart; own).
   int outer_iterations = 30;
   int inner_iterations = 5;
+  // The UV, normal and silhouette terms with analytic jacobians sharing R(a) (energy.h); false:
+  // the autodiff functors (the reference: the same residuals, about the same steps).
+  bool analytic_jacobians = true;
+  // The outer iterations also stop when E at the selected correspondences has not fallen below
+  // (1 - stall_tolerance) of its least so far for stall_iterations in a row (0: never; own: the
+  // re-selection makes E oscillate by a few per cent near the minimum, spec 002's 10 x 10 had no
+  // such rule).
+  int stall_iterations = 4;
+  double stall_tolerance = 0.01;
 };
 
 struct FitInput {
@@ -52,6 +61,9 @@ struct FitResult {
   double energy = 0.0;  // E at the result
   double score = 0.0;   // 1 / (1 + E / N)
   int anchors_scored = 0;
+  int outer_iterations = 0;      // of every refinement together
+  double seconds_anchors = 0.0;  // wall time of the starts and anchor scores
+  double seconds_refine = 0.0;   // of the LM refinements and their final energies
 };
 
 // Fits `model` to `input`. Deterministic. Needs at least 3 points.

@@ -233,6 +233,15 @@ const OptionBinder<Xu2020Options>& Binder() {
              [](O& o) -> int& { return o.fit.outer_iterations; })
         .Int("inner_iterations", 1, 100, "LM iterations per outer iteration",
              [](O& o) -> int& { return o.fit.inner_iterations; })
+        .Bool("analytic_jacobians",
+              "analytic UV, normal and silhouette jacobians sharing R (false: autodiff, the "
+              "reference)",
+              [](O& o) -> bool& { return o.fit.analytic_jacobians; })
+        .Int("stall_iterations", 0, 100,
+             "stop the outer iterations after this many without a stall_tolerance gain (0: never)",
+             [](O& o) -> int& { return o.fit.stall_iterations; })
+        .Double("stall_tolerance", 0.0, 1.0, "relative gain in E that resets the stall count",
+                [](O& o) -> double& { return o.fit.stall_tolerance; })
         .Bool("use_grabcut", "classical segmentation: refine with GrabCut",
               [](O& o) -> bool& { return o.segmentation_options.use_grabcut; })
         .Int("seed", 0, 2147483647, "root seed of the samples, the normal noise and the RANSAC",
