@@ -8,5 +8,5 @@
 file(GLOB engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/methods/*/*.cc)
 glassbench_module(engine SOURCES ${engine_sources} PUBLIC_DEPS glassbench::datasets Eigen3::Eigen
-                  PRIVATE_DEPS Ceres::ceres opencv_imgproc opencv_calib3d opencv_features2d opencv_video opencv_surface_matching opencv_rgbd nanoflann::nanoflann TBB::tbb)
+                  PRIVATE_DEPS Ceres::ceres opencv_imgproc opencv_calib3d opencv_features2d opencv_video opencv_surface_matching opencv_rgbd opencv_dnn nanoflann::nanoflann TBB::tbb)
 target_include_directories(glassbench_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -25,8 +25,12 @@ bool Xu2020Options::IsValid(std::string* error) const {
   if (segmentation != "oracle" && segmentation != "classical")
     return FailValidation(error,
                           "segmentation must be oracle or classical (got " + segmentation + ")");
-  if (normals != "oracle" && normals != "noisy" && normals != "none")
-    return FailValidation(error, "normals must be oracle, noisy or none (got " + normals + ")");
+  if (normals != "oracle" && normals != "noisy" && normals != "onnx" && normals != "none")
+    return FailValidation(error,
+                          "normals must be oracle, noisy, onnx or none (got " + normals + ")");
+  if ((onnx.input_width == 0) != (onnx.input_height == 0))
+    return FailValidation(error,
+                          "normal_model_width and normal_model_height must both be 0 or both set");
   if (num_points < 3)
     return FailValidation(error,
                           "num_points must be >= 3 (got " + std::to_string(num_points) + ")");
@@ -52,6 +56,10 @@ void Xu2020Estimator::Train(const TrainingData& data) {
   for (const datasets::ObjectModel& m : data.models)
     models.push_back(xu2020::MakeFitModel(m, options_.model_samples, options_.anchor_grids));
   models_ = std::move(models);
+  // The user's normal network: read here, so that a missing or bad file fails before any image.
+  onnx_.reset();
+  if (options_.normals == "onnx")
+    onnx_ = std::make_shared<const xu2020::OnnxNormalEstimator>(options_.onnx);
 }
 
 EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
@@ -89,7 +97,10 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
   }
   // S2. The normals.
   cv::Mat normals;
-  if (options_.normals != "none") {
+  if (options_.normals == "onnx") {
+    StageTimer timer(&result.stage_times, "normals");
+    normals = onnx_->Estimate(obs.rgb);
+  } else if (options_.normals != "none") {
     StageTimer timer(&result.stage_times, "normals");
     if (!oracle.provided || oracle.normals.empty()) {
       throw Error(name_, "normals: " + options_.normals +
@@ -190,8 +201,19 @@ const OptionBinder<Xu2020Options>& Binder() {
     OptionBinder<O> b;
     b.String("segmentation", "oracle (ground-truth instance masks: an ORACLE) or classical",
              [](O& o) -> std::string& { return o.segmentation; })
-        .String("normals", "oracle (ground truth: an ORACLE), noisy (the oracle's + noise) or none",
+        .String("normals",
+                "oracle (ground truth: an ORACLE), noisy (the oracle's + noise), onnx (a user's "
+                "network, normal_model) or none",
                 [](O& o) -> std::string& { return o.normals; })
+        .String("normal_model",
+                "normals: onnx: the ONNX file (input 1x3xHxW RGB / 255, output 1x3xH'xW' normals)",
+                [](O& o) -> std::string& { return o.onnx.model_path; })
+        .Int("normal_model_width", 0, 100000, "normals: onnx: input width (0: the image's)",
+             [](O& o) -> int& { return o.onnx.input_width; })
+        .Int("normal_model_height", 0, 100000, "normals: onnx: input height (0: the image's)",
+             [](O& o) -> int& { return o.onnx.input_height; })
+        .Double("normal_model_scale", 1e-6, 1e6, "normals: onnx: the input is RGB / 255 times this",
+                [](O& o) -> double& { return o.onnx.input_scale; })
         .Double("normal_noise_deg", 0.0, 90.0, "RMS angle of the smooth normal noise, degrees",
                 [](O& o) -> double& { return o.normal_noise_deg; })
         .Double("normal_noise_correlation_px", 0.0, 100.0,
@@ -290,6 +312,11 @@ MethodEntry Xu2020Method() {
        "classical segmentation (every model fitted), ORACLE normals",
        {{"normals", std::string("oracle")}},
        {.normals = true}},
+      {"onnx-normals",
+       "classical segmentation, normals from a user's ONNX network (normal_model: PATH; none "
+       "ships, no default suite uses it)",
+       {{"normals", std::string("onnx")}},
+       {}},
       {"no-normals",
        "fully honest: classical segmentation, no normals (UV, silhouette, plane)",
        {},

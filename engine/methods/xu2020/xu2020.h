@@ -8,7 +8,8 @@
 //     is fitted and the least energy per point recognises);
 //  S2 normals: the ground-truth first-surface normals (`normals: oracle`, ORACLE: what ClearGrasp's
 //     normal net is trained on), the same turned by a smooth angular noise field (`noisy`,
-//     normal_noise_deg), or none (no classical RGB-to-normal method exists for glass);
+//     normal_noise_deg), a user-supplied ONNX network (`onnx`, normal_model: onnx_normals.h; none
+//     ships), or none (no classical RGB-to-normal method exists for glass);
 //  S3 the support plane: RANSAC (support_plane.h) on the depth with the masks, dilated, removed;
 //  E1-E2 the extended point cloud: 500 mask pixels, each with its normal and plane depth;
 //  E4 the pose fit over the 60 rotation anchors (pose_fit.h, energy.h): UV, normal, silhouette and
@@ -24,6 +25,7 @@
 #include "glassbench/engine/registry.h"
 #include "glassbench/engine/segmentation.h"
 #include "methods/xu2020/extended_cloud.h"
+#include "methods/xu2020/onnx_normals.h"
 #include "methods/xu2020/pose_fit.h"
 
 namespace glassbench::engine {
@@ -31,8 +33,10 @@ namespace glassbench::engine {
 struct Xu2020Options {
   // "oracle": OracleInputs::instances; "classical": SegmentTransparentObjects.
   std::string segmentation = "classical";
-  // "oracle", "noisy" (the oracle's turned by normal_noise_deg) or "none".
+  // "oracle", "noisy" (the oracle's turned by normal_noise_deg), "onnx" (a user's network:
+  // normal_model, onnx_normals.h) or "none".
   std::string normals = "none";
+  xu2020::OnnxNormalOptions onnx;            // normals: onnx
   double normal_noise_deg = 10.0;            // RMS angle of the noise field (specs: 5, 10, 20, 30)
   double normal_noise_correlation_px = 5.0;  // Gaussian correlation length of the field (own)
   int num_points = 500;                      // N, sampled mask pixels (the paper's)
@@ -63,6 +67,7 @@ class Xu2020Estimator final : public PoseEstimator {
   std::string name_;
   Xu2020Options options_;
   std::vector<xu2020::FitModel> models_;
+  std::shared_ptr<const xu2020::OnnxNormalEstimator> onnx_;  // normals: onnx (read by Train)
 };
 
 // The registry entry of xu2020 and its rows (specs/002.md section 3).
