@@ -3,13 +3,14 @@
 # square, stemless) in mixed resting poses (upright or lying, occluding each other at times), a
 # RealSense D435 at 0.55-0.75 m. Every variant reads the ORACLE instance masks and normals (the
 # paper's networks cannot be trained here), so "full" is an upper bound: compare the ablations'
-# orderings and deltas, not absolute numbers. Two normal-noise levels show what the oracle hides.
-# Sized for <= 15 min on one core (spec 7 asked 60 frames per object: a longer run, same file with
-# frames raised).
+# orderings and deltas, not absolute numbers. The normal-noise sweep (5, 10, 20 and 30 degrees,
+# specs/002.md S2) shows what the oracle hides. 12 frames per object (180 instances per variant),
+# sized for about 30 min on one shared core (spec 7 asked 60 frames per object: a longer run, same
+# file with frames raised).
 suite: xu2020/table3
 description: >
   papers/002 Table 3: xu2020 on oracle masks and normals, its w/o UV, w/o normal and w/o plane
-  ablations, and the same with normals turned by 10 and 20 degrees of smooth noise.
+  ablations, and the same with normals turned by 5, 10, 20 and 30 degrees of smooth noise.
 seed: 2020
 
 sensor: {preset: realsense_d435}
@@ -19,7 +20,7 @@ scenes:
   - name: cup
     objects: [cup, cup, cup]
     seed: 2101
-    frames: 5
+    frames: 12
     table: {size: [1.2, 0.9], texture: wood, color: [0.55, 0.42, 0.30]}
     background: {wall: true, distance: 0.45, texture: uniform, color: [0.75, 0.75, 0.72]}
     lighting: {preset: office}
@@ -28,7 +29,7 @@ scenes:
   - name: flower
     objects: [flower, flower, flower]
     seed: 2102
-    frames: 5
+    frames: 12
     table: {size: [1.2, 0.9], texture: wood, color: [0.55, 0.42, 0.30]}
     background: {wall: true, distance: 0.45, texture: uniform, color: [0.75, 0.75, 0.72]}
     lighting: {preset: office}
@@ -37,7 +38,7 @@ scenes:
   - name: heart
     objects: [heart, heart, heart]
     seed: 2103
-    frames: 5
+    frames: 12
     table: {size: [1.2, 0.9], texture: wood, color: [0.55, 0.42, 0.30]}
     background: {wall: true, distance: 0.45, texture: uniform, color: [0.75, 0.75, 0.72]}
     lighting: {preset: office}
@@ -46,7 +47,7 @@ scenes:
   - name: square
     objects: [square, square, square]
     seed: 2104
-    frames: 5
+    frames: 12
     table: {size: [1.2, 0.9], texture: wood, color: [0.55, 0.42, 0.30]}
     background: {wall: true, distance: 0.45, texture: uniform, color: [0.75, 0.75, 0.72]}
     lighting: {preset: office}
@@ -55,7 +56,7 @@ scenes:
   - name: stemless
     objects: [stemless, stemless, stemless]
     seed: 2105
-    frames: 5
+    frames: 12
     table: {size: [1.2, 0.9], texture: wood, color: [0.55, 0.42, 0.30]}
     background: {wall: true, distance: 0.45, texture: uniform, color: [0.75, 0.75, 0.72]}
     lighting: {preset: office}
@@ -68,11 +69,17 @@ variants:
   - xu2020/oracle-mask-oracle-normals/no-normal
   - xu2020/oracle-mask-oracle-normals/no-plane
   - name: xu2020/oracle-mask-noisy-normals
+    label: xu2020-oracle-mask-noisy-normals-5
+    options: {normal_noise_deg: 5}
+  - name: xu2020/oracle-mask-noisy-normals
     label: xu2020-oracle-mask-noisy-normals-10
     options: {normal_noise_deg: 10}
   - name: xu2020/oracle-mask-noisy-normals
     label: xu2020-oracle-mask-noisy-normals-20
     options: {normal_noise_deg: 20}
+  - name: xu2020/oracle-mask-noisy-normals
+    label: xu2020-oracle-mask-noisy-normals-30
+    options: {normal_noise_deg: 30}
 
 reports:
   title: papers/002 Table 3 (ablations) reproduced with oracle inputs
