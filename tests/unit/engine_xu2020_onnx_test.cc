@@ -1,8 +1,9 @@
-// xu2020's optional user-supplied normal network (engine/methods/xu2020/onnx_normals.h, specs/002.md
-// section 4) on a tiny ONNX model the test writes itself (the protobuf wire format by hand: no
-// model ships and no onnx package is installed): one 1x1 Conv from RGB to 3 channels with a known
-// weight matrix and bias, so every pixel's normal has an analytic answer. Also: a missing, an empty
-// and a malformed model file are clear errors, and the estimator's `normals: onnx` reads it.
+// xu2020's optional user-supplied normal network (engine/methods/xu2020/onnx_normals.h,
+// specs/002.md section 4) on a tiny ONNX model the test writes itself (the protobuf wire format by
+// hand: no model ships and no onnx package is installed): one 1x1 Conv from RGB to 3 channels with
+// a known weight matrix and bias, so every pixel's normal has an analytic answer. Also: a missing,
+// an empty and a malformed model file are clear errors, and the estimator's `normals: onnx` reads
+// it.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -75,12 +76,11 @@ std::string ConvModel(const float (&w)[3][3], const float (&b)[3]) {
   for (const auto& row : w)
     for (float v : row) weights.push_back(v);
   // GraphProto {node 1, name 2, initializer 5, input 11, output 12}.
-  const std::string graph =
-      BytesField(1, node) + BytesField(2, "normals_from_rgb") +
-      BytesField(5, FloatTensor("W", {3, 3, 1, 1}, weights)) +
-      BytesField(5, FloatTensor("B", {3}, {b[0], b[1], b[2]})) +
-      BytesField(11, ValueInfo("rgb", {1, 3, -1, -1})) +
-      BytesField(12, ValueInfo("normals", {1, 3, -1, -1}));
+  const std::string graph = BytesField(1, node) + BytesField(2, "normals_from_rgb") +
+                            BytesField(5, FloatTensor("W", {3, 3, 1, 1}, weights)) +
+                            BytesField(5, FloatTensor("B", {3}, {b[0], b[1], b[2]})) +
+                            BytesField(11, ValueInfo("rgb", {1, 3, -1, -1})) +
+                            BytesField(12, ValueInfo("normals", {1, 3, -1, -1}));
   // ModelProto {ir_version 1, producer_name 2, graph 7, opset_import 8: {domain 1, version 2}}.
   return IntField(1, 7) + BytesField(2, "glassbench-test") + BytesField(7, graph) +
          BytesField(8, BytesField(1, "") + IntField(2, 11));

@@ -44,12 +44,10 @@ cv::Mat OnnxNormalEstimator::Estimate(const cv::Mat& bgr) const {
   const std::string where = "normal_model " + options_.model_path;
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw Error(where, "the image must be CV_8UC3 (got an empty or other image)");
-  const cv::Size size = options_.input_width > 0
-                            ? cv::Size(options_.input_width, options_.input_height)
-                            : bgr.size();
-  const cv::Mat blob = cv::dnn::blobFromImage(bgr, options_.input_scale / 255.0, size,
-                                              cv::Scalar(), /*swapRB=*/true, /*crop=*/false,
-                                              CV_32F);
+  const cv::Size size =
+      options_.input_width > 0 ? cv::Size(options_.input_width, options_.input_height) : bgr.size();
+  const cv::Mat blob = cv::dnn::blobFromImage(bgr, options_.input_scale / 255.0, size, cv::Scalar(),
+                                              /*swapRB=*/true, /*crop=*/false, CV_32F);
   cv::Mat out;
   {
     const std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -66,8 +64,7 @@ cv::Mat OnnxNormalEstimator::Estimate(const cv::Mat& bgr) const {
                            " channels)");
   const int h = out.size[2], w = out.size[3];
   std::vector<cv::Mat> planes;
-  for (int c = 0; c < 3; ++c)
-    planes.emplace_back(h, w, CV_32FC1, out.ptr<float>(0, c));
+  for (int c = 0; c < 3; ++c) planes.emplace_back(h, w, CV_32FC1, out.ptr<float>(0, c));
   cv::Mat normals;
   cv::merge(planes, normals);
   if (normals.size() != bgr.size())
