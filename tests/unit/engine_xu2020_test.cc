@@ -345,6 +345,9 @@ TEST(Xu2020Energy, EveryTermsGradientMatchesNumericDifferentiation) {
     ceres::AutoDiffCostFunction<xu2020::PlaneContactResidual, ceres::DYNAMIC, 3, 3> cost(functor,
                                                                                          residuals);
     ExpectGradientMatches(&cost, angle_axis, translation);
+    xu2020::RotationCache cache;
+    xu2020::PlaneContactCost analytic(&cache, base, plane, 0.003, 0.002, 0.001, 10.0);
+    ExpectGradientMatches(&analytic, angle_axis, translation);
   }
 }
 
@@ -365,7 +368,7 @@ TEST(Xu2020Energy, AnalyticTermsEqualTheAutodiffFunctorsAndTheCacheFollowsTheAng
       double* j2[] = {ja2.data(), jt2.data()};
       ASSERT_TRUE(analytic.Evaluate(parameters, r1.data(), j1));
       ASSERT_TRUE(automatic.Evaluate(parameters, r2.data(), j2));
-      for (int i = 0; i < m; ++i) EXPECT_NEAR(r1[i], r2[i], 1e-9);
+      for (int i = 0; i < m; ++i) EXPECT_NEAR(r1[i], r2[i], 1e-9 * (1.0 + std::abs(r2[i])));
       for (int i = 0; i < 3 * m; ++i) {
         EXPECT_NEAR(ja1[i], ja2[i], 1e-7 * (1.0 + std::abs(ja2[i])));
         EXPECT_NEAR(jt1[i], jt2[i], 1e-7 * (1.0 + std::abs(jt2[i])));
@@ -379,6 +382,15 @@ TEST(Xu2020Energy, AnalyticTermsEqualTheAutodiffFunctorsAndTheCacheFollowsTheAng
             ceres::AutoDiffCostFunction<xu2020::NormalResidual, 3, 3, 3>(
                 new xu2020::NormalResidual(n, Eigen::Vector3d(0.0, 0.0, -1.0), 0.2)),
             3);
+    // The contact: a base partly below the plane (both hinges' sides), tau large enough that
+    // several points share the softmin.
+    const std::vector<Eigen::Vector3d> base = {
+        {0.0, 0.0, 0.0}, {0.03, 0.0, 0.01}, {0.0, 0.04, -0.02}, {-0.02, -0.01, 0.03}};
+    const Plane3d plane{Eigen::Vector3d(0.0, -0.6, -0.8), 0.47};
+    compare(xu2020::PlaneContactCost(&cache, base, plane, 0.003, 0.01, 0.001, 10.0),
+            ceres::AutoDiffCostFunction<xu2020::PlaneContactResidual, ceres::DYNAMIC, 3, 3>(
+                new xu2020::PlaneContactResidual(base, plane, 0.003, 0.01, 0.001, 10.0), 5),
+            5);
   }
   // Behind the camera both fail.
   const double angle_axis[3] = {0.0, 0.0, 0.0};

@@ -10,10 +10,11 @@
 // with d_k = n_pl^T (R p_k + t) + o_pl. The weights and the Huber loss rho are applied where the
 // residual blocks are added (pose_fit.cc); the functors give the scaled residuals.
 //
-// The UV, normal and silhouette terms come twice: as autodiff functors (the reference) and as
-// analytic cost functions (the fit's default, the same residuals) that share one RotationCache:
-// R(a) and dR/da are computed once per parameter value instead of once per residual block.
+// Every term comes twice: as an autodiff functor (the reference) and as an analytic cost function
+// (the fit's default, the same residuals) sharing one RotationCache: R(a) and dR/da are computed
+// once per parameter value instead of once per residual block.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -333,6 +334,77 @@ class SilhouetteCost final : public ceres::SizedCostFunction<1, 3, 3> {
   const DistanceInterpolator* distance_;
   Pinhole camera_;
   double inverse_sigma_;
+};
+
+// PlaneContactResidual with analytic jacobians: d softmin / d d_k is the softmax weight of k,
+// d d_k / d(a, t) = n_pl^T (dR/da p_k, I).
+class PlaneContactCost final : public ceres::CostFunction {
+ public:
+  PlaneContactCost(RotationCache* cache, std::vector<Eigen::Vector3d> base, const Plane3d& plane,
+                   double sigma_m, double tau_m, double margin_m, double scale)
+      : cache_(cache),
+        base_(std::move(base)),
+        plane_(plane),
+        factor_(scale / sigma_m),
+        tau_(tau_m),
+        margin_(margin_m) {
+    set_num_residuals(1 + static_cast<int>(base_.size()));
+    mutable_parameter_block_sizes()->assign({3, 3});
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    cache_->Update(parameters[0]);
+    const Eigen::Vector3d t(parameters[1][0], parameters[1][1], parameters[1][2]);
+    const Eigen::Vector3d& n = plane_.normal;
+    const std::size_t m = base_.size();
+    d_.resize(m);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < m; ++k) {
+      d_[k] = n.dot(cache_->rotation() * base_[k] + t) + plane_.offset;
+      lowest = std::min(lowest, d_[k]);
+    }
+    double sum = 0.0;
+    weights_.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      weights_[k] = std::exp(-(d_[k] - lowest) / tau_);
+      sum += weights_[k];
+    }
+    residuals[0] = (lowest - tau_ * std::log(sum)) * factor_;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double below = -d_[k] - margin_;
+      residuals[1 + k] = below > 0.0 ? below * factor_ : 0.0;
+    }
+    if (jacobians == nullptr) return true;
+    // n^T dR/da_j, one row per j: d d_k / d a_j = (n^T dR/da_j) p_k.
+    Eigen::Matrix3d n_dr;
+    for (int j = 0; j < 3; ++j) n_dr.row(j) = n.transpose() * cache_->derivative(j);
+    const int rows = num_residuals();
+    if (jacobians[0] != nullptr) std::fill(jacobians[0], jacobians[0] + 3 * rows, 0.0);
+    if (jacobians[1] != nullptr) std::fill(jacobians[1], jacobians[1] + 3 * rows, 0.0);
+    for (std::size_t k = 0; k < m; ++k) {
+      const Eigen::Vector3d dd_da = n_dr * base_[k];
+      const double w = weights_[k] / sum * factor_;
+      const bool below = -d_[k] - margin_ > 0.0;
+      for (int j = 0; j < 3; ++j) {
+        if (jacobians[0] != nullptr) {
+          jacobians[0][j] += w * dd_da[j];
+          if (below) jacobians[0][3 * (1 + k) + j] = -factor_ * dd_da[j];
+        }
+        if (jacobians[1] != nullptr) {
+          jacobians[1][j] += w * n[j];
+          if (below) jacobians[1][3 * (1 + k) + j] = -factor_ * n[j];
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  RotationCache* cache_;
+  std::vector<Eigen::Vector3d> base_;
+  Plane3d plane_;
+  double factor_, tau_, margin_;
+  mutable std::vector<double> d_, weights_;  // scratch (one problem, one thread)
 };
 
 }  // namespace glassbench::engine::xu2020

@@ -165,14 +165,22 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose, bool with_cont
       cv::Rect(-image.width, -image.height, 3 * image.width, 3 * image.height);
   if (window.area() <= 0) return view;
   // The owner of a pixel is the last sample whose disc covers it; the disc's pixels are those
-  // cv::circle fills (drawn once, stamped at every sample).
-  std::vector<cv::Point> disc;
+  // cv::circle fills (drawn once, stamped at every sample as runs of a row: dy, dx0, dx1).
+  struct Run {
+    int dy, dx0, dx1;
+  };
+  std::vector<Run> disc;
   {
     cv::Mat one(2 * radius + 3, 2 * radius + 3, CV_8UC1, cv::Scalar(0));
     cv::circle(one, cv::Point(radius + 1, radius + 1), radius, cv::Scalar(255), cv::FILLED);
-    for (int y = 0; y < one.rows; ++y)
-      for (int x = 0; x < one.cols; ++x)
-        if (one.at<std::uint8_t>(y, x) != 0) disc.emplace_back(x - radius - 1, y - radius - 1);
+    for (int y = 0; y < one.rows; ++y) {
+      for (int x = 0; x < one.cols; ++x) {
+        if (one.at<std::uint8_t>(y, x) == 0) continue;
+        const int start = x;
+        while (x + 1 < one.cols && one.at<std::uint8_t>(y, x + 1) != 0) ++x;
+        disc.push_back({y - radius - 1, start - radius - 1, x - radius - 1});
+      }
+    }
   }
   cv::Mat owner(window.size(), CV_32SC1, cv::Scalar(-1));
   for (std::size_t i = 0; i < n; ++i) {
@@ -180,13 +188,17 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose, bool with_cont
     if (!(std::abs(q.x()) < 1e7 && std::abs(q.y()) < 1e7)) continue;  // never in the window
     const int px = static_cast<int>(std::lround(q.x())) - window.x;
     const int py = static_cast<int>(std::lround(q.y())) - window.y;
-    if (px + radius < 0 || py + radius < 0 || px - radius >= owner.cols ||
-        py - radius >= owner.rows)
+    if (px + radius + 1 < 0 || py + radius + 1 < 0 || px - radius - 1 >= owner.cols ||
+        py - radius - 1 >= owner.rows)
       continue;
-    for (const cv::Point& d : disc) {
-      const int x = px + d.x, y = py + d.y;
-      if (x >= 0 && y >= 0 && x < owner.cols && y < owner.rows)
-        owner.at<int>(y, x) = static_cast<int>(i);
+    for (const Run& r : disc) {
+      const int y = py + r.dy;
+      if (y < 0 || y >= owner.rows) continue;
+      const int x0 = std::max(0, px + r.dx0), x1 = std::min(owner.cols - 1, px + r.dx1);
+      if (x0 <= x1) {
+        int* row = owner.ptr<int>(y);
+        std::fill(row + x0, row + x1 + 1, static_cast<int>(i));
+      }
     }
   }
   const cv::Mat silhouette = owner >= 0;
@@ -319,7 +331,12 @@ void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, 
                                 pose->translation);
     }
   }
-  if (o.use_plane && c.input.plane) {
+  if (o.use_plane && c.input.plane && o.analytic_jacobians) {
+    auto* cost =
+        new PlaneContactCost(cache, m.base, *c.input.plane, o.sigma_plane_m, o.softmin_tau_m,
+                             o.contact_margin_m, std::sqrt(o.w_plane * n_points));
+    problem->AddResidualBlock(cost, nullptr, pose->angle_axis, pose->translation);
+  } else if (o.use_plane && c.input.plane) {
     auto* functor =
         new PlaneContactResidual(m.base, *c.input.plane, o.sigma_plane_m, o.softmin_tau_m,
                                  o.contact_margin_m, std::sqrt(o.w_plane * n_points));
