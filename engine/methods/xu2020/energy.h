@@ -245,6 +245,11 @@ class UvCost final : public ceres::SizedCostFunction<2, 3, 3> {
   UvCost(RotationCache* cache, const Eigen::Vector3d& p, const Eigen::Vector2d& x,
          const datasets::CameraIntrinsics& camera, double sigma_px)
       : cache_(cache), p_(p), x_(x), camera_(camera), inverse_sigma_(1.0 / sigma_px) {}
+  // Another correspondence, the rest kept (a pool's cost reused).
+  void Reset(const Eigen::Vector3d& p, const Eigen::Vector2d& x) {
+    p_ = p;
+    x_ = x;
+  }
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     cache_->Update(parameters[0]);
@@ -273,6 +278,10 @@ class NormalCost final : public ceres::SizedCostFunction<3, 3, 3> {
   NormalCost(RotationCache* cache, const Eigen::Vector3d& n_obj, const Eigen::Vector3d& n_observed,
              double sigma)
       : cache_(cache), n_(n_obj), observed_(n_observed), inverse_sigma_(1.0 / sigma) {}
+  void Reset(const Eigen::Vector3d& n_obj, const Eigen::Vector3d& n_observed) {
+    n_ = n_obj;
+    observed_ = n_observed;
+  }
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     cache_->Update(parameters[0]);
@@ -309,6 +318,7 @@ class SilhouetteCost final : public ceres::SizedCostFunction<1, 3, 3> {
         distance_(distance),
         camera_(camera),
         inverse_sigma_(1.0 / sigma_px) {}
+  void Reset(const Eigen::Vector3d& p) { p_ = p; }
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     cache_->Update(parameters[0]);

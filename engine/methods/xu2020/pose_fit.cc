@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -268,15 +269,40 @@ std::vector<int> Correspondences(const Context& c, const View& view, bool by_nor
 
 bool ByNormal(const FitOptions& o) { return !o.use_uv; }
 
-// What the residual blocks of one problem share, declared before the problem (which must not own
-// the losses: ProblemOptions): R(a) of the analytic terms and one robust loss per term.
+// What the residual blocks of a problem share, declared before it (the problem owns neither its
+// costs nor its losses: ProblemOptions): R(a) of the analytic terms, one robust loss per term and
+// the costs, pooled so that the outer iterations of one refinement reuse them (Begin).
 struct Shared {
   RotationCache cache;
   std::unique_ptr<ceres::LossFunction> uv, normal, silhouette;
+  std::deque<UvCost> uv_costs;
+  std::deque<NormalCost> normal_costs;
+  std::deque<SilhouetteCost> silhouette_costs;
+  std::size_t uv_used = 0, normal_used = 0, silhouette_used = 0;
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned;  // the rest (autodiff, contact)
+
+  // A new problem: every pooled cost free again (the previous problem must be gone).
+  void Begin() {
+    uv_used = normal_used = silhouette_used = 0;
+    owned.clear();
+  }
+  template <typename Cost, typename... Args, typename... Values>
+  static Cost* Take(std::deque<Cost>* pool, std::size_t* used, std::tuple<Args...> make,
+                    Values&&... values) {
+    if (*used == pool->size()) std::apply([&](auto&&... a) { pool->emplace_back(a...); }, make);
+    Cost* cost = &(*pool)[(*used)++];
+    cost->Reset(std::forward<Values>(values)...);
+    return cost;
+  }
+  ceres::CostFunction* Own(ceres::CostFunction* cost) {
+    owned.emplace_back(cost);
+    return cost;
+  }
 };
 
 ceres::Problem::Options ProblemOptions() {
   ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   return po;
 }
@@ -300,18 +326,23 @@ void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, 
       ceres::CostFunction* cost =
           o.analytic_jacobians
               ? static_cast<ceres::CostFunction*>(
-                    new UvCost(cache, m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px))
-              : new ceres::AutoDiffCostFunction<UvResidual, 2, 3, 3>(
-                    new UvResidual(m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px));
+                    Shared::Take(&shared->uv_costs, &shared->uv_used,
+                                 std::make_tuple(cache, m.samples.points[k], e.pixel,
+                                                 c.input.camera, o.sigma_uv_px),
+                                 m.samples.points[k], e.pixel))
+              : shared->Own(new ceres::AutoDiffCostFunction<UvResidual, 2, 3, 3>(
+                    new UvResidual(m.samples.points[k], e.pixel, c.input.camera, o.sigma_uv_px)));
       problem->AddResidualBlock(cost, shared->uv.get(), pose->angle_axis, pose->translation);
     }
     if (c.use_normals) {
       ceres::CostFunction* cost =
           o.analytic_jacobians
-              ? static_cast<ceres::CostFunction*>(
-                    new NormalCost(cache, m.samples.normals[k], e.normal, o.sigma_normal))
-              : new ceres::AutoDiffCostFunction<NormalResidual, 3, 3, 3>(
-                    new NormalResidual(m.samples.normals[k], e.normal, o.sigma_normal));
+              ? static_cast<ceres::CostFunction*>(Shared::Take(
+                    &shared->normal_costs, &shared->normal_used,
+                    std::make_tuple(cache, m.samples.normals[k], e.normal, o.sigma_normal),
+                    m.samples.normals[k], e.normal))
+              : shared->Own(new ceres::AutoDiffCostFunction<NormalResidual, 3, 3, 3>(
+                    new NormalResidual(m.samples.normals[k], e.normal, o.sigma_normal)));
       problem->AddResidualBlock(cost, shared->normal.get(), pose->angle_axis, pose->translation);
     }
   }
@@ -323,18 +354,21 @@ void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, 
       const Eigen::Vector3d& p = m.samples.points[static_cast<std::size_t>(k)];
       ceres::CostFunction* cost =
           o.analytic_jacobians
-              ? static_cast<ceres::CostFunction*>(new SilhouetteCost(cache, p, c.interpolator.get(),
-                                                                     c.input.camera, o.sigma_uv_px))
-              : new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(
-                    new SilhouetteResidual(p, c.interpolator.get(), c.input.camera, o.sigma_uv_px));
+              ? static_cast<ceres::CostFunction*>(Shared::Take(
+                    &shared->silhouette_costs, &shared->silhouette_used,
+                    std::make_tuple(cache, p, c.interpolator.get(), c.input.camera, o.sigma_uv_px),
+                    p))
+              : shared->Own(new ceres::AutoDiffCostFunction<SilhouetteResidual, 1, 3, 3>(
+                    new SilhouetteResidual(p, c.interpolator.get(), c.input.camera,
+                                           o.sigma_uv_px)));
       problem->AddResidualBlock(cost, shared->silhouette.get(), pose->angle_axis,
                                 pose->translation);
     }
   }
   if (o.use_plane && c.input.plane && o.analytic_jacobians) {
-    auto* cost =
+    ceres::CostFunction* cost = shared->Own(
         new PlaneContactCost(cache, m.base, *c.input.plane, o.sigma_plane_m, o.softmin_tau_m,
-                             o.contact_margin_m, std::sqrt(o.w_plane * n_points));
+                             o.contact_margin_m, std::sqrt(o.w_plane * n_points)));
     problem->AddResidualBlock(cost, nullptr, pose->angle_axis, pose->translation);
   } else if (o.use_plane && c.input.plane) {
     auto* functor =
@@ -342,8 +376,8 @@ void AddTerms(const Context& c, const View& view, const std::vector<int>& corr, 
                                  o.contact_margin_m, std::sqrt(o.w_plane * n_points));
     const int residuals = functor->num_residuals();
     problem->AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PlaneContactResidual, ceres::DYNAMIC, 3, 3>(functor,
-                                                                                    residuals),
+        shared->Own(new ceres::AutoDiffCostFunction<PlaneContactResidual, ceres::DYNAMIC, 3, 3>(
+            functor, residuals)),
         nullptr, pose->angle_axis, pose->translation);
   }
 }
@@ -442,12 +476,13 @@ datasets::Rigid3d Refine(const Context& c, const datasets::Rigid3d& start, int* 
   Pose pose = ToPose(start);
   double best_cost = kInf;
   int stalled = 0;
+  Shared shared;  // the costs of every outer iteration's problem
   for (int outer = 0; outer < c.options.outer_iterations; ++outer) {
     *outer_done = outer + 1;
     const datasets::Rigid3d before = ToRigid(pose);
     const View view = ComputeView(c, before);
     const std::vector<int> corr = Correspondences(c, view, ByNormal(c.options));
-    Shared shared;
+    shared.Begin();
     ceres::Problem problem(ProblemOptions());
     AddTerms(c, view, corr, &pose, &shared, &problem);
     if (problem.NumResidualBlocks() == 0) break;
