@@ -55,7 +55,7 @@ struct View {
   std::vector<Eigen::Vector2d> projected;  // of every sample, px
   std::vector<Eigen::Vector3d> normals;    // R n_k of every sample
   std::vector<int> contour;                // samples on the projected outline
-  double iou = 0.0;                        // silhouette vs the mask
+  double iou = 0.0;                        // silhouette vs the mask (anchor score views)
 };
 
 // Everything of an instance that does not change with the pose.
@@ -87,7 +87,8 @@ struct Context {
   }
 };
 
-// `with_contour` false: no outline (the anchor score needs none).
+// `with_contour` false: the IoU and no outline (the anchor score); true: the outline, no IoU (the
+// refinement and the energy).
 View ComputeView(const Context& c, const datasets::Rigid3d& pose, bool with_contour = true) {
   const FitModel& m = c.model;
   const datasets::CameraIntrinsics& k = c.input.camera;
@@ -203,17 +204,20 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose, bool with_cont
     }
   }
   const cv::Mat silhouette = owner >= 0;
-  // IoU with the mask (the part of the window inside the image).
+  // IoU with the mask (the part of the window inside the image): the anchor score's only.
   const cv::Rect inside = window & image;
-  double intersection = 0.0, model_area = cv::countNonZero(silhouette);
-  if (inside.area() > 0) {
-    cv::Mat both;
-    cv::bitwise_and(silhouette(inside - window.tl()), c.input.mask(inside), both);
-    intersection = cv::countNonZero(both);
+  if (!with_contour) {
+    double intersection = 0.0;
+    const double model_area = cv::countNonZero(silhouette);
+    if (inside.area() > 0) {
+      cv::Mat both;
+      cv::bitwise_and(silhouette(inside - window.tl()), c.input.mask(inside), both);
+      intersection = cv::countNonZero(both);
+    }
+    const double united = model_area + c.mask_area - intersection;
+    view.iou = united > 0.0 ? intersection / united : 0.0;
+    return view;
   }
-  const double united = model_area + c.mask_area - intersection;
-  view.iou = united > 0.0 ? intersection / united : 0.0;
-  if (!with_contour) return view;
   // The outline's samples: the owner of every second pixel of the outer contours.
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(silhouette, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
