@@ -217,22 +217,51 @@ TEST(Xu2020Anchors, SixtyRotationsMergedBySymmetry) {
       EXPECT_TRUE(std::any_of(group.begin(), group.end(),
                               [&](const Eigen::Matrix3d& q) { return (p - q).norm() < 1e-6; }));
     }
-  // The cup's continuous symmetry about z (a 5-fold axis) leaves the 12 directions of z.
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500, 1).anchors.size(), 12u);
+  // The cup's continuous symmetry about z (a 5-fold axis) leaves the 12 directions of z. One grid
+  // (the paper's 60) is the default.
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500).anchors.size(), 12u);
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500).anchors.size(), 60u);
   EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500, 1).anchors.size(), 60u);
-  // The second grid (the default) adds 60 more; turned off the 5-fold axis, its z directions are
-  // 60 distinct ones, so the cup keeps 12 + 60.
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500).anchors.size(), 72u);
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500).anchors.size(), 120u);
+  // The second grid (own, variant /anchors-120) adds 60 more; turned off the 5-fold axis, its z
+  // directions are 60 distinct ones, so the cup keeps 12 + 60.
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500, 2).anchors.size(), 72u);
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500, 2).anchors.size(),
+            120u);
+}
+
+// Every xu2020 variant but /anchors-120 fits over the paper's 60 anchors (one grid); the own
+// /anchors-120 is the paper-equivalent upper bound with only anchor_grids changed.
+TEST(Xu2020Anchors, PaperCountIsEveryVariantsDefault) {
+  const Registry& registry = Registry::Default();
+  EXPECT_EQ(Xu2020Options{}.anchor_grids, 1);
+  int variants = 0;
+  for (const VariantInfo& v : registry.ListVariants()) {
+    if (v.method != "xu2020") continue;
+    ++variants;
+    const MethodOptions o = registry.DefaultOptions(v.name);
+    EXPECT_EQ(o.GetInt("anchor_grids"),
+              v.name == "xu2020/oracle-mask-oracle-normals/anchors-120" ? 2 : 1)
+        << v.name;
+  }
+  EXPECT_GE(variants, 10);
+  MethodOptions upper = registry.DefaultOptions("xu2020/oracle-mask-oracle-normals");
+  EXPECT_NE(
+      upper.CanonicalText(),
+      registry.DefaultOptions("xu2020/oracle-mask-oracle-normals/anchors-120").CanonicalText());
+  upper.Set("anchor_grids", std::int64_t{2});
+  EXPECT_EQ(
+      upper.CanonicalText(),
+      registry.DefaultOptions("xu2020/oracle-mask-oracle-normals/anchors-120").CanonicalText());
+  EXPECT_TRUE(registry.Variant("xu2020/oracle-mask-oracle-normals/anchors-120").uses_oracle());
 }
 
 // ---- the pose fit -------------------------------------------------------------------------------
 
 // The fit on the ground truth's own mask and normals and the ideal depth's plane: noise-free
 // inputs, from which the pose must come back.
-void ExpectRecovers(const std::string& name, bool symmetric) {
+void ExpectRecovers(const std::string& name, bool symmetric, int anchor_grids) {
   const Rendered& r = RenderOne(name);
-  const xu2020::FitModel model = xu2020::MakeFitModel(r.model, 3000);
+  const xu2020::FitModel model = xu2020::MakeFitModel(r.model, 3000, anchor_grids);
   xu2020::FitInput input;
   input.mask = r.mask;
   input.camera = r.observation.intrinsics;
@@ -270,8 +299,13 @@ void ExpectRecovers(const std::string& name, bool symmetric) {
   }
 }
 
-TEST(Xu2020PoseFit, RecoversTheSymmetricCup) { ExpectRecovers("cup", true); }
-TEST(Xu2020PoseFit, RecoversTheAsymmetricHeart) { ExpectRecovers("heart", false); }
+// The cup with the paper's 60 anchors (the default).
+TEST(Xu2020PoseFit, RecoversTheSymmetricCup) { ExpectRecovers("cup", true, 1); }
+// The heart with the own second grid (anchor_grids 2, the /anchors-120 variant): its pose here
+// lies 36.3 degrees from the nearest of the paper's 60 anchors, past LM's ~30-degree basin, and
+// from the 60 alone the fit stops 17.6 degrees off (122 on the autodiff reference path; the paper's
+// network regresses an offset per anchor, which this analog has not); 28.4 from the nearest of 120.
+TEST(Xu2020PoseFit, RecoversTheAsymmetricHeartWith120Anchors) { ExpectRecovers("heart", false, 2); }
 
 // ---- gradients ----------------------------------------------------------------------------------
 

@@ -81,6 +81,6 @@ struct FitModel {
 // axis: times fx fy, a camera's projected area at 1 m.
 double ProjectedAreaAt1m(const FitModel& model, const Eigen::Matrix3d& rotation);
 
-FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples, int anchor_grids = 2);
+FitModel MakeFitModel(const datasets::ObjectModel& model, int num_samples, int anchor_grids = 1);
 
 }  // namespace glassbench::engine::xu2020

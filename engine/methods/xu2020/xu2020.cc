@@ -221,7 +221,9 @@ const OptionBinder<Xu2020Options>& Binder() {
                 [](O& o) -> double& { return o.normal_noise_correlation_px; })
         .Int("num_points", 3, 100000, "sampled mask pixels N of the extended point cloud",
              [](O& o) -> int& { return o.num_points; })
-        .Int("anchor_grids", 1, 2, "1: the 60 icosahedral anchors; 2: and 60 between them",
+        .Int("anchor_grids", 1, 2,
+             "1: the paper's 60 icosahedral anchors (default); 2: and 60 between them (120, own: "
+             "variant oracle-mask-oracle-normals/anchors-120)",
              [](O& o) -> int& { return o.anchor_grids; })
         .Int("model_samples", 10, 1000000, "surface samples of each model",
              [](O& o) -> int& { return o.model_samples; })
@@ -305,6 +307,10 @@ MethodEntry Xu2020Method() {
        with({{"use_normal", false}}), masks_normals},
       {"oracle-mask-oracle-normals/no-plane", "Table 3 w/o plane on the oracle inputs",
        with({{"use_plane", false}}), masks_normals},
+      {"oracle-mask-oracle-normals/anchors-120",
+       "IMPROVEMENT (own, not the paper's): the upper bound with 120 anchors (anchor_grids 2: the "
+       "paper's 60 and 60 between them)",
+       with({{"anchor_grids", std::int64_t{2}}}), masks_normals},
       {"oracle-mask-noisy-normals",
        "ORACLE masks, ORACLE normals turned by smooth noise of normal_noise_deg",
        with({{"normals", std::string("noisy")}}), masks_normals},

@@ -40,7 +40,7 @@ struct Xu2020Options {
   double normal_noise_deg = 10.0;            // RMS angle of the noise field (specs: 5, 10, 20, 30)
   double normal_noise_correlation_px = 5.0;  // Gaussian correlation length of the field (own)
   int num_points = 500;                      // N, sampled mask pixels (the paper's)
-  int anchor_grids = 2;      // 1: the paper's 60 icosahedral anchors; 2: and 60 between them (own)
+  int anchor_grids = 1;      // 1: the paper's 60 icosahedral anchors; 2: and 60 between them (own)
   int model_samples = 3000;  // surface samples of each model (own)
   int mask_dilation_px = 5;  // the masks removed from the plane's depth, grown (own)
   double min_segment_px = 100.0;  // smaller instances / segments are not fitted (own)

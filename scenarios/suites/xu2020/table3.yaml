@@ -10,7 +10,8 @@
 suite: xu2020/table3
 description: >
   papers/002 Table 3: xu2020 on oracle masks and normals, its w/o UV, w/o normal and w/o plane
-  ablations, and the same with normals turned by 5, 10, 20 and 30 degrees of smooth noise.
+  ablations, the same with 120 anchors (own), and with normals turned by 5, 10, 20 and 30 degrees
+  of smooth noise.
 seed: 2020
 
 sensor: {preset: realsense_d435}
@@ -68,6 +69,9 @@ variants:
   - xu2020/oracle-mask-oracle-normals/no-uv
   - xu2020/oracle-mask-oracle-normals/no-normal
   - xu2020/oracle-mask-oracle-normals/no-plane
+  # Own improvement, not the paper's: the upper bound with 120 anchors (the paper's 60 and 60
+  # between them), beside the paper's 60 of xu2020/oracle-mask-oracle-normals.
+  - xu2020/oracle-mask-oracle-normals/anchors-120
   - name: xu2020/oracle-mask-noisy-normals
     label: xu2020-oracle-mask-noisy-normals-5
     options: {normal_noise_deg: 5}
