@@ -3,9 +3,10 @@
 // in mixed resting poses, with the ground truth's instance masks and normals as the oracle inputs:
 //  - BM_Xu2020OracleImage: xu2020/oracle-mask-oracle-normals per image (target <= 0.5 s; the
 //    paper: 0.223 s on a GPU), with the stage times (segmentation, normals, support_plane,
-//    pose_fit) as counters; ...60Anchors: the same with the paper's 60 anchors (anchor_grids 1);
+//    pose_fit) as counters, with the paper's 60 anchors (the default); ...120Anchors: the own
+//    improvement variant xu2020/oracle-mask-oracle-normals/anchors-120 (anchor_grids 2);
 //  - BM_Xu2020FitInstance: the pose fit of one instance (its extended point cloud and the fit;
-//    target <= 0.15 s; the paper: 0.069 s), /1 with the paper's 60 anchors, /2 with 120 (default),
+//    target <= 0.15 s; the paper: 0.069 s), /1 with the paper's 60 anchors (default), /2 with 120,
 //    with the anchor-score and refinement seconds and the outer iterations as counters;
 //  - BM_Xu2020FitInstanceReference: the same with autodiff terms and without the stall rule (the
 //    reference for the ratio);
@@ -70,15 +71,11 @@ const Frame& Data() {
   return frame;
 }
 
-// `anchor_grids` 0: the variant's default (2: 120 anchors); 1: the paper's 60.
-void RunImage(benchmark::State& state, const std::string& variant, int anchor_grids = 0) {
+void RunImage(benchmark::State& state, const std::string& variant) {
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
   const Frame& f = Data();
   const engine::Registry& registry = engine::Registry::Default();
-  engine::MethodOptions options = registry.DefaultOptions(variant);
-  if (anchor_grids > 0)
-    options.Set("anchor_grids", engine::OptionValue(std::int64_t{anchor_grids}));
-  std::unique_ptr<engine::PoseEstimator> e = registry.Create(variant, options);
+  std::unique_ptr<engine::PoseEstimator> e = registry.Create(variant);
   e->Train({f.models, f.observation.intrinsics, {}});
   std::map<std::string, double> stages;
   std::size_t estimates = 0;
@@ -98,10 +95,10 @@ void BM_Xu2020OracleImage(benchmark::State& state) {
 }
 BENCHMARK(BM_Xu2020OracleImage)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
-void BM_Xu2020OracleImage60Anchors(benchmark::State& state) {
-  RunImage(state, "xu2020/oracle-mask-oracle-normals", 1);
+void BM_Xu2020OracleImage120Anchors(benchmark::State& state) {
+  RunImage(state, "xu2020/oracle-mask-oracle-normals/anchors-120");
 }
-BENCHMARK(BM_Xu2020OracleImage60Anchors)
+BENCHMARK(BM_Xu2020OracleImage120Anchors)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);
