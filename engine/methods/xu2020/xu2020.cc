@@ -282,9 +282,9 @@ const OptionBinder<Xu2020Options>& Binder() {
 MethodEntry Xu2020Method() {
   MethodEntry m;
   m.info = {"xu2020", "papers/002",
-            "extended point cloud (pixel, normal, plane depth) pose fit over icosahedral rotation "
-            "anchors "
-            "(Ceres), the networks replaced by classical stages or named oracles",
+            "extended point cloud (pixel, normal, plane depth) pose fit over the paper's 60 "
+            "icosahedral rotation anchors (Ceres), the networks replaced by classical stages or "
+            "named oracles",
             MethodNeeds{.rgb = true, .depth = true}};
   m.options = Binder().Specs(Xu2020Options{});
   const OracleNeeds masks_normals{.masks = true, .normals = true};
