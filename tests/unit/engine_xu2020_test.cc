@@ -217,22 +217,51 @@ TEST(Xu2020Anchors, SixtyRotationsMergedBySymmetry) {
       EXPECT_TRUE(std::any_of(group.begin(), group.end(),
                               [&](const Eigen::Matrix3d& q) { return (p - q).norm() < 1e-6; }));
     }
-  // The cup's continuous symmetry about z (a 5-fold axis) leaves the 12 directions of z.
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500, 1).anchors.size(), 12u);
+  // The cup's continuous symmetry about z (a 5-fold axis) leaves the 12 directions of z. One grid
+  // (the paper's 60) is the default.
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500).anchors.size(), 12u);
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500).anchors.size(), 60u);
   EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500, 1).anchors.size(), 60u);
-  // The second grid (the default) adds 60 more; turned off the 5-fold axis, its z directions are
-  // 60 distinct ones, so the cup keeps 12 + 60.
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500).anchors.size(), 72u);
-  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500).anchors.size(), 120u);
+  // The second grid (own, variant /anchors-120) adds 60 more; turned off the 5-fold axis, its z
+  // directions are 60 distinct ones, so the cup keeps 12 + 60.
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("cup"), 500, 2).anchors.size(), 72u);
+  EXPECT_EQ(xu2020::MakeFitModel(datasets::MakeLibraryObject("heart"), 500, 2).anchors.size(),
+            120u);
+}
+
+// Every xu2020 variant but /anchors-120 fits over the paper's 60 anchors (one grid); the own
+// /anchors-120 is the paper-equivalent upper bound with only anchor_grids changed.
+TEST(Xu2020Anchors, PaperCountIsEveryVariantsDefault) {
+  const Registry& registry = Registry::Default();
+  EXPECT_EQ(Xu2020Options{}.anchor_grids, 1);
+  int variants = 0;
+  for (const VariantInfo& v : registry.ListVariants()) {
+    if (v.method != "xu2020") continue;
+    ++variants;
+    const MethodOptions o = registry.DefaultOptions(v.name);
+    EXPECT_EQ(o.GetInt("anchor_grids"),
+              v.name == "xu2020/oracle-mask-oracle-normals/anchors-120" ? 2 : 1)
+        << v.name;
+  }
+  EXPECT_GE(variants, 10);
+  MethodOptions upper = registry.DefaultOptions("xu2020/oracle-mask-oracle-normals");
+  EXPECT_NE(
+      upper.CanonicalText(),
+      registry.DefaultOptions("xu2020/oracle-mask-oracle-normals/anchors-120").CanonicalText());
+  upper.Set("anchor_grids", std::int64_t{2});
+  EXPECT_EQ(
+      upper.CanonicalText(),
+      registry.DefaultOptions("xu2020/oracle-mask-oracle-normals/anchors-120").CanonicalText());
+  EXPECT_TRUE(registry.Variant("xu2020/oracle-mask-oracle-normals/anchors-120").uses_oracle());
 }
 
 // ---- the pose fit -------------------------------------------------------------------------------
 
 // The fit on the ground truth's own mask and normals and the ideal depth's plane: noise-free
 // inputs, from which the pose must come back.
-void ExpectRecovers(const std::string& name, bool symmetric) {
+void ExpectRecovers(const std::string& name, bool symmetric, int anchor_grids) {
   const Rendered& r = RenderOne(name);
-  const xu2020::FitModel model = xu2020::MakeFitModel(r.model, 3000);
+  const xu2020::FitModel model = xu2020::MakeFitModel(r.model, 3000, anchor_grids);
   xu2020::FitInput input;
   input.mask = r.mask;
   input.camera = r.observation.intrinsics;
@@ -240,31 +269,43 @@ void ExpectRecovers(const std::string& name, bool symmetric) {
   ASSERT_TRUE(input.plane.has_value());
   input.points =
       xu2020::BuildExtendedCloud(r.mask, r.truth.normals, input.plane, input.camera, 500, 11);
-  const xu2020::FitResult fit = xu2020::FitPose(model, input, xu2020::FitOptions{});
-  ASSERT_TRUE(fit.ok);
-  const Rigid3d& est = fit.cam_from_obj;
-  const Rigid3d& gt = r.cam_from_obj;
-  EXPECT_LT((est.translation + est.rotation * model.box_centre - gt.translation -
-             gt.rotation * model.box_centre)
-                .norm(),
-            0.1 * r.model.diameter)
-      << name;
-  const Eigen::Vector3d up_est = est.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d up_gt = gt.rotation * Eigen::Vector3d::UnitZ();
-  EXPECT_LT(std::acos(std::clamp(up_est.dot(up_gt), -1.0, 1.0)) / kDeg, 10.0) << name;
-  if (!symmetric) {
-    const Eigen::Matrix3d delta = est.rotation.transpose() * gt.rotation;
-    EXPECT_LT(std::acos(std::clamp((delta.trace() - 1.0) / 2.0, -1.0, 1.0)) / kDeg, 10.0) << name;
+  // The default fit and the reference one (autodiff terms, no stall rule: the slower path).
+  xu2020::FitOptions reference;
+  reference.analytic_jacobians = false;
+  reference.stall_iterations = 0;
+  for (const xu2020::FitOptions& options : {xu2020::FitOptions{}, reference}) {
+    SCOPED_TRACE(options.analytic_jacobians ? "default" : "reference");
+    const xu2020::FitResult fit = xu2020::FitPose(model, input, options);
+    ASSERT_TRUE(fit.ok);
+    const Rigid3d& est = fit.cam_from_obj;
+    const Rigid3d& gt = r.cam_from_obj;
+    EXPECT_LT((est.translation + est.rotation * model.box_centre - gt.translation -
+               gt.rotation * model.box_centre)
+                  .norm(),
+              0.1 * r.model.diameter)
+        << name;
+    const Eigen::Vector3d up_est = est.rotation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d up_gt = gt.rotation * Eigen::Vector3d::UnitZ();
+    EXPECT_LT(std::acos(std::clamp(up_est.dot(up_gt), -1.0, 1.0)) / kDeg, 10.0) << name;
+    if (!symmetric) {
+      const Eigen::Matrix3d delta = est.rotation.transpose() * gt.rotation;
+      EXPECT_LT(std::acos(std::clamp((delta.trace() - 1.0) / 2.0, -1.0, 1.0)) / kDeg, 10.0) << name;
+    }
+    // The energy at the truth is no higher than a pose 2 cm off.
+    Rigid3d off = gt;
+    off.translation.x() += 0.02;
+    EXPECT_LT(xu2020::Energy(model, input, xu2020::FitOptions{}, gt),
+              xu2020::Energy(model, input, xu2020::FitOptions{}, off));
   }
-  // The energy at the truth is no higher than a pose 2 cm off.
-  Rigid3d off = gt;
-  off.translation.x() += 0.02;
-  EXPECT_LT(xu2020::Energy(model, input, xu2020::FitOptions{}, gt),
-            xu2020::Energy(model, input, xu2020::FitOptions{}, off));
 }
 
-TEST(Xu2020PoseFit, RecoversTheSymmetricCup) { ExpectRecovers("cup", true); }
-TEST(Xu2020PoseFit, RecoversTheAsymmetricHeart) { ExpectRecovers("heart", false); }
+// The cup with the paper's 60 anchors (the default).
+TEST(Xu2020PoseFit, RecoversTheSymmetricCup) { ExpectRecovers("cup", true, 1); }
+// The heart with the own second grid (anchor_grids 2, the /anchors-120 variant): its pose here
+// lies 36.3 degrees from the nearest of the paper's 60 anchors, past LM's ~30-degree basin, and
+// from the 60 alone the fit stops 17.6 degrees off (122 on the autodiff reference path; the paper's
+// network regresses an offset per anchor, which this analog has not); 28.4 from the nearest of 120.
+TEST(Xu2020PoseFit, RecoversTheAsymmetricHeartWith120Anchors) { ExpectRecovers("heart", false, 2); }
 
 // ---- gradients ----------------------------------------------------------------------------------
 
@@ -311,6 +352,24 @@ TEST(Xu2020Energy, EveryTermsGradientMatchesNumericDifferentiation) {
     ExpectGradientMatches(&cost, angle_axis, translation);
   }
   {
+    // The analytic UV, normal and silhouette cost functions (the fit's default), one shared cache.
+    xu2020::RotationCache cache;
+    xu2020::UvCost uv(&cache, p, Eigen::Vector2d(400.0, 250.0), k, 1.5);
+    ExpectGradientMatches(&uv, angle_axis, translation);
+    xu2020::NormalCost normal(&cache, Eigen::Vector3d(0.6, 0.0, 0.8),
+                              Eigen::Vector3d(0.0, 0.0, -1.0), 0.2);
+    ExpectGradientMatches(&normal, angle_axis, translation);
+    cv::Mat mask = cv::Mat::zeros(480, 848, CV_8UC1);
+    cv::circle(mask, cv::Point(300, 200), 30, cv::Scalar(255), cv::FILLED);
+    cv::Mat distance;
+    cv::distanceTransform(mask == 0, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    cv::GaussianBlur(distance, distance, cv::Size(0, 0), 3.0);
+    xu2020::DistanceGrid grid(distance.ptr<float>(), 0, distance.rows, 0, distance.cols);
+    xu2020::DistanceInterpolator interpolator(grid);
+    xu2020::SilhouetteCost silhouette(&cache, p, &interpolator, k, 1.5);
+    ExpectGradientMatches(&silhouette, angle_axis, translation);
+  }
+  {
     // A contact set partly below the plane, away from the hinge of max(0, .).
     std::vector<Eigen::Vector3d> base = {
         {0.0, 0.0, 0.0}, {0.03, 0.0, 0.01}, {0.0, 0.04, -0.02}, {-0.02, -0.01, 0.03}};
@@ -320,7 +379,60 @@ TEST(Xu2020Energy, EveryTermsGradientMatchesNumericDifferentiation) {
     ceres::AutoDiffCostFunction<xu2020::PlaneContactResidual, ceres::DYNAMIC, 3, 3> cost(functor,
                                                                                          residuals);
     ExpectGradientMatches(&cost, angle_axis, translation);
+    xu2020::RotationCache cache;
+    xu2020::PlaneContactCost analytic(&cache, base, plane, 0.003, 0.002, 0.001, 10.0);
+    ExpectGradientMatches(&analytic, angle_axis, translation);
   }
+}
+
+TEST(Xu2020Energy, AnalyticTermsEqualTheAutodiffFunctorsAndTheCacheFollowsTheAngle) {
+  const datasets::CameraIntrinsics k = D435();
+  const Eigen::Vector3d p(0.01, 0.02, -0.015), n(0.6, 0.0, 0.8);
+  xu2020::RotationCache cache;
+  // The cache must recompute R when a changes (tiny and large angles, the small-angle branch).
+  for (const Eigen::Vector3d a : {Eigen::Vector3d(0.3, -0.7, 0.2), Eigen::Vector3d(1e-9, 0, 0),
+                                  Eigen::Vector3d(-2.5, 0.4, 1.0)}) {
+    const double angle_axis[3] = {a.x(), a.y(), a.z()};
+    const double translation[3] = {0.02, -0.03, 0.6};
+    const double* parameters[] = {angle_axis, translation};
+    auto compare = [&](const ceres::CostFunction& analytic, const ceres::CostFunction& automatic,
+                       int m) {
+      std::vector<double> r1(m), r2(m), ja1(3 * m), jt1(3 * m), ja2(3 * m), jt2(3 * m);
+      double* j1[] = {ja1.data(), jt1.data()};
+      double* j2[] = {ja2.data(), jt2.data()};
+      ASSERT_TRUE(analytic.Evaluate(parameters, r1.data(), j1));
+      ASSERT_TRUE(automatic.Evaluate(parameters, r2.data(), j2));
+      for (int i = 0; i < m; ++i) EXPECT_NEAR(r1[i], r2[i], 1e-9 * (1.0 + std::abs(r2[i])));
+      for (int i = 0; i < 3 * m; ++i) {
+        EXPECT_NEAR(ja1[i], ja2[i], 1e-7 * (1.0 + std::abs(ja2[i])));
+        EXPECT_NEAR(jt1[i], jt2[i], 1e-7 * (1.0 + std::abs(jt2[i])));
+      }
+    };
+    compare(xu2020::UvCost(&cache, p, Eigen::Vector2d(400.0, 250.0), k, 1.5),
+            ceres::AutoDiffCostFunction<xu2020::UvResidual, 2, 3, 3>(
+                new xu2020::UvResidual(p, Eigen::Vector2d(400.0, 250.0), k, 1.5)),
+            2);
+    compare(xu2020::NormalCost(&cache, n, Eigen::Vector3d(0.0, 0.0, -1.0), 0.2),
+            ceres::AutoDiffCostFunction<xu2020::NormalResidual, 3, 3, 3>(
+                new xu2020::NormalResidual(n, Eigen::Vector3d(0.0, 0.0, -1.0), 0.2)),
+            3);
+    // The contact: a base partly below the plane (both hinges' sides), tau large enough that
+    // several points share the softmin.
+    const std::vector<Eigen::Vector3d> base = {
+        {0.0, 0.0, 0.0}, {0.03, 0.0, 0.01}, {0.0, 0.04, -0.02}, {-0.02, -0.01, 0.03}};
+    const Plane3d plane{Eigen::Vector3d(0.0, -0.6, -0.8), 0.47};
+    compare(xu2020::PlaneContactCost(&cache, base, plane, 0.003, 0.01, 0.001, 10.0),
+            ceres::AutoDiffCostFunction<xu2020::PlaneContactResidual, ceres::DYNAMIC, 3, 3>(
+                new xu2020::PlaneContactResidual(base, plane, 0.003, 0.01, 0.001, 10.0), 5),
+            5);
+  }
+  // Behind the camera both fail.
+  const double angle_axis[3] = {0.0, 0.0, 0.0};
+  const double behind[3] = {0.0, 0.0, -1.0};
+  const double* parameters[] = {angle_axis, behind};
+  double r[2];
+  EXPECT_FALSE(
+      xu2020::UvCost(&cache, p, Eigen::Vector2d(1, 1), k, 1.5).Evaluate(parameters, r, nullptr));
 }
 
 // ---- the estimator ------------------------------------------------------------------------------

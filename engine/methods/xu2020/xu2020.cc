@@ -25,8 +25,12 @@ bool Xu2020Options::IsValid(std::string* error) const {
   if (segmentation != "oracle" && segmentation != "classical")
     return FailValidation(error,
                           "segmentation must be oracle or classical (got " + segmentation + ")");
-  if (normals != "oracle" && normals != "noisy" && normals != "none")
-    return FailValidation(error, "normals must be oracle, noisy or none (got " + normals + ")");
+  if (normals != "oracle" && normals != "noisy" && normals != "onnx" && normals != "none")
+    return FailValidation(error,
+                          "normals must be oracle, noisy, onnx or none (got " + normals + ")");
+  if ((onnx.input_width == 0) != (onnx.input_height == 0))
+    return FailValidation(error,
+                          "normal_model_width and normal_model_height must both be 0 or both set");
   if (num_points < 3)
     return FailValidation(error,
                           "num_points must be >= 3 (got " + std::to_string(num_points) + ")");
@@ -52,6 +56,10 @@ void Xu2020Estimator::Train(const TrainingData& data) {
   for (const datasets::ObjectModel& m : data.models)
     models.push_back(xu2020::MakeFitModel(m, options_.model_samples, options_.anchor_grids));
   models_ = std::move(models);
+  // The user's normal network: read here, so that a missing or bad file fails before any image.
+  onnx_.reset();
+  if (options_.normals == "onnx")
+    onnx_ = std::make_shared<const xu2020::OnnxNormalEstimator>(options_.onnx);
 }
 
 EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
@@ -89,7 +97,10 @@ EstimationResult Xu2020Estimator::Estimate(const datasets::Observation& obs,
   }
   // S2. The normals.
   cv::Mat normals;
-  if (options_.normals != "none") {
+  if (options_.normals == "onnx") {
+    StageTimer timer(&result.stage_times, "normals");
+    normals = onnx_->Estimate(obs.rgb);
+  } else if (options_.normals != "none") {
     StageTimer timer(&result.stage_times, "normals");
     if (!oracle.provided || oracle.normals.empty()) {
       throw Error(name_, "normals: " + options_.normals +
@@ -190,8 +201,19 @@ const OptionBinder<Xu2020Options>& Binder() {
     OptionBinder<O> b;
     b.String("segmentation", "oracle (ground-truth instance masks: an ORACLE) or classical",
              [](O& o) -> std::string& { return o.segmentation; })
-        .String("normals", "oracle (ground truth: an ORACLE), noisy (the oracle's + noise) or none",
+        .String("normals",
+                "oracle (ground truth: an ORACLE), noisy (the oracle's + noise), onnx (a user's "
+                "network, normal_model) or none",
                 [](O& o) -> std::string& { return o.normals; })
+        .String("normal_model",
+                "normals: onnx: the ONNX file (input 1x3xHxW RGB / 255, output 1x3xH'xW' normals)",
+                [](O& o) -> std::string& { return o.onnx.model_path; })
+        .Int("normal_model_width", 0, 100000, "normals: onnx: input width (0: the image's)",
+             [](O& o) -> int& { return o.onnx.input_width; })
+        .Int("normal_model_height", 0, 100000, "normals: onnx: input height (0: the image's)",
+             [](O& o) -> int& { return o.onnx.input_height; })
+        .Double("normal_model_scale", 1e-6, 1e6, "normals: onnx: the input is RGB / 255 times this",
+                [](O& o) -> double& { return o.onnx.input_scale; })
         .Double("normal_noise_deg", 0.0, 90.0, "RMS angle of the smooth normal noise, degrees",
                 [](O& o) -> double& { return o.normal_noise_deg; })
         .Double("normal_noise_correlation_px", 0.0, 100.0,
@@ -199,7 +221,9 @@ const OptionBinder<Xu2020Options>& Binder() {
                 [](O& o) -> double& { return o.normal_noise_correlation_px; })
         .Int("num_points", 3, 100000, "sampled mask pixels N of the extended point cloud",
              [](O& o) -> int& { return o.num_points; })
-        .Int("anchor_grids", 1, 2, "1: the 60 icosahedral anchors; 2: and 60 between them",
+        .Int("anchor_grids", 1, 2,
+             "1: the paper's 60 icosahedral anchors (default); 2: and 60 between them (120, own: "
+             "variant oracle-mask-oracle-normals/anchors-120)",
              [](O& o) -> int& { return o.anchor_grids; })
         .Int("model_samples", 10, 1000000, "surface samples of each model",
              [](O& o) -> int& { return o.model_samples; })
@@ -233,6 +257,15 @@ const OptionBinder<Xu2020Options>& Binder() {
              [](O& o) -> int& { return o.fit.outer_iterations; })
         .Int("inner_iterations", 1, 100, "LM iterations per outer iteration",
              [](O& o) -> int& { return o.fit.inner_iterations; })
+        .Bool("analytic_jacobians",
+              "analytic UV, normal and silhouette jacobians sharing R (false: autodiff, the "
+              "reference)",
+              [](O& o) -> bool& { return o.fit.analytic_jacobians; })
+        .Int("stall_iterations", 0, 100,
+             "stop the outer iterations after this many without a stall_tolerance gain (0: never)",
+             [](O& o) -> int& { return o.fit.stall_iterations; })
+        .Double("stall_tolerance", 0.0, 1.0, "relative gain in E that resets the stall count",
+                [](O& o) -> double& { return o.fit.stall_tolerance; })
         .Bool("use_grabcut", "classical segmentation: refine with GrabCut",
               [](O& o) -> bool& { return o.segmentation_options.use_grabcut; })
         .Int("seed", 0, 2147483647, "root seed of the samples, the normal noise and the RANSAC",
@@ -249,9 +282,9 @@ const OptionBinder<Xu2020Options>& Binder() {
 MethodEntry Xu2020Method() {
   MethodEntry m;
   m.info = {"xu2020", "papers/002",
-            "extended point cloud (pixel, normal, plane depth) pose fit over icosahedral rotation "
-            "anchors "
-            "(Ceres), the networks replaced by classical stages or named oracles",
+            "extended point cloud (pixel, normal, plane depth) pose fit over the paper's 60 "
+            "icosahedral rotation anchors (Ceres), the networks replaced by classical stages or "
+            "named oracles",
             MethodNeeds{.rgb = true, .depth = true}};
   m.options = Binder().Specs(Xu2020Options{});
   const OracleNeeds masks_normals{.masks = true, .normals = true};
@@ -274,6 +307,10 @@ MethodEntry Xu2020Method() {
        with({{"use_normal", false}}), masks_normals},
       {"oracle-mask-oracle-normals/no-plane", "Table 3 w/o plane on the oracle inputs",
        with({{"use_plane", false}}), masks_normals},
+      {"oracle-mask-oracle-normals/anchors-120",
+       "IMPROVEMENT (own, not the paper's): the upper bound with 120 anchors (anchor_grids 2: the "
+       "paper's 60 and 60 between them)",
+       with({{"anchor_grids", std::int64_t{2}}}), masks_normals},
       {"oracle-mask-noisy-normals",
        "ORACLE masks, ORACLE normals turned by smooth noise of normal_noise_deg",
        with({{"normals", std::string("noisy")}}), masks_normals},
@@ -281,6 +318,11 @@ MethodEntry Xu2020Method() {
        "classical segmentation (every model fitted), ORACLE normals",
        {{"normals", std::string("oracle")}},
        {.normals = true}},
+      {"onnx-normals",
+       "classical segmentation, normals from a user's ONNX network (normal_model: PATH; none "
+       "ships, no default suite uses it)",
+       {{"normals", std::string("onnx")}},
+       {}},
       {"no-normals",
        "fully honest: classical segmentation, no normals (UV, silhouette, plane)",
        {},
