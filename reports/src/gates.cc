@@ -20,6 +20,7 @@
 #include "glassbench/datasets/random.h"
 #include "glassbench/reports/criteria.h"
 #include "glassbench/reports/scores.h"
+#include "glassbench/reports/unmeasurable_report.h"
 #include "svg_plots.h"
 
 namespace glassbench::reports {
@@ -60,6 +61,7 @@ constexpr MetricName kMetricNames[] = {
     {SuiteMetric::kBop24MapMssd, "bop24_map_mssd", true, true},
     {SuiteMetric::kBop24MapMspd, "bop24_map_mspd", true, true},
     {SuiteMetric::kAddsRotationAccuracy, "adds_rotation_accuracy", true, true},
+    {SuiteMetric::kClassificationRate, "classification_rate", true, true},
 };
 
 const MetricName& Entry(SuiteMetric m) {
@@ -295,6 +297,8 @@ ExpectationOutcome Check(const std::vector<MetricValue>& metrics, const Expectat
     std::string why = std::string("no ") + (e.per_object ? "per-object " : "") +
                       std::string(ToString(e.metric)) + " values for method '" + e.method + "'";
     if (IsTimingMetric(e.metric)) why += " (timing computed? it is given for \"all\" only)";
+    if (e.metric == SuiteMetric::kClassificationRate)
+      why += " (it is given for a method with pose-free detections only)";
     return fail(why);
   }
 
@@ -459,6 +463,19 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
     AddSOptions rotation_options;
     rotation_options.rotation_only = true;
     const AddSResult adds_rotation = ScoreAddS(data, method, rotation_options);
+    // papers/003's classification, for a method with pose-free detections only.
+    const std::vector<JudgedInstance> classified = method_results.detections.empty()
+                                                       ? std::vector<JudgedInstance>{}
+                                                       : ScoreClassification(data, method);
+    const auto classification_of = [&](std::optional<int> obj_id) {
+      int successes = 0, trials = 0;
+      for (const JudgedInstance& j : classified) {
+        if (obj_id && j.outcome.gt.obj_id != *obj_id) continue;
+        ++trials;
+        successes += j.success ? 1 : 0;
+      }
+      return MakeRate(successes, trials);
+    };
 
     const auto accuracy_of = [&](std::optional<int> obj_id) {
       if (!obj_id) return lysenkov.overall;
@@ -555,6 +572,7 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
         out.push_back(FromMean(method, kAll, metric, timing.per_image.mean_s, times));
         continue;
       }
+      if (metric == SuiteMetric::kClassificationRate && method_results.detections.empty()) continue;
       // "all" (no obj_id), then each object.
       std::vector<std::pair<std::optional<int>, std::string>> groups = {{std::nullopt, kAll}};
       for (const auto& [obj_id, name] : objects) groups.emplace_back(obj_id, name);
@@ -614,6 +632,9 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
             out.push_back(FromAuc(method, object, curve, adds_errors_of(obj_id), adds_options));
             break;
           }
+          case SuiteMetric::kClassificationRate:
+            out.push_back(FromRate(method, object, metric, classification_of(obj_id)));
+            break;
           case SuiteMetric::kMeanImageTimeS:
             break;  // above
           case SuiteMetric::kBop19Ar:
@@ -633,6 +654,65 @@ std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data, bool in
   return out;
 }
 
+EvaluationData SelectScenes(const EvaluationData& data,
+                            const std::map<std::string, std::string>& factors) {
+  if (factors.empty()) return data;
+  std::set<int> scenes;
+  for (const GtRecord& g : data.gt) {
+    const bool match = std::all_of(factors.begin(), factors.end(), [&](const auto& f) {
+      const auto it = g.factors.find(f.first);
+      return it != g.factors.end() && it->second == f.second;
+    });
+    if (match) scenes.insert(g.scene_id);
+  }
+  const auto kept = [&](int scene_id) { return scenes.contains(scene_id); };
+  EvaluationData out;
+  out.dataset = data.dataset;
+  out.objects = data.objects;
+  for (const GtRecord& g : data.gt)
+    if (kept(g.scene_id)) out.gt.push_back(g);
+  for (const datasets::TestTarget& t : data.targets)
+    if (kept(t.scene_id)) out.targets.push_back(t);
+  // Per method: the new ids of its kept estimates and detections (old id -> new id).
+  std::map<std::string, std::map<int, int>> estimate_ids, detection_ids;
+  for (const MethodResults& m : data.methods) {
+    MethodResults r;
+    r.name = m.name;
+    std::map<int, int>& ids = estimate_ids[m.name];
+    for (size_t i = 0; i < m.estimates.size(); ++i) {
+      if (!kept(m.estimates[i].scene_id)) continue;
+      ids[static_cast<int>(i)] = static_cast<int>(r.estimates.size());
+      r.estimates.push_back(m.estimates[i]);
+    }
+    for (const auto& [id, label] : m.labels)
+      if (ids.contains(id)) r.labels[ids.at(id)] = label;
+    for (const auto& [id, fitness] : m.fitness_mm)
+      if (ids.contains(id)) r.fitness_mm[ids.at(id)] = fitness;
+    std::map<int, int>& det_ids = detection_ids[m.name];
+    for (size_t i = 0; i < m.detections.size(); ++i) {
+      if (!kept(m.detections[i].scene_id)) continue;
+      det_ids[static_cast<int>(i)] = static_cast<int>(r.detections.size());
+      r.detections.push_back(m.detections[i]);
+    }
+    for (const datasets::StageTime& t : m.stage_times)
+      if (kept(t.scene_id)) r.stage_times.push_back(t);
+    out.methods.push_back(std::move(r));
+  }
+  for (const ErrorRecord& e : data.errors) {
+    if (!kept(e.scene_id)) continue;
+    ErrorRecord r = e;
+    r.est_id = estimate_ids.at(e.method).at(e.est_id);
+    out.errors.push_back(std::move(r));
+  }
+  for (const DetectionMatch& d : data.detection_matches) {
+    if (!kept(d.scene_id)) continue;
+    DetectionMatch r = d;
+    r.det_id = detection_ids.at(d.method).at(d.det_id);
+    out.detection_matches.push_back(std::move(r));
+  }
+  return out;
+}
+
 // ---- expectations -------------------------------------------------------------------------------
 
 std::string Describe(const Expectation& e) {
@@ -642,13 +722,49 @@ std::string Describe(const Expectation& e) {
   if (e.at_most) text += " <= " + Exact(*e.at_most);
   if (!e.at_least && !e.at_most) text += " (no bound)";
   if (e.per_object) text += " per object";
-  return text;
+  std::string factors;
+  for (const auto& [name, value] : e.factors)
+    factors += (factors.empty() ? " where " : ", ") + name + "=" + value;
+  return text + factors;
 }
 
 std::vector<ExpectationOutcome> CheckExpectations(const std::vector<MetricValue>& metrics,
                                                   const std::vector<Expectation>& expectations) {
   std::vector<ExpectationOutcome> outcomes;
   for (const Expectation& e : expectations) outcomes.push_back(Check(metrics, e));
+  return outcomes;
+}
+
+std::vector<ExpectationOutcome> CheckExpectations(const EvaluationData& data,
+                                                  const std::vector<MetricValue>& metrics,
+                                                  const std::vector<Expectation>& expectations) {
+  // The metrics of each selection, computed once (with timing when one of its expectations
+  // needs it).
+  std::map<std::map<std::string, std::string>, bool> timing_of;
+  for (const Expectation& e : expectations) {
+    if (!e.factors.empty()) timing_of[e.factors] |= IsTimingMetric(e.metric);
+  }
+  std::map<std::map<std::string, std::string>, std::pair<bool, std::vector<MetricValue>>> selected;
+  for (const auto& [factors, timing] : timing_of) {
+    const EvaluationData part = SelectScenes(data, factors);
+    selected[factors] = {!part.gt.empty(), ComputeSuiteMetrics(part, timing)};
+  }
+  std::vector<ExpectationOutcome> outcomes;
+  for (const Expectation& e : expectations) {
+    if (e.factors.empty()) {
+      outcomes.push_back(Check(metrics, e));
+      continue;
+    }
+    const auto& [any, values] = selected.at(e.factors);
+    if (!any) {
+      ExpectationOutcome out;
+      out.expectation = e;
+      out.summary = "FAIL " + Describe(e) + ": no ground truth on the scenes it selects";
+      outcomes.push_back(std::move(out));
+      continue;
+    }
+    outcomes.push_back(Check(values, e));
+  }
   return outcomes;
 }
 

@@ -522,6 +522,59 @@ void ParseReports(const Context& ctx, Map& top, Suite* suite) {
   m.Finish();
 }
 
+// An expectation's `where:` (scene factors -> values): every name must be a factor of the suite's
+// scenes (for_each_object's `object`, a sweep's factor, an entry's `factors`), every value one of
+// that factor's values there, and together they must select at least one scene.
+std::map<std::string, std::string> ParseWhere(const Context& ctx, Map& m, const Suite& suite) {
+  const YAML::Node node = m.Node("where");
+  if (!node.IsMap()) {
+    throw Error(m.Where("where"),
+                "expected a map of scene factors to values, e.g. {grid_row: 0, grid_col: 1} (got " +
+                    Show(node) + ")");
+  }
+  std::map<std::string, std::set<std::string>> known;
+  for (const SuiteScene& s : suite.scenes)
+    for (const auto& [name, value] : s.factors) known[name].insert(value);
+  const auto list = [](const auto& names) {
+    std::string text;
+    for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+    return text.empty() ? std::string("none") : text;
+  };
+  if (node.size() == 0)
+    throw Error(m.Where("where"), "give at least one factor (or leave out where)");
+  Map f(ctx, node, m.Key("where"));
+  std::map<std::string, std::string> factors;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    const std::string path = m.Key("where") + "." + key;
+    if (!it->second.IsScalar())
+      throw Error(ctx.Where(it->second, path), "expected a value (got " + Show(it->second) + ")");
+    const auto factor = known.find(key);
+    if (factor == known.end()) {
+      std::vector<std::string> names;
+      for (const auto& [name, values] : known) names.push_back(name);
+      throw Error(ctx.Where(it->second, path), "no scene of this suite has the factor \"" + key +
+                                                   "\" (factors: " + list(names) + ")");
+    }
+    const std::string value = it->second.Scalar();
+    if (!factor->second.contains(value)) {
+      throw Error(ctx.Where(it->second, path), "no scene has " + key + " \"" + value +
+                                                   "\" (its values: " + list(factor->second) + ")");
+    }
+    factors[key] = value;
+    f.Node(key);
+  }
+  f.Finish();
+  const bool any = std::any_of(suite.scenes.begin(), suite.scenes.end(), [&](const SuiteScene& s) {
+    return std::all_of(factors.begin(), factors.end(), [&](const auto& kv) {
+      const auto it = s.factors.find(kv.first);
+      return it != s.factors.end() && it->second == kv.second;
+    });
+  });
+  if (!any) throw Error(m.Where("where"), "no scene has all of these factors together");
+  return factors;
+}
+
 void ParseExpectations(const Context& ctx, Map& top, Suite* suite) {
   if (!top.Has("expectations")) return;
   const YAML::Node list = top.Node("expectations");
@@ -553,6 +606,7 @@ void ParseExpectations(const Context& ctx, Map& top, Suite* suite) {
     if (per != "all" && per != "object")
       throw Error(m.Where("per"), "expected \"all\" or \"object\" (got \"" + per + "\")");
     e.per_object = per == "object";
+    if (m.Has("where")) e.factors = ParseWhere(ctx, m, *suite);
     if (e.per_object && reports::IsTimingMetric(e.metric)) {
       throw Error(m.Where("per"), std::string(reports::ToString(e.metric)) +
                                       " is given for \"all\" only (the time of an image is "

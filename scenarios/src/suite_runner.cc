@@ -812,7 +812,7 @@ int Gates(const Plan& plan, const SuiteRunOptions& options, std::ostream& out) {
   results.suite = suite.name;
   results.version = GLASSBENCH_VERSION;
   results.metrics = reports::ComputeSuiteMetrics(data, timing);
-  results.expectations = reports::CheckExpectations(results.metrics, suite.expectations);
+  results.expectations = reports::CheckExpectations(data, results.metrics, suite.expectations);
   if (!options.baseline.empty()) {
     results.baseline =
         reports::CompareToBaseline(reports::ReadSuiteMetrics(options.baseline), results.metrics);

@@ -1,7 +1,8 @@
 // papers/003's smoke suite end to end (scenarios/suites/unmeasurable/smoke.yaml): the learn stage
 // renders its scenes and writes the table the learned variant reads through {learn:table}; both
 // variants write pose-free detections; the report holds the Fig. 12 and Fig. 6 sections; a second
-// run learns nothing again; 1 and 2 jobs give the same table and detections.
+// run learns nothing again; its one expectation (classification_rate of one cell and object) is
+// checked; 1 and 2 jobs give the same table and detections.
 #include <filesystem>
 #include <string>
 
@@ -44,6 +45,13 @@ TEST(UnmeasurableSuite, SmokeLearnsEstimatesAndReportsDeterministically) {
                               "### Fig. 12 cells: unmeasurable-area",
                               "### Fig. 6 analog: unmeasured pixels g against R2 (table)"})
     EXPECT_TRUE(Contains(report, heading)) << heading;
+  // The suite's expectation gates one cell of one object (the front-centre cube: 1 frame).
+  const std::string results = datasets::ReadFileToString(dir.path() / "one/results.json");
+  EXPECT_TRUE(Contains(one.output,
+                       "PASS unmeasurable-area classification_rate >= 0 where "
+                       "grid_col=1, grid_row=0, object=wooden_cube ("))
+      << one.output;
+  EXPECT_TRUE(Contains(results, "\"metric\": \"classification_rate\"")) << results;
   // Nothing changed: nothing is learned, rendered or estimated again.
   const auto again = RunGlassbench("run " + suite.string() + " --out " +
                                    (dir.path() / "one").string() + " --quiet --jobs 1");

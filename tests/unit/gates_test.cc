@@ -98,7 +98,7 @@ bool SameDouble(double a, double b) { return (std::isnan(a) && std::isnan(b)) ||
 // ---- names --------------------------------------------------------------------------------------
 
 TEST(GatesSuiteMetric, NamesRoundTripAndUnknownListsTheKnown) {
-  ASSERT_EQ(AllSuiteMetrics().size(), 15u);
+  ASSERT_EQ(AllSuiteMetrics().size(), 16u);
   for (const SuiteMetric m : AllSuiteMetrics()) EXPECT_EQ(ParseSuiteMetric(ToString(m)), m);
   EXPECT_EQ(ToString(SuiteMetric::kMeanAbsTranslationErrorFoundM),
             "mean_abs_translation_error_found_m");
@@ -387,8 +387,10 @@ TEST(GatesComputeSuiteMetrics, FixedOrderAndTimingOnlyWhenAsked) {
   f.WithSecondMethod();
   const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
   std::vector<SuiteMetric> untimed;
+  // The fixture's methods have no pose-free detections: no classification_rate.
   for (const SuiteMetric metric : AllSuiteMetrics()) {
-    if (!IsTimingMetric(metric)) untimed.push_back(metric);
+    if (!IsTimingMetric(metric) && metric != SuiteMetric::kClassificationRate)
+      untimed.push_back(metric);
   }
   const size_t metrics = untimed.size();
   ASSERT_EQ(m.size(), 2 * metrics * 3);
@@ -832,6 +834,151 @@ TEST(GatesJUnitXml, CountsFailuresAndEscapesNames) {
   EXPECT_EQ(xml.find("&s"), std::string::npos);
   // The failure body says where the expectation was written.
   EXPECT_NE(xml.find("at suite.yaml:7</failure>"), std::string::npos) << xml;
+}
+
+}  // namespace
+}  // namespace glassbench::reports
+
+// ---- papers/003's classification per scene selection
+// ---------------------------------------------
+
+namespace glassbench::reports {
+namespace {
+
+// papers/003's grid in miniature, no camera poses (the axis distance is the camera frame's):
+//  - scene 1, cube (opaque) at cell (0, 1): 10 images, detections on the axis, 9 labelled opaque
+//    and 1 transparent: 9/10;
+//  - scene 2, bottle (transparent) at (0, 1): 4 images, a transparent detection 0.15 m from the
+//    axis (beyond 0.10 m: a failure) in 3, on the axis in 1: 1/4;
+//  - scene 3, cube at (0, 0): 5 images, opaque on the axis: 5/5; with one pose estimate per image
+//    (te 1 mm) of which the last carries a label.
+// Method "m" has these detections; "p" the same estimates and none.
+class CellsFixture : public testing::EvaluationBuilder {
+ public:
+  CellsFixture() {
+    data.objects[1] = ObjectInfo{"cube", 0.05, MaterialClass::kOpaque, false};
+    data.objects[2] = ObjectInfo{"bottle", 0.08, MaterialClass::kTransparent, true};
+    for (int im = 0; im < 10; ++im) Image(1, im, 1, "0", "1", im < 9 ? "opaque" : "transparent");
+    for (int im = 0; im < 4; ++im) Image(2, im, 2, "0", "1", "transparent", im == 0 ? 0.0 : 0.15);
+    for (int im = 0; im < 5; ++im) {
+      Image(3, im, 1, "0", "0", "opaque");
+      Error(Estimate(3, im, 1, 1.0), 0, Errors(0.001, 0.001));
+    }
+    data.methods[0].labels[4] = MaterialClass::kOpaque;
+    MethodResults p = data.methods[0];
+    p.name = std::string("p");
+    p.detections.clear();
+    data.methods.push_back(p);
+    const size_t count = data.errors.size();
+    for (size_t i = 0; i < count; ++i) {
+      ErrorRecord r = data.errors[i];
+      r.method = std::string("p");
+      data.errors.push_back(r);
+    }
+  }
+  void Image(int scene, int im, int obj, const std::string& row, const std::string& col,
+             const std::string& label, double off_axis_m = 0.0) {
+    GtRecord& g = AddGt(scene, im, 0, obj);
+    g.cam_from_obj.translation = Eigen::Vector3d(0.0, 0.0, 1.0);
+    g.factors = {{"object", data.objects[obj].name}, {"grid_row", row}, {"grid_col", col}};
+    Target(scene, im, obj, 1);
+    datasets::Detection d;
+    d.scene_id = scene;
+    d.im_id = im;
+    d.label = label;
+    d.position_in_cam = Eigen::Vector3d(off_axis_m, 0.0, 1.0);
+    data.methods[0].detections.push_back(d);
+  }
+};
+
+Expectation Cell(const std::map<std::string, std::string>& factors, double at_least,
+                 bool per_object = false) {
+  Expectation e;
+  e.method = "m";
+  e.metric = SuiteMetric::kClassificationRate;
+  e.per_object = per_object;
+  e.at_least = at_least;
+  e.factors = factors;
+  return e;
+}
+
+TEST(GatesClassification, RateIsTheNearestDetectionsClassPerObjectOnlyWithDetections) {
+  CellsFixture f;
+  const std::vector<MetricValue> m = ComputeSuiteMetrics(f.data);
+  ExpectSameRate(Find(m, "m", "all", SuiteMetric::kClassificationRate), 15, 19);
+  ExpectSameRate(Find(m, "m", "cube", SuiteMetric::kClassificationRate), 14, 15);
+  ExpectSameRate(Find(m, "m", "bottle", SuiteMetric::kClassificationRate), 1, 4);
+  // "p" has no detections: no classification value (not a rate of 0).
+  for (const MetricValue& v : m)
+    EXPECT_FALSE(v.method == "p" && v.metric == SuiteMetric::kClassificationRate) << v.object;
+  EXPECT_EQ(ParseSuiteMetric("classification_rate"), SuiteMetric::kClassificationRate);
+  EXPECT_TRUE(HigherIsBetter(SuiteMetric::kClassificationRate));
+  EXPECT_TRUE(IsUnitIntervalMetric(SuiteMetric::kClassificationRate));
+}
+
+TEST(GatesSelectScenes, KeepsTheMatchingScenesAndRenumbersTheirEstimatesAndDetections) {
+  CellsFixture f;
+  EXPECT_EQ(SelectScenes(f.data, {}).gt.size(), f.data.gt.size());
+  const EvaluationData part = SelectScenes(f.data, {{"grid_col", "0"}});
+  ASSERT_EQ(part.gt.size(), 5u);
+  for (const GtRecord& g : part.gt) EXPECT_EQ(g.scene_id, 3);
+  EXPECT_EQ(part.targets.size(), 5u);
+  ASSERT_EQ(part.methods.size(), 2u);
+  EXPECT_EQ(part.methods[0].estimates.size(), 5u);
+  ASSERT_EQ(part.methods[0].detections.size(), 5u);
+  for (const datasets::Detection& d : part.methods[0].detections) EXPECT_EQ(d.scene_id, 3);
+  // Estimates 0-4 were 0-4 already (scene 3 holds every estimate); the label stays on its estimate.
+  EXPECT_EQ(part.methods[0].labels.size(), 1u);
+  EXPECT_TRUE(part.methods[0].labels.contains(4));
+  ASSERT_EQ(part.errors.size(), 10u);
+  for (const ErrorRecord& e : part.errors) EXPECT_LT(e.est_id, 5);
+  // Scene 1 has no estimates: nothing of them is left, the detections are renumbered from 0.
+  const EvaluationData cell = SelectScenes(f.data, {{"object", "cube"}, {"grid_col", "1"}});
+  ASSERT_EQ(cell.gt.size(), 10u);
+  EXPECT_TRUE(cell.methods[0].estimates.empty());
+  EXPECT_TRUE(cell.errors.empty());
+  EXPECT_EQ(cell.methods[0].detections.size(), 10u);
+  // An unknown factor or value selects nothing.
+  EXPECT_TRUE(SelectScenes(f.data, {{"grid_col", "7"}}).gt.empty());
+  EXPECT_TRUE(SelectScenes(f.data, {{"colour", "1"}}).gt.empty());
+}
+
+TEST(GatesSelectScenes, AnExpectationGatesOneCellOfOneObject) {
+  CellsFixture f;
+  const std::vector<MetricValue> all = ComputeSuiteMetrics(f.data);
+  const std::vector<ExpectationOutcome> o = CheckExpectations(
+      f.data, all,
+      {Cell({{"object", "cube"}, {"grid_row", "0"}, {"grid_col", "1"}}, 0.9),   // 9/10: holds
+       Cell({{"object", "cube"}, {"grid_row", "0"}, {"grid_col", "1"}}, 0.91),  // 9/10 < 0.91
+       Cell({{"grid_row", "0"}, {"grid_col", "1"}}, 0.5, true),  // the bottle's 1/4 fails
+       Cell({{"grid_col", "0"}}, 1.0, true),                     // the cube's 5/5 only
+       Cell({{"grid_col", "2"}}, 0.0),                           // no scene: fails
+       Cell({}, 0.75)});                                         // unfiltered: 15/19 holds
+  ASSERT_EQ(o.size(), 6u);
+  EXPECT_TRUE(o[0].passed) << o[0].summary;
+  EXPECT_EQ(o[0].summary,
+            "PASS m classification_rate >= 0.9 where grid_col=1, grid_row=0, object=cube (0.9 "
+            "[0.59585, 0.982124])");
+  ASSERT_EQ(o[0].checked.size(), 1u);
+  ExpectSameRate(o[0].checked[0], 9, 10);
+  EXPECT_FALSE(o[1].passed);
+  EXPECT_NE(o[1].summary.find("all 0.9"), std::string::npos) << o[1].summary;
+  EXPECT_FALSE(o[2].passed);
+  EXPECT_NE(o[2].summary.find("bottle 0.25"), std::string::npos) << o[2].summary;
+  EXPECT_EQ(o[2].summary.find("cube"), std::string::npos) << o[2].summary;
+  EXPECT_TRUE(o[3].passed) << o[3].summary;
+  ASSERT_EQ(o[3].checked.size(), 1u);
+  EXPECT_EQ(o[3].checked[0].object, "cube");
+  ExpectSameRate(o[3].checked[0], 5, 5);
+  EXPECT_FALSE(o[4].passed);
+  EXPECT_NE(o[4].summary.find("no ground truth"), std::string::npos) << o[4].summary;
+  EXPECT_TRUE(o[5].passed) << o[5].summary;
+  // A method without detections: said, not a rate of 0.
+  Expectation p = Cell({{"grid_col", "0"}}, 0.0);
+  p.method = "p";
+  const ExpectationOutcome q = CheckExpectations(f.data, all, {p})[0];
+  EXPECT_FALSE(q.passed);
+  EXPECT_NE(q.summary.find("pose-free detections"), std::string::npos) << q.summary;
 }
 
 }  // namespace

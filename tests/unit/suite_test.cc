@@ -3,7 +3,9 @@
 // file, the line and the key.
 #include "glassbench/scenarios/suite.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -111,9 +113,9 @@ TEST(Suite, VariantsCarryLabelsAndOptions) {
 }
 
 TEST(Suite, TheShippedSuitesAreValid) {
-  for (const char* name :
-       {"smoke", "default", "d435_pose", "depth_failures", "lysenkov2012/pose_accuracy",
-        "lysenkov2012/clutter", "lysenkov2012/ablations"}) {
+  for (const char* name : {"smoke", "default", "d435_pose", "depth_failures",
+                           "lysenkov2012/pose_accuracy", "lysenkov2012/clutter",
+                           "lysenkov2012/ablations", "unmeasurable/smoke", "unmeasurable/fig12"}) {
     const std::filesystem::path file =
         testing::SourceDir() / "scenarios/suites" / (std::string(name) + ".yaml");
     SCOPED_TRACE(file.string());
@@ -252,6 +254,55 @@ TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
 }
 
 // The BOP scores' bounds are fractions like the rates'.
+// `where:` selects scenes by the factors the suite's scenes have (for_each_object's `object`, the
+// sweep's `background`); a name or value no scene has is an error at its own line and key.
+TEST(Suite, ExpectationsSelectScenesByTheirFactors) {
+  const std::string where = "    per: object\n    where: {object: glass, background: painting}\n";
+  const Suite suite = Parse(With("    per: object\n", where));
+  ASSERT_EQ(suite.expectations.size(), 1u);
+  const std::map<std::string, std::string> expected = {{"background", "painting"},
+                                                       {"object", "glass"}};
+  EXPECT_EQ(suite.expectations[0].factors, expected);
+  EXPECT_EQ(reports::Describe(suite.expectations[0]),
+            "lysenkov2012 success_rate >= 0.9 per object where background=painting, object=glass");
+  EXPECT_TRUE(Parse(kSuite).expectations[0].factors.empty());
+  // papers/003's two gates: one cell of one object each.
+  const Suite fig12 =
+      LoadSuiteFile(testing::SourceDir() / "scenarios/suites/unmeasurable/fig12.yaml");
+  ASSERT_EQ(fig12.expectations.size(), 2u);
+  for (const char* object : {"wooden_cube", "plastic_bottle"}) {
+    const std::map<std::string, std::string> cell = {
+        {"grid_col", "1"}, {"grid_row", "0"}, {"object", object}};
+    EXPECT_TRUE(std::any_of(fig12.expectations.begin(), fig12.expectations.end(),
+                            [&](const reports::Expectation& e) {
+                              return e.factors == cell && *e.at_least == 0.9 &&
+                                     e.metric == reports::SuiteMetric::kClassificationRate;
+                            }))
+        << object;
+  }
+  // A number reads as the factor's text (grid_row: 0 is grid_row "0").
+  const std::string number = "    factors: {grid_row: \"0\"}\n    frames: 3\n";
+  const Suite rows = Parse(With("    frames: 3\n", number) + "    where: {grid_row: 0}\n");
+  EXPECT_EQ(rows.expectations[0].factors.at("grid_row"), "0");
+
+  GB_EXPECT_ERROR(Parse(With("    per: object\n", "    per: object\n    where: {grid_row: 0}\n")),
+                  "suite.yaml:24: expectations[0].where.grid_row",
+                  "no scene of this suite has the factor \"grid_row\"", "background, object");
+  GB_EXPECT_ERROR(Parse(With("    per: object\n", "    per: object\n    where: {object: cup}\n")),
+                  "suite.yaml:24: expectations[0].where.object", "no scene has object \"cup\"",
+                  "bank, glass");
+  GB_EXPECT_ERROR(Parse(With("    per: object\n", "    per: object\n    where: [object]\n")),
+                  "suite.yaml:24: expectations[0].where", "expected a map of scene factors");
+  GB_EXPECT_ERROR(Parse(With("    per: object\n", "    per: object\n    where: {}\n")),
+                  "suite.yaml:24: expectations[0].where", "at least one factor");
+  GB_EXPECT_ERROR(
+      Parse(With("    frames: 3\n", number) + "    where: {grid_row: 0, object: glass}\n"),
+      "expectations[0].where", "no scene has all of these factors together");
+  GB_EXPECT_ERROR(
+      Parse(With("    per: object\n", "    per: object\n    where: {object: {a: 1}}\n")),
+      "suite.yaml:24: expectations[0].where.object", "expected a value");
+}
+
 TEST(Suite, BopMetricBoundsLieInTheUnitInterval) {
   const std::string expectation = "metric: success_rate\n    per: object\n    at_least: 0.9";
   const Suite suite =

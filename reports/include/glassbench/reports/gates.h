@@ -6,6 +6,7 @@
 // (ReadSuiteMetrics); nothing is logged, results go to the strings returned.
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,6 +65,12 @@ enum class SuiteMetric {
   // [adds_rotation_accuracy] papers/002 section 4.5's 3DoF accuracy: ADD-S < 0.1 d with the
   // estimated translation replaced by the ground truth's (ScoreAddS rotation_only). Appended.
   kAddsRotationAccuracy,
+  // [classification_rate] papers/003 Fig. 12 (specs/003.md section 5): the pose-free detection
+  // nearest the instance's axis in the table plane, within 0.10 m, has the instance's material
+  // class; none there is a failure (unmeasurable_report.h ScoreClassification with its default
+  // options). Given only for a method with pose-free detections (MethodResults::detections).
+  // Appended.
+  kClassificationRate,
 };
 std::string_view ToString(SuiteMetric m);
 // Throws Error listing the known names on an unknown one.
@@ -125,6 +132,15 @@ struct MetricValue {
 std::vector<MetricValue> ComputeSuiteMetrics(const EvaluationData& data,
                                              bool include_timing = false);
 
+// The part of `data` on the scenes whose scenario factors (GtRecord::factors, the suite's
+// `factors:`, sweeps and for_each_object's `object`) hold every (name, value) of `factors`: their
+// ground truth and targets, and each method's estimates, detections, stage times, errors and
+// detection matches of those scenes, the estimates' and detections' ids renumbered in file order
+// (labels, fitness and the ids of errors and matches follow). Objects and methods are kept (a
+// method with nothing left has no estimates). An empty `factors` gives `data` unchanged.
+EvaluationData SelectScenes(const EvaluationData& data,
+                            const std::map<std::string, std::string>& factors);
+
 // ---- expectations -------------------------------------------------------------------------------
 
 // One expectation of a suite file, e.g. "lysenkov2012: success_rate >= 0.95 for every object".
@@ -136,9 +152,14 @@ struct Expectation {
   // expectation without either fails, saying so).
   std::optional<double> at_least, at_most;
   std::string where;  // where it was written, e.g. "suite.yaml:41" (for messages); may be empty
+  // The scenes it speaks of (the suite's `where:`): only the scenes whose factors hold every
+  // (name, value), SelectScenes; empty: every scene. E.g. {object: plastic_bottle, grid_row: 0,
+  // grid_col: 1}, one cell of papers/003's grid for one object.
+  std::map<std::string, std::string> factors;
 };
-// "lysenkov2012 success_rate >= 0.95 per object", "m adds_auc >= 0.5 and <= 0.9"; bounds in the
-// shortest form that reads back exactly.
+// "lysenkov2012 success_rate >= 0.95 per object", "m adds_auc >= 0.5 and <= 0.9",
+// "m classification_rate >= 0.9 where grid_col=1, grid_row=0, object=wooden_cube"; bounds in the
+// shortest form that reads back exactly, factors in name order.
 std::string Describe(const Expectation& e);
 
 struct ExpectationOutcome {
@@ -154,6 +175,13 @@ struct ExpectationOutcome {
 // One outcome per expectation, in order. A method, or a metric of a method, that `metrics` does
 // not contain (e.g. timing not computed) is a failed outcome saying so, not an exception.
 std::vector<ExpectationOutcome> CheckExpectations(const std::vector<MetricValue>& metrics,
+                                                  const std::vector<Expectation>& expectations);
+// The same, with the expectations that have `factors` checked against ComputeSuiteMetrics of
+// SelectScenes(data, factors) (timing included for a timing metric); the others against
+// `metrics` (ComputeSuiteMetrics(data), as above). An expectation whose factors select no ground
+// truth of `data` fails, saying so.
+std::vector<ExpectationOutcome> CheckExpectations(const EvaluationData& data,
+                                                  const std::vector<MetricValue>& metrics,
                                                   const std::vector<Expectation>& expectations);
 
 // ---- baseline -----------------------------------------------------------------------------------
