@@ -77,6 +77,13 @@ VARIANTS = """variants:
 """
 
 
+GATES = "expectations:\n" + "".join(
+    "  - variant: unmeasurable-area\n"
+    "    metric: classification_rate\n"
+    f"    where: {{object: {o}, grid_row: 0, grid_col: 1}}\n"
+    "    at_least: 0.90\n" for o in ("wooden_cube", "plastic_bottle"))
+
+
 def main():
     root = pathlib.Path(__file__).resolve().parent.parent / "scenarios/suites/unmeasurable"
     root.mkdir(parents=True, exist_ok=True)
@@ -94,15 +101,26 @@ def main():
   - name: unmeasurable_area/box-bottom-candidates
     options: {table: "{learn:table}"}
 """,
-        "\n# No expectations: the spec's gates (the paper's two '> 0.90' cells) need a per-cell\n"
-        "# classification metric that reports/gates.h does not have yet.\n",
+        "\n# The spec's gates (own, specs/003.md section 5): the paper's two '> 0.90' cells, the front\n"
+        "# centre of the non-transparent and of the transparent object, for the paper's method (the\n"
+        "# learned table). Measured at 150 frames (docs/reproductions/unmeasurable.md, its first\n"
+        "# Fig. 12 table): the cube's holds, the PET bottle's FAILS with the spec's position rule (its\n"
+        "# table point lies just beyond 0.10 m from the axis; /box-bottom-candidates, an improvement\n"
+        "# named apart, finds it). `glassbench run` therefore exits 1 on this suite.\n"
+        + GATES,
         reports)
     (root / "fig12.yaml").write_text(fig12)
     smoke = suite(
         "unmeasurable/smoke",
         "The Fig. 12 suite in CI size: one frame per cell and object, 4 learning frames per wall.",
         1, 4, VARIANTS,
-        "\n# No expectations: a measurement of 27 frames (the e2e test checks the run's files).\n",
+        "\n# A measurement of 27 frames (the e2e test checks the run's files); the expectation checks\n"
+        "# that one cell of one object is selected and scored (no bound on one frame).\n"
+        "expectations:\n"
+        "  - variant: unmeasurable-area\n"
+        "    metric: classification_rate\n"
+        "    where: {object: wooden_cube, grid_row: 0, grid_col: 1}\n"
+        "    at_least: 0.0\n",
         reports.replace("Fig. 12 reproduced", "smoke"))
     (root / "smoke.yaml").write_text(smoke)
     mismatch = suite(

@@ -163,5 +163,18 @@ reports:
   references: [papers/003/fig12]
   overlays: 0
 
-# No expectations: the spec's gates (the paper's two '> 0.90' cells) need a per-cell
-# classification metric that reports/gates.h does not have yet.
+# The spec's gates (own, specs/003.md section 5): the paper's two '> 0.90' cells, the front
+# centre of the non-transparent and of the transparent object, for the paper's method (the
+# learned table). Measured at 150 frames (docs/reproductions/unmeasurable.md, its first
+# Fig. 12 table): the cube's holds, the PET bottle's FAILS with the spec's position rule (its
+# table point lies just beyond 0.10 m from the axis; /box-bottom-candidates, an improvement
+# named apart, finds it). `glassbench run` therefore exits 1 on this suite.
+expectations:
+  - variant: unmeasurable-area
+    metric: classification_rate
+    where: {object: wooden_cube, grid_row: 0, grid_col: 1}
+    at_least: 0.90
+  - variant: unmeasurable-area
+    metric: classification_rate
+    where: {object: plastic_bottle, grid_row: 0, grid_col: 1}
+    at_least: 0.90
