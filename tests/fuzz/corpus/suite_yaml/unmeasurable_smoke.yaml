@@ -157,4 +157,10 @@ reports:
   references: [papers/003/fig12]
   overlays: 0
 
-# No expectations: a measurement of 27 frames (the e2e test checks the run's files).
+# A measurement of 27 frames (the e2e test checks the run's files); the expectation checks
+# that one cell of one object is selected and scored (no bound on one frame).
+expectations:
+  - variant: unmeasurable-area
+    metric: classification_rate
+    where: {object: wooden_cube, grid_row: 0, grid_col: 1}
+    at_least: 0.0
