@@ -9,6 +9,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/utf8.h"
 
 namespace glassbench::datasets {
 namespace {
@@ -40,42 +41,6 @@ std::string Join(const std::vector<std::string>& fields) {
   return out;
 }
 
-// The offset of the first byte of `text` that is not valid UTF-8 (an overlong or surrogate form, a
-// stray continuation byte, a truncated sequence, a byte never used: 0xC0, 0xC1, 0xF5-0xFF), or
-// npos.
-std::size_t FirstInvalidUtf8(std::string_view text) {
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x80) {
-      ++i;
-      continue;
-    }
-    int length = 0;
-    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
-    if (c >= 0xC2 && c <= 0xDF) {
-      length = 2;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-      length = 3;
-      if (c == 0xE0) lo = 0xA0;
-      if (c == 0xED) hi = 0x9F;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-      length = 4;
-      if (c == 0xF0) lo = 0x90;
-      if (c == 0xF4) hi = 0x8F;
-    } else {
-      return i;
-    }
-    if (i + length > text.size()) return i;
-    for (int k = 1; k < length; ++k) {
-      const auto b = static_cast<unsigned char>(text[i + k]);
-      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return i;
-    }
-    i += length;
-  }
-  return std::string_view::npos;
-}
-
 }  // namespace
 
 CsvReader::CsvReader(const std::filesystem::path& path, const CsvReadOptions& options)
@@ -83,13 +48,7 @@ CsvReader::CsvReader(const std::filesystem::path& path, const CsvReadOptions& op
   GB_CHECK(!options.headers.empty());
   // Fields end up in JSON and HTML reports, which hold UTF-8 only: a bad byte is refused here,
   // where the file and line are known.
-  if (const std::size_t bad = FirstInvalidUtf8(text_); bad != std::string_view::npos) {
-    const auto line = 1 + std::count(text_.begin(), text_.begin() + static_cast<long>(bad), '\n');
-    char byte[8];
-    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text_[bad]));
-    throw Error(path_ + ":" + std::to_string(line),
-                std::string("invalid UTF-8 (byte ") + byte + "): CSV files are read as UTF-8");
-  }
+  RequireUtf8(text_, path_, "CSV");
   std::string expected = "'" + options.headers[0] + "'";
   for (std::size_t h = 1; h < options.headers.size(); ++h)
     expected += " or '" + options.headers[h] + "'";

@@ -18,6 +18,7 @@
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/model_file.h"
 #include "glassbench/datasets/object_library.h"
+#include "glassbench/datasets/utf8.h"
 #include "yaml_map.h"
 
 namespace glassbench::scenarios {
@@ -587,6 +588,8 @@ datasets::Material FileGlassMaterial() {
 namespace yaml {
 
 YAML::Node LoadYaml(const std::string& text, const std::string& file_name) {
+  // Strings of a scene or suite file reach JSON (stage hashes, results): UTF-8 only.
+  datasets::RequireUtf8(text, file_name, "YAML");
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -182,6 +182,12 @@ TEST(Suite, ScenesMayChangeTheSensorsDepthOptions) {
 }
 
 TEST(Suite, EachMalformedSuiteNamesFileLineAndKey) {
+  // A byte that is not UTF-8 (found by fuzz_suite_yaml: the stage hash's JSON threw an internal
+  // error on it) is refused where it is read, with its line.
+  GB_EXPECT_ERROR(Parse(With("name: pair", "name: pair\xfe")), "suite.yaml:10:", "invalid UTF-8",
+                  "0xFE");
+  GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100 # caf\xc3")),
+                  "suite.yaml:2:", "invalid UTF-8");
   GB_EXPECT_ERROR(Parse(With("seed: 100", "seed: 100\ncolour: red")), "suite.yaml:3: colour",
                   "unknown key");
   GB_EXPECT_ERROR(Parse(With("frames: 2", "frames: two")), "suite.yaml:7: scenes[0].frames",
