@@ -15,8 +15,6 @@
 namespace glassbench::reports {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 using ImageKey = std::pair<int, int>;              // (scene_id, im_id)
 using ImageObjectKey = std::tuple<int, int, int>;  // (scene_id, im_id, obj_id)
 

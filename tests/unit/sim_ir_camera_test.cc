@@ -260,7 +260,7 @@ TEST(RenderIrCameraImage, NoiseHasTheConfiguredShotAndReadVariance) {
   rays.SetScene(scene);
   const IrCameraImages images = RenderIrCameraImage(rays, 5);
   const double dn_per_e = ((1 << ir.bits) - 1) / ir.full_well_electrons;
-  double sum = 0.0, sum2 = 0.0, expected_mean = 0.0, expected_var = 0.0;
+  double sum = 0.0, sum2 = 0.0, expected_var = 0.0;
   int n = 0;
   for (int y = 0; y < 100; ++y) {
     for (int x = 0; x < 120; ++x) {
@@ -268,7 +268,6 @@ TEST(RenderIrCameraImage, NoiseHasTheConfiguredShotAndReadVariance) {
       const double residual = images.pattern.at<std::uint16_t>(y, x) / dn_per_e - e;
       sum += residual;
       sum2 += residual * residual;
-      expected_mean += e;
       expected_var += e + ir.read_noise_electrons * ir.read_noise_electrons;
       ++n;
     }

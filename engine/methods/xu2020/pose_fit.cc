@@ -196,10 +196,10 @@ View ComputeView(const Context& c, const datasets::Rigid3d& pose, bool with_cont
     for (const Run& r : disc) {
       const int y = py + r.dy;
       if (y < 0 || y >= owner.rows) continue;
-      const int x0 = std::max(0, px + r.dx0), x1 = std::min(owner.cols - 1, px + r.dx1);
-      if (x0 <= x1) {
+      const int first = std::max(0, px + r.dx0), last = std::min(owner.cols - 1, px + r.dx1);
+      if (first <= last) {
         int* row = owner.ptr<int>(y);
-        std::fill(row + x0, row + x1 + 1, static_cast<int>(i));
+        std::fill(row + first, row + last + 1, static_cast<int>(i));
       }
     }
   }
