@@ -46,8 +46,8 @@ void RequireUtf8(std::string_view text, const std::string& file, const std::stri
   const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n');
   char byte[8];
   std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
-  throw Error(file + ":" + std::to_string(line),
-              std::string("invalid UTF-8 (byte ") + byte + "): " + kind + " files are read as UTF-8");
+  throw Error(file + ":" + std::to_string(line), std::string("invalid UTF-8 (byte ") + byte +
+                                                     "): " + kind + " files are read as UTF-8");
 }
 
 }  // namespace glassbench::datasets

@@ -391,7 +391,7 @@ TEST(Xu2020Energy, AnalyticTermsEqualTheAutodiffFunctorsAndTheCacheFollowsTheAng
   xu2020::RotationCache cache;
   // The cache must recompute R when a changes (tiny and large angles, the small-angle branch).
   for (const Eigen::Vector3d& a : {Eigen::Vector3d(0.3, -0.7, 0.2), Eigen::Vector3d(1e-9, 0, 0),
-                                  Eigen::Vector3d(-2.5, 0.4, 1.0)}) {
+                                   Eigen::Vector3d(-2.5, 0.4, 1.0)}) {
     const double angle_axis[3] = {a.x(), a.y(), a.z()};
     const double translation[3] = {0.02, -0.03, 0.6};
     const double* parameters[] = {angle_axis, translation};
