@@ -32,9 +32,9 @@ cv::Mat RenderModelDepth(const RayScene& rays, int obj_id, const datasets::Rigid
         in_front = false;
         break;
       }
-      const double u = k.fx * p.x() / p.z() + k.cx, v = k.fy * p.y() / p.z() + k.cy;
-      lo_u = std::min(lo_u, u), hi_u = std::max(hi_u, u);
-      lo_v = std::min(lo_v, v), hi_v = std::max(hi_v, v);
+      const Eigen::Vector2d uv = k.Project(p);
+      lo_u = std::min(lo_u, uv.x()), hi_u = std::max(hi_u, uv.x());
+      lo_v = std::min(lo_v, uv.y()), hi_v = std::max(hi_v, uv.y());
     }
     if (in_front) {
       u0 = static_cast<int>(std::clamp(std::floor(lo_u) - 1.0, 0.0, double(k.width)));
@@ -51,7 +51,7 @@ cv::Mat RenderModelDepth(const RayScene& rays, int obj_id, const datasets::Rigid
       valid[i] = p < n;
       if (!valid[i]) continue;
       const int u = u0 + p % window_w, v = v0 + p / window_w;
-      dirs_in_cam[i] = Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).normalized();
+      dirs_in_cam[i] = k.Unproject(u, v, 1.0).normalized();
       dirs[i] = obj_from_cam.rotation * dirs_in_cam[i];
     }
     rays.IntersectModel16(obj_id, origins, dirs, valid, t);
