@@ -1,9 +1,12 @@
 #include "glassbench/reports/pose_error.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <numeric>
 #include <string>
@@ -90,6 +93,11 @@ inline double CameraSquared(const Rigid3d& est, const Eigen::Vector3d& y,
 // a z that one y beats everywhere in C (a linear test over the box). A query inside such a cell
 // scans its list (~7 points on the benchmark's cylinder) and is exact; a query outside the grid, or
 // in a cell far from M, asks the tree.
+//
+// A cell's lists are built when a query first lands in it (EnsureBuilt, before each scan): an
+// evaluation touches the cells near the poses it scores, a small part of the grid, and building
+// every cell was most of an evaluation's time (LM-O: ~0.1 s per model). A cell's lists are a pure
+// function of the cell, so the values never depend on the order or the thread that built them.
 struct ErrorModel::Index {
   std::vector<Eigen::Vector3d> points;  // M in grid-cell order (the tree and the grid index these)
   PointsAdaptor adaptor;
@@ -99,21 +107,51 @@ struct ErrorModel::Index {
   Eigen::Vector3d grid_size = Eigen::Vector3d::Zero();
   double cell = 1.0, inv_cell = 1.0;
   int nx = 0, ny = 0, nz = 0;
-  // Per cell (x fastest) its range in cell_points; an empty range: ask the tree. The candidates are
-  // stored by value (one dependent load less per query), cells in Morton order (cells close in
-  // space are close in memory, as are the queries of neighbouring points), each list padded to an
-  // even count with a copy of its last point (which changes no minimum) so that the scan runs two
-  // independent minima.
+  // Per cell (x fastest) its lists, final once built[c] is set (release / acquire): `cells` the
+  // candidates by value (one dependent load less per query), padded to an even count with a copy
+  // of the last one (which changes no minimum) so that the scan runs two independent minima;
+  // `skew_cells` the indices (into points) of every point that can be the nearest to a q in the
+  // cell in a distance |A (y - q)| with s_max(A) / s_min(A) <= kSkewBuild (see kSkewBuild). An
+  // empty list: ask the tree. The tables stay 8 bytes per cell (the queries' cache misses are on
+  // them), the lists in arenas in the order they were built.
   struct CellRange {
-    std::uint32_t begin = 0, end = 0;
+    std::uint32_t begin = 0, count = 0;  // begin: an Arena index
   };
-  std::vector<CellRange> cells;
-  std::vector<Eigen::Vector3d> cell_points;
-  // Per cell its range in skew_indices: the indices (into points) of every point that can be the
-  // nearest to a q in the cell in a distance |A (y - q)| with s_max(A) / s_min(A) <= kSkewBuild
-  // (see kSkewBuild). An empty range: ask the tree.
-  std::vector<CellRange> skew_cells;
-  std::vector<std::uint32_t> skew_indices;
+  std::vector<CellRange> cells, skew_cells;
+  std::unique_ptr<std::atomic<std::uint8_t>[]> built;
+
+  // Storage that never moves (a cell's lists are read while others are built): fixed chunks, a
+  // list never straddles two; an index i is element i % kChunk of chunk i / kChunk.
+  template <typename T>
+  struct Arena {
+    static constexpr std::uint32_t kChunkBits = 16, kChunk = 1u << kChunkBits;
+    static constexpr std::size_t kMaxChunks = 4096;
+    std::unique_ptr<std::unique_ptr<T[]>[]> chunks =
+        std::make_unique<std::unique_ptr<T[]>[]>(kMaxChunks);
+    std::size_t num_chunks = 0;
+    std::uint32_t used = kChunk;  // in the last chunk
+    // Room for n <= kChunk elements; false when the arena is full (the cell then asks the tree).
+    bool Allocate(std::uint32_t n, std::uint32_t* index, T** first) {
+      if (kChunk - used < n) {
+        if (num_chunks == kMaxChunks) return false;
+        chunks[num_chunks++] = std::make_unique<T[]>(kChunk);
+        used = 0;
+      }
+      *index = static_cast<std::uint32_t>((num_chunks - 1) << kChunkBits) + used;
+      *first = chunks[num_chunks - 1].get() + used;
+      used += n;
+      return true;
+    }
+    const T* At(std::uint32_t index) const {
+      return chunks[index >> kChunkBits].get() + (index & (kChunk - 1));
+    }
+  };
+  std::mutex build_mutex;
+  Arena<Eigen::Vector3d> candidate_arena;
+  Arena<std::uint32_t> skew_arena;
+  std::vector<std::pair<std::uint32_t, double>> found;  // BuildCell's scratch
+  std::vector<std::uint32_t> kept, undominated;
+  double slack = 0.0, half = 0.0, half_diagonal = 0.0, far = 0.0, dominance_slack = 0.0;
 
   // M in probe-first order as separate coordinate arrays, for the MSSD / MSPD loops.
   std::vector<double> xs, ys, zs;
@@ -145,11 +183,11 @@ struct ErrorModel::Index {
   // Squared distance from q to M; `c` is CellOf(q).
   double NearestSquaredIn(const Eigen::Vector3d& q, std::uint32_t c) const {
     if (c != kNoCell) {
-      const std::uint32_t begin = cells[c].begin, end = cells[c].end;
-      if (begin != end) {
+      const std::uint32_t end = cells[c].count;
+      if (end != 0) {
         double best0 = kInf, best1 = kInf;
-        const Eigen::Vector3d* candidates = cell_points.data();
-        for (std::uint32_t k = begin; k < end; k += 2) {
+        const Eigen::Vector3d* candidates = candidate_arena.At(cells[c].begin);
+        for (std::uint32_t k = 0; k < end; k += 2) {
           const double d0 = SquaredDistance(q.x(), q.y(), q.z(), candidates[k]);
           const double d1 = SquaredDistance(q.x(), q.y(), q.z(), candidates[k + 1]);
           best0 = d0 < best0 ? d0 : best0;
@@ -161,7 +199,21 @@ struct ErrorModel::Index {
     return TreeNearestSquared(q);
   }
 
-  double NearestSquared(const Eigen::Vector3d& q) const { return NearestSquaredIn(q, CellOf(q)); }
+  // Builds the lists of the cells among query_cells[0 .. n) that have none yet.
+  void EnsureBuilt(const std::uint32_t* query_cells, std::size_t n) {
+    std::size_t i = 0;
+    while (i < n &&
+           (query_cells[i] == kNoCell || built[query_cells[i]].load(std::memory_order_acquire)))
+      ++i;
+    if (i == n) return;
+    const std::lock_guard<std::mutex> lock(build_mutex);
+    for (; i < n; ++i) {
+      const std::uint32_t c = query_cells[i];
+      if (c == kNoCell || built[c].load(std::memory_order_relaxed)) continue;
+      BuildCell(c);
+      built[c].store(1, std::memory_order_release);
+    }
+  }
 
   // Issues the loads a later NearestSquaredIn(., c) needs (the cell table and the candidate lists
   // do not fit in L2; waiting for them was 60 % of ADD-S).
@@ -169,34 +221,33 @@ struct ErrorModel::Index {
     if (c != kNoCell) __builtin_prefetch(&cells[c]);
   }
   void PrefetchCandidates(std::uint32_t c) const {
-    if (c == kNoCell) return;
-    const Eigen::Vector3d* first = cell_points.data() + cells[c].begin;
+    if (c == kNoCell || cells[c].count == 0) return;
+    const Eigen::Vector3d* first = candidate_arena.At(cells[c].begin);
     __builtin_prefetch(first);
     __builtin_prefetch(reinterpret_cast<const char*>(first) + 64);
     __builtin_prefetch(reinterpret_cast<const char*>(first) + 128);
   }
 
-  // M in grid-cell order, the probes, and with `with_nearest` the tree and the lists (ADD-S's).
+  // M in grid-cell order, the probes, and with `with_nearest` the tree and the empty lists
+  // (ADD-S's).
   void Build(const std::vector<Eigen::Vector3d>& model_points, bool with_nearest);
   void BuildNearest();
   void BuildProbes();
+  // Cell c's lists (under build_mutex).
+  void BuildCell(std::uint32_t c);
 
   // Cell c's skew list from `found` (the points near it, nearest the centre first) and U.
   template <typename MinDistance>
-  void BuildSkewList(std::uint32_t c, const std::vector<std::pair<std::uint32_t, double>>& found,
-                     double u, double slack, double half, const Eigen::Vector3d& centre,
-                     double dominance_slack, const MinDistance& min_distance);
+  void BuildSkewList(std::uint32_t c, double u, const Eigen::Vector3d& centre,
+                     const MinDistance& min_distance);
 };
 
 template <typename MinDistance>
-void ErrorModel::Index::BuildSkewList(std::uint32_t c,
-                                      const std::vector<std::pair<std::uint32_t, double>>& found,
-                                      double u, double slack, double half,
-                                      const Eigen::Vector3d& centre, double dominance_slack,
+void ErrorModel::Index::BuildSkewList(std::uint32_t c, double u, const Eigen::Vector3d& centre,
                                       const MinDistance& min_distance) {
   // With k = kSkewBuild: the nearest y* to q in |A (y - q)| has |y* - q| <= (s_max / s_min) |y0 -
   // q| <= k U (y0 the Euclidean nearest), so min_distance(y*) <= k U.
-  std::vector<std::uint32_t> kept;
+  kept.clear();
   const double bound = kSkewBuild * u * (1.0 + 1e-12) + slack;
   for (const auto& [index, unused] : found) {
     if (min_distance(points[index]) <= bound) kept.push_back(index);
@@ -206,7 +257,7 @@ void ErrorModel::Index::BuildSkewList(std::uint32_t c,
   // is concave (k > 1), so its minimum over the box is at a corner.
   const double k2 = kSkewBuild * kSkewBuild;
   const std::size_t num_dominators = std::min<std::size_t>(kNumDominators, kept.size());
-  std::vector<std::uint32_t> undominated;
+  undominated.clear();
   for (std::size_t a = 0; a < kept.size(); ++a) {
     const Eigen::Vector3d& z = points[kept[a]];
     bool dominated = false;
@@ -227,9 +278,11 @@ void ErrorModel::Index::BuildSkewList(std::uint32_t c,
     return;
   }
   std::sort(undominated.begin(), undominated.end());
-  skew_cells[c].begin = static_cast<std::uint32_t>(skew_indices.size());
-  skew_indices.insert(skew_indices.end(), undominated.begin(), undominated.end());
-  skew_cells[c].end = static_cast<std::uint32_t>(skew_indices.size());
+  std::uint32_t* skew = nullptr;
+  const auto count = static_cast<std::uint32_t>(undominated.size());
+  if (!skew_arena.Allocate(count, &skew_cells[c].begin, &skew)) return;
+  std::copy(undominated.begin(), undominated.end(), skew);
+  skew_cells[c].count = count;
 }
 
 void ErrorModel::Index::Build(const std::vector<Eigen::Vector3d>& model_points, bool with_nearest) {
@@ -279,95 +332,79 @@ void ErrorModel::Index::Build(const std::vector<Eigen::Vector3d>& model_points, 
 void ErrorModel::Index::BuildNearest() {
   adaptor.points = &points;
   tree = std::make_unique<KdTree>(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-
-  // Candidate lists. A cell farther than a few cells from M would list a large part of M: those
-  // answer through the tree (queries there are rare: the estimate is far off).
   const std::size_t num_cells = static_cast<std::size_t>(nx) * ny * nz;
   cells.assign(num_cells, CellRange{});
-  cell_points.clear();
   skew_cells.assign(num_cells, CellRange{});
-  skew_indices.clear();
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> cell_order;
-  cell_order.reserve(num_cells);
-  for (int iz = 0; iz < nz; ++iz) {
-    for (int iy = 0; iy < ny; ++iy) {
-      for (int ix = 0; ix < nx; ++ix) {
-        cell_order.emplace_back(
-            MortonKey(ix, iy, iz),
-            static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny + iy) * nx + ix));
-      }
-    }
-  }
-  std::sort(cell_order.begin(), cell_order.end());
-  const double slack = 1e-9 * cell;  // covers rounding of the cell lookup
-  const double half = 0.5 * cell + slack;
-  const double half_diagonal = half * std::sqrt(3.0);
-  const double far = 3.0 * cell;
+  built = std::make_unique<std::atomic<std::uint8_t>[]>(num_cells);  // value-initialised: 0
+  slack = 1e-9 * cell;  // covers rounding of the cell lookup
+  half = 0.5 * cell + slack;
+  half_diagonal = half * std::sqrt(3.0);
+  // A cell farther than a few cells from M would list a large part of M: those answer through the
+  // tree (queries there are rare: the estimate is far off).
+  far = 3.0 * cell;
   // Rounding of the dominance test is ~1e-16 of |centre|^2; this keeps a point whenever in doubt.
-  const double dominance_slack =
-      1e-9 * (cell * cell + (grid_size + grid_origin.cwiseAbs()).squaredNorm());
-  std::vector<std::pair<std::uint32_t, double>> found;
-  std::vector<std::uint32_t> kept;
-  std::vector<std::uint32_t> undominated;
-  for (const auto& [unused_key, c] : cell_order) {
-    const int ix = static_cast<int>(c % nx);
-    const int iy = static_cast<int>((c / nx) % ny);
-    const int iz = static_cast<int>(c / (static_cast<std::size_t>(nx) * ny));
-    const Eigen::Vector3d centre =
-        grid_origin + cell * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
-    const Eigen::Vector3d box_lo = centre - Eigen::Vector3d::Constant(half);
-    const Eigen::Vector3d box_hi = centre + Eigen::Vector3d::Constant(half);
-    auto max_distance = [&](const Eigen::Vector3d& y) {
-      return (y - box_lo).cwiseAbs().cwiseMax((y - box_hi).cwiseAbs()).norm();
-    };
-    auto min_distance = [&](const Eigen::Vector3d& y) {
-      return (box_lo - y).cwiseMax(y - box_hi).cwiseMax(0.0).norm();
-    };
-    const double d0 = std::sqrt(TreeNearestSquared(centre));
-    if (d0 > far) continue;
-    // Every possible nearest neighbour z has |z - centre| <= U + half_diagonal, U <= d0 +
-    // half_diagonal.
-    // The skew lists need every z with min_distance(z) <= kSkewBuild U, |z - centre| <=
-    // kSkewBuild U + half_diagonal; the points added by the larger radius change neither U (its
-    // minimiser lies within d0 + half_diagonal) nor the exact lists (their bound is U).
-    const double radius = kSkewBuild * (d0 + half_diagonal) + half_diagonal + slack;
-    tree->radiusSearch(centre.data(), radius * radius * (1.0 + 1e-12), found,
-                       nanoflann::SearchParams(32, 0.0f, true));
-    double u = kInf;
-    for (const auto& [index, unused] : found) u = std::min(u, max_distance(points[index]));
-    kept.clear();
-    const double bound = u * (1.0 + 1e-12) + slack;
-    for (const auto& [index, unused] : found) {
-      if (min_distance(points[index]) <= bound) kept.push_back(index);
-    }
-    BuildSkewList(c, found, u, slack, half, centre, dominance_slack, min_distance);
-    // z is never the nearest neighbour in C either when some y is closer than z everywhere in C:
-    // |q - z|^2 - |q - y|^2 = 2 q.(y - z) + |z|^2 - |y|^2 is linear in q, so its minimum over the
-    // box is 2 centre.(y - z) + |z|^2 - |y|^2 - cell * sum |y_i - z_i|. The points nearest the
-    // centre (found is sorted by distance) are the likely dominators.
-    const std::size_t num_dominators = std::min<std::size_t>(kNumDominators, kept.size());
-    undominated.clear();
-    for (std::size_t a = 0; a < kept.size(); ++a) {
-      const Eigen::Vector3d& z = points[kept[a]];
-      bool dominated = false;
-      for (std::size_t b = 0; b < num_dominators && !dominated; ++b) {
-        if (b == a) continue;
-        const Eigen::Vector3d& y = points[kept[b]];
-        const double f = 2.0 * centre.dot(y - z) + z.squaredNorm() - y.squaredNorm() -
-                         2.0 * half * (y - z).cwiseAbs().sum();
-        dominated = f > dominance_slack;
-      }
-      if (!dominated) undominated.push_back(kept[a]);
-    }
-    if (undominated.empty() || undominated.size() > static_cast<std::size_t>(kMaxCellCandidates)) {
-      continue;
-    }
-    std::sort(undominated.begin(), undominated.end());
-    cells[c].begin = static_cast<std::uint32_t>(cell_points.size());
-    for (const std::uint32_t index : undominated) cell_points.push_back(points[index]);
-    if (undominated.size() % 2 == 1) cell_points.push_back(points[undominated.back()]);
-    cells[c].end = static_cast<std::uint32_t>(cell_points.size());
+  dominance_slack = 1e-9 * (cell * cell + (grid_size + grid_origin.cwiseAbs()).squaredNorm());
+}
+
+void ErrorModel::Index::BuildCell(std::uint32_t c) {
+  const int ix = static_cast<int>(c % nx);
+  const int iy = static_cast<int>((c / nx) % ny);
+  const int iz = static_cast<int>(c / (static_cast<std::size_t>(nx) * ny));
+  const Eigen::Vector3d centre = grid_origin + cell * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
+  const Eigen::Vector3d box_lo = centre - Eigen::Vector3d::Constant(half);
+  const Eigen::Vector3d box_hi = centre + Eigen::Vector3d::Constant(half);
+  auto max_distance = [&](const Eigen::Vector3d& y) {
+    return (y - box_lo).cwiseAbs().cwiseMax((y - box_hi).cwiseAbs()).norm();
+  };
+  auto min_distance = [&](const Eigen::Vector3d& y) {
+    return (box_lo - y).cwiseMax(y - box_hi).cwiseMax(0.0).norm();
+  };
+  const double d0 = std::sqrt(TreeNearestSquared(centre));
+  if (d0 > far) return;
+  // Every possible nearest neighbour z has |z - centre| <= U + half_diagonal, U <= d0 +
+  // half_diagonal.
+  // The skew lists need every z with min_distance(z) <= kSkewBuild U, |z - centre| <=
+  // kSkewBuild U + half_diagonal; the points added by the larger radius change neither U (its
+  // minimiser lies within d0 + half_diagonal) nor the exact lists (their bound is U).
+  const double radius = kSkewBuild * (d0 + half_diagonal) + half_diagonal + slack;
+  tree->radiusSearch(centre.data(), radius * radius * (1.0 + 1e-12), found,
+                     nanoflann::SearchParams(32, 0.0f, true));
+  double u = kInf;
+  for (const auto& [index, unused] : found) u = std::min(u, max_distance(points[index]));
+  BuildSkewList(c, u, centre, min_distance);
+  kept.clear();
+  const double bound = u * (1.0 + 1e-12) + slack;
+  for (const auto& [index, unused] : found) {
+    if (min_distance(points[index]) <= bound) kept.push_back(index);
   }
+  // z is never the nearest neighbour in C either when some y is closer than z everywhere in C:
+  // |q - z|^2 - |q - y|^2 = 2 q.(y - z) + |z|^2 - |y|^2 is linear in q, so its minimum over the
+  // box is 2 centre.(y - z) + |z|^2 - |y|^2 - cell * sum |y_i - z_i|. The points nearest the
+  // centre (found is sorted by distance) are the likely dominators.
+  const std::size_t num_dominators = std::min<std::size_t>(kNumDominators, kept.size());
+  undominated.clear();
+  for (std::size_t a = 0; a < kept.size(); ++a) {
+    const Eigen::Vector3d& z = points[kept[a]];
+    bool dominated = false;
+    for (std::size_t b = 0; b < num_dominators && !dominated; ++b) {
+      if (b == a) continue;
+      const Eigen::Vector3d& y = points[kept[b]];
+      const double f = 2.0 * centre.dot(y - z) + z.squaredNorm() - y.squaredNorm() -
+                       2.0 * half * (y - z).cwiseAbs().sum();
+      dominated = f > dominance_slack;
+    }
+    if (!dominated) undominated.push_back(kept[a]);
+  }
+  if (undominated.empty() || undominated.size() > static_cast<std::size_t>(kMaxCellCandidates)) {
+    return;
+  }
+  std::sort(undominated.begin(), undominated.end());
+  const auto count = static_cast<std::uint32_t>(undominated.size() + undominated.size() % 2);
+  Eigen::Vector3d* candidates = nullptr;
+  if (!candidate_arena.Allocate(count, &cells[c].begin, &candidates)) return;
+  for (std::size_t k = 0; k < undominated.size(); ++k) candidates[k] = points[undominated[k]];
+  if (count != undominated.size()) candidates[count - 1] = points[undominated.back()];
+  cells[c].count = count;
 }
 
 void ErrorModel::Index::BuildProbes() {
@@ -438,7 +475,9 @@ ErrorModel& ErrorModel::operator=(ErrorModel&&) noexcept = default;
 
 double ErrorModel::NearestDistance(const Eigen::Vector3d& p_in_obj) const {
   RequireNearest();
-  return std::sqrt(index_->NearestSquared(p_in_obj));
+  const std::uint32_t c = index_->CellOf(p_in_obj);
+  index_->EnsureBuilt(&c, 1);
+  return std::sqrt(index_->NearestSquaredIn(p_in_obj, c));
 }
 
 double Add(const ErrorModel& model, const Rigid3d& est, const Rigid3d& gt) {
@@ -465,7 +504,7 @@ Orthonormality MeasureOrthonormality(const Eigen::Matrix3d& r) {
 
 // ADD-S when R^ is orthonormal: the model-frame grid (exact while R^ preserves lengths).
 double ErrorModel::AddSOrthonormal(const Rigid3d& est, const Rigid3d& gt) const {
-  const Index& index = *index_;
+  Index& index = *index_;
   const Eigen::Matrix3d& r = est.rotation;
   // METRICS.md: for each x, the nearest y of the estimate to R- x + t-, found in the model frame
   // at R^T ((R- x + t-) - t^) = (R^T R-) x + R^T (t- - t^). Exact while R^ preserves lengths.
@@ -481,6 +520,7 @@ double ErrorModel::AddSOrthonormal(const Rigid3d& est, const Rigid3d& gt) const 
     queries[i] = a * index.points[i] + b;
     cells[i] = index.CellOf(queries[i]);
   }
+  index.EnsureBuilt(cells.data(), n);
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     index.PrefetchCell(cells[i + kFar]);
@@ -542,7 +582,7 @@ double AddSReference(const ErrorModel& model, const Rigid3d& est, const Rigid3d&
 
 double AddS(const ErrorModel& model, const Rigid3d& est, const Rigid3d& gt) {
   model.RequireNearest();
-  const ErrorModel::Index& index = *model.index_;
+  ErrorModel::Index& index = *model.index_;
   const Eigen::Matrix3d& r = est.rotation;
   const Orthonormality o = MeasureOrthonormality(r);
   if (o.max_entry <= kOrthonormalTolerance) return model.AddSOrthonormal(est, gt);
@@ -566,19 +606,20 @@ double AddS(const ErrorModel& model, const Rigid3d& est, const Rigid3d& gt) {
     ps[i] = gt * index.points[i];
     cells[i] = index.CellOf(r_inverse * (ps[i] - est.translation));
   }
+  index.EnsureBuilt(cells.data(), n);
   std::vector<std::pair<std::uint32_t, double>> found;
   const ErrorModel::Index::CellRange* skew_cells = index.skew_cells.data();
-  const std::uint32_t* skew_indices = index.skew_indices.data();
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (cells[i + kAhead] != ErrorModel::Index::kNoCell)
-      __builtin_prefetch(skew_indices + skew_cells[cells[i + kAhead]].begin);
+    if (cells[i + kAhead] != ErrorModel::Index::kNoCell && skew_cells[cells[i + kAhead]].count)
+      __builtin_prefetch(index.skew_arena.At(skew_cells[cells[i + kAhead]].begin));
     const Eigen::Vector3d& p = ps[i];
     const std::uint32_t c = cells[i];
     double best2 = kInf;
-    if (c != ErrorModel::Index::kNoCell && skew_cells[c].begin != skew_cells[c].end) {
-      for (std::uint32_t k = skew_cells[c].begin; k < skew_cells[c].end; ++k)
-        best2 = std::min(best2, (est_points[skew_indices[k]] - p).squaredNorm());
+    if (c != ErrorModel::Index::kNoCell && skew_cells[c].count != 0) {
+      const std::uint32_t* skew = index.skew_arena.At(skew_cells[c].begin);
+      for (std::uint32_t k = 0; k < skew_cells[c].count; ++k)
+        best2 = std::min(best2, (est_points[skew[k]] - p).squaredNorm());
     } else {
       best2 = model.SkewNearestSquaredByTree(est, p, r_inverse, s_min, &found);
     }

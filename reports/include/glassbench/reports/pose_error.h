@@ -28,16 +28,17 @@ struct ErrorModelOptions {
   // Angular step of the continuous symmetries, radians (the toolkit's max_sym_disc_step = 0.01
   // gives 315 rotations per continuous symmetry).
   double symmetry_step = 0.01;
-  // The k-d tree and the grid's lists that ADD-S (and NearestDistance) need; most of the build's
-  // time. Without them only ADD, MSSD, MSPD and the angles can be computed (ADD-S is then an
-  // internal error).
+  // The k-d tree and the grid (its cell lists built when a query first lands in a cell) that ADD-S
+  // (and NearestDistance) need. Without them only ADD, MSSD, MSPD and the angles can be computed
+  // (ADD-S is then an internal error).
   bool nearest_neighbours = true;
 };
 
 // What the errors of one object need, prepared once per model: the point set M (the model's eval
 // points), one exact k-d tree over M in the model frame (nanoflann, kept out of this header), the
-// full symmetry set S (identity first) and the diameter. Immutable after construction; safe to
-// share between threads.
+// full symmetry set S (identity first) and the diameter. Safe to share between threads: the only
+// part built after construction, the nearest-neighbour grid's cell lists, is built on first use
+// under a lock and its values do not depend on which thread or query built it.
 class ErrorModel {
  public:
   explicit ErrorModel(const datasets::ObjectModel& model, const ErrorModelOptions& options = {});
