@@ -7,17 +7,14 @@
 
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
-#include "glassbench/reports/depth_failures.h"
 #include "glassbench/reports/detection_labels.h"
 #include "glassbench/reports/overlay.h"
 #include "glassbench/reports/papers_001.h"
 #include "glassbench/reports/references.h"
+#include "glassbench/reports/report_sections.h"
 #include "glassbench/reports/report_writers.h"
 #include "glassbench/reports/scores.h"
 #include "glassbench/reports/tables.h"
-#include "glassbench/reports/teng_tables.h"
-#include "glassbench/reports/unmeasurable_report.h"
-#include "glassbench/reports/xu2020_tables.h"
 
 namespace glassbench::reports {
 namespace {
@@ -128,31 +125,6 @@ void AddOverlays(const EvaluationData& data, const StandardReportOptions& option
     section.text += " No image of the dataset has its image files here (" + root.string() + ").";
 }
 
-// The key (StandardReportSections) of a section by its title.
-std::string SectionKey(const std::string& title) {
-  static const std::vector<std::pair<std::string, std::string>> prefixes = {
-      {"Overview", "overview"},
-      {"BOP scores", "bop"},
-      {"Pose accuracy", "pose_accuracy"},
-      {"Recognition", "recognition"},
-      {"Material", "material"},
-      {"ADD-S", "adds"},
-      {"Detection", "detection"},
-      {"Timing", "timing"},
-      {"By factor", "factors"},
-      {"Examples", "examples"},
-      {"Labels", "labels"},
-      {"papers/001 Table 1", "papers001"},
-      {"papers/004 Table I", "teng"},
-      {"papers/002 Tables 1 and 3", "xu2020"},
-      {"Classification per grid cell", "classification"},
-      {"Depth failures", "depth_failures"}};
-  for (const auto& [prefix, key] : prefixes) {
-    if (title.starts_with(prefix)) return key;
-  }
-  return title;
-}
-
 // Every text of `doc` with `from` replaced by `to`.
 void ReplaceInTexts(const std::string& from, const std::string& to, ReportDocument* doc) {
   if (from.empty() || from == to) return;
@@ -191,42 +163,18 @@ std::string DatasetLabel(const std::string& dataset, const std::filesystem::path
 }
 
 const std::vector<std::string>& StandardReportSections() {
-  static const std::vector<std::string> keys = {
-      "overview",      "bop",       "pose_accuracy", "recognition",    "material",
-      "adds",          "detection", "timing",        "factors",        "examples",
-      "labels",        "papers001", "teng",          "classification", "xu2020",
-      "depth_failures"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    for (const ReportSectionSpec& spec : RegisteredReportSections()) out.push_back(spec.key);
+    return out;
+  }();
   return keys;
 }
 
-ReportDocument BuildStandardReport(const EvaluationData& data,
-                                   const StandardReportOptions& options) {
-  const std::vector<ReferenceTable>& references = options.references;
-  for (const std::string& key : options.sections) {
-    const auto& known = StandardReportSections();
-    if (std::find(known.begin(), known.end(), key) == known.end()) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw Error("sections", "unknown report section \"" + key + "\" (known: " + list + ")");
-    }
-  }
-
-  ReportDocument doc;
-  doc.title = options.title;
-  std::ostringstream subtitle;
-  const std::string dataset_label = DatasetLabel(data.dataset, options.report_dir);
-  subtitle << "dataset " << dataset_label << "; methods:";
-  for (const std::string& name : MethodNames(data)) subtitle << " " << name;
-  doc.subtitle = subtitle.str();
-  doc.sections.push_back({"Overview", Overview(data, dataset_label), {}, {}, {}, {}, {}});
-
-  std::vector<Bop19Summary> bop19;
-  std::vector<Bop24Summary> bop24;
-  std::vector<LysenkovResult> lysenkov;
-  std::vector<AddSResult> adds;
-  std::vector<DetectionResult> detection;
-  std::vector<TimingSummary> timing;
-  std::vector<JudgedInstance> judged;  // papers/000 success per instance, every method
+ReportContext::ReportContext(const EvaluationData& data_in, const StandardReportOptions& options_in)
+    : data(data_in),
+      options(options_in),
+      dataset_label(DatasetLabel(data_in.dataset, options_in.report_dir)) {
   for (const MethodResults& results : data.methods) {
     const std::string& method = results.name;
     bop19.push_back(ScoreBop19Summary(data, method));
@@ -237,35 +185,61 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
     timing.push_back(ScoreTiming(data, method, StageSeconds(results)));
     judged.insert(judged.end(), lysenkov.back().instances.begin(), lysenkov.back().instances.end());
   }
+  for (const MethodResults& m : data.methods) {
+    if (!m.detections.empty()) label_scores.push_back(ScoreDetectionLabels(data, m.name));
+  }
+  // Only methods that labelled their estimates: without labels every instance would count as
+  // "none", which reads as a recognition rate of 0 rather than "not reported".
+  any_labels = std::any_of(data.methods.begin(), data.methods.end(),
+                           [](const MethodResults& m) { return !m.labels.empty(); });
+}
 
-  auto references_of = [&](const std::string& paper, Section& section) {
-    for (const ReferenceTable& ref : references) {
-      if (PaperOf(ref.id) == paper) section.tables.push_back(ReferenceAsTable(ref));
-    }
-  };
+bool ReportContext::Named(std::string_view key) const {
+  return std::find(options.sections.begin(), options.sections.end(), key) != options.sections.end();
+}
 
-  Section bop{
-      "BOP scores",
-      "BOP19 6D localisation (AR_VSD, AR_MSSD, AR_MSPD: mean recall over the toolkit's "
-      "thresholds; BOP19 AR their mean) and BOP24 6D detection (mAP), exactly as the BOP toolkit.",
-      {Bop19Table(bop19, data.objects), Bop24Table(bop24, data.objects)},
-      {},
-      {},
-      {},
-      {}};
-  doc.sections.push_back(std::move(bop));
+bool ReportContext::Kept(std::string_view key) const {
+  return options.sections.empty() || Named(key);
+}
 
+std::filesystem::path ReportContext::DatasetRoot() const {
+  return options.dataset_root.empty() ? std::filesystem::path(data.dataset) : options.dataset_root;
+}
+
+void ReportContext::AddReferences(const std::string& paper, Section* section) const {
+  for (const ReferenceTable& ref : options.references) {
+    if (PaperOf(ref.id) == paper) section->tables.push_back(ReferenceAsTable(ref));
+  }
+}
+
+void AddOverviewSection(const ReportContext& c, ReportDocument* doc) {
+  doc->sections.push_back({"Overview", Overview(c.data, c.dataset_label), {}, {}, {}, {}, {}});
+}
+
+void AddBopSection(const ReportContext& c, ReportDocument* doc) {
+  doc->sections.push_back(
+      {"BOP scores",
+       "BOP19 6D localisation (AR_VSD, AR_MSSD, AR_MSPD: mean recall over the toolkit's "
+       "thresholds; BOP19 AR their mean) and BOP24 6D detection (mAP), exactly as the BOP toolkit.",
+       {Bop19Table(c.bop19, c.data.objects), Bop24Table(c.bop24, c.data.objects)},
+       {},
+       {},
+       {},
+       {}});
+}
+
+void AddPoseAccuracySection(const ReportContext& c, ReportDocument* doc) {
   Section pose{
       "Pose accuracy (papers/000, Fig. 8)",
       "Success: the estimated object origin lies closer than 2 cm to the ground truth (a missing "
       "estimate is a failure). Relative error: distance to the mean estimate of the same physical "
       "placement (defined when the dataset gives camera poses).",
-      {PoseAccuracyTable(lysenkov, data.objects)},
+      {PoseAccuracyTable(c.lysenkov, c.data.objects)},
       {},
       {},
       {},
       {}};
-  for (const ReferenceTable& ref : references) {
+  for (const ReferenceTable& ref : c.options.references) {
     if (ref.id != "papers/000/fig8") continue;
     AppendPublishedColumn(pose.tables.front(), "published success rate",
                           PublishedColumn(ref, "success rate"));
@@ -274,158 +248,150 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
     AppendPublishedColumn(pose.tables.front(), "published mean rel te (cm)",
                           PublishedColumn(ref, "mean translation error, relative"), "object", 1);
   }
-  references_of("papers/000", pose);
-  pose.bar_charts.push_back(FactorBarChart(judged, "object", options.factors, "success_by_object",
+  c.AddReferences("papers/000", &pose);
+  pose.bar_charts.push_back(FactorBarChart(c.judged, "object", c.options.factors,
+                                           "success_by_object",
                                            "Success rate (te < 2 cm) by object"));
-  doc.sections.push_back(std::move(pose));
+  doc->sections.push_back(std::move(pose));
+}
 
-  if (data.objects.size() > 1) {
-    Section recognition{
-        "Recognition (papers/000, Fig. 9)",
-        "Rows: actual object; columns: the object of the method's best estimate in the image "
-        "(meaningful for one object per image), row-normalised.",
-        {},
-        {},
-        {},
-        {},
-        {}};
-    for (const std::string& method : MethodNames(data)) {
-      const ObjectConfusion confusion = ScoreObjectConfusion(data, method);
-      recognition.heatmaps.push_back(
-          ConfusionHeatmap(confusion.matrix, ConfusionValues::kRowNormalized,
-                           "confusion_" + IdSafe(method), "Recognition confusion: " + method));
-    }
-    doc.sections.push_back(std::move(recognition));
+void AddRecognitionSection(const ReportContext& c, ReportDocument* doc) {
+  if (c.data.objects.size() <= 1) return;
+  Section recognition{
+      "Recognition (papers/000, Fig. 9)",
+      "Rows: actual object; columns: the object of the method's best estimate in the image "
+      "(meaningful for one object per image), row-normalised.",
+      {},
+      {},
+      {},
+      {},
+      {}};
+  for (const std::string& method : MethodNames(c.data)) {
+    const ObjectConfusion confusion = ScoreObjectConfusion(c.data, method);
+    recognition.heatmaps.push_back(
+        ConfusionHeatmap(confusion.matrix, ConfusionValues::kRowNormalized,
+                         "confusion_" + IdSafe(method), "Recognition confusion: " + method));
   }
+  doc->sections.push_back(std::move(recognition));
+}
 
-  // Only methods that labelled their estimates: without labels every instance would count as
-  // "none", which reads as a recognition rate of 0 rather than "not reported".
-  const bool any_labels = std::any_of(data.methods.begin(), data.methods.end(),
-                                      [](const MethodResults& m) { return !m.labels.empty(); });
-  if (any_labels) {
-    Section material{
-        "Material classification (papers/001 Table 1, papers/003)",
-        "Rows: the object's material class (the model's); columns: the class the method gave the "
-        "estimate assigned to the instance (its labels side file), row-normalised; \"none\": no "
-        "estimate, or an estimate without a label. Accuracy: transparent instances recognised as "
-        "transparent; miss: opaque instances taken for transparent (partly transparent instances "
-        "count in neither). Methods without labels are left out.",
-        {},
-        {},
-        {},
-        {},
-        {}};
-    std::vector<TransparencyRecognition> recognition;
-    for (const MethodResults& method : data.methods) {
-      if (method.labels.empty()) continue;
-      const MaterialConfusion confusion = ScoreMaterialConfusion(data, method.name, method.labels);
-      material.heatmaps.push_back(ConfusionHeatmap(
-          confusion.matrix, ConfusionValues::kRowNormalized,
-          "material_confusion_" + IdSafe(method.name), "Material confusion: " + method.name));
-      recognition.push_back(ScoreTransparencyRecognition(confusion));
-    }
-    material.tables.push_back(TransparencyRecognitionTable(recognition));
-    references_of("papers/001", material);
-    doc.sections.push_back(std::move(material));
+void AddMaterialSection(const ReportContext& c, ReportDocument* doc) {
+  if (!c.any_labels) return;
+  Section material{
+      "Material classification (papers/001 Table 1, papers/003)",
+      "Rows: the object's material class (the model's); columns: the class the method gave the "
+      "estimate assigned to the instance (its labels side file), row-normalised; \"none\": no "
+      "estimate, or an estimate without a label. Accuracy: transparent instances recognised as "
+      "transparent; miss: opaque instances taken for transparent (partly transparent instances "
+      "count in neither). Methods without labels are left out.",
+      {},
+      {},
+      {},
+      {},
+      {}};
+  std::vector<TransparencyRecognition> recognition;
+  for (const MethodResults& method : c.data.methods) {
+    if (method.labels.empty()) continue;
+    const MaterialConfusion confusion = ScoreMaterialConfusion(c.data, method.name, method.labels);
+    material.heatmaps.push_back(ConfusionHeatmap(confusion.matrix, ConfusionValues::kRowNormalized,
+                                                 "material_confusion_" + IdSafe(method.name),
+                                                 "Material confusion: " + method.name));
+    recognition.push_back(ScoreTransparencyRecognition(confusion));
   }
+  material.tables.push_back(TransparencyRecognitionTable(recognition));
+  c.AddReferences("papers/001", &material);
+  doc->sections.push_back(std::move(material));
+}
 
+void AddAddSSection(const ReportContext& c, ReportDocument* doc) {
   Section adds_section{
       "ADD-S accuracy (papers/002)",
       "Correct when ADD-S < 10 % of the object diameter; the accuracy-threshold curve runs over "
       "absolute ADD-S thresholds 0-0.10 m (AUC normalised to [0, 1]; the BOP toolkit has no "
       "absolute AUC, glassbench computes it).",
-      {AddSAccuracyTable(adds, data.objects)},
-      {AccuracyThresholdPlot(adds)},
+      {AddSAccuracyTable(c.adds, c.data.objects)},
+      {AccuracyThresholdPlot(c.adds)},
       {},
       {},
       {}};
-  references_of("papers/002", adds_section);
-  doc.sections.push_back(std::move(adds_section));
+  c.AddReferences("papers/002", &adds_section);
+  doc->sections.push_back(std::move(adds_section));
+}
 
+void AddDetectionSection(const ReportContext& c, ReportDocument* doc) {
   Section detection_section{
       "Detection (papers/004, Table I)",
       "Per object: instances, estimates with a correct pose (ADD-S < 0.1 d), with a wrong "
       "pose, and missing ones; mean fitness over the correct ones whose method gave fitness "
       "values (its labels side file).",
-      {DetectionTable(detection, data.objects)},
+      {DetectionTable(c.detection, c.data.objects)},
       {},
       {},
       {},
       {}};
-  references_of("papers/004", detection_section);
+  c.AddReferences("papers/004", &detection_section);
   // papers/001 Table 1 is printed beside ours in the material section when there is one.
-  if (!any_labels) references_of("papers/001", detection_section);
-  doc.sections.push_back(std::move(detection_section));
-  AddTengSection(data, references, options.dataset_root, &doc);  // papers/004 (teng_tables.h)
-  AddXu2020Section(data, references,
-                   std::find(options.sections.begin(), options.sections.end(), "xu2020") !=
-                       options.sections.end(),
-                   &doc);  // papers/002 (xu2020_tables.h)
+  if (!c.any_labels) c.AddReferences("papers/001", &detection_section);
+  doc->sections.push_back(std::move(detection_section));
+}
 
-  // Pose-free detections (labels, masks, positions), only for methods that give them.
-  std::vector<DetectionLabelScore> label_scores;
-  for (const MethodResults& m : data.methods) {
-    if (!m.detections.empty()) label_scores.push_back(ScoreDetectionLabels(data, m.name));
-  }
-  if (!label_scores.empty()) {
-    doc.sections.push_back({"Labels of pose-free detections",
-                            "Methods that label or segment objects without a pose: each "
-                            "ground-truth instance scored by the label of the detection matched "
-                            "to it.",
-                            {DetectionLabelTable(label_scores)},
-                            {},
-                            {},
-                            {},
-                            {}});
-  }
+// Pose-free detections (labels, masks, positions), only for methods that give them.
+void AddLabelsSection(const ReportContext& c, ReportDocument* doc) {
+  if (c.label_scores.empty()) return;
+  doc->sections.push_back({"Labels of pose-free detections",
+                           "Methods that label or segment objects without a pose: each "
+                           "ground-truth instance scored by the label of the detection matched "
+                           "to it.",
+                           {DetectionLabelTable(c.label_scores)},
+                           {},
+                           {},
+                           {},
+                           {}});
+}
 
-  // papers/001 Table 1, grasp proxy and Fig. 11 (papers_001.h), for methods with detections, when
-  // the report asks for papers/001's table or names the section.
+// papers/001 Table 1, grasp proxy and Fig. 11 (papers_001.h), for methods with detections, when
+// the report asks for papers/001's table or names the section.
+void AddPapers001TableSection(const ReportContext& c, ReportDocument* doc) {
   const ReferenceTable* table1 = nullptr;
-  for (const ReferenceTable& ref : references) {
+  for (const ReferenceTable& ref : c.options.references) {
     if (ref.id == "papers/001/table1") table1 = &ref;
   }
-  const bool papers001_wanted =
-      table1 != nullptr || std::find(options.sections.begin(), options.sections.end(),
-                                     "papers001") != options.sections.end();
-  if (!label_scores.empty() && papers001_wanted) {
-    try {
-      doc.sections.push_back(Papers001Section(
-          data,
-          options.dataset_root.empty() ? std::filesystem::path(data.dataset) : options.dataset_root,
-          table1));
-    } catch (const Error& e) {
-      doc.sections.push_back(
-          {"papers/001 Table 1: transparent object recognition",
-           "Left out: the dataset could not be opened (" + std::string(e.what()) + ").",
-           {},
-           {},
-           {},
-           {},
-           {}});
-    }
+  if (c.label_scores.empty() || (table1 == nullptr && !c.Named("papers001"))) return;
+  try {
+    doc->sections.push_back(Papers001Section(c.data, c.DatasetRoot(), table1));
+  } catch (const Error& e) {
+    doc->sections.push_back(
+        {"papers/001 Table 1: transparent object recognition",
+         "Left out: the dataset could not be opened (" + std::string(e.what()) + ").",
+         {},
+         {},
+         {},
+         {},
+         {}});
   }
+}
 
-  Section timing_section{
-      "Timing",
-      "Wall time per image (the results file's time column), per estimate, and per "
-      "stage when the method gave a stages side file.",
-      {TimingTable(timing)},
-      {},
-      {},
-      {},
-      {}};
-  doc.sections.push_back(std::move(timing_section));
+void AddTimingSection(const ReportContext& c, ReportDocument* doc) {
+  doc->sections.push_back({"Timing",
+                           "Wall time per image (the results file's time column), per estimate, "
+                           "and per stage when the method gave a stages side file.",
+                           {TimingTable(c.timing)},
+                           {},
+                           {},
+                           {},
+                           {}});
+}
 
+void AddFactorsSection(const ReportContext& c, ReportDocument* doc) {
   Section factors{
       "By factor", "Success rate (te < 2 cm) by camera distance and by every scenario factor.",
       {},          {},
       {},          {},
       {}};
-  factors.bar_charts.push_back(FactorBarChart(judged, "distance", options.factors,
+  factors.bar_charts.push_back(FactorBarChart(c.judged, "distance", c.options.factors,
                                               "success_by_distance", "Success rate by distance"));
   std::set<std::string> keys;
-  for (const GtRecord& g : data.gt) {
+  for (const GtRecord& g : c.data.gt) {
     for (const auto& [key, value] : g.factors) keys.insert(key);
   }
   for (const std::string& key : keys) {
@@ -433,69 +399,85 @@ ReportDocument BuildStandardReport(const EvaluationData& data,
     // The built-in factors (FactorValue) have their charts already; a scene factor of the same
     // name (a suite's for_each_object writes "object") is the same grouping.
     if (key == "object" || key == "method" || key == "scene" || key == "distance") continue;
-    factors.bar_charts.push_back(FactorBarChart(judged, key, options.factors, "success_by_" + key,
-                                                "Success rate by " + key));
-    factors.tables.push_back(ObjectFactorTable(judged, key, options.factors,
+    factors.bar_charts.push_back(FactorBarChart(c.judged, key, c.options.factors,
+                                                "success_by_" + key, "Success rate by " + key));
+    factors.tables.push_back(ObjectFactorTable(c.judged, key, c.options.factors,
                                                "success_by_object_and_" + key,
                                                "Success rate by object and " + key));
   }
   if (keys.contains("grid_row") && keys.contains("grid_col")) {
-    for (const std::string& method : MethodNames(data)) {
+    for (const std::string& method : MethodNames(c.data)) {
       factors.heatmaps.push_back(GridSuccessHeatmap(
-          judged, "grid_" + IdSafe(method), "Success rate per grid cell: " + method, method));
+          c.judged, "grid_" + IdSafe(method), "Success rate per grid cell: " + method, method));
     }
   }
-  references_of("papers/003", factors);
-  doc.sections.push_back(std::move(factors));
-  AddUnmeasurableSection(data, references, &doc);  // papers/003 Fig. 12 (unmeasurable_report.h)
-  // SENSORS.md's failures (depth_failures.h): it reads every image, so only when it is kept.
-  if (options.sections.empty() || std::find(options.sections.begin(), options.sections.end(),
-                                            "depth_failures") != options.sections.end()) {
-    AddDepthFailureSection(
-        data,
-        options.dataset_root.empty() ? std::filesystem::path(data.dataset) : options.dataset_root,
-        options.fail_reason_maps, &doc);
+  c.AddReferences("papers/003", &factors);
+  doc->sections.push_back(std::move(factors));
+}
+
+void AddExamplesSection(const ReportContext& c, ReportDocument* doc) {
+  if (c.options.overlays <= 0 || c.data.methods.empty()) return;
+  Section examples{"Examples", "Projected model contours of the ground truth and of the estimates.",
+                   {},         {},
+                   {},         {},
+                   {}};
+  AddOverlays(c.data, c.options, examples);
+  doc->sections.push_back(std::move(examples));
+}
+
+ReportDocument BuildStandardReport(const EvaluationData& data,
+                                   const StandardReportOptions& options) {
+  const std::vector<ReportSectionSpec>& registered = RegisteredReportSections();
+  for (const std::string& key : options.sections) {
+    const auto known = std::find_if(registered.begin(), registered.end(),
+                                    [&](const ReportSectionSpec& s) { return s.key == key; });
+    if (known == registered.end()) {
+      std::string list;
+      for (const ReportSectionSpec& s : registered) list += (list.empty() ? "" : ", ") + s.key;
+      throw Error("sections", "unknown report section \"" + key + "\" (known: " + list + ")");
+    }
   }
 
-  if (options.overlays > 0 && !data.methods.empty()) {
-    Section examples{
-        "Examples", "Projected model contours of the ground truth and of the estimates.",
-        {},         {},
-        {},         {},
-        {}};
-    AddOverlays(data, options, examples);
-    doc.sections.push_back(std::move(examples));
+  const ReportContext context(data, options);
+  ReportDocument doc;
+  doc.title = options.title;
+  std::ostringstream subtitle;
+  subtitle << "dataset " << context.dataset_label << "; methods:";
+  for (const std::string& name : MethodNames(data)) subtitle << " " << name;
+  doc.subtitle = subtitle.str();
+
+  // Every section in the table's order, each tagged with its spec.
+  std::vector<const ReportSectionSpec*> spec_of;
+  for (const ReportSectionSpec& spec : registered) {
+    spec.build(context, &doc);
+    spec_of.resize(doc.sections.size(), &spec);
   }
+  std::vector<bool> keep(doc.sections.size(), true);
   // An evaluation of some metrics (evaluate --metrics): the sections built on the others would
   // score NaN errors as failures, so they are left out, and the overview says so.
   if (!(data.metrics == ErrorMetrics{})) {
-    const ErrorMetrics& m = data.metrics;
-    const std::map<std::string, bool> computable = {{"bop", m.mssd && m.mspd},
-                                                    {"adds", m.adds},
-                                                    {"detection", m.adds},
-                                                    {"teng", m.add && m.adds && m.mssd},
-                                                    {"xu2020", m.adds && m.adds_rotation}};
     std::string left_out;
-    std::erase_if(doc.sections, [&](const Section& section) {
-      const auto it = computable.find(SectionKey(section.title));
-      const bool drop = it != computable.end() && !it->second;
-      if (drop) left_out += (left_out.empty() ? "" : ", ") + section.title;
-      return drop;
-    });
-    doc.sections.front().text += " The evaluation computed only " + ErrorMetricsList(m) +
+    for (std::size_t i = 0; i < doc.sections.size(); ++i) {
+      if (spec_of[i]->computable == nullptr || spec_of[i]->computable(data.metrics)) continue;
+      keep[i] = false;
+      left_out += (left_out.empty() ? "" : ", ") + doc.sections[i].title;
+    }
+    doc.sections.front().text += " The evaluation computed only " + ErrorMetricsList(data.metrics) +
                                  " (evaluate --metrics)" +
                                  (left_out.empty() ? "." : "; left out: " + left_out + ".");
   }
-  if (!options.sections.empty()) {
-    std::erase_if(doc.sections, [&](const Section& section) {
-      return std::find(options.sections.begin(), options.sections.end(),
-                       SectionKey(section.title)) == options.sections.end();
-    });
+  for (std::size_t i = 0; i < doc.sections.size(); ++i) {
+    if (!context.Kept(spec_of[i]->key)) keep[i] = false;
   }
+  std::vector<Section> kept;
+  for (std::size_t i = 0; i < doc.sections.size(); ++i) {
+    if (keep[i]) kept.push_back(std::move(doc.sections[i]));
+  }
+  doc.sections = std::move(kept);
   // The dataset by its path from the report's folder, in every text (messages of a dataset that
   // could not be opened included): a shipped report names no folder of the machine it ran on.
   if (!options.report_dir.empty()) {
-    const std::string& label = dataset_label;
+    const std::string& label = context.dataset_label;
     for (const std::filesystem::path& root :
          {std::filesystem::path(data.dataset), options.dataset_root}) {
       if (root.empty()) continue;

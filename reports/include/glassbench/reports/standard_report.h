@@ -43,9 +43,10 @@ struct StandardReportOptions {
 // `dataset` unchanged when `report_dir` is empty or either cannot be resolved.
 std::string DatasetLabel(const std::string& dataset, const std::filesystem::path& report_dir);
 
-// The keys of the report's sections: overview, bop, pose_accuracy, recognition, material, adds,
-// detection, timing, factors, examples, labels, papers001, teng, classification, xu2020,
-// depth_failures (the last only when the dataset has depth_gt/ and material/).
+// The keys of the report's sections, in its order (the registration table of report_sections.h):
+// overview, bop, pose_accuracy, recognition, material, adds, detection, teng, xu2020, labels,
+// papers001, timing, factors, classification, depth_failures (only when the dataset has depth_gt/
+// and material/), examples.
 const std::vector<std::string>& StandardReportSections();
 
 // A dataset folder that cannot be opened only drops the
