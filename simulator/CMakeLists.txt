@@ -3,4 +3,4 @@
 # that the layer rules are already enforced by the links.
 file(GLOB simulator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 glassbench_module(simulator SOURCES ${simulator_sources} PUBLIC_DEPS glassbench::datasets glassbench::ground_truth
-                  PRIVATE_DEPS embree TBB::tbb)
+                  PRIVATE_DEPS embree TBB::tbb opencv_imgproc opencv_calib3d)

@@ -577,10 +577,14 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
         throw Error(m.Where("preset"), e.what());
       }
     }
-    const std::string model = m.String("depth_model", "analytic");
-    if (model != "analytic") {
-      throw Error(m.Where("depth_model"),
-                  "only \"analytic\" (model A) is available (got \"" + model + "\")");
+    if (m.Has("depth_model")) {
+      // a (analytic, model A: depth_model.h) or b (matched, model B: depth_model_b.h).
+      const std::string model = m.String("depth_model", "a");
+      try {
+        d.sensor.depth.model = sim::ParseDepthModelKind(model);
+      } catch (const Error& e) {
+        throw Error(m.Where("depth_model"), e.message());
+      }
     }
     const sim::CameraIntrinsics preset_camera = d.sensor.camera;
     sim::DepthSensorOptions& s = d.sensor.depth;
@@ -821,7 +825,7 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
   const sim::CameraIntrinsics& k = s.camera;
   j["sensor"] = {
       {"preset", s.name},
-      {"depth_model", "analytic"},
+      {"depth_model", std::string(sim::ToString(s.depth.model))},
       {"kind", s.depth.kind == sim::DepthSensorKind::kStructuredLight ? "structured_light"
                                                                       : "active_stereo"},
       {"intrinsics",

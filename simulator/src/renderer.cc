@@ -8,6 +8,7 @@
 
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/parallel.h"
+#include "glassbench/simulator/depth_model_b.h"
 #include "glassbench/simulator/ir_camera.h"
 #include "glassbench/simulator/random.h"
 #include "glassbench/simulator/sensor_realism.h"
@@ -65,7 +66,8 @@ SensorDepthImages Renderer::RenderRealisticDepth(const Scene& scene, std::uint64
   const SensorRig& rig = scene.sensor;
   const std::uint64_t depth_seed = HashValues({frame_seed, HashTag("depth")});
   if (!rig.registration.enabled && !rig.depth_realism.Enabled()) {
-    return RenderSensorDepth(*rays_, depth_seed, options_.depth, &depth_workspace_);
+    return RenderDepthOfModel(RaySceneTracer(*rays_), scene, depth_seed, options_.depth,
+                              &depth_workspace_);
   }
   std::string error;
   if (!rig.registration.IsValid(&error)) throw Error("sensor.registration", error);
@@ -80,8 +82,8 @@ SensorDepthImages Renderer::RenderRealisticDepth(const Scene& scene, std::uint64
     ir_scene.sensor.camera = rig.ir.intrinsics;
     depth_scene = &ir_scene;
   }
-  SensorDepthImages depth = RenderSensorDepth(RaySceneTracer(*rays_), *depth_scene, depth_seed,
-                                              options_.depth, &depth_workspace_);
+  SensorDepthImages depth = RenderDepthOfModel(RaySceneTracer(*rays_), *depth_scene, depth_seed,
+                                               options_.depth, &depth_workspace_);
   const CameraIntrinsics& k = depth_scene->sensor.camera;
   // With registration the scattered speckle holes are cut into the registered image, where their
   // size distribution is measured on the real frame (docs/realism.md): cut into the IR image,

@@ -79,9 +79,17 @@ enum class DepthSensorKind {
                      // along +x
 };
 
+// Which depth model turns the scene into the sensor's depth: model A (depth_model.h), refraction-
+// aware triangulation with failure rules, or model B (depth_model_b.h), the projected pattern
+// matched as the sensor matches it. Names "a" / "b" (also "analytic" / "matched").
+enum class DepthModelKind { kAnalytic, kMatched };
+std::string_view ToString(DepthModelKind k);                // "analytic" or "matched"
+DepthModelKind ParseDepthModelKind(std::string_view text);  // throws Error on an unknown name
+
 // The depth sensor and its failure model (model A). Defaults of the presets come from SENSORS.md.
 struct DepthSensorOptions {
   DepthSensorKind kind = DepthSensorKind::kStructuredLight;
+  DepthModelKind model = DepthModelKind::kAnalytic;  // model A unless a scene asks for B
   double baseline = 0.075;          // metres, projector (or second imager) along +x of the camera
   double subpixel = 1.0 / 8.0;      // disparity quantisation step, px
   double z_min = 0.8, z_max = 4.0;  // metres, valid range
