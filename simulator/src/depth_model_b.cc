@@ -74,8 +74,10 @@ Scene ImagerScene(const Scene& scene, double imager_x, double projector_x) {
   return out;
 }
 
-// The read noise of the IR stream in digital numbers.
+// The read noise of the IR stream in digital numbers (0 with the noise off: then only a flat
+// window is low texture).
 double ReadNoiseDn(const IrCameraOptions& ir) {
+  if (!ir.noise) return 0.0;
   return ir.read_noise_electrons / ir.full_well_electrons * ((1 << ir.bits) - 1);
 }
 
@@ -283,7 +285,7 @@ SensorDepthImages MatchStructuredLight(const RayTracer& tracer, const Scene& sce
         double z = 0.0, disparity = 0.0;
         if (sums.Saturated(y0, y1, x0, x1) >= matched.saturated_fraction * n) {
           reason = DepthFailReason::kSpecularGlint;
-        } else if (std_dn < min_std) {
+        } else if (std_dn <= min_std) {
           reason = DepthFailReason::kWeakSignal;
         } else if (best == 0 || best == positions - 1) {
           reason = DepthFailReason::kOutOfRange;
@@ -350,9 +352,9 @@ SensorDepthImages MatchActiveStereo(const RayTracer& tracer, const Scene& scene,
   const int bits = scene.sensor.ir.bits, max_dn = (1 << bits) - 1;
   const cv::Mat left8 = EightBit(left.pattern, bits), right8 = EightBit(right.pattern, bits);
   const int count = matched.num_disparities, block = matched.sgbm_block_size;
-  cv::Ptr<cv::StereoSGBM> sgbm =
-      cv::StereoSGBM::create(0, count, block, 8 * block * block, 32 * block * block, -1, 0,
-                             matched.sgbm_uniqueness_percent, 0, 0, cv::StereoSGBM::MODE_SGBM);
+  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
+      0, count, block, 8 * block * block, 32 * block * block, -1, matched.sgbm_prefilter_cap,
+      matched.sgbm_uniqueness_percent, 0, 0, cv::StereoSGBM::MODE_SGBM);
   // Dark columns where the other imager sees nothing: on the left for the left matcher, on the
   // right (the left after mirroring) for the right matcher.
   cv::Mat padded_left, padded_right, disparity_left, disparity_right;
@@ -390,7 +392,7 @@ SensorDepthImages MatchActiveStereo(const RayTracer& tracer, const Scene& scene,
       DepthFailReason reason = DepthFailReason::kValid;
       if (sums.Saturated(y0, y1, x0, x1) >= matched.saturated_fraction * n) {
         reason = DepthFailReason::kSpecularGlint;
-      } else if (std_dn < min_std) {
+      } else if (std_dn <= min_std) {
         reason = DepthFailReason::kWeakSignal;
       } else if (raw < 0) {
         reason = DepthFailReason::kDecorrelation;
@@ -444,6 +446,8 @@ bool MatchedDepthOptions::IsValid(std::string* error) const {
     message << "num_disparities must be a positive multiple of 16 (got " << num_disparities << ")";
   } else if (sgbm_block_size < 1 || sgbm_block_size % 2 == 0) {
     message << "sgbm_block_size must be odd and >= 1 (got " << sgbm_block_size << ")";
+  } else if (sgbm_prefilter_cap < 1 || sgbm_prefilter_cap > 63) {
+    message << "sgbm_prefilter_cap must lie in [1, 63] (got " << sgbm_prefilter_cap << ")";
   } else if (sgbm_uniqueness_percent < 0 || sgbm_uniqueness_percent > 100) {
     message << "sgbm_uniqueness_percent must lie in [0, 100] (got " << sgbm_uniqueness_percent
             << ")";

@@ -108,6 +108,31 @@ TEST(SensorYaml, IrCameraFollowsTheSensorUnlessGiven) {
   EXPECT_EQ(d435.sensor.ir.bits, 8);
 }
 
+// sensor.depth_model: a (model A, the default) or b (model B, depth_model_b.h), written into the
+// resolved description (so that a suite's render stage reruns when it changes).
+TEST(SensorYaml, DepthModelSelectsModelAOrB) {
+  const SceneDescription plain = scenarios::ParseSceneYaml("objects: [glass]\n", "s.yaml");
+  EXPECT_EQ(plain.sensor.depth.model, DepthModelKind::kAnalytic);
+  EXPECT_NE(Resolved(plain).find("\"depth_model\":\"analytic\""), std::string::npos);
+  for (const char* name : {"a", "analytic"}) {
+    const SceneDescription d = scenarios::ParseSceneYaml(
+        std::string("objects: [glass]\nsensor: {depth_model: ") + name + "}\n", "s.yaml");
+    EXPECT_EQ(d.sensor.depth.model, DepthModelKind::kAnalytic) << name;
+  }
+  for (const char* name : {"b", "matched"}) {
+    const SceneDescription d = scenarios::ParseSceneYaml(
+        std::string("objects: [glass]\nsensor: {preset: realsense_d435, depth_model: ") + name +
+            "}\n",
+        "s.yaml");
+    EXPECT_EQ(d.sensor.depth.model, DepthModelKind::kMatched) << name;
+    EXPECT_EQ(d.sensor.depth.kind, DepthSensorKind::kActiveStereo) << name;
+    EXPECT_NE(Resolved(d).find("\"depth_model\":\"matched\""), std::string::npos) << name;
+  }
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml("objects: [glass]\nsensor:\n  depth_model: c\n", "s.yaml"),
+      "s.yaml:3", "sensor.depth_model", "unknown depth model", "\"c\"", "a or analytic");
+}
+
 TEST(SensorYaml, BadSensorKeysNameFileLineAndKey) {
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml("objects: [glass]\nsensor:\n  rgb: maybe\n", "s.yaml"),
                   "s.yaml:3", "sensor.rgb", "true or false");

@@ -74,21 +74,25 @@ struct MatchedDepthOptions {
   double reference_distance = 1.5;
   // Structured light: integer disparity positions searched (SENSORS.md: 64).
   int search_positions = 64;
-  // Structured light: the lowest NCC accepted as a match. 0.5 (assumed): a window seen through flat
-  // glass or at 4 m under the Kinect's read noise still correlates above 0.7.
-  double min_ncc = 0.5;
+  // Structured light: the lowest NCC accepted as a match. 0.4 (assumed): above the best of 64
+  // positions of an unrelated 9x9 window (NCC standard deviation about 1/9, so about 0.27).
+  double min_ncc = 0.4;
   // Structured light: a second NCC peak at least 2 positions from the best within this fraction
   // of the best's NCC makes the match ambiguous (the uniqueness ratio of block matchers, 10 %).
   double uniqueness = 0.1;
-  // Both: a window whose standard deviation of digital numbers is below this multiple of the
-  // read noise (in DN) holds only noise: low texture. 2 (assumed).
-  double min_texture_noise = 2.0;
+  // Both: a window whose standard deviation of digital numbers is at most this multiple of the
+  // read noise (in DN; 0 with the IR noise off, then only a flat window) holds only noise: low
+  // texture. 1.25 (assumed): a dark window's spread is the read noise.
+  double min_texture_noise = 1.25;
   // Both: a window with at least this fraction of its pixels at full scale is saturated (a glint).
   double saturated_fraction = 0.25;
   // Active stereo: disparities searched (SENSORS.md: 128 for the D4xx; a multiple of 16).
   int num_disparities = 128;
   // Active stereo: SGBM's matching block, px (odd); 9 as the D4xx's census window.
   int sgbm_block_size = 9;
+  // Active stereo: SGBM's clip of the horizontal derivative it matches beside the intensities
+  // (OpenCV's preFilterCap; 63, its largest, keeps the dots' edges whole).
+  int sgbm_prefilter_cap = 63;
   // Active stereo: SGBM's uniqueness ratio, per cent (OpenCV's usual range 5-15).
   int sgbm_uniqueness_percent = 10;
   // Active stereo: the left-right check's tolerance, px (OpenCV's disp12MaxDiff usual value 1).
