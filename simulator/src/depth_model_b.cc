@@ -352,24 +352,35 @@ SensorDepthImages MatchActiveStereo(const RayTracer& tracer, const Scene& scene,
   const int bits = scene.sensor.ir.bits, max_dn = (1 << bits) - 1;
   const cv::Mat left8 = EightBit(left.pattern, bits), right8 = EightBit(right.pattern, bits);
   const int count = matched.num_disparities, block = matched.sgbm_block_size;
-  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
-      0, count, block, 8 * block * block, 32 * block * block, -1, matched.sgbm_prefilter_cap,
-      matched.sgbm_uniqueness_percent, 0, 0, cv::StereoSGBM::MODE_SGBM);
+  auto matcher = [&] {
+    return cv::StereoSGBM::create(0, count, block, 8 * block * block, 32 * block * block, -1,
+                                  matched.sgbm_prefilter_cap, matched.sgbm_uniqueness_percent, 0, 0,
+                                  cv::StereoSGBM::MODE_SGBM);
+  };
   // Dark columns where the other imager sees nothing: on the left for the left matcher, on the
-  // right (the left after mirroring) for the right matcher.
-  cv::Mat padded_left, padded_right, disparity_left, disparity_right;
-  cv::copyMakeBorder(left8, padded_left, 0, 0, count, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::copyMakeBorder(right8, padded_right, 0, 0, count, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-  sgbm->compute(padded_left, padded_right, disparity_left);
-  disparity_left = disparity_left.colRange(count, count + width).clone();
-  cv::Mat mirrored_left, mirrored_right;
-  cv::copyMakeBorder(left8, padded_left, 0, 0, 0, count, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::copyMakeBorder(right8, padded_right, 0, 0, 0, count, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::flip(padded_left, mirrored_left, 1);
-  cv::flip(padded_right, mirrored_right, 1);
-  sgbm->compute(mirrored_right, mirrored_left, disparity_right);
-  cv::flip(disparity_right, disparity_right, 1);
-  disparity_right = disparity_right.colRange(0, width).clone();
+  // right (the left after mirroring) for the right matcher. The two matchers run side by side,
+  // each its own SGBM object.
+  cv::Mat disparity_left, disparity_right;
+  datasets::ParallelInvoke(
+      [&] {
+        cv::Mat padded_left, padded_right;
+        cv::copyMakeBorder(left8, padded_left, 0, 0, count, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+        cv::copyMakeBorder(right8, padded_right, 0, 0, count, 0, cv::BORDER_CONSTANT,
+                           cv::Scalar(0));
+        matcher()->compute(padded_left, padded_right, disparity_left);
+        disparity_left = disparity_left.colRange(count, count + width).clone();
+      },
+      [&] {
+        cv::Mat padded_left, padded_right, mirrored_left, mirrored_right;
+        cv::copyMakeBorder(left8, padded_left, 0, 0, 0, count, cv::BORDER_CONSTANT, cv::Scalar(0));
+        cv::copyMakeBorder(right8, padded_right, 0, 0, 0, count, cv::BORDER_CONSTANT,
+                           cv::Scalar(0));
+        cv::flip(padded_left, mirrored_left, 1);
+        cv::flip(padded_right, mirrored_right, 1);
+        matcher()->compute(mirrored_right, mirrored_left, disparity_right);
+        cv::flip(disparity_right, disparity_right, 1);
+        disparity_right = disparity_right.colRange(0, width).clone();
+      });
 
   const WindowSums sums(left.pattern, max_dn);
   const double min_std = matched.min_texture_noise * ReadNoiseDn(scene.sensor.ir);

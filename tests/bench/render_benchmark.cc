@@ -10,6 +10,7 @@
 // camera rays; BM_EmbreePrimaryRays1 the same rays one by one (rtcIntersect1).
 // BM_RealismFullFrame / BM_RealismStage: the sensor-realism stages' cost (kinect_v1 against
 // kinect_v1_real in the same run, and each stage alone).
+// BM_DepthModel: the sensor-depth stage under depth model A and model B (issue 21), both sensors.
 // BM_PrimaryPass16: the same rays through RayScene::Intersect16, the primary pass of the RGB image
 // (packets in the default context plus the double-precision hits the integrator shades), to
 // compare with the raw rates (the target of issue 3: at least half; docs/simulator.md says why
@@ -218,6 +219,41 @@ void BM_RenderStage(benchmark::State& state) {
 BENCHMARK(BM_RenderStage)
     ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4, 5}})
     ->ArgNames({"threads", "stage"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Depth model B (depth_model_b.h, issue 21) against model A in the same run: the depth stage
+// alone through the Renderer (SetScene included), range(0) threads, range(1) 0 model A, 1 model B,
+// range(2) 0 kinect_v1 (640x480), 1 realsense_d435 (848x480). Model B renders the IR image (two
+// for the D435) and matches it: its ratio to model A is the cost of matching as the sensor does
+// (issue 21's target: within 3x).
+void BM_DepthModel(benchmark::State& state) {
+  sim::RenderOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  options.render_rgb = false;
+  options.render_ground_truth = false;
+  options.render_depth = true;
+  const sim::Renderer renderer(Models(), options);
+  sim::SceneDescription d;
+  d.objects = {"glass", "wine_glass", "bottle"};
+  d.seed = 2012;
+  d.table.texture.kind = sim::TextureKind::kWood;
+  d.table.texture.color = Eigen::Vector3d(0.55, 0.38, 0.20);
+  d.camera.distance = Eigen::Vector2d(0.85, 0.85);
+  d.sensor = sim::MakeSensorPreset(state.range(2) == 0 ? "kinect_v1" : "realsense_d435");
+  d.sensor.depth.model =
+      state.range(1) == 0 ? sim::DepthModelKind::kAnalytic : sim::DepthModelKind::kMatched;
+  const sim::Scene scene = sim::SceneSampler(Models(), d).Sample(0);
+  for (auto _ : state) {
+    sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
+    benchmark::DoNotOptimize(frame.observation.depth.data);
+  }
+  state.SetLabel(std::string(state.range(2) == 0 ? "kinect_v1" : "realsense_d435") + " model " +
+                 (state.range(1) == 0 ? "a" : "b"));
+}
+BENCHMARK(BM_DepthModel)
+    ->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"threads", "model", "sensor"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

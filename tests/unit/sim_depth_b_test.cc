@@ -53,9 +53,9 @@ Scene TopDownScene(const std::string& preset, double height, int width, int rows
   scene.sensor.ir.intrinsics = scene.sensor.camera;
   // The pattern's density per pixel as on the full image (dot_count is per the camera's field).
   const CameraIntrinsics full = MakeSensorPreset(preset).camera;
-  scene.sensor.ir.pattern.dot_count = static_cast<int>(
-      std::lround(scene.sensor.ir.pattern.dot_count * static_cast<double>(width) * rows /
-                  (static_cast<double>(full.width) * full.height)));
+  scene.sensor.ir.pattern.dot_count =
+      static_cast<int>(std::lround(scene.sensor.ir.pattern.dot_count * static_cast<double>(width) *
+                                   rows / (static_cast<double>(full.width) * full.height)));
   scene.table.size = Eigen::Vector2d(20.0, 20.0);
   scene.world_from_cam = Rigid3d(datasets::AxisAngle(Eigen::Vector3d::UnitX(), std::numbers::pi),
                                  Eigen::Vector3d(0, 0, height));
@@ -229,11 +229,11 @@ int InvalidLeftOfEdge(const SensorDepthImages& images, int row, double u_left, d
 }
 
 TEST(MatchedDepth, KinectProjectorShadowHasThePredictedWidth) {
-  for (const ShadowCase c : {ShadowCase{0.9, 0.1}, ShadowCase{1.2, 0.3}, ShadowCase{0.8, 0.4},
-                             ShadowCase{1.0, 0.6}}) {
+  for (const ShadowCase c :
+       {ShadowCase{0.9, 0.1}, ShadowCase{1.2, 0.3}, ShadowCase{0.8, 0.4}, ShadowCase{1.0, 0.6}}) {
     const double height = c.r1 + c.r2;
-    const std::vector<ObjectModel> models = {Model(
-        1, BoxMesh(Eigen::Vector3d(-0.02, -0.2, 0.0), Eigen::Vector3d(0.05, 0.2, c.r2)), {})};
+    const std::vector<ObjectModel> models = {
+        Model(1, BoxMesh(Eigen::Vector3d(-0.02, -0.2, 0.0), Eigen::Vector3d(0.05, 0.2, c.r2)), {})};
     RayScene rays(models);
     Scene scene = TopDownScene("kinect_v1", height, 240, 21);
     scene.objects = {PlacedObject{1, Rigid3d::Identity()}};
@@ -266,8 +266,8 @@ TEST(MatchedDepth, KinectProjectorShadowHasThePredictedWidth) {
 TEST(MatchedDepth, D435LosesTheBandTheRightImagerDoesNotSee) {
   for (const ShadowCase c : {ShadowCase{0.5, 0.1}, ShadowCase{0.8, 0.4}, ShadowCase{0.6, 0.3}}) {
     const double height = c.r1 + c.r2;
-    const std::vector<ObjectModel> models = {Model(
-        1, BoxMesh(Eigen::Vector3d(-0.02, -0.2, 0.0), Eigen::Vector3d(0.05, 0.2, c.r2)), {})};
+    const std::vector<ObjectModel> models = {
+        Model(1, BoxMesh(Eigen::Vector3d(-0.02, -0.2, 0.0), Eigen::Vector3d(0.05, 0.2, c.r2)), {})};
     RayScene rays(models);
     Scene scene = TopDownScene("realsense_d435", height, 320, 21);
     scene.objects = {PlacedObject{1, Rigid3d::Identity()}};
@@ -375,9 +375,8 @@ TEST(MatchedDepth, InvalidOptionsAreRejectedNamingTheField) {
 TEST(MatchedDepth, ModelAStaysTheDefaultAndIsUnchangedByTheDispatch) {
   EXPECT_EQ(DepthSensorOptions{}.model, DepthModelKind::kAnalytic);
   EXPECT_EQ(MakeSensorPreset("realsense_d435_real").depth.model, DepthModelKind::kAnalytic);
-  const std::vector<ObjectModel> models = {
-      Model(1, BoxMesh(Eigen::Vector3d(-0.05, -0.05, 0.0), Eigen::Vector3d(0.05, 0.05, 0.1)),
-            Glass())};
+  const std::vector<ObjectModel> models = {Model(
+      1, BoxMesh(Eigen::Vector3d(-0.05, -0.05, 0.0), Eigen::Vector3d(0.05, 0.05, 0.1)), Glass())};
   RayScene rays(models);
   Scene scene = TopDownScene("kinect_v1", 0.9, 64, 48);
   scene.sensor.depth.model = DepthModelKind::kAnalytic;
@@ -390,9 +389,8 @@ TEST(MatchedDepth, ModelAStaysTheDefaultAndIsUnchangedByTheDispatch) {
 }
 
 TEST(MatchedDepth, SameImagesWithOneOrTwoThreads) {
-  const std::vector<ObjectModel> models = {
-      Model(1, BoxMesh(Eigen::Vector3d(-0.05, -0.05, 0.0), Eigen::Vector3d(0.05, 0.05, 0.1)),
-            Glass())};
+  const std::vector<ObjectModel> models = {Model(
+      1, BoxMesh(Eigen::Vector3d(-0.05, -0.05, 0.0), Eigen::Vector3d(0.05, 0.05, 0.1)), Glass())};
   RayScene rays(models);
   for (const char* preset : {"kinect_v1", "realsense_d435"}) {
     Scene scene = TopDownScene(preset, 0.9, 160, 120);
