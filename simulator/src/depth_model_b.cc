@@ -95,6 +95,28 @@ double MeanPatternIntensity(const DotPattern& pattern, const CameraIntrinsics& k
   return count > 0 ? sum / count : 1.0;
 }
 
+// MeanPatternIntensity of the scene's pattern over its depth camera, once per configuration.
+double CachedMeanPatternIntensity(const Scene& scene) {
+  static std::mutex mutex;
+  static std::map<std::string, double> cache;
+  const CameraIntrinsics& k = scene.sensor.camera;
+  const DotPatternOptions& p = scene.sensor.ir.pattern;
+  std::ostringstream key;
+  key << std::hexfloat << k.fx << ' ' << k.fy << ' ' << k.cx << ' ' << k.cy << ' ' << k.width << ' '
+      << k.height << ' ' << p.dot_count << ' ' << p.contrast << ' ' << p.dot_radius_px << ' '
+      << p.dot_edge_px << ' ' << p.jitter << ' ' << p.seed;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto found = cache.find(key.str());
+    if (found != cache.end()) return found->second;
+  }
+  const double mean = MeanPatternIntensity(DotPattern(p, k), k);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 16) cache.clear();
+  cache[key.str()] = mean;
+  return mean;
+}
+
 // Window sums of a digital-number image over clipped windows, from integral images (doubles hold
 // these integer sums exactly: below 2^53).
 struct WindowSums {
@@ -388,8 +410,7 @@ SensorDepthImages MatchActiveStereo(const RayTracer& tracer, const Scene& scene,
   images.depth = cv::Mat(height, width, CV_32FC1, cv::Scalar(0.0));
   images.fail_reason = cv::Mat(height, width, CV_8UC1, cv::Scalar(0));
   images.disparity = cv::Mat(height, width, CV_32FC1, cv::Scalar(0.0));
-  images.ir = PatternFreeIr(left.signal, sensor.window_px,
-                            MeanPatternIntensity(DotPattern(scene.sensor.ir.pattern, k), k));
+  images.ir = PatternFreeIr(left.signal, sensor.window_px, CachedMeanPatternIntensity(scene));
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const int x0 = std::max(0, x - half), x1 = std::min(width - 1, x + half);

@@ -307,7 +307,7 @@ TEST(MatchedDepth, D435PlaneReadsItsDepthRightOfTheLeftBand) {
     ASSERT_GT(errors.size(), 0.8 * 24 * (848 - fb / z - 10)) << z;
     std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
     // Median error within half a pixel of disparity: SGBM's subpixel fit on the sparse pattern
-    // (5000 dots: about one per 9x9 window) reads about 0.35 px (docs/realism.md, model B), four
+    // (5000 dots: about one per 9x9 window) reads about 0.38 px (docs/realism.md, model B), four
     // times the D4xx's 0.08 px (SENSORS.md).
     EXPECT_LT(errors[errors.size() / 2], 0.5 * z * z / fb) << z;
   }
