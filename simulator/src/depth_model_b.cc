@@ -229,7 +229,7 @@ SensorDepthImages MatchStructuredLight(const RayTracer& tracer, const Scene& sce
   const std::shared_ptr<const Reference> reference = ReferenceOf(scene, z0, pad, options);
 
   const IrCameraImages ir = RenderIrCameraImage(tracer, ImagerScene(scene, 0.0, sensor.baseline),
-                                                HashValues({seed, kLeftImage}), options);
+                                                HashValues({seed, kLeftImage}), options, true);
   const int max_dn = (1 << scene.sensor.ir.bits) - 1;
   const WindowSums sums(ir.pattern, max_dn);
   const double min_std = matched.min_texture_noise * ReadNoiseDn(scene.sensor.ir);
@@ -365,11 +365,11 @@ SensorDepthImages MatchActiveStereo(const RayTracer& tracer, const Scene& scene,
   datasets::ParallelInvoke(
       [&] {
         left = RenderIrCameraImage(tracer, ImagerScene(scene, 0.0, projector_x),
-                                   HashValues({seed, kLeftImage}), options);
+                                   HashValues({seed, kLeftImage}), options, true);
       },
       [&] {
         right = RenderIrCameraImage(tracer, ImagerScene(scene, sensor.baseline, projector_x),
-                                    HashValues({seed, kRightImage}), options);
+                                    HashValues({seed, kRightImage}), options, true);
       });
   const int bits = scene.sensor.ir.bits, max_dn = (1 << bits) - 1;
   const cv::Mat left8 = EightBit(left.pattern, bits), right8 = EightBit(right.pattern, bits);

@@ -35,6 +35,34 @@ bool Glint(const RayTracer& tracer, const SurfaceHit& first, const Eigen::Vector
   return !tracer.Occluded(OffsetRayOrigin(first.point, first.normal, l, epsilon), l, 0.0, distance);
 }
 
+// The signal the first glass surface mirrors into the camera (RenderIrCameraImage's
+// first_reflection): Fresnel reflectance of the IR band times what its mirror ray's dominant path
+// ends on, lit by the projector and the ambient light.
+double ReflectedLayer(const RayTracer& tracer, const CameraIntrinsics& k,
+                      const Rigid3d& world_from_ir, const Rigid3d& world_from_projector,
+                      const SurfaceHit& first, const Eigen::Vector3d& direction,
+                      const DotPattern& pattern, double ambient, const DepthSensorOptions& sensor,
+                      const DepthModelOptions& options) {
+  const Eigen::Vector3d n = FacingNormal(first, direction);
+  const double cos_i = std::clamp(-n.dot(direction), 0.0, 1.0);
+  const double reflectance = FresnelDielectric(cos_i, 1.0, first.material->ior_ir);
+  const Eigen::Vector3d mirror = Reflect(direction, n);
+  const DominantPath path = TraceDominantPath(
+      tracer, OffsetRayOrigin(first.point, first.normal, mirror, options.ray_epsilon), mirror,
+      sensor.max_glass_interfaces, options.ray_epsilon);
+  if (!path.reached_surface) return 0.0;
+  double lit = ambient;
+  const SecondViewOfPath projector =
+      SolveSecondViewOfPath(tracer, k, world_from_ir, world_from_projector, path, sensor, options);
+  if (projector.sees) {
+    const double a = (projector.uv.x() - k.cx) / k.fx;
+    const double b = (projector.uv.y() - k.cy) / k.fy;
+    lit += projector.transmittance * projector.cos_incidence /
+           (projector.length * projector.length) * pattern.Intensity(a, b);
+  }
+  return reflectance * tracer.IrAlbedo(path.end) * path.transmittance * lit;
+}
+
 }  // namespace
 
 DotPattern::DotPattern(const DotPatternOptions& options, const CameraIntrinsics& ir_camera)
@@ -100,7 +128,7 @@ std::vector<Eigen::Vector2d> DotPattern::Dots(double a0, double b0, double a1, d
 }
 
 IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, std::uint64_t seed,
-                                   const DepthModelOptions& options) {
+                                   const DepthModelOptions& options, bool first_reflection) {
   const IrCameraOptions& ir = scene.sensor.ir;
   const DepthSensorOptions& sensor = scene.sensor.depth;
   std::string error;
@@ -143,6 +171,12 @@ IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, 
                    (projector.length * projector.length) * pattern.Intensity(a, b);
           }
           s = tracer.IrAlbedo(path.end) * path.transmittance * lit;
+        }
+        if (first_reflection && s < saturation && path.first.hit() &&
+            path.first.material != nullptr &&
+            path.first.material->kind == SurfaceKind::kDielectric) {
+          s += ReflectedLayer(tracer, k, world_from_ir, world_from_projector, path.first, direction,
+                              pattern, ir.ambient, sensor, options);
         }
         images.signal.at<float>(y, x) = static_cast<float>(s);
         double electrons = s * ir.electrons_per_unit;

@@ -17,6 +17,7 @@
 #include "glassbench/datasets/ground_truth.h"
 #include "glassbench/simulator/depth_model.h"
 #include "glassbench/simulator/depth_model_b.h"
+#include "glassbench/simulator/ir_camera.h"
 #include "glassbench/simulator/ray_scene.h"
 #include "sim_meshes.h"
 #include "test_support.h"
@@ -386,6 +387,39 @@ TEST(MatchedDepth, ModelAStaysTheDefaultAndIsUnchangedByTheDispatch) {
   const SensorDepthImages dispatched = Render(rays, 4);
   EXPECT_EQ(cv::norm(a.depth, dispatched.depth, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::countNonZero(a.fail_reason != dispatched.fail_reason), 0);
+}
+
+// Model B's IR images carry the layer the first glass surface mirrors (ir_camera.h,
+// first_reflection): it only adds light, and only where the camera ray first meets glass (the
+// sphere's flanks mirror the lit table).
+TEST(MatchedDepth, FirstReflectionAddsTheMirroredLayerOnGlassOnly) {
+  const std::vector<ObjectModel> models = {Model(1, testing::SphereMesh(0.05), Glass())};
+  RayScene rays(models);
+  Scene scene = TopDownScene("kinect_v1", 0.9, 120, 120);
+  scene.sensor.ir.noise = false;
+  scene.objects = {
+      PlacedObject{1, Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 0.05))}};
+  rays.SetScene(scene);
+  const IrCameraImages off = RenderIrCameraImage(rays, 3, {}, false);
+  const IrCameraImages on = RenderIrCameraImage(rays, 3, {}, true);
+  int added = 0;
+  const CameraIntrinsics& k = scene.sensor.ir.intrinsics;
+  const Rigid3d world_from_ir = scene.world_from_cam * scene.sensor.ir.rgb_from_ir;
+  for (int y = 0; y < k.height; ++y) {
+    for (int x = 0; x < k.width; ++x) {
+      const float a = off.signal.at<float>(y, x), b = on.signal.at<float>(y, x);
+      const SurfaceHit first = rays.Intersect(
+          world_from_ir.translation, CameraRayDirection(k, world_from_ir, x, y), 0.0, 1e30);
+      const bool glass = first.hit() && first.material->kind == datasets::SurfaceKind::kDielectric;
+      if (!glass) {
+        ASSERT_EQ(a, b) << x << "," << y;
+        continue;
+      }
+      ASSERT_GE(b, a) << x << "," << y;
+      added += b > a;
+    }
+  }
+  EXPECT_GT(added, 100);
 }
 
 TEST(MatchedDepth, SameImagesWithOneOrTwoThreads) {

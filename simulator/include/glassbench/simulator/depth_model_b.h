@@ -7,7 +7,8 @@
 //
 // The IR images are those of the IR camera model (ir_camera.h: dominant paths through glass, the
 // projector's refracted path, Fresnel and Beer losses of the IR band, glints, shot and read
-// noise of scene.sensor.ir), rendered from the depth camera's pose with its intrinsics.
+// noise of scene.sensor.ir) with the first glass surface's reflected layer (first_reflection),
+// rendered from the depth camera's pose with its intrinsics.
 //
 // Structured light (Kinect v1; SENSORS.md, ROS kinect_calibration/technical):
 //  1. The IR camera's image of the scene's pattern, the projector at `baseline` along +x.

@@ -68,12 +68,20 @@ struct IrCameraImages {
 
 // The IR camera's image of `scene` (scene.sensor.ir; scene.sensor.depth for glint_cos and
 // max_glass_interfaces). Throws Error for invalid IrCameraOptions.
+// `first_reflection` (off for the ir_pattern/ image; depth model B turns it on) adds to step 3 the
+// layer the first glass surface mirrors: where the camera ray's first hit is a dielectric, its
+// mirror ray (Fresnel reflectance R of the IR band at that incidence) follows its own dominant path
+// to a surface point P' lit by the projector as in step 2, adding R * ir_albedo(P') * T' *
+// (T_proj' cos' / r'^2 * pattern + ambient): the projector's dots and the room as the glass
+// reflects them, over the pattern seen through it.
 IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, std::uint64_t seed,
-                                   const DepthModelOptions& options = {});
+                                   const DepthModelOptions& options = {},
+                                   bool first_reflection = false);
 
 inline IrCameraImages RenderIrCameraImage(const RayScene& rays, std::uint64_t seed,
-                                          const DepthModelOptions& options = {}) {
-  return RenderIrCameraImage(RaySceneTracer(rays), rays.scene(), seed, options);
+                                          const DepthModelOptions& options = {},
+                                          bool first_reflection = false) {
+  return RenderIrCameraImage(RaySceneTracer(rays), rays.scene(), seed, options, first_reflection);
 }
 
 }  // namespace glassbench::sim
