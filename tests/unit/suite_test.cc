@@ -176,6 +176,26 @@ TEST(Suite, TheShippedSuitesAreValid) {
   }
 }
 
+// lysenkov2012/depth_model_b.yaml compares with default.yaml frame by frame: the same scenes with
+// the same seeds and the same variants, only the depth model differs (docs/suites.md).
+TEST(Suite, DepthModelBSuiteIsTheDefaultSuiteUnderModelB) {
+  const Suite a = LoadSuiteFile(testing::SourceDir() / "scenarios/suites/default.yaml");
+  const Suite b =
+      LoadSuiteFile(testing::SourceDir() / "scenarios/suites/lysenkov2012/depth_model_b.yaml");
+  ASSERT_EQ(a.scenes.size(), b.scenes.size());
+  for (std::size_t i = 0; i < a.scenes.size(); ++i) {
+    EXPECT_EQ(a.scenes[i].name, b.scenes[i].name);
+    EXPECT_EQ(a.scenes[i].description.seed, b.scenes[i].description.seed) << a.scenes[i].name;
+    EXPECT_EQ(a.scenes[i].description.frames, b.scenes[i].description.frames);
+    EXPECT_EQ(a.scenes[i].description.sensor.depth.model, sim::DepthModelKind::kAnalytic);
+    EXPECT_EQ(b.scenes[i].description.sensor.depth.model, sim::DepthModelKind::kMatched);
+    EXPECT_EQ(a.scenes[i].description.sensor.camera, b.scenes[i].description.sensor.camera);
+  }
+  ASSERT_EQ(a.variants.size(), b.variants.size());
+  for (std::size_t i = 0; i < a.variants.size(); ++i)
+    EXPECT_EQ(a.variants[i].name, b.variants[i].name);
+}
+
 // A scene's `sensor` keys and sweeps of sensor keys change the depth model's options over the
 // suite's sensor; the camera stays the suite's.
 TEST(Suite, ScenesMayChangeTheSensorsDepthOptions) {
