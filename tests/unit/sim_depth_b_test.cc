@@ -280,6 +280,18 @@ TEST(MatchedDepth, D435LosesTheBandTheRightImagerDoesNotSee) {
     const int lost = InvalidLeftOfEdge(images, 10, u_left, w, scene.sensor.depth.window_px);
     EXPECT_GE(lost, w - 1.0) << "R1 " << c.r1 << " R2 " << c.r2;
     EXPECT_LE(lost, w + scene.sensor.depth.window_px) << "R1 " << c.r1 << " R2 " << c.r2;
+    // The left-right check fires in the band (it also does on 9 % of the open table in one case:
+    // 59 of 660 pixels at 0.6 m, where about one dot falls in a window).
+    int inconsistent_near = 0;
+    for (int y = 5; y < 16; ++y) {
+      for (int x = 0; x < k.width; ++x) {
+        if (images.fail_reason.at<unsigned char>(y, x) ==
+                static_cast<unsigned char>(DepthFailReason::kOcclusionBand) &&
+            std::abs(x - u_left) <= w + scene.sensor.depth.window_px)
+          ++inconsistent_near;
+      }
+    }
+    EXPECT_GT(inconsistent_near, 0) << "R1 " << c.r1;
   }
 }
 
