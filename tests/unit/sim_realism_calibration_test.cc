@@ -283,7 +283,9 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
     r.range = Fixed(lo, digits) + "-" + Fixed(hi, digits);
     r.asserted = asserted;
     r.inside = std::all_of(v.begin(), v.end(), [&](double x) { return x >= lo && x <= hi; });
-    if (asserted) EXPECT_TRUE(r.inside) << name << ": " << r.sim << " outside " << r.range;
+    if (asserted) {
+      EXPECT_TRUE(r.inside) << name << ": " << r.sim << " outside " << r.range;
+    }
     rows.push_back(r);
   };
   const RgbFrameStatistics& rr = real.rgb;
@@ -383,7 +385,9 @@ TEST(SensorRealismCalibration, RealsenseD435RealFallsInTheRealRange) {
     row.range = Fixed(lo, digits) + "-" + Fixed(hi, digits);
     row.asserted = asserted;
     row.inside = std::all_of(v.begin(), v.end(), [&](double x) { return x >= lo && x <= hi; });
-    if (asserted) EXPECT_TRUE(row.inside) << name << ": " << row.sim << " outside " << row.range;
+    if (asserted) {
+      EXPECT_TRUE(row.inside) << name << ": " << row.sim << " outside " << row.range;
+    }
     rows.push_back(row);
   };
   add(
