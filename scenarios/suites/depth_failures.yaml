@@ -92,8 +92,36 @@ reports:
   overlays: 0
   sections: [overview, pose_accuracy, factors, timing]
 
-expectations:                     # measured: 1.0 under the five failure models, 0 with the oracle
-  - variant: lysenkov2012          # sensor (docs/suites.md), so 25 of 30 per object
+expectations:
+  # Measured (session 13, the paper's method): 6 of 6 per object under each failure model, the wine
+  # glass 5 of 6 (one viewpoint taken for the glass under all five); 0 of 30 with the oracle sensor
+  # (docs/suites.md). Per object and failure model 5 of 6 passes (0.83).
+  - variant: lysenkov2012
     metric: success_rate
     per: object
+    where: {failures: all}
     at_least: 0.8
+  - variant: lysenkov2012
+    metric: success_rate
+    per: object
+    where: {failures: no-noise}
+    at_least: 0.8
+  - variant: lysenkov2012
+    metric: success_rate
+    per: object
+    where: {failures: no-spots}
+    at_least: 0.8
+  - variant: lysenkov2012
+    metric: success_rate
+    per: object
+    where: {failures: no-glints}
+    at_least: 0.8
+  - variant: lysenkov2012
+    metric: success_rate
+    per: object
+    where: {failures: pattern-kept}
+    at_least: 0.8
+  - variant: lysenkov2012          # the finding: the method lives on the sensor's failures
+    metric: success_rate
+    where: {failures: oracle-depth}
+    at_most: 0.1
