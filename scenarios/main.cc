@@ -20,6 +20,7 @@
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/scenarios/commands.h"
+#include "glassbench/scenarios/scene_export.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/scenarios/suite.h"
 #include "glassbench/scenarios/suite_runner.h"
@@ -377,6 +378,43 @@ int main(int argc, char** argv) {
   render->add_option("--shard", render_shard,
                      "Suite files only: render shard INDEX/COUNT of the frames (see `run`)");
 
+  // ---- scene ----
+  CLI::App* scene = app.add_subcommand("scene", "Scene files: export them for other renderers");
+  scene->require_subcommand(1);
+  CLI::App* scene_export = scene->add_subcommand(
+      "export-gltf",
+      "Write one frame of a scene file as a glTF 2.0 scene that Blender imports and Cycles "
+      "renders (docs/pathtrace.md): the table and wall with their textures baked to PNG, the "
+      "objects at their poses (glass: KHR_materials_transmission, _ior, _volume), area lights as "
+      "emissive quads (KHR_materials_emissive_strength = radiance), point lights "
+      "(KHR_lights_punctual, candela = 683 x W/sr), the RGB camera (yfov, aspect; exact fx, fy, "
+      "cx, cy in its extras) and the environment in the scene's extras. The file is y-up (glTF); "
+      "scripts/pathtrace_check.py renders it");
+  gs::SceneExportOptions scene_export_options;
+  std::uint64_t scene_export_seed = 0;
+  scene_export
+      ->add_option("SCENE", scene_export_options.scene_file, "Scene file (YAML, docs/simulator.md)")
+      ->required();
+  scene_export->add_option("OUT", scene_export_options.out, "The .gltf or .glb file to write")
+      ->required()
+      ->check(kNonEmptyPath);
+  scene_export->add_option("--frame", scene_export_options.frame, "Which frame of the scene")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  CLI::Option* scene_export_seed_option =
+      scene_export->add_option("--seed", scene_export_seed, "Root seed (default: the scene's)")
+          ->check(kUnsigned64);
+  scene_export
+      ->add_option("--texels-per-m", scene_export_options.texels_per_m,
+                   "Resolution of the baked table and wall textures")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 10000.0));
+  scene_export
+      ->add_option("--exposure", scene_export_options.exposure,
+                   "Linear radiance that maps to white, recorded for the comparison")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+
   // ---- estimate ----
   CLI::App* estimate = app.add_subcommand(
       "estimate",
@@ -475,6 +513,10 @@ int main(int argc, char** argv) {
       if (*sub && !out.empty()) glassbench::datasets::RefuseLinksInside(out);
     if (*models_list) return gs::ModelsList(std::cout);
     if (*models_export) return gs::ModelsExport(export_dir, export_names, std::cout);
+    if (*scene_export) {
+      if (*scene_export_seed_option) scene_export_options.seed = scene_export_seed;
+      return gs::SceneExportGltfCommand(scene_export_options, std::cout);
+    }
     if (*inspect) return gs::Inspect(inspect_root, inspect_options, inspect_json, std::cout);
     // A stage of a suite alone: `render|estimate|evaluate|report SUITE --out RUN`.
     const auto suite_stage = [&](const std::string& file, gs::SuiteStage stage,

@@ -30,6 +30,8 @@ namespace {
 constexpr const char* kIorExtension = "KHR_materials_ior";
 constexpr const char* kTransmissionExtension = "KHR_materials_transmission";
 constexpr const char* kVolumeExtension = "KHR_materials_volume";
+constexpr const char* kEmissiveStrengthExtension = "KHR_materials_emissive_strength";
+constexpr const char* kLightsExtension = "KHR_lights_punctual";
 // Parameters glTF has no field for (the near-infrared band, the Phong highlight) travel in material
 // extras under this key, so that a written model reads back unchanged.
 constexpr const char* kExtrasKey = "glassbench";
@@ -397,15 +399,20 @@ class SceneFlattener {
         throw Error(ctx_.where, "node " + std::to_string(node_index) + ": mesh " +
                                     std::to_string(node.mesh) + " out of range");
       }
-      ++instance_;
-      const tinygltf::Mesh& mesh = model.meshes[node.mesh];
-      for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-        AddPrimitive(mesh.primitives[p], node.mesh, static_cast<int>(p), world);
-      }
+      AddMesh(node.mesh, world);
     }
     path.push_back(node_index);
     for (int child : node.children) Visit(child, world, path);
     path.pop_back();
+  }
+
+  // The primitives of mesh `mesh_index` (in range), transformed by `world`, as one more instance.
+  void AddMesh(int mesh_index, const Eigen::Matrix4d& world) {
+    ++instance_;
+    const tinygltf::Mesh& mesh = ctx_.model->meshes[mesh_index];
+    for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+      AddPrimitive(mesh.primitives[p], mesh_index, static_cast<int>(p), world);
+    }
   }
 
   // Called once all nodes are visited: fills or drops the per-vertex attributes some primitives
@@ -593,14 +600,28 @@ int AddAccessor(tinygltf::Model& model, int view, int component_type, std::size_
 tinygltf::Value Number(double v) { return tinygltf::Value(v); }
 
 tinygltf::Material ToGltfMaterial(const std::string& where, const Material& m, double thickness_m,
-                                  tinygltf::Model& model) {
+                                  const Eigen::Vector3d& emission, tinygltf::Model& model) {
   tinygltf::Material gm;
   gm.name = m.name;
   gm.pbrMetallicRoughness.baseColorFactor = {m.albedo.x(), m.albedo.y(), m.albedo.z(), 1.0};
   gm.pbrMetallicRoughness.metallicFactor = m.kind == SurfaceKind::kSpecular ? 1.0 : 0.0;
-  // Inverse of the reader's mapping s = 2 / alpha^2 - 2, alpha = roughness^2.
+  // Inverse of the reader's mapping s = 2 / alpha^2 - 2, alpha = roughness^2. glassbench's glass
+  // is perfectly smooth whatever its (unused) Phong exponent: roughness 0, so that a path tracer
+  // renders it as clear glass (the exponent travels in the extras).
   gm.pbrMetallicRoughness.roughnessFactor =
-      std::sqrt(std::sqrt(2.0 / (std::max(m.shininess, 0.0) + 2.0)));
+      m.kind == SurfaceKind::kDielectric
+          ? 0.0
+          : std::sqrt(std::sqrt(2.0 / (std::max(m.shininess, 0.0) + 2.0)));
+  const double max_emission = emission.maxCoeff();
+  if (max_emission > 0.0) {
+    // glTF clamps emissiveFactor to [0, 1]; the strength extension carries the rest.
+    gm.emissiveFactor = {emission.x() / max_emission, emission.y() / max_emission,
+                         emission.z() / max_emission};
+    tinygltf::Value::Object strength;
+    strength["emissiveStrength"] = Number(max_emission);
+    gm.extensions[kEmissiveStrengthExtension] = tinygltf::Value(strength);
+    gm.doubleSided = true;  // glassbench's area lights emit on both sides
+  }
 
   tinygltf::Value::Object ior;
   ior["ior"] = Number(m.ior_visible);
@@ -657,13 +678,14 @@ tinygltf::Material ToGltfMaterial(const std::string& where, const Material& m, d
 
 }  // namespace
 
-ObjectModel ReadGltf(const std::filesystem::path& path) {
+namespace {
+
+// Parses the file into `gltf`; throws Error naming it when it cannot be read or parsed.
+void LoadModel(const std::filesystem::path& path, tinygltf::Model* gltf) {
   const std::string where = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw Error(where, "cannot open file (no such file)");
-
-  tinygltf::Model gltf;
   tinygltf::TinyGLTF loader;
   std::string err;
   std::string warn;
@@ -672,47 +694,74 @@ ObjectModel ReadGltf(const std::filesystem::path& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   bool ok = false;
   try {
-    ok = extension == ".glb" ? loader.LoadBinaryFromFile(&gltf, &err, &warn, where)
-                             : loader.LoadASCIIFromFile(&gltf, &err, &warn, where);
+    ok = extension == ".glb" ? loader.LoadBinaryFromFile(gltf, &err, &warn, where)
+                             : loader.LoadASCIIFromFile(gltf, &err, &warn, where);
   } catch (const std::exception& e) {
     // tinygltf's JSON library throws on some malformed input instead of reporting it.
     throw Error(where, "cannot parse glTF: " + WithoutLibraryTag(e.what()));
   }
   if (!ok) throw Error(where, "cannot parse glTF: " + (err.empty() ? warn : err));
+}
 
-  Context ctx{where, &gltf};
-  ObjectModel model;
-  model.name = path.stem().string();
-  SceneFlattener flattener(ctx, model);
+// The root nodes of the default scene (or scene 0, or every node that is nobody's child).
+std::vector<int> RootNodes(const tinygltf::Model& gltf) {
   std::vector<int> roots;
   if (!gltf.scenes.empty()) {
     const int scene =
         gltf.defaultScene >= 0 && gltf.defaultScene < static_cast<int>(gltf.scenes.size())
             ? gltf.defaultScene
             : 0;
-    roots = gltf.scenes[scene].nodes;
-  } else {
-    // No scene: every node that is nobody's child is a root.
-    std::vector<bool> is_child(gltf.nodes.size(), false);
-    for (const tinygltf::Node& node : gltf.nodes) {
-      for (int child : node.children) {
-        if (child >= 0 && child < static_cast<int>(gltf.nodes.size())) is_child[child] = true;
-      }
-    }
-    for (std::size_t i = 0; i < gltf.nodes.size(); ++i) {
-      if (!is_child[i]) roots.push_back(static_cast<int>(i));
+    return gltf.scenes[scene].nodes;
+  }
+  std::vector<bool> is_child(gltf.nodes.size(), false);
+  for (const tinygltf::Node& node : gltf.nodes) {
+    for (int child : node.children) {
+      if (child >= 0 && child < static_cast<int>(gltf.nodes.size())) is_child[child] = true;
     }
   }
+  for (std::size_t i = 0; i < gltf.nodes.size(); ++i) {
+    if (!is_child[i]) roots.push_back(static_cast<int>(i));
+  }
+  return roots;
+}
+
+}  // namespace
+
+ObjectModel ReadGltf(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  tinygltf::Model gltf;
+  LoadModel(path, &gltf);
+  Context ctx{where, &gltf};
+  ObjectModel model;
+  model.name = path.stem().string();
+  SceneFlattener flattener(ctx, model);
   std::vector<int> path_stack;
-  for (int root : roots) flattener.Visit(root, Eigen::Matrix4d::Identity(), path_stack);
+  for (int root : RootNodes(gltf)) flattener.Visit(root, Eigen::Matrix4d::Identity(), path_stack);
   flattener.Finish();
   if (model.mesh.faces.empty()) throw Error(where, "the scene holds no triangles");
   model.material_class = ClassifyMaterials(model);
   return model;
 }
 
-void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
-  const std::string where = path.string();
+namespace {
+
+std::string LowerExtension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+void CheckWritableExtension(const std::string& where, const std::string& extension) {
+  if (extension != ".gltf" && extension != ".glb") {
+    throw Error(where, "unknown glTF extension (expected .gltf or .glb, got '" + extension + "')");
+  }
+}
+
+// Appends `model` as one more mesh of `gltf` (its materials after those already there, each with
+// `emission`), returning the mesh's index. Throws Error for a model without faces.
+int AppendMesh(const std::string& where, const ObjectModel& model, const Eigen::Vector3d& emission,
+               tinygltf::Model& gltf) {
   const TriangleMesh& mesh = model.mesh;
   if (mesh.faces.empty()) throw Error(where, "cannot write a point cloud (no faces) as glTF");
   const std::size_t n = mesh.vertices.size();
@@ -720,13 +769,6 @@ void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
   GB_CHECK(mesh.uvs.empty() || mesh.uvs.size() == n);
   GB_CHECK(mesh.face_materials.empty() || mesh.face_materials.size() == mesh.faces.size());
   GB_CHECK(!model.materials.empty());
-
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension != ".gltf" && extension != ".glb") {
-    throw Error(where, "unknown glTF extension (expected .gltf or .glb, got '" + extension + "')");
-  }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const int m = mesh.MaterialOfFace(f);
     if (m < 0 || m >= static_cast<int>(model.materials.size())) {
@@ -734,12 +776,6 @@ void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
                              " of " + std::to_string(model.materials.size()));
     }
   }
-
-  tinygltf::Model gltf;
-  gltf.asset.version = "2.0";
-  gltf.asset.generator = "glassbench";
-  gltf.buffers.emplace_back();
-
   std::vector<float> positions(3 * n);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
@@ -784,8 +820,9 @@ void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
   }
 
   const double thickness_m = std::max((hi - lo).minCoeff(), 1e-3);
+  const int first_material = static_cast<int>(gltf.materials.size());
   for (const Material& material : model.materials)
-    gltf.materials.push_back(ToGltfMaterial(where, material, thickness_m, gltf));
+    gltf.materials.push_back(ToGltfMaterial(where, material, thickness_m, emission, gltf));
 
   // One primitive per run of faces with the same material: glTF binds one material per primitive,
   // and runs (rather than one primitive per material) keep the face order, so a model reads back
@@ -813,13 +850,48 @@ void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
     primitive.attributes = attributes;
     primitive.indices = AddAccessor(gltf, view, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                     indices.size(), TINYGLTF_TYPE_SCALAR);
-    primitive.material = material;
+    primitive.material = first_material + material;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
     gltf_mesh.primitives.push_back(primitive);
     run_start = run_end;
   }
   gltf.meshes.push_back(gltf_mesh);
+  return static_cast<int>(gltf.meshes.size()) - 1;
+}
 
+// The extensions the materials use, then the bytes through WriteFileAtomically.
+void Serialize(const std::filesystem::path& path, const std::string& extension,
+               tinygltf::Model& gltf) {
+  for (const char* name :
+       {kIorExtension, kTransmissionExtension, kVolumeExtension, kEmissiveStrengthExtension}) {
+    const bool used =
+        std::any_of(gltf.materials.begin(), gltf.materials.end(),
+                    [name](const tinygltf::Material& m) { return m.extensions.count(name) > 0; });
+    if (used) gltf.extensionsUsed.push_back(name);
+  }
+  tinygltf::TinyGLTF writer;
+  std::ostringstream stream;
+  const bool binary = extension == ".glb";
+  // WriteGltfSceneToStream embeds the buffer (base64 in .gltf, the BIN chunk in .glb); the bytes
+  // then go through WriteFileAtomically like every other output.
+  if (!writer.WriteGltfSceneToStream(&gltf, stream, /*prettyPrint=*/!binary,
+                                     /*writeBinary=*/binary)) {
+    throw Error(path.string(), "tinygltf cannot serialise the model");
+  }
+  WriteFileAtomically(path, stream.str());
+}
+
+}  // namespace
+
+void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
+  const std::string where = path.string();
+  const std::string extension = LowerExtension(path);
+  CheckWritableExtension(where, extension);
+  tinygltf::Model gltf;
+  gltf.asset.version = "2.0";
+  gltf.asset.generator = "glassbench";
+  gltf.buffers.emplace_back();
+  AppendMesh(where, model, Eigen::Vector3d::Zero(), gltf);
   tinygltf::Node node;
   node.mesh = 0;
   node.name = model.name;
@@ -828,24 +900,260 @@ void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
   scene.nodes = {0};
   gltf.scenes.push_back(scene);
   gltf.defaultScene = 0;
+  Serialize(path, extension, gltf);
+}
 
-  for (const char* name : {kIorExtension, kTransmissionExtension, kVolumeExtension}) {
-    const bool used =
-        std::any_of(gltf.materials.begin(), gltf.materials.end(),
-                    [name](const tinygltf::Material& m) { return m.extensions.count(name) > 0; });
-    if (used) gltf.extensionsUsed.push_back(name);
-  }
+Rigid3d GltfFromZUp() {
+  Eigen::Matrix3d r;
+  r << 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0;
+  return Rigid3d(r, Eigen::Vector3d::Zero());
+}
 
-  tinygltf::TinyGLTF writer;
-  std::ostringstream stream;
-  const bool binary = extension == ".glb";
-  // WriteGltfSceneToStream embeds the buffer (base64 in .gltf, the BIN chunk in .glb); the bytes
-  // then go through WriteFileAtomically like every other output.
-  if (!writer.WriteGltfSceneToStream(&gltf, stream, /*prettyPrint=*/!binary,
-                                     /*writeBinary=*/binary)) {
-    throw Error(where, "tinygltf cannot serialise the model");
+namespace {
+
+// The OpenCV camera axes (x right, y down, z forward) in glTF's camera node axes (looking along
+// -z, +y up), and back: diag(1, -1, -1), its own inverse.
+const Eigen::Matrix3d& GltfCameraFromCv() {
+  static const Eigen::Matrix3d m = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  return m;
+}
+
+void SetPlacement(const Rigid3d& pose, tinygltf::Node* node) {
+  const Eigen::Quaterniond q(pose.rotation);
+  node->rotation = {q.x(), q.y(), q.z(), q.w()};
+  node->translation = {pose.translation.x(), pose.translation.y(), pose.translation.z()};
+}
+
+tinygltf::Value Vector(const Eigen::Vector3d& v) {
+  return tinygltf::Value(tinygltf::Value::Array{Number(v.x()), Number(v.y()), Number(v.z())});
+}
+
+Eigen::Vector3d VectorOr(const tinygltf::Value& object, const char* key,
+                         const Eigen::Vector3d& fallback) {
+  if (!object.IsObject() || !object.Has(key)) return fallback;
+  const tinygltf::Value& v = object.Get(key);
+  if (!v.IsArray() || v.ArrayLen() != 3) return fallback;
+  Eigen::Vector3d out = fallback;
+  for (int k = 0; k < 3; ++k) {
+    if (v.Get(k).IsNumber()) out[k] = v.Get(k).GetNumberAsDouble();
   }
-  WriteFileAtomically(path, stream.str());
+  return out;
+}
+
+const tinygltf::Value& OwnExtras(const tinygltf::Value& extras) {
+  static const tinygltf::Value kNone;
+  return extras.IsObject() && extras.Has(kExtrasKey) ? extras.Get(kExtrasKey) : kNone;
+}
+
+}  // namespace
+
+void WriteGltfScene(const std::filesystem::path& path, const GltfScene& scene) {
+  const std::string where = path.string();
+  const std::string extension = LowerExtension(path);
+  CheckWritableExtension(where, extension);
+  tinygltf::Model gltf;
+  gltf.asset.version = "2.0";
+  gltf.asset.generator = "glassbench";
+  gltf.buffers.emplace_back();
+  tinygltf::Node root;
+  root.name = "glassbench_world";
+  SetPlacement(GltfFromZUp(), &root);
+  gltf.nodes.push_back(root);
+  std::vector<int> children;
+  for (const GltfSceneMesh& mesh : scene.meshes) {
+    tinygltf::Node node;
+    node.name = mesh.name;
+    node.mesh = AppendMesh(where + ": mesh '" + mesh.name + "'", mesh.model, mesh.emission, gltf);
+    SetPlacement(mesh.world_from_obj, &node);
+    gltf.nodes.push_back(node);
+    children.push_back(static_cast<int>(gltf.nodes.size()) - 1);
+  }
+  if (scene.camera) {
+    const CameraIntrinsics& k = scene.camera->intrinsics;
+    std::string error;
+    if (!k.IsValid(&error)) throw Error(where, "camera: " + error);
+    tinygltf::Camera camera;
+    camera.name = "camera";
+    camera.type = "perspective";
+    camera.perspective.yfov = 2.0 * std::atan(0.5 * k.height / k.fy);
+    camera.perspective.aspectRatio = static_cast<double>(k.width) / k.height;
+    camera.perspective.znear = 0.01;
+    camera.perspective.zfar = 100.0;
+    tinygltf::Value::Object own;
+    own["fx"] = Number(k.fx);
+    own["fy"] = Number(k.fy);
+    own["cx"] = Number(k.cx);
+    own["cy"] = Number(k.cy);
+    own["width"] = Number(k.width);
+    own["height"] = Number(k.height);
+    tinygltf::Value::Object extras;
+    extras[kExtrasKey] = tinygltf::Value(own);
+    camera.extras = tinygltf::Value(extras);
+    gltf.cameras.push_back(camera);
+    tinygltf::Node node;
+    node.name = "camera";
+    node.camera = 0;
+    const Rigid3d& world_from_cam = scene.camera->world_from_cam;
+    SetPlacement(Rigid3d(world_from_cam.rotation * GltfCameraFromCv(), world_from_cam.translation),
+                 &node);
+    gltf.nodes.push_back(node);
+    children.push_back(static_cast<int>(gltf.nodes.size()) - 1);
+  }
+  for (const GltfPointLight& light : scene.point_lights) {
+    const double max_intensity = light.intensity.maxCoeff();
+    if (!(max_intensity >= 0.0) || !light.intensity.allFinite()) {
+      throw Error(where, "point light '" + light.name + "': intensity must be finite and >= 0");
+    }
+    tinygltf::Light l;
+    l.name = light.name;
+    l.type = "point";
+    l.intensity = kLumensPerWatt * max_intensity;
+    const Eigen::Vector3d color = max_intensity > 0.0
+                                      ? Eigen::Vector3d(light.intensity / max_intensity)
+                                      : Eigen::Vector3d::Ones();
+    l.color = {color.x(), color.y(), color.z()};
+    gltf.lights.push_back(l);
+    tinygltf::Node node;
+    node.name = light.name;
+    tinygltf::Value::Object reference;
+    reference["light"] = tinygltf::Value(static_cast<int>(gltf.lights.size()) - 1);
+    node.extensions[kLightsExtension] = tinygltf::Value(reference);
+    SetPlacement(Rigid3d(Eigen::Matrix3d::Identity(), light.position), &node);
+    gltf.nodes.push_back(node);
+    children.push_back(static_cast<int>(gltf.nodes.size()) - 1);
+  }
+  gltf.nodes[0].children = children;
+  tinygltf::Scene out;
+  out.name = "glassbench";
+  out.nodes = {0};
+  tinygltf::Value::Object own;
+  own["sky_color"] = Vector(scene.sky_color);
+  own["ambient"] = Vector(scene.ambient);
+  own["exposure"] = Number(scene.exposure);
+  tinygltf::Value::Object extras;
+  extras[kExtrasKey] = tinygltf::Value(own);
+  out.extras = tinygltf::Value(extras);
+  gltf.scenes.push_back(out);
+  gltf.defaultScene = 0;
+  Serialize(path, extension, gltf);
+}
+
+GltfScene ReadGltfScene(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  tinygltf::Model gltf;
+  LoadModel(path, &gltf);
+  Context ctx{where, &gltf};
+  GltfScene scene;
+  // Depth-first over the default scene's node tree, with each node's world matrix.
+  struct Pending {
+    int node;
+    Eigen::Matrix4d parent;
+    std::size_t depth;
+  };
+  std::vector<Pending> stack;
+  const std::vector<int> roots = RootNodes(gltf);
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+    stack.push_back({*it, Eigen::Matrix4d::Identity(), 0});
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const Pending p = stack.back();
+    stack.pop_back();
+    const std::string name = "node " + std::to_string(p.node);
+    if (p.node < 0 || p.node >= static_cast<int>(gltf.nodes.size())) {
+      throw Error(where, "node index " + std::to_string(p.node) + " out of range (the file has " +
+                             std::to_string(gltf.nodes.size()) + " nodes)");
+    }
+    // A node tree visits each node once; more visits than nodes means a cycle or shared children.
+    if (++visited > gltf.nodes.size() || p.depth >= SceneFlattener::kMaxNodeDepth) {
+      throw Error(where, name + ": the node tree has a cycle or is nested too deep");
+    }
+    const tinygltf::Node& node = gltf.nodes[p.node];
+    const Eigen::Matrix4d world = p.parent * LocalMatrix(ctx, node, p.node);
+    const Eigen::Matrix3d linear = world.topLeftCorner<3, 3>();
+    const bool rigid = (linear.transpose() * linear - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+                       linear.determinant() > 0.0;
+    if (node.mesh >= 0) {
+      if (node.mesh >= static_cast<int>(gltf.meshes.size())) {
+        throw Error(where, name + ": mesh " + std::to_string(node.mesh) + " out of range");
+      }
+      GltfSceneMesh& mesh = scene.meshes.emplace_back();
+      mesh.name = node.name;
+      mesh.model.name = node.name;
+      // A rigid placement stays the node's; any other transform is baked into the vertices.
+      SceneFlattener flattener(ctx, mesh.model);
+      flattener.AddMesh(node.mesh, rigid ? Eigen::Matrix4d::Identity() : world);
+      flattener.Finish();
+      mesh.model.material_class = ClassifyMaterials(mesh.model);
+      if (rigid) mesh.world_from_obj = Rigid3d(linear, world.topRightCorner<3, 1>());
+      for (const tinygltf::Primitive& primitive : gltf.meshes[node.mesh].primitives) {
+        if (primitive.material < 0) continue;
+        const tinygltf::Material& m = gltf.materials[primitive.material];
+        if (m.emissiveFactor.size() != 3) continue;
+        double strength = 1.0;
+        if (const tinygltf::Value* e = Extension(m, kEmissiveStrengthExtension))
+          strength = NumberOr(*e, "emissiveStrength", 1.0);
+        const Eigen::Vector3d emission =
+            strength *
+            Eigen::Vector3d(m.emissiveFactor[0], m.emissiveFactor[1], m.emissiveFactor[2]);
+        if (emission.maxCoeff() > 0.0) mesh.emission = emission;
+      }
+    }
+    if (node.camera >= 0 && !scene.camera) {
+      if (node.camera >= static_cast<int>(gltf.cameras.size())) {
+        throw Error(where, name + ": camera " + std::to_string(node.camera) + " out of range");
+      }
+      const tinygltf::Camera& c = gltf.cameras[node.camera];
+      if (c.type != "perspective") {
+        throw Error(where, name + ": camera type '" + c.type + "' (expected perspective)");
+      }
+      if (!rigid) throw Error(where, name + ": a camera node's transform must be rigid");
+      GltfCamera camera;
+      camera.yfov = c.perspective.yfov;
+      camera.aspect_ratio = c.perspective.aspectRatio;
+      camera.world_from_cam =
+          Rigid3d(linear * GltfCameraFromCv(), Eigen::Vector3d(world.topRightCorner<3, 1>()));
+      const tinygltf::Value& own = OwnExtras(c.extras);
+      CameraIntrinsics& k = camera.intrinsics;
+      k.width = static_cast<int>(NumberOr(own, "width", 0.0));
+      k.height = static_cast<int>(NumberOr(own, "height", 0.0));
+      k.fy = NumberOr(own, "fy", k.height > 0 ? 0.5 * k.height / std::tan(0.5 * camera.yfov) : 0.0);
+      k.fx = NumberOr(own, "fx", k.fy);
+      k.cx = NumberOr(own, "cx", 0.5 * k.width - 0.5);
+      k.cy = NumberOr(own, "cy", 0.5 * k.height - 0.5);
+      scene.camera = camera;
+    }
+    if (const auto it = node.extensions.find(kLightsExtension); it != node.extensions.end()) {
+      const int index = static_cast<int>(NumberOr(it->second, "light", -1.0));
+      if (index < 0 || index >= static_cast<int>(gltf.lights.size())) {
+        throw Error(where, name + ": KHR_lights_punctual light " + std::to_string(index) +
+                               " out of range (the file has " + std::to_string(gltf.lights.size()) +
+                               " lights)");
+      }
+      const tinygltf::Light& l = gltf.lights[index];
+      if (l.type == "point") {
+        GltfPointLight light;
+        light.name = l.name;
+        light.position = world.topRightCorner<3, 1>();
+        Eigen::Vector3d color = Eigen::Vector3d::Ones();
+        if (l.color.size() == 3) color = Eigen::Vector3d(l.color[0], l.color[1], l.color[2]);
+        light.intensity = l.intensity / kLumensPerWatt * color;
+        scene.point_lights.push_back(light);
+      }
+    }
+    for (auto child = node.children.rbegin(); child != node.children.rend(); ++child)
+      stack.push_back({*child, world, p.depth + 1});
+  }
+  if (!gltf.scenes.empty()) {
+    const int index =
+        gltf.defaultScene >= 0 && gltf.defaultScene < static_cast<int>(gltf.scenes.size())
+            ? gltf.defaultScene
+            : 0;
+    const tinygltf::Value& own = OwnExtras(gltf.scenes[index].extras);
+    scene.sky_color = VectorOr(own, "sky_color", scene.sky_color);
+    scene.ambient = VectorOr(own, "ambient", scene.ambient);
+    scene.exposure = NumberOr(own, "exposure", scene.exposure);
+  }
+  return scene;
 }
 
 }  // namespace glassbench::datasets
