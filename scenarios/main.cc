@@ -370,6 +370,15 @@ int main(int argc, char** argv) {
                    "(0: every pixel)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 255.0));
+  std::string render_shadow_rays = "refracted";
+  render
+      ->add_option("--shadow-rays", render_shadow_rays,
+                   "Shadow rays through glass: refracted (the light's path traced back through "
+                   "each interface; it arrives only where that path still reaches the light) or "
+                   "straight (through the glass unbent, Fresnel and Beer only: the images before "
+                   "issue 21; docs/pathtrace.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"refracted", "straight"}));
   render->add_flag("--preview", render_options.scene.preview,
                    "Write a contact sheet per frame into OUT/preview/");
   bool render_quiet = false;
@@ -587,7 +596,7 @@ int main(int argc, char** argv) {
       if (gs::IsSuiteFile(render_options.scene_file)) {
         RejectWithSuite(*render,
                         {"--frames", "--seed", "--scene-id", "--spp", "--area-light-rays",
-                         "--adaptive", "--adaptive-threshold", "--preview"},
+                         "--adaptive", "--adaptive-threshold", "--shadow-rays", "--preview"},
                         "a scene file");
         return suite_stage(render_options.scene_file.string(), gs::SuiteStage::kRender,
                            render_options.out, render_options.scene.threads, render_quiet,
@@ -596,6 +605,7 @@ int main(int argc, char** argv) {
       RejectShardWithoutSuite(*render);
       render_options.scene.progress = !render_quiet && show_progress;
       render_options.scene.adaptive = render_adaptive == "on";
+      render_options.scene.refracted_shadow_rays = render_shadow_rays == "refracted";
       if (*render_seed_option) render_options.seed = render_seed;
       return gs::RenderCommand(render_options, std::cout, std::cerr);
     }

@@ -3,7 +3,7 @@
 #
 #   blender -b --factory-startup -P scripts/pathtrace_check.py -- SCENE.gltf OUT_DIR \
 #       [--spp 64] [--seed 0] [--threads 2] [--light-radius 0.01] [--diffuse-bounces 1] \
-#       [--filter box|blackman-harris] [--crop X0 Y0 X1 Y1]
+#       [--filter box|blackman-harris] [--brdf lambert|principled] [--crop X0 Y0 X1 Y1]
 #
 # Writes OUT_DIR/cycles.png (the beauty image, 8-bit sRGB, glassbench's exposure), OUT_DIR/glass.png
 # (the glass objects' silhouette: 255 where a camera ray's first hit is glass, anti-aliased),
@@ -25,6 +25,7 @@
 # - the environment: rays leaving the scene see the sky colour, while diffuse surfaces are lit by
 #   a world of radiance `ambient` (glassbench's constant fill term albedo * ambient is what a
 #   uniform world of that radiance gives an unoccluded Lambertian surface);
+# - opaque surfaces: a Lambertian Diffuse BSDF of the same base colour (`--brdf`);
 # - view transform Standard (sRGB), exposure log2(exposure) stops, no denoising, no adaptive
 #   sampling, no clamping, no glossy filter (they bias caustics), a fixed seed.
 import argparse
@@ -60,6 +61,9 @@ def parse_args():
     p.add_argument("--filter", choices=["box", "blackman-harris"], default="box",
                    help="pixel filter: box 1 px (glassbench's) or Cycles' default "
                         "Blackman-Harris 1.5 px")
+    p.add_argument("--brdf", choices=["lambert", "principled"], default="lambert",
+                   help="opaque surfaces: Lambertian (glassbench's, default) or the importer's "
+                        "Principled BSDF")
     p.add_argument("--crop", type=int, nargs=4, metavar=("X0", "Y0", "X1", "Y1"),
                    help="render only this pixel rectangle (top-left origin, exclusive end); "
                         "the rest of the image stays black")
@@ -105,6 +109,28 @@ def make_glass_sharp(material):
             c = list(node.inputs["Color"].default_value)
             node.inputs["Color"].default_value = tuple(
                 [max(0.0, 1.0 + math.log(max(v, 1e-12))) for v in c[:3]] + [1.0])
+
+
+def make_lambertian(material):
+    """glassbench's opaque surfaces are Lambertian (plus a faint Phong lobe); the importer's
+    Principled BSDF adds a Fresnel specular layer and Disney's retro-reflective diffuse, several per
+    cent brighter at the grazing views of the table. A Diffuse BSDF fed by the same base colour
+    (texture or factor); emission, where there is one, stays."""
+    tree = node_tree_of(material)
+    principled = next((n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"), None)
+    output = next((n for n in tree.nodes if n.type == "OUTPUT_MATERIAL"), None)
+    if principled is None or output is None:
+        return
+    if principled.inputs["Emission Strength"].default_value > 0.0 and \
+            max(principled.inputs["Emission"].default_value[:3]) > 0.0:
+        return
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    base = principled.inputs["Base Color"]
+    if base.is_linked:
+        tree.links.new(base.links[0].from_socket, diffuse.inputs["Color"])
+    else:
+        diffuse.inputs["Color"].default_value = base.default_value
+    tree.links.new(diffuse.outputs["BSDF"], output.inputs["Surface"])
 
 
 def emission_material(name, strength, color=(1.0, 1.0, 1.0)):
@@ -220,6 +246,10 @@ def main():
                     make_glass_sharp(m)
         else:
             other_objects.append(o)
+            if a.brdf == "lambert":
+                for m in mats:
+                    if m is not None:
+                        make_lambertian(m)
     set_world(own["sky_color"], own["ambient"])
 
     scene.render.engine = "CYCLES"
@@ -264,7 +294,7 @@ def main():
 
     info = {"gltf": os.path.basename(a.gltf), "spp": a.spp, "seed": a.seed, "threads": a.threads,
             "light_radius_m": a.light_radius, "diffuse_bounces": a.diffuse_bounces,
-            "filter": a.filter, "crop": a.crop, "blender": bpy.app.version_string,
+            "filter": a.filter, "brdf": a.brdf, "crop": a.crop, "blender": bpy.app.version_string,
             "glass_objects": sorted(o.name for o in glass_objects)}
     if not a.masks_only:
         info["seconds"] = render(os.path.join(os.path.abspath(a.out_dir), "cycles.png"), a.spp)

@@ -130,12 +130,14 @@ cv::Mat ContactSheet(const sim::RenderedFrame& frame) {
 // the render settings that change the images, the models' hash (a model file may change under the
 // same name) and the program.
 std::string RenderSettingsJson(const RenderSceneOptions& options, const std::string& models_hash) {
-  return nlohmann::ordered_json{{"samples_per_pixel", options.samples_per_pixel},
-                                {"area_light_rays", options.area_light_rays},
-                                {"adaptive", options.adaptive},
-                                {"adaptive_threshold", options.adaptive_threshold},
-                                {"models", models_hash},
-                                {"program", internal::StageCodeHash(internal::Stage::kRender)}}
+  return nlohmann::ordered_json{
+      {"samples_per_pixel", options.samples_per_pixel},
+      {"area_light_rays", options.area_light_rays},
+      {"adaptive", options.adaptive},
+      {"adaptive_threshold", options.adaptive_threshold},
+      {"shadow_rays", options.refracted_shadow_rays ? "refracted" : "straight"},
+      {"models", models_hash},
+      {"program", internal::StageCodeHash(internal::Stage::kRender)}}
       .dump();
 }
 
@@ -296,6 +298,7 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   render_options.rgb.primary_area_light_samples = options.area_light_rays;
   render_options.rgb.adaptive = options.adaptive;
   render_options.rgb.adaptive_threshold = options.adaptive_threshold;
+  render_options.rgb.refracted_shadow_rays = options.refracted_shadow_rays;
   const sim::Renderer renderer(models, render_options);
 
   datasets::DatasetWriter writer(root, DatasetCameraOf(description), options.split);

@@ -95,6 +95,7 @@ struct LightQuery {
   double scale = 0.0;                        // cos / r^2 (and the area-light measure)
   const Eigen::Vector3d* emitted = nullptr;  // intensity or radiance of the light
   Eigen::Vector3d shadow = Eigen::Vector3d::Ones();
+  int area = -1;  // the area light (index into Scene::area_lights), or -1 for a point light
 };
 
 // The transmittance of a shadow ray over the glass surfaces along it, in order: the arithmetic
@@ -179,7 +180,7 @@ class Whitted {
     OpaqueSetup(hit, direction, depth, &point);
     // Ray by ray: behind glass most of these shadow rays are blocked (measured: an occlusion
     // pre-test as for the camera-ray packets makes the frame 40 % slower).
-    for (LightQuery& q : queries_) q.shadow = ShadowTransmittance(q.origin, q.wi, q.r);
+    for (LightQuery& q : queries_) q.shadow = ShadowTransmittance(q.origin, q.wi, q.r, q.area);
     return OpaqueFinish(hit, direction, depth, weight, &point);
   }
 
@@ -231,11 +232,17 @@ class Whitted {
     return false;
   }
 
-  // Transmittance (RGB) from `origin` along `direction` over `distance` metres: 0 behind an opaque
-  // surface, the product of (1 - Fresnel) and absorption over glass (the shadow ray is not
-  // refracted).
+  // Transmittance (RGB) of a shadow ray from `origin` along `direction` toward a light sample
+  // `distance` metres away (area light `area`, or a point light when -1): 0 behind an opaque
+  // surface, else over the glass on the way the product of (1 - Fresnel) and Beer absorption.
+  // With RgbOptions::refracted_shadow_rays the ray is refracted at each glass interface (the
+  // light's path traced backwards) and arrives only where that path still reaches the light
+  // (RefractedShadowTransmittance); otherwise it goes straight through the glass.
   Eigen::Vector3d ShadowTransmittance(Eigen::Vector3d origin, const Eigen::Vector3d& direction,
-                                      double distance) const {
+                                      double distance, int area) const {
+    if (options_.refracted_shadow_rays) {
+      return RefractedShadowTransmittance(origin, direction, distance, area);
+    }
     if constexpr (std::is_same_v<Tracer, RayScene>) {
       // All glass surfaces of the segment in one traversal instead of one per interface (the
       // same factors, in the same order along the ray).
@@ -263,6 +270,66 @@ class Whitted {
       if (transmittance.maxCoeff() <= 0.0) return Eigen::Vector3d::Zero();
       distance -= hit.t;
       origin = OffsetRayOrigin(hit.point, hit.normal, direction, options_.ray_epsilon);
+    }
+    return Eigen::Vector3d::Zero();
+  }
+
+  // The shadow ray refracted through the glass on its way, interface by interface (total internal
+  // reflection blocks it: the light would need a reflected path). Past the last interface its
+  // direction must still reach the light: an area light's parallelogram, hit by the refracted ray
+  // (the deterministic caustic path of a light of finite size, without the change of solid angle
+  // the glass causes), or, for a point light, which no bent ray hits exactly, a direction within
+  // RgbOptions::shadow_refraction_tolerance_deg of the light's (full transmittance up to the
+  // tolerance, falling linearly to 0 at twice it): a thin pane or a thin curved wall, which deflect
+  // the light by a fraction of a degree, pass it as before; lens-like parts (stems, bases, thick
+  // bottoms, the rims seen edge-on by the light) send it elsewhere (the caustic a Whitted tracer
+  // cannot place) and leave their shadow dark.
+  Eigen::Vector3d RefractedShadowTransmittance(const Eigen::Vector3d& start,
+                                               const Eigen::Vector3d& start_direction,
+                                               double distance, int area) const {
+    Eigen::Vector3d origin = start, direction = start_direction;
+    // Where the light sample is: the point light's position, or the sample on the area light.
+    const Eigen::Vector3d target = start + distance * start_direction;
+    Eigen::Vector3d transmittance = Eigen::Vector3d::Ones();
+    bool bent = false;
+    double t_max = distance;
+    for (int crossings = 0; crossings <= options_.max_shadow_interfaces; ++crossings) {
+      const SurfaceHit hit = tracer_.Intersect(origin, direction, 0.0, t_max);
+      if (!hit.hit()) {
+        if (!bent) return transmittance;
+        if (area >= 0) {
+          const AreaLight& light = scene_.area_lights[static_cast<std::size_t>(area)];
+          const double t = IntersectAreaLight(light, area_geometry_[static_cast<std::size_t>(area)],
+                                              origin, direction, 0.0, 1e30);
+          return t > 0.0 ? transmittance : Eigen::Vector3d::Zero();
+        }
+        const Eigen::Vector3d to_light = target - origin;
+        const double length = to_light.norm();
+        if (!(length > 0.0)) return transmittance;
+        const double cos_angle = std::clamp(direction.dot(to_light) / length, -1.0, 1.0);
+        const double angle_deg = std::acos(cos_angle) * (180.0 / std::numbers::pi);
+        const double tolerance = options_.shadow_refraction_tolerance_deg;
+        const double weight =
+            tolerance > 0.0 ? std::clamp(2.0 - angle_deg / tolerance, 0.0, 1.0) : 0.0;
+        return weight * transmittance;
+      }
+      GB_CHECK(hit.material != nullptr);
+      if (hit.material->kind != datasets::SurfaceKind::kDielectric) return Eigen::Vector3d::Zero();
+      const DielectricEvent event = AtDielectric(hit, direction, hit.material->ior_visible);
+      if (event.total_internal_reflection) return Eigen::Vector3d::Zero();
+      transmittance *= 1.0 - event.reflectance;
+      if (!hit.front_face) {
+        transmittance =
+            transmittance.cwiseProduct(BeerLambert(hit.material->absorption_per_m, hit.t));
+      }
+      if (transmittance.maxCoeff() <= 0.0) return Eigen::Vector3d::Zero();
+      origin = OffsetRayOrigin(hit.point, hit.normal, event.refracted, options_.ray_epsilon);
+      direction = event.refracted;
+      bent = true;
+      // On to the light: as far as its sample along the new direction (its plane for an area
+      // light), at least past the sample's distance so that nothing beyond it blocks.
+      const double along = (target - origin).dot(direction);
+      t_max = along > 0.0 ? along : (target - origin).norm();
     }
     return Eigen::Vector3d::Zero();
   }
@@ -331,6 +398,7 @@ class Whitted {
         if (cos_x <= 0.0 || geometric.dot(wi) <= 0.0 || cos_l <= 0.0) continue;
         LightQuery& q = queries_.emplace_back();
         q.slot = first_slot + k;
+        q.area = static_cast<int>(l);
         q.origin = OffsetRayOrigin(hit.point, hit.normal, wi, options_.ray_epsilon);
         q.wi = wi;
         q.r = r;
@@ -459,7 +527,7 @@ class Whitted {
       if (lobe * light.intensity.maxCoeff() / (r * r) < 1e-6) continue;
       const double fresnel = FresnelDielectric(std::clamp(wi.dot(half), 0.0, 1.0), 1.0, ior);
       const Eigen::Vector3d shadow = ShadowTransmittance(
-          OffsetRayOrigin(hit.point, hit.normal, wi, options_.ray_epsilon), wi, r);
+          OffsetRayOrigin(hit.point, hit.normal, wi, options_.ray_epsilon), wi, r, -1);
       radiance += fresnel * lobe * cos_l / (r * r) * light.intensity.cwiseProduct(shadow);
     }
     return radiance;
@@ -541,6 +609,9 @@ bool RgbOptions::IsValid(std::string* error) const {
     message << "ray_epsilon must lie in (0, 0.01) m (got " << ray_epsilon << ")";
   } else if (max_shadow_interfaces < 0) {
     message << "max_shadow_interfaces must be >= 0 (got " << max_shadow_interfaces << ")";
+  } else if (!(shadow_refraction_tolerance_deg >= 0.0 && shadow_refraction_tolerance_deg <= 90.0)) {
+    message << "shadow_refraction_tolerance_deg must lie in [0, 90] (got "
+            << shadow_refraction_tolerance_deg << ")";
   } else if (split_depth < 0) {
     message << "split_depth must be >= 0 (got " << split_depth << ")";
   } else if (!(split_min_weight >= 0.0)) {
@@ -680,7 +751,7 @@ class BlockTracer {
       for (int i = 0; i < 16; ++i) {
         if (!occluded_[i]) continue;
         LightQuery& q = queries_[i][static_cast<std::size_t>(of[i])];
-        q.shadow = whitted_[i]->ShadowTransmittance(q.origin, q.wi, q.r);
+        q.shadow = whitted_[i]->ShadowTransmittance(q.origin, q.wi, q.r, q.area);
       }
     }
     for (int i = 0; i < 16; ++i) {

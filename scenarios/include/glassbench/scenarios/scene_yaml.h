@@ -70,6 +70,9 @@ struct RenderSceneOptions {
   // it buys does not pay for changing every reproduction's images; docs/simulator.md, Speed).
   bool adaptive = false;
   double adaptive_threshold = 6.0;
+  // RgbOptions::refracted_shadow_rays: false for the straight shadow rays of glassbench before
+  // issue 21 (docs/pathtrace.md, before/after figures).
+  bool refracted_shadow_rays = true;
   int threads = 0;
   bool preview = false;
   bool progress = true;

@@ -54,6 +54,22 @@ struct RgbOptions {
   double ray_epsilon = 1e-5;
   // Glass interfaces a shadow ray passes before it counts as blocked.
   int max_shadow_interfaces = 16;
+  // Shadow rays through glass (docs/pathtrace.md, bias (a)). true: refracted at each interface as
+  // the light's path traced backwards, with the Fresnel and Beer factors of that path; the light
+  // arrives only where the bent path still reaches it: an area light's parallelogram, or a point
+  // light within shadow_refraction_tolerance_deg of its direction (weight 1 up to the tolerance,
+  // falling linearly to 0 at twice it). Glass that bends the light away (stems, bases, thick
+  // walls, rims the light grazes) then casts a dark shadow, thin walls a light one, where the
+  // straight rays of false (Whitted's usual shadow rays: not refracted, Fresnel and Beer only)
+  // let a point light through every glass nearly unchanged (a bright hole in the wine glass's
+  // shadow, 0.69 of the lit surround against Cycles' 0.xx). Neither makes the caustics: the light
+  // that glass focuses elsewhere.
+  bool refracted_shadow_rays = true;
+  // Degrees: how far a refracted shadow ray may point off a point light and still count as
+  // reaching it. A point light has no size; this stands for the spread a real lamp and the
+  // surface's roughness give the light through glass. 1 deg: a 3 mm glass pane or a 0.5 mm PET
+  // wall of 32 mm radius deflect by far less, a wine glass's stem by tens of degrees.
+  double shadow_refraction_tolerance_deg = 1.0;
   // The ray tree of glass (Whitted's full tree made the glass pixels 87 % of a frame's cost).
   // Dielectric hits at a depth below `split_depth` (the camera ray's hit is depth 0) trace both the
   // Fresnel-weighted reflected and refracted ray, and so do deeper ones whose weaker branch keeps a
