@@ -18,7 +18,8 @@
 #                   point light without the glass, not with it as an opaque body; glass pixels
 #                   excluded), glassbench and Cycles, and each as a fraction of the mean just
 #                   outside the shadow (a 3 px ring of lit surface)
-# Exit 2 with a message for missing or mismatched files.
+# Exit 2 with a message for missing or mismatched files; exit 1 when one of the --min-iou,
+# --max-exposure-error, --min-edge-corr expectations fails.
 import argparse
 import json
 import os
@@ -98,6 +99,11 @@ def main():
     p.add_argument("--reference", help="a second Cycles folder: also compare cycles_dir's image "
                                        "with its cycles.png (noise of the path tracer)")
     p.add_argument("--json", help="write the figures to this file")
+    p.add_argument("--min-iou", type=float, help="exit 1 when the silhouette IoU is below this")
+    p.add_argument("--max-exposure-error", type=float,
+                   help="exit 1 when |exposure - 1| (glassbench against cycles_dir) exceeds this")
+    p.add_argument("--min-edge-corr", type=float,
+                   help="exit 1 when the edge gradient correlation is below this")
     a = p.parse_args()
     name = "%06d.png" % a.image
     gb = read(os.path.join(a.scene_dir, "rgb", name))
@@ -144,6 +150,18 @@ def main():
     if a.json:
         with open(a.json, "w", encoding="utf-8") as out:
             json.dump(figures, out, indent=1)
+    f = figures["glassbench_vs_cycles"]
+    failed = []
+    if a.min_iou is not None and not figures["silhouette_iou"] >= a.min_iou:
+        failed.append("silhouette IoU %.3f < %g" % (figures["silhouette_iou"], a.min_iou))
+    if a.max_exposure_error is not None and not abs(f["exposure"] - 1.0) <= a.max_exposure_error:
+        failed.append("exposure %.3f off 1 by more than %g" % (f["exposure"], a.max_exposure_error))
+    if a.min_edge_corr is not None and not f["edge_grad_corr"] >= a.min_edge_corr:
+        failed.append("edge gradient correlation %.3f < %g" % (f["edge_grad_corr"], a.min_edge_corr))
+    for message in failed:
+        sys.stderr.write("pathtrace_compare.py: expectation failed: %s\n" % message)
+    if failed:
+        sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -69,6 +69,15 @@ if(GLASSBENCH_BUILD_TESTS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/full_disk_test.sh $<TARGET_FILE:glassbench>
                      ${PROJECT_SOURCE_DIR}/scenarios/suites/smoke.yaml ${PROJECT_BINARY_DIR}/full_disk)
     set_tests_properties(full_disk PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+    # glassbench's RGB light transport against Blender Cycles (docs/pathtrace.md), only where
+    # blender is installed (optional: nothing else needs it).
+    find_program(GLASSBENCH_BLENDER blender)
+    if(GLASSBENCH_BLENDER)
+      add_test(NAME pathtrace_check
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pathtrace_check.sh $<TARGET_FILE:glassbench>
+                       ${PROJECT_BINARY_DIR}/pathtrace_check ${GLASSBENCH_BLENDER})
+      set_tests_properties(pathtrace_check PROPERTIES LABELS pathtrace SKIP_RETURN_CODE 77 TIMEOUT 300)
+    endif()
   endif()
 
   # The fuzz targets of every reader; ctest replays their corpora (label fuzz).
