@@ -193,7 +193,9 @@ BENCHMARK(BM_RenderSensorVariant)
 // One stage of the frame alone (range(0): threads, range(1): 0 RGB with every sample on every
 // pixel, 1 ground truth, 2 sensor depth, 3 RGB with every area-light stratum on every pixel
 // sample, RgbOptions::primary_area_light_samples = 0, against the default 1, 4 RGB with adaptive
-// sampling), each including the per-frame
+// sampling, 5 the same with coherent camera packets, 6 RGB with the straight shadow rays of before
+// issue 21, RgbOptions::refracted_shadow_rays = false, against 0's refracted ones), each including
+// the per-frame
 // SetScene (instance BVH commit), to see where the time goes.
 void BM_RenderStage(benchmark::State& state) {
   sim::RenderOptions options;
@@ -205,18 +207,24 @@ void BM_RenderStage(benchmark::State& state) {
   if (stage == 3) options.rgb.primary_area_light_samples = 0;
   options.rgb.adaptive = stage == 4 || stage == 5;
   options.rgb.coherent_camera_packets = stage == 5;
+  options.rgb.refracted_shadow_rays = stage != 6;
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
   for (auto _ : state) {
     sim::RenderedFrame frame = renderer.Render(scene, 1, 0, 7);
     benchmark::DoNotOptimize(frame.observation.rgb.data);
   }
-  static const char* const kNames[] = {
-      "rgb", "ground_truth", "depth", "rgb_all_area_rays", "rgb_adaptive", "rgb_adaptive_coherent"};
+  static const char* const kNames[] = {"rgb",
+                                       "ground_truth",
+                                       "depth",
+                                       "rgb_all_area_rays",
+                                       "rgb_adaptive",
+                                       "rgb_adaptive_coherent",
+                                       "rgb_straight_shadows"};
   state.SetLabel(kNames[stage]);
 }
 BENCHMARK(BM_RenderStage)
-    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4, 5}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4, 5, 6}})
     ->ArgNames({"threads", "stage"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

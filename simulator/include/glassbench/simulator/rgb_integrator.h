@@ -3,8 +3,9 @@
 // splits into a Fresnel-weighted reflected and refracted ray (total internal reflection sends all
 // of it back), with Beer-Lambert absorption over the path inside the glass; diffuse and
 // Phong-specular surfaces are shaded by the point lights and stratified samples of the area lights,
-// with shadow rays that pass through glass, multiplied by its Fresnel transmittance and absorption
-// (shadow rays are not refracted, as usual for Whitted). Rays that leave the scene see the sky
+// with shadow rays that pass through glass, multiplied by its Fresnel transmittance and absorption,
+// refracted at each interface (RgbOptions::refracted_shadow_rays: the light arrives where the bent
+// path still reaches it; no caustics). Rays that leave the scene see the sky
 // colour; area lights are visible in reflections and through glass (they are the highlights of
 // glass), point lights give a Blinn-Phong highlight weighted by the Fresnel reflectance on glass.
 // Beyond the first glass hits the tree is pruned deterministically to its stronger branches
@@ -59,11 +60,12 @@ struct RgbOptions {
   // arrives only where the bent path still reaches it: an area light's parallelogram, or a point
   // light within shadow_refraction_tolerance_deg of its direction (weight 1 up to the tolerance,
   // falling linearly to 0 at twice it). Glass that bends the light away (stems, bases, thick
-  // walls, rims the light grazes) then casts a dark shadow, thin walls a light one, where the
-  // straight rays of false (Whitted's usual shadow rays: not refracted, Fresnel and Beer only)
-  // let a point light through every glass nearly unchanged (a bright hole in the wine glass's
-  // shadow, 0.69 of the lit surround against Cycles' 0.xx). Neither makes the caustics: the light
-  // that glass focuses elsewhere.
+  // walls, rims the light grazes) then casts a dark shadow, thin walls a light one. The straight
+  // rays of false (Whitted's usual shadow rays: not refracted, Fresnel and Beer only)
+  // met the inner surface at the outer angle: false total internal reflection beyond 41.8 deg, a
+  // black shadow with a bright hole where the light met the walls steeply (docs/pathtrace.md: the
+  // glass shadow of its point-light scene 0.08 of the lit surround straight, 0.26 refracted, Cycles
+  // 0.42 with caustics). Neither makes the caustics: the light that glass focuses elsewhere.
   bool refracted_shadow_rays = true;
   // Degrees: how far a refracted shadow ray may point off a point light and still count as
   // reaching it. A point light has no size; this stands for the spread a real lamp and the
