@@ -58,6 +58,9 @@ def parse_args():
     p.add_argument("--diffuse-bounces", type=int, default=1,
                    help="Cycles max diffuse bounces (1: caustics onto diffuse surfaces and one "
                         "bounce of indirect light; 0: direct light only, no caustics)")
+    p.add_argument("--max-bounces", type=int, default=24,
+                   help="Cycles max (and glossy, transmission) bounces (default 24; glassbench's "
+                        "RgbOptions::max_bounces is 8)")
     p.add_argument("--filter", choices=["box", "blackman-harris"], default="box",
                    help="pixel filter: box 1 px (glassbench's) or Cycles' default "
                         "Blackman-Harris 1.5 px")
@@ -264,10 +267,10 @@ def main():
     c.blur_glossy = 0.0
     c.caustics_reflective = True
     c.caustics_refractive = True
-    c.max_bounces = 24
+    c.max_bounces = a.max_bounces
     c.diffuse_bounces = a.diffuse_bounces
-    c.glossy_bounces = 16
-    c.transmission_bounces = 24
+    c.glossy_bounces = min(16, a.max_bounces)
+    c.transmission_bounces = a.max_bounces
     c.transparent_max_bounces = 8
     c.volume_bounces = 0
     c.pixel_filter_type = "BOX" if a.filter == "box" else "BLACKMAN_HARRIS"
@@ -294,6 +297,7 @@ def main():
 
     info = {"gltf": os.path.basename(a.gltf), "spp": a.spp, "seed": a.seed, "threads": a.threads,
             "light_radius_m": a.light_radius, "diffuse_bounces": a.diffuse_bounces,
+            "max_bounces": a.max_bounces,
             "filter": a.filter, "brdf": a.brdf, "crop": a.crop, "blender": bpy.app.version_string,
             "glass_objects": sorted(o.name for o in glass_objects)}
     if not a.masks_only:

@@ -194,7 +194,8 @@ BENCHMARK(BM_RenderSensorVariant)
 // pixel, 1 ground truth, 2 sensor depth, 3 RGB with every area-light stratum on every pixel
 // sample, RgbOptions::primary_area_light_samples = 0, against the default 1, 4 RGB with adaptive
 // sampling, 5 the same with coherent camera packets, 6 RGB with the straight shadow rays of before
-// issue 21, RgbOptions::refracted_shadow_rays = false, against 0's refracted ones), each including
+// issue 21, RgbOptions::refracted_shadow_rays = false, against 0's refracted ones, 7 RGB with
+// RenderOptions::max_bounces 8, the default before issue 21, against 0's 16), each including
 // the per-frame
 // SetScene (instance BVH commit), to see where the time goes.
 void BM_RenderStage(benchmark::State& state) {
@@ -208,6 +209,7 @@ void BM_RenderStage(benchmark::State& state) {
   options.rgb.adaptive = stage == 4 || stage == 5;
   options.rgb.coherent_camera_packets = stage == 5;
   options.rgb.refracted_shadow_rays = stage != 6;
+  if (stage == 7) options.max_bounces = 8;
   const sim::Renderer renderer(Models(), options);
   const sim::Scene scene = BenchScene();
   for (auto _ : state) {
@@ -220,11 +222,12 @@ void BM_RenderStage(benchmark::State& state) {
                                        "rgb_all_area_rays",
                                        "rgb_adaptive",
                                        "rgb_adaptive_coherent",
-                                       "rgb_straight_shadows"};
+                                       "rgb_straight_shadows",
+                                       "rgb_8_bounces"};
   state.SetLabel(kNames[stage]);
 }
 BENCHMARK(BM_RenderStage)
-    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4, 5, 6}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4, 5, 6, 7}})
     ->ArgNames({"threads", "stage"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

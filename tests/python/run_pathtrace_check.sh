@@ -3,7 +3,7 @@
 # time): exports scenarios/scenes/pathtrace_check.yaml as glTF, renders it with glassbench (16 spp)
 # and with Blender Cycles (16 spp, direct light: the like-for-like setting of docs/pathtrace.md)
 # and compares them (scripts/pathtrace_compare.py): the glass silhouettes must agree (IoU >= 0.9),
-# the exposure within 15 % and the edges' gradients correlate (>= 0.6; 0.84 against 1024 spp,
+# the exposure within 15 % and the edges' gradients correlate (>= 0.6; 0.95 against 1024 spp,
 # docs/pathtrace.md). About 30 s. Exit 77 (skipped) without blender, numpy or cv2.
 set -euo pipefail
 glassbench=$1

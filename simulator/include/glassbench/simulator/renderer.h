@@ -32,8 +32,11 @@ struct RenderOptions {
   // quarter of the cost of 16. Replaces rgb.samples_per_pixel.
   int samples_per_pixel = 4;
   // Longest chain of reflections/refractions after the camera ray; 8 crosses two glasses (four
-  // walls, two interfaces each). Replaces rgb.max_bounces.
-  int max_bounces = 8;
+  // walls, two interfaces each), but near a silhouette the light runs along a thin wall by total
+  // internal reflection: 8 cut those paths and left the rims too dark (the edge gradient
+  // correlation with a 1024-spp Cycles reference 0.84, with 16 0.95, Cycles at 16 spp 0.94;
+  // docs/pathtrace.md, bias (d)). 24 gives what 16 gives. Replaces rgb.max_bounces.
+  int max_bounces = 16;
   // Threads of the rendering arena and of Embree's BVH builds; 0 = all cores. Results never depend
   // on it.
   int threads = 0;

@@ -36,8 +36,10 @@ struct RgbOptions {
   // edges at a quarter of 16's cost.
   int samples_per_pixel = 4;
   // Longest chain of reflections and refractions after the camera ray. 8 lets a ray cross the four
-  // walls of a glass in front of a glass and come out (each wall is two interfaces).
-  int max_bounces = 8;
+  // walls of a glass in front of a glass and come out (each wall is two interfaces); 16 also
+  // follows the light that total internal reflection guides along a thin wall near a silhouette
+  // (RenderOptions::max_bounces, docs/pathtrace.md bias (d)).
+  int max_bounces = 16;
   // A branch whose weight (product of Fresnel factors and absorption, max over RGB) falls below
   // this is not traced; 1e-3 is below the 8-bit quantisation of a white surface after gamma.
   double min_weight = 1e-3;
