@@ -3,8 +3,9 @@
 // splits into a Fresnel-weighted reflected and refracted ray (total internal reflection sends all
 // of it back), with Beer-Lambert absorption over the path inside the glass; diffuse and
 // Phong-specular surfaces are shaded by the point lights and stratified samples of the area lights,
-// with shadow rays that pass through glass, multiplied by its Fresnel transmittance and absorption
-// (shadow rays are not refracted, as usual for Whitted). Rays that leave the scene see the sky
+// with shadow rays that pass through glass, multiplied by its Fresnel transmittance and absorption,
+// refracted at each interface (RgbOptions::refracted_shadow_rays: the light arrives where the bent
+// path still reaches it; no caustics). Rays that leave the scene see the sky
 // colour; area lights are visible in reflections and through glass (they are the highlights of
 // glass), point lights give a Blinn-Phong highlight weighted by the Fresnel reflectance on glass.
 // Beyond the first glass hits the tree is pruned deterministically to its stronger branches
@@ -35,8 +36,10 @@ struct RgbOptions {
   // edges at a quarter of 16's cost.
   int samples_per_pixel = 4;
   // Longest chain of reflections and refractions after the camera ray. 8 lets a ray cross the four
-  // walls of a glass in front of a glass and come out (each wall is two interfaces).
-  int max_bounces = 8;
+  // walls of a glass in front of a glass and come out (each wall is two interfaces); 16 also
+  // follows the light that total internal reflection guides along a thin wall near a silhouette
+  // (RenderOptions::max_bounces, docs/pathtrace.md bias (d)).
+  int max_bounces = 16;
   // A branch whose weight (product of Fresnel factors and absorption, max over RGB) falls below
   // this is not traced; 1e-3 is below the 8-bit quantisation of a white surface after gamma.
   double min_weight = 1e-3;
@@ -54,6 +57,23 @@ struct RgbOptions {
   double ray_epsilon = 1e-5;
   // Glass interfaces a shadow ray passes before it counts as blocked.
   int max_shadow_interfaces = 16;
+  // Shadow rays through glass (docs/pathtrace.md, bias (a)). true: refracted at each interface as
+  // the light's path traced backwards, with the Fresnel and Beer factors of that path; the light
+  // arrives only where the bent path still reaches it: an area light's parallelogram, or a point
+  // light within shadow_refraction_tolerance_deg of its direction (weight 1 up to the tolerance,
+  // falling linearly to 0 at twice it). Glass that bends the light away (stems, bases, thick
+  // walls, rims the light grazes) then casts a dark shadow, thin walls a light one. The straight
+  // rays of false (Whitted's usual shadow rays: not refracted, Fresnel and Beer only)
+  // met the inner surface at the outer angle: false total internal reflection beyond 41.8 deg, a
+  // black shadow with a bright hole where the light met the walls steeply (docs/pathtrace.md: the
+  // glass shadow of its point-light scene 0.08 of the lit surround straight, 0.26 refracted, Cycles
+  // 0.42 with caustics). Neither makes the caustics: the light that glass focuses elsewhere.
+  bool refracted_shadow_rays = true;
+  // Degrees: how far a refracted shadow ray may point off a point light and still count as
+  // reaching it. A point light has no size; this stands for the spread a real lamp and the
+  // surface's roughness give the light through glass. 1 deg: a 3 mm glass pane or a 0.5 mm PET
+  // wall of 32 mm radius deflect by far less, a wine glass's stem by tens of degrees.
+  double shadow_refraction_tolerance_deg = 1.0;
   // The ray tree of glass (Whitted's full tree made the glass pixels 87 % of a frame's cost).
   // Dielectric hits at a depth below `split_depth` (the camera ray's hit is depth 0) trace both the
   // Fresnel-weighted reflected and refracted ray, and so do deeper ones whose weaker branch keeps a
