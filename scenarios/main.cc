@@ -197,6 +197,52 @@ int main(int argc, char** argv) {
   models_export->add_option("NAMES", export_names,
                             "Objects to export (default: all; see `glassbench models list`)");
 
+  CLI::App* models_capture = models->add_subcommand(
+      "capture",
+      "Scan library objects as KinectFusion would (issue 20): each painted opaque, its depth seen "
+      "by the sensor from a ring of views, fused in a TSDF, meshed by marching tetrahedra; "
+      "writes DIR/models (BOP) and prints the scan's error against the exact mesh. Suites train "
+      "on such scans with estimate.captured_models (docs/suites.md)");
+  gs::ModelsCaptureOptions capture_options;
+  std::string capture_base = "open";
+  double capture_voxel_mm = 1e3 * capture_options.capture.voxel_size;
+  models_capture->add_option("NAMES", capture_options.names, "Library objects to capture")
+      ->required();
+  models_capture->add_option("--out", capture_options.out, "Output folder (created if needed)")
+      ->required()
+      ->check(kNonEmptyPath);
+  models_capture->add_option("--sensor", capture_options.sensor, "Sensor preset that scans")
+      ->capture_default_str();
+  models_capture->add_option("--voxel-mm", capture_voxel_mm, "TSDF voxel edge, mm")
+      ->capture_default_str();
+  models_capture
+      ->add_option("--truncation-voxels", capture_options.capture.truncation_voxels,
+                   "TSDF truncation distance, voxels")
+      ->capture_default_str();
+  models_capture->add_option("--views", capture_options.capture.views, "Views on the ring")
+      ->capture_default_str();
+  models_capture
+      ->add_option("--elevation-deg", capture_options.capture.elevation_deg,
+                   "Elevation of the ring (the second ring of --base closed below)")
+      ->capture_default_str();
+  models_capture
+      ->add_option("--distance-m", capture_options.capture.distance,
+                   "Camera distance from the object's centre, m")
+      ->capture_default_str();
+  models_capture
+      ->add_option("--scale-error", capture_options.capture.scale_error,
+                   "Relative scale error of the scan about the base point (0.03 = 3 %)")
+      ->capture_default_str();
+  models_capture
+      ->add_option("--base", capture_base,
+                   "open (bottom never seen, missing), closed (a second ring from below) "
+                   "or stand (on the table: the table under it merged in)")
+      ->capture_default_str();
+  models_capture->add_option("--seed", capture_options.capture.seed, "Seed of the depth noise")
+      ->capture_default_str();
+  models_capture->add_option("--jobs", capture_options.capture.threads, "Threads (0 = all cores)")
+      ->capture_default_str();
+
   // ---- inspect ----
   CLI::App* inspect =
       app.add_subcommand("inspect",
@@ -466,15 +512,20 @@ int main(int argc, char** argv) {
   try {
     // Every command's output folder (or file) is checked for links that would lead its writes out.
     const std::vector<std::pair<const CLI::App*, std::filesystem::path>> outputs = {
-        {models_export, export_dir},  {run, run_options.out},
-        {merge, merge_options.out},   {evaluate, evaluate_options.out},
-        {report, report_options.out}, {oracle, oracle_options.out},
-        {render, render_options.out}, {estimate, estimate_options.out},
-        {import, import_options.out}};
+        {models_export, export_dir},      {models_capture, capture_options.out},
+        {run, run_options.out},           {merge, merge_options.out},
+        {evaluate, evaluate_options.out}, {report, report_options.out},
+        {oracle, oracle_options.out},     {render, render_options.out},
+        {estimate, estimate_options.out}, {import, import_options.out}};
     for (const auto& [sub, out] : outputs)
       if (*sub && !out.empty()) glassbench::datasets::RefuseLinksInside(out);
     if (*models_list) return gs::ModelsList(std::cout);
     if (*models_export) return gs::ModelsExport(export_dir, export_names, std::cout);
+    if (*models_capture) {
+      capture_options.capture.voxel_size = 1e-3 * capture_voxel_mm;
+      capture_options.capture.base = glassbench::sim::ParseCaptureBase(capture_base);
+      return gs::ModelsCapture(capture_options, std::cout);
+    }
     if (*inspect) return gs::Inspect(inspect_root, inspect_options, inspect_json, std::cout);
     // A stage of a suite alone: `render|estimate|evaluate|report SUITE --out RUN`.
     const auto suite_stage = [&](const std::string& file, gs::SuiteStage stage,

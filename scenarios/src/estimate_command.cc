@@ -19,6 +19,7 @@
 
 #include "glassbench/datasets/atomic_file.h"
 #include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/detections.h"
 #include "glassbench/datasets/error.h"
@@ -237,7 +238,24 @@ void EstimateImages(const datasets::BopDataset& dataset,
       options.options.method().empty() ? registry.DefaultOptions(options.variant) : options.options;
   std::unique_ptr<engine::PoseEstimator> estimator =
       registry.Create(options.variant, method_options);
-  const std::vector<datasets::ObjectModel> models = SelectModels(dataset, options.models);
+  std::vector<datasets::ObjectModel> models = SelectModels(dataset, options.models);
+  if (!options.models_root.empty()) {
+    // The same objects, trained from another models folder (a capture): nothing of the exact
+    // meshes reaches the estimator.
+    const fs::path info = options.models_root / "models" / "models_info.json";
+    if (!fs::exists(info)) throw Error(info.string(), "missing (the models to train on)");
+    const datasets::ModelsInfo infos = datasets::ReadModelsInfo(info);
+    std::vector<datasets::ObjectModel> replaced;
+    for (const datasets::ObjectModel& m : models) {
+      const auto it = infos.find(m.id);
+      if (it == infos.end()) {
+        throw Error(info.string(), "has no object " + std::to_string(m.id) + " (" + m.name +
+                                       ", a model of the dataset)");
+      }
+      replaced.push_back(datasets::LoadBopModel(options.models_root, m.id, it->second));
+    }
+    models = std::move(replaced);
+  }
   std::set<int> obj_ids;
   for (const auto& m : models) obj_ids.insert(m.id);
   if (images.empty()) return;

@@ -707,6 +707,30 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
         suite.models = StringList(ctx, models, "estimate.models");
     }
     suite.every_model = m.Bool("every_model", suite.every_model);
+    if (m.Has("captured_models")) {
+      Map c(ctx, m.Node("captured_models"), "estimate.captured_models");
+      sim::CaptureOptions o;
+      o.voxel_size = 1e-3 * c.Number("voxel_size_mm", 0.2, 20.0, 1e3 * o.voxel_size);
+      o.truncation_voxels = c.Number("truncation_voxels", 1.0, 20.0, o.truncation_voxels);
+      o.views = c.Integer("views", 3, 360, o.views);
+      o.elevation_deg = c.Number("elevation_deg", 0.0, 85.0, o.elevation_deg);
+      o.distance = c.Number("distance_m", 0.11, 5.0, o.distance);
+      o.scale_error = c.Number("scale_error", -0.49, 0.49, o.scale_error);
+      if (c.Has("base")) {
+        const std::string base = c.String("base", "open");
+        try {
+          o.base = sim::ParseCaptureBase(base);
+        } catch (const Error&) {
+          throw Error(c.Where("base"),
+                      "unknown base \"" + base + "\" (known: open, closed, stand)");
+        }
+      }
+      o.stand_margin = 1e-3 * c.Number("stand_margin_mm", 0.0, 200.0, 1e3 * o.stand_margin);
+      o.stand_depth = 1e-3 * c.Number("stand_depth_mm", 0.0, 200.0, 1e3 * o.stand_depth);
+      o.seed = suite.seed;
+      c.Finish();
+      suite.capture = o;
+    }
     m.Finish();
   }
   if (top.Has("models")) {
@@ -777,6 +801,19 @@ std::string SuiteToJson(const Suite& suite) {
                  {"adaptive", suite.adaptive},
                  {"adaptive_threshold", suite.adaptive_threshold}};
   j["estimate"] = {{"models", suite.models}, {"every_model", suite.every_model}};
+  if (suite.capture) {
+    const sim::CaptureOptions& c = *suite.capture;
+    j["estimate"]["captured_models"] = {{"voxel_size_m", c.voxel_size},
+                                        {"truncation_voxels", c.truncation_voxels},
+                                        {"views", c.views},
+                                        {"elevation_deg", c.elevation_deg},
+                                        {"distance_m", c.distance},
+                                        {"scale_error", c.scale_error},
+                                        {"base", std::string(sim::ToString(c.base))},
+                                        {"stand_margin_m", c.stand_margin},
+                                        {"stand_depth_m", c.stand_depth},
+                                        {"seed", c.seed}};
+  }
   J files = J::array();
   for (std::size_t i = 0; i < suite.user_models.size(); ++i) {
     files.push_back({{"name", suite.user_models[i].name},

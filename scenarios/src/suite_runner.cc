@@ -31,6 +31,7 @@
 #include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/progress.h"
 #include "glassbench/scenarios/scene_yaml.h"
+#include "glassbench/simulator/captured_model.h"
 #include "hashing.h"
 
 namespace glassbench::scenarios {
@@ -145,6 +146,9 @@ struct Plan {
   fs::path out, dataset, results_dir, evaluation, report;
   std::string suite_json;
   std::string dataset_hash, models_hash;
+  // estimate.captured_models: the captured models' folder hash (empty without), what the
+  // estimators train on then.
+  std::string captured_hash;
   std::vector<ScenePlan> scenes;
   // The train split (Suite::train_scenes): every shard renders all of it, estimates depend on it.
   std::vector<ScenePlan> train_scenes;
@@ -234,6 +238,19 @@ std::vector<std::string> ExternalArgv(const Suite& suite, const fs::path& out,
                                  {"suite_dir", fs::absolute(suite.file).parent_path().string()}});
 }
 
+// RUN/dataset/captured/: the models a capture made (a BOP models folder of its own).
+constexpr const char* kCapturedFolder = "captured";
+
+// The first scene of the suite whose objects include `name` (every object is in one).
+const SuiteScene& SceneHolding(const Suite& suite, const std::string& name) {
+  for (const SuiteScene& s : suite.scenes) {
+    const std::vector<std::string> names = s.description.ModelNames();
+    if (std::find(names.begin(), names.end(), name) != names.end()) return s;
+  }
+  GB_CHECK(false);
+  return suite.scenes.front();
+}
+
 Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard>& shard) {
   Plan plan;
   plan.suite = &suite;
@@ -266,6 +283,17 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
   models.Add(render_code).Add("models").Add(file_models);
   for (const std::string& name : suite.ObjectNames()) models.Add(name);
   plan.models_hash = models.Hex();
+  if (suite.capture) {
+    // The captured models follow the exact ones, the capture options and the scanning sensors.
+    Hasher captured;
+    captured.Add(render_code).Add("captured").Add(plan.models_hash);
+    captured.Add(Json::parse(plan.suite_json)["estimate"].dump());
+    for (const std::string& name : suite.ObjectNames()) {
+      const SuiteScene& holder = SceneHolding(suite, name);
+      captured.Add(name).Add(SuiteSceneJson(suite, holder));
+    }
+    plan.captured_hash = captured.Hex();
+  }
   // Shards take frames in turn; when a variant reads whole sequences, they take whole scenes.
   const bool by_scene = std::any_of(suite.variants.begin(), suite.variants.end(),
                                     [](const SuiteVariant& v) { return ReadsSequences(v); });
@@ -359,6 +387,7 @@ Plan MakePlan(const Suite& suite, const fs::path& out, const std::optional<Shard
       // The models it trains: the named ones, or all of the dataset's.
       if (suite.models.empty()) h.Add(plan.models_hash);
       for (const std::string& m : suite.models) h.Add(m);
+      h.Add(plan.captured_hash);
       vp.estimate_hashes.push_back(h.Hex());
       evaluate.Add(vp.estimate_hashes.back());
     }
@@ -409,6 +438,25 @@ bool RenderStage(const Plan& plan, const SuiteRunOptions& options, std::ostream&
     ran = true;
     datasets::WriteModels(plan.dataset, SceneModels(suite.ObjectNames(), &suite.user_models));
     WriteStamp(plan.out, "models", {plan.models_hash, true});
+  }
+  if (suite.capture && !IsCurrent(plan.out, "captured", plan.captured_hash)) {
+    ran = true;
+    fs::remove_all(plan.dataset / kCapturedFolder);
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<datasets::ObjectModel> captured;
+    for (const datasets::ObjectModel& exact :
+         SceneModels(suite.ObjectNames(), &suite.user_models)) {
+      sim::CaptureOptions capture = *suite.capture;
+      capture.threads = options.jobs;
+      captured.push_back(
+          sim::CaptureModel(exact, SceneHolding(suite, exact.name).description.sensor, capture));
+    }
+    datasets::WriteModels(plan.dataset / kCapturedFolder, captured);
+    WriteStamp(plan.out, "captured", {plan.captured_hash, true});
+    out << "captured " << captured.size() << " models in "
+        << FormatDuration(
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+        << std::endl;
   }
   // The targets file lists what is on disk: gone while frames are added, written after.
   const fs::path targets = plan.dataset / datasets::kTestTargetsBop19File;
@@ -729,6 +777,7 @@ bool EstimateStage(const Plan& plan, const SuiteRunOptions& options, std::ostrea
         e.variant = vp.variant->name;
         e.options = ResolveLearnPaths(plan, *vp.variant);
         e.models = suite.models;
+        if (suite.capture) e.models_root = plan.dataset / kCapturedFolder;
         e.threads = options.jobs;
         e.progress = options.progress;
         e.progress_label = "estimate " + vp.variant->label + " " + sp.scene->name;
@@ -857,7 +906,8 @@ void RequireCurrent(const Plan& plan, SuiteStage stage) {
   switch (stage) {
     case SuiteStage::kRender:
       current = IsCurrent(plan.out, "dataset", plan.dataset_hash) &&
-                IsCurrent(plan.out, "models", plan.models_hash);
+                IsCurrent(plan.out, "models", plan.models_hash) &&
+                (plan.captured_hash.empty() || IsCurrent(plan.out, "captured", plan.captured_hash));
       for (const ScenePlan& sp : plan.scenes)
         current = current && IsCurrent(plan.out, sp.render_key, sp.render_hash, sp.frames);
       for (const ScenePlan& sp : plan.train_scenes)
@@ -1174,6 +1224,10 @@ int MergeShards(const Suite& suite, const std::vector<fs::path>& shard_dirs,
   fs::copy(first / "models", plan.dataset / "models", fs::copy_options::recursive);
   if (fs::exists(first / "models_eval"))
     fs::copy(first / "models_eval", plan.dataset / "models_eval", fs::copy_options::recursive);
+  if (suite.capture) {
+    fs::copy(first / kCapturedFolder, plan.dataset / kCapturedFolder, fs::copy_options::recursive);
+    WriteStamp(plan.out, "captured", {plan.captured_hash, true});
+  }
   fs::copy_file(first / "camera.json", plan.dataset / "camera.json");
   WriteStamp(plan.out, "dataset", {plan.dataset_hash, true});
   WriteStamp(plan.out, "models", {plan.models_hash, true});

@@ -473,3 +473,67 @@ TEST(SuiteYaml, VariantsWhoseInputsTheScenesLackAreErrorsBeforeAnyRender) {
 
 }  // namespace
 }  // namespace glassbench::scenarios
+
+namespace glassbench::scenarios {
+namespace {
+
+// estimate.captured_models: the run captures the suite's models into dataset/captured/ (the
+// scan, not the exact mesh), the estimators train on them, and a change of the capture options
+// estimates again without rendering again.
+TEST(Suite, CapturedModelsAreScannedOnceAndTrainTheEstimators) {
+  testing::ScratchDir dir("suite-captured");
+  std::string suite_text = R"(suite: captured
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+render: {samples_per_pixel: 1, area_light_rays: 0}
+estimate:
+  captured_models: {voxel_size_mm: 4, views: 6, scale_error: 0.03, base: stand}
+scenes:
+  - name: one
+    objects: [glass]
+    frames: 1
+variants: [lysenkov2012]
+reports: {formats: [md], sections: [pose_accuracy], overlays: 0}
+)";
+  testing::WriteText(dir / "suite.yaml", suite_text);
+  const Suite suite = LoadSuiteFile(dir / "suite.yaml");
+  ASSERT_TRUE(suite.capture.has_value());
+  EXPECT_EQ(suite.capture->voxel_size, 0.004);
+  EXPECT_EQ(suite.capture->views, 6);
+  EXPECT_EQ(suite.capture->base, sim::CaptureBase::kStand);
+  EXPECT_NE(SuiteToJson(suite).find("captured_models"), std::string::npos);
+
+  SuiteRunOptions options;
+  options.out = dir / "run";
+  options.progress = false;
+  std::ostringstream out, progress;
+  EXPECT_EQ(RunSuite(suite, options, out, progress), 0) << out.str();
+  EXPECT_NE(out.str().find("captured 1 models"), std::string::npos) << out.str();
+  // The scan: its own mesh and diameter (3 % larger, the table's square under it), the exact
+  // model kept for the evaluation in models/.
+  const datasets::ObjectModel exact = datasets::LoadBopModels(dir / "run/dataset").front();
+  const datasets::ObjectModel scan = datasets::LoadBopModels(dir / "run/dataset/captured").front();
+  EXPECT_EQ(scan.id, exact.id);
+  EXPECT_NE(scan.mesh.vertices.size(), exact.mesh.vertices.size());
+  EXPECT_GT(scan.diameter, 1.03 * exact.diameter);
+  EXPECT_EQ(exact.diameter, datasets::MakeLibraryObject("glass").diameter);
+
+  // Another scale error: the models are captured and estimated again, the frames are not rendered.
+  suite_text.replace(suite_text.find("0.03"), 4, "0.00");
+  testing::WriteText(dir / "suite.yaml", suite_text);
+  std::ostringstream again;
+  EXPECT_EQ(RunSuite(LoadSuiteFile(dir / "suite.yaml"), options, again, progress), 0);
+  EXPECT_NE(again.str().find("captured 1 models"), std::string::npos) << again.str();
+  EXPECT_NE(again.str().find("estimated 1 images"), std::string::npos) << again.str();
+  EXPECT_EQ(again.str().find("rendered"), std::string::npos) << again.str();
+
+  suite_text.replace(suite_text.find("base: stand"), 11, "base: under");
+  testing::WriteText(dir / "bad.yaml", suite_text);
+  GB_EXPECT_ERROR(LoadSuiteFile(dir / "bad.yaml"), "bad.yaml:5: estimate.captured_models.base",
+                  "unknown base \"under\"");
+  suite_text.replace(suite_text.find("views: 6"), 8, "views: 2");
+  testing::WriteText(dir / "bad.yaml", suite_text);
+  GB_EXPECT_ERROR(LoadSuiteFile(dir / "bad.yaml"), "bad.yaml:5: estimate.captured_models.views");
+}
+
+}  // namespace
+}  // namespace glassbench::scenarios

@@ -23,6 +23,7 @@
 #include "glassbench/reports/evaluation.h"
 #include "glassbench/reports/report_writers.h"
 #include "glassbench/reports/standard_report.h"
+#include "glassbench/simulator/captured_model.h"
 
 namespace glassbench::scenarios {
 
@@ -35,6 +36,20 @@ int ModelsList(std::ostream& out);
 // written.
 int ModelsExport(const std::filesystem::path& dir, const std::vector<std::string>& names,
                  std::ostream& out);
+
+// `glassbench models capture NAMES --out DIR`: the named library objects captured as
+// simulator/captured_model.h scans them (painted, a ring of `sensor` depth views, TSDF, marching
+// tetrahedra) written as a BOP models folder DIR/models (+ DIR/models_eval, the captured meshes'
+// own points), and per object the scan's error against the exact mesh: the distance of the
+// captured vertices to the exact surface and of the exact surface to the captured one (mean, 95th
+// percentile) and the share of the exact surface within two voxels of the capture.
+struct ModelsCaptureOptions {
+  std::vector<std::string> names;  // library objects (at least one)
+  std::filesystem::path out;
+  std::string sensor = "kinect_v1";  // a sensor preset (sim::MakeSensorPreset)
+  sim::CaptureOptions capture;
+};
+int ModelsCapture(const ModelsCaptureOptions& options, std::ostream& out);
 
 // What `glassbench inspect` finds in a dataset.
 struct ImageSummary {
@@ -249,6 +264,10 @@ struct EstimateImagesOptions {
   std::string variant = "lysenkov2012";
   engine::MethodOptions options;    // of the variant's method; default-constructed: its defaults
   std::vector<std::string> models;  // library names or obj ids; empty = all of the dataset's
+  // A BOP models folder's root (ROOT/models, ROOT/models_eval) the estimator trains on instead of
+  // the dataset's, e.g. the captured models of `models capture` (each of the dataset's obj_ids
+  // chosen must be in it); empty: the dataset's own models.
+  std::filesystem::path models_root;
   int threads = 0;
   std::filesystem::path overlays;  // empty: none
   bool progress = true;

@@ -19,6 +19,7 @@
 #include "glassbench/reports/references.h"
 #include "glassbench/reports/report_writers.h"
 #include "glassbench/scenarios/scene_yaml.h"
+#include "glassbench/simulator/captured_model.h"
 #include "glassbench/simulator/sampler.h"
 
 namespace glassbench::scenarios {
@@ -79,6 +80,12 @@ struct Suite {
   std::vector<std::string> models;  // estimate.models: names the estimators look for; empty = all
                                     // objects of the suite's scenes
   bool every_model = false;  // estimate.every_model: sets each variant's report_every_model option
+  // estimate.captured_models (sim::CaptureOptions, seed = the suite's): the estimators train on
+  // models the simulator captures (simulator/captured_model.h: the object painted, scanned by the
+  // sensor of the first scene that holds it, fused in a TSDF), RUN/dataset/captured/, and never see
+  // the exact meshes; the evaluation still scores against the exact ones. nullopt: the exact
+  // meshes.
+  std::optional<sim::CaptureOptions> capture;
   // Models from files (`models:`), usable by name in the scenes beside the library's; obj_ids
   // kFirstFileModelId, +1, ... in file order. `user_model_files` is parallel to `user_models`.
   std::vector<datasets::ObjectModel> user_models;
