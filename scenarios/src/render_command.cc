@@ -322,7 +322,13 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const int f = frames[i];
     const sim::Scene scene = f == 0 ? first : sampler.Sample(f);
-    const sim::RenderedFrame frame = renderer.Render(scene, options.scene_id, f, description.seed);
+    sim::RenderedFrame frame = renderer.Render(scene, options.scene_id, f, description.seed);
+    // The recorded poses with the scene's ground-truth bias (the images show the true ones).
+    for (std::size_t k = 0; k < frame.ground_truth.instances.size(); ++k) {
+      datasets::GtInstance& inst = frame.ground_truth.instances[k];
+      inst.cam_from_obj =
+          inst.cam_from_obj * sim::GroundTruthBiasOf(description, f, static_cast<int>(k));
+    }
     writer.AddFrame(frame.observation, frame.ground_truth);
     if (options.preview) {
       const std::filesystem::path path =

@@ -615,6 +615,14 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     ParseIrCamera(ctx, m, &d.sensor, preset_camera);
     m.Finish();
   }
+  if (top.Has("ground_truth_bias")) {
+    Map m(ctx, top.Node("ground_truth_bias"), top.Key("ground_truth_bias"));
+    sim::GroundTruthBias& b = d.ground_truth_bias;
+    b.translation_sigma =
+        1e-3 * m.Number("translation_sigma_mm", 0.0, 100.0, 1e3 * b.translation_sigma);
+    b.rotation_sigma_deg = m.Number("rotation_sigma_deg", 0.0, 45.0, b.rotation_sigma_deg);
+    m.Finish();
+  }
   top.Finish();
   return d;
 }
@@ -906,6 +914,10 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
         {"enabled", true},
         {"rotation_error_deg", Vec(s.registration.rotation_error * (180.0 / std::numbers::pi))},
         {"translation_error", Vec(s.registration.translation_error)}};
+  }
+  if (d.ground_truth_bias.enabled()) {  // absent when exact (older hashes stay as they were)
+    j["ground_truth_bias"] = {{"translation_sigma_mm", 1e3 * d.ground_truth_bias.translation_sigma},
+                              {"rotation_sigma_deg", d.ground_truth_bias.rotation_sigma_deg}};
   }
   return j.dump();
 }

@@ -249,6 +249,29 @@ FootprintShape ParseFootprintShape(std::string_view text) {
               "unknown footprint \"" + std::string(text) + "\" (known: circle, hull)");
 }
 
+Rigid3d GroundTruthBiasOf(const SceneDescription& description, int frame, int instance) {
+  const GroundTruthBias& bias = description.ground_truth_bias;
+  if (!bias.enabled()) return Rigid3d();
+  const std::uint64_t arrangement =
+      description.placement.per_frame ? static_cast<std::uint64_t>(frame) : 0;
+  const RandomStream random(description.seed, "ground-truth-bias",
+                            {arrangement, static_cast<std::uint64_t>(instance)});
+  // Box-Muller: draws 2k and 2k + 1 give normal k (and k + 1 of the pair unused: one per pair).
+  auto normal = [&](std::uint64_t k) {
+    const double u1 = std::max(random.Uniform(2 * k), std::numeric_limits<double>::min());
+    const double u2 = random.Uniform(2 * k + 1);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  };
+  const Eigen::Vector3d t(normal(0), normal(1), normal(2));
+  const Eigen::Vector3d w(normal(3), normal(4), normal(5));
+  const Eigen::Vector3d rotation_vector = bias.rotation_sigma_deg * std::numbers::pi / 180.0 * w;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  if (rotation_vector.norm() > 0.0) {
+    r = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();
+  }
+  return Rigid3d(r, bias.translation_sigma * t);
+}
+
 std::vector<std::string> SceneDescription::ModelNames() const {
   std::vector<std::string> names;
   for (const ObjectEntry& e : objects) {

@@ -133,6 +133,21 @@ struct ObjectEntry {
   bool operator==(const ObjectEntry&) const = default;
 };
 
+// An error of the recorded ground truth (issue 20): papers/000's evaluation poses were measured
+// with about 4 mm of systematic error (section VI-A), glassbench's are exact. With a bias, each
+// placement's recorded pose (scene_gt.json) is its true pose composed with a seeded rigid offset
+// in the object's frame, cam_from_obj_recorded = cam_from_obj * offset, the translation drawn per
+// axis from N(0, translation_sigma^2) and the rotation vector per axis from N(0,
+// rotation_sigma_deg^2); the images show the true pose. The offset is systematic: the same for a
+// placement in every frame of its arrangement (one per scene; one per frame with
+// placement.per_frame). Both zero (the default): the ground truth is exact.
+struct GroundTruthBias {
+  double translation_sigma = 0.0;   // metres, per axis
+  double rotation_sigma_deg = 0.0;  // degrees, per axis of the rotation vector
+  bool enabled() const { return translation_sigma > 0.0 || rotation_sigma_deg > 0.0; }
+  bool operator==(const GroundTruthBias&) const = default;
+};
+
 struct SceneDescription {
   std::string name = "scene";
   // The objects, in placement order; may be empty (a background image: table and wall only).
@@ -150,6 +165,7 @@ struct SceneDescription {
   SensorRig sensor = MakeSensorPreset("kinect_v1");
   std::uint64_t seed = 0;                 // root seed of this scene
   std::optional<TrainingViewGrid> train;  // a train split of this scene's models, when set
+  GroundTruthBias ground_truth_bias;      // exact ground truth by default
 
   // Every model name that may appear in some frame, each once, in first-mention order: the models
   // a renderer, a dataset's models folder and an estimator need.
@@ -157,6 +173,11 @@ struct SceneDescription {
   // The fewest and most instances an arrangement may hold.
   CountRange InstanceCount() const;
 };
+
+// The offset (obj_from_recorded) of instance `instance` (placement order) of frame `frame`'s
+// arrangement under description.ground_truth_bias: a pure function of (seed, arrangement,
+// instance); the identity when the bias is off.
+Rigid3d GroundTruthBiasOf(const SceneDescription& description, int frame, int instance);
 
 // The scene description of the training views of model `name` (one of `test`'s objects) under
 // `test`'s table, lighting, sensor and seed, without the wall (the rings pass behind it);
