@@ -290,13 +290,16 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
       SceneModels(description.ModelNames(), options.user_models);
   const sim::SceneSampler sampler(models, description);
   const sim::Scene first = sampler.Sample(0);
+  // The renderer draws the props too (props.h); the dataset's models stay the objects'.
+  std::vector<datasets::ObjectModel> drawn = models;
+  drawn.insert(drawn.end(), sampler.prop_models().begin(), sampler.prop_models().end());
   sim::RenderOptions render_options;
   render_options.threads = options.threads;
   render_options.samples_per_pixel = options.samples_per_pixel;
   render_options.rgb.primary_area_light_samples = options.area_light_rays;
   render_options.rgb.adaptive = options.adaptive;
   render_options.rgb.adaptive_threshold = options.adaptive_threshold;
-  const sim::Renderer renderer(models, render_options);
+  const sim::Renderer renderer(drawn, render_options);
 
   datasets::DatasetWriter writer(root, DatasetCameraOf(description), options.split);
   datasets::SceneMeta meta;
@@ -329,6 +332,9 @@ int RenderSceneFrames(const sim::SceneDescription& description, const std::files
       inst.cam_from_obj =
           inst.cam_from_obj * sim::GroundTruthBiasOf(description, f, static_cast<int>(k));
     }
+    // Props are not annotated (a real frame's furniture is not): their instances go.
+    std::erase_if(frame.ground_truth.instances,
+                  [](const datasets::GtInstance& inst) { return sim::IsProp(inst.obj_id); });
     writer.AddFrame(frame.observation, frame.ground_truth);
     if (options.preview) {
       const std::filesystem::path path =

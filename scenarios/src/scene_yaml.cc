@@ -545,6 +545,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
       c.azimuth_deg = m.Range("azimuth_deg", -360.0, 360.0, c.azimuth_deg);
       c.look_at_jitter = m.Number("look_at_jitter", 0.0, 1.0, c.look_at_jitter);
       c.roll_deg = m.Number("roll_deg", 0.0, 180.0, c.roll_deg);
+      c.height = m.Range("height_m", 0.0, 10.0, c.height);  // a robot-head prior
     }
     m.Finish();
     std::string error;
@@ -614,6 +615,52 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     ParseSensorRealism(ctx, m, &d.sensor);
     ParseIrCamera(ctx, m, &d.sensor, preset_camera);
     m.Finish();
+  }
+  if (top.Has("room")) {
+    Map m(ctx, top.Node("room"), top.Key("room"));
+    sim::RoomOptions& r = d.room;
+    r.enabled = m.Bool("enabled", true);
+    r.table_height = m.Number("table_height_m", 0.05, 5.0, r.table_height);
+    if (m.Has("walls_m")) {
+      const std::vector<double> w = m.Numbers("walls_m", 4, 0.5, 50.0);
+      r.wall_distance = Eigen::Vector4d(w[0], w[1], w[2], w[3]);
+    }
+    r.height = m.Number("height_m", 0.5, 20.0, r.height);
+    r.furniture = m.Integer("furniture", 0, 30, r.furniture);
+    r.floor_albedo = m.Number("floor_albedo", 0.0, 1.0, r.floor_albedo);
+    r.wall_albedo = m.Number("wall_albedo", 0.0, 1.0, r.wall_albedo);
+    m.Finish();
+  }
+  if (top.Has("clutter")) {
+    Map m(ctx, top.Node("clutter"), top.Key("clutter"));
+    sim::ClutterOptions& c = d.clutter;
+    if (m.Has("count")) {
+      const std::vector<double> n = m.Numbers("count", 2, 0.0, 50.0);
+      if (n[0] != std::floor(n[0]) || n[1] != std::floor(n[1]) || n[0] > n[1])
+        throw Error(m.Where("count"), "expected whole numbers [min, max], min <= max");
+      c.count_min = static_cast<int>(n[0]);
+      c.count_max = static_cast<int>(n[1]);
+    }
+    if (m.Has("kinds")) {
+      const YAML::Node kinds = m.Node("kinds");
+      if (!kinds.IsSequence() || kinds.size() == 0)
+        throw Error(m.Where("kinds"),
+                    "expected a non-empty list of kinds (got " + Show(kinds) + ")");
+      c.kinds.clear();
+      for (std::size_t i = 0; i < kinds.size(); ++i) {
+        if (!kinds[i].IsScalar())
+          throw Error(ctx.Where(kinds[i], m.Key("kinds")), "expected a name");
+        c.kinds.push_back(kinds[i].Scalar());
+      }
+    }
+    c.radius = m.Range("radius_m", 0.0, 5.0, c.radius);
+    c.min_gap = m.Number("min_gap", 0.0, 1.0, c.min_gap);
+    m.Finish();
+    try {
+      (void)sim::MakePropModels(sim::RoomOptions{}, c, 0);  // the kinds exist and are opaque
+    } catch (const Error& e) {
+      throw Error(m.Where("kinds"), e.message());
+    }
   }
   if (top.Has("ground_truth_bias")) {
     Map m(ctx, top.Node("ground_truth_bias"), top.Key("ground_truth_bias"));
@@ -774,6 +821,23 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                  {"azimuth_deg", Vec(c.azimuth_deg)},
                  {"look_at_jitter", c.look_at_jitter},
                  {"roll_deg", c.roll_deg}};
+  if (c.height[1] > 0.0) j["camera"]["height_m"] = Vec(c.height);
+  if (d.room.enabled) {
+    const sim::RoomOptions& r = d.room;
+    j["room"] = {{"table_height_m", r.table_height},
+                 {"walls_m",
+                  {r.wall_distance[0], r.wall_distance[1], r.wall_distance[2], r.wall_distance[3]}},
+                 {"height_m", r.height},
+                 {"furniture", r.furniture},
+                 {"floor_albedo", r.floor_albedo},
+                 {"wall_albedo", r.wall_albedo}};
+  }
+  if (d.clutter.enabled()) {
+    j["clutter"] = {{"count", {d.clutter.count_min, d.clutter.count_max}},
+                    {"kinds", d.clutter.kinds},
+                    {"radius_m", Vec(d.clutter.radius)},
+                    {"min_gap", d.clutter.min_gap}};
+  }
   // The path only when it is not the default (one hemisphere segment): older scene descriptions
   // keep their JSON, so their rendered frames stay current.
   const sim::CameraPath& path = d.camera_path;

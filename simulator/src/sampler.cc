@@ -202,6 +202,28 @@ void Validate(const SceneDescription& d) {
   CheckRange(c.elevation_deg, 0.0, 89.0, "camera.elevation_deg");
   CheckRange(c.azimuth_deg, -360.0, 360.0, "camera.azimuth_deg");
   if (c.look_at_jitter < 0.0) throw Error("camera.look_at_jitter", "must be >= 0");
+  CheckRange(c.height, 0.0, 10.0, "camera.height");
+  if (d.room.enabled) {
+    if (!(d.room.table_height > 0.0 && d.room.table_height < d.room.height)) {
+      throw Error("room.table_height",
+                  "must lie in (0, room.height) (got " + std::to_string(d.room.table_height) + ")");
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (!(d.room.wall_distance[k] >= 0.5 && d.room.wall_distance[k] <= 50.0))
+        throw Error("room.walls", "each distance must lie in [0.5, 50] m");
+    }
+    if (d.wall.enabled && d.wall.distance > d.room.wall_distance[3]) {
+      throw Error("room.walls", "the +y wall must not stand before background.wall's distance");
+    }
+    if (d.room.furniture < 0 || d.room.furniture > 30)
+      throw Error("room.furniture", "must lie in [0, 30]");
+  }
+  const ClutterOptions& clutter = d.clutter;
+  if (clutter.count_min < 0 || clutter.count_min > clutter.count_max || clutter.count_max > 50)
+    throw Error("clutter.count", "needs 0 <= min <= max <= 50");
+  if (clutter.enabled() && clutter.kinds.empty())
+    throw Error("clutter.kinds", "names no kind (got an empty list)");
+  CheckRange(clutter.radius, 0.0, 5.0, "clutter.radius");
   std::string error;
   if (!d.camera_path.IsValid(&error)) {
     const std::size_t colon = error.find(": ");
@@ -426,6 +448,8 @@ SceneSampler::SceneSampler(const std::vector<datasets::ObjectModel>& models,
                            SceneDescription description)
     : models_(&models), description_(std::move(description)) {
   Validate(description_);
+  prop_models_ = MakePropModels(description_.room, description_.clutter,
+                                HashValues({description_.seed, HashTag("props")}));
   bool glass = false;
   for (std::size_t i = 0; i < description_.objects.size(); ++i) {
     const std::vector<std::string>& names = description_.objects[i].names;
@@ -613,11 +637,15 @@ Rigid3d SceneSampler::SampleCamera(const std::vector<PlacedObject>& objects, int
   const RandomStream rng(description_.seed, "camera", {static_cast<std::uint64_t>(frame)});
   Eigen::Vector3d target = centre;
   for (int k = 0; k < 3; ++k) target[k] += rng.Uniform(10 + k, -c.look_at_jitter, c.look_at_jitter);
-  const double distance = rng.Uniform(0, c.distance[0], c.distance[1]);
+  double distance = rng.Uniform(0, c.distance[0], c.distance[1]);
   // Uniform over the area of the spherical zone: sin(elevation) uniform.
   const double s0 = std::sin(c.elevation_deg[0] * kDegToRad);
   const double s1 = std::sin(c.elevation_deg[1] * kDegToRad);
   const double elevation = std::asin(rng.Uniform(1, s0, s1));
+  if (c.height[1] > 0.0) {
+    const double height = rng.Uniform(4, c.height[0], c.height[1]);
+    distance = std::max(0.05, height - target.z()) / std::max(std::sin(elevation), 1e-3);
+  }
   const double azimuth = rng.Uniform(2, c.azimuth_deg[0], c.azimuth_deg[1]) * kDegToRad;
   const Eigen::Vector3d eye =
       target + distance * Eigen::Vector3d(std::cos(elevation) * std::sin(azimuth),
@@ -647,6 +675,26 @@ Scene SceneSampler::Sample(int frame) const {
   scene.sensor = description_.sensor;
   scene.objects = PlaceObjects(frame);
   scene.world_from_cam = SampleCamera(scene.objects, frame);
+  // The props after the objects (their instances follow the objects', and the camera aims at the
+  // objects alone): the room, then the arrangement's clutter.
+  if (description_.room.enabled) scene.objects.push_back({kFirstPropId, Rigid3d()});
+  if (description_.clutter.enabled()) {
+    std::vector<Eigen::Vector3d> taken;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (const PlacedObject& o : scene.objects) {
+      if (IsProp(o.obj_id)) continue;
+      const Footprint f = FootprintOf(ModelOf(o.obj_id), o.world_from_obj);
+      taken.emplace_back(f.centre.x(), f.centre.y(), f.radius);
+      centre += f.centre / static_cast<double>(scene.objects.size());
+    }
+    if (!taken.empty()) centre *= static_cast<double>(scene.objects.size()) / taken.size();
+    const std::uint64_t arrangement =
+        description_.placement.per_frame ? static_cast<std::uint64_t>(frame) : 0;
+    const RandomStream random(description_.seed, "clutter", {arrangement});
+    for (const PlacedObject& p : PlaceClutter(description_.clutter, prop_models_, taken, centre,
+                                              scene.table, scene.wall, random.key()))
+      scene.objects.push_back(p);
+  }
   return scene;
 }
 

@@ -30,10 +30,13 @@ TEST(GroundTruthBias, OffsetsHaveTheStatedSpreadAndAreSystematicPerPlacement) {
   d.ground_truth_bias.translation_sigma = 0.004;
   d.ground_truth_bias.rotation_sigma_deg = 1.0;
   // One arrangement per scene: the same offset in every frame, another for each instance.
-  EXPECT_EQ(sim::GroundTruthBiasOf(d, 0, 3).translation, sim::GroundTruthBiasOf(d, 7, 3).translation);
-  EXPECT_NE(sim::GroundTruthBiasOf(d, 0, 3).translation, sim::GroundTruthBiasOf(d, 0, 4).translation);
+  EXPECT_EQ(sim::GroundTruthBiasOf(d, 0, 3).translation,
+            sim::GroundTruthBiasOf(d, 7, 3).translation);
+  EXPECT_NE(sim::GroundTruthBiasOf(d, 0, 3).translation,
+            sim::GroundTruthBiasOf(d, 0, 4).translation);
   d.placement.per_frame = true;
-  EXPECT_NE(sim::GroundTruthBiasOf(d, 0, 3).translation, sim::GroundTruthBiasOf(d, 7, 3).translation);
+  EXPECT_NE(sim::GroundTruthBiasOf(d, 0, 3).translation,
+            sim::GroundTruthBiasOf(d, 7, 3).translation);
   // Over many placements: zero mean, sigma per axis (4000 draws: the sample sigma within 5 %).
   const int n = 4000;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
@@ -60,7 +63,8 @@ frames: 2
 seed: 5
 sensor: {preset: kinect_v1, resolution: [80, 60]}
 )";
-  const std::string bias = "ground_truth_bias: {translation_sigma_mm: 4, rotation_sigma_deg: 0.5}\n";
+  const std::string bias =
+      "ground_truth_bias: {translation_sigma_mm: 4, rotation_sigma_deg: 0.5}\n";
   const sim::SceneDescription exact = ParseSceneYaml(scene, "exact.yaml");
   const sim::SceneDescription biased = ParseSceneYaml(scene + bias, "biased.yaml");
   EXPECT_EQ(biased.ground_truth_bias.translation_sigma, 0.004);

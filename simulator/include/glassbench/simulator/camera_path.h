@@ -36,6 +36,11 @@ struct CameraSamplingOptions {
   // [-jitter, jitter]^3, metres, so that objects are not always at the image centre.
   double look_at_jitter = 0.02;
   double roll_deg = 0.0;  // camera roll about its optical axis (uniform in [-roll, roll])
+  // A robot-head prior (issue 20): when height[1] > 0, the camera's height over the table top is
+  // drawn uniformly in [height[0], height[1]] metres and the distance follows from it and the
+  // elevation (distance = (height - target height) / sin(elevation)); `distance` is not used then.
+  // A PR2's head Kinect stands 1.2-1.5 m over the floor: 0.45-0.75 m over a 0.75 m desk.
+  Eigen::Vector2d height = Eigen::Vector2d::Zero();
 };
 
 enum class CameraPathKind {

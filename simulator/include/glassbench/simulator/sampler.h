@@ -20,6 +20,7 @@
 #include "glassbench/datasets/object_model.h"
 #include "glassbench/datasets/rigid.h"
 #include "glassbench/simulator/camera_path.h"
+#include "glassbench/simulator/props.h"
 #include "glassbench/simulator/scene.h"
 
 namespace glassbench::sim {
@@ -166,6 +167,8 @@ struct SceneDescription {
   std::uint64_t seed = 0;                 // root seed of this scene
   std::optional<TrainingViewGrid> train;  // a train split of this scene's models, when set
   GroundTruthBias ground_truth_bias;      // exact ground truth by default
+  RoomOptions room;                       // props.h: the room around the table (off by default)
+  ClutterOptions clutter;                 // props.h: 3-D opaque clutter (none by default)
 
   // Every model name that may appear in some frame, each once, in first-mention order: the models
   // a renderer, a dataset's models folder and an estimator need.
@@ -224,11 +227,15 @@ class SceneSampler {
   Rigid3d SampleCamera(const std::vector<PlacedObject>& objects, int frame) const;
 
   const SceneDescription& description() const { return description_; }
+  // The models of the scene's props (props.h; empty without room and clutter): a renderer of the
+  // sampled scenes needs them beside the objects' models.
+  const std::vector<datasets::ObjectModel>& prop_models() const { return prop_models_; }
   const datasets::ObjectModel& ModelOf(int obj_id) const;
 
  private:
   const std::vector<datasets::ObjectModel>* models_;
   SceneDescription description_;
+  std::vector<datasets::ObjectModel> prop_models_;
   std::map<std::string, int> model_index_;  // name -> index into *models_
 };
 

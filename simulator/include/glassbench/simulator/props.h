@@ -1,0 +1,76 @@
+#pragma once
+// Props (issue 20, item 2: acquisition realism): geometry a real scene has around the objects but
+// that is no object of the dataset: a room around the table (floor, walls, furniture at their real
+// distances, so that the depth missing in a frame is only what a real room leaves missing) and 3-D
+// opaque clutter on the table (dark and shiny objects near the glasses, which real sensors lose:
+// low IR albedo, mirror-like surfaces). Props are placed as instances after the scene's objects
+// (Scene::objects, obj_id >= kFirstPropId); they are rendered, occlude and cast shadows like
+// objects, and `RenderSceneFrames` leaves them out of the recorded ground truth (they are not
+// annotated, as the furniture of a real frame is not). Frames: world (scene.h), metres.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "glassbench/datasets/object_model.h"
+#include "glassbench/simulator/scene.h"
+
+namespace glassbench::sim {
+
+// obj_ids of the props: the room kFirstPropId, clutter kind k kFirstPropId + 1 + k. Far above any
+// library or file model's id.
+inline constexpr int kFirstPropId = 900000;
+inline bool IsProp(int obj_id) { return obj_id >= kFirstPropId; }
+
+struct RoomOptions {
+  bool enabled = false;
+  // The table top's height over the floor, metres (an office desk: 0.72-0.76 m).
+  double table_height = 0.75;
+  // The walls' distances from the table centre, metres: -x, +x, -y (behind the camera side),
+  // +y (beyond the table). An office of 4 x 4.5 m with the desk 1 m from a wall.
+  Eigen::Vector4d wall_distance = Eigen::Vector4d(2.0, 2.0, 3.5, 1.0);
+  double height = 2.6;  // the walls' height over the floor, metres
+  // Boxes along the -x, +x and +y walls (cabinets, shelves, chairs), drawn from the scene seed:
+  // 0.4-1.0 m wide, 0.35-0.6 m deep, 0.45-1.9 m tall, albedo 0.15-0.7.
+  int furniture = 4;
+  double floor_albedo = 0.35;  // RGB and IR (a grey carpet or linoleum)
+  double wall_albedo = 0.7;    // RGB and IR (painted plaster)
+  bool operator==(const RoomOptions&) const = default;
+};
+
+// Clutter kinds made in code: "dark_mug" (a black ceramic mug, 80 mm wide, 95 mm tall, albedo
+// 0.03, IR albedo 0.03), "metal_can" (a polished can, 66 x 122 mm, specular), "black_box" (a
+// remote or phone, 160 x 80 x 25 mm, albedo 0.02, IR 0.04); any opaque library object by name
+// (e.g. cereal_box) is a kind too.
+std::vector<std::string> ProceduralClutterKinds();
+
+struct ClutterOptions {
+  int count_min = 0, count_max = 0;  // props per arrangement, uniform in [min, max]; 0: none
+  std::vector<std::string> kinds = {"dark_mug", "metal_can", "black_box"};
+  // Distance of a prop's footprint centre from the centre of the objects' footprints, metres.
+  Eigen::Vector2d radius = Eigen::Vector2d(0.10, 0.30);
+  double min_gap = 0.01;  // metres between footprint circles (objects and other props)
+  bool enabled() const { return count_max > 0; }
+  bool operator==(const ClutterOptions&) const = default;
+};
+
+// The prop models of a scene: the room (when enabled; its furniture drawn from `seed`) and one
+// model per clutter kind (when clutter is enabled). Throws Error for an unknown or transparent
+// kind.
+std::vector<datasets::ObjectModel> MakePropModels(const RoomOptions& room,
+                                                  const ClutterOptions& clutter,
+                                                  std::uint64_t seed);
+
+// The clutter of one arrangement: each prop upright with a random yaw at a random radius and
+// angle about `centre`, on the table, in front of the wall, and min_gap clear of `taken` (the
+// objects' footprints) and of the props before it; a prop that finds no place in 200 attempts is
+// left out. A pure function of its arguments (`random`: the arrangement's stream).
+std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
+                                       const std::vector<datasets::ObjectModel>& prop_models,
+                                       const std::vector<Eigen::Vector3d>& taken,  // x, y, radius
+                                       const Eigen::Vector2d& centre, const Table& table,
+                                       const Wall& wall, std::uint64_t random_key);
+
+}  // namespace glassbench::sim

@@ -1,0 +1,138 @@
+// Props (simulator/props.h): the room's floor lies table_height below the table, clutter stands
+// on the table clear of the objects and is drawn from the seed, props are rendered but not
+// annotated, and the robot-head camera prior keeps the camera in its height band.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include "glassbench/datasets/bop_dataset.h"
+#include "glassbench/datasets/bop_gt_format.h"
+#include "glassbench/datasets/error.h"
+#include "glassbench/datasets/object_library.h"
+#include "glassbench/scenarios/scene_yaml.h"
+#include "glassbench/simulator/camera_path.h"
+#include "glassbench/simulator/props.h"
+#include "glassbench/simulator/renderer.h"
+#include "glassbench/simulator/sampler.h"
+#include "test_support.h"
+
+namespace glassbench::sim {
+namespace {
+
+const char* kScene = R"(name: props
+objects: [glass, middle_cup]
+frames: 6
+seed: 3
+table: {size: [1.2, 0.8]}
+placement: {pose: upright, region: [[-0.1, -0.1], [0.1, 0.1]], yaw: random, per_frame: true}
+camera: {elevation_deg: [20, 35], height_m: [0.45, 0.75]}
+sensor: {preset: kinect_v1, resolution: [160, 120]}
+room: {table_height_m: 0.75, walls_m: [2.0, 2.0, 3.5, 1.0], furniture: 3}
+clutter: {count: [2, 4], radius_m: [0.12, 0.3]}
+)";
+
+std::vector<datasets::ObjectModel> Models(const SceneDescription& d) {
+  return scenarios::SceneModels(d.ModelNames(), nullptr);
+}
+
+TEST(Props, RoomFloorLiesTableHeightBelowTheTable) {
+  SceneDescription d = scenarios::ParseSceneYaml(kScene, "props.yaml");
+  d.clutter = ClutterOptions{};
+  const std::vector<datasets::ObjectModel> models = Models(d);
+  const SceneSampler sampler(models, d);
+  ASSERT_EQ(sampler.prop_models().size(), 1u);  // the room
+  Scene scene = sampler.Sample(0);
+  // Looking straight down from 1 m over the table top, beside the table (x = 1.2 m; the table
+  // ends at 0.6 m and the furniture stands against the walls).
+  scene.world_from_cam = LookAt(Eigen::Vector3d(1.2, -0.3, 1.0), Eigen::Vector3d(1.2, -0.3, -1.0),
+                                Eigen::Vector3d::UnitY());
+  std::vector<datasets::ObjectModel> drawn = models;
+  drawn.insert(drawn.end(), sampler.prop_models().begin(), sampler.prop_models().end());
+  RenderOptions options;
+  options.render_rgb = false;
+  options.threads = 1;
+  const Renderer renderer(drawn, options);
+  const RenderedFrame frame = renderer.Render(scene, 1, 0, 1);
+  const cv::Mat& ideal = frame.ground_truth.depth_ideal;
+  EXPECT_NEAR(ideal.at<float>(60, 80), 1.75, 1e-4);
+  // The Kinect measures it (1.75 m is in its range), within its quantisation and noise.
+  EXPECT_NEAR(frame.observation.depth.at<float>(60, 80), 1.75, 0.03);
+}
+
+TEST(Props, ClutterStandsOnTheTableClearOfTheObjectsAndIsNotAnnotated) {
+  const SceneDescription d = scenarios::ParseSceneYaml(kScene, "props.yaml");
+  const std::vector<datasets::ObjectModel> models = Models(d);
+  const SceneSampler sampler(models, d);
+  ASSERT_EQ(sampler.prop_models().size(), 4u);  // room + three kinds
+  for (int f = 0; f < d.frames; ++f) {
+    const Scene scene = sampler.Sample(f);
+    std::vector<Footprint> objects, clutter;
+    for (const PlacedObject& o : scene.objects) {
+      if (o.obj_id == kFirstPropId) continue;  // the room
+      const auto& pool = IsProp(o.obj_id) ? sampler.prop_models() : models;
+      const auto m = std::find_if(pool.begin(), pool.end(),
+                                  [&](const datasets::ObjectModel& x) { return x.id == o.obj_id; });
+      ASSERT_NE(m, pool.end());
+      (IsProp(o.obj_id) ? clutter : objects).push_back(FootprintOf(*m, o.world_from_obj));
+      // Standing on the table: the lowest vertex kContactGap over it (StablePose).
+      double lowest = 1e9;
+      for (const Eigen::Vector3d& v : m->mesh.vertices)
+        lowest = std::min(lowest, (o.world_from_obj * v).z());
+      EXPECT_NEAR(lowest, kContactGap, 1e-6);
+    }
+    EXPECT_EQ(objects.size(), 2u);
+    EXPECT_GE(clutter.size(), 1u);
+    EXPECT_LE(clutter.size(), 4u);
+    for (const Footprint& c : clutter) {
+      EXPECT_LE(std::abs(c.centre.x()) + c.radius, 0.6 + 1e-9);
+      EXPECT_LE(std::abs(c.centre.y()) + c.radius, 0.4 + 1e-9);
+      for (const Footprint& o : objects)
+        EXPECT_GE((c.centre - o.centre).norm(), c.radius + o.radius + d.clutter.min_gap - 1e-9);
+    }
+    // The robot-head prior: the camera 0.45-0.75 m over the table top, 20-35 deg elevation.
+    EXPECT_GE(scene.world_from_cam.translation.z(), 0.45 - 1e-9);
+    EXPECT_LE(scene.world_from_cam.translation.z(), 0.75 + 1e-9);
+  }
+  // A pure function of the seed.
+  EXPECT_EQ(sampler.Sample(2).objects.size(), SceneSampler(models, d).Sample(2).objects.size());
+
+  // Rendered into a dataset: only the two objects are annotated.
+  testing::ScratchDir dir("props");
+  SceneDescription two = d;
+  two.frames = 1;
+  datasets::WriteModels(dir.path(), models);
+  scenarios::RenderSceneOptions options;
+  options.samples_per_pixel = 1;
+  options.progress = false;
+  std::ostringstream progress;
+  scenarios::RenderSceneFrames(two, dir.path(), options, progress);
+  const datasets::SceneGt gt = datasets::ReadSceneGt(dir / "test/000001/scene_gt.json");
+  ASSERT_EQ(gt.at(0).size(), 2u);
+  for (const datasets::GtPose& p : gt.at(0)) EXPECT_FALSE(IsProp(p.obj_id));
+}
+
+TEST(Props, BadKeysAreErrors) {
+  const std::string scene = kScene;
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = scene;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml(with("radius_m: [0.12, 0.3]", "kinds: [teapot]"), "bad.yaml"),
+      "bad.yaml:10: clutter.kinds", "unknown kind \"teapot\"");
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml(with("radius_m: [0.12, 0.3]", "kinds: [glass]"), "bad.yaml"),
+      "clutter.kinds", "not opaque");
+  GB_EXPECT_ERROR(scenarios::ParseSceneYaml(with("furniture: 3", "sofa: 1"), "bad.yaml"),
+                  "bad.yaml:9: room", "sofa");
+  GB_EXPECT_ERROR(scenarios::ParseSceneYaml(with("[2, 4]", "[4, 2]"), "bad.yaml"),
+                  "bad.yaml:10: clutter.count");
+}
+
+}  // namespace
+}  // namespace glassbench::sim
