@@ -199,19 +199,21 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
   for (int k = 0; k < count; ++k) {
     for (int attempt = 0; attempt < 200; ++attempt) {
       const std::uint64_t i = 1 + 8 * (static_cast<std::uint64_t>(k) * 200 + attempt);
-      const std::size_t kind = std::min(
-          clutter.kinds.size() - 1, static_cast<std::size_t>(random.Uniform(i) * clutter.kinds.size()));
+      const std::size_t kind =
+          std::min(clutter.kinds.size() - 1,
+                   static_cast<std::size_t>(random.Uniform(i) * clutter.kinds.size()));
       const int obj_id = kFirstPropId + 1 + static_cast<int>(kind);
-      const auto model = std::find_if(prop_models.begin(), prop_models.end(),
-                                      [&](const datasets::ObjectModel& m) { return m.id == obj_id; });
+      const auto model =
+          std::find_if(prop_models.begin(), prop_models.end(),
+                       [&](const datasets::ObjectModel& m) { return m.id == obj_id; });
       GB_CHECK(model != prop_models.end());
       Rigid3d pose = StablePose(*model, false);
       const double yaw = random.Uniform(i + 1, 0.0, 2.0 * std::numbers::pi);
       const double r = random.Uniform(i + 2, clutter.radius[0], clutter.radius[1]);
       const double angle = random.Uniform(i + 3, 0.0, 2.0 * std::numbers::pi);
-      const Rigid3d yawed(datasets::AxisAngle(Eigen::Vector3d::UnitZ(), yaw),
-                          Eigen::Vector3d(centre.x() + r * std::cos(angle),
-                                          centre.y() + r * std::sin(angle), 0.0));
+      const Rigid3d yawed(
+          datasets::AxisAngle(Eigen::Vector3d::UnitZ(), yaw),
+          Eigen::Vector3d(centre.x() + r * std::cos(angle), centre.y() + r * std::sin(angle), 0.0));
       pose = yawed * pose;
       const Footprint f = FootprintOf(*model, pose);
       const bool on_table = std::abs(f.centre.x()) + f.radius <= 0.5 * table.size.x() &&

@@ -165,6 +165,8 @@ std::string RangeOf(const std::vector<double>& v, int digits) {
 
 // Rewrites the block between <!-- NAME:begin --> and <!-- NAME:end --> of docs/realism.md when
 // GLASSBENCH_WRITE_REALISM_TABLE is set.
+void WriteBlock(const std::string& name, const std::string& markdown);
+
 void WriteTable(const std::string& name, const std::string& title, const std::vector<Row>& rows) {
   std::ostringstream md;
   md << title
@@ -175,7 +177,11 @@ void WriteTable(const std::string& name, const std::string& title, const std::ve
        << (r.asserted ? r.range : "not asserted (see below)") << " | "
        << (r.asserted ? (r.inside ? "yes" : "**no**") : (r.inside ? "yes" : "no")) << " |\n";
   }
-  std::printf("%s", md.str().c_str());
+  WriteBlock(name, md.str());
+}
+
+void WriteBlock(const std::string& name, const std::string& markdown) {
+  std::printf("%s", markdown.c_str());
   if (std::getenv("GLASSBENCH_WRITE_REALISM_TABLE") == nullptr) return;
   const fs::path path = testing::SourceDir() / "docs" / "realism.md";
   std::ifstream in(path);
@@ -185,7 +191,7 @@ void WriteTable(const std::string& name, const std::string& title, const std::ve
   const std::string begin = "<!-- " + name + ":begin -->", end = "<!-- " + name + ":end -->";
   const std::size_t b = text.find(begin), e = text.find(end);
   ASSERT_TRUE(b != std::string::npos && e != std::string::npos && b < e) << "markers " << name;
-  text = text.substr(0, b + begin.size()) + "\n" + md.str() + text.substr(e);
+  text = text.substr(0, b + begin.size()) + "\n" + markdown + text.substr(e);
   std::ofstream(path) << text;
   std::printf("wrote the table %s into %s\n", name.c_str(), path.string().c_str());
 }
@@ -211,7 +217,9 @@ SimulatedScene RenderUnder(const std::string& scene_file, const std::string& pre
   const SceneSampler sampler(models, description);
   RenderOptions options;
   options.threads = 2;
-  const Renderer renderer(models, options);
+  std::vector<datasets::ObjectModel> drawn = models;  // + the room and clutter (props.h)
+  drawn.insert(drawn.end(), sampler.prop_models().begin(), sampler.prop_models().end());
+  const Renderer renderer(drawn, options);
   SimulatedScene out;
   for (int f = 0; f < frames; ++f) {
     const RenderedFrame frame = renderer.Render(sampler.Sample(f), 1, f, description.seed);
@@ -346,6 +354,64 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
              "Kinect v1: the WG desk (`wg_transparent_objects_kinect_sample`) against "
              "`scenarios/scenes/kinect_glasses.yaml` frames 0-1",
              rows);
+}
+
+// Acquisition realism (issue 20 item 2): the room and the 3-D clutter of
+// scenarios/scenes/kinect_glasses_room.yaml against the bare desk of kinect_glasses.yaml, both
+// under kinect_v1_real, on the whole-frame statistics the sensor knobs alone do not reach (the
+// invalid fraction and the Canny density of the real WG frame). Printed and written to
+// docs/realism.md; asserted: the room scene lies nearer the real frame on both (the mean over its
+// frames), which is what the props are for.
+TEST(SensorRealismCalibration, RoomAndClutterMoveTheKinectFrameTowardTheReal) {
+  const FrameStatistics real = RealKinect();
+  // One frame each (frame 0) keeps the test under 5 s; frames 1-3 spread as frame 0 (docs).
+  const SimulatedScene bare =
+      RenderUnder("scenarios/scenes/kinect_glasses.yaml", "kinect_v1_real", 1);
+  const SimulatedScene room =
+      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1_real", 1);
+  auto mean = [](const SimulatedScene& s, auto get) {
+    double sum = 0.0;
+    for (const FrameStatistics& f : s.frames) sum += get(f);
+    return sum / static_cast<double>(s.frames.size());
+  };
+  auto values = [](const SimulatedScene& s, auto get) {
+    std::vector<double> v;
+    for (const FrameStatistics& f : s.frames) v.push_back(get(f));
+    return v;
+  };
+  std::vector<Row> rows;
+  auto add = [&](const std::string& name, double real_value, auto get, int digits, bool asserted) {
+    Row r;
+    r.statistic = name;
+    r.real = Fixed(real_value, digits);
+    r.plain = RangeOf(values(bare, get), digits);
+    r.sim = RangeOf(values(room, get), digits);
+    r.asserted = asserted;
+    const double before = std::abs(mean(bare, get) - real_value);
+    const double after = std::abs(mean(room, get) - real_value);
+    r.inside = after < before;
+    if (asserted)
+      EXPECT_LT(after, before) << name << ": the room scene is not nearer the real frame";
+    rows.push_back(r);
+  };
+  add(
+      "whole-frame invalid fraction", real.holes.invalid_fraction,
+      [](const FrameStatistics& f) { return f.holes.invalid_fraction; }, 4, true);
+  add(
+      "Canny edge density", real.rgb.canny_density,
+      [](const FrameStatistics& f) { return f.rgb.canny_density; }, 4, true);
+  add(
+      "holes (connected components)", real.holes.holes,
+      [](const FrameStatistics& f) { return static_cast<double>(f.holes.holes); }, 0, false);
+  std::ostringstream md;
+  md << "Kinect v1 under `kinect_v1_real`: the WG desk against `kinect_glasses.yaml` (bare desk) "
+        "and `kinect_glasses_room.yaml` (room and clutter), frame 0 of each\n\n"
+     << "| statistic | real | bare desk | room + clutter | room nearer the real | asserted |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const Row& r : rows)
+    md << "| " << r.statistic << " | " << r.real << " | " << r.plain << " | " << r.sim << " | "
+       << (r.inside ? "yes" : "**no**") << " | " << (r.asserted ? "yes" : "no") << " |\n";
+  WriteBlock("kinect-room", md.str());
 }
 
 // The four ClearGrasp frames: each statistic's range is the four frames' [min, max]; the hole-size
