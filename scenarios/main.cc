@@ -445,6 +445,10 @@ int main(int argc, char** argv) {
   estimate->add_option("--models", estimate_options.models,
                        "Models to train and look for, by name or obj_id (default: all of the "
                        "dataset's models/)");
+  estimate->add_option("--models-root", estimate_options.models_root,
+                       "Train on the models of this BOP models folder's root (ROOT/models, e.g. "
+                       "`glassbench models capture --out ROOT`) instead of the dataset's; the "
+                       "evaluation still uses the dataset's");
   estimate
       ->add_option("--out", estimate_options.out,
                    "Results CSV to write (name it VARIANT_DATASET-SPLIT.csv, '/' in the variant "

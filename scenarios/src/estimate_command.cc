@@ -433,6 +433,7 @@ int EstimateCommand(const EstimateCommandOptions& options, std::ostream& out,
     run.options.SetFromText(assignment.substr(0, eq), assignment.substr(eq + 1));
   }
   run.models = options.models;
+  run.models_root = options.models_root;
   run.threads = options.threads;
   run.overlays = options.overlays;
   run.progress = options.progress;

@@ -29,8 +29,9 @@ using yaml::Show;
 
 // The keys of a scene entry that go to the scene description (docs/simulator.md); the entry's
 // other keys (name, for_each_object, sweep, factors, seed) are the suite's.
-const std::vector<std::string> kSceneKeys = {"objects",  "frames",    "table", "background",
-                                             "lighting", "placement", "camera"};
+const std::vector<std::string> kSceneKeys = {"objects",  "frames",           "table",  "background",
+                                             "lighting", "placement",        "camera", "room",
+                                             "clutter",  "ground_truth_bias"};
 
 std::string LineOf(const Context& ctx, const YAML::Node& node) {
   std::string w = ctx.file();

@@ -15,6 +15,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/datasets/object_library.h"
+#include "glassbench/scenarios/commands.h"
 #include "glassbench/scenarios/suite_runner.h"
 #include "test_support.h"
 
@@ -525,6 +526,21 @@ reports: {formats: [md], sections: [pose_accuracy], overlays: 0}
   EXPECT_NE(again.str().find("captured 1 models"), std::string::npos) << again.str();
   EXPECT_NE(again.str().find("estimated 1 images"), std::string::npos) << again.str();
   EXPECT_EQ(again.str().find("rendered"), std::string::npos) << again.str();
+
+  // `glassbench estimate --models-root`: a folder without the dataset's model is an error naming
+  // it.
+  EstimateCommandOptions estimate;
+  estimate.dataset = dir / "run/dataset";
+  estimate.out = dir / "estimate.csv";
+  estimate.progress = false;
+  estimate.models_root = dir / "nowhere";
+  GB_EXPECT_ERROR(EstimateCommand(estimate, out, progress), "nowhere/models/models_info.json",
+                  "missing");
+  datasets::WriteModels(dir / "other", {datasets::MakeLibraryObject("bank")});
+  estimate.models_root = dir / "other";
+  GB_EXPECT_ERROR(EstimateCommand(estimate, out, progress), "has no object 4");
+  estimate.models_root = dir / "run/dataset/captured";
+  EXPECT_EQ(EstimateCommand(estimate, out, progress), 0);
 
   suite_text.replace(suite_text.find("base: stand"), 11, "base: under");
   testing::WriteText(dir / "bad.yaml", suite_text);

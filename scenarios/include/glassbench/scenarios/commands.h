@@ -241,7 +241,8 @@ struct EstimateCommandOptions {
   std::filesystem::path dataset;
   std::string split = "test";
   std::string variant = "lysenkov2012";
-  std::vector<std::string> models;  // library names or obj ids; empty = all of the dataset's
+  std::vector<std::string> models;    // library names or obj ids; empty = all of the dataset's
+  std::filesystem::path models_root;  // EstimateImagesOptions::models_root (`--models-root`)
   std::filesystem::path out;
   std::filesystem::path overlays;  // empty: none
   int threads = 0;
