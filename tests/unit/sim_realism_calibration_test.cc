@@ -392,8 +392,9 @@ TEST(SensorRealismCalibration, RoomAndClutterMoveTheKinectFrameTowardTheReal) {
     const double before = std::abs(mean(bare, get) - real_value);
     const double after = std::abs(mean(room, get) - real_value);
     r.inside = after < before;
-    if (asserted)
+    if (asserted) {
       EXPECT_LT(after, before) << name << ": the room scene is not nearer the real frame";
+    }
     rows.push_back(r);
   };
   add(
