@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "evaluation_builder.h"
 #include "glassbench/datasets/error.h"
 #include "glassbench/reports/report_sections.h"
 #include "glassbench/reports/standard_report.h"
-#include "evaluation_builder.h"
 #include "test_support.h"
 
 namespace glassbench::reports {
