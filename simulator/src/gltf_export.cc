@@ -13,19 +13,6 @@
 namespace glassbench::sim {
 namespace {
 
-// RayScene's material of the table and the wall (ray_scene.cc, SurfaceMaterial): diffuse with a
-// faint Phong lobe; the albedo comes from the texture.
-datasets::Material SurfaceMaterialOf(const std::string& name, const SurfaceTexture& texture) {
-  datasets::Material m;
-  m.name = name;
-  m.kind = datasets::SurfaceKind::kDiffuse;
-  m.albedo = texture.color;
-  m.ir_albedo = texture.ir_albedo;
-  m.specular = 0.02;
-  m.shininess = 10.0;
-  return m;
-}
-
 // A quad with corners c[0..3] (counter-clockwise seen from the side `normal` points to), uv (0, 0)
 // at c[3] and (1, 1) at c[1]: c[0] bottom-left, c[1] bottom-right, c[2] top-right, c[3] top-left
 // of the texture image.
@@ -73,7 +60,7 @@ datasets::GltfSceneMesh SurfaceMesh(const std::string& name, const SurfaceTextur
   mesh.name = name;
   mesh.model.name = name;
   mesh.model.mesh = Quad(corners, normal);
-  datasets::Material material = SurfaceMaterialOf(name, texture);
+  datasets::Material material = SurfaceMaterial(name, texture);
   material.texture = BakeTexture(texture, lo, hi, texels_per_m);
   // A textured surface's albedo is the texture's (RayScene does not multiply them).
   if (!material.texture.empty()) material.albedo = Eigen::Vector3d::Ones();

@@ -39,17 +39,6 @@ bool RefineTriangle(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Ei
   return true;
 }
 
-datasets::Material SurfaceMaterial(const std::string& name, const SurfaceTexture& texture) {
-  datasets::Material m;
-  m.name = name;
-  m.kind = datasets::SurfaceKind::kDiffuse;
-  m.albedo = texture.color;
-  m.ir_albedo = texture.ir_albedo;
-  m.specular = 0.02;
-  m.shininess = 10.0;
-  return m;
-}
-
 void InitRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
              RTCRay* ray) {
   ray->org_x = static_cast<float>(o.x());
@@ -87,6 +76,17 @@ void InitRayLane(const Eigen::Vector3d& o, const Eigen::Vector3d& d, bool valid,
 }
 
 }  // namespace
+
+datasets::Material SurfaceMaterial(const std::string& name, const SurfaceTexture& texture) {
+  datasets::Material m;
+  m.name = name;
+  m.kind = datasets::SurfaceKind::kDiffuse;
+  m.albedo = texture.color;
+  m.ir_albedo = texture.ir_albedo;
+  m.specular = 0.02;
+  m.shininess = 10.0;
+  return m;
+}
 
 struct RayScene::Impl {
   const std::vector<datasets::ObjectModel>* models = nullptr;

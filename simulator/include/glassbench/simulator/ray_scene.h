@@ -24,6 +24,10 @@ namespace glassbench::sim {
 // What a ray hit.
 enum class HitKind : std::int8_t { kNone = -1, kObject = 0, kTable = 1, kWall = 2 };
 
+// The material of the table and the wall: diffuse with a faint Phong lobe, the albedo (and IR
+// albedo) from the texture's colour (the texture modulates it per point).
+datasets::Material SurfaceMaterial(const std::string& name, const SurfaceTexture& texture);
+
 struct SurfaceHit {
   HitKind kind = HitKind::kNone;
   double t = 0.0;  // ray parameter (ray directions are unit: metres)
