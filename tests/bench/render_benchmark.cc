@@ -48,16 +48,19 @@ const std::vector<glassbench::datasets::ObjectModel>& Models() {
   return models;
 }
 
-sim::Scene BenchScene() {
+// Three glasses on a wooden table, 0.85 m from the camera, seen by `preset`.
+sim::SceneDescription BenchDescription(const std::string& preset = "kinect_v1") {
   sim::SceneDescription d;
   d.objects = {"glass", "wine_glass", "bottle"};
   d.seed = 2012;
   d.table.texture.kind = sim::TextureKind::kWood;
   d.table.texture.color = Eigen::Vector3d(0.55, 0.38, 0.20);
   d.camera.distance = Eigen::Vector2d(0.85, 0.85);
-  d.sensor = sim::MakeSensorPreset("kinect_v1");
-  return sim::SceneSampler(Models(), d).Sample(0);
+  d.sensor = sim::MakeSensorPreset(preset);
+  return d;
 }
+
+sim::Scene BenchScene() { return sim::SceneSampler(Models(), BenchDescription()).Sample(0); }
 
 // The frame of the 4 spp renderer with every sample on every pixel (RgbOptions::adaptive false),
 // rendered once: the reference of the adaptive images' error counters; its material map tells
@@ -245,13 +248,7 @@ void BM_DepthModel(benchmark::State& state) {
   options.render_ground_truth = false;
   options.render_depth = true;
   const sim::Renderer renderer(Models(), options);
-  sim::SceneDescription d;
-  d.objects = {"glass", "wine_glass", "bottle"};
-  d.seed = 2012;
-  d.table.texture.kind = sim::TextureKind::kWood;
-  d.table.texture.color = Eigen::Vector3d(0.55, 0.38, 0.20);
-  d.camera.distance = Eigen::Vector2d(0.85, 0.85);
-  d.sensor = sim::MakeSensorPreset(state.range(2) == 0 ? "kinect_v1" : "realsense_d435");
+  sim::SceneDescription d = BenchDescription(state.range(2) == 0 ? "kinect_v1" : "realsense_d435");
   d.sensor.depth.model =
       state.range(1) == 0 ? sim::DepthModelKind::kAnalytic : sim::DepthModelKind::kMatched;
   const sim::Scene scene = sim::SceneSampler(Models(), d).Sample(0);
