@@ -881,16 +881,22 @@ void Serialize(const std::filesystem::path& path, const std::string& extension,
   WriteFileAtomically(path, stream.str());
 }
 
+// A glTF 2.0 model of glassbench's with one (empty) buffer for the meshes.
+tinygltf::Model EmptyGltf() {
+  tinygltf::Model gltf;
+  gltf.asset.version = "2.0";
+  gltf.asset.generator = "glassbench";
+  gltf.buffers.emplace_back();
+  return gltf;
+}
+
 }  // namespace
 
 void WriteGltf(const std::filesystem::path& path, const ObjectModel& model) {
   const std::string where = path.string();
   const std::string extension = LowerExtension(path);
   CheckWritableExtension(where, extension);
-  tinygltf::Model gltf;
-  gltf.asset.version = "2.0";
-  gltf.asset.generator = "glassbench";
-  gltf.buffers.emplace_back();
+  tinygltf::Model gltf = EmptyGltf();
   AppendMesh(where, model, Eigen::Vector3d::Zero(), gltf);
   tinygltf::Node node;
   node.mesh = 0;
@@ -951,10 +957,7 @@ void WriteGltfScene(const std::filesystem::path& path, const GltfScene& scene) {
   const std::string where = path.string();
   const std::string extension = LowerExtension(path);
   CheckWritableExtension(where, extension);
-  tinygltf::Model gltf;
-  gltf.asset.version = "2.0";
-  gltf.asset.generator = "glassbench";
-  gltf.buffers.emplace_back();
+  tinygltf::Model gltf = EmptyGltf();
   tinygltf::Node root;
   root.name = "glassbench_world";
   SetPlacement(GltfFromZUp(), &root);
