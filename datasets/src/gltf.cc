@@ -36,6 +36,13 @@ constexpr const char* kLightsExtension = "KHR_lights_punctual";
 // extras under this key, so that a written model reads back unchanged.
 constexpr const char* kExtrasKey = "glassbench";
 
+// `own` as an element's extras: {"glassbench": own} (OwnExtras reads it back).
+tinygltf::Value OwnExtrasValue(const tinygltf::Value::Object& own) {
+  tinygltf::Value::Object extras;
+  extras[kExtrasKey] = tinygltf::Value(own);
+  return tinygltf::Value(extras);
+}
+
 // The ratio of BK7's index at 850 nm to that at 587.6 nm (SENSORS.md); used to guess the
 // near-infrared index of a glTF material, which only states the visible one.
 constexpr double kIrOverVisibleIor = 1.510 / 1.5168;
@@ -653,9 +660,7 @@ tinygltf::Material ToGltfMaterial(const std::string& where, const Material& m, d
   own["shininess"] = Number(m.shininess);
   own["ior_ir"] = Number(m.ior_ir);
   own["ir_absorption_per_m"] = Number(m.ir_absorption_per_m);
-  tinygltf::Value::Object extras;
-  extras[kExtrasKey] = tinygltf::Value(own);
-  gm.extras = tinygltf::Value(extras);
+  gm.extras = OwnExtrasValue(own);
 
   if (!m.texture.empty()) {
     cv::Mat bgr = m.texture;
@@ -989,9 +994,7 @@ void WriteGltfScene(const std::filesystem::path& path, const GltfScene& scene) {
     own["cy"] = Number(k.cy);
     own["width"] = Number(k.width);
     own["height"] = Number(k.height);
-    tinygltf::Value::Object extras;
-    extras[kExtrasKey] = tinygltf::Value(own);
-    camera.extras = tinygltf::Value(extras);
+    camera.extras = OwnExtrasValue(own);
     gltf.cameras.push_back(camera);
     tinygltf::Node node;
     node.name = "camera";
@@ -1033,9 +1036,7 @@ void WriteGltfScene(const std::filesystem::path& path, const GltfScene& scene) {
   own["sky_color"] = Vector(scene.sky_color);
   own["ambient"] = Vector(scene.ambient);
   own["exposure"] = Number(scene.exposure);
-  tinygltf::Value::Object extras;
-  extras[kExtrasKey] = tinygltf::Value(own);
-  out.extras = tinygltf::Value(extras);
+  out.extras = OwnExtrasValue(own);
   gltf.scenes.push_back(out);
   gltf.defaultScene = 0;
   Serialize(path, extension, gltf);

@@ -28,6 +28,16 @@ inline datasets::Material GlassMaterial() {
   return m;
 }
 
+// Glass as the depth tests use it: BK7's visible index, 1.510 in the IR band, no IR return of its
+// own (the projector's light is refracted or mirrored, never scattered).
+inline datasets::Material IrGlassMaterial() {
+  datasets::Material m = GlassMaterial();
+  m.ior_visible = 1.5168;
+  m.ior_ir = 1.510;
+  m.ir_albedo = 0.0;
+  return m;
+}
+
 // A camera `height` metres above the table centre looking straight down (fx = fy = 580 px), no
 // area lights.
 inline sim::Scene TopDownScene(double height, int width, int rows) {

@@ -20,6 +20,7 @@
 #include "glassbench/simulator/ir_camera.h"
 #include "glassbench/simulator/ray_scene.h"
 #include "sim_meshes.h"
+#include "sim_scenes.h"
 #include "test_support.h"
 
 namespace glassbench::sim {
@@ -31,15 +32,7 @@ using datasets::ObjectModel;
 using testing::BoxMesh;
 using testing::Model;
 
-Material Glass() {
-  Material m;
-  m.name = "glass";
-  m.kind = datasets::SurfaceKind::kDielectric;
-  m.ior_visible = 1.5168;
-  m.ior_ir = 1.510;
-  m.ir_albedo = 0.0;
-  return m;
-}
+Material Glass() { return testing::IrGlassMaterial(); }
 
 // The camera `height` metres above the table centre looking straight down (camera x = world x, so
 // the projector lies toward +x), a width x rows image centred on the optical axis, depth model B.

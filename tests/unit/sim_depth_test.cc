@@ -21,6 +21,7 @@
 #include "glassbench/simulator/depth_model.h"
 #include "glassbench/simulator/ray_scene.h"
 #include "sim_meshes.h"
+#include "sim_scenes.h"
 #include "test_support.h"
 
 namespace glassbench::sim {
@@ -35,15 +36,7 @@ using testing::BoxMesh;
 using testing::Model;
 using testing::SphereMesh;
 
-Material Glass() {
-  Material m;
-  m.name = "glass";
-  m.kind = SurfaceKind::kDielectric;
-  m.ior_visible = 1.5168;
-  m.ior_ir = 1.510;
-  m.ir_albedo = 0.0;
-  return m;
-}
+Material Glass() { return testing::IrGlassMaterial(); }
 
 // The camera `height` metres above the table centre looking straight down (camera x = world x, so
 // the projector lies toward +x), with a cropped image of width x height pixels centred on the
