@@ -586,6 +586,12 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
       } catch (const Error& e) {
         throw Error(m.Where("depth_model"), e.message());
       }
+      // The `_real` presets' depth stages stand for the matcher failures model A's rules lack,
+      // calibrated on model A; model B's matcher makes its own, already more holes on opaque
+      // surfaces than the real frames, and the stages only add to them (docs/realism.md, "Depth
+      // model B on opaque surfaces"): model B's calibration of them is none. A `depth_realism`
+      // map in this sensor map still sets them.
+      if (d.sensor.depth.model == sim::DepthModelKind::kMatched) d.sensor.depth_realism = {};
     }
     const sim::CameraIntrinsics preset_camera = d.sensor.camera;
     sim::DepthSensorOptions& s = d.sensor.depth;

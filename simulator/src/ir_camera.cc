@@ -16,8 +16,7 @@ namespace {
 
 using datasets::SurfaceKind;
 
-constexpr std::uint64_t kShotNoise = HashTag("ir_camera.shot_noise");
-constexpr std::uint64_t kReadNoise = HashTag("ir_camera.read_noise");
+constexpr std::uint64_t kSensorNoise = HashTag("ir_camera.shot_and_read_noise");
 
 // The depth model's glint: the projector's mirror reflection on a first glass or specular surface
 // reaches the camera within glint_cos of its ray (and the projector sees that point).
@@ -77,9 +76,32 @@ DotPattern::DotPattern(const DotPatternOptions& options, const CameraIntrinsics&
     cell_ = std::sqrt(field / options.dot_count);
   }
   key_ = HashValues({HashTag("dot_pattern"), options.seed});
+  if (cell_ <= 0.0) return;
+  // The table: every cell a ray of the field (and a few cells beyond) can reach; Intensity looks
+  // up (2 span + 1)^2 dots per call, which hashing each time made a sixth of depth model B.
+  const auto margin =
+      static_cast<std::int64_t>(std::ceil((core_ + edge_) / cell_ + 0.5 * options_.jitter) + 2);
+  const auto cell_of = [&](double t) { return static_cast<std::int64_t>(std::floor(t / cell_)); };
+  table_i0_ = cell_of(-ir_camera.cx / ir_camera.fx) - margin;
+  table_j0_ = cell_of(-ir_camera.cy / ir_camera.fy) - margin;
+  table_columns_ =
+      cell_of((ir_camera.width - ir_camera.cx) / ir_camera.fx) + margin - table_i0_ + 1;
+  table_rows_ = cell_of((ir_camera.height - ir_camera.cy) / ir_camera.fy) + margin - table_j0_ + 1;
+  table_.reserve(static_cast<std::size_t>(table_columns_ * table_rows_));
+  for (std::int64_t j = 0; j < table_rows_; ++j) {
+    for (std::int64_t i = 0; i < table_columns_; ++i)
+      table_.push_back(HashedDotOfCell(table_i0_ + i, table_j0_ + j));
+  }
 }
 
 Eigen::Vector2d DotPattern::DotOfCell(std::int64_t i, std::int64_t j) const {
+  const std::int64_t ti = i - table_i0_, tj = j - table_j0_;
+  if (ti >= 0 && ti < table_columns_ && tj >= 0 && tj < table_rows_)
+    return table_[static_cast<std::size_t>(tj * table_columns_ + ti)];
+  return HashedDotOfCell(i, j);
+}
+
+Eigen::Vector2d DotPattern::HashedDotOfCell(std::int64_t i, std::int64_t j) const {
   const std::uint64_t h =
       HashValues({key_, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(j)});
   const double du = options_.jitter * (ToUnit(HashValues({h, 1})) - 0.5);
@@ -94,11 +116,16 @@ double DotPattern::Intensity(double a, double b) const {
   const auto span = static_cast<std::int64_t>(std::ceil(reach / cell_ + 0.5 * options_.jitter));
   const auto i0 = static_cast<std::int64_t>(std::floor(a / cell_));
   const auto j0 = static_cast<std::int64_t>(std::floor(b / cell_));
+  // Dots farther than `reach` add nothing: the squared distance rules them out before hypot (the
+  // margin keeps every dot hypot would place inside).
+  const double outside = reach * reach * (1.0 + 1e-9);
   double brightest = 0.0;
   for (std::int64_t j = j0 - span; j <= j0 + span; ++j) {
     for (std::int64_t i = i0 - span; i <= i0 + span; ++i) {
       const Eigen::Vector2d centre = DotOfCell(i, j);
-      const double d = std::hypot(a - centre.x(), b - centre.y());
+      const double da = a - centre.x(), db = b - centre.y();
+      if (da * da + db * db >= outside) continue;
+      const double d = std::hypot(da, db);
       double p = 0.0;
       if (d <= core_) {
         p = 1.0;
@@ -181,10 +208,12 @@ IrCameraImages RenderIrCameraImage(const RayTracer& tracer, const Scene& scene, 
         images.signal.at<float>(y, x) = static_cast<float>(s);
         double electrons = s * ir.electrons_per_unit;
         if (ir.noise) {
+          // Shot noise (variance = electrons) plus read noise: independent Gaussians, so one
+          // Gaussian of the summed variance (one draw per pixel instead of two).
           const std::uint64_t pixel = static_cast<std::uint64_t>(y) * width + x;
-          electrons +=
-              std::sqrt(std::max(electrons, 0.0)) * HashGaussian(seed, pixel, 0, 0, kShotNoise) +
-              ir.read_noise_electrons * HashGaussian(seed, pixel, 0, 0, kReadNoise);
+          const double variance =
+              std::max(electrons, 0.0) + ir.read_noise_electrons * ir.read_noise_electrons;
+          electrons += std::sqrt(variance) * HashGaussian(seed, pixel, 0, 0, kSensorNoise);
         }
         electrons = std::clamp(electrons, 0.0, ir.full_well_electrons);
         images.pattern.at<std::uint16_t>(y, x) =

@@ -128,6 +128,24 @@ TEST(SensorYaml, DepthModelSelectsModelAOrB) {
     EXPECT_EQ(d.sensor.depth.kind, DepthSensorKind::kActiveStereo) << name;
     EXPECT_NE(Resolved(d).find("\"depth_model\":\"matched\""), std::string::npos) << name;
   }
+  // Under model B the `_real` presets keep their registration and RGB chain but not their
+  // depth stages (calibrated on model A); an explicit depth_realism map still sets them.
+  const SceneDescription real_b = scenarios::ParseSceneYaml(
+      "objects: [glass]\nsensor: {preset: kinect_v1_real, depth_model: b}\n", "s.yaml");
+  EXPECT_TRUE(MakeSensorPreset("kinect_v1_real").depth_realism.Enabled());
+  EXPECT_FALSE(real_b.sensor.depth_realism.Enabled());
+  EXPECT_TRUE(real_b.sensor.registration.enabled);
+  EXPECT_EQ(real_b.sensor.rgb_realism.blur_sigma_px,
+            MakeSensorPreset("kinect_v1_real").rgb_realism.blur_sigma_px);
+  const SceneDescription real_a = scenarios::ParseSceneYaml(
+      "objects: [glass]\nsensor: {preset: kinect_v1_real, depth_model: a}\n", "s.yaml");
+  EXPECT_TRUE(real_a.sensor.depth_realism.Enabled());
+  const SceneDescription explicit_b = scenarios::ParseSceneYaml(
+      "objects: [glass]\nsensor: {preset: kinect_v1_real, depth_model: b, depth_realism: "
+      "{speckle_density: 0.001}}\n",
+      "s.yaml");
+  EXPECT_EQ(explicit_b.sensor.depth_realism.speckle_density, 0.001);
+  EXPECT_EQ(explicit_b.sensor.depth_realism.edge_hole_px, 0.0);
   GB_EXPECT_ERROR(
       scenarios::ParseSceneYaml("objects: [glass]\nsensor:\n  depth_model: c\n", "s.yaml"),
       "s.yaml:3", "sensor.depth_model", "unknown depth model", "\"c\"", "a or analytic");

@@ -298,11 +298,20 @@ TEST(MatchedDepth, D435PlaneReadsItsDepthRightOfTheLeftBand) {
     rays.SetScene(scene);
     const SensorDepthImages images = Render(rays, 5);
     const double fb = scene.sensor.camera.fx * scene.sensor.depth.baseline;
-    int first_valid = -1;
-    for (int x = 0; x < 848 && first_valid < 0; ++x) {
-      if (images.depth.at<float>(12, x) > 0.0f) first_valid = x;
+    // The band's edge: the median over the rows of each row's first valid column (one row's
+    // first match depends on the noise there).
+    std::vector<int> first_valid;
+    for (int y = 0; y < 24; ++y) {
+      for (int x = 0; x < 848; ++x) {
+        if (images.depth.at<float>(y, x) > 0.0f) {
+          first_valid.push_back(x);
+          break;
+        }
+      }
     }
-    EXPECT_NEAR(first_valid, fb / z, scene.sensor.depth.window_px / 2 + 1) << z;
+    ASSERT_EQ(first_valid.size(), 24u) << z;
+    std::nth_element(first_valid.begin(), first_valid.begin() + 12, first_valid.end());
+    EXPECT_NEAR(first_valid[12], fb / z, scene.sensor.depth.window_px / 2 + 1) << z;
     std::vector<double> errors;
     for (int y = 0; y < 24; ++y) {
       for (int x = static_cast<int>(fb / z) + 10; x < 848; ++x) {

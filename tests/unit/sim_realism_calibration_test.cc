@@ -13,6 +13,9 @@
 //
 // With GLASSBENCH_WRITE_REALISM_TABLE=1 the test rewrites the table of docs/realism.md between the
 // markers "<!-- sensor-realism-table:begin -->" and "<!-- sensor-realism-table:end -->".
+// GLASSBENCH_REALISM_DEPTH_MODEL=b renders the simulated frames under depth model B and
+// GLASSBENCH_REALISM_NO_DEPTH_STAGES=1 without the presets' depth stages: measurements (the ranges
+// asserted are those of the default, model A with the stages).
 
 #include <algorithm>
 #include <cmath>
@@ -183,6 +186,10 @@ void WriteTable(const std::string& name, const std::string& title, const std::ve
 void WriteBlock(const std::string& name, const std::string& markdown) {
   std::printf("%s", markdown.c_str());
   if (std::getenv("GLASSBENCH_WRITE_REALISM_TABLE") == nullptr) return;
+  // The documented tables are the default's; a measurement switch never overwrites them.
+  if (std::getenv("GLASSBENCH_REALISM_DEPTH_MODEL") != nullptr ||
+      std::getenv("GLASSBENCH_REALISM_NO_DEPTH_STAGES") != nullptr)
+    return;
   const fs::path path = testing::SourceDir() / "docs" / "realism.md";
   std::ifstream in(path);
   std::stringstream buffer;
@@ -207,6 +214,12 @@ struct SimulatedScene {
 SimulatedScene RenderUnder(const std::string& scene_file, const std::string& preset, int frames) {
   SceneDescription description = scenarios::LoadSceneFile(testing::SourceDir() / scene_file);
   description.sensor = MakeSensorPreset(preset);
+  // Measurement switches (docs/realism.md, "Depth model B on opaque surfaces"): the depth model
+  // and the presets' depth stages off; the asserted ranges are model A's with the stages on.
+  if (const char* model = std::getenv("GLASSBENCH_REALISM_DEPTH_MODEL"))
+    description.sensor.depth.model = ParseDepthModelKind(model);
+  if (std::getenv("GLASSBENCH_REALISM_NO_DEPTH_STAGES") != nullptr)
+    description.sensor.depth_realism = {};
   std::vector<datasets::ObjectModel> models;
   for (const std::string& name : description.ModelNames()) {
     if (std::none_of(models.begin(), models.end(),

@@ -18,8 +18,9 @@
 //     path's first segment, in [floor, 1], floor = (1 - contrast) / (1 + contrast).
 //     The projector's mirror reflection on a first glass or specular surface within glint_cos of
 //     the camera ray saturates the pixel (as the depth model's glint).
-//  4. Electrons S * electrons_per_unit plus shot and read noise (Gaussians hashed on (seed, pixel,
-//     purpose)), clipped to [0, full_well] and mapped onto 0 .. 2^bits - 1, rounded.
+//  4. Electrons S * electrons_per_unit plus shot and read noise (one Gaussian of their summed
+//     variance S * electrons_per_unit + read_noise^2, hashed on (seed, pixel)), clipped to [0,
+//     full_well] and mapped onto 0 .. 2^bits - 1, rounded.
 // Every number is a pure function of (seed, scene, pixel): the same with any thread count.
 
 #include <cstdint>
@@ -51,9 +52,14 @@ class DotPattern {
   double cell() const { return cell_; }  // tangent units; 0 without dots
 
  private:
+  // The dot of cell (i, j): from the table for the cells over the IR camera's field (and a margin),
+  // hashed otherwise (the same values).
   Eigen::Vector2d DotOfCell(std::int64_t i, std::int64_t j) const;
+  Eigen::Vector2d HashedDotOfCell(std::int64_t i, std::int64_t j) const;
 
   DotPatternOptions options_;
+  std::int64_t table_i0_ = 0, table_j0_ = 0, table_columns_ = 0, table_rows_ = 0;
+  std::vector<Eigen::Vector2d> table_;  // row-major, cells [i0, i0 + columns) x [j0, j0 + rows)
   double cell_ = 0.0;
   double floor_ = 1.0;
   double core_ = 0.0, edge_ = 0.0;  // tangent units
