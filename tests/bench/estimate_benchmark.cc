@@ -4,6 +4,10 @@
 // glass, wine_glass), on 1 and 2 threads (the models of a segment are fitted in parallel). For
 // comparison, the authors' implementation takes 14-18 s to estimate two models on one frame
 // (issue 5); the target is under 0.3 s per model per frame. Training is in training_benchmark.cc.
+// BM_EstimateFrameCaptured: the same frame with the glass's captured model (simulator/
+// captured_model.h at the suites' setting: 2 mm voxels, 24 views, open base; about 11 times the
+// exact mesh's triangles) against the exact mesh in the same run: the cost the
+// pose_accuracy_realistic suites pay per model.
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -14,6 +18,8 @@
 #include "bench_frames.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/engine/registry.h"
+#include "glassbench/simulator/captured_model.h"
+#include "glassbench/simulator/scene.h"
 
 namespace {
 
@@ -58,6 +64,35 @@ void BM_EstimateFrame(benchmark::State& state) {
 BENCHMARK(BM_EstimateFrame)
     ->ArgsProduct({{1, 2}, {1, 5}})
     ->ArgNames({"threads", "models"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// range(0): threads; range(1): 0 the exact glass, 1 its captured model.
+void BM_EstimateFrameCaptured(benchmark::State& state) {
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<std::size_t>(state.range(0)));
+  std::vector<ObjectModel> models = Models(false);
+  if (state.range(1) == 1) {
+    static const ObjectModel captured = glassbench::sim::CaptureModel(
+        models[0], glassbench::sim::MakeSensorPreset("kinect_v1_real"), {});
+    models[0] = captured;
+  }
+  const std::unique_ptr<engine::PoseEstimator> estimator =
+      engine::Registry::Default().Create("lysenkov2012");
+  estimator->Train({models, Frame().intrinsics, {}});
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const engine::EstimationResult result = estimator->Estimate(Frame());
+    found = result.estimates.size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["estimates"] = static_cast<double>(found);
+  state.counters["triangles"] = static_cast<double>(models[0].mesh.faces.size());
+  state.SetLabel(state.range(1) == 1 ? "captured" : "exact");
+}
+BENCHMARK(BM_EstimateFrameCaptured)
+    ->ArgsProduct({{1}, {0, 1}})
+    ->ArgNames({"threads", "captured"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
