@@ -27,6 +27,34 @@ EdgeModel SphereModel(double radius, bool as_point_cloud) {
   return model;
 }
 
+// RenderSilhouette sets the pixel of a triangle whose three corners round to one pixel (at its
+// 1/16 px drawing precision) instead of calling cv::fillConvexPoly: the shortcut is exact only if
+// OpenCV fills such a triangle as exactly that pixel, which this checks on random triangles (and
+// that triangles across pixels do fill more, so the check can fail).
+TEST(RenderSilhouette, OpenCvFillsATriangleInsideOnePixelAsThatPixel) {
+  cv::RNG rng(20261224);
+  int wider = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int px = rng.uniform(1, 7), py = rng.uniform(1, 7);
+    const bool inside = trial % 2 == 0;
+    cv::Point tri[3];
+    for (cv::Point& p : tri) {
+      // Shifted coordinates that round ((v + 8) >> 4) to (px, py); or anywhere within 1.5 px.
+      p = inside ? cv::Point(16 * px - 8 + rng.uniform(0, 16), 16 * py - 8 + rng.uniform(0, 16))
+                 : cv::Point(16 * px - 24 + rng.uniform(0, 48), 16 * py - 24 + rng.uniform(0, 48));
+    }
+    cv::Mat mask = cv::Mat::zeros(8, 8, CV_8UC1);
+    cv::fillConvexPoly(mask, tri, 3, cv::Scalar(255), cv::LINE_8, 4);
+    if (inside) {
+      ASSERT_EQ(cv::countNonZero(mask), 1) << trial;
+      ASSERT_EQ(mask.at<std::uint8_t>(py, px), 255) << trial;
+    } else if (cv::countNonZero(mask) > 1) {
+      ++wider;
+    }
+  }
+  EXPECT_GT(wider, 5000);
+}
+
 // A sphere of radius r whose centre lies on the optical axis at distance z projects to a disc of
 // radius f r / sqrt(z^2 - r^2) around the principal point.
 TEST(RenderSilhouette, SphereMeshGivesTheAnalyticDisc) {

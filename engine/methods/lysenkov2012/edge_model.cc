@@ -14,6 +14,7 @@ namespace {
 constexpr double kMinDepth = 1e-3;  // metres; points nearer than this are not projected
 constexpr int kShiftBits = 4;       // sub-pixel precision of the drawing calls (1/16 px)
 constexpr double kShiftScale = 1 << kShiftBits;
+constexpr int kShiftHalf = 1 << (kShiftBits - 1);  // OpenCV's rounding of shifted coordinates
 
 struct Projected {
   std::vector<Eigen::Vector2d> px;  // image pixels; NaN for points behind the camera
@@ -80,7 +81,22 @@ Silhouette RenderSilhouette(const EdgeModel& model, const datasets::Rigid3d& cam
         if (std::isnan(uv.x())) ok = false;
         tri[k] = ok ? Shifted(uv, origin) : cv::Point();
       }
-      if (ok) cv::fillConvexPoly(out.mask, tri, 3, cv::Scalar(255), cv::LINE_8, kShiftBits);
+      if (!ok) continue;
+      // A triangle whose three corners round to one pixel fills exactly that pixel, as
+      // fillConvexPoly would (its edges and its one scanline round as the corners do:
+      // RenderSilhouette.OpenCvFillsATriangleInsideOnePixelAsThatPixel checks the equivalence);
+      // setting it skips the call's overhead on the many such triangles of a captured model.
+      const int x = (tri[0].x + kShiftHalf) >> kShiftBits,
+                y = (tri[0].y + kShiftHalf) >> kShiftBits;
+      if (x == (tri[1].x + kShiftHalf) >> kShiftBits &&
+          x == (tri[2].x + kShiftHalf) >> kShiftBits &&
+          y == (tri[1].y + kShiftHalf) >> kShiftBits &&
+          y == (tri[2].y + kShiftHalf) >> kShiftBits && x >= 0 && y >= 0 && x < out.mask.cols &&
+          y < out.mask.rows) {
+        out.mask.at<std::uint8_t>(y, x) = 255;
+      } else {
+        cv::fillConvexPoly(out.mask, tri, 3, cv::Scalar(255), cv::LINE_8, kShiftBits);
+      }
     }
   } else {
     for (std::size_t i = 0; i < proj.px.size(); ++i) {
