@@ -239,6 +239,12 @@ int main(int argc, char** argv) {
                    "open (bottom never seen, missing), closed (a second ring from below) "
                    "or stand (on the table: the table under it merged in)")
       ->capture_default_str();
+  models_capture
+      ->add_option("--points", capture_options.capture.points,
+                   "0: the scan's mesh; N: the scan resampled into N evenly spaced points with "
+                   "normals, no faces (papers/000's models: about 1,080 points, the WG sample's "
+                   "trainObject_*.ply)")
+      ->capture_default_str();
   models_capture->add_option("--seed", capture_options.capture.seed, "Seed of the depth noise")
       ->capture_default_str();
   models_capture->add_option("--jobs", capture_options.capture.threads, "Threads (0 = all cores)")

@@ -180,15 +180,17 @@ double ComputeDiameter(const std::vector<Eigen::Vector3d>& points) {
   return std::sqrt(best2);
 }
 
-std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count,
-                                           std::uint64_t seed) {
+std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count, std::uint64_t seed,
+                                           std::vector<int>* faces) {
   if (count < 0)
     throw Error("SampleSurface", "count must be >= 0 (got " + std::to_string(count) + ")");
   // Mix64 spreads a small user seed over all 64 bits, so that seeds 0, 1, 2 give unrelated streams.
   std::mt19937_64 rng(Mix64(seed));
 
+  if (faces != nullptr) faces->clear();
   if (mesh.IsPointCloud()) {
     const int n = static_cast<int>(mesh.vertices.size());
+    if (faces != nullptr) faces->assign(std::min(n, count), -1);
     if (n <= count) return mesh.vertices;
     // Partial Fisher-Yates shuffle picks `count` distinct indices; sorted so that the subset keeps
     // the cloud's order.
@@ -225,6 +227,7 @@ std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count,
             cumulative_area.begin(),
         mesh.faces.size() - 1);
     const Eigen::Vector3i& t = mesh.faces[f];
+    if (faces != nullptr) faces->push_back(static_cast<int>(f));
     // Uniform on the triangle (Osada et al. 2002, eq. 1): sqrt of the first variate undoes the
     // crowding towards vertex a.
     const double s = std::sqrt(UnitDouble(rng));

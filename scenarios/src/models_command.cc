@@ -67,6 +67,20 @@ std::vector<double> NearestDistances(const std::vector<Eigen::Vector3d>& queries
   return d;
 }
 
+// Each point's distance to its nearest other point, metres (the spacing of a cloud).
+std::vector<double> NeighbourSpacing(const std::vector<Eigen::Vector3d>& points) {
+  datasets::PointsAdaptor<3> adaptor{&points};
+  datasets::KdTree<3> tree(3, adaptor);
+  std::vector<double> d;
+  d.reserve(points.size());
+  for (const Eigen::Vector3d& q : points) {
+    std::uint32_t index[2] = {0, 0};
+    double squared[2] = {0.0, 0.0};
+    if (tree.knnSearch(q.data(), 2, index, squared) == 2) d.push_back(std::sqrt(squared[1]));
+  }
+  return d;
+}
+
 double Mean(const std::vector<double>& v) {
   double sum = 0.0;
   for (double x : v) sum += x;
@@ -92,8 +106,8 @@ int ModelsCapture(const ModelsCaptureOptions& options, std::ostream& out) {
       throw Error(name, "given twice (each object is captured once)");
     exact.push_back(datasets::MakeLibraryObject(name));
   }
-  out << "object               triangles  diameter_mm (exact)  capture->exact mean/p95 mm  "
-         "exact->capture mean/p95 mm  exact within 2 voxels\n";
+  out << "object               triangles  points  spacing_mm p10/p50/p90  diameter_mm (exact)  "
+         "capture->exact mean/p95 mm  exact->capture mean/p95 mm  exact within 2 voxels\n";
   for (const datasets::ObjectModel& model : exact) {
     sim::CaptureReport report;
     captured.push_back(sim::CaptureModel(model, sensor, options.capture, &report));
@@ -108,10 +122,13 @@ int ModelsCapture(const ModelsCaptureOptions& options, std::ostream& out) {
     const double covered = static_cast<double>(std::count_if(to_capture.begin(), to_capture.end(),
                                                              [&](double d) { return d <= near; })) /
                            static_cast<double>(to_capture.size());
+    const std::vector<double> spacing = NeighbourSpacing(c.mesh.vertices);
     out << std::left << std::setw(21) << model.name << std::setw(11) << report.triangles
-        << std::fixed << std::setprecision(1) << std::setw(6) << c.diameter * 1e3 << "("
-        << std::setw(6) << model.diameter * 1e3 << ")       " << std::setprecision(2)
-        << std::setw(5) << Mean(to_exact) * 1e3 << " / " << std::setw(20)
+        << std::setw(8) << report.points << std::fixed << std::setprecision(2)
+        << Percentile(spacing, 0.1) * 1e3 << " / " << Percentile(spacing, 0.5) * 1e3 << " / "
+        << std::setw(9) << Percentile(spacing, 0.9) * 1e3 << std::setprecision(1) << std::setw(6)
+        << c.diameter * 1e3 << "(" << std::setw(6) << model.diameter * 1e3 << ")       "
+        << std::setprecision(2) << std::setw(5) << Mean(to_exact) * 1e3 << " / " << std::setw(20)
         << Percentile(to_exact, 0.95) * 1e3 << std::setw(5) << Mean(to_capture) * 1e3 << " / "
         << std::setw(20) << Percentile(to_capture, 0.95) * 1e3 << std::setprecision(3) << covered
         << "\n";
@@ -121,6 +138,9 @@ int ModelsCapture(const ModelsCaptureOptions& options, std::ostream& out) {
       << (options.capture.base == sim::CaptureBase::kClosed ? " x 2 rings" : "") << ", "
       << options.capture.voxel_size * 1e3 << " mm voxels, base "
       << sim::ToString(options.capture.base) << ", scale error " << options.capture.scale_error
+      << (options.capture.points > 0
+              ? ", resampled to " + std::to_string(options.capture.points) + " points"
+              : std::string())
       << ", sensor " << options.sensor << ") to " << (options.out / "models").string() << "\n";
   return 0;
 }

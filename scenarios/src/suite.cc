@@ -728,6 +728,7 @@ Suite ParseSuiteYaml(const std::string& text, const std::filesystem::path& file_
       }
       o.stand_margin = 1e-3 * c.Number("stand_margin_mm", 0.0, 200.0, 1e3 * o.stand_margin);
       o.stand_depth = 1e-3 * c.Number("stand_depth_mm", 0.0, 200.0, 1e3 * o.stand_depth);
+      o.points = c.Integer("points", 0, 1000000, o.points);
       o.seed = suite.seed;
       c.Finish();
       suite.capture = o;
@@ -813,6 +814,7 @@ std::string SuiteToJson(const Suite& suite) {
                                         {"base", std::string(sim::ToString(c.base))},
                                         {"stand_margin_m", c.stand_margin},
                                         {"stand_depth_m", c.stand_depth},
+                                        {"points", c.points},
                                         {"seed", c.seed}};
   }
   J files = J::array();

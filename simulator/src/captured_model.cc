@@ -60,6 +60,8 @@ bool CaptureOptions::IsValid(std::string* error) const {
     why << "stand_margin must be in [0, 0.2] m (got " << stand_margin << ")";
   } else if (!(stand_depth >= 0.0 && stand_depth <= 0.2)) {
     why << "stand_depth must be in [0, 0.2] m (got " << stand_depth << ")";
+  } else if (points < 0 || points > 1000000) {
+    why << "points must be in [0, 1000000] (got " << points << ")";
   } else if (threads < 0) {
     why << "threads must be >= 0 (got " << threads << ")";
   }
@@ -69,6 +71,44 @@ bool CaptureOptions::IsValid(std::string* error) const {
 }
 
 namespace {
+
+// `count` evenly spaced points of `mesh`'s surface with their faces' normals
+// (CaptureOptions::points): farthest-point sampling over 30 uniform samples per point (at least
+// 30000), from the first.
+datasets::TriangleMesh EvenPointCloud(const datasets::TriangleMesh& mesh, int count,
+                                      std::uint64_t seed) {
+  std::vector<int> faces;
+  const std::vector<Eigen::Vector3d> candidates =
+      datasets::SampleSurface(mesh, std::max(30 * count, 30000), seed, &faces);
+  datasets::TriangleMesh cloud;
+  const std::size_t n = candidates.size();
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  std::size_t next = 0;
+  for (int k = 0; k < count && k < static_cast<int>(n); ++k) {
+    const Eigen::Vector3d p = candidates[next];
+    const Eigen::Vector3i& f = mesh.faces[static_cast<std::size_t>(faces[next])];
+    cloud.vertices.push_back(p);
+    // The vertex normals interpolated at p (barycentric by the sub-triangles' areas): a marching
+    // tetrahedra face's own normal is noisy (slivers), its vertices' averaged ones are not.
+    const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]],
+                          &c = mesh.vertices[f[2]];
+    const double wa = (b - p).cross(c - p).norm(), wb = (c - p).cross(a - p).norm(),
+                 wc = (a - p).cross(b - p).norm();
+    Eigen::Vector3d normal =
+        wa * mesh.normals[f[0]] + wb * mesh.normals[f[1]] + wc * mesh.normals[f[2]];
+    if (!(normal.squaredNorm() > 0.0)) normal = (b - a).cross(c - a);
+    cloud.normals.push_back(normal.normalized());
+    double farthest = -1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      nearest[i] = std::min(nearest[i], (candidates[i] - p).squaredNorm());
+      if (nearest[i] > farthest) {
+        farthest = nearest[i];
+        next = i;
+      }
+    }
+  }
+  return cloud;
+}
 
 // Kuhn's six tetrahedra of a cube around its diagonal 0-7 (corner bits: x 1, y 2, z 4); every
 // cube uses the same diagonal, so the faces of neighbouring cubes' tetrahedra match and the
@@ -341,14 +381,18 @@ datasets::ObjectModel CaptureModel(const datasets::ObjectModel& exact, const Sen
     }
   }
   captured.materials = {exact.materials.empty() ? datasets::Material{} : exact.materials[main]};
-  captured.mesh = std::move(mesh);
+  const int triangles = static_cast<int>(mesh.faces.size());
+  captured.mesh = options.points > 0 ? EvenPointCloud(mesh, options.points,
+                                                      HashValues({seed, HashTag("capture.points")}))
+                                     : std::move(mesh);
   datasets::FinalizeModel(captured, 4096, seed);
   if (report != nullptr) {
     report->views = static_cast<int>(views.size());
     report->voxels = static_cast<int>(grid.tsdf.size());
     report->observed_voxels = static_cast<int>(std::count_if(
         grid.weight.begin(), grid.weight.end(), [](std::uint16_t w) { return w > 0; }));
-    report->triangles = static_cast<int>(captured.mesh.faces.size());
+    report->triangles = triangles;
+    report->points = static_cast<int>(captured.mesh.vertices.size());
   }
   return captured;
 }

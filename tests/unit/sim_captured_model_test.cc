@@ -185,6 +185,64 @@ TEST(CaptureModel, IsIndependentOfThreadCount) {
   EXPECT_EQ(one.mesh.faces, two.mesh.faces);
 }
 
+// Each point's distance to its nearest other point (brute force: a few hundred points).
+std::vector<double> NearestNeighbourDistances(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if (j != i) best = std::min(best, (points[i] - points[j]).norm());
+    d.push_back(best);
+  }
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+// CaptureOptions::points: the scan resampled into an evenly spaced cloud with outward normals (the
+// form of papers/000's models). On a sphere: the points lie on the scan's surface, their normals
+// are radial, and their nearest-neighbour distances cluster at the spacing of a hexagonal cover of
+// the area (d = sqrt(2 A / (sqrt(3) N))), as a Poisson-disk sample's do, where a uniform random
+// sample of as many points spreads them from near 0 upward.
+TEST(CaptureModel, PointsResampleTheScanEvenlyWithOutwardNormals) {
+  const ObjectModel exact =
+      MakeModel(datasets::MakeGeodesicSphere(kRadius, 5), Eigen::Vector3d(0, 0, -kRadius));
+  CaptureOptions options = Closed();
+  options.points = 500;
+  CaptureReport report;
+  const ObjectModel cloud = CaptureModel(exact, CroppedKinect(), options, &report);
+  ASSERT_EQ(cloud.mesh.vertices.size(), 500u);
+  EXPECT_TRUE(cloud.mesh.faces.empty());
+  ASSERT_EQ(cloud.mesh.normals.size(), 500u);
+  EXPECT_EQ(report.points, 500);
+  EXPECT_GT(report.triangles, 1000);
+  // Outward everywhere; radial within about 12 degrees at the median point (the scan's surface
+  // carries the sensor's noise, so single normals tilt by up to a few tens of degrees).
+  std::vector<double> radial;
+  for (std::size_t i = 0; i < cloud.mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.mesh.vertices[i];
+    EXPECT_LT(std::abs(p.norm() - kRadius), options.voxel_size) << i;
+    EXPECT_NEAR(cloud.mesh.normals[i].norm(), 1.0, 1e-9) << i;
+    radial.push_back(cloud.mesh.normals[i].dot(p.normalized()));
+  }
+  std::sort(radial.begin(), radial.end());
+  EXPECT_GT(radial.front(), 0.5);
+  EXPECT_GT(radial[radial.size() / 2], 0.95);
+  const double area = 4.0 * std::numbers::pi * kRadius * kRadius;
+  const double hexagonal = std::sqrt(2.0 * area / (std::sqrt(3.0) * 500.0));
+  const std::vector<double> even = NearestNeighbourDistances(cloud.mesh.vertices);
+  const double median = even[even.size() / 2];
+  EXPECT_NEAR(median, hexagonal, 0.2 * hexagonal);
+  EXPECT_GT(even[even.size() / 10], 0.8 * median);
+  EXPECT_LT(even[9 * even.size() / 10], 1.2 * median);
+  const std::vector<double> random =
+      NearestNeighbourDistances(datasets::SampleSurface(exact.mesh, 500, 3));
+  EXPECT_LT(random[random.size() / 10], 0.5 * random[random.size() / 2]);
+  options.points = -1;
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("points"), std::string::npos) << why;
+}
+
 TEST(CaptureModel, RejectsInvalidOptions) {
   const ObjectModel exact =
       MakeModel(datasets::MakeGeodesicSphere(kRadius, 2), Eigen::Vector3d(0, 0, -kRadius));

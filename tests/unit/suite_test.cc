@@ -571,5 +571,29 @@ reports: {formats: [md], sections: [pose_accuracy], overlays: 0}
   GB_EXPECT_ERROR(LoadSuiteFile(dir / "bad.yaml"), "bad.yaml:5: estimate.captured_models.views");
 }
 
+// estimate.captured_models.points: the scan resampled into a point cloud (papers/000's models),
+// part of the suite's resolved description (so a change captures and estimates again).
+TEST(Suite, CapturedModelsPointsKey) {
+  testing::ScratchDir dir("suite-captured-points");
+  const std::string text = R"(suite: captured
+estimate:
+  captured_models: {points: 1080, base: closed}
+scenes:
+  - name: one
+    objects: [glass]
+    frames: 1
+variants: [lysenkov2012]
+)";
+  testing::WriteText(dir / "suite.yaml", text);
+  const Suite suite = LoadSuiteFile(dir / "suite.yaml");
+  ASSERT_TRUE(suite.capture.has_value());
+  EXPECT_EQ(suite.capture->points, 1080);
+  EXPECT_NE(SuiteToJson(suite).find("\"points\": 1080"), std::string::npos);
+  std::string bad = text;
+  bad.replace(bad.find("1080"), 4, "-3");
+  testing::WriteText(dir / "bad.yaml", bad);
+  GB_EXPECT_ERROR(LoadSuiteFile(dir / "bad.yaml"), "bad.yaml:3", "estimate.captured_models.points");
+}
+
 }  // namespace
 }  // namespace glassbench::scenarios

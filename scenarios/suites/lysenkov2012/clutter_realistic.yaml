@@ -1,7 +1,8 @@
 # papers/000 section VI-C (Fig. 10-12) as clutter.yaml, under the acquisition realism of
 # pose_accuracy_realistic.yaml (issue 20, items 2 and 5): the calibrated Kinect (kinect_v1_real), a
-# room around the table, models captured as the paper made them (painted, KinectFusion-like scans on
-# a transparent stand: base open, 2 mm voxels, 24 views at 0.9 m) and the paper's ground-truth error
+# room around the table, models captured as the paper made them (painted, KinectFusion-like scans:
+# 2 mm voxels, 24 views at 0.9 m on two rings, resampled into 1,080-point clouds of the whole surface as
+# the authors' models are; pose_accuracy_realistic.yaml says why) and the paper's ground-truth error
 # (2.3 mm per axis, 4 mm RMS). Scene seeds and viewpoints are clutter.yaml's.
 suite: lysenkov2012/clutter_realistic
 description: >
@@ -14,7 +15,7 @@ seed: 2212
 sensor: {preset: kinect_v1_real}
 render: {samples_per_pixel: 2}
 estimate:
-  captured_models: {voxel_size_mm: 2, views: 24, elevation_deg: 30, distance_m: 0.9, base: open}
+  captured_models: {voxel_size_mm: 2, views: 24, elevation_deg: 30, distance_m: 0.9, base: closed, points: 1080}
 
 scenes:
   - name: grasp

@@ -3,8 +3,10 @@
 # RGB chain, registration, opaque-surface depth failures, 0.67 m near limit; docs/realism.md), a room
 # around the table (floor 0.75 m below it, walls, furniture: depth beyond the table comes from there),
 # models captured as the paper captured them (section IV: the objects painted, scanned with
-# KinectFusion on a transparent stand, so the bottom is never seen: base open; 2 mm voxels, 24 views
-# at 0.9 m; no scale error, none being known) instead of the exact meshes, and the paper's ground-truth
+# KinectFusion; "the silhouette model is a 3D point cloud of the whole object surface": 2 mm voxels,
+# 24 views at 0.9 m on each of two rings, the scan resampled into 1,080 evenly spaced points as the
+# authors' own models are, trainObject_*.ply of the WG sample: 1,076 and 1,081 points, 4.8-5.5 mm
+# apart, bases closed; no scale error, none being known) instead of the exact meshes, and the paper's ground-truth
 # error (section VI-A: "a systematic error of about 4 millimeters"): a per-placement offset of 2.3 mm
 # per axis, 4 mm RMS in 3-D. Scene seeds and viewpoints are pose_accuracy.yaml's, so the two compare
 # frame by frame. docs/reproductions/lysenkov2012.md has the tables.
@@ -22,7 +24,7 @@ render: {samples_per_pixel: 2}
 # recognised, so neither method gets a pose the paper's protocol would not have given.
 estimate:
   every_model: true
-  captured_models: {voxel_size_mm: 2, views: 24, elevation_deg: 30, distance_m: 0.9, base: open}
+  captured_models: {voxel_size_mm: 2, views: 24, elevation_deg: 30, distance_m: 0.9, base: closed, points: 1080}
 
 scenes:
   - name: pose

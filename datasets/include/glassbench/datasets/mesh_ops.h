@@ -20,8 +20,10 @@ double ComputeDiameter(const std::vector<Eigen::Vector3d>& points);
 
 // `count` points uniformly distributed over the surface (area-weighted triangle choice, uniform
 // barycentric sample), a pure function of (mesh, count, seed). A point cloud returns its own points
-// (all of them when it has no more than `count`, else a seeded subset).
-std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count, std::uint64_t seed);
+// (all of them when it has no more than `count`, else a seeded subset). `faces`, when given, gets
+// each sample's face index (-1 for a point cloud's points).
+std::vector<Eigen::Vector3d> SampleSurface(const TriangleMesh& mesh, int count, std::uint64_t seed,
+                                           std::vector<int>* faces = nullptr);
 
 // Triangles over `points` (points on or near the surface of `mesh`, such as SampleSurface's) that
 // follow the mesh: each point is inserted into its nearest face (that face is split at the point's

@@ -54,6 +54,12 @@ struct CaptureOptions {
   CaptureBase base = CaptureBase::kOpen;
   double stand_margin = 0.01;  // metres (kStand)
   double stand_depth = 0.01;   // metres (kStand)
+  // 0: the model is the scan's mesh. N > 0: the scan resampled into a point cloud of N points with
+  // normals and no faces, evenly spaced (farthest-point sampling over a dense uniform sample of
+  // the mesh: the spacing of a Poisson-disk sample), the form papers/000's models take in the
+  // authors' sample (trainObject_*.ply of the WG Kinect sample: 1,076 and 1,081 points, nearest
+  // neighbours 5.5 and 4.8 mm apart, p10-p90 within 10 %, written by VCGLIB).
+  int points = 0;
   // Root seed of the views' depth noise (each view's from (seed, obj_id, view)).
   std::uint64_t seed = 0;
   // Threads of the renderer and the fusion; results never depend on it. 0 = all cores.
@@ -67,7 +73,8 @@ struct CaptureReport {
   int views = 0;
   int voxels = 0;           // of the TSDF grid
   int observed_voxels = 0;  // with a fused distance
-  int triangles = 0;
+  int triangles = 0;        // of the scan's mesh (before any resampling into points)
+  int points = 0;           // of the model: the mesh's vertices, or the resampled cloud's points
 };
 
 // The captured model of `exact` seen by `sensor`: the exact model's id, name, materials, symmetry
