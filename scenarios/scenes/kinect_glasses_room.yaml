@@ -8,7 +8,9 @@ name: kinect_glasses_room
 objects: [glass, middle_cup]
 frames: 4
 seed: 7
-table: {size: [1.6, 1.2], texture: wood, color: [0.45, 0.20, 0.15]}
+# The desk's printed and dark things (sheets of printed paper, keyboards: texture desk), as the real
+# desk's legal pad and keyboard, where most of its Canny edges are.
+table: {size: [1.6, 1.2], texture: desk, color: [0.45, 0.20, 0.15]}
 background: {wall: true, distance: 0.6, texture: uniform, color: [0.7, 0.7, 0.68]}
 lighting: {preset: office}
 placement: {pose: upright, region: [[-0.06, -0.05], [0.06, 0.05]], yaw: random}

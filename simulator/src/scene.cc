@@ -16,16 +16,19 @@ std::string_view ToString(TextureKind k) {
       return "wood";
     case TextureKind::kPainting:
       return "painting";
+    case TextureKind::kDesk:
+      return "desk";
   }
   return "uniform";
 }
 
 TextureKind ParseTextureKind(std::string_view text) {
-  for (TextureKind k : {TextureKind::kUniform, TextureKind::kWood, TextureKind::kPainting}) {
+  for (TextureKind k :
+       {TextureKind::kUniform, TextureKind::kWood, TextureKind::kPainting, TextureKind::kDesk}) {
     if (ToString(k) == text) return k;
   }
-  throw Error("texture",
-              "unknown texture \"" + std::string(text) + "\" (known: uniform, wood, painting)");
+  throw Error("texture", "unknown texture \"" + std::string(text) +
+                             "\" (known: uniform, wood, painting, desk)");
 }
 
 namespace {

@@ -79,11 +79,13 @@ TextureSampler::TextureSampler(const SurfaceTexture& texture)
   switch (texture.kind) {
     case TextureKind::kUniform:
       break;
-    case TextureKind::kWood: {
-      // Wood: the grain warp's fractal, then the fine noise.
+    case TextureKind::kWood:
+    case TextureKind::kDesk: {
+      // Wood: the grain warp's fractal, then the fine noise; the desk's top is that wood.
       const std::uint64_t key = HashValues({texture.seed, HashTag("wood")});
       FractalHeads(key, heads_);
       heads_[3] = NoiseHead(Mix64(key ^ 7));
+      heads_[4] = HashValues({texture.seed, HashTag("desk")});
       break;
     }
     case TextureKind::kPainting: {
@@ -94,6 +96,77 @@ TextureSampler::TextureSampler(const SurfaceTexture& texture)
       break;
     }
   }
+}
+
+namespace {
+
+constexpr double kDeskCell = 0.5;  // metres: one thing at most per cell
+constexpr double kPaperAlbedo = 0.8, kInkAlbedo = 0.06;
+constexpr double kKeyboardAlbedo = 0.04, kKeyAlbedo = 0.08, kLegendAlbedo = 0.5;
+
+// A4 paper in its own frame (x along the 0.21 m width, y along the 0.297 m length, origin at the
+// sheet's centre): the paper's albedo or the ink's. Lines of text every 6 mm inside 20 mm margins,
+// each a run of words (2.5 mm high, 4-40 mm long, 2.5 mm apart), the line's end seeded.
+double PaperAlbedo(std::uint64_t key, const Eigen::Vector2d& q) {
+  const double x = q.x() + 0.105 - 0.02, y = 0.1485 - 0.02 - q.y();  // from the text's top left
+  if (x < 0.0 || x > 0.17 || y < 0.0 || y > 0.257) return kPaperAlbedo;
+  const auto line = static_cast<std::int64_t>(std::floor(y / 0.006));
+  if (y - 0.006 * static_cast<double>(line) > 0.0025) return kPaperAlbedo;
+  const std::uint64_t line_key = HashValues({key, 1, static_cast<std::uint64_t>(line)});
+  if (ToUnit(HashValues({line_key, 0})) < 0.15) return kPaperAlbedo;  // a blank line
+  const double end = 0.17 * (0.3 + 0.7 * ToUnit(HashValues({line_key, 1})));
+  if (x > end) return kPaperAlbedo;
+  // Words left to right: each 4-40 mm, then a 2.5 mm space.
+  double start = 0.0;
+  for (std::uint64_t word = 0; start <= x; ++word) {
+    const double length = 0.004 + 0.036 * ToUnit(HashValues({line_key, 2, word}));
+    if (x < start + length) return kInkAlbedo;
+    start += length + 0.0025;
+  }
+  return kPaperAlbedo;
+}
+
+// A keyboard in its own frame (x along its 0.44 m, y along its 0.14 m, origin at its centre):
+// black plastic, six rows of keys 15 mm wide every 19 mm, each key with a light legend stroke.
+double KeyboardAlbedo(const Eigen::Vector2d& q) {
+  const double x = q.x() + 0.22, y = q.y() + 0.07;
+  if (x < 0.0 || x > 0.44 || y < 0.0 || y > 0.14) return -1.0;  // outside
+  const double kx = x - 0.01, ky = y - 0.012;
+  if (kx < 0.0 || ky < 0.0) return kKeyboardAlbedo;
+  const double cx = std::fmod(kx, 0.019), cy = std::fmod(ky, 0.019);
+  const double col = std::floor(kx / 0.019), row = std::floor(ky / 0.019);
+  if (row > 5.0 || col > 21.0 || cx > 0.015 || cy > 0.015) return kKeyboardAlbedo;
+  // The legend: a 1 mm stroke across the key's upper half.
+  if (cx > 0.004 && cx < 0.011 && cy > 0.009 && cy < 0.010) return kLegendAlbedo;
+  return kKeyAlbedo;
+}
+
+}  // namespace
+
+Eigen::Vector3d TextureSampler::DeskColor(const Eigen::Vector2d& p) const {
+  const double fx = std::floor(p.x() / kDeskCell), fy = std::floor(p.y() / kDeskCell);
+  const std::uint64_t cell =
+      HashValues({heads_[0], static_cast<std::uint64_t>(fx), static_cast<std::uint64_t>(fy)});
+  const double what = ToUnit(HashValues({cell, 0}));
+  const Eigen::Vector3d top = texture_.color * WoodFactor(p);
+  if (what >= 0.65) return top;  // nothing in this cell
+  const bool paper = what < 0.5;
+  // The thing's centre and angle: a circle of the thing's half diagonal fits inside the cell.
+  const double reach = paper ? 0.183 : 0.232;
+  const double free = std::max(kDeskCell - 2.0 * reach, 0.0);
+  const Eigen::Vector2d centre(
+      (fx + 0.5) * kDeskCell + free * (ToUnit(HashValues({cell, 1})) - 0.5),
+      (fy + 0.5) * kDeskCell + free * (ToUnit(HashValues({cell, 2})) - 0.5));
+  const double angle = 2.0 * std::numbers::pi * ToUnit(HashValues({cell, 3}));
+  const double c = std::cos(angle), s = std::sin(angle);
+  const Eigen::Vector2d d = p - centre;
+  const Eigen::Vector2d q(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  if (paper) {
+    if (std::abs(q.x()) > 0.105 || std::abs(q.y()) > 0.1485) return top;
+    return Eigen::Vector3d::Constant(PaperAlbedo(cell, q));
+  }
+  const double k = KeyboardAlbedo(q);
+  return k < 0.0 ? top : Eigen::Vector3d::Constant(k);
 }
 
 // Multiplicative brightness of the wood grain, mean about 1.
@@ -128,6 +201,9 @@ Eigen::Vector3d TextureSampler::Albedo(const Eigen::Vector2d& p) const {
       break;
     case TextureKind::kPainting:
       a = PaintingColor(p);
+      break;
+    case TextureKind::kDesk:
+      a = DeskColor(p);
       break;
   }
   return a.cwiseMax(0.0).cwiseMin(1.0);

@@ -88,7 +88,7 @@ TEST(RenderSensorDepth, WorkspaceReusedAcrossScenesAndSizesLeavesNoTrace) {
 }
 
 TEST(TextureSampler, ValuesDoNotDependOnTheOrderOfThePoints) {
-  for (const TextureKind kind : {TextureKind::kWood, TextureKind::kPainting}) {
+  for (const TextureKind kind : {TextureKind::kWood, TextureKind::kPainting, TextureKind::kDesk}) {
     SurfaceTexture texture, other;
     texture.kind = other.kind = kind;
     texture.seed = 5;

@@ -268,5 +268,57 @@ TEST(Texture, ProceduralTexturesAreSeededAndBounded) {
   GB_EXPECT_ERROR(ParseTextureKind("marble"), "marble", "uniform");
 }
 
+// The desk texture: on the wood top, each 0.5 m cell holds a sheet of A4 (probability 0.5), a
+// keyboard (0.15) or nothing, whole inside the cell; so over many cells the paper covers 0.5 x
+// 0.0624 / 0.25 of the top and the keyboards 0.15 x 0.0616 / 0.25, every albedo one of the stated
+// ones, the ink a share of the paper, the keys and the plastic the keyboards'; a pure function of
+// the position.
+TEST(Texture, DeskHoldsPapersAndKeyboardsAtTheirShares) {
+  SurfaceTexture desk;
+  desk.kind = TextureKind::kDesk;
+  desk.color = Eigen::Vector3d(0.3, 0.25, 0.2);
+  desk.seed = 3;
+  const TextureSampler sampler(desk);
+  int top = 0, paper = 0, ink = 0, keyboard = 0, n = 0;
+  for (double x = -5.0; x < 5.0; x += 0.004) {
+    for (double y = -5.0; y < 5.0; y += 0.0101) {
+      const Eigen::Vector3d a = sampler.Albedo({x, y});
+      ++n;
+      if (a == Eigen::Vector3d::Constant(0.8)) {
+        ++paper;
+      } else if (a == Eigen::Vector3d::Constant(0.06)) {
+        ++ink;
+      } else if (a == Eigen::Vector3d::Constant(0.04) || a == Eigen::Vector3d::Constant(0.08) ||
+                 a == Eigen::Vector3d::Constant(0.5)) {
+        ++keyboard;
+      } else {
+        // The wood top: the colour times the grain's factor (0.6-1.3).
+        const double factor = a.x() / desk.color.x();
+        EXPECT_NEAR(a.y(), factor * desk.color.y(), 1e-9) << x << " " << y;
+        EXPECT_GT(factor, 0.6);
+        EXPECT_LT(factor, 1.3);
+        ++top;
+      }
+    }
+  }
+  const double sheets = static_cast<double>(paper + ink) / n;
+  EXPECT_NEAR(sheets, 0.5 * 0.21 * 0.297 / 0.25, 0.03);
+  EXPECT_NEAR(static_cast<double>(keyboard) / n, 0.15 * 0.44 * 0.14 / 0.25, 0.015);
+  const double inked = static_cast<double>(ink) / (paper + ink);
+  EXPECT_GT(inked, 0.1);
+  EXPECT_LT(inked, 0.4);
+  EXPECT_GT(top, n / 2);
+  EXPECT_EQ(TextureAlbedo(desk, {0.1, 0.2}), sampler.Albedo({0.1, 0.2}));
+  SurfaceTexture other = desk;
+  other.seed = 4;
+  int differ = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector2d p(0.0097 * i, 0.0053 * i);
+    if (TextureAlbedo(other, p) != sampler.Albedo(p)) ++differ;
+  }
+  EXPECT_GT(differ, 50);
+  EXPECT_EQ(ParseTextureKind("desk"), TextureKind::kDesk);
+}
+
 }  // namespace
 }  // namespace glassbench::sim

@@ -20,7 +20,9 @@ namespace glassbench::sim {
 using datasets::CameraIntrinsics;
 using datasets::Rigid3d;
 
-enum class TextureKind { kUniform, kWood, kPainting };  // painting: a seeded cluttered colour field
+// painting: a seeded cluttered colour field; desk: an office desk's printed and dark things (sheets
+// of printed paper, keyboards) on a plain top (texture.h)
+enum class TextureKind { kUniform, kWood, kPainting, kDesk };
 std::string_view ToString(TextureKind k);
 TextureKind ParseTextureKind(std::string_view text);  // throws Error on an unknown name
 

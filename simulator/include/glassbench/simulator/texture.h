@@ -14,7 +14,11 @@ namespace glassbench::sim {
 // Linear RGB albedo at `p` (metres in the surface plane), each channel in [0, 1]. Uniform: `color`;
 // wood: grain bands across y every `feature_size` metres, distorted by seeded value noise, about
 // `color` on average; painting: a seeded field of colour blobs of size `feature_size` around
-// `color`.
+// `color`; desk: the wood with, in each seeded 0.5 m cell, a sheet of printed paper (A4, albedo
+// 0.8, lines of dark word blocks 2.5 mm high every 6 mm), a keyboard (0.44 x 0.14 m of black
+// plastic, albedo 0.04, keys 15 mm every 19 mm, albedo 0.08, each with a light legend) or nothing,
+// at a seeded place and angle inside the cell (the printed and dark things a real desk's Canny
+// edges and depth dropouts come from; docs/realism.md).
 Eigen::Vector3d TextureAlbedo(const SurfaceTexture& texture, const Eigen::Vector2d& p);
 
 // Near-infrared albedo at `p`: `ir_albedo` modulated by the texture's brightness relative to its
@@ -33,6 +37,7 @@ class TextureSampler {
  private:
   double WoodFactor(const Eigen::Vector2d& p) const;
   Eigen::Vector3d PaintingColor(const Eigen::Vector2d& p) const;
+  Eigen::Vector3d DeskColor(const Eigen::Vector2d& p) const;
 
   SurfaceTexture texture_;
   double mean_;                  // max(color.mean(), 1e-6), IrAlbedo's reference
