@@ -31,8 +31,10 @@ scenes:
     ground_truth_bias: {translation_sigma_mm: 2.3}
     sweep: {key: table.texture, factor: background, values: [uniform, painting]}
 
+# The paper's method, and glassbench's beside it (the expectation gates the paper's method only).
 variants:
   - lysenkov2012
+  - lysenkov2012/glassbench
 
 reports:
   title: papers/000 Fig. 12 reproduced under acquisition realism (uniform vs cluttered background)
