@@ -18,8 +18,8 @@ table), every line
 by a table of RUNS_DIR/RUN/results.json's metrics over all instances (object "all"), one row per
 method, one column per metric (value and 95 % interval as results.json has them), and every line
     {{metric-by-object RUN | METRIC}}
-by a table of one metric, one row per method, one column per object. No number is typed by hand: the tables are the ones `glassbench report` wrote. Everything else in
-the template is copied as it is.
+by a table of one metric, one row per method, one column per object. No number is typed by hand: the tables are the ones `glassbench report` wrote (their figure links, which point into the run
+folder, left out). Everything else in the template is copied as it is.
 """
 import json
 import re
@@ -34,6 +34,10 @@ def section(report_md, heading):
             for rest in lines[i + 1:]:
                 if re.match(r"^#+ ", rest):
                     break
+                # The report's figures live in its run folder, not beside the page: left out (the
+                # table under "Data of ..." holds the same numbers).
+                if rest.startswith("![") and "](figures/" in rest:
+                    continue
                 out.append(rest)
             return "\n".join(out).strip()
     sys.exit(f"{report_md}: no heading '{heading}'")

@@ -138,6 +138,11 @@ void ParseSensorRealism(const Context& ctx, Map& sensor, sim::SensorRig* rig) {
     o.exposure_jitter = m.Number("exposure_jitter", 0.0, 2.0, o.exposure_jitter);
     o.white_balance_jitter = m.Number("white_balance_jitter", 0.0, 2.0, o.white_balance_jitter);
     o.jpeg_quality = m.Integer("jpeg_quality", 0, 100, o.jpeg_quality);
+    if (m.Has("distortion")) {
+      // k1, k2, p1, p2, k3 (OpenCV's order): residual lens distortion (sensor_realism.h).
+      const std::vector<double> d = m.Numbers("distortion", 5, -1.0, 1.0);
+      std::copy(d.begin(), d.end(), o.distortion.begin());
+    }
     m.Finish();
   }
   if (sensor.Has("depth_realism")) {
@@ -970,6 +975,8 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                                   {"exposure_jitter", o.exposure_jitter},
                                   {"white_balance_jitter", o.white_balance_jitter},
                                   {"jpeg_quality", o.jpeg_quality}};
+    // Only when on: the `_real` presets' descriptions stay as they were.
+    if (o.HasDistortion()) j["sensor"]["rgb_realism"]["distortion"] = o.distortion;
   }
   if (s.depth_realism.Enabled()) {
     const sim::DepthRealismOptions& o = s.depth_realism;

@@ -180,7 +180,7 @@ RenderedFrame Renderer::Render(const Scene& scene, int scene_id, int im_id,
           if (options_.render_rgb && scene.sensor.rgb) {
             obs.rgb = RenderRgb(*rays_, options_.rgb, HashValues({frame_seed, HashTag("rgb")}),
                                 &frame.rgb_stats);
-            obs.rgb = ApplyRgbRealism(obs.rgb, scene.sensor.rgb_realism,
+            obs.rgb = ApplyRgbRealism(obs.rgb, scene.sensor.camera, scene.sensor.rgb_realism,
                                       HashValues({frame_seed, HashTag("rgb_realism")}));
           }
         },

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -74,6 +75,11 @@ bool RgbRealismOptions::IsValid(std::string* error) const {
     what << "white_balance_jitter must lie in [0, 2] (got " << white_balance_jitter << ")";
   } else if (jpeg_quality < 0 || jpeg_quality > 100) {
     what << "jpeg_quality must lie in [0, 100] (got " << jpeg_quality << ")";
+  } else if (std::any_of(distortion.begin(), distortion.end(),
+                         [](double c) { return !(c >= -1.0 && c <= 1.0); })) {
+    what << "distortion coefficients must lie in [-1, 1] (got " << distortion[0] << ", "
+         << distortion[1] << ", " << distortion[2] << ", " << distortion[3] << ", " << distortion[4]
+         << ")";
   } else {
     return true;
   }
@@ -226,11 +232,38 @@ cv::Mat JpegRoundTrip(const cv::Mat& bgr8, int quality) {
   return cv::imdecode(buffer, cv::IMREAD_COLOR);
 }
 
-cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const RgbRealismOptions& options, std::uint64_t seed) {
+cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsics& k,
+                            const std::array<double, 5>& distortion) {
+  if (std::all_of(distortion.begin(), distortion.end(), [](double c) { return c == 0.0; }))
+    return image.clone();
+  const cv::Matx33d camera(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
+  const cv::Mat coefficients(1, 5, CV_64FC1, const_cast<double*>(distortion.data()));
+  // Every pixel of the output, undistorted into the pinhole image it samples.
+  std::vector<cv::Point2f> pixels;
+  pixels.reserve(static_cast<std::size_t>(image.rows) * image.cols);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) pixels.emplace_back(static_cast<float>(x), y);
+  std::vector<cv::Point2f> sources;
+  cv::undistortPoints(pixels, sources, camera, coefficients, cv::noArray(), camera);
+  cv::Mat map_x(image.size(), CV_32FC1), map_y(image.size(), CV_32FC1);
+  for (int y = 0, i = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x, ++i) {
+      map_x.at<float>(y, x) = sources[static_cast<std::size_t>(i)].x;
+      map_y.at<float>(y, x) = sources[static_cast<std::size_t>(i)].y;
+    }
+  }
+  cv::Mat out;
+  cv::remap(image, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  return out;
+}
+
+cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const datasets::CameraIntrinsics& k,
+                        const RgbRealismOptions& options, std::uint64_t seed) {
   if (!options.Enabled() || bgr8.empty()) return bgr8;
   std::string error;
   if (!options.IsValid(&error)) throw Error("sensor.rgb_realism", error);
   cv::Mat linear = SrgbToLinearDn(bgr8);
+  if (options.HasDistortion()) linear = ApplyLensDistortion(linear, k, options.distortion);
   if (options.exposure_jitter > 0.0 || options.white_balance_jitter > 0.0) {
     const Eigen::Vector3d g = ExposureWhiteBalanceGains(options, seed);
     cv::multiply(linear, cv::Scalar(g[0], g[1], g[2]), linear);

@@ -291,7 +291,8 @@ BENCHMARK(BM_RealismFullFrame)
 // calling thread plus the stages' own parallel loops (datasets::ParallelFor, 2 threads here): 0
 // gains + blur, 1 Bayer mosaic + shot/read noise + demosaicing, 2 JPEG round trip (quality 95), 3
 // the whole RGB chain, 4 lateral noise, 5 window-correlated noise, 6 edge holes, 7 speckle holes, 8
-// low-albedo dropouts, 9 registration (RegisterDepth of a 640x480 depth image).
+// low-albedo dropouts, 9 registration (RegisterDepth of a 640x480 depth image), 10 residual lens
+// distortion (ApplyLensDistortion of the linear image, k1 -0.12, k2 0.03).
 void BM_RealismStage(benchmark::State& state) {
   static const sim::RenderedFrame plain = [] {
     sim::RenderOptions options;
@@ -333,7 +334,7 @@ void BM_RealismStage(benchmark::State& state) {
           benchmark::DoNotOptimize(sim::JpegRoundTrip(image, 95).data);
           break;
         case 3:
-          benchmark::DoNotOptimize(sim::ApplyRgbRealism(image, rgb, 3).data);
+          benchmark::DoNotOptimize(sim::ApplyRgbRealism(image, k, rgb, 3).data);
           break;
         case 4:
           benchmark::DoNotOptimize(sim::LateralNoise(z, k, 1.0, 3).data);
@@ -356,15 +357,20 @@ void BM_RealismStage(benchmark::State& state) {
                                                       rig.camera, rig.ir.rgb_from_ir)
                                        .depth.data);
           break;
+        case 10:
+          benchmark::DoNotOptimize(
+              sim::ApplyLensDistortion(linear, k, {-0.12, 0.03, 0.0, 0.0, 0.0}).data);
+          break;
       }
     });
   }
-  static const char* const kNames[] = {
-      "gains_blur",       "bayer_noise_demosaic", "jpeg",          "rgb_chain", "lateral_noise",
-      "correlated_noise", "edge_holes",           "speckle_holes", "dropouts",  "registration"};
+  static const char* const kNames[] = {"gains_blur",   "bayer_noise_demosaic", "jpeg",
+                                       "rgb_chain",    "lateral_noise",        "correlated_noise",
+                                       "edge_holes",   "speckle_holes",        "dropouts",
+                                       "registration", "lens_distortion"};
   state.SetLabel(kNames[stage]);
 }
-BENCHMARK(BM_RealismStage)->DenseRange(0, 9)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RealismStage)->DenseRange(0, 10)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The benchmark scene set in a Renderer (nothing rendered) and its camera rays, row by row.
 struct PrimaryRays {

@@ -6,12 +6,14 @@
 // probability, and the registration shift (baseline parallax) of a known plane edge. Then the
 // scene YAML keys, and the realistic presets' determinism over thread counts.
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
 #include "glassbench/datasets/error.h"
@@ -21,6 +23,7 @@
 #include "glassbench/simulator/renderer.h"
 #include "glassbench/simulator/sampler.h"
 #include "glassbench/simulator/sensor_realism.h"
+#include "test_support.h"
 
 namespace glassbench::sim {
 namespace {
@@ -133,10 +136,58 @@ TEST(SensorRealism, JpegErrorFallsWithQuality) {
   EXPECT_GT(error(20), 0.0);
 }
 
+// Residual lens distortion: a small bright spot the pinhole image shows at x appears at
+// K distort(K^-1 x) (cv::projectPoints with the coefficients) within a tenth of a pixel, barrel
+// distortion (k1 < 0) pulling it toward the centre; zero coefficients copy the image unchanged.
+TEST(SensorRealism, LensDistortionMovesAPointAsTheBrownConradyModel) {
+  const datasets::CameraIntrinsics k{525.0, 525.0, 319.5, 239.5, 640, 480};
+  const std::array<double, 5> distortion = {-0.12, 0.03, 0.001, -0.0005, 0.0};
+  const cv::Matx33d camera(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  for (const cv::Point2d x :
+       {cv::Point2d(520.0, 400.0), cv::Point2d(100.0, 80.0), cv::Point2d(330.0, 250.0)}) {
+    cv::Mat image(480, 640, CV_32FC1, cv::Scalar(0.0));
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u)
+        image.at<float>(v, u) = static_cast<float>(
+            std::exp(-((u - x.x) * (u - x.x) + (v - x.y) * (v - x.y)) / (2.0 * 1.5 * 1.5)));
+    const cv::Mat out = ApplyLensDistortion(image, k, distortion);
+    double sum = 0.0, su = 0.0, sv = 0.0;
+    for (int v = 0; v < 480; ++v) {
+      for (int u = 0; u < 640; ++u) {
+        const double w = out.at<float>(v, u);
+        sum += w;
+        su += w * u;
+        sv += w * v;
+      }
+    }
+    ASSERT_GT(sum, 1.0);
+    std::vector<cv::Point3d> ray = {{(x.x - k.cx) / k.fx, (x.y - k.cy) / k.fy, 1.0}};
+    std::vector<cv::Point2d> expected;
+    cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera,
+                      std::vector<double>(distortion.begin(), distortion.end()), expected);
+    EXPECT_NEAR(su / sum, expected[0].x, 0.1) << x;
+    EXPECT_NEAR(sv / sum, expected[0].y, 0.1) << x;
+    const double r_in = std::hypot(x.x - k.cx, x.y - k.cy);
+    const double r_out = std::hypot(su / sum - k.cx, sv / sum - k.cy);
+    if (r_in > 100.0) {
+      EXPECT_LT(r_out, r_in - 5.0) << x;  // barrel: toward the centre
+    }
+  }
+  cv::Mat image(48, 64, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
+  const cv::Mat same = ApplyLensDistortion(image, k, {0.0, 0.0, 0.0, 0.0, 0.0});
+  EXPECT_EQ(cv::norm(same, image, cv::NORM_INF), 0.0);
+  RgbRealismOptions options;
+  options.distortion[0] = 1.5;
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("distortion"), std::string::npos) << why;
+}
+
 TEST(SensorRealism, OffLeavesTheImagesUntouched) {
   cv::Mat image(16, 16, CV_8UC3);
   cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
-  const cv::Mat out = ApplyRgbRealism(image, RgbRealismOptions{}, 3);
+  const cv::Mat out = ApplyRgbRealism(image, {500, 500, 8, 8, 16, 16}, RgbRealismOptions{}, 3);
   EXPECT_EQ(out.data, image.data);  // the same image, not even a copy
   const cv::Mat depth(16, 16, CV_32FC1, cv::Scalar(1.0));
   const DepthRealismResult r = ApplyDepthRealism(depth, cv::Mat(), {500, 500, 8, 8, 16, 16}, 37.5,
@@ -307,7 +358,8 @@ TEST(SensorRealism, SceneYamlKeysAndPresets) {
 sensor:
   preset: kinect_v1
   rgb_realism: {shot_gain_e_per_dn: 5, read_noise_dn: 1.5, blur_sigma_px: 1.2, bayer: true,
-                exposure_jitter: 0.1, white_balance_jitter: 0.05, jpeg_quality: 80}
+                exposure_jitter: 0.1, white_balance_jitter: 0.05, jpeg_quality: 80,
+                distortion: [-0.12, 0.03, 0.001, -0.0005, 0]}
   depth_realism: {lateral_noise_scale: 1, correlated_noise_px: 0.1, edge_hole_px: 2,
                   speckle_density: 0.001, speckle_exponent: 1.8, speckle_max_px: 500,
                   dropout_ir_signal: 0.04}
@@ -317,6 +369,12 @@ sensor:
   EXPECT_DOUBLE_EQ(d.sensor.rgb_realism.shot_gain_e_per_dn, 5.0);
   EXPECT_TRUE(d.sensor.rgb_realism.bayer);
   EXPECT_EQ(d.sensor.rgb_realism.jpeg_quality, 80);
+  EXPECT_DOUBLE_EQ(d.sensor.rgb_realism.distortion[0], -0.12);
+  EXPECT_DOUBLE_EQ(d.sensor.rgb_realism.distortion[3], -0.0005);
+  GB_EXPECT_ERROR(
+      scenarios::ParseSceneYaml(
+          "objects: [glass]\nsensor:\n  rgb_realism: {distortion: [0.1, 0]}\n", "s.yaml"),
+      "s.yaml:3", "sensor.rgb_realism.distortion", "5 numbers");
   EXPECT_DOUBLE_EQ(d.sensor.depth_realism.speckle_exponent, 1.8);
   EXPECT_EQ(d.sensor.depth_realism.speckle_max_px, 500);
   EXPECT_TRUE(d.sensor.registration.enabled);

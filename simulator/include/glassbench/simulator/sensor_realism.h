@@ -22,6 +22,8 @@
 // Every random draw is a pure function of (seed, pixel, purpose), the seed hashed from the scene
 // seed and frame index by the Renderer: the same images with any thread count.
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -50,10 +52,18 @@ struct RgbRealismOptions {
   // draw per frame and channel.
   double white_balance_jitter = 0.0;
   int jpeg_quality = 0;  // 1..100: a JPEG round trip at this quality; 0 = none
+  // Residual lens distortion, Brown-Conrady coefficients in OpenCV's order (k1, k2, p1, p2, k3):
+  // the delivered image is the pinhole image seen through a lens the dataset's camera (pinhole K,
+  // camera.json) does not describe, as an uncorrected calibration leaves it. All 0 = none.
+  std::array<double, 5> distortion = {0.0, 0.0, 0.0, 0.0, 0.0};
 
+  bool HasDistortion() const {
+    return std::any_of(distortion.begin(), distortion.end(), [](double c) { return c != 0.0; });
+  }
   bool Enabled() const {
     return shot_gain_e_per_dn > 0.0 || read_noise_dn > 0.0 || blur_sigma_px > 0.0 || bayer ||
-           exposure_jitter > 0.0 || white_balance_jitter > 0.0 || jpeg_quality > 0;
+           exposure_jitter > 0.0 || white_balance_jitter > 0.0 || jpeg_quality > 0 ||
+           HasDistortion();
   }
   bool IsValid(std::string* error) const;
 };
@@ -124,8 +134,16 @@ void AddShotReadNoise(cv::Mat& linear, double shot_gain_e_per_dn, double read_no
 cv::Mat DemosaicRggb(const cv::Mat& mosaic);
 // JPEG encode + decode at `quality` (1..100).
 cv::Mat JpegRoundTrip(const cv::Mat& bgr8, int quality);
-// The whole RGB chain on a rendered CV_8UC3 BGR image; returns `bgr8` itself when nothing is on.
-cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const RgbRealismOptions& options, std::uint64_t seed);
+// Residual lens distortion (RgbRealismOptions::distortion) of an image of camera `k`: output pixel
+// u shows the input (pinhole) image at K undistort(K^-1 u) (cv::undistortPoints, iterative),
+// bilinear, black outside it; so a point the pinhole camera shows at x appears at
+// K distort(K^-1 x) (cv::projectPoints with the coefficients). All-zero coefficients copy.
+cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsics& k,
+                            const std::array<double, 5>& distortion);
+// The whole RGB chain on a rendered CV_8UC3 BGR image of camera `k` (the lens distortion first,
+// on the linear image); returns `bgr8` itself when nothing is on.
+cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const datasets::CameraIntrinsics& k,
+                        const RgbRealismOptions& options, std::uint64_t seed);
 
 // --- Depth stages (depth CV_32FC1 metres, 0 = none; `lost` CV_8UC1 gets 255 where a stage drops a
 // pixel that had depth) ---
