@@ -72,9 +72,9 @@ bool CaptureOptions::IsValid(std::string* error) const {
 
 namespace {
 
-// `count` evenly spaced points of `mesh`'s surface with their faces' normals
-// (CaptureOptions::points): farthest-point sampling over 30 uniform samples per point (at least
-// 30000), from the first.
+// `count` evenly spaced points of `mesh`'s surface with normals (CaptureOptions::points):
+// farthest-point sampling over 30 uniform samples per point (at least 30000), from the first; each
+// point's normal is `mesh`'s vertex normals interpolated there (`mesh` has them).
 datasets::TriangleMesh EvenPointCloud(const datasets::TriangleMesh& mesh, int count,
                                       std::uint64_t seed) {
   std::vector<int> faces;

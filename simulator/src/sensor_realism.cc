@@ -244,7 +244,9 @@ cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsi
   for (int y = 0; y < image.rows; ++y)
     for (int x = 0; x < image.cols; ++x) pixels.emplace_back(static_cast<float>(x), y);
   std::vector<cv::Point2f> sources;
-  cv::undistortPoints(pixels, sources, camera, coefficients, cv::noArray(), camera);
+  // Iterated to convergence (the default 5 iterations leave tenths of a pixel at the corners).
+  cv::undistortPoints(pixels, sources, camera, coefficients, cv::noArray(), camera,
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-10));
   cv::Mat map_x(image.size(), CV_32FC1), map_y(image.size(), CV_32FC1);
   for (int y = 0, i = 0; y < image.rows; ++y) {
     for (int x = 0; x < image.cols; ++x, ++i) {
