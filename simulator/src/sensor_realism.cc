@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -232,30 +234,72 @@ cv::Mat JpegRoundTrip(const cv::Mat& bgr8, int quality) {
   return cv::imdecode(buffer, cv::IMREAD_COLOR);
 }
 
-cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsics& k,
-                            const std::array<double, 5>& distortion) {
-  if (std::all_of(distortion.begin(), distortion.end(), [](double c) { return c == 0.0; }))
-    return image.clone();
+namespace {
+
+// The remap tables of one camera and lens: for each output pixel, where it samples the pinhole
+// image.
+struct DistortionMaps {
+  datasets::CameraIntrinsics k;
+  std::array<double, 5> distortion{};
+  cv::Size size;
+  cv::Mat map_x, map_y;
+};
+
+std::shared_ptr<const DistortionMaps> MakeDistortionMaps(const datasets::CameraIntrinsics& k,
+                                                         const std::array<double, 5>& distortion,
+                                                         cv::Size size) {
+  auto maps = std::make_shared<DistortionMaps>();
+  maps->k = k;
+  maps->distortion = distortion;
+  maps->size = size;
   const cv::Matx33d camera(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
   const cv::Mat coefficients(1, 5, CV_64FC1, const_cast<double*>(distortion.data()));
   // Every pixel of the output, undistorted into the pinhole image it samples.
   std::vector<cv::Point2f> pixels;
-  pixels.reserve(static_cast<std::size_t>(image.rows) * image.cols);
-  for (int y = 0; y < image.rows; ++y)
-    for (int x = 0; x < image.cols; ++x) pixels.emplace_back(static_cast<float>(x), y);
+  pixels.reserve(static_cast<std::size_t>(size.area()));
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) pixels.emplace_back(static_cast<float>(x), y);
   std::vector<cv::Point2f> sources;
   // Iterated to convergence (the default 5 iterations leave tenths of a pixel at the corners).
   cv::undistortPoints(pixels, sources, camera, coefficients, cv::noArray(), camera,
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-10));
-  cv::Mat map_x(image.size(), CV_32FC1), map_y(image.size(), CV_32FC1);
-  for (int y = 0, i = 0; y < image.rows; ++y) {
-    for (int x = 0; x < image.cols; ++x, ++i) {
-      map_x.at<float>(y, x) = sources[static_cast<std::size_t>(i)].x;
-      map_y.at<float>(y, x) = sources[static_cast<std::size_t>(i)].y;
+  maps->map_x.create(size, CV_32FC1);
+  maps->map_y.create(size, CV_32FC1);
+  for (int y = 0, i = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x, ++i) {
+      maps->map_x.at<float>(y, x) = sources[static_cast<std::size_t>(i)].x;
+      maps->map_y.at<float>(y, x) = sources[static_cast<std::size_t>(i)].y;
     }
   }
+  return maps;
+}
+
+// The maps of the last camera and lens asked for (a frame sequence asks for the same ones): the
+// same values as a fresh computation, made once.
+std::shared_ptr<const DistortionMaps> CachedDistortionMaps(const datasets::CameraIntrinsics& k,
+                                                           const std::array<double, 5>& distortion,
+                                                           cv::Size size) {
+  static std::mutex mutex;
+  static std::shared_ptr<const DistortionMaps> last;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (last == nullptr || last->size != size || last->distortion != distortion ||
+      last->k.fx != k.fx || last->k.fy != k.fy || last->k.cx != k.cx || last->k.cy != k.cy) {
+    last = MakeDistortionMaps(k, distortion, size);
+  }
+  return last;
+}
+
+}  // namespace
+
+cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsics& k,
+                            const std::array<double, 5>& distortion) {
+  if (std::all_of(distortion.begin(), distortion.end(), [](double c) { return c == 0.0; }))
+    return image.clone();
+  const std::shared_ptr<const DistortionMaps> maps =
+      CachedDistortionMaps(k, distortion, image.size());
   cv::Mat out;
-  cv::remap(image, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::remap(image, out, maps->map_x, maps->map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar::all(0));
   return out;
 }
 

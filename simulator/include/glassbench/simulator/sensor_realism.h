@@ -137,7 +137,8 @@ cv::Mat JpegRoundTrip(const cv::Mat& bgr8, int quality);
 // Residual lens distortion (RgbRealismOptions::distortion) of an image of camera `k`: output pixel
 // u shows the input (pinhole) image at K undistort(K^-1 u) (cv::undistortPoints, iterative),
 // bilinear, black outside it; so a point the pinhole camera shows at x appears at
-// K distort(K^-1 x) (cv::projectPoints with the coefficients). All-zero coefficients copy.
+// K distort(K^-1 x) (cv::projectPoints with the coefficients). All-zero coefficients copy. The
+// remap tables of the last camera and lens are kept (thread-safe) for the next frame.
 cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsics& k,
                             const std::array<double, 5>& distortion);
 // The whole RGB chain on a rendered CV_8UC3 BGR image of camera `k` (the lens distortion first,
