@@ -462,7 +462,11 @@ const OptionBinder<LysenkovOptions>& Binder() {
              [](O& o) -> int& { return o.training.num_tilts; })
         .Int("num_yaws", 1, 1000,
              "template yaws R_y of non-symmetric objects (10: the paper's 100 templates)",
-             [](O& o) -> int& { return o.training.num_yaws; });
+             [](O& o) -> int& { return o.training.num_yaws; })
+        .Double("splat_radius_factor", 0.05, 10.0,
+                "point-cloud models: each point's disc in the silhouettes, radius as a multiple of "
+                "the points' median spacing",
+                [](O& o) -> double& { return o.training.splat_radius_factor; });
     return b;
   }();
   return binder;
