@@ -105,11 +105,14 @@ TEST(MethodOptions, TheVariantRowsAndTheUsersValuesReachTheEstimatorsFields) {
   o.Set("num_yaws", std::int64_t{20});
   o.Set("max_cost_px", 7.5);
   o.Set("splat_radius_factor", 0.5);
+  o.Set("point_closing_radius_px", std::int64_t{10});
   const auto estimator = registry.Create("lysenkov2012/no-grabcut", o);
   const auto& lysenkov = dynamic_cast<const Lysenkov2012Estimator&>(*estimator);
   EXPECT_FALSE(lysenkov.options().segmentation.use_grabcut);
   EXPECT_EQ(lysenkov.options().training.num_yaws, 20);
   EXPECT_EQ(lysenkov.options().training.splat_radius_factor, 0.5);
+  EXPECT_EQ(lysenkov.options().training.silhouette.point_closing_radius_px, 10);
+  EXPECT_EQ(lysenkov.options().refinement.silhouette.point_closing_radius_px, 10);
   EXPECT_EQ(lysenkov.options().max_cost_px, 7.5);
   EXPECT_FALSE(lysenkov.options().use_oracle_mask);
   EXPECT_TRUE(

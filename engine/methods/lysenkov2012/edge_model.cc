@@ -62,8 +62,11 @@ Silhouette RenderSilhouette(const EdgeModel& model, const datasets::Rigid3d& cam
   const double extent = std::max(proj.max_x - proj.min_x, proj.max_y - proj.min_y);
   if (extent > 4.0 * std::max(camera.width, camera.height)) return out;
 
+  const bool single_pixels = model.faces.empty() && options.point_closing_radius_px > 0;
   const int pad = options.margin_px + options.closing_iterations +
-                  static_cast<int>(std::ceil(proj.max_radius_px)) + 1;
+                  (single_pixels ? options.point_closing_radius_px
+                                 : static_cast<int>(std::ceil(proj.max_radius_px))) +
+                  1;
   const cv::Point origin(static_cast<int>(std::floor(proj.min_x)) - pad,
                          static_cast<int>(std::floor(proj.min_y)) - pad);
   const cv::Point end(static_cast<int>(std::ceil(proj.max_x)) + pad + 1,
@@ -98,6 +101,18 @@ Silhouette RenderSilhouette(const EdgeModel& model, const datasets::Rigid3d& cam
         cv::fillConvexPoly(out.mask, tri, 3, cv::Scalar(255), cv::LINE_8, kShiftBits);
       }
     }
+  } else if (single_pixels) {
+    // The authors' silhouette: one pixel per point, one elliptical closing.
+    for (const Eigen::Vector2d& uv : proj.px) {
+      if (std::isnan(uv.x())) continue;
+      const int x = static_cast<int>(std::lround(uv.x())) - origin.x;
+      const int y = static_cast<int>(std::lround(uv.y())) - origin.y;
+      if (x >= 0 && y >= 0 && x < out.mask.cols && y < out.mask.rows)
+        out.mask.at<std::uint8_t>(y, x) = 255;
+    }
+    const int r = options.point_closing_radius_px;
+    cv::morphologyEx(out.mask, out.mask, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
   } else {
     for (std::size_t i = 0; i < proj.px.size(); ++i) {
       const Eigen::Vector2d& uv = proj.px[i];
@@ -109,7 +124,7 @@ Silhouette RenderSilhouette(const EdgeModel& model, const datasets::Rigid3d& cam
                  cv::FILLED, cv::LINE_8, kShiftBits);
     }
   }
-  if (options.closing_iterations > 0) {
+  if (options.closing_iterations > 0 && !single_pixels) {
     cv::morphologyEx(out.mask, out.mask, cv::MORPH_CLOSE, cv::Mat(), cv::Point(-1, -1),
                      options.closing_iterations);
   }

@@ -129,6 +129,8 @@ LysenkovOptions EffectiveOptions(const LysenkovOptions& options) {
   o.training.surface_edges = o.crease_surface_edges
                                  ? TrainingOptions::SurfaceEdgeSource::kCreases
                                  : TrainingOptions::SurfaceEdgeSource::kCannyViews;
+  // One way of drawing point-cloud silhouettes for the templates and the refinement alike.
+  o.refinement.silhouette.point_closing_radius_px = o.training.silhouette.point_closing_radius_px;
   return o;
 }
 
@@ -463,6 +465,10 @@ const OptionBinder<LysenkovOptions>& Binder() {
         .Int("num_yaws", 1, 1000,
              "template yaws R_y of non-symmetric objects (10: the paper's 100 templates)",
              [](O& o) -> int& { return o.training.num_yaws; })
+        .Int("point_closing_radius_px", 0, 50,
+             "point-cloud models: 0 draws a disc per point (splat_radius_factor); R > 0 one pixel "
+             "per point and an elliptical closing of 2R+1 px, as the authors' code (R = 10)",
+             [](O& o) -> int& { return o.training.silhouette.point_closing_radius_px; })
         .Double("splat_radius_factor", 0.05, 10.0,
                 "point-cloud models: each point's disc in the silhouettes, radius as a multiple of "
                 "the points' median spacing",
