@@ -75,7 +75,9 @@ TEST(RenderSilhouette, PointCloudSplatsJoinIntoOneBlob) {
   const double r = 0.05, z = 0.8;
   const EdgeModel model = SphereModel(r, true);
   const datasets::Rigid3d cam_from_obj(Eigen::Matrix3d::Identity(), {0, 0, z});
-  const Silhouette s = RenderSilhouette(model, cam_from_obj, Kinect());
+  SilhouetteOptions splat_options;
+  splat_options.point_closing_radius_px = 0;  // discs of splat_radius, then the 3x3 closing
+  const Silhouette s = RenderSilhouette(model, cam_from_obj, Kinect(), splat_options);
   ASSERT_FALSE(s.empty());
   // The splats widen the disc by about their radius (525 * 0.004 / 0.8 = 2.6 px).
   const double expected_radius = 525.0 * r / std::sqrt(z * z - r * r) + 525.0 * 0.004 / z;
@@ -85,9 +87,9 @@ TEST(RenderSilhouette, PointCloudSplatsJoinIntoOneBlob) {
   EXPECT_EQ(blobs.size(), 1u);  // one blob, no holes
 }
 
-// The authors' way (SilhouetteOptions::point_closing_radius_px): one pixel per point and an
-// elliptical closing, which fills the gaps between the points without growing the outline: the
-// disc keeps the sphere's analytic radius, where the splats widen it by their radius.
+// The authors' way (SilhouetteOptions::point_closing_radius_px, the default): one pixel per point
+// and an elliptical closing, which fills the gaps between the points without growing the outline:
+// the disc keeps the sphere's analytic radius, where the splats widen it by their radius.
 TEST(RenderSilhouette, PointCloudPixelsClosedKeepTheAnalyticDisc) {
   const double r = 0.05, z = 0.8;
   const EdgeModel model = SphereModel(r, true);
@@ -99,7 +101,8 @@ TEST(RenderSilhouette, PointCloudPixelsClosedKeepTheAnalyticDisc) {
   const double analytic = 525.0 * r / std::sqrt(z * z - r * r);
   const double radius = std::sqrt(cv::countNonZero(s.mask) / M_PI);
   EXPECT_NEAR(radius, analytic, 1.0);
-  const Silhouette splats = RenderSilhouette(model, cam_from_obj, Kinect());
+  options.point_closing_radius_px = 0;
+  const Silhouette splats = RenderSilhouette(model, cam_from_obj, Kinect(), options);
   EXPECT_GT(std::sqrt(cv::countNonZero(splats.mask) / M_PI), radius + 1.5);
   std::vector<std::vector<cv::Point>> blobs;
   cv::findContours(s.mask.clone(), blobs, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);

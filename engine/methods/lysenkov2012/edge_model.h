@@ -54,12 +54,14 @@ struct SilhouetteOptions {
   // Border of empty pixels kept around the projection inside `roi`, px, so that the closing and
   // the contour do not touch the mask's edge.
   int margin_px = 4;
-  // Point clouds: 0 draws each point as a disc of EdgeModel::splat_radius, then the closing
-  // above. R > 0 draws each point as one pixel and closes the image with an elliptical element of
-  // 2 R + 1 px instead, as the authors' implementation does (wg-perception/transparent_objects
-  // 0.4.3, EdgeModel::computePointsMask; R = 10 there): the silhouette does not grow by a splat
-  // radius. Meshes ignore it.
-  int point_closing_radius_px = 0;
+  // Point clouds: R > 0 draws each point as one pixel and closes the image with an elliptical
+  // element of 2 R + 1 px instead of the closing above, as the authors' implementation does
+  // (wg-perception/transparent_objects 0.4.3, EdgeModel::computePointsMask, R = 10 there; the
+  // default): the silhouette does not grow. 0 draws each point as a disc of
+  // EdgeModel::splat_radius, then the closing above (glassbench's way until session 14: the
+  // silhouette grows by a splat radius; docs/reproductions/lysenkov2012.md measures both). Meshes
+  // ignore it.
+  int point_closing_radius_px = 10;
 };
 
 // Projects the model by cam_from_obj (pinhole `camera`) and returns its silhouette. Points behind

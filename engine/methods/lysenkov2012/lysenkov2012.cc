@@ -466,8 +466,9 @@ const OptionBinder<LysenkovOptions>& Binder() {
              "template yaws R_y of non-symmetric objects (10: the paper's 100 templates)",
              [](O& o) -> int& { return o.training.num_yaws; })
         .Int("point_closing_radius_px", 0, 50,
-             "point-cloud models: 0 draws a disc per point (splat_radius_factor); R > 0 one pixel "
-             "per point and an elliptical closing of 2R+1 px, as the authors' code (R = 10)",
+             "point-cloud models: R > 0 one pixel per point and an elliptical closing of 2R+1 px, "
+             "as "
+             "the authors' code (R = 10); 0 a disc per point (splat_radius_factor)",
              [](O& o) -> int& { return o.training.silhouette.point_closing_radius_px; })
         .Double("splat_radius_factor", 0.05, 10.0,
                 "point-cloud models: each point's disc in the silhouettes, radius as a multiple of "
