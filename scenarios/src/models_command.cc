@@ -51,32 +51,20 @@ int ModelsExport(const std::filesystem::path& dir, const std::vector<std::string
 
 namespace {
 
-// Distances from each of `queries` to the nearest of `points`, metres.
+// Distances from each of `queries` to the nearest of `points`, metres; with `skip_self` (queries
+// are the points themselves) to the nearest other point: the spacing of a cloud.
 std::vector<double> NearestDistances(const std::vector<Eigen::Vector3d>& queries,
-                                     const std::vector<Eigen::Vector3d>& points) {
+                                     const std::vector<Eigen::Vector3d>& points,
+                                     bool skip_self = false) {
   datasets::PointsAdaptor<3> adaptor{&points};
   datasets::KdTree<3> tree(3, adaptor);
+  const std::size_t k = skip_self ? 2 : 1;
   std::vector<double> d;
   d.reserve(queries.size());
   for (const Eigen::Vector3d& q : queries) {
-    std::uint32_t index = 0;
-    double squared = 0.0;
-    tree.knnSearch(q.data(), 1, &index, &squared);
-    d.push_back(std::sqrt(squared));
-  }
-  return d;
-}
-
-// Each point's distance to its nearest other point, metres (the spacing of a cloud).
-std::vector<double> NeighbourSpacing(const std::vector<Eigen::Vector3d>& points) {
-  datasets::PointsAdaptor<3> adaptor{&points};
-  datasets::KdTree<3> tree(3, adaptor);
-  std::vector<double> d;
-  d.reserve(points.size());
-  for (const Eigen::Vector3d& q : points) {
     std::uint32_t index[2] = {0, 0};
     double squared[2] = {0.0, 0.0};
-    if (tree.knnSearch(q.data(), 2, index, squared) == 2) d.push_back(std::sqrt(squared[1]));
+    if (tree.knnSearch(q.data(), k, index, squared) == k) d.push_back(std::sqrt(squared[k - 1]));
   }
   return d;
 }
@@ -122,7 +110,7 @@ int ModelsCapture(const ModelsCaptureOptions& options, std::ostream& out) {
     const double covered = static_cast<double>(std::count_if(to_capture.begin(), to_capture.end(),
                                                              [&](double d) { return d <= near; })) /
                            static_cast<double>(to_capture.size());
-    const std::vector<double> spacing = NeighbourSpacing(c.mesh.vertices);
+    const std::vector<double> spacing = NearestDistances(c.mesh.vertices, c.mesh.vertices, true);
     out << std::left << std::setw(21) << model.name << std::setw(11) << report.triangles
         << std::setw(8) << report.points << std::fixed << std::setprecision(2)
         << Percentile(spacing, 0.1) * 1e3 << " / " << Percentile(spacing, 0.5) * 1e3 << " / "

@@ -293,8 +293,7 @@ std::shared_ptr<const DistortionMaps> CachedDistortionMaps(const datasets::Camer
 
 cv::Mat ApplyLensDistortion(const cv::Mat& image, const datasets::CameraIntrinsics& k,
                             const std::array<double, 5>& distortion) {
-  if (std::all_of(distortion.begin(), distortion.end(), [](double c) { return c == 0.0; }))
-    return image.clone();
+  if (IsZeroDistortion(distortion)) return image.clone();
   const std::shared_ptr<const DistortionMaps> maps =
       CachedDistortionMaps(k, distortion, image.size());
   cv::Mat out;

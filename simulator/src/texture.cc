@@ -148,8 +148,9 @@ Eigen::Vector3d TextureSampler::DeskColor(const Eigen::Vector2d& p) const {
   const std::uint64_t cell =
       HashValues({heads_[0], static_cast<std::uint64_t>(fx), static_cast<std::uint64_t>(fy)});
   const double what = ToUnit(HashValues({cell, 0}));
-  const Eigen::Vector3d top = texture_.color * WoodFactor(p);
-  if (what >= 0.65) return top;  // nothing in this cell
+  // The wood top where no thing covers it (its grain computed only there).
+  const auto top = [&] { return Eigen::Vector3d(texture_.color * WoodFactor(p)); };
+  if (what >= 0.65) return top();  // nothing in this cell
   const bool paper = what < 0.5;
   // The thing's centre and angle: a circle of the thing's half diagonal fits inside the cell.
   const double reach = paper ? 0.183 : 0.232;
@@ -162,11 +163,11 @@ Eigen::Vector3d TextureSampler::DeskColor(const Eigen::Vector2d& p) const {
   const Eigen::Vector2d d = p - centre;
   const Eigen::Vector2d q(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   if (paper) {
-    if (std::abs(q.x()) > 0.105 || std::abs(q.y()) > 0.1485) return top;
+    if (std::abs(q.x()) > 0.105 || std::abs(q.y()) > 0.1485) return top();
     return Eigen::Vector3d::Constant(PaperAlbedo(cell, q));
   }
   const double k = KeyboardAlbedo(q);
-  return k < 0.0 ? top : Eigen::Vector3d::Constant(k);
+  return k < 0.0 ? top() : Eigen::Vector3d::Constant(k);
 }
 
 // Multiplicative brightness of the wood grain, mean about 1.

@@ -36,6 +36,11 @@
 namespace glassbench::sim {
 
 // RGB realism knobs (sensor.rgb_realism in scene YAML). All off by default.
+// True when every Brown-Conrady coefficient is 0 (no lens distortion).
+inline bool IsZeroDistortion(const std::array<double, 5>& distortion) {
+  return std::all_of(distortion.begin(), distortion.end(), [](double c) { return c == 0.0; });
+}
+
 struct RgbRealismOptions {
   // Shot noise: the sensor collects this many electrons per linear DN (8-bit full scale); the
   // noise variance of a raw value v DN is v / gain + read_noise_dn^2. 0 = no shot noise.
@@ -57,9 +62,7 @@ struct RgbRealismOptions {
   // camera.json) does not describe, as an uncorrected calibration leaves it. All 0 = none.
   std::array<double, 5> distortion = {0.0, 0.0, 0.0, 0.0, 0.0};
 
-  bool HasDistortion() const {
-    return std::any_of(distortion.begin(), distortion.end(), [](double c) { return c != 0.0; });
-  }
+  bool HasDistortion() const { return !IsZeroDistortion(distortion); }
   bool Enabled() const {
     return shot_gain_e_per_dn > 0.0 || read_noise_dn > 0.0 || blur_sigma_px > 0.0 || bayer ||
            exposure_jitter > 0.0 || white_balance_jitter > 0.0 || jpeg_quality > 0 ||
