@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Fills a reproduction page template with tables from `glassbench run` folders.
 
-Usage: scripts/reproduction_doc.py TEMPLATE.md.in RUNS_DIR > PAGE.md
+Usage: scripts/reproduction_doc.py TEMPLATE.md.in RUNS_DIR [--keep OLD_PAGE.md] > PAGE.md
 
 Every template line of the form
     {{table RUN | HEADING}}
@@ -20,10 +20,20 @@ method, one column per metric (value and 95 % interval as results.json has them)
     {{metric-by-object RUN | METRIC}}
 by a table of one metric, one row per method, one column per object. No number is typed by hand: the tables are the ones `glassbench report` wrote (their figure links, which point into the run
 folder, left out). Everything else in the template is copied as it is.
+
+Each filled block stands between the comment lines `<!-- {{DIRECTIVE}} -->` and `<!-- end -->` (invisible
+in rendered Markdown): they say where each number came from, and they let a page be regenerated from some
+of its runs. With `--keep OLD_PAGE.md`, a directive whose run folder or file is missing from RUNS_DIR keeps
+the block the old page has under the same directive (each one kept is named on stderr); one missing from
+both is an error. So re-running one run and regenerating the page leaves the other runs' tables as they
+were measured.
 """
 import json
+import os
 import re
 import sys
+
+END_MARK = "<!-- end -->"
 
 
 def section(report_md, heading):
@@ -88,33 +98,74 @@ def metric_by_object(results_json, name):
     return "\n".join(lines)
 
 
+DIRECTIVE = re.compile(r"\{\{(table|expectations|verbatim|include|metrics|metric-by-object) (\S+)(?: \| (.+))?\}\}")
+
+
+def expand(kind, name, arg, runs):
+    """The block of one directive, from RUNS_DIR."""
+    run = f"{runs}/{name}"
+    if kind == "metrics":
+        return metrics_table(f"{run}/results.json", arg.split())
+    if kind == "metric-by-object":
+        return metric_by_object(f"{run}/results.json", arg.strip())
+    if kind == "verbatim":
+        text = open(run, encoding="utf-8").read().rstrip("\n")
+        return "\n".join("    " + t for t in text.split("\n"))
+    if kind == "include":
+        path = run + (f"/{arg.strip()}" if arg else "")
+        return open(path, encoding="utf-8").read().strip()
+    if kind == "table":
+        return section(f"{run}/report/report.md", arg.strip())
+    return expectations(f"{run}/results.json")
+
+
+def kept_blocks(page):
+    """The blocks of a page this script wrote: {directive: text}."""
+    blocks, current, lines = {}, None, []
+    for number, line in enumerate(open(page, encoding="utf-8").read().split("\n"), 1):
+        start = re.fullmatch(r"<!-- (\{\{.+\}\}) -->", line)
+        if current is None and start:
+            current, lines = start.group(1), []
+        elif current is not None and line == END_MARK:
+            blocks[current] = "\n".join(lines)
+            current = None
+        elif current is not None:
+            if start:
+                sys.exit(f"{page}:{number}: block '{current}' has no '{END_MARK}' before the next one")
+            lines.append(line)
+    if current is not None:
+        sys.exit(f"{page}: block '{current}' has no '{END_MARK}'")
+    return blocks
+
+
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    keep = None
+    if len(args) == 4 and args[2] == "--keep":
+        keep = args[3]
+        args = args[:2]
+    if len(args) != 2:
         sys.exit(__doc__)
-    template, runs = sys.argv[1], sys.argv[2]
+    template, runs = args
+    old = kept_blocks(keep) if keep else {}
     for line in open(template, encoding="utf-8").read().split("\n"):
-        m = re.fullmatch(r"\{\{table (\S+) \| (.+)\}\}", line.strip())
-        e = re.fullmatch(r"\{\{expectations (\S+)\}\}", line.strip())
-        v = re.fullmatch(r"\{\{verbatim (\S+)\}\}", line.strip())
-        inc = re.fullmatch(r"\{\{include (\S+)(?: \| (.+))?\}\}", line.strip())
-        mt = re.fullmatch(r"\{\{metrics (\S+) \| (.+)\}\}", line.strip())
-        mo = re.fullmatch(r"\{\{metric-by-object (\S+) \| (\S+)\}\}", line.strip())
-        if mt:
-            print(metrics_table(f"{runs}/{mt.group(1)}/results.json", mt.group(2).split()))
-        elif mo:
-            print(metric_by_object(f"{runs}/{mo.group(1)}/results.json", mo.group(2)))
-        elif v:
-            text = open(f"{runs}/{v.group(1)}", encoding="utf-8").read().rstrip("\n")
-            print("\n".join("    " + t for t in text.split("\n")))
-        elif inc:
-            path = f"{runs}/{inc.group(1)}" + (f"/{inc.group(2).strip()}" if inc.group(2) else "")
-            print(open(path, encoding="utf-8").read().strip())
-        elif m:
-            print(section(f"{runs}/{m.group(1)}/report/report.md", m.group(2).strip()))
-        elif e:
-            print(expectations(f"{runs}/{e.group(1)}/results.json"))
-        else:
+        d = DIRECTIVE.fullmatch(line.strip())
+        if not d:
             print(line)
+            continue
+        kind, name, arg = d.groups()
+        directive = line.strip()
+        if os.path.exists(f"{runs}/{name}"):
+            block = expand(kind, name, arg, runs)
+        elif directive in old:
+            block = old[directive]
+            print(f"kept from {keep}: {directive}", file=sys.stderr)
+        else:
+            sys.exit(f"{template}: {directive}: no {runs}/{name}"
+                     + (f", and {keep} has no such block" if keep else " (--keep OLD_PAGE keeps an old page's)"))
+        print(f"<!-- {directive} -->")
+        print(block)
+        print(END_MARK)
 
 
 if __name__ == "__main__":

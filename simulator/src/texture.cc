@@ -145,8 +145,10 @@ double KeyboardAlbedo(const Eigen::Vector2d& q) {
 
 Eigen::Vector3d TextureSampler::DeskColor(const Eigen::Vector2d& p) const {
   const double fx = std::floor(p.x() / kDeskCell), fy = std::floor(p.y() / kDeskCell);
+  // Through a signed integer: a negative double converted straight to an unsigned one is undefined.
   const std::uint64_t cell =
-      HashValues({heads_[0], static_cast<std::uint64_t>(fx), static_cast<std::uint64_t>(fy)});
+      HashValues({heads_[0], static_cast<std::uint64_t>(static_cast<std::int64_t>(fx)),
+                  static_cast<std::uint64_t>(static_cast<std::int64_t>(fy))});
   const double what = ToUnit(HashValues({cell, 0}));
   // The wood top where no thing covers it (its grain computed only there).
   const auto top = [&] { return Eigen::Vector3d(texture_.color * WoodFactor(p)); };
