@@ -41,6 +41,14 @@ if(GLASSBENCH_BUILD_TESTS)
     add_dependencies(e2e_tests glassbench)
   endif()
 
+  # scripts/reproduction_doc.py (the reproduction pages' filler): markers and --keep.
+  find_program(GLASSBENCH_PYTHON3 python3)
+  if(GLASSBENCH_PYTHON3)
+    add_test(NAME reproduction_doc_python
+             COMMAND ${GLASSBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/reproduction_doc_test.py)
+    set_tests_properties(reproduction_doc_python PROPERTIES LABELS io)
+  endif()
+
   # An independent Python reader (Debian's python3-numpy, python3-opencv) of a rendered train + test
   # dataset and its targets file, by the BOP toolkit's conventions; skipped without them.
   if(TARGET glassbench)

@@ -134,5 +134,28 @@ TEST(SilhouettePointIndices, SpherePointsLieOnTheRimOfTangency) {
   }
 }
 
+// The same for a point cloud drawn either way: the rim's points are found whether the contour
+// passes through them (one pixel per point, closed) or lies a splat radius outside them (discs).
+// Were the single-pixel contour widened by the splat radius (2.6 px here), points up to
+// sin(theta) = 0.46 off the rim would be taken.
+TEST(SilhouettePointIndices, PointCloudSpherePointsLieOnTheRimWhicheverWayItIsDrawn) {
+  const double r = 0.05, z = 0.8;
+  const EdgeModel model = SphereModel(r, true);
+  const datasets::Rigid3d cam_from_obj(Eigen::Matrix3d::Identity(), {0, 0, z});
+  for (int closing_radius : {10, 0}) {
+    SCOPED_TRACE("point_closing_radius_px " + std::to_string(closing_radius));
+    SilhouetteOptions options;
+    options.point_closing_radius_px = closing_radius;
+    const Silhouette s = RenderSilhouette(model, cam_from_obj, Kinect(), options);
+    EXPECT_EQ(s.splatted, closing_radius == 0);
+    const std::vector<int> indices = SilhouettePointIndices(model, cam_from_obj, Kinect(), s, 1.0);
+    ASSERT_GT(indices.size(), 20u);
+    for (int i : indices) {
+      const Eigen::Vector3d p_in_cam = cam_from_obj * model.points_in_obj[i];
+      EXPECT_LT(std::abs(model.points_in_obj[i].normalized().dot(p_in_cam.normalized())), 0.35);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace glassbench::engine

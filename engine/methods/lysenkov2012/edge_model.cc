@@ -114,6 +114,7 @@ Silhouette RenderSilhouette(const EdgeModel& model, const datasets::Rigid3d& cam
     cv::morphologyEx(out.mask, out.mask, cv::MORPH_CLOSE,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
   } else {
+    out.splatted = true;
     for (std::size_t i = 0; i < proj.px.size(); ++i) {
       const Eigen::Vector2d& uv = proj.px[i];
       if (std::isnan(uv.x())) continue;
@@ -166,9 +167,9 @@ std::vector<int> SilhouettePointIndices(const EdgeModel& model,
     const int x = static_cast<int>(std::lround(uv.x())) - origin.x;
     const int y = static_cast<int>(std::lround(uv.y())) - origin.y;
     if (x < 0 || y < 0 || x >= distance.cols || y >= distance.rows) continue;
-    // A splatted point cloud's contour lies a splat radius outside the points that make it.
+    // A splatted silhouette's contour lies a splat radius outside the points that make it.
     const double splat_px =
-        model.faces.empty() ? camera.fx * model.splat_radius / p_in_cam.z() : 0.0;
+        silhouette.splatted ? camera.fx * model.splat_radius / p_in_cam.z() : 0.0;
     if (distance.at<float>(y, x) <= tolerance_px + splat_px) indices.push_back(static_cast<int>(i));
   }
   return indices;

@@ -43,6 +43,11 @@ struct Silhouette {
   cv::Mat mask;                    // CV_8UC1, 255 inside, covering `roi` of the image
   cv::Rect roi;                    // where mask lies in image pixels (may extend past the image)
   std::vector<cv::Point> contour;  // outer contour, image pixels (largest blob)
+  // Whether the points were drawn as discs of EdgeModel::splat_radius (a point cloud with
+  // SilhouetteOptions::point_closing_radius_px = 0): then the contour lies a splat radius outside
+  // the points that make it. Meshes and single-pixel clouds: false (the contour passes through the
+  // outermost points).
+  bool splatted = false;
   bool empty() const { return contour.empty(); }
 };
 
@@ -71,9 +76,9 @@ Silhouette RenderSilhouette(const EdgeModel& model, const datasets::Rigid3d& cam
                             const SilhouetteOptions& options = {});
 
 // Indices of the silhouette-model points whose projection lies within `tolerance_px` of the
-// silhouette's contour (plus, for a point cloud, the projected splat radius: its contour lies that
-// far outside the points that make it): the 3D points that generate the silhouette edge in this
-// pose (what LM-ICP aligns with the test contour).
+// silhouette's contour (plus, for a splatted silhouette (Silhouette::splatted), the point's
+// projected splat radius: its contour lies that far outside the points that make it): the 3D
+// points that generate the silhouette edge in this pose (what LM-ICP aligns with the test contour).
 std::vector<int> SilhouettePointIndices(const EdgeModel& model,
                                         const datasets::Rigid3d& cam_from_obj,
                                         const datasets::CameraIntrinsics& camera,
