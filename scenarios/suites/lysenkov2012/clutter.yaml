@@ -26,8 +26,10 @@ scenes:
     camera: {distance: [0.85, 1.1], elevation_deg: [35, 60], azimuth_deg: [-45, 45], look_at_jitter: 0.02}
     sweep: {key: table.texture, factor: background, values: [uniform, painting]}
 
+# Both methods, as in clutter_realistic.yaml: the paper's and glassbench's.
 variants:
   - lysenkov2012
+  - lysenkov2012/glassbench
 
 reports:
   title: papers/000 Fig. 12 reproduced (uniform vs cluttered background)
