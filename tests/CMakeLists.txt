@@ -41,12 +41,15 @@ if(GLASSBENCH_BUILD_TESTS)
     add_dependencies(e2e_tests glassbench)
   endif()
 
-  # scripts/reproduction_doc.py (the reproduction pages' filler): markers and --keep.
+  # The reproduction pages' scripts: reproduction_doc.py (markers and --keep), recognition_by_segment.py.
   find_program(GLASSBENCH_PYTHON3 python3)
   if(GLASSBENCH_PYTHON3)
     add_test(NAME reproduction_doc_python
              COMMAND ${GLASSBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/reproduction_doc_test.py)
     set_tests_properties(reproduction_doc_python PROPERTIES LABELS io)
+    add_test(NAME recognition_by_segment_python
+             COMMAND ${GLASSBENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/recognition_by_segment_test.py)
+    set_tests_properties(recognition_by_segment_python PROPERTIES LABELS io)
   endif()
 
   # An independent Python reader (Debian's python3-numpy, python3-opencv) of a rendered train + test
