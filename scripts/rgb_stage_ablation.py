@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Which stage of kinect_v1_real costs a method an object: one scene rendered under the plain preset, the
+calibrated one, and the calibrated one with each RGB stage off in turn, then one variant estimated on each
+(training on the models of MODELS_ROOT, every model's fit written) and scored: the images whose top-scoring
+estimate is the object's model, and those whose own-model estimate lies within 2 cm of the ground truth.
+
+Usage: scripts/rgb_stage_ablation.py GLASSBENCH SCENE.yaml FRAMES MODELS_ROOT OUT_DIR [VARIANT]
+
+SCENE.yaml must hold one object and name `sensor: {preset: kinect_v1}` on a line of its own (the line is
+replaced per row). MODELS_ROOT is a BOP dataset root whose models/ are trained on (e.g. a suite run's
+dataset/, holding all the objects a recognition must tell apart). glassbench resumes renders and keeps
+nothing else, so a second call re-renders nothing. Standard library only.
+"""
+import csv
+import collections
+import json
+import math
+import os
+import subprocess
+import sys
+
+SENSORS = [
+    ("kinect_v1 (plain)", "{preset: kinect_v1}"),
+    ("kinect_v1_real", "{preset: kinect_v1_real}"),
+    ("kinect_v1_real, no blur", "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0}}"),
+    ("kinect_v1_real, no noise",
+     "{preset: kinect_v1_real, rgb_realism: {shot_gain_e_per_dn: 0, read_noise_dn: 0}}"),
+    ("kinect_v1_real, no Bayer", "{preset: kinect_v1_real, rgb_realism: {bayer: false}}"),
+    ("kinect_v1_real, no RGB stage",
+     "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0, shot_gain_e_per_dn: 0, read_noise_dn: 0, "
+     "bayer: false}}"),
+]
+PLAIN_LINE = "sensor: {preset: kinect_v1}"
+
+
+def run(*args):
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+
+
+def score(dataset, results):
+    """(images, recognised, own estimate within 2 cm) over the scene's images."""
+    scene = os.path.join(dataset, "test", "000001")
+    gt = json.load(open(os.path.join(scene, "scene_gt.json"), encoding="utf-8"))
+    per_image = collections.defaultdict(list)
+    for row in csv.DictReader(open(results, encoding="utf-8")):
+        per_image[row["im_id"]].append(row)
+    recognised = within = 0
+    for im, instances in gt.items():
+        if len(instances) != 1:
+            sys.exit(f"{scene}: image {im} holds {len(instances)} objects; the ablation needs one")
+        obj = str(instances[0]["obj_id"])
+        estimates = per_image.get(im, [])
+        if not estimates:
+            continue
+        recognised += max(estimates, key=lambda r: float(r["score"]))["obj_id"] == obj
+        own = [r for r in estimates if r["obj_id"] == obj]
+        if own:
+            t = [float(x) for x in own[0]["t"].split()]
+            within += math.dist(t, instances[0]["cam_t_m2c"]) < 20.0  # mm
+    return len(gt), recognised, within
+
+
+def main():
+    if len(sys.argv) not in (6, 7):
+        sys.exit(__doc__)
+    glassbench, scene, frames, models_root, out = sys.argv[1:6]
+    variant = sys.argv[6] if len(sys.argv) == 7 else "lysenkov2012"
+    text = open(scene, encoding="utf-8").read()
+    if text.count(PLAIN_LINE + "\n") != 1:
+        sys.exit(f"{scene}: needs the line '{PLAIN_LINE}' once")
+    os.makedirs(out, exist_ok=True)
+    print(f"| sensor | images | recognised | own estimate within 2 cm |")
+    print("| --- | ---: | ---: | ---: |")
+    for i, (name, sensor) in enumerate(SENSORS):
+        yaml_path = os.path.join(out, f"sensor_{i}.yaml")
+        with open(yaml_path, "w", encoding="utf-8") as f:
+            f.write(text.replace(PLAIN_LINE + "\n", f"sensor: {sensor}\n"))
+        dataset = os.path.join(out, f"sensor_{i}")
+        results = os.path.join(dataset, f"{variant.replace('/', '-')}_sensor{i}-test.csv")
+        run(glassbench, "render", yaml_path, "--out", dataset, "--frames", frames, "--quiet")
+        run(glassbench, "estimate", "--dataset", dataset, "--models-root", models_root, "--variant", variant,
+            "--every-model", "--out", results, "--quiet")
+        images, recognised, within = score(dataset, results)
+        print(f"| {name} | {images} | {recognised} | {within} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
