@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Which stage of kinect_v1_real costs a method an object: one scene rendered under the plain preset, the
-calibrated one, and the calibrated one with each RGB stage off in turn, then one variant estimated on each
+calibrated one, the calibrated one with each RGB stage and each part of its depth side off in turn, and the
+plain preset with the calibrated RGB chain alone, then one variant estimated on each
 (training on the models of MODELS_ROOT, every model's fit written) and scored: the images whose top-scoring
 estimate is the object's model, and those whose own-model estimate lies within 2 cm of the ground truth.
 
@@ -29,6 +30,14 @@ SENSORS = [
     ("kinect_v1_real, no RGB stage",
      "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0, shot_gain_e_per_dn: 0, read_noise_dn: 0, "
      "bayer: false}}"),
+    # The depth side of the calibrated preset, one part off at a time, and the RGB chain alone.
+    ("kinect_v1_real, no depth stage",
+     "{preset: kinect_v1_real, depth_realism: {lateral_noise_scale: 0, edge_hole_px: 0, speckle_density: 0}}"),
+    ("kinect_v1_real, no registration", "{preset: kinect_v1_real, registration: {enabled: false}}"),
+    ("kinect_v1_real, near limit 0.8 m", "{preset: kinect_v1_real, z_min: 0.8}"),
+    ("kinect_v1 with kinect_v1_real's RGB chain",
+     "{preset: kinect_v1, rgb_realism: {shot_gain_e_per_dn: 8, read_noise_dn: 1, blur_sigma_px: 1.5, "
+     "bayer: true}}"),
 ]
 PLAIN_LINE = "sensor: {preset: kinect_v1}"
 
