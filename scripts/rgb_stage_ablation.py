@@ -35,6 +35,9 @@ SENSORS = [
      "{preset: kinect_v1_real, depth_realism: {lateral_noise_scale: 0, edge_hole_px: 0, speckle_density: 0}}"),
     ("kinect_v1_real, no registration", "{preset: kinect_v1_real, registration: {enabled: false}}"),
     ("kinect_v1_real, near limit 0.8 m", "{preset: kinect_v1_real, z_min: 0.8}"),
+    ("kinect_v1_real, no RGB stage, no depth stage (registration and near limit only)",
+     "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0, shot_gain_e_per_dn: 0, read_noise_dn: 0, "
+     "bayer: false}, depth_realism: {lateral_noise_scale: 0, edge_hole_px: 0, speckle_density: 0}}"),
     ("kinect_v1 with kinect_v1_real's RGB chain",
      "{preset: kinect_v1, rgb_realism: {shot_gain_e_per_dn: 8, read_noise_dn: 1, blur_sigma_px: 1.5, "
      "bayer: true}}"),
