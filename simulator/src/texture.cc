@@ -81,11 +81,11 @@ TextureSampler::TextureSampler(const SurfaceTexture& texture)
       break;
     case TextureKind::kWood:
     case TextureKind::kDesk: {
-      // Wood: the grain warp's fractal, then the fine noise; the desk's top is that wood.
+      // Wood: the grain warp's fractal, then the fine noise; the desk's top is that wood, and its
+      // cells are keyed by the fractal's first head (DeskColor).
       const std::uint64_t key = HashValues({texture.seed, HashTag("wood")});
       FractalHeads(key, heads_);
       heads_[3] = NoiseHead(Mix64(key ^ 7));
-      heads_[4] = HashValues({texture.seed, HashTag("desk")});
       break;
     }
     case TextureKind::kPainting: {

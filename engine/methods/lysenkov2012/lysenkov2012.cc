@@ -129,8 +129,9 @@ LysenkovOptions EffectiveOptions(const LysenkovOptions& options) {
   o.training.surface_edges = o.crease_surface_edges
                                  ? TrainingOptions::SurfaceEdgeSource::kCreases
                                  : TrainingOptions::SurfaceEdgeSource::kCannyViews;
-  // One way of drawing point-cloud silhouettes for the templates and the refinement alike.
-  o.refinement.silhouette.point_closing_radius_px = o.training.silhouette.point_closing_radius_px;
+  // One way of drawing silhouettes for the templates and the refinement alike (the options bind the
+  // training's).
+  o.refinement.silhouette = o.training.silhouette;
   return o;
 }
 
