@@ -2,8 +2,9 @@
 """Which stage of kinect_v1_real costs a method an object: one scene rendered under the plain preset, the
 calibrated one, the calibrated one with each RGB stage and each part of its depth side off in turn, and the
 plain preset with the calibrated RGB chain alone, then one variant estimated on each
-(training on the models of MODELS_ROOT, every model's fit written) and scored: the images whose top-scoring
-estimate is the object's model, and those whose own-model estimate lies within 2 cm of the ground truth.
+(training on the models of MODELS_ROOT, every model's fit written), evaluated by `glassbench evaluate`, and
+scored: the images whose top-scoring estimate is the object's model, and those whose estimate matched to
+the object lies within 2 cm of it (te).
 
 Usage: scripts/rgb_stage_ablation.py GLASSBENCH SCENE.yaml FRAMES MODELS_ROOT OUT_DIR [VARIANT]
 
@@ -14,8 +15,6 @@ nothing else, so a second call re-renders nothing. Standard library only.
 """
 import csv
 import collections
-import json
-import math
 import os
 import subprocess
 import sys
@@ -49,26 +48,26 @@ def run(*args):
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
 
 
-def score(dataset, results):
-    """(images, recognised, own estimate within 2 cm) over the scene's images."""
-    scene = os.path.join(dataset, "test", "000001")
-    gt = json.load(open(os.path.join(scene, "scene_gt.json"), encoding="utf-8"))
+def score(evaluation):
+    """(images, recognised, own estimate within 2 cm) from a `glassbench evaluate` folder: the image's
+    top-scoring estimate is the object's model; the estimate the evaluation matched to the object has te
+    below 2 cm."""
+    gt = {}
+    for row in csv.DictReader(open(os.path.join(evaluation, "gt.csv"), encoding="utf-8")):
+        image = (row["scene_id"], row["im_id"])
+        if image in gt:
+            sys.exit(f"{evaluation}: image {image} holds several objects; the ablation needs one")
+        gt[image] = row["obj_id"]
     per_image = collections.defaultdict(list)
-    for row in csv.DictReader(open(results, encoding="utf-8")):
-        per_image[row["im_id"]].append(row)
+    for row in csv.DictReader(open(os.path.join(evaluation, "errors.csv"), encoding="utf-8")):
+        per_image[(row["scene_id"], row["im_id"])].append(row)
     recognised = within = 0
-    for im, instances in gt.items():
-        if len(instances) != 1:
-            sys.exit(f"{scene}: image {im} holds {len(instances)} objects; the ablation needs one")
-        obj = str(instances[0]["obj_id"])
-        estimates = per_image.get(im, [])
-        if not estimates:
+    for image, obj in gt.items():
+        rows = per_image.get(image, [])
+        if not rows:
             continue
-        recognised += max(estimates, key=lambda r: float(r["score"]))["obj_id"] == obj
-        own = [r for r in estimates if r["obj_id"] == obj]
-        if own:
-            t = [float(x) for x in own[0]["t"].split()]
-            within += math.dist(t, instances[0]["cam_t_m2c"]) < 20.0  # mm
+        recognised += max(rows, key=lambda r: float(r["score"]))["obj_id"] == obj
+        within += any(r["gt_id"] != "-1" and float(r["te"]) < 0.02 for r in rows)
     return len(gt), recognised, within
 
 
@@ -92,7 +91,10 @@ def main():
         run(glassbench, "render", yaml_path, "--out", dataset, "--frames", frames, "--quiet")
         run(glassbench, "estimate", "--dataset", dataset, "--models-root", models_root, "--variant", variant,
             "--every-model", "--out", results, "--quiet")
-        images, recognised, within = score(dataset, results)
+        evaluation = os.path.join(dataset, "evaluation")
+        run(glassbench, "evaluate", "--dataset", dataset, "--results", results, "--metrics", "add",
+            "--out", evaluation)
+        images, recognised, within = score(evaluation)
         print(f"| {name} | {images} | {recognised} | {within} |", flush=True)
 
 
