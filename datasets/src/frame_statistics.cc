@@ -20,15 +20,23 @@ double Percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-// The 10-90 % rise of a profile p (a step of at least 40 levels, monotone within 4), px; -1 when
-// it does not qualify.
-double RiseWidth(const std::vector<double>& p) {
+struct EdgeShape {
+  double rise_10_90 = -1.0, rise_25_75 = -1.0, peak_step = -1.0;
+};
+
+// The rises (10-90 %, 25-75 %, px) and the largest one-pixel step (a fraction of the step) of a
+// profile p, a step of at least 40 levels, monotone within 4; rise_10_90 -1 when it does not
+// qualify.
+EdgeShape ShapeOf(const std::vector<double>& p) {
+  EdgeShape shape;
   const double lo = p.front(), hi = p.back();
   const double step = hi - lo;
-  if (std::abs(step) < 40.0) return -1.0;
+  if (std::abs(step) < 40.0) return shape;
   const double sign = step > 0 ? 1.0 : -1.0;
+  double peak = 0.0;
   for (std::size_t i = 1; i < p.size(); ++i) {
-    if (sign * (p[i] - p[i - 1]) < -4.0) return -1.0;
+    if (sign * (p[i] - p[i - 1]) < -4.0) return shape;
+    peak = std::max(peak, sign * (p[i] - p[i - 1]));
   }
   auto crossing = [&](double level) {
     for (std::size_t i = 1; i < p.size(); ++i) {
@@ -38,8 +46,12 @@ double RiseWidth(const std::vector<double>& p) {
     return -1.0;
   };
   const double x10 = crossing(lo + 0.1 * step), x90 = crossing(lo + 0.9 * step);
-  if (x10 < 0.0 || x90 < 0.0) return -1.0;
-  return x90 - x10;
+  const double x25 = crossing(lo + 0.25 * step), x75 = crossing(lo + 0.75 * step);
+  if (x10 < 0.0 || x90 < 0.0 || x25 < 0.0 || x75 < 0.0) return shape;
+  shape.rise_10_90 = x90 - x10;
+  shape.rise_25_75 = x75 - x25;
+  shape.peak_step = peak / std::abs(step);
+  return shape;
 }
 
 }  // namespace
@@ -73,7 +85,7 @@ RgbFrameStatistics MeasureRgbFrame(const cv::Mat& bgr8) {
   cv::Mat gx, gy;
   cv::Sobel(grey_f, gx, CV_64F, 1, 0);
   cv::Sobel(grey_f, gy, CV_64F, 0, 1);
-  std::vector<double> widths;
+  std::vector<double> widths, core_widths, peaks;
   constexpr int kReach = 6;
   for (int y = kReach; y < grey.rows - kReach; ++y) {
     for (int x = kReach; x < grey.cols - kReach; ++x) {
@@ -87,12 +99,17 @@ RgbFrameStatistics MeasureRgbFrame(const cv::Mat& bgr8) {
       } else {
         continue;
       }
-      const double w = RiseWidth(p);
-      if (w > 0.0) widths.push_back(w);
+      const EdgeShape shape = ShapeOf(p);
+      if (shape.rise_10_90 <= 0.0) continue;
+      widths.push_back(shape.rise_10_90);
+      core_widths.push_back(shape.rise_25_75);
+      peaks.push_back(shape.peak_step);
     }
   }
   s.edges = static_cast<int>(widths.size());
   s.edge_width_px = Percentile(widths, 0.5);
+  s.edge_core_width_px = Percentile(core_widths, 0.5);
+  s.edge_peak_step = Percentile(peaks, 0.5);
   return s;
 }
 
@@ -151,7 +168,7 @@ RegistrationMaskStatistics MeasureRegistrationMask(const cv::Mat& mask) {
     return static_cast<double>(n);
   };
   auto band = [&](bool rows, bool from_start, double* median, double* spread) {
-    std::vector<double> widths;
+    std::vector<double> widths, core_widths, peaks;
     const int length = rows ? h : w;
     for (int i = length / 4; i < 3 * length / 4; ++i) {
       if (rows) {

@@ -134,6 +134,8 @@ void ParseSensorRealism(const Context& ctx, Map& sensor, sim::SensorRig* rig) {
     o.shot_gain_e_per_dn = m.Number("shot_gain_e_per_dn", 0.0, 1e6, o.shot_gain_e_per_dn);
     o.read_noise_dn = m.Number("read_noise_dn", 0.0, 100.0, o.read_noise_dn);
     o.blur_sigma_px = m.Number("blur_sigma_px", 0.0, 50.0, o.blur_sigma_px);
+    o.blur_halo_sigma_px = m.Number("blur_halo_sigma_px", 0.0, 50.0, o.blur_halo_sigma_px);
+    o.blur_halo_weight = m.Number("blur_halo_weight", 0.0, 0.999, o.blur_halo_weight);
     o.bayer = m.Bool("bayer", o.bayer);
     o.exposure_jitter = m.Number("exposure_jitter", 0.0, 2.0, o.exposure_jitter);
     o.white_balance_jitter = m.Number("white_balance_jitter", 0.0, 2.0, o.white_balance_jitter);
@@ -149,6 +151,8 @@ void ParseSensorRealism(const Context& ctx, Map& sensor, sim::SensorRig* rig) {
     Map m(ctx, sensor.Node("depth_realism"), sensor.Key("depth_realism"));
     sim::DepthRealismOptions& o = rig->depth_realism;
     o.lateral_noise_scale = m.Number("lateral_noise_scale", 0.0, 20.0, o.lateral_noise_scale);
+    o.lateral_noise_correlation_px =
+        m.Number("lateral_noise_correlation_px", 0.0, 50.0, o.lateral_noise_correlation_px);
     o.correlated_noise_px = m.Number("correlated_noise_px", 0.0, 20.0, o.correlated_noise_px);
     o.edge_hole_px = m.Number("edge_hole_px", 0.0, 100.0, o.edge_hole_px);
     o.edge_jump_px = m.Number("edge_jump_px", 1e-3, 1e3, o.edge_jump_px);
@@ -670,6 +674,25 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     }
     c.radius = m.Range("radius_m", 0.0, 5.0, c.radius);
     c.min_gap = m.Number("min_gap", 0.0, 1.0, c.min_gap);
+    if (m.Has("fixed")) {
+      const YAML::Node list = m.Node("fixed");
+      if (!list.IsSequence())
+        throw Error(m.Where("fixed"),
+                    "expected a list of {kind, at: [x, y], yaw_deg} (got " + Show(list) + ")");
+      c.fixed.clear();
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        Map f(ctx, list[i], m.Key("fixed") + "[" + std::to_string(i) + "]");
+        sim::FixedProp prop;
+        if (!f.Has("kind")) f.ThrowMissing("kind", "a clutter kind");
+        prop.kind = f.String("kind", "");
+        if (!f.Has("at")) f.ThrowMissing("at", "[x, y] on the table, metres");
+        const std::vector<double> at = f.Numbers("at", 2, -50.0, 50.0);
+        prop.at = Eigen::Vector2d(at[0], at[1]);
+        prop.yaw_deg = f.Number("yaw_deg", -360.0, 360.0, 0.0);
+        f.Finish();
+        c.fixed.push_back(prop);
+      }
+    }
     m.Finish();
     try {
       (void)sim::MakePropModels(sim::RoomOptions{}, c, 0);  // the kinds exist and are opaque
@@ -852,6 +875,13 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                     {"kinds", d.clutter.kinds},
                     {"radius_m", Vec(d.clutter.radius)},
                     {"min_gap", d.clutter.min_gap}};
+    // Only when there are any: older scene descriptions keep their JSON (their frames current).
+    if (!d.clutter.fixed.empty()) {
+      J fixed = J::array();
+      for (const sim::FixedProp& f : d.clutter.fixed)
+        fixed.push_back({{"kind", f.kind}, {"at", Vec(f.at)}, {"yaw_deg", f.yaw_deg}});
+      j["clutter"]["fixed"] = fixed;
+    }
   }
   // The path only when it is not the default (one hemisphere segment): older scene descriptions
   // keep their JSON, so their rendered frames stay current.
@@ -977,6 +1007,10 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                                   {"jpeg_quality", o.jpeg_quality}};
     // Only when on: the `_real` presets' descriptions stay as they were.
     if (o.HasDistortion()) j["sensor"]["rgb_realism"]["distortion"] = o.distortion;
+    if (o.blur_halo_weight > 0.0) {
+      j["sensor"]["rgb_realism"]["blur_halo_sigma_px"] = o.blur_halo_sigma_px;
+      j["sensor"]["rgb_realism"]["blur_halo_weight"] = o.blur_halo_weight;
+    }
   }
   if (s.depth_realism.Enabled()) {
     const sim::DepthRealismOptions& o = s.depth_realism;
@@ -989,6 +1023,9 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                                     {"speckle_exponent", o.speckle_exponent},
                                     {"speckle_max_px", o.speckle_max_px},
                                     {"dropout_ir_signal", o.dropout_ir_signal}};
+    // Only when on: older descriptions keep their JSON.
+    if (o.lateral_noise_correlation_px > 0.0)
+      j["sensor"]["depth_realism"]["lateral_noise_correlation_px"] = o.lateral_noise_correlation_px;
   }
   if (s.registration.enabled) {
     j["sensor"]["registration"] = {

@@ -18,14 +18,19 @@ using datasets::Material;
 using datasets::ObjectModel;
 using datasets::TriangleMesh;
 
-Material Diffuse(const std::string& name, double albedo, double ir_albedo, double specular = 0.05) {
+Material Diffuse(const std::string& name, const Eigen::Vector3d& albedo, double ir_albedo,
+                 double specular = 0.05) {
   Material m;
   m.name = name;
   m.kind = datasets::SurfaceKind::kDiffuse;
-  m.albedo = Eigen::Vector3d::Constant(albedo);
+  m.albedo = albedo;
   m.ir_albedo = ir_albedo;
   m.specular = specular;
   return m;
+}
+
+Material Diffuse(const std::string& name, double albedo, double ir_albedo, double specular = 0.05) {
+  return Diffuse(name, Eigen::Vector3d::Constant(albedo), ir_albedo, specular);
 }
 
 // A quad (a, b, c, d counter-clockwise seen from the side it faces) of material `material`.
@@ -52,24 +57,30 @@ void AddBox(TriangleMesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d
   AddQuad(mesh, p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1), material);  // +x
 }
 
-// A closed cylinder about +z from z = 0 to `height`, outward faces.
-TriangleMesh Cylinder(double radius, double height, int segments) {
+// A closed truncated cone about +z from z = 0 (radius `bottom`) to `height` (radius `top`),
+// outward faces. The caps have vertices of their own: shared with the wall, the vertex normals
+// there would average the wall's and the cap's and tilt the wall's smooth normals by up to 45 deg
+// (its IR return and shadows then as of a barrel).
+TriangleMesh Frustum(double bottom, double top, double height, int segments) {
   TriangleMesh mesh;
-  for (int ring = 0; ring < 2; ++ring) {
+  // Rings: the wall's bottom and top (0, 1), then the caps' own (2, 3).
+  for (int ring = 0; ring < 4; ++ring) {
+    const double radius = ring % 2 == 0 ? bottom : top;
     for (int i = 0; i < segments; ++i) {
       const double a = 2.0 * std::numbers::pi * i / segments;
-      mesh.vertices.emplace_back(radius * std::cos(a), radius * std::sin(a), ring * height);
+      mesh.vertices.emplace_back(radius * std::cos(a), radius * std::sin(a), (ring % 2) * height);
     }
   }
   const int centre = static_cast<int>(mesh.vertices.size());
   mesh.vertices.emplace_back(0, 0, 0);
   mesh.vertices.emplace_back(0, 0, height);
-  for (int i = 0; i < segments; ++i) {
-    const int j = (i + 1) % segments;
-    mesh.faces.emplace_back(i, j, segments + j);
-    mesh.faces.emplace_back(i, segments + j, segments + i);
-    mesh.faces.emplace_back(centre, j, i);
-    mesh.faces.emplace_back(centre + 1, segments + i, segments + j);
+  const int n = segments;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    mesh.faces.emplace_back(i, j, n + j);
+    mesh.faces.emplace_back(i, n + j, n + i);
+    mesh.faces.emplace_back(centre, 2 * n + j, 2 * n + i);
+    mesh.faces.emplace_back(centre + 1, 3 * n + i, 3 * n + j);
   }
   return mesh;
 }
@@ -80,45 +91,158 @@ ObjectModel Finish(ObjectModel model) {
   return model;
 }
 
-ObjectModel MakeClutterKind(const std::string& kind, int id) {
+// The procedural kinds, each a mesh and its materials in its own frame (footprint about the
+// origin, standing on z = 0). Dimensions and albedos: props.h; IR albedos of the dark plastics
+// as black ABS in the near infrared (a few tenths: carbon-black-free dyes reflect there), the
+// glazes and the mug as IR absorbers.
+ObjectModel DarkMug() {
   ObjectModel m;
-  m.id = id;
-  m.name = "prop/" + kind;
-  if (kind == "dark_mug") {
-    m.mesh = Cylinder(0.04, 0.095, 48);
-    m.materials = {Diffuse("black glaze", 0.03, 0.03, 0.3)};
-  } else if (kind == "metal_can") {
-    m.mesh = Cylinder(0.033, 0.122, 48);
-    Material metal = Diffuse("polished metal", 0.6, 0.5, 0.9);
-    metal.kind = datasets::SurfaceKind::kSpecular;
-    metal.shininess = 300.0;
-    m.materials = {metal};
-  } else if (kind == "black_box") {
-    AddBox(m.mesh, Eigen::Vector3d(-0.08, -0.04, 0.0), Eigen::Vector3d(0.08, 0.04, 0.025), 0);
-    m.materials = {Diffuse("black plastic", 0.02, 0.04, 0.3)};
-  } else {
-    const std::vector<datasets::ObjectLibraryEntry>& library = datasets::ListLibraryObjects();
-    if (std::none_of(library.begin(), library.end(),
-                     [&](const datasets::ObjectLibraryEntry& e) { return e.name == kind; })) {
-      std::string known;
-      for (const std::string& k : ProceduralClutterKinds()) known += k + ", ";
-      throw Error("clutter.kinds", "unknown kind \"" + kind + "\" (known: " + known +
-                                       "or an opaque library object)");
+  m.mesh = Frustum(0.04, 0.04, 0.095, 48);
+  m.materials = {Diffuse("black glaze", 0.03, 0.03, 0.3)};
+  return m;
+}
+
+ObjectModel MetalCan() {
+  ObjectModel m;
+  m.mesh = Frustum(0.033, 0.033, 0.122, 48);
+  Material metal = Diffuse("polished metal", 0.6, 0.5, 0.9);
+  metal.kind = datasets::SurfaceKind::kSpecular;
+  metal.shininess = 300.0;
+  m.materials = {metal};
+  return m;
+}
+
+// A box of one material standing on z = 0.
+ObjectModel OneBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Material& material) {
+  ObjectModel m;
+  AddBox(m.mesh, lo, hi, 0);
+  m.materials = {material};
+  return m;
+}
+
+ObjectModel BlackBox() {
+  return OneBox(Eigen::Vector3d(-0.08, -0.04, 0.0), Eigen::Vector3d(0.08, 0.04, 0.025),
+                Diffuse("black plastic", 0.02, 0.04, 0.3));
+}
+
+// 440 x 150 x 18 mm of black plastic; six rows of 22 keys (15.5 mm square, 19 mm pitch, 6 mm
+// proud), each with a light 5 x 4 mm legend at its upper left as a printed letter.
+ObjectModel Keyboard() {
+  ObjectModel m;
+  m.materials = {Diffuse("keyboard case", 0.03, 0.25, 0.1), Diffuse("keys", 0.05, 0.25, 0.2),
+                 Diffuse("legends", 0.6, 0.6, 0.1)};
+  AddBox(m.mesh, Eigen::Vector3d(-0.22, -0.075, 0.0), Eigen::Vector3d(0.22, 0.075, 0.018), 0);
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 0; col < 22; ++col) {
+      const double x = -0.22 + 0.011 + 0.019 * col, y = -0.075 + 0.015 + 0.019 * row;
+      AddBox(m.mesh, Eigen::Vector3d(x, y, 0.018), Eigen::Vector3d(x + 0.0155, y + 0.0155, 0.024),
+             1);
+      AddBox(m.mesh, Eigen::Vector3d(x + 0.003, y + 0.0085, 0.024),
+             Eigen::Vector3d(x + 0.008, y + 0.0125, 0.0242), 2);
     }
-    ObjectModel library_model = datasets::MakeLibraryObject(kind);
-    if (library_model.material_class != datasets::MaterialClass::kOpaque) {
-      throw Error("clutter.kinds", "\"" + kind + "\" is not opaque (clutter is opaque)");
-    }
-    library_model.id = id;
-    library_model.name = "prop/" + kind;
-    return library_model;
   }
-  return Finish(std::move(m));
+  return m;
+}
+
+// A 24" flat screen on a stand, the screen facing -y: a silver foot (260 x 200 mm), a neck, a
+// black panel 550 x 50 x 340 mm from 100 mm over the desk, its screen (520 x 300 mm) white.
+ObjectModel Monitor() {
+  ObjectModel m;
+  m.materials = {Diffuse("silver plastic", 0.7, 0.7, 0.4), Diffuse("black bezel", 0.03, 0.2, 0.2),
+                 Diffuse("screen", 0.95, 0.3, 0.05)};
+  AddBox(m.mesh, Eigen::Vector3d(-0.13, -0.10, 0.0), Eigen::Vector3d(0.13, 0.10, 0.012), 0);
+  AddBox(m.mesh, Eigen::Vector3d(-0.035, 0.03, 0.012), Eigen::Vector3d(0.035, 0.07, 0.25), 0);
+  AddBox(m.mesh, Eigen::Vector3d(-0.275, -0.02, 0.10), Eigen::Vector3d(0.275, 0.03, 0.44), 1);
+  AddBox(m.mesh, Eigen::Vector3d(-0.26, -0.022, 0.12), Eigen::Vector3d(0.26, -0.02, 0.42), 2);
+  return m;
+}
+
+// A grey strip of six black sockets along x, 400 x 55 x 40 mm.
+ObjectModel PowerStrip() {
+  ObjectModel m;
+  m.materials = {Diffuse("grey plastic", 0.75, 0.7, 0.1), Diffuse("sockets", 0.03, 0.1, 0.1)};
+  AddBox(m.mesh, Eigen::Vector3d(-0.2, -0.0275, 0.0), Eigen::Vector3d(0.2, 0.0275, 0.04), 0);
+  for (int k = 0; k < 6; ++k) {
+    const double x = -0.17 + 0.055 * k;
+    AddBox(m.mesh, Eigen::Vector3d(x, -0.015, 0.04), Eigen::Vector3d(x + 0.035, 0.015, 0.0405), 1);
+  }
+  return m;
+}
+
+ObjectModel Mouse() {
+  return OneBox(Eigen::Vector3d(-0.031, -0.055, 0.0), Eigen::Vector3d(0.031, 0.055, 0.036),
+                Diffuse("black plastic", 0.03, 0.25, 0.3));
+}
+
+// A yellow pad (216 x 297 x 6 mm), its red binding band along the far short side.
+ObjectModel LegalPad() {
+  ObjectModel m;
+  m.materials = {Diffuse("yellow paper", Eigen::Vector3d(0.85, 0.78, 0.30), 0.8),
+                 Diffuse("binding", Eigen::Vector3d(0.55, 0.08, 0.06), 0.6)};
+  AddBox(m.mesh, Eigen::Vector3d(-0.108, -0.1485, 0.0), Eigen::Vector3d(0.108, 0.1485, 0.006), 0);
+  AddBox(m.mesh, Eigen::Vector3d(-0.108, 0.1235, 0.006), Eigen::Vector3d(0.108, 0.1485, 0.007), 1);
+  return m;
+}
+
+// A red plastic party cup, 60 mm base, 90 mm rim, 120 mm tall (closed: only its outside is seen
+// at a desk's viewing angles).
+ObjectModel PlasticCup() {
+  ObjectModel m;
+  m.mesh = Frustum(0.03, 0.045, 0.12, 48);
+  m.materials = {Diffuse("red plastic", Eigen::Vector3d(0.62, 0.04, 0.04), 0.5, 0.3)};
+  return m;
+}
+
+struct ProceduralKind {
+  const char* name;
+  ObjectModel (*make)();
+};
+// The one registration of a procedural kind.
+constexpr ProceduralKind kProceduralKinds[] = {
+    {"dark_mug", DarkMug},  {"metal_can", MetalCan}, {"black_box", BlackBox},
+    {"keyboard", Keyboard}, {"monitor", Monitor},    {"power_strip", PowerStrip},
+    {"mouse", Mouse},       {"legal_pad", LegalPad}, {"plastic_cup", PlasticCup},
+};
+
+ObjectModel MakeClutterKind(const std::string& kind, int id) {
+  for (const ProceduralKind& k : kProceduralKinds) {
+    if (kind != k.name) continue;
+    ObjectModel m = k.make();
+    m.id = id;
+    m.name = "prop/" + kind;
+    return Finish(std::move(m));
+  }
+  const std::vector<datasets::ObjectLibraryEntry>& library = datasets::ListLibraryObjects();
+  if (std::none_of(library.begin(), library.end(),
+                   [&](const datasets::ObjectLibraryEntry& e) { return e.name == kind; })) {
+    std::string known;
+    for (const std::string& k : ProceduralClutterKinds()) known += k + ", ";
+    throw Error("clutter.kinds",
+                "unknown kind \"" + kind + "\" (known: " + known + "or an opaque library object)");
+  }
+  ObjectModel library_model = datasets::MakeLibraryObject(kind);
+  if (library_model.material_class != datasets::MaterialClass::kOpaque) {
+    throw Error("clutter.kinds", "\"" + kind + "\" is not opaque (clutter is opaque)");
+  }
+  library_model.id = id;
+  library_model.name = "prop/" + kind;
+  return library_model;
 }
 
 }  // namespace
 
-std::vector<std::string> ProceduralClutterKinds() { return {"dark_mug", "metal_can", "black_box"}; }
+std::vector<std::string> ProceduralClutterKinds() {
+  std::vector<std::string> names;
+  for (const ProceduralKind& k : kProceduralKinds) names.emplace_back(k.name);
+  return names;
+}
+
+std::vector<std::string> ClutterOptions::AllKinds() const {
+  std::vector<std::string> all = kinds;
+  for (const FixedProp& f : fixed)
+    if (std::find(all.begin(), all.end(), f.kind) == all.end()) all.push_back(f.kind);
+  return all;
+}
 
 std::vector<datasets::ObjectModel> MakePropModels(const RoomOptions& room,
                                                   const ClutterOptions& clutter,
@@ -177,11 +301,37 @@ std::vector<datasets::ObjectModel> MakePropModels(const RoomOptions& room,
     models.push_back(Finish(std::move(m)));
   }
   if (clutter.enabled()) {
-    for (std::size_t k = 0; k < clutter.kinds.size(); ++k)
-      models.push_back(MakeClutterKind(clutter.kinds[k], kFirstPropId + 1 + static_cast<int>(k)));
+    const std::vector<std::string> kinds = clutter.AllKinds();
+    for (std::size_t k = 0; k < kinds.size(); ++k)
+      models.push_back(MakeClutterKind(kinds[k], kFirstPropId + 1 + static_cast<int>(k)));
   }
   return models;
 }
+
+namespace {
+
+// A placed fixed prop's footprint as its own frame's rectangle (the x/y extent of its vertices
+// there) and the pose that takes the table frame into it.
+struct Rectangle {
+  Eigen::Vector2d lo, hi;
+  Rigid3d prop_from_world;
+  // Whether a footprint circle keeps `gap` clear of the rectangle.
+  bool ClearOf(const Eigen::Vector3d& circle, double gap) const {
+    const Eigen::Vector3d c = prop_from_world * Eigen::Vector3d(circle.x(), circle.y(), 0.0);
+    const Eigen::Vector2d nearest = c.head<2>().cwiseMax(lo).cwiseMin(hi);
+    return (c.head<2>() - nearest).norm() >= circle.z() + gap;
+  }
+};
+
+const datasets::ObjectModel& PropModel(const std::vector<datasets::ObjectModel>& prop_models,
+                                       int obj_id) {
+  const auto model = std::find_if(prop_models.begin(), prop_models.end(),
+                                  [&](const datasets::ObjectModel& m) { return m.id == obj_id; });
+  GB_CHECK(model != prop_models.end());
+  return *model;
+}
+
+}  // namespace
 
 std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
                                        const std::vector<datasets::ObjectModel>& prop_models,
@@ -189,7 +339,44 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
                                        const Eigen::Vector2d& centre, const Table& table,
                                        const Wall& wall, std::uint64_t random_key) {
   std::vector<PlacedObject> placed;
-  if (!clutter.enabled() || clutter.kinds.empty()) return placed;
+  if (!clutter.enabled()) return placed;
+  const std::vector<std::string> kinds = clutter.AllKinds();
+  std::vector<Rectangle> rectangles;
+  for (std::size_t k = 0; k < clutter.fixed.size(); ++k) {
+    const FixedProp& fixed = clutter.fixed[k];
+    const int kind =
+        static_cast<int>(std::find(kinds.begin(), kinds.end(), fixed.kind) - kinds.begin());
+    const int obj_id = kFirstPropId + 1 + kind;
+    const datasets::ObjectModel& model = PropModel(prop_models, obj_id);
+    // Upright, its own frame's origin (not its vertices' mean) over `at`.
+    Rigid3d upright = StablePose(model, false);
+    upright.translation.x() = upright.translation.y() = 0.0;
+    const Rigid3d pose = Rigid3d(datasets::AxisAngle(Eigen::Vector3d::UnitZ(),
+                                                     fixed.yaw_deg * std::numbers::pi / 180),
+                                 Eigen::Vector3d(fixed.at.x(), fixed.at.y(), 0.0)) *
+                         upright;
+    Rectangle r{Eigen::Vector2d::Constant(1e9), Eigen::Vector2d::Constant(-1e9), pose.Inverse()};
+    for (const Eigen::Vector3d& v : model.mesh.vertices) {
+      const Eigen::Vector3d w = pose * v;
+      const Eigen::Vector3d own = r.prop_from_world * w;
+      r.lo = r.lo.cwiseMin(own.head<2>());
+      r.hi = r.hi.cwiseMax(own.head<2>());
+      const bool on_table = std::abs(w.x()) <= 0.5 * table.size.x() + 1e-9 &&
+                            std::abs(w.y()) <= 0.5 * table.size.y() + 1e-9;
+      if (!on_table || (wall.enabled && w.y() > wall.distance - 0.001)) {
+        throw Error("clutter.fixed[" + std::to_string(k) + "]",
+                    "the " + fixed.kind + " at (" + std::to_string(fixed.at.x()) + ", " +
+                        std::to_string(fixed.at.y()) + ") does not fit on the table" +
+                        (wall.enabled ? " before the wall" : ""));
+      }
+    }
+    if (!std::all_of(taken.begin(), taken.end(),
+                     [&](const Eigen::Vector3d& c) { return r.ClearOf(c, clutter.min_gap); }))
+      continue;  // the layout yields to the objects
+    placed.push_back({obj_id, pose});
+    rectangles.push_back(r);
+  }
+  if (clutter.count_max == 0 || clutter.kinds.empty()) return placed;
   const RandomStream random(random_key);
   const int count =
       clutter.count_min +
@@ -203,11 +390,8 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
           std::min(clutter.kinds.size() - 1,
                    static_cast<std::size_t>(random.Uniform(i) * clutter.kinds.size()));
       const int obj_id = kFirstPropId + 1 + static_cast<int>(kind);
-      const auto model =
-          std::find_if(prop_models.begin(), prop_models.end(),
-                       [&](const datasets::ObjectModel& m) { return m.id == obj_id; });
-      GB_CHECK(model != prop_models.end());
-      Rigid3d pose = StablePose(*model, false);
+      const datasets::ObjectModel& model = PropModel(prop_models, obj_id);
+      Rigid3d pose = StablePose(model, false);
       const double yaw = random.Uniform(i + 1, 0.0, 2.0 * std::numbers::pi);
       const double r = random.Uniform(i + 2, clutter.radius[0], clutter.radius[1]);
       const double angle = random.Uniform(i + 3, 0.0, 2.0 * std::numbers::pi);
@@ -215,16 +399,22 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
           datasets::AxisAngle(Eigen::Vector3d::UnitZ(), yaw),
           Eigen::Vector3d(centre.x() + r * std::cos(angle), centre.y() + r * std::sin(angle), 0.0));
       pose = yawed * pose;
-      const Footprint f = FootprintOf(*model, pose);
+      const Footprint f = FootprintOf(model, pose);
       const bool on_table = std::abs(f.centre.x()) + f.radius <= 0.5 * table.size.x() &&
                             std::abs(f.centre.y()) + f.radius <= 0.5 * table.size.y();
       const bool before_wall = !wall.enabled || f.centre.y() + f.radius <= wall.distance - 0.005;
-      const bool clear = std::all_of(circles.begin(), circles.end(), [&](const Eigen::Vector3d& c) {
-        return (f.centre - c.head<2>()).norm() >= f.radius + c.z() + clutter.min_gap;
-      });
+      const Eigen::Vector3d circle(f.centre.x(), f.centre.y(), f.radius);
+      const bool clear = std::all_of(circles.begin(), circles.end(),
+                                     [&](const Eigen::Vector3d& c) {
+                                       return (f.centre - c.head<2>()).norm() >=
+                                              f.radius + c.z() + clutter.min_gap;
+                                     }) &&
+                         std::all_of(rectangles.begin(), rectangles.end(), [&](const Rectangle& q) {
+                           return q.ClearOf(circle, clutter.min_gap);
+                         });
       if (!on_table || !before_wall || !clear) continue;
       placed.push_back({obj_id, pose});
-      circles.emplace_back(f.centre.x(), f.centre.y(), f.radius);
+      circles.push_back(circle);
       break;
     }
   }

@@ -450,6 +450,12 @@ SceneSampler::SceneSampler(const std::vector<datasets::ObjectModel>& models,
   Validate(description_);
   prop_models_ = MakePropModels(description_.room, description_.clutter,
                                 HashValues({description_.seed, HashTag("props")}));
+  if (!description_.clutter.fixed.empty()) {  // a fixed prop off the table: an Error now
+    ClutterOptions fixed_only = description_.clutter;
+    fixed_only.count_min = fixed_only.count_max = 0;
+    (void)PlaceClutter(fixed_only, prop_models_, {}, Eigen::Vector2d::Zero(), description_.table,
+                       description_.wall, 0);
+  }
   bool glass = false;
   for (std::size_t i = 0; i < description_.objects.size(); ++i) {
     const std::vector<std::string>& names = description_.objects[i].names;

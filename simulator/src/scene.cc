@@ -54,22 +54,42 @@ SensorRig MakeKinectV1RealPreset() {
   // plain preset's nominal 0.8 m would drop it.
   rig.depth.z_min = 0.67;
   RgbRealismOptions& rgb = rig.rgb_realism;
-  // Flat-patch noise 0.72 DN and the 10-90 % edge width 4.40 px of image.png: the blur sets the
-  // width (sim 4.44-4.51 px), then the shot gain the noise under that blur (sim 0.74-0.76 DN);
-  // the read noise, 1 DN, is not separable from the shot noise on one frame (assumed). The Kinect
-  // v1's colour stream is a Bayer mosaic demosaiced by the driver; image.png is lossless (no JPEG).
+  // The PSF from the shape of image.png's step edges (801 profiles): 10-90 % rise 4.40 px, 25-75 %
+  // rise 1.83 px, largest one-pixel step 0.372 of the step. One Gaussian cannot give all three
+  // (sigma 1.5, set on the 10-90 % rise alone until session 16: 25-75 % 2.48, largest step 0.23,
+  // and thin lines such as glass rims washed out: Canny density a third of the sharp render's):
+  // a sharp core in a halo. Set on scenarios/scenes/kinect_glasses_room.yaml (the real desk's
+  // things; frames 0-1), a grid over core 0-0.7 px, halo 2.5-5 px, weight 0.25-0.6: core 0.4,
+  // halo 3.0, weight 0.3 gives 4.30-4.54 / 1.68-1.76 / 0.352-0.359 (the nearest to all three;
+  // a weaker core sharpens the middle further but shortens the 25-75 % rise below 1.7). Then the
+  // shot gain the flat-patch noise, 0.72 DN (sim 0.71-0.72); the read noise, 1 DN, is not
+  // separable from the shot noise on one frame (assumed). The Kinect v1's colour stream is a Bayer
+  // mosaic demosaiced by the driver (the demosaicing's own blur is in the figures above);
+  // image.png is lossless (no JPEG).
   rgb.shot_gain_e_per_dn = 8.0;
   rgb.read_noise_dn = 1.0;
-  rgb.blur_sigma_px = 1.5;
+  rgb.blur_sigma_px = 0.4;
+  rgb.blur_halo_sigma_px = 3.0;
+  rgb.blur_halo_weight = 0.3;
   rgb.bayer = true;
   // Exposure and white-balance jitter need a sequence of frames of one scene: off.
   DepthRealismOptions& d = rig.depth_realism;
-  // SENSORS.md's lateral noise (Nguyen et al. 2012) as published.
+  // SENSORS.md's lateral noise (Nguyen et al. 2012) as published, its displacements correlated
+  // over 2 px (session 16): drawn per pixel they frayed every hole's rim into one- to four-pixel
+  // holes (kinect_glasses_room.yaml frame 0: 127 holes, 0.32 of them of 2-4 px, against the real
+  // frame's 98 and 0.19; without lateral noise 78 and 0.19); over 2 px: 74-96 holes, 2-4 px
+  // 0.18-0.25, the invalid fraction 0.041-0.051 (real 0.051); 4 px gives the same within the
+  // frames' spread.
   d.lateral_noise_scale = 1.0;
+  d.lateral_noise_correlation_px = 2.0;
   // Holes: the count (98) and the small-hole shares (1-64 px) of the real frame's hole-size
-  // histogram; the speckles are cut into the registered image (renderer.cc).
+  // histogram; the speckles are cut into the registered image (renderer.cc). Set on
+  // kinect_glasses_room.yaml since session 16 (0.00025 on the bare desk of kinect_glasses.yaml
+  // before: the desk's things, their shadows and occlusion bands, bring holes of their own); with
+  // the correlated lateral noise above, 0.00012 gives 74-96 holes over frames 0-3, 0.00016 86-112
+  // (one-pixel share 0.21-0.37, real 0.28), 0.0002 94-121.
   d.edge_hole_px = 1.0;
-  d.speckle_density = 0.00025;
+  d.speckle_density = 0.00016;
   d.speckle_exponent = 1.6;
   d.speckle_max_px = 1000;
   // Window-correlated noise and low-albedo dropouts: the desk frame has no flat patch with known

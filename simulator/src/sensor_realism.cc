@@ -61,6 +61,15 @@ cv::Mat GaussianField(cv::Size size, std::uint64_t seed, std::uint64_t purpose) 
   return field;
 }
 
+// A standard-normal field smoothed over `scale` px (a Gaussian of that sigma) and renormalised to
+// unit variance: a unit white field blurred by a Gaussian of sigma s has variance 1 / (4 pi s^2).
+cv::Mat SmoothUnitField(cv::Size size, std::uint64_t seed, std::uint64_t purpose, double scale) {
+  cv::Mat field = GaussianField(size, seed, purpose), smooth;
+  cv::GaussianBlur(field, smooth, cv::Size(0, 0), scale, scale, cv::BORDER_REFLECT);
+  smooth *= 2.0 * std::sqrt(std::numbers::pi) * scale;
+  return smooth;
+}
+
 }  // namespace
 
 bool RgbRealismOptions::IsValid(std::string* error) const {
@@ -71,6 +80,13 @@ bool RgbRealismOptions::IsValid(std::string* error) const {
     what << "read_noise_dn must be >= 0 (got " << read_noise_dn << ")";
   } else if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 50.0)) {
     what << "blur_sigma_px must lie in [0, 50] (got " << blur_sigma_px << ")";
+  } else if (!(blur_halo_sigma_px >= 0.0 && blur_halo_sigma_px <= 50.0)) {
+    what << "blur_halo_sigma_px must lie in [0, 50] (got " << blur_halo_sigma_px << ")";
+  } else if (!(blur_halo_weight >= 0.0 && blur_halo_weight < 1.0)) {
+    what << "blur_halo_weight must lie in [0, 1) (got " << blur_halo_weight << ")";
+  } else if (blur_halo_weight > 0.0 && !(blur_halo_sigma_px > blur_sigma_px)) {
+    what << "blur_halo_sigma_px (" << blur_halo_sigma_px << ") must exceed blur_sigma_px ("
+         << blur_sigma_px << ") when blur_halo_weight > 0";
   } else if (!(exposure_jitter >= 0.0 && exposure_jitter <= 2.0)) {
     what << "exposure_jitter must lie in [0, 2] (got " << exposure_jitter << ")";
   } else if (!(white_balance_jitter >= 0.0 && white_balance_jitter <= 2.0)) {
@@ -93,6 +109,9 @@ bool DepthRealismOptions::IsValid(std::string* error) const {
   std::ostringstream what;
   if (!(lateral_noise_scale >= 0.0 && lateral_noise_scale <= 20.0)) {
     what << "lateral_noise_scale must lie in [0, 20] (got " << lateral_noise_scale << ")";
+  } else if (!(lateral_noise_correlation_px >= 0.0 && lateral_noise_correlation_px <= 50.0)) {
+    what << "lateral_noise_correlation_px must lie in [0, 50] (got " << lateral_noise_correlation_px
+         << ")";
   } else if (!(correlated_noise_px >= 0.0 && correlated_noise_px <= 20.0)) {
     what << "correlated_noise_px must lie in [0, 20] (got " << correlated_noise_px << ")";
   } else if (!(edge_hole_px >= 0.0 && edge_hole_px <= 100.0)) {
@@ -171,10 +190,18 @@ Eigen::Vector3d ExposureWhiteBalanceGains(const RgbRealismOptions& options, std:
   return Eigen::Vector3d(exposure * blue, exposure, exposure * red);
 }
 
-cv::Mat BlurOptics(const cv::Mat& image, double sigma_px) {
-  if (!(sigma_px > 0.0)) return image.clone();
+cv::Mat BlurOptics(const cv::Mat& image, double sigma_px, double halo_sigma_px,
+                   double halo_weight) {
+  const auto gaussian = [&](double sigma) {
+    if (!(sigma > 0.0)) return image.clone();
+    cv::Mat out;
+    cv::GaussianBlur(image, out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+    return out;
+  };
+  cv::Mat core = gaussian(sigma_px);
+  if (!(halo_weight > 0.0)) return core;
   cv::Mat out;
-  cv::GaussianBlur(image, out, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REFLECT);
+  cv::addWeighted(core, 1.0 - halo_weight, gaussian(halo_sigma_px), halo_weight, 0.0, out);
   return out;
 }
 
@@ -313,7 +340,8 @@ cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const datasets::CameraIntrinsics& k
     const Eigen::Vector3d g = ExposureWhiteBalanceGains(options, seed);
     cv::multiply(linear, cv::Scalar(g[0], g[1], g[2]), linear);
   }
-  linear = BlurOptics(linear, options.blur_sigma_px);
+  linear = BlurOptics(linear, options.blur_sigma_px, options.blur_halo_sigma_px,
+                      options.blur_halo_weight);
   const bool noise = options.shot_gain_e_per_dn > 0.0 || options.read_noise_dn > 0.0;
   if (options.bayer) {
     cv::Mat mosaic = BayerMosaicRggb(linear);
@@ -336,12 +364,23 @@ double LateralNoiseSigmaPx(double theta) {
 }
 
 cv::Mat LateralNoise(const cv::Mat& depth, const datasets::CameraIntrinsics& k, double scale,
-                     std::uint64_t seed, cv::Mat* source) {
+                     std::uint64_t seed, cv::Mat* source, double correlation_px) {
   GB_CHECK(depth.type() == CV_32FC1);
   cv::Mat out = depth.clone();
   if (!(scale > 0.0)) return out;
   if (source != nullptr) *source = cv::Mat(depth.size(), CV_32SC1);
   const int w = depth.cols, h = depth.rows;
+  // The displacements: per pixel, or standard-normal fields smoothed over correlation_px.
+  cv::Mat field_x, field_y;
+  if (correlation_px > 0.0) {
+    field_x = SmoothUnitField(depth.size(), seed, kLateral, correlation_px);
+    field_y = SmoothUnitField(depth.size(), HashValues({seed, 1}), kLateral, correlation_px);
+  }
+  const auto displacement = [&](const cv::Mat& field, int y, int x, std::uint64_t pixel,
+                                std::uint64_t axis) {
+    return field.empty() ? HashGaussian(seed, pixel, axis, 0, kLateral)
+                         : static_cast<double>(field.at<float>(y, x));
+  };
   datasets::ParallelForRanges(0, h, [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
       for (int x = 0; x < w; ++x) {
@@ -364,10 +403,10 @@ cv::Mat LateralNoise(const cv::Mat& depth, const datasets::CameraIntrinsics& k, 
         const double sigma = scale * LateralNoiseSigmaPx(theta);
         const std::uint64_t pixel = static_cast<std::uint64_t>(y) * w + x;
         const int sx = std::clamp(
-            static_cast<int>(std::lround(x + sigma * HashGaussian(seed, pixel, 0, 0, kLateral))), 0,
+            static_cast<int>(std::lround(x + sigma * displacement(field_x, y, x, pixel, 0))), 0,
             w - 1);
         const int sy = std::clamp(
-            static_cast<int>(std::lround(y + sigma * HashGaussian(seed, pixel, 1, 0, kLateral))), 0,
+            static_cast<int>(std::lround(y + sigma * displacement(field_y, y, x, pixel, 1))), 0,
             h - 1);
         out.at<float>(y, x) = depth.at<float>(sy, sx);
         if (source != nullptr) source->at<int>(y, x) = sy * w + sx;
@@ -436,11 +475,8 @@ cv::Mat EdgeHoles(const cv::Mat& depth, double focal_baseline, const DepthRealis
   // The width along the edge: a uniform field in [0.5, 1.5] x edge_hole_px, smoothed over the
   // scale (Gaussian of the scale as sigma, renormalised to unit variance, mapped through the
   // normal CDF).
-  cv::Mat field = GaussianField(depth.size(), seed, kEdgeWidth), smooth;
-  const double s = options.edge_hole_scale_px;
-  cv::GaussianBlur(field, smooth, cv::Size(0, 0), s, s, cv::BORDER_REFLECT);
-  // A unit white field blurred by a Gaussian of sigma s has variance 1 / (4 pi s^2).
-  smooth *= 2.0 * std::sqrt(std::numbers::pi) * s;
+  const cv::Mat smooth =
+      SmoothUnitField(depth.size(), seed, kEdgeWidth, options.edge_hole_scale_px);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       if (!(out.at<float>(y, x) > 0.0f)) continue;
@@ -540,7 +576,8 @@ DepthRealismResult ApplyDepthRealism(const cv::Mat& depth, const cv::Mat& ir,
   if (!options.IsValid(&error)) throw Error("sensor.depth_realism", error);
   // Edge holes are placed on the sensor's own discontinuities before the noise moves them.
   cv::Mat d = EdgeHoles(depth, focal_baseline, options, HashValues({seed, 1}), &r.lost_edge);
-  d = LateralNoise(d, k, options.lateral_noise_scale, HashValues({seed, 2}), &r.lateral_source);
+  d = LateralNoise(d, k, options.lateral_noise_scale, HashValues({seed, 2}), &r.lateral_source,
+                   options.lateral_noise_correlation_px);
   d = CorrelatedDisparityNoise(d, focal_baseline, options.correlated_noise_px, window_px, subpixel,
                                HashValues({seed, 3}));
   d = SpeckleHoles(d, options, HashValues({seed, 4}), &r.lost_speckle);
@@ -629,11 +666,13 @@ RegisteredDepth RegisterDepth(const cv::Mat& depth_ir, const cv::Mat& fail_ir, c
   }
   std::vector<cv::Point> polygon;
   for (int i = 0; i < nb; ++i) {
-    // The outer edge of the border pixel (half a pixel outward) at its depth.
-    const double ox = border_ir[i].x == 0 ? -0.5 : (border_ir[i].x == ir.width - 1 ? 0.5 : 0.0);
-    const double oy = border_ir[i].y == 0 ? -0.5 : (border_ir[i].y == ir.height - 1 ? 0.5 : 0.0);
+    // The border pixel's centre at its depth: where its depth lands, the outermost RGB pixels the
+    // splatting can reach (through the outer edge, half a pixel further, the field took a column
+    // or row of RGB pixels no IR pixel reaches, invalid along the mask in runs as long as the
+    // border's steps; the real registrationMask.png has none: its field is where registered depth
+    // exists).
     const Eigen::Vector3d p =
-        rgb_from_ir * ir.Unproject(border_ir[i].x + ox, border_ir[i].y + oy, nearest[i]);
+        rgb_from_ir * ir.Unproject(border_ir[i].x, border_ir[i].y, nearest[i]);
     if (!(p.z() > 0.0)) continue;
     const Eigen::Vector2d uv = rgb.Project(p);
     polygon.emplace_back(static_cast<int>(std::lround(uv.x())),

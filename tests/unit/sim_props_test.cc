@@ -115,6 +115,60 @@ TEST(Props, ClutterStandsOnTheTableClearOfTheObjectsAndIsNotAnnotated) {
   for (const datasets::GtPose& p : gt.at(0)) EXPECT_FALSE(IsProp(p.obj_id));
 }
 
+TEST(Props, FixedPropsStandWhereTheLayoutPutsThem) {
+  // The desk kinds at fixed places (the WG desk's layout): each upright, its own origin over
+  // `at`, turned by yaw_deg, in every frame; one that meets an object's footprint is left out of
+  // that frame; one off the table is an error naming it.
+  const std::string layout = std::string(kScene) +
+                             "  fixed:\n"
+                             "    - {kind: keyboard, at: [0.4, -0.1], yaw_deg: 90}\n"
+                             "    - {kind: monitor, at: [-0.3, 0.28]}\n"
+                             "    - {kind: legal_pad, at: [0.0, 0.0]}\n";
+  std::string text = layout;
+  text.replace(text.find("clutter: {count: [2, 4], radius_m: [0.12, 0.3]}"),
+               std::string("clutter: {count: [2, 4], radius_m: [0.12, 0.3]}").size(),
+               "clutter:\n  count: [0, 0]");
+  const SceneDescription d = scenarios::ParseSceneYaml(text, "layout.yaml");
+  ASSERT_EQ(d.clutter.fixed.size(), 3u);
+  const std::vector<datasets::ObjectModel> models = Models(d);
+  const SceneSampler sampler(models, d);
+  ASSERT_EQ(sampler.prop_models().size(), 1u + 3u + 3u);  // room, the default kinds, the desk's
+  int pads = 0;
+  for (int f = 0; f < d.frames; ++f) {
+    const Scene scene = sampler.Sample(f);
+    bool keyboard = false, monitor = false;
+    for (const PlacedObject& o : scene.objects) {
+      const auto& props = sampler.prop_models();
+      const auto m = std::find_if(props.begin(), props.end(),
+                                  [&](const datasets::ObjectModel& x) { return x.id == o.obj_id; });
+      if (m == props.end() || o.obj_id == kFirstPropId) continue;
+      const Eigen::Vector3d origin = o.world_from_obj * Eigen::Vector3d::Zero();
+      if (m->name == "prop/keyboard") {
+        keyboard = true;
+        EXPECT_NEAR(origin.x(), 0.4, 1e-9);
+        EXPECT_NEAR(origin.y(), -0.1, 1e-9);
+        // Turned by 90 deg: its long side (own x) along the table's y.
+        const Eigen::Vector3d x_axis = o.world_from_obj.rotation * Eigen::Vector3d::UnitX();
+        EXPECT_NEAR(std::abs(x_axis.y()), 1.0, 1e-9);
+      }
+      if (m->name == "prop/monitor") monitor = true;
+      if (m->name == "prop/legal_pad") ++pads;
+    }
+    EXPECT_TRUE(keyboard && monitor) << f;  // clear of the objects (region +-0.1 m)
+  }
+  // The pad at the table centre lies under the objects' region: left out whenever it meets one.
+  EXPECT_LT(pads, d.frames);
+  std::string off = text;
+  off.replace(off.find("at: [-0.3, 0.28]"), std::string("at: [-0.3, 0.28]").size(),
+              "at: [-0.5, 0.35]");
+  GB_EXPECT_ERROR((void)SceneSampler(models, scenarios::ParseSceneYaml(off, "off.yaml")),
+                  "clutter.fixed[1]", "monitor", "does not fit on the table");
+  std::string missing = text;
+  missing.replace(missing.find("kind: monitor, "), std::string("kind: monitor, ").size(), "");
+  GB_EXPECT_ERROR(scenarios::ParseSceneYaml(missing, "missing.yaml"), "missing.yaml",
+                  "clutter.fixed[1].kind", "missing");
+}
+
 TEST(Props, BadKeysAreErrors) {
   const std::string scene = kScene;
   auto with = [&](const std::string& from, const std::string& to) {

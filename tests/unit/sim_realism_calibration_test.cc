@@ -107,9 +107,12 @@ FrameStatistics RealD435(const std::string& id) {
 }
 
 void PrintStatistics(const std::string& what, const FrameStatistics& s) {
-  std::printf("%-34s noise %.2f DN  edge %.2f px (%d)  canny %.4f  invalid %.4f  holes %d [",
-              what.c_str(), s.rgb.flat_noise_dn, s.rgb.edge_width_px, s.rgb.edges,
-              s.rgb.canny_density, s.holes.invalid_fraction, s.holes.holes);
+  std::printf(
+      "%-34s noise %.2f DN  edge %.2f / %.2f px, step %.3f (%d)  canny %.4f  invalid %.4f  "
+      "holes %d [",
+      what.c_str(), s.rgb.flat_noise_dn, s.rgb.edge_width_px, s.rgb.edge_core_width_px,
+      s.rgb.edge_peak_step, s.rgb.edges, s.rgb.canny_density, s.holes.invalid_fraction,
+      s.holes.holes);
   for (int b = 0; b < datasets::kHoleSizeBins; ++b) std::printf(" %.3f", s.holes.hole_share[b]);
   std::printf(" ]\n");
 }
@@ -276,7 +279,10 @@ SimulatedScene RenderUnder(const std::string& scene_file, const std::string& pre
 
 // The WG desk is one frame: each statistic's range is the real value with a stated tolerance.
 constexpr double kKinectNoiseTolerance = 0.15;     // DN
-constexpr double kKinectEdgeTolerance = 0.5;       // px
+constexpr double kKinectEdgeTolerance = 0.5;       // px, the 10-90 % rise
+constexpr double kKinectCoreTolerance = 0.3;       // px, the 25-75 % rise
+constexpr double kKinectPeakTolerance = 0.05;      // the largest step's fraction of the step
+constexpr double kKinectInvalidTolerance = 0.3;    // relative
 constexpr double kKinectBandTolerance = 3.0;       // px, each border of the registration mask
 constexpr double kKinectMaskTolerance = 0.01;      // fraction of the frame
 constexpr double kKinectHoleCountTolerance = 0.3;  // relative
@@ -284,9 +290,12 @@ constexpr double kKinectHoleCountTolerance = 0.3;  // relative
 TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
   const FrameStatistics real = RealKinect();
   PrintStatistics("real Kinect (WG desk)", real);
-  const SimulatedScene plain = RenderUnder("scenarios/scenes/kinect_glasses.yaml", "kinect_v1", 2);
+  // The scene that imitates the real desk's things (keyboard, monitor, pad, cups, the desk's
+  // near edge over the floor): the whole-frame statistics are the scene's as much as the sensor's.
+  const SimulatedScene plain =
+      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1", 2);
   const SimulatedScene sim =
-      RenderUnder("scenarios/scenes/kinect_glasses.yaml", "kinect_v1_real", 2);
+      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1_real", 2);
   std::vector<Row> rows;
   auto values = [](const SimulatedScene& s, auto get) {
     std::vector<double> v;
@@ -319,6 +328,14 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
       rr.edge_width_px + kKinectEdgeTolerance,
       [](const FrameStatistics& f) { return f.rgb.edge_width_px; }, 2, true);
   add(
+      "RGB edge core, 25-75 % rise (px)", rr.edge_core_width_px,
+      rr.edge_core_width_px - kKinectCoreTolerance, rr.edge_core_width_px + kKinectCoreTolerance,
+      [](const FrameStatistics& f) { return f.rgb.edge_core_width_px; }, 2, true);
+  add(
+      "RGB edge's largest one-pixel step, of the step", rr.edge_peak_step,
+      rr.edge_peak_step - kKinectPeakTolerance, rr.edge_peak_step + kKinectPeakTolerance,
+      [](const FrameStatistics& f) { return f.rgb.edge_peak_step; }, 3, true);
+  add(
       "Canny edge density", rr.canny_density, 0.5 * rr.canny_density, 2.0 * rr.canny_density,
       [](const FrameStatistics& f) { return f.rgb.canny_density; }, 4, false);
   const auto& rm = real.registration;
@@ -346,8 +363,9 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
       [](const FrameStatistics& f) { return f.registration.right_spread; }, 0, true);
   add(
       "whole-frame invalid fraction", real.holes.invalid_fraction,
-      real.holes.invalid_fraction * 0.7, real.holes.invalid_fraction * 1.3,
-      [](const FrameStatistics& f) { return f.holes.invalid_fraction; }, 4, false);
+      real.holes.invalid_fraction * (1.0 - kKinectInvalidTolerance),
+      real.holes.invalid_fraction * (1.0 + kKinectInvalidTolerance),
+      [](const FrameStatistics& f) { return f.holes.invalid_fraction; }, 4, true);
   add(
       "holes (connected components)", real.holes.holes,
       real.holes.holes * (1.0 - kKinectHoleCountTolerance),
@@ -367,7 +385,7 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
   }
   WriteTable("sensor-realism-kinect",
              "Kinect v1: the WG desk (`wg_transparent_objects_kinect_sample`) against "
-             "`scenarios/scenes/kinect_glasses.yaml` frames 0-1",
+             "`scenarios/scenes/kinect_glasses_room.yaml` frames 0-1",
              rows);
 }
 

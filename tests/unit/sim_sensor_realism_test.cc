@@ -37,15 +37,16 @@ void MeanStd(const cv::Mat& m, double* mean, double* stddev) {
   *stddev = sigma[0];
 }
 
-// 10-90 % rise, px, of a monotone profile from lo to hi (linear interpolation of the crossings).
-double Rise(const std::vector<double>& p, double lo, double hi) {
+// The a-b rise (10-90 % by default), px, of a monotone profile from lo to hi (linear interpolation
+// of the crossings).
+double Rise(const std::vector<double>& p, double lo, double hi, double a = 0.1, double b = 0.9) {
   auto crossing = [&](double level) {
     for (std::size_t i = 1; i < p.size(); ++i)
       if (p[i - 1] < level && p[i] >= level)
         return (i - 1) + (level - p[i - 1]) / (p[i] - p[i - 1]);
     return -1.0;
   };
-  return crossing(lo + 0.9 * (hi - lo)) - crossing(lo + 0.1 * (hi - lo));
+  return crossing(lo + b * (hi - lo)) - crossing(lo + a * (hi - lo));
 }
 
 TEST(SensorRealism, ShotAndReadNoiseHaveTheirSigmaOnAFlatPatch) {
@@ -82,6 +83,39 @@ TEST(SensorRealism, BlurOfAStepEdgeRisesOverTheGaussianWidth) {
   }
   const cv::Mat flat(10, 10, CV_32FC1, cv::Scalar(7.0));
   EXPECT_EQ(cv::countNonZero(BlurOptics(flat, 0.0) != flat), 0);
+}
+
+TEST(SensorRealism, HaloPsfRisesAsTheMixtureOfTwoGaussians) {
+  // A step under (1 - w) G(s1) + w G(s2) is (1 - w) Phi(x / s1) + w Phi(x / s2); its crossings of
+  // q solved by bisection, against the blurred image's (within 0.12 px, the sampling's cost as
+  // above: 0.05 and 0.03 px here). The halo widens the 10-90 % rise more than the 25-75 % rise:
+  // their ratio falls below one Gaussian's 1.349 / 2.563 = 0.526.
+  const double s1 = 1.5, s2 = 4.0, w = 0.3;
+  auto level = [&](double x) { return (1.0 - w) * Phi(x / s1) + w * Phi(x / s2); };
+  auto solve = [&](double q) {
+    double lo = -30.0, hi = 30.0;
+    for (int i = 0; i < 100; ++i) (level(0.5 * (lo + hi)) < q ? lo : hi) = 0.5 * (lo + hi);
+    return 0.5 * (lo + hi);
+  };
+  cv::Mat edge(40, 120, CV_32FC1, cv::Scalar(50.0));
+  edge(cv::Rect(60, 0, 60, 40)).setTo(200.0);
+  const cv::Mat blurred = BlurOptics(edge, s1, s2, w);
+  std::vector<double> row;
+  for (int x = 0; x < 120; ++x) row.push_back(blurred.at<float>(20, x));
+  const double rise_10_90 = solve(0.9) - solve(0.1), rise_25_75 = solve(0.75) - solve(0.25);
+  EXPECT_NEAR(Rise(row, 50.0, 200.0), rise_10_90, 0.12);
+  EXPECT_NEAR(Rise(row, 50.0, 200.0, 0.25, 0.75), rise_25_75, 0.12);
+  EXPECT_GT(rise_10_90, 2.563 * s1 + 1.0);   // the halo's tails
+  EXPECT_LT(rise_25_75 / rise_10_90, 0.49);  // a core's middle (0.474 here)
+  // Weight 0 is the single Gaussian.
+  EXPECT_EQ(cv::countNonZero(BlurOptics(edge, s1, s2, 0.0) != BlurOptics(edge, s1)), 0);
+  RgbRealismOptions bad;
+  bad.blur_sigma_px = 2.0;
+  bad.blur_halo_sigma_px = 1.0;
+  bad.blur_halo_weight = 0.3;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("blur_halo_sigma_px"), std::string::npos) << error;
 }
 
 TEST(SensorRealism, BayerMosaicIsRggbAndDemosaicingKeepsFlatColours) {
@@ -222,6 +256,43 @@ TEST(SensorRealism, LateralNoiseMovesAStepEdgeByAGaussianTail) {
   }
   // Far from the edge nothing changes.
   EXPECT_EQ(cv::countNonZero(noisy(cv::Rect(400, 0, 240, 480)) != 2.0f), 0);
+}
+
+TEST(SensorRealism, CorrelatedLateralNoiseKeepsItsSigmaAndMovesNeighboursTogether) {
+  // The step edge of the test above, 4000 rows tall: with the displacements correlated over c px
+  // the far pixel k columns right of the edge still flips with probability Phi(-(k - 0.5) / sigma)
+  // (each displacement is standard-normal), but flips come in runs along the edge: the next row
+  // flips with it far more often than chance. Per pixel (c = 0) the rows are independent.
+  cv::Mat depth(4000, 64, CV_32FC1, cv::Scalar(2.0));
+  depth(cv::Rect(0, 0, 32, 4000)).setTo(1.0);
+  // A long focal length: every ray meets the planes at normal incidence (sigma = scale x 0.8).
+  const datasets::CameraIntrinsics camera{58000.0, 58000.0, 31.5, 1999.5, 64, 4000};
+  // k = 3: the pixel at k = 1 takes its incidence from a neighbour across the jump (a larger
+  // sigma); at k = 3 both neighbours lie on the far plane.
+  const double scale = 2.0, sigma = scale * 0.8;
+  const int k = 3;
+  for (const double c : {0.0, 3.0}) {
+    // Eight seeds: along the edge a correlated field holds about 3980 / (2 sqrt(pi) c) = 375
+    // independent draws per seed.
+    int flipped = 0, both = 0, rows = 0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const cv::Mat noisy = LateralNoise(depth, camera, scale, seed, nullptr, c);
+      for (int y = 10; y < 3990; ++y, ++rows) {
+        const bool f = noisy.at<float>(y, 32 + k - 1) == 1.0f;
+        flipped += f;
+        both += f && noisy.at<float>(y + 1, 32 + k - 1) == 1.0f;
+      }
+    }
+    const double p = static_cast<double>(flipped) / rows, expected = Phi(-(k - 0.5) / sigma);
+    const double independent = c > 0.0 ? rows / (2.0 * std::sqrt(std::numbers::pi) * c) : rows;
+    EXPECT_NEAR(p, expected, 4.0 * std::sqrt(expected * (1.0 - expected) / independent)) << c;
+    const double next_given_this = flipped > 0 ? static_cast<double>(both) / flipped : 0.0;
+    if (c > 0.0) {
+      EXPECT_GT(next_given_this, 0.6) << "runs along the edge";
+    } else {
+      EXPECT_NEAR(next_given_this, expected, 0.1) << "independent rows";
+    }
+  }
 }
 
 TEST(SensorRealism, CorrelatedNoiseHasItsSigmaAndTheWindowCorrelation) {

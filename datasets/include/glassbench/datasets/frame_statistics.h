@@ -8,8 +8,11 @@
 //    whose mean lies in [16, 240], so that flat tiles decide), edge width (the median 10-90 % rise,
 //    px, of the grey profile across strong step edges: Canny pixels whose gradient is within
 //    22.5 deg of an image axis, the profile over +-6 px along it, a step of at least 40 levels,
-//    monotone within 4 levels), and Canny edge density (cv::Canny 50 / 150 on the grey image,
-//    the fraction of pixels).
+//    monotone within 4 levels), the edge's shape on the same profiles (the median 25-75 % rise,
+//    and the median of the largest one-pixel step as a fraction of the whole step: for one
+//    Gaussian PSF of sigma s the 25-75 % rise is 0.526 of the 10-90 % rise and the largest step
+//    about 1 / (s sqrt(2 pi)); a sharp core in a wide halo rises faster in the middle), and Canny
+//    edge density (cv::Canny 50 / 150 on the grey image, the fraction of pixels).
 //  - Depth: the invalid fraction (no depth, of the pixels not ignored) and the hole-size histogram
 //    (8-connected components of invalid pixels, share of holes per area bin 1, 2-4, 5-16, 17-64,
 //    65-256, > 256 px).
@@ -25,9 +28,11 @@
 namespace glassbench::datasets {
 
 struct RgbFrameStatistics {
-  double flat_noise_dn = 0.0;  // grey levels (8-bit) RMS
-  double edge_width_px = 0.0;  // 0 when no edge qualifies
-  int edges = 0;               // profiles measured
+  double flat_noise_dn = 0.0;       // grey levels (8-bit) RMS
+  double edge_width_px = 0.0;       // 10-90 % rise; 0 when no edge qualifies
+  double edge_core_width_px = 0.0;  // 25-75 % rise
+  double edge_peak_step = 0.0;      // largest one-pixel step / the step
+  int edges = 0;                    // profiles measured
   double canny_density = 0.0;
 };
 // bgr8: CV_8UC3.

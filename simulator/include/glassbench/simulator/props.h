@@ -40,19 +40,40 @@ struct RoomOptions {
   bool operator==(const RoomOptions&) const = default;
 };
 
-// Clutter kinds made in code: "dark_mug" (a black ceramic mug, 80 mm wide, 95 mm tall, albedo
-// 0.03, IR albedo 0.03), "metal_can" (a polished can, 66 x 122 mm, specular), "black_box" (a
-// remote or phone, 160 x 80 x 25 mm, albedo 0.02, IR 0.04); any opaque library object by name
-// (e.g. cereal_box) is a kind too.
+// Clutter kinds made in code (each its own maker in props.cc's one table, listed with its
+// dimensions by ProceduralClutterKinds): "dark_mug" (a black ceramic mug, 80 mm wide, 95 mm tall,
+// albedo 0.03, IR albedo 0.03), "metal_can" (a polished can, 66 x 122 mm, specular),
+// "black_box" (a remote or phone, 160 x 80 x 25 mm, albedo 0.02, IR 0.04), and the things of an
+// office desk as on the real WG Kinect frame (../shared/data/real/wg_transparent_objects_kinect_
+// sample): "keyboard" (a black keyboard, 440 x 150 mm, six rows of raised keys with light
+// legends), "monitor" (a flat screen on a stand: a 24" panel, a bright screen in a black bezel, a
+// silver foot), "power_strip" (a grey strip of six black sockets, 400 x 55 mm), "mouse" (a black
+// mouse, 110 x 62 x 36 mm), "legal_pad" (a yellow writing pad, 216 x 297 mm), "plastic_cup" (a red
+// party cup, 120 mm tall); any opaque library object by name (e.g. cereal_box) is a kind too.
 std::vector<std::string> ProceduralClutterKinds();
+
+// A prop at a fixed place on the table in every frame (a desk's layout): upright, the origin of its
+// own frame at `at` (table frame, metres; the procedural kinds' origin is their footprint's
+// centre), turned by `yaw_deg` about +z (keyboard, monitor and power strip have their long side
+// along x, the pad along y; the monitor's screen faces -y, the camera side).
+struct FixedProp {
+  std::string kind;
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  double yaw_deg = 0.0;
+  bool operator==(const FixedProp&) const = default;
+};
 
 struct ClutterOptions {
   int count_min = 0, count_max = 0;  // props per arrangement, uniform in [min, max]; 0: none
   std::vector<std::string> kinds = {"dark_mug", "metal_can", "black_box"};
   // Distance of a prop's footprint centre from the centre of the objects' footprints, metres.
   Eigen::Vector2d radius = Eigen::Vector2d(0.10, 0.30);
-  double min_gap = 0.01;  // metres between footprint circles (objects and other props)
-  bool enabled() const { return count_max > 0; }
+  double min_gap = 0.01;         // metres between footprint circles (objects and other props)
+  std::vector<FixedProp> fixed;  // placed before the random ones, which keep clear of them
+  bool enabled() const { return count_max > 0 || !fixed.empty(); }
+  // The kinds with a model: `kinds`, then the fixed props' kinds not among them (prop model
+  // kFirstPropId + 1 + k is AllKinds()[k]).
+  std::vector<std::string> AllKinds() const;
   bool operator==(const ClutterOptions&) const = default;
 };
 
@@ -63,10 +84,13 @@ std::vector<datasets::ObjectModel> MakePropModels(const RoomOptions& room,
                                                   const ClutterOptions& clutter,
                                                   std::uint64_t seed);
 
-// The clutter of one arrangement: each prop upright with a random yaw at a random radius and
-// angle about `centre`, on the table, in front of the wall, and min_gap clear of `taken` (the
-// objects' footprints) and of the props before it; a prop that finds no place in 200 attempts is
-// left out. A pure function of its arguments (`random`: the arrangement's stream).
+// The clutter of one arrangement: first the fixed props at their places (a fixed prop whose
+// footprint circle comes within min_gap of an object's is left out of this arrangement: the
+// layout yields to the objects; one off the table or behind the wall is an Error), then the random
+// ones, each upright with a random yaw at a random radius and angle about `centre`, on the table,
+// in front of the wall, and min_gap clear of `taken` (the objects' footprints), of the fixed props
+// and of the props before it; a prop that finds no place in 200 attempts is left out. A pure
+// function of its arguments (`random`: the arrangement's stream).
 std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
                                        const std::vector<datasets::ObjectModel>& prop_models,
                                        const std::vector<Eigen::Vector3d>& taken,  // x, y, radius

@@ -47,8 +47,15 @@ struct RgbRealismOptions {
   double shot_gain_e_per_dn = 0.0;
   double read_noise_dn = 0.0;  // Gaussian read noise, linear DN RMS; 0 = none
   // The optics' point-spread function, a Gaussian of this sigma (px); the 10-90 % rise of a step
-  // edge is 2 x 1.2816 sigma = 2.563 sigma. 0 = none.
+  // edge is 2 x 1.2816 sigma = 2.563 sigma. 0 = none. With a halo (blur_halo_weight > 0) the PSF
+  // is (1 - w) G(blur_sigma_px) + w G(blur_halo_sigma_px): a sharp core in a wide halo, as a
+  // cheap plastic lens's veiling glare; a step then rises steeply in its middle (the core: the
+  // 25-75 % rise and the largest one-pixel step) and slowly at its ends (the halo: the 10-90 %
+  // rise), and thin lines keep more of their contrast than under one Gaussian of the same 10-90 %
+  // rise.
   double blur_sigma_px = 0.0;
+  double blur_halo_sigma_px = 0.0;
+  double blur_halo_weight = 0.0;  // in [0, 1); 0 = no halo
   bool bayer =
       false;  // RGGB mosaic of the linear image and demosaicing (cv::demosaicing, bilinear)
   // Auto-exposure jitter: the frame's gain is exp(N(0, exposure_jitter)), one draw per frame.
@@ -64,9 +71,9 @@ struct RgbRealismOptions {
 
   bool HasDistortion() const { return !IsZeroDistortion(distortion); }
   bool Enabled() const {
-    return shot_gain_e_per_dn > 0.0 || read_noise_dn > 0.0 || blur_sigma_px > 0.0 || bayer ||
-           exposure_jitter > 0.0 || white_balance_jitter > 0.0 || jpeg_quality > 0 ||
-           HasDistortion();
+    return shot_gain_e_per_dn > 0.0 || read_noise_dn > 0.0 || blur_sigma_px > 0.0 ||
+           blur_halo_weight > 0.0 || bayer || exposure_jitter > 0.0 || white_balance_jitter > 0.0 ||
+           jpeg_quality > 0 || HasDistortion();
   }
   bool IsValid(std::string* error) const;
 };
@@ -77,6 +84,10 @@ struct DepthRealismOptions {
   // incidence, growing with the incidence angle theta estimated from the depth's own normals);
   // other values scale it.
   double lateral_noise_scale = 0.0;
+  // The displacements' correlation length, px (LateralNoise): 0 = independent per pixel, which
+  // frays a depth edge pixel by pixel and cuts a hole's rim into many one- to four-pixel holes; a
+  // block matcher's edges wander along the edge over about its window instead.
+  double lateral_noise_correlation_px = 0.0;
   // Window-correlated disparity noise, RMS px after smoothing over window_px x window_px (the
   // correlation window, DepthSensorOptions::window_px): neighbouring pixels err together (their
   // correlation at one pixel's lag is (n - 1) / n). 0 = off.
@@ -125,8 +136,10 @@ cv::Mat SrgbToLinearDn(const cv::Mat& bgr8);
 cv::Mat LinearDnToSrgb(const cv::Mat& linear);
 // The frame's exposure times white-balance gains, B G R (green gain = exposure).
 Eigen::Vector3d ExposureWhiteBalanceGains(const RgbRealismOptions& options, std::uint64_t seed);
-// Gaussian PSF (cv::GaussianBlur, reflected border); sigma 0 returns a copy.
-cv::Mat BlurOptics(const cv::Mat& image, double sigma_px);
+// Gaussian PSF (cv::GaussianBlur, reflected border); sigma 0 returns a copy. With halo_weight w >
+// 0: (1 - w) G(sigma_px) * image + w G(halo_sigma_px) * image.
+cv::Mat BlurOptics(const cv::Mat& image, double sigma_px, double halo_sigma_px = 0.0,
+                   double halo_weight = 0.0);
 // Linear CV_32FC3 BGR -> CV_32FC1 RGGB mosaic (R at even rows and even columns).
 cv::Mat BayerMosaicRggb(const cv::Mat& linear_bgr);
 // Shot + read noise on a single- or multi-channel linear image, in place: each value v gets
@@ -155,11 +168,13 @@ cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const datasets::CameraIntrinsics& k
 // SENSORS.md's lateral noise sigma_L (px) at incidence theta (radians), Nguyen et al. 2012.
 double LateralNoiseSigmaPx(double theta);
 // Each pixel takes the depth of the pixel at round(u + sigma dx), round(v + sigma dy), the
-// displacement standard-normal per pixel and sigma = scale * LateralNoiseSigmaPx(theta), theta from
-// the depth's normals (intrinsics `k`). `source` (optional) gets, per pixel, the index y * width +
-// x of the pixel whose depth it took (so that a caller can carry other per-pixel data along).
+// displacement standard-normal per pixel (correlation_px 0) or standard-normal fields smoothed over
+// correlation_px (a Gaussian of that sigma, renormalised: each pixel's displacement keeps its
+// sigma, neighbours move together), sigma = scale * LateralNoiseSigmaPx(theta), theta from the
+// depth's normals (intrinsics `k`). `source` (optional) gets, per pixel, the index y * width + x of
+// the pixel whose depth it took (so that a caller can carry other per-pixel data along).
 cv::Mat LateralNoise(const cv::Mat& depth, const datasets::CameraIntrinsics& k, double scale,
-                     std::uint64_t seed, cv::Mat* source = nullptr);
+                     std::uint64_t seed, cv::Mat* source = nullptr, double correlation_px = 0.0);
 // Disparity f b / z plus white noise box-filtered over window_px and scaled to `sigma_px` RMS, then
 // quantised to `subpixel` (0: not quantised) and back to depth; a disparity pushed below one step
 // keeps one step (noise never removes a measurement).
