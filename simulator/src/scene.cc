@@ -101,11 +101,19 @@ SensorRig MakeRealsenseD435RealPreset() {
   SensorRig rig = MakeSensorPreset("realsense_d435");
   rig.name = "realsense_d435_real";
   RgbRealismOptions& rgb = rig.rgb_realism;
-  // The four ClearGrasp frames at 848x480: flat-patch noise 0.54-0.68 DN, edge width 3.10-4.62 px;
-  // the JPEG quality 95 read from their quantisation tables (IJG scaling of the luminance table).
+  // The four ClearGrasp frames at 848x480: flat-patch noise 0.54-0.68 DN, edge width 3.10-4.62 px
+  // (10-90 %), 1.27-1.87 px (25-75 %), largest one-pixel step 0.400-0.462 of the step; the JPEG
+  // quality 95 read from their quantisation tables (IJG scaling of the luminance table). The PSF
+  // as the Kinect's (session 16): one Gaussian of sigma 1.4 gave 4.33 / 2.27-2.29 / 0.24, outside
+  // the last two; a halo of 4 px and weight 0.25 about the render's and the demosaicing's own
+  // sharpness (no further core blur) gives 3.44-3.50 / 1.38-1.41 / 0.411-0.417 on
+  // d435_bottles.yaml frames 0-1 (core 0-0.4, halo 2.5-4.5, weight 0.25-0.35 tried; with weight
+  // 0.3 the largest step stays under 0.40).
   rgb.shot_gain_e_per_dn = 4.5;
   rgb.read_noise_dn = 1.0;
-  rgb.blur_sigma_px = 1.4;
+  rgb.blur_sigma_px = 0.0;
+  rgb.blur_halo_sigma_px = 4.0;
+  rgb.blur_halo_weight = 0.25;
   rgb.bayer = true;
   rgb.jpeg_quality = 95;
   DepthRealismOptions& d = rig.depth_realism;

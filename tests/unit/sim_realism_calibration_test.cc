@@ -495,6 +495,12 @@ TEST(SensorRealismCalibration, RealsenseD435RealFallsInTheRealRange) {
       "RGB edge width, 10-90 % (px)", [](const FrameStatistics& f) { return f.rgb.edge_width_px; },
       2, true, false);
   add(
+      "RGB edge core, 25-75 % rise (px)",
+      [](const FrameStatistics& f) { return f.rgb.edge_core_width_px; }, 2, true, false);
+  add(
+      "RGB edge's largest one-pixel step, of the step",
+      [](const FrameStatistics& f) { return f.rgb.edge_peak_step; }, 3, true, false);
+  add(
       "Canny edge density", [](const FrameStatistics& f) { return f.rgb.canny_density; }, 4, false,
       false);
   add(
