@@ -321,7 +321,9 @@ void BM_RealismStage(benchmark::State& state) {
         case 0: {
           cv::Mat m;
           cv::multiply(linear, cv::Scalar(1.05, 1.0, 0.97), m);
-          benchmark::DoNotOptimize(sim::BlurOptics(m, rgb.blur_sigma_px).data);
+          benchmark::DoNotOptimize(
+              sim::BlurOptics(m, rgb.blur_sigma_px, rgb.blur_halo_sigma_px, rgb.blur_halo_weight)
+                  .data);
           break;
         }
         case 1: {
@@ -337,7 +339,8 @@ void BM_RealismStage(benchmark::State& state) {
           benchmark::DoNotOptimize(sim::ApplyRgbRealism(image, k, rgb, 3).data);
           break;
         case 4:
-          benchmark::DoNotOptimize(sim::LateralNoise(z, k, 1.0, 3).data);
+          benchmark::DoNotOptimize(
+              sim::LateralNoise(z, k, 1.0, 3, nullptr, depth.lateral_noise_correlation_px).data);
           break;
         case 5:
           benchmark::DoNotOptimize(sim::CorrelatedDisparityNoise(z, fb, 0.1, 9, 0.125, 3).data);
