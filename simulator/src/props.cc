@@ -310,8 +310,8 @@ std::vector<datasets::ObjectModel> MakePropModels(const RoomOptions& room,
 
 namespace {
 
-// A placed fixed prop's footprint as its own frame's rectangle (the x/y extent of its vertices
-// there) and the pose that takes the table frame into it.
+// A placed fixed prop's footprint as a rectangle in its upright, unplaced frame (the x/y extent of
+// its vertices there) and the pose that takes the table frame into that frame.
 struct Rectangle {
   Eigen::Vector2d lo, hi;
   Rigid3d prop_from_world;
@@ -351,14 +351,15 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
     // Upright, its own frame's origin (not its vertices' mean) over `at`.
     Rigid3d upright = StablePose(model, false);
     upright.translation.x() = upright.translation.y() = 0.0;
-    const Rigid3d pose = Rigid3d(datasets::AxisAngle(Eigen::Vector3d::UnitZ(),
-                                                     fixed.yaw_deg * std::numbers::pi / 180),
-                                 Eigen::Vector3d(fixed.at.x(), fixed.at.y(), 0.0)) *
-                         upright;
-    Rectangle r{Eigen::Vector2d::Constant(1e9), Eigen::Vector2d::Constant(-1e9), pose.Inverse()};
+    const Rigid3d placed_from_upright(
+        datasets::AxisAngle(Eigen::Vector3d::UnitZ(), fixed.yaw_deg * std::numbers::pi / 180),
+        Eigen::Vector3d(fixed.at.x(), fixed.at.y(), 0.0));
+    const Rigid3d pose = placed_from_upright * upright;
+    Rectangle r{Eigen::Vector2d::Constant(1e9), Eigen::Vector2d::Constant(-1e9),
+                placed_from_upright.Inverse()};
     for (const Eigen::Vector3d& v : model.mesh.vertices) {
-      const Eigen::Vector3d w = pose * v;
-      const Eigen::Vector3d own = r.prop_from_world * w;
+      const Eigen::Vector3d own = upright * v;  // the rectangle's frame: upright, unplaced
+      const Eigen::Vector3d w = placed_from_upright * own;
       r.lo = r.lo.cwiseMin(own.head<2>());
       r.hi = r.hi.cwiseMax(own.head<2>());
       const bool on_table = std::abs(w.x()) <= 0.5 * table.size.x() + 1e-9 &&
