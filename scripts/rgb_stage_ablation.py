@@ -15,33 +15,44 @@ nothing else, so a second call re-renders nothing. Standard library only.
 """
 import csv
 import collections
+import json
 import os
 import subprocess
 import sys
 
+# The blur off is the whole PSF off: its core and its halo.
+NO_BLUR = "blur_sigma_px: 0, blur_halo_weight: 0"
+NO_RGB = NO_BLUR + ", shot_gain_e_per_dn: 0, read_noise_dn: 0, bayer: false"
+NO_DEPTH = "lateral_noise_scale: 0, edge_hole_px: 0, speckle_density: 0"
+# None: kinect_v1 with the RGB chain kinect_v1_real's render recorded (its scene_meta.json), so that the
+# row follows the preset instead of a copy of its values.
 SENSORS = [
     ("kinect_v1 (plain)", "{preset: kinect_v1}"),
     ("kinect_v1_real", "{preset: kinect_v1_real}"),
-    ("kinect_v1_real, no blur", "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0}}"),
+    ("kinect_v1_real, no blur", "{preset: kinect_v1_real, rgb_realism: {%s}}" % NO_BLUR),
     ("kinect_v1_real, no noise",
      "{preset: kinect_v1_real, rgb_realism: {shot_gain_e_per_dn: 0, read_noise_dn: 0}}"),
     ("kinect_v1_real, no Bayer", "{preset: kinect_v1_real, rgb_realism: {bayer: false}}"),
-    ("kinect_v1_real, no RGB stage",
-     "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0, shot_gain_e_per_dn: 0, read_noise_dn: 0, "
-     "bayer: false}}"),
+    ("kinect_v1_real, no RGB stage", "{preset: kinect_v1_real, rgb_realism: {%s}}" % NO_RGB),
     # The depth side of the calibrated preset, one part off at a time, and the RGB chain alone.
-    ("kinect_v1_real, no depth stage",
-     "{preset: kinect_v1_real, depth_realism: {lateral_noise_scale: 0, edge_hole_px: 0, speckle_density: 0}}"),
+    ("kinect_v1_real, no depth stage", "{preset: kinect_v1_real, depth_realism: {%s}}" % NO_DEPTH),
     ("kinect_v1_real, no registration", "{preset: kinect_v1_real, registration: {enabled: false}}"),
     ("kinect_v1_real, near limit 0.8 m", "{preset: kinect_v1_real, z_min: 0.8}"),
     ("kinect_v1_real, no RGB stage, no depth stage (registration and near limit only)",
-     "{preset: kinect_v1_real, rgb_realism: {blur_sigma_px: 0, shot_gain_e_per_dn: 0, read_noise_dn: 0, "
-     "bayer: false}, depth_realism: {lateral_noise_scale: 0, edge_hole_px: 0, speckle_density: 0}}"),
-    ("kinect_v1 with kinect_v1_real's RGB chain",
-     "{preset: kinect_v1, rgb_realism: {shot_gain_e_per_dn: 8, read_noise_dn: 1, blur_sigma_px: 1.5, "
-     "bayer: true}}"),
+     "{preset: kinect_v1_real, rgb_realism: {%s}, depth_realism: {%s}}" % (NO_RGB, NO_DEPTH)),
+    ("kinect_v1 with kinect_v1_real's RGB chain", None),
 ]
+REAL_ROW = 1
 PLAIN_LINE = "sensor: {preset: kinect_v1}"
+
+
+def recorded_rgb_chain(dataset):
+    """The rgb_realism block a render recorded (scene_meta.json's scene.sensor), as YAML flow (JSON)."""
+    meta = os.path.join(dataset, "test", "000001", "scene_meta.json")
+    chain = json.load(open(meta, encoding="utf-8"))["scene"]["sensor"].get("rgb_realism")
+    if not chain:
+        sys.exit(f"{meta}: records no rgb_realism")
+    return json.dumps(chain)
 
 
 def run(*args):
@@ -83,6 +94,9 @@ def main():
     print(f"| sensor | images | recognised | own estimate within 2 cm |")
     print("| --- | ---: | ---: | ---: |")
     for i, (name, sensor) in enumerate(SENSORS):
+        if sensor is None:
+            sensor = "{preset: kinect_v1, rgb_realism: %s}" % recorded_rgb_chain(
+                os.path.join(out, f"sensor_{REAL_ROW}"))
         yaml_path = os.path.join(out, f"sensor_{i}.yaml")
         with open(yaml_path, "w", encoding="utf-8") as f:
             f.write(text.replace(PLAIN_LINE + "\n", f"sensor: {sensor}\n"))
