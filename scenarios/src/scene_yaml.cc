@@ -498,6 +498,30 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
                     "must lie on the table (table.size is given before placement)");
       }
     }
+    if (m.Has("at")) {
+      const YAML::Node list = m.Node("at");
+      if (!list.IsSequence() || list.size() == 0)
+        throw Error(m.Where("at"),
+                    "expected a list of [x, y], one per object (got " + Show(list) + ")");
+      p.at.clear();
+      const Eigen::Vector2d half = 0.5 * d.table.size;
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string where = ctx.Where(list[i], m.Key("at") + "[" + std::to_string(i) + "]");
+        if (!list[i].IsSequence() || list[i].size() != 2)
+          throw Error(where, "expected [x, y] in metres (got " + Show(list[i]) + ")");
+        Eigen::Vector2d at;
+        try {
+          at = Eigen::Vector2d(list[i][0].as<double>(), list[i][1].as<double>());
+        } catch (const YAML::Exception&) {
+          throw Error(where, "expected numbers [x, y] (got " + Show(list[i]) + ")");
+        }
+        if (!std::isfinite(at.x()) || !std::isfinite(at.y()) ||
+            (at.array().abs() > half.array()).any()) {
+          throw Error(where, "must lie on the table (table.size is given before placement)");
+        }
+        p.at.push_back(at);
+      }
+    }
     if (m.Has("yaw")) {
       const YAML::Node y = m.Node("yaw");
       if (y.IsScalar() && y.Scalar() == "random") {
@@ -677,8 +701,9 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     if (m.Has("fixed")) {
       const YAML::Node list = m.Node("fixed");
       if (!list.IsSequence())
-        throw Error(m.Where("fixed"),
-                    "expected a list of {kind, at: [x, y], yaw_deg} (got " + Show(list) + ")");
+        throw Error(
+            m.Where("fixed"),
+            "expected a list of {kind, at: [x, y], yaw_deg, height_m} (got " + Show(list) + ")");
       c.fixed.clear();
       for (std::size_t i = 0; i < list.size(); ++i) {
         Map f(ctx, list[i], m.Key("fixed") + "[" + std::to_string(i) + "]");
@@ -689,6 +714,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
         const std::vector<double> at = f.Numbers("at", 2, -50.0, 50.0);
         prop.at = Eigen::Vector2d(at[0], at[1]);
         prop.yaw_deg = f.Number("yaw_deg", -360.0, 360.0, 0.0);
+        prop.height_m = f.Number("height_m", 0.0, 2.0, 0.0);
         f.Finish();
         c.fixed.push_back(prop);
       }
@@ -853,6 +879,11 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                     {"contact", p.contact},
                     {"max_attempts", p.max_attempts},
                     {"per_frame", p.per_frame}};
+  if (!p.at.empty()) {  // only when given: older scene descriptions keep their JSON
+    J at = J::array();
+    for (const Eigen::Vector2d& a : p.at) at.push_back(Vec(a));
+    j["placement"]["at"] = at;
+  }
   const sim::CameraSamplingOptions& c = d.camera;
   j["camera"] = {{"distance", Vec(c.distance)},
                  {"elevation_deg", Vec(c.elevation_deg)},
@@ -878,8 +909,10 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
     // Only when there are any: older scene descriptions keep their JSON (their frames current).
     if (!d.clutter.fixed.empty()) {
       J fixed = J::array();
-      for (const sim::FixedProp& f : d.clutter.fixed)
+      for (const sim::FixedProp& f : d.clutter.fixed) {
         fixed.push_back({{"kind", f.kind}, {"at", Vec(f.at)}, {"yaw_deg", f.yaw_deg}});
+        if (f.height_m != 0.0) fixed.back()["height_m"] = f.height_m;
+      }
       j["clutter"]["fixed"] = fixed;
     }
   }

@@ -57,6 +57,29 @@ void AddBox(TriangleMesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d
   AddQuad(mesh, p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1), material);  // +x
 }
 
+// A prism of outward faces: the convex polygon `outline` (counter-clockwise from above, table
+// plane) from z0 to z1.
+void AddPrism(TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& outline, double z0, double z1,
+              int material) {
+  const int n = static_cast<int>(outline.size());
+  auto at = [&](int i, double z) {
+    return Eigen::Vector3d(outline[static_cast<std::size_t>(i % n)].x(),
+                           outline[static_cast<std::size_t>(i % n)].y(), z);
+  };
+  // The caps as fans of their own vertices (flat normals), then the sides as quads.
+  const int bottom = static_cast<int>(mesh.vertices.size());
+  for (int i = 0; i < n; ++i) mesh.vertices.push_back(at(i, z0));
+  const int top = static_cast<int>(mesh.vertices.size());
+  for (int i = 0; i < n; ++i) mesh.vertices.push_back(at(i, z1));
+  for (int i = 1; i + 1 < n; ++i) {
+    mesh.faces.emplace_back(bottom, bottom + i + 1, bottom + i);
+    mesh.faces.emplace_back(top, top + i, top + i + 1);
+    mesh.face_materials.insert(mesh.face_materials.end(), {material, material});
+  }
+  for (int i = 0; i < n; ++i)
+    AddQuad(mesh, at(i, z0), at(i + 1, z0), at(i + 1, z1), at(i, z1), material);
+}
+
 // A closed truncated cone about +z from z = 0 (radius `bottom`) to `height` (radius `top`),
 // outward faces. The caps have vertices of their own: shared with the wall, the vertex normals
 // there would average the wall's and the cap's and tilt the wall's smooth normals by up to 45 deg
@@ -83,6 +106,17 @@ TriangleMesh Frustum(double bottom, double top, double height, int segments) {
     mesh.faces.emplace_back(centre + 1, 3 * n + i, 3 * n + j);
   }
   return mesh;
+}
+
+// `part` raised by `z`, appended to `mesh` with every face of material `material`.
+void AddPart(TriangleMesh& mesh, const TriangleMesh& part, double z, int material) {
+  const int offset = static_cast<int>(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : part.vertices)
+    mesh.vertices.push_back(v + z * Eigen::Vector3d::UnitZ());
+  for (const Eigen::Vector3i& f : part.faces) {
+    mesh.faces.push_back(f + Eigen::Vector3i::Constant(offset));
+    mesh.face_materials.push_back(material);
+  }
 }
 
 ObjectModel Finish(ObjectModel model) {
@@ -157,6 +191,68 @@ ObjectModel Monitor() {
   return m;
 }
 
+// The real frame's ThinkPad keyboard with its palm rest (305 x 225 x 15 mm of black plastic): at
+// the back a row of 16 small function keys and six rows of 15 satin keys (15 mm square, 18.5 mm
+// pitch, 3 mm proud), each with a light 5 x 4 mm legend at its upper left as a printed letter, a
+// red pointing stick between them; in front two buttons with red stripes and a touchpad.
+ObjectModel KeyboardPalmRest() {
+  ObjectModel m;
+  m.materials = {Diffuse("keyboard case", 0.025, 0.25, 0.05), Diffuse("keys", 0.08, 0.25, 0.15),
+                 Diffuse("legends", 0.6, 0.6, 0.1),
+                 Diffuse("red", Eigen::Vector3d(0.6, 0.05, 0.05), 0.5, 0.2),
+                 Diffuse("touchpad", 0.05, 0.25, 0.3)};
+  AddBox(m.mesh, Eigen::Vector3d(-0.1525, -0.1125, 0.0), Eigen::Vector3d(0.1525, 0.1125, 0.015), 0);
+  auto key = [&](double x, double y, double w, double h, bool legend) {
+    AddBox(m.mesh, Eigen::Vector3d(x, y, 0.015), Eigen::Vector3d(x + w, y + h, 0.018), 1);
+    if (legend) {
+      AddBox(m.mesh, Eigen::Vector3d(x + 0.003, y + h - 0.007, 0.018),
+             Eigen::Vector3d(x + 0.008, y + h - 0.003, 0.0182), 2);
+    }
+  };
+  for (int col = 0; col < 16; ++col) key(-0.145 + 0.0181 * col, 0.094, 0.015, 0.009, false);
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 0; col < 15; ++col)
+      key(-0.139 + 0.0185 * col, 0.0755 - 0.0185 * (row + 1) + 0.0185, 0.015, 0.015, true);
+  }
+  AddBox(m.mesh, Eigen::Vector3d(-0.003, 0.0195, 0.018), Eigen::Vector3d(0.003, 0.0255, 0.022), 3);
+  for (const double x : {-0.035, 0.005}) {
+    AddBox(m.mesh, Eigen::Vector3d(x, -0.038, 0.015), Eigen::Vector3d(x + 0.03, -0.028, 0.017), 4);
+    AddBox(m.mesh, Eigen::Vector3d(x + 0.004, -0.034, 0.017),
+           Eigen::Vector3d(x + 0.026, -0.032, 0.0172), 3);
+  }
+  AddBox(m.mesh, Eigen::Vector3d(-0.035, -0.095, 0.015), Eigen::Vector3d(0.035, -0.045, 0.0155), 4);
+  return m;
+}
+
+// A 24" flat screen on a stand, the screen facing -y: a silver V-shaped foot (two prongs from the
+// neck forward, 260 mm apart at their tips), a neck, a black panel 560 x 50 x 370 mm from 90 mm
+// over the desk, its screen (520 x 320 mm) white with a grey taskbar of small dark icons along its
+// foot.
+ObjectModel MonitorVFoot() {
+  ObjectModel m;
+  m.materials = {Diffuse("silver plastic", 0.7, 0.7, 0.4), Diffuse("black bezel", 0.03, 0.2, 0.2),
+                 Diffuse("screen", 0.95, 0.3, 0.05), Diffuse("taskbar", 0.55, 0.3, 0.05),
+                 Diffuse("icons", 0.08, 0.3, 0.05)};
+  for (const double side : {-1.0, 1.0}) {
+    const Eigen::Vector2d root(0.0, 0.05), tip(side * 0.13, -0.10);
+    const Eigen::Vector2d along = (tip - root).normalized();
+    const Eigen::Vector2d across(-along.y(), along.x());  // to the left of root -> tip
+    std::vector<Eigen::Vector2d> prong = {root - 0.03 * across, tip - 0.03 * across,
+                                          tip + 0.03 * across, root + 0.03 * across};
+    AddPrism(m.mesh, prong, 0.0, 0.012, 0);
+  }
+  AddBox(m.mesh, Eigen::Vector3d(-0.035, 0.03, 0.012), Eigen::Vector3d(0.035, 0.07, 0.25), 0);
+  AddBox(m.mesh, Eigen::Vector3d(-0.28, -0.02, 0.09), Eigen::Vector3d(0.28, 0.03, 0.46), 1);
+  AddBox(m.mesh, Eigen::Vector3d(-0.26, -0.022, 0.135), Eigen::Vector3d(0.26, -0.02, 0.455), 2);
+  AddBox(m.mesh, Eigen::Vector3d(-0.26, -0.0222, 0.135), Eigen::Vector3d(0.26, -0.0221, 0.147), 3);
+  for (int k = 0; k < 14; ++k) {
+    const double x = -0.25 + 0.012 * k + (k >= 4 ? 0.02 : 0.0) + (k >= 10 ? 0.25 : 0.0);
+    AddBox(m.mesh, Eigen::Vector3d(x, -0.0224, 0.137), Eigen::Vector3d(x + 0.008, -0.0223, 0.145),
+           4);
+  }
+  return m;
+}
+
 // A grey strip of six black sockets along x, 400 x 55 x 40 mm.
 ObjectModel PowerStrip() {
   ObjectModel m;
@@ -172,6 +268,12 @@ ObjectModel PowerStrip() {
 ObjectModel Mouse() {
   return OneBox(Eigen::Vector3d(-0.031, -0.055, 0.0), Eigen::Vector3d(0.031, 0.055, 0.036),
                 Diffuse("black plastic", 0.03, 0.25, 0.3));
+}
+
+// Glossy black: the real frame's mouse returns depth on 8 % of its pixels.
+ObjectModel GlossyMouse() {
+  return OneBox(Eigen::Vector3d(-0.031, -0.055, 0.0), Eigen::Vector3d(0.031, 0.055, 0.036),
+                Diffuse("glossy black plastic", 0.03, 0.02, 0.5));
 }
 
 // A yellow pad (216 x 297 x 6 mm), its red binding band along the far short side.
@@ -193,15 +295,52 @@ ObjectModel PlasticCup() {
   return m;
 }
 
+// A bowl upside down on the desk, 160 mm across its rim and 65 mm tall: a pink band, a white top.
+ObjectModel Bowl() {
+  ObjectModel m;
+  m.materials = {Diffuse("pink glaze", Eigen::Vector3d(0.85, 0.32, 0.36), 0.7, 0.3),
+                 Diffuse("white glaze", 0.85, 0.8, 0.3)};
+  AddPart(m.mesh, Frustum(0.08, 0.07, 0.03, 48), 0.0, 0);
+  AddPart(m.mesh, Frustum(0.07, 0.04, 0.035, 48), 0.03, 1);
+  return m;
+}
+
+// A dark grey phone, 60 x 115 x 11 mm (long side along y), its black glass screen on top.
+ObjectModel Phone() {
+  ObjectModel m;
+  m.materials = {Diffuse("grey case", 0.1, 0.3, 0.2), Diffuse("screen", 0.02, 0.1, 0.6)};
+  AddBox(m.mesh, Eigen::Vector3d(-0.03, -0.0575, 0.0), Eigen::Vector3d(0.03, 0.0575, 0.011), 0);
+  AddBox(m.mesh, Eigen::Vector3d(-0.026, -0.043, 0.011), Eigen::Vector3d(0.026, 0.043, 0.0112), 1);
+  return m;
+}
+
+// A black foam cube, 100 mm (the real frame's returns depth on all of its pixels: IR albedo 0.3).
+ObjectModel FoamCube() {
+  return OneBox(Eigen::Vector3d(-0.05, -0.05, 0.0), Eigen::Vector3d(0.05, 0.05, 0.1),
+                Diffuse("black foam", 0.04, 0.3, 0.02));
+}
+
 struct ProceduralKind {
   const char* name;
   ObjectModel (*make)();
 };
 // The one registration of a procedural kind.
 constexpr ProceduralKind kProceduralKinds[] = {
-    {"dark_mug", DarkMug},  {"metal_can", MetalCan}, {"black_box", BlackBox},
-    {"keyboard", Keyboard}, {"monitor", Monitor},    {"power_strip", PowerStrip},
-    {"mouse", Mouse},       {"legal_pad", LegalPad}, {"plastic_cup", PlasticCup},
+    {"dark_mug", DarkMug},
+    {"metal_can", MetalCan},
+    {"black_box", BlackBox},
+    {"keyboard", Keyboard},
+    {"monitor", Monitor},
+    {"power_strip", PowerStrip},
+    {"mouse", Mouse},
+    {"legal_pad", LegalPad},
+    {"plastic_cup", PlasticCup},
+    {"bowl", Bowl},
+    {"phone", Phone},
+    {"foam_cube", FoamCube},
+    {"keyboard_palm_rest", KeyboardPalmRest},
+    {"monitor_v_foot", MonitorVFoot},
+    {"glossy_mouse", GlossyMouse},
 };
 
 ObjectModel MakeClutterKind(const std::string& kind, int id) {
@@ -353,23 +492,27 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
     upright.translation.x() = upright.translation.y() = 0.0;
     const Rigid3d placed_from_upright(
         datasets::AxisAngle(Eigen::Vector3d::UnitZ(), fixed.yaw_deg * std::numbers::pi / 180),
-        Eigen::Vector3d(fixed.at.x(), fixed.at.y(), 0.0));
+        Eigen::Vector3d(fixed.at.x(), fixed.at.y(), fixed.height_m));
     const Rigid3d pose = placed_from_upright * upright;
     Rectangle r{Eigen::Vector2d::Constant(1e9), Eigen::Vector2d::Constant(-1e9),
                 placed_from_upright.Inverse()};
+    const bool origin_on_table = std::abs(fixed.at.x()) <= 0.5 * table.size.x() + 1e-9 &&
+                                 std::abs(fixed.at.y()) <= 0.5 * table.size.y() + 1e-9;
+    bool before_wall = true;
     for (const Eigen::Vector3d& v : model.mesh.vertices) {
       const Eigen::Vector3d own = upright * v;  // the rectangle's frame: upright, unplaced
-      const Eigen::Vector3d w = placed_from_upright * own;
       r.lo = r.lo.cwiseMin(own.head<2>());
       r.hi = r.hi.cwiseMax(own.head<2>());
-      const bool on_table = std::abs(w.x()) <= 0.5 * table.size.x() + 1e-9 &&
-                            std::abs(w.y()) <= 0.5 * table.size.y() + 1e-9;
-      if (!on_table || (wall.enabled && w.y() > wall.distance - 0.001)) {
-        throw Error("clutter.fixed[" + std::to_string(k) + "]",
-                    "the " + fixed.kind + " at (" + std::to_string(fixed.at.x()) + ", " +
-                        std::to_string(fixed.at.y()) + ") does not fit on the table" +
-                        (wall.enabled ? " before the wall" : ""));
-      }
+      before_wall =
+          before_wall && !(wall.enabled && (placed_from_upright * own).y() > wall.distance - 0.001);
+    }
+    if (!origin_on_table || !before_wall) {
+      throw Error("clutter.fixed[" + std::to_string(k) + "]",
+                  "the " + fixed.kind + " at (" + std::to_string(fixed.at.x()) + ", " +
+                      std::to_string(fixed.at.y()) + ") " +
+                      (origin_on_table ? "reaches behind the wall (background.distance)"
+                                       : "does not stand on the table (its origin must lie over "
+                                         "the table; the rest may overhang its edges)"));
     }
     if (!std::all_of(taken.begin(), taken.end(),
                      [&](const Eigen::Vector3d& c) { return r.ClearOf(c, clutter.min_gap); }))

@@ -197,6 +197,10 @@ void Validate(const SceneDescription& d) {
     throw Error("placement.contact",
                 "needs footprint: hull (circles touching is not objects touching)");
   }
+  if (p.contact && !p.at.empty()) {
+    throw Error("placement.contact",
+                "slides the objects toward each other; with placement.at they stand where given");
+  }
   const CameraSamplingOptions& c = d.camera;
   CheckRange(c.distance, 1e-3, 1e3, "camera.distance");
   CheckRange(c.elevation_deg, 0.0, 89.0, "camera.elevation_deg");
@@ -523,6 +527,10 @@ std::vector<PlacedObject> SceneSampler::PlaceObjects(int frame) const {
   const auto arrangement = static_cast<std::uint64_t>(p.per_frame ? frame : 0);
   const bool hull_gap = p.footprint == FootprintShape::kHull;
   const std::vector<std::string> names = DrawObjects(frame);
+  if (!p.at.empty() && p.at.size() != names.size()) {
+    throw Error("placement.at", "gives " + std::to_string(p.at.size()) + " places for " +
+                                    std::to_string(names.size()) + " objects (one per instance)");
+  }
   std::vector<PlacedObject> placed;
   std::vector<Footprint> footprints;
   std::vector<Polygon> hulls;
@@ -536,10 +544,13 @@ std::vector<PlacedObject> SceneSampler::PlaceObjects(int frame) const {
     const Polygon stable_hull = FootprintHull(model, stable);
     Rejections rejected;
     bool done = false;
-    for (int a = 0; a < p.max_attempts && !done; ++a) {
+    const int attempts = p.at.empty() ? p.max_attempts : 1;
+    for (int a = 0; a < attempts && !done; ++a) {
       const auto base = static_cast<std::uint64_t>(1 + 3 * a);
-      Eigen::Vector2d centre(rng.Uniform(base, p.region_min.x(), p.region_max.x()),
-                             rng.Uniform(base + 1, p.region_min.y(), p.region_max.y()));
+      Eigen::Vector2d centre =
+          p.at.empty() ? Eigen::Vector2d(rng.Uniform(base, p.region_min.x(), p.region_max.x()),
+                                         rng.Uniform(base + 1, p.region_min.y(), p.region_max.y()))
+                       : p.at[k];
       bool overlaps = false;
       if (!hull_gap) {
         for (const Footprint& other : footprints) {
@@ -590,6 +601,15 @@ std::vector<PlacedObject> SceneSampler::PlaceObjects(int frame) const {
       footprints.push_back(Footprint{centre, radius});
       hulls.push_back(std::move(hull));
       done = true;
+    }
+    if (!done && !p.at.empty()) {
+      throw Error(
+          "placement.at[" + std::to_string(k) + "]",
+          "object " + std::to_string(k) + " (" + model.name + ") at (" +
+              std::to_string(p.at[k].x()) + ", " + std::to_string(p.at[k].y()) + ") " +
+              (rejected.overlap > 0 ? "comes within placement.min_gap of an object placed before it"
+               : rejected.table_edge > 0 ? "hangs over the table's edge (table.size)"
+                                         : "reaches the wall (background.distance)"));
     }
     if (!done) {
       throw Error("placement",
@@ -718,6 +738,7 @@ SceneDescription TrainingSceneOf(const SceneDescription& test, const std::string
     d.objects = {name};
     d.placement.pose = PlacementPose::kUpright;
     d.placement.region_min = d.placement.region_max = Eigen::Vector2d::Zero();
+    d.placement.at.clear();
     d.placement.random_yaw = false;
     d.placement.yaw_deg = 0.0;
   }

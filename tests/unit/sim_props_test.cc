@@ -158,11 +158,40 @@ TEST(Props, FixedPropsStandWhereTheLayoutPutsThem) {
   }
   // The pad at the table centre lies under the objects' region: left out whenever it meets one.
   EXPECT_LT(pads, d.frames);
+  // A prop may overhang the table's edge when its origin lies over the table (the pad's middle at
+  // 0.55 m of the table's 0.6 m half-width, its side 0.05 m beyond the edge)...
+  std::string over = text;
+  over.replace(over.find("at: [0.0, 0.0]"), std::string("at: [0.0, 0.0]").size(),
+               "at: [0.55, 0.0], height_m: 0.02");
+  const SceneSampler overhang(models, scenarios::ParseSceneYaml(over, "over.yaml"));
+  bool pad_found = false;
+  for (const PlacedObject& o : overhang.Sample(0).objects) {
+    const auto& props = overhang.prop_models();
+    const auto m = std::find_if(props.begin(), props.end(),
+                                [&](const datasets::ObjectModel& x) { return x.id == o.obj_id; });
+    if (m == props.end() || m->name != "prop/legal_pad") continue;
+    pad_found = true;
+    double lowest = 1e9, right = -1e9;
+    for (const Eigen::Vector3d& v : m->mesh.vertices) {
+      lowest = std::min(lowest, (o.world_from_obj * v).z());
+      right = std::max(right, (o.world_from_obj * v).x());
+    }
+    EXPECT_NEAR(lowest, 0.02 + kContactGap, 1e-9);  // its base height_m over the table top
+    EXPECT_NEAR(right, 0.55 + 0.108, 1e-9);
+  }
+  EXPECT_TRUE(pad_found);
+  // ...but one whose origin is off the table, or that reaches behind the wall, is an error.
   std::string off = text;
   off.replace(off.find("at: [-0.3, 0.28]"), std::string("at: [-0.3, 0.28]").size(),
-              "at: [-0.5, 0.35]");
+              "at: [-0.62, 0.28]");
   GB_EXPECT_ERROR((void)SceneSampler(models, scenarios::ParseSceneYaml(off, "off.yaml")),
-                  "clutter.fixed[1]", "monitor", "does not fit on the table");
+                  "clutter.fixed[1]", "monitor", "does not stand on the table");
+  std::string behind = text;
+  behind.replace(behind.find("table: {size: [1.2, 0.8]}"),
+                 std::string("table: {size: [1.2, 0.8]}").size(),
+                 "table: {size: [1.2, 0.8]}\nbackground: {wall: true, distance: 0.3}");
+  GB_EXPECT_ERROR((void)SceneSampler(models, scenarios::ParseSceneYaml(behind, "behind.yaml")),
+                  "clutter.fixed[1]", "monitor", "reaches behind the wall");
   std::string missing = text;
   missing.replace(missing.find("kind: monitor, "), std::string("kind: monitor, ").size(), "");
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(missing, "missing.yaml"), "missing.yaml",

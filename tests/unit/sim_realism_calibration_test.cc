@@ -210,6 +210,7 @@ void WriteBlock(const std::string& name, const std::string& markdown) {
 
 struct SimulatedScene {
   std::vector<FrameStatistics> frames;
+  std::vector<cv::Mat> depth;  // per frame, metres, 0 = none
 };
 
 // The first `frames` frames of `scene_file` under sensor preset `preset` (RGB at the renderer's
@@ -273,6 +274,7 @@ SimulatedScene RenderUnder(const std::string& scene_file, const std::string& pre
       std::printf("\n");
     }
     out.frames.push_back(s);
+    out.depth.push_back(obs.depth);
   }
   return out;
 }
@@ -287,15 +289,10 @@ constexpr double kKinectBandTolerance = 3.0;       // px, each border of the reg
 constexpr double kKinectMaskTolerance = 0.01;      // fraction of the frame
 constexpr double kKinectHoleCountTolerance = 0.3;  // relative
 
-TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
-  const FrameStatistics real = RealKinect();
-  PrintStatistics("real Kinect (WG desk)", real);
-  // The scene that imitates the real desk's things (keyboard, monitor, pad, cups, the desk's
-  // near edge over the floor): the whole-frame statistics are the scene's as much as the sensor's.
-  const SimulatedScene plain =
-      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1", 2);
-  const SimulatedScene sim =
-      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1_real", 2);
+// The Kinect table's rows: `real` against the plain and the calibrated renders of one scene, each
+// marked asserted or not; with assert_ranges the asserted rows are EXPECTed inside their ranges.
+std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& plain,
+                            const SimulatedScene& sim, bool assert_ranges) {
   std::vector<Row> rows;
   auto values = [](const SimulatedScene& s, auto get) {
     std::vector<double> v;
@@ -313,7 +310,7 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
     r.range = Fixed(lo, digits) + "-" + Fixed(hi, digits);
     r.asserted = asserted;
     r.inside = std::all_of(v.begin(), v.end(), [&](double x) { return x >= lo && x <= hi; });
-    if (asserted) {
+    if (asserted && assert_ranges) {
       EXPECT_TRUE(r.inside) << name << ": " << r.sim << " outside " << r.range;
     }
     rows.push_back(r);
@@ -383,10 +380,71 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
         std::max(0.0, p - tolerance), p + tolerance,
         [b](const FrameStatistics& f) { return f.holes.hole_share[b]; }, 3, b < 4);
   }
+  return rows;
+}
+
+TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
+  const FrameStatistics real = RealKinect();
+  PrintStatistics("real Kinect (WG desk)", real);
+  // The scene that imitates the real desk's things (keyboard, monitor, pad, cups, the desk's
+  // near edge over the floor): the whole-frame statistics are the scene's as much as the sensor's.
+  const SimulatedScene plain =
+      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1", 2);
+  const SimulatedScene sim =
+      RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1_real", 2);
+  const std::vector<Row> rows = KinectRows(real, plain, sim, true);
   WriteTable("sensor-realism-kinect",
              "Kinect v1: the WG desk (`wg_transparent_objects_kinect_sample`) against "
              "`scenarios/scenes/kinect_glasses_room.yaml` frames 0-1",
              rows);
+}
+
+// scenarios/scenes/kinect_wg_desk.yaml is the real frame's own view (scripts/wg_desk_view.py: the
+// desk plane, the camera and the things' places measured from the frame's depth): its depth agrees
+// with the real frame's pixel by pixel where both have depth, and the statistics of the table above
+// are printed for it (docs/realism.md; not asserted: the presets were set on the room scene's
+// random views, and what this view shows of them is the next calibration's, docs/realism.md).
+TEST(SensorRealismCalibration, KinectWgDeskSceneIsTheRealFramesView) {
+  const FrameStatistics real = RealKinect();
+  const datasets::Observation obs = testing::LoadWgObservation();
+  const SimulatedScene plain = RenderUnder("scenarios/scenes/kinect_wg_desk.yaml", "kinect_v1", 2);
+  const SimulatedScene sim =
+      RenderUnder("scenarios/scenes/kinect_wg_desk.yaml", "kinect_v1_real", 2);
+  for (std::size_t f = 0; f < sim.depth.size(); ++f) {
+    std::vector<double> gap;
+    int both = 0, real_only = 0;
+    for (int y = 0; y < obs.depth.rows; ++y) {
+      for (int x = 0; x < obs.depth.cols; ++x) {
+        const float zr = obs.depth.at<float>(y, x), zs = sim.depth[f].at<float>(y, x);
+        if (!(zr > 0.0f)) continue;
+        if (!(zs > 0.0f)) {
+          ++real_only;
+          continue;
+        }
+        ++both;
+        gap.push_back(std::abs(static_cast<double>(zs) - zr));
+      }
+    }
+    ASSERT_GT(both, 0);
+    std::sort(gap.begin(), gap.end());
+    const double median = gap[gap.size() / 2];
+    const double within_2cm =
+        static_cast<double>(std::lower_bound(gap.begin(), gap.end(), 0.02) - gap.begin()) /
+        gap.size();
+    std::printf(
+        "kinect_wg_desk frame %zu: %d pixels with depth in both, %d in the real frame only; "
+        "|sim - real| median %.4f m, within 2 cm %.3f, 90 %% %.4f m\n",
+        f, both, real_only, median, within_2cm, gap[gap.size() * 9 / 10]);
+    // Measured: median 6.6 mm, 0.76 within 2 cm (most of the rest is the user's legs under the
+    // desk's near edge, not modelled: the simulated floor lies 0.6 m beyond them). The camera 2 cm
+    // higher gives 14 mm and 0.71, its target 1.5 cm further (0.9 deg) 10.2 mm and 0.70.
+    EXPECT_LT(median, 0.01) << f;
+    EXPECT_GT(within_2cm, 0.73) << f;
+  }
+  WriteTable("sensor-realism-kinect-desk",
+             "Kinect v1: the WG desk against `scenarios/scenes/kinect_wg_desk.yaml` (its own view) "
+             "frames 0-1, not asserted",
+             KinectRows(real, plain, sim, false));
 }
 
 // Acquisition realism (issue 20 item 2): the room and the 3-D clutter of

@@ -49,17 +49,28 @@ struct RoomOptions {
 // legends), "monitor" (a flat screen on a stand: a 24" panel, a bright screen in a black bezel, a
 // silver foot), "power_strip" (a grey strip of six black sockets, 400 x 55 mm), "mouse" (a black
 // mouse, 110 x 62 x 36 mm), "legal_pad" (a yellow writing pad, 216 x 297 mm), "plastic_cup" (a red
-// party cup, 120 mm tall); any opaque library object by name (e.g. cereal_box) is a kind too.
+// party cup, 120 mm tall); as measured on that frame's own view (kinect_wg_desk.yaml):
+// "keyboard_palm_rest" (its ThinkPad keyboard, 305 x 225 mm: seven rows of satin keys with light
+// legends, a touchpad and its buttons), "monitor_v_foot" (its screen with a taskbar along the
+// screen's foot on a silver V-shaped foot), "glossy_mouse" (IR albedo 0.02: the real mouse
+// returns depth on 8 % of its pixels), "bowl" (a bowl upside down, 160 mm wide, 65 mm tall, pink
+// with a white top), "phone" (a dark grey phone, 60 x 115 x 11 mm), "foam_cube" (a black foam
+// cube, 100 mm); any opaque library object by name (e.g. cereal_box) is a kind too.
 std::vector<std::string> ProceduralClutterKinds();
 
 // A prop at a fixed place on the table in every frame (a desk's layout): upright, the origin of its
 // own frame at `at` (table frame, metres; the procedural kinds' origin is their footprint's
 // centre), turned by `yaw_deg` about +z (keyboard, monitor and power strip have their long side
-// along x, the pad along y; the monitor's screen faces -y, the camera side).
+// along x, the pad and the phone along y; the monitor's screen faces -y, the camera side), its
+// base `height_m` over the table top (0: on the table; a phone on a pad: the pad's thickness). Its
+// origin must lie over the table and all of it before the wall (an Error otherwise); the rest may
+// overhang the table's edges, as a stiff pad or keyboard over a desk's edge does when its middle
+// rests on the desk. Fixed props are not checked against each other (a layout is the user's).
 struct FixedProp {
   std::string kind;
   Eigen::Vector2d at = Eigen::Vector2d::Zero();
   double yaw_deg = 0.0;
+  double height_m = 0.0;
   bool operator==(const FixedProp&) const = default;
 };
 
@@ -85,8 +96,9 @@ std::vector<datasets::ObjectModel> MakePropModels(const RoomOptions& room,
                                                   std::uint64_t seed);
 
 // The clutter of one arrangement: first the fixed props at their places (a fixed prop whose
-// footprint circle comes within min_gap of an object's is left out of this arrangement: the
-// layout yields to the objects; one off the table or behind the wall is an Error), then the random
+// footprint rectangle comes within min_gap of an object's footprint circle is left out of this
+// arrangement: the layout yields to the objects; one whose origin lies off the table or any part
+// behind the wall is an Error), then the random
 // ones, each upright with a random yaw at a random radius and angle about `centre`, on the table,
 // in front of the wall, and min_gap clear of `taken` (the objects' footprints), of the fixed props
 // and of the props before it; a prop that finds no place in 200 attempts is left out. A pure

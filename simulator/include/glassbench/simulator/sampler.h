@@ -52,6 +52,11 @@ struct PlacementOptions {
   // edge or reaches the wall is drawn again, never cut or left floating.
   Eigen::Vector2d region_min = Eigen::Vector2d(-0.15, -0.10);
   Eigen::Vector2d region_max = Eigen::Vector2d(0.15, 0.10);
+  // Fixed footprint centres instead of drawn ones, world x/y in metres: one per placed instance in
+  // placement order (a scene that dresses a real frame puts its objects where the frame has them).
+  // Empty (the default): drawn in the region. An object given a place that hangs over the table's
+  // edge, reaches the wall or comes within min_gap of an object before it is an Error naming it.
+  std::vector<Eigen::Vector2d> at;
   bool random_yaw = true;  // uniform yaw about +z; else `yaw_deg` for every object
   double yaw_deg = 0.0;
   // The footprint the gap test uses. Circle, the default, keeps the arrangements of the scenes
