@@ -142,6 +142,48 @@ TEST(SceneSampler, TooManyObjectsForTheRegionIsAnError) {
   GB_EXPECT_ERROR(SceneSampler s(models, d), "objects[3]", "bank");
 }
 
+TEST(SceneSampler, FixedPlacesPutTheFootprintsThereOrNameTheOneThatCannotStand) {
+  // placement.at: each object's footprint centre where given, in every frame; the yaw still
+  // drawn; a wrong count, an overlap, an overhang or the wall is an error naming the place.
+  const std::vector<datasets::ObjectModel> models = Models();
+  SceneDescription d = ThreeObjects(4);
+  d.placement.at = {{-0.2, 0.05}, {0.0, -0.1}, {0.2, 0.1}};
+  const SceneSampler sampler(models, d);
+  for (int frame = 0; frame < 3; ++frame) {
+    const std::vector<PlacedObject> placed = sampler.PlaceObjects(frame);
+    ASSERT_EQ(placed.size(), 3u);
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      const Footprint f = FootprintOf(sampler.ModelOf(placed[k].obj_id), placed[k].world_from_obj);
+      EXPECT_NEAR((f.centre - d.placement.at[k]).norm(), 0.0, 1e-9) << k;
+      EXPECT_NEAR(MinZ(sampler.ModelOf(placed[k].obj_id), placed[k].world_from_obj), kContactGap,
+                  1e-9);
+    }
+  }
+  SceneDescription two = d;
+  two.placement.at.pop_back();
+  GB_EXPECT_ERROR(SceneSampler(models, two).PlaceObjects(0), "placement.at",
+                  "2 places for 3 objects");
+  SceneDescription overlap = d;
+  overlap.placement.at[2] = {0.01, -0.1};
+  GB_EXPECT_ERROR(SceneSampler(models, overlap).PlaceObjects(0), "placement.at[2]", "bottle",
+                  "within placement.min_gap");
+  SceneDescription edge = d;
+  edge.table.size = Eigen::Vector2d(0.42, 1.0);
+  GB_EXPECT_ERROR(SceneSampler(models, edge).PlaceObjects(0), "placement.at[0]", "glass",
+                  "over the table's edge");
+  SceneDescription wall = d;
+  wall.wall.enabled = true;
+  wall.wall.distance = 0.12;
+  GB_EXPECT_ERROR(SceneSampler(models, wall).PlaceObjects(0), "placement.at[2]",
+                  "reaches the wall");
+  // In a scene file: a place off the table names its line.
+  const std::string yaml =
+      "name: at\nobjects: [glass]\ntable: {size: [0.6, 0.6]}\n"
+      "placement:\n  at: [[0.0, 0.1], [0.4, 0.0]]\n";
+  GB_EXPECT_ERROR(scenarios::ParseSceneYaml(yaml, "at.yaml"), "at.yaml:5", "placement.at[1]",
+                  "must lie on the table");
+}
+
 constexpr const char* kSceneYaml = R"(name: demo
 objects: [glass, wine_glass]
 frames: 12
