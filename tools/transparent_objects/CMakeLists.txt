@@ -22,7 +22,7 @@ find_package(PCL REQUIRED COMPONENTS common)       # the library's public header
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
 
-add_executable(bop_driver bop_driver.cpp)
+add_executable(bop_driver bop_driver.cc)
 set_target_properties(bop_driver PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                       BUILD_RPATH "${TRANSPARENT_OBJECTS_BUILD}/lib")
 target_include_directories(bop_driver SYSTEM PRIVATE "${TRANSPARENT_OBJECTS_SOURCE}/include" ${PCL_INCLUDE_DIRS})

@@ -2,7 +2,8 @@
 // as implemented by its authors in wg-perception/transparent_objects (transpod::Detector), over a
 // BOP dataset and writes the BOP19 results CSV that glassbench scores as an external method.
 //
-//   bop_driver --dataset DATASET_ROOT --split test --models MODELS_DIR --out results.csv [--threads N]
+//   bop_driver --dataset DATASET_ROOT --split test --models MODELS_DIR --out results.csv [--threads
+//   N]
 //              [--scenes 1,2] [--objects 4] [--first-images 20]
 //
 // glassbench's adapter (not part of its build; docs/suites.md, "The authors' implementation of
@@ -12,22 +13,24 @@
 // object (scripts/authors_fig8.sh).
 //
 // Training: one detector holds every object of MODELS_DIR (models_info.json + obj_NNNNNN.ply, in
-// millimetres; ASCII or binary PLY; the vertices, with their normals when the file has them, are the
-// training point cloud, given to the detector in metres). Detector parameters: the authors' sample
-// (glass segmentation closingIterations 6, openingIterations 10), otherwise the library defaults.
+// millimetres; ASCII or binary PLY; the vertices, with their normals when the file has them, are
+// the training point cloud, given to the detector in metres). Detector parameters: the authors'
+// sample (glass segmentation closingIterations 6, openingIterations 10), otherwise the library
+// defaults.
 //
-// Test: for every scene SPLIT/NNNNNN and every image listed in its scene_camera.json, the driver reads
-// cam_K, depth_scale, rgb/NNNNNN.png, depth/NNNNNN.png (uint16 * depth_scale = mm; 0 = no depth, given
-// to the detector as NaN metres) and depth_ignore/NNNNNN.png when present (non-zero = no depth only
-// because of the RGB-depth registration: the detector's registration mask; absent: all zero). It reads
-// nothing else of the scene (no ground truth).
+// Test: for every scene SPLIT/NNNNNN and every image listed in its scene_camera.json, the driver
+// reads cam_K, depth_scale, rgb/NNNNNN.png, depth/NNNNNN.png (uint16 * depth_scale = mm; 0 = no
+// depth, given to the detector as NaN metres) and depth_ignore/NNNNNN.png when present (non-zero =
+// no depth only because of the RGB-depth registration: the detector's registration mask; absent:
+// all zero). It reads nothing else of the scene (no ground truth).
 //
-// Output: one row per returned pose, `scene_id,im_id,obj_id,score,R,t,time`; R row-major, t in mm, in
-// the frame of the BOP model; score = 1 / (1 + error), where error is the detector's pose quality (lower
-// is better), so a higher score is better; time = wall-clock seconds of that image's detect() call.
+// Output: one row per returned pose, `scene_id,im_id,obj_id,score,R,t,time`; R row-major, t in mm,
+// in the frame of the BOP model; score = 1 / (1 + error), where error is the detector's pose
+// quality (lower is better), so a higher score is better; time = wall-clock seconds of that image's
+// detect() call.
 //
-// Exit codes: 0 success; 1 runtime failure (cannot write the output, training failed); 2 bad usage or
-// bad input. An image on which detect() throws is logged and gets no rows.
+// Exit codes: 0 success; 1 runtime failure (cannot write the output, training failed); 2 bad usage
+// or bad input. An image on which detect() throws is logged and gets no rows.
 
 #include "edges_pose_refiner/detector.hpp"
 #include "edges_pose_refiner/pinholeCamera.hpp"
@@ -83,14 +86,15 @@ struct Options {
   std::string split = "test";
   fs::path models;
   fs::path out;
-  int threads = 0;  // 0: the libraries' defaults
+  int threads = 0;           // 0: the libraries' defaults
   std::vector<int> scenes;   // empty: every scene of the split
   std::vector<int> objects;  // empty: every model of MODELS_DIR
   int first_images = 0;      // > 0: only the first N images of each scene (by im_id)
 };
 
 constexpr const char* kUsage =
-    "usage: bop_driver --dataset DATASET_ROOT [--split SPLIT] --models MODELS_DIR --out RESULTS.csv "
+    "usage: bop_driver --dataset DATASET_ROOT [--split SPLIT] --models MODELS_DIR --out "
+    "RESULTS.csv "
     "[--threads N]\n"
     "  --dataset  BOP dataset root (holds SPLIT/NNNNNN/scene_camera.json, rgb/, depth/)\n"
     "  --split    split folder (default: test)\n"
@@ -222,10 +226,9 @@ struct PlyElement {
 
 size_t PlyTypeSize(const std::string& type, const std::string& where) {
   static const std::map<std::string, size_t> sizes = {
-      {"char", 1},   {"int8", 1},    {"uchar", 1},  {"uint8", 1},   {"short", 2},
-      {"int16", 2},  {"ushort", 2},  {"uint16", 2}, {"int", 4},     {"int32", 4},
-      {"uint", 4},   {"uint32", 4},  {"float", 4},  {"float32", 4}, {"double", 8},
-      {"float64", 8}};
+      {"char", 1},   {"int8", 1},    {"uchar", 1},  {"uint8", 1},  {"short", 2}, {"int16", 2},
+      {"ushort", 2}, {"uint16", 2},  {"int", 4},    {"int32", 4},  {"uint", 4},  {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = sizes.find(type);
   if (it == sizes.end()) Fail(where + ": unknown PLY property type '" + type + "'");
   return it->second;
@@ -236,13 +239,41 @@ double PlyDecode(const unsigned char* bytes, const std::string& type, bool swap)
   const size_t size = PlyTypeSize(type, "PLY");
   std::memcpy(buffer, bytes, size);
   if (swap) std::reverse(buffer, buffer + size);
-  if (type == "char" || type == "int8") { int8_t v; std::memcpy(&v, buffer, 1); return v; }
-  if (type == "uchar" || type == "uint8") { uint8_t v; std::memcpy(&v, buffer, 1); return v; }
-  if (type == "short" || type == "int16") { int16_t v; std::memcpy(&v, buffer, 2); return v; }
-  if (type == "ushort" || type == "uint16") { uint16_t v; std::memcpy(&v, buffer, 2); return v; }
-  if (type == "int" || type == "int32") { int32_t v; std::memcpy(&v, buffer, 4); return v; }
-  if (type == "uint" || type == "uint32") { uint32_t v; std::memcpy(&v, buffer, 4); return v; }
-  if (type == "float" || type == "float32") { float v; std::memcpy(&v, buffer, 4); return v; }
+  if (type == "char" || type == "int8") {
+    int8_t v;
+    std::memcpy(&v, buffer, 1);
+    return v;
+  }
+  if (type == "uchar" || type == "uint8") {
+    uint8_t v;
+    std::memcpy(&v, buffer, 1);
+    return v;
+  }
+  if (type == "short" || type == "int16") {
+    int16_t v;
+    std::memcpy(&v, buffer, 2);
+    return v;
+  }
+  if (type == "ushort" || type == "uint16") {
+    uint16_t v;
+    std::memcpy(&v, buffer, 2);
+    return v;
+  }
+  if (type == "int" || type == "int32") {
+    int32_t v;
+    std::memcpy(&v, buffer, 4);
+    return v;
+  }
+  if (type == "uint" || type == "uint32") {
+    uint32_t v;
+    std::memcpy(&v, buffer, 4);
+    return v;
+  }
+  if (type == "float" || type == "float32") {
+    float v;
+    std::memcpy(&v, buffer, 4);
+    return v;
+  }
   double v;
   std::memcpy(&v, buffer, 8);
   return v;
@@ -324,7 +355,8 @@ PointCloud ReadPlyVertices(const fs::path& path) {
     std::vector<double> values(element.properties.size());
     for (size_t v = 0; v < element.count; ++v) {
       if (ascii) {
-        if (!std::getline(in, line)) Fail(where + ": PLY data ends early in element " + element.name);
+        if (!std::getline(in, line))
+          Fail(where + ": PLY data ends early in element " + element.name);
         std::istringstream numbers(line);
         for (size_t p = 0; p < element.properties.size(); ++p) {
           const PlyProperty& property = element.properties[p];
@@ -344,14 +376,17 @@ PointCloud ReadPlyVertices(const fs::path& path) {
           const PlyProperty& property = element.properties[p];
           if (property.count_type.empty()) {
             const size_t size = PlyTypeSize(property.type, where);
-            if (!in.read(reinterpret_cast<char*>(bytes), size)) Fail(where + ": PLY data ends early");
+            if (!in.read(reinterpret_cast<char*>(bytes), size))
+              Fail(where + ": PLY data ends early");
             values[p] = PlyDecode(bytes, property.type, swap);
           } else {
             const size_t count_size = PlyTypeSize(property.count_type, where);
-            if (!in.read(reinterpret_cast<char*>(bytes), count_size)) Fail(where + ": PLY data ends early");
+            if (!in.read(reinterpret_cast<char*>(bytes), count_size))
+              Fail(where + ": PLY data ends early");
             const double count = PlyDecode(bytes, property.count_type, swap);
             if (count < 0) Fail(where + ": negative PLY list length");
-            in.seekg(static_cast<std::streamoff>(count) * PlyTypeSize(property.type, where), std::ios::cur);
+            in.seekg(static_cast<std::streamoff>(count) * PlyTypeSize(property.type, where),
+                     std::ios::cur);
             if (!in) Fail(where + ": PLY data ends early");
             values[p] = count;
           }
@@ -366,7 +401,8 @@ PointCloud ReadPlyVertices(const fs::path& path) {
         }
         cloud.points.push_back(point);
         if (has_normals) {
-          cv::Point3f normal(static_cast<float>(values[column[3]]), static_cast<float>(values[column[4]]),
+          cv::Point3f normal(static_cast<float>(values[column[3]]),
+                             static_cast<float>(values[column[4]]),
                              static_cast<float>(values[column[5]]));
           const double length = cv::norm(normal);
           if (!(length > 0) || !std::isfinite(length)) {
@@ -411,11 +447,13 @@ std::vector<Model> ReadModels(const fs::path& models_dir) {
     model.obj_id = ParseId(key, info_path);
     model.name = ObjectName(model.obj_id);
     const fs::path ply = models_dir / (model.name + ".ply");
-    if (!fs::is_regular_file(ply)) Fail(ply.string() + ": missing (listed in " + info_path.string() + ")");
+    if (!fs::is_regular_file(ply))
+      Fail(ply.string() + ": missing (listed in " + info_path.string() + ")");
     model.cloud = ReadPlyVertices(ply);
     models.push_back(std::move(model));
   }
-  std::sort(models.begin(), models.end(), [](const Model& a, const Model& b) { return a.obj_id < b.obj_id; });
+  std::sort(models.begin(), models.end(),
+            [](const Model& a, const Model& b) { return a.obj_id < b.obj_id; });
   return models;
 }
 
@@ -429,7 +467,7 @@ cv::Vec3d Mean(const std::vector<cv::Point3f>& points) {
 // Detector
 
 transpod::DetectorParams SampleParams() {
-  transpod::DetectorParams params;  // library defaults ...
+  transpod::DetectorParams params;                        // library defaults ...
   params.glassSegmentationParams.closingIterations = 6;   // ... but for the morphology of
   params.glassSegmentationParams.openingIterations = 10;  // sample/sample.cpp
   return params;
@@ -456,11 +494,12 @@ std::unique_ptr<transpod::Detector> Train(const Camera& camera, std::vector<Mode
         detector->addTrainObject(model.name, model.cloud.points, model.cloud.normals);
       }
     } catch (const std::exception& e) {
-      throw std::runtime_error("training on " + model.name + " (" + std::to_string(model.cloud.points.size()) +
-                               " vertices) failed: " + e.what() +
-                               "  (the detector needs a dense, evenly spaced point cloud of an object symmetric "
-                               "about its +z axis, like papers/000's trainObject_*.ply or glassbench's captured "
-                               "1080-point models; a mesh's vertices usually fail its symmetry check)");
+      throw std::runtime_error(
+          "training on " + model.name + " (" + std::to_string(model.cloud.points.size()) +
+          " vertices) failed: " + e.what() +
+          "  (the detector needs a dense, evenly spaced point cloud of an object symmetric "
+          "about its +z axis, like papers/000's trainObject_*.ply or glassbench's captured "
+          "1080-point models; a mesh's vertices usually fail its symmetry check)");
     }
     // The trained model holds the training points moved by a pure translation; recover it.
     const EdgeModel trained = detector->getModel(model.name);
@@ -474,18 +513,20 @@ std::unique_ptr<transpod::Detector> Train(const Camera& camera, std::vector<Mode
     for (size_t i = 0; i < trained.points.size(); ++i) {
       const cv::Point3f& p = model.cloud.points[i];
       const cv::Point3f& q = trained.points[i];
-      deviation = std::max(deviation, cv::norm(cv::Vec3d(p.x - q.x, p.y - q.y, p.z - q.z) - model.offset));
+      deviation =
+          std::max(deviation, cv::norm(cv::Vec3d(p.x - q.x, p.y - q.y, p.z - q.z) - model.offset));
     }
     if (deviation > 1e-5) {
       throw std::runtime_error("training on " + model.name +
                                ": the trained model is not a translation of the PLY (deviation " +
                                std::to_string(deviation) + " m)");
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "bop_driver: trained " << model.name << " (" << model.cloud.points.size() << " points"
-              << (model.cloud.normals.empty() ? "" : " with normals") << ", centring offset "
-              << cv::Vec3d(model.offset * 1000.0) << " mm) in " << std::fixed << std::setprecision(2)
-              << seconds << " s" << std::defaultfloat << "\n";
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "bop_driver: trained " << model.name << " (" << model.cloud.points.size()
+              << " points" << (model.cloud.normals.empty() ? "" : " with normals")
+              << ", centring offset " << cv::Vec3d(model.offset * 1000.0) << " mm) in "
+              << std::fixed << std::setprecision(2) << seconds << " s" << std::defaultfloat << "\n";
   }
   return detector;
 }
@@ -514,9 +555,9 @@ fs::path ImageFile(const fs::path& folder, int im_id, bool allow_jpg) {
 
 struct Observation {
   Camera camera;
-  cv::Mat bgr;               // CV_8UC3
-  cv::Mat depth;             // CV_32FC1, metres, NaN = no depth
-  cv::Mat registration_mask; // CV_8UC1, 255 = no depth because of the RGB-depth registration
+  cv::Mat bgr;                // CV_8UC3
+  cv::Mat depth;              // CV_32FC1, metres, NaN = no depth
+  cv::Mat registration_mask;  // CV_8UC1, 255 = no depth because of the RGB-depth registration
 };
 
 Observation LoadObservation(const fs::path& scene_dir, int im_id, const json& camera_entry,
@@ -537,7 +578,8 @@ Observation LoadObservation(const fs::path& scene_dir, int im_id, const json& ca
   obs.bgr = ReadImage(ImageFile(scene_dir / "rgb", im_id, true), cv::IMREAD_COLOR, "RGB image");
   const fs::path depth_path = ImageFile(scene_dir / "depth", im_id, false);
   const cv::Mat raw_depth = ReadImage(depth_path, cv::IMREAD_ANYDEPTH, "depth image");
-  if (raw_depth.type() != CV_16UC1) Fail(depth_path.string() + ": expected a 16-bit single-channel PNG");
+  if (raw_depth.type() != CV_16UC1)
+    Fail(depth_path.string() + ": expected a 16-bit single-channel PNG");
   if (raw_depth.size() != obs.bgr.size()) {
     Fail(depth_path.string() + ": size differs from the RGB image's");
   }
@@ -555,7 +597,8 @@ Observation LoadObservation(const fs::path& scene_dir, int im_id, const json& ca
   const fs::path ignore_path = ImageFile(scene_dir / "depth_ignore", im_id, false);
   if (fs::exists(ignore_path)) {
     const cv::Mat ignore = ReadImage(ignore_path, cv::IMREAD_GRAYSCALE, "depth_ignore mask");
-    if (ignore.size() != obs.bgr.size()) Fail(ignore_path.string() + ": size differs from the RGB image's");
+    if (ignore.size() != obs.bgr.size())
+      Fail(ignore_path.string() + ": size differs from the RGB image's");
     obs.registration_mask = ignore != 0;
   } else {
     obs.registration_mask = cv::Mat::zeros(obs.bgr.size(), CV_8UC1);
@@ -586,7 +629,8 @@ std::vector<Scene> ListScenes(const fs::path& split_dir) {
     scenes.push_back({std::stoi(name), entry.path()});
   }
   if (scenes.empty()) Fail(split_dir.string() + ": no scene folders (NNNNNN/scene_camera.json)");
-  std::sort(scenes.begin(), scenes.end(), [](const Scene& a, const Scene& b) { return a.scene_id < b.scene_id; });
+  std::sort(scenes.begin(), scenes.end(),
+            [](const Scene& a, const Scene& b) { return a.scene_id < b.scene_id; });
   return scenes;
 }
 
@@ -632,12 +676,15 @@ int Run(const Options& options) {
   for (const Model& model : models) by_name[model.name] = &model;
   std::vector<Scene> scenes = ListScenes(options.dataset / options.split);
   for (const int id : options.scenes) {
-    if (std::none_of(scenes.begin(), scenes.end(), [&](const Scene& sc) { return sc.scene_id == id; }))
-      Fail("--scenes: no scene " + std::to_string(id) + " in " + (options.dataset / options.split).string());
+    if (std::none_of(scenes.begin(), scenes.end(),
+                     [&](const Scene& sc) { return sc.scene_id == id; }))
+      Fail("--scenes: no scene " + std::to_string(id) + " in " +
+           (options.dataset / options.split).string());
   }
-  scenes.erase(std::remove_if(scenes.begin(), scenes.end(),
-                              [&](const Scene& sc) { return !listed(options.scenes, sc.scene_id); }),
-               scenes.end());
+  scenes.erase(
+      std::remove_if(scenes.begin(), scenes.end(),
+                     [&](const Scene& sc) { return !listed(options.scenes, sc.scene_id); }),
+      scenes.end());
 
   // Read every scene's camera list up front, so that a malformed file fails before the long work.
   std::vector<std::pair<Scene, json>> scene_cameras;
@@ -672,10 +719,11 @@ int Run(const Options& options) {
       ++done;
       const std::string where =
           (scene.dir / "scene_camera.json").string() + ": image " + std::to_string(im_id);
-      const Observation obs = LoadObservation(scene.dir, im_id, cameras[std::to_string(im_id)], where);
+      const Observation obs =
+          LoadObservation(scene.dir, im_id, cameras[std::to_string(im_id)], where);
       if (!trained_camera || !(*trained_camera == obs.camera)) {
-        std::cerr << "bop_driver: training " << models.size() << " object(s) for a " << obs.camera.size.width
-                  << "x" << obs.camera.size.height << " camera\n";
+        std::cerr << "bop_driver: training " << models.size() << " object(s) for a "
+                  << obs.camera.size.width << "x" << obs.camera.size.height << " camera\n";
         detector = Train(obs.camera, models);
         trained_camera = obs.camera;
       }
@@ -690,27 +738,30 @@ int Run(const Options& options) {
       } catch (const std::exception& e) {
         failure = e.what();
       }
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       detect_seconds += seconds;
 
       std::ostringstream progress;
-      progress << "bop_driver: [" << done << "/" << image_count << "] scene " << scene.scene_id << " image "
-               << im_id << ": ";
+      progress << "bop_driver: [" << done << "/" << image_count << "] scene " << scene.scene_id
+               << " image " << im_id << ": ";
       if (!failure.empty()) {
         ++failed;
-        while (!failure.empty() && (failure.back() == '\n' || failure.back() == ' ')) failure.pop_back();
-        std::cerr << progress.str() << "detect failed after " << std::fixed << std::setprecision(2) << seconds
-                  << " s, no rows: " << failure << std::defaultfloat << "\n";
+        while (!failure.empty() && (failure.back() == '\n' || failure.back() == ' '))
+          failure.pop_back();
+        std::cerr << progress.str() << "detect failed after " << std::fixed << std::setprecision(2)
+                  << seconds << " s, no rows: " << failure << std::defaultfloat << "\n";
         continue;
       }
       if (poses.size() != errors.size() || poses.size() != names.size()) {
         throw std::runtime_error("detect returned " + std::to_string(poses.size()) + " poses, " +
-                                 std::to_string(errors.size()) + " errors and " + std::to_string(names.size()) +
-                                 " names");
+                                 std::to_string(errors.size()) + " errors and " +
+                                 std::to_string(names.size()) + " names");
       }
       for (size_t i = 0; i < poses.size(); ++i) {
         const auto found = by_name.find(names[i]);
-        if (found == by_name.end()) throw std::runtime_error("detect returned unknown object '" + names[i] + "'");
+        if (found == by_name.end())
+          throw std::runtime_error("detect returned unknown object '" + names[i] + "'");
         const Model& model = *found->second;
         const cv::Matx33d R = ToMatx<3, 3>(poses[i].getRotationMatrix());
         const cv::Matx31d t_col = ToMatx<3, 1>(poses[i].getTvec());
@@ -718,22 +769,23 @@ int Run(const Options& options) {
         // p_cam = R (p_model - offset) + t, in metres -> BOP translation in millimetres
         const cv::Vec3d t_mm = (t - R * model.offset) * 1000.0;
         const double score = 1.0 / (1.0 + std::max(0.0, static_cast<double>(errors[i])));
-        csv << scene.scene_id << "," << im_id << "," << model.obj_id << "," << std::setprecision(9) << score
-            << "," << FormatNumbers(R.val, 9) << "," << FormatNumbers(t_mm.val, 3) << ","
+        csv << scene.scene_id << "," << im_id << "," << model.obj_id << "," << std::setprecision(9)
+            << score << "," << FormatNumbers(R.val, 9) << "," << FormatNumbers(t_mm.val, 3) << ","
             << std::setprecision(6) << seconds << "\n";
         ++rows;
       }
-      std::cerr << progress.str() << poses.size() << " pose(s) in " << std::fixed << std::setprecision(2) << seconds
-                << " s" << std::defaultfloat;
-      for (size_t i = 0; i < poses.size(); ++i) std::cerr << (i ? ", " : " (") << names[i] << " error " << errors[i];
+      std::cerr << progress.str() << poses.size() << " pose(s) in " << std::fixed
+                << std::setprecision(2) << seconds << " s" << std::defaultfloat;
+      for (size_t i = 0; i < poses.size(); ++i)
+        std::cerr << (i ? ", " : " (") << names[i] << " error " << errors[i];
       std::cerr << (poses.empty() ? "" : ")") << "\n";
     }
   }
   csv.close();
   if (!csv) throw std::runtime_error(options.out.string() + ": write failed");
-  std::cerr << "bop_driver: " << done << " image(s), " << failed << " failed, " << rows << " row(s) to "
-            << options.out.string() << "; mean detect time " << std::fixed << std::setprecision(2)
-            << (done ? detect_seconds / done : 0.0) << " s\n";
+  std::cerr << "bop_driver: " << done << " image(s), " << failed << " failed, " << rows
+            << " row(s) to " << options.out.string() << "; mean detect time " << std::fixed
+            << std::setprecision(2) << (done ? detect_seconds / done : 0.0) << " s\n";
   return 0;
 }
 
