@@ -137,6 +137,7 @@ void ParseSensorRealism(const Context& ctx, Map& sensor, sim::SensorRig* rig) {
     o.blur_halo_sigma_px = m.Number("blur_halo_sigma_px", 0.0, 50.0, o.blur_halo_sigma_px);
     o.blur_halo_weight = m.Number("blur_halo_weight", 0.0, 0.999, o.blur_halo_weight);
     o.bayer = m.Bool("bayer", o.bayer);
+    o.exposure = m.Number("exposure", 1e-3, 100.0, o.exposure);
     o.exposure_jitter = m.Number("exposure_jitter", 0.0, 2.0, o.exposure_jitter);
     o.white_balance_jitter = m.Number("white_balance_jitter", 0.0, 2.0, o.white_balance_jitter);
     o.jpeg_quality = m.Integer("jpeg_quality", 0, 100, o.jpeg_quality);
@@ -1040,6 +1041,7 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
                                   {"jpeg_quality", o.jpeg_quality}};
     // Only when on: the `_real` presets' descriptions stay as they were.
     if (o.HasDistortion()) j["sensor"]["rgb_realism"]["distortion"] = o.distortion;
+    if (o.exposure != 1.0) j["sensor"]["rgb_realism"]["exposure"] = o.exposure;
     if (o.blur_halo_weight > 0.0) {
       j["sensor"]["rgb_realism"]["blur_halo_sigma_px"] = o.blur_halo_sigma_px;
       j["sensor"]["rgb_realism"]["blur_halo_weight"] = o.blur_halo_weight;

@@ -30,13 +30,6 @@ constexpr std::uint64_t kEdgeWidth = HashTag("realism.edge_width");
 constexpr std::uint64_t kSpeckle = HashTag("realism.speckle");
 constexpr std::uint64_t kDark = HashTag("realism.dark");
 
-double SrgbToLinearValue(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-double LinearToSrgbValue(double c) {
-  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-}
-
 void Mark(cv::Mat* lost, int y, int x) {
   if (lost != nullptr) lost->at<std::uint8_t>(y, x) = 255;
 }
@@ -87,6 +80,8 @@ bool RgbRealismOptions::IsValid(std::string* error) const {
   } else if (blur_halo_weight > 0.0 && !(blur_halo_sigma_px > blur_sigma_px)) {
     what << "blur_halo_sigma_px (" << blur_halo_sigma_px << ") must exceed blur_sigma_px ("
          << blur_sigma_px << ") when blur_halo_weight > 0";
+  } else if (!(exposure > 0.0 && exposure <= 100.0)) {
+    what << "exposure must lie in (0, 100] (got " << exposure << ")";
   } else if (!(exposure_jitter >= 0.0 && exposure_jitter <= 2.0)) {
     what << "exposure_jitter must lie in [0, 2] (got " << exposure_jitter << ")";
   } else if (!(white_balance_jitter >= 0.0 && white_balance_jitter <= 2.0)) {
@@ -155,7 +150,7 @@ cv::Mat SrgbToLinearDn(const cv::Mat& bgr8) {
   GB_CHECK(bgr8.type() == CV_8UC3);
   cv::Mat lut(1, 256, CV_32FC1);
   for (int i = 0; i < 256; ++i)
-    lut.at<float>(i) = static_cast<float>(255.0 * SrgbToLinearValue(i / 255.0));
+    lut.at<float>(i) = static_cast<float>(255.0 * SrgbToLinear(i / 255.0));
   cv::Mat linear;
   bgr8.convertTo(linear, CV_32FC3);
   linear.forEach<cv::Vec3f>([&](cv::Vec3f& v, const int*) {
@@ -173,7 +168,7 @@ cv::Mat LinearDnToSrgb(const cv::Mat& linear) {
       cv::Vec3b& o = out.at<cv::Vec3b>(y, x);
       for (int c = 0; c < 3; ++c) {
         const double l = std::clamp(static_cast<double>(v[c]) / 255.0, 0.0, 1.0);
-        o[c] = static_cast<std::uint8_t>(std::lround(255.0 * LinearToSrgbValue(l)));
+        o[c] = static_cast<std::uint8_t>(std::lround(255.0 * LinearToSrgb(l)));
       }
     }
   }
@@ -182,7 +177,7 @@ cv::Mat LinearDnToSrgb(const cv::Mat& linear) {
 
 Eigen::Vector3d ExposureWhiteBalanceGains(const RgbRealismOptions& options, std::uint64_t seed) {
   const double exposure =
-      std::exp(options.exposure_jitter * HashGaussian(seed, 0, 0, 0, kExposure));
+      options.exposure * std::exp(options.exposure_jitter * HashGaussian(seed, 0, 0, 0, kExposure));
   const double blue =
       std::exp(options.white_balance_jitter * HashGaussian(seed, 0, 0, 0, kWhiteBalance));
   const double red =
@@ -336,7 +331,8 @@ cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const datasets::CameraIntrinsics& k
   if (!options.IsValid(&error)) throw Error("sensor.rgb_realism", error);
   cv::Mat linear = SrgbToLinearDn(bgr8);
   if (options.HasDistortion()) linear = ApplyLensDistortion(linear, k, options.distortion);
-  if (options.exposure_jitter > 0.0 || options.white_balance_jitter > 0.0) {
+  if (options.exposure != 1.0 || options.exposure_jitter > 0.0 ||
+      options.white_balance_jitter > 0.0) {
     const Eigen::Vector3d g = ExposureWhiteBalanceGains(options, seed);
     cv::multiply(linear, cv::Scalar(g[0], g[1], g[2]), linear);
   }

@@ -20,6 +20,7 @@
 #include "glassbench/datasets/frame_statistics.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/scenarios/scene_yaml.h"
+#include "glassbench/simulator/optics.h"
 #include "glassbench/simulator/renderer.h"
 #include "glassbench/simulator/sampler.h"
 #include "glassbench/simulator/sensor_realism.h"
@@ -157,6 +158,30 @@ TEST(SensorRealism, ExposureAndWhiteBalanceJitterIsSeededPerFrame) {
   EXPECT_NEAR(std::sqrt(sum_r2 / n), 0.1, 0.005);
   o = RgbRealismOptions{};
   EXPECT_EQ(ExposureWhiteBalanceGains(o, 5), Eigen::Vector3d(1.0, 1.0, 1.0));
+}
+
+TEST(SensorRealism, ExposureScalesTheLinearImageAndSaturates) {
+  // exposure e: each pixel's linear value times e (noise, blur and mosaic off), through the sRGB
+  // curve; what exceeds full scale saturates at 255. The jitter's gains are relative to it.
+  cv::Mat image(8, 3, CV_8UC3);
+  for (int x = 0; x < 3; ++x) image.col(x).setTo(cv::Scalar::all(std::array{30, 90, 200}[x]));
+  RgbRealismOptions o;
+  o.exposure = 2.5;
+  const cv::Mat out = ApplyRgbRealism(image, datasets::CameraIntrinsics{}, o, 3);
+  for (int x = 0; x < 3; ++x) {
+    const double linear = 255.0 * SrgbToLinear(image.at<cv::Vec3b>(0, x)[0] / 255.0);
+    const double expected =
+        255.0 * LinearToSrgb(std::min(1.0, 2.5 * linear / 255.0));  // 200: saturated
+    EXPECT_NEAR(out.at<cv::Vec3b>(4, x)[1], expected, 1.0) << x;
+  }
+  EXPECT_EQ(out.at<cv::Vec3b>(4, 2)[1], 255);
+  o.exposure_jitter = 0.2;
+  EXPECT_NEAR(ExposureWhiteBalanceGains(o, 5)[1] / 2.5,
+              ExposureWhiteBalanceGains(RgbRealismOptions{.exposure_jitter = 0.2}, 5)[1], 1e-12);
+  o.exposure = 0.0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("exposure must lie in (0, 100]"), std::string::npos) << error;
 }
 
 TEST(SensorRealism, JpegErrorFallsWithQuality) {

@@ -58,7 +58,13 @@ struct RgbRealismOptions {
   double blur_halo_weight = 0.0;  // in [0, 1); 0 = no halo
   bool bayer =
       false;  // RGGB mosaic of the linear image and demosaicing (cv::demosaicing, bilinear)
-  // Auto-exposure jitter: the frame's gain is exp(N(0, exposure_jitter)), one draw per frame.
+  // Exposure: the camera's gain on the rendered linear image before its noise, relative to the
+  // renderer's light (a longer exposure or an auto-exposure that brightens a dim room: more
+  // electrons, so relatively less shot noise, and whatever exceeds full scale saturates at 255).
+  // 1 = the rendered radiance as is.
+  double exposure = 1.0;
+  // Auto-exposure jitter: the frame's gain is exposure x exp(N(0, exposure_jitter)), one draw per
+  // frame.
   double exposure_jitter = 0.0;
   // White-balance jitter: the red and blue gains relative to green are exp(N(0, this)) each, one
   // draw per frame and channel.
@@ -72,8 +78,8 @@ struct RgbRealismOptions {
   bool HasDistortion() const { return !IsZeroDistortion(distortion); }
   bool Enabled() const {
     return shot_gain_e_per_dn > 0.0 || read_noise_dn > 0.0 || blur_sigma_px > 0.0 ||
-           blur_halo_weight > 0.0 || bayer || exposure_jitter > 0.0 || white_balance_jitter > 0.0 ||
-           jpeg_quality > 0 || HasDistortion();
+           blur_halo_weight > 0.0 || bayer || exposure != 1.0 || exposure_jitter > 0.0 ||
+           white_balance_jitter > 0.0 || jpeg_quality > 0 || HasDistortion();
   }
   bool IsValid(std::string* error) const;
 };
