@@ -12,6 +12,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_gt_format.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/mesh_ops.h"
 #include "glassbench/datasets/object_library.h"
 #include "glassbench/scenarios/scene_yaml.h"
 #include "glassbench/simulator/camera_path.h"
@@ -196,6 +197,37 @@ TEST(Props, FixedPropsStandWhereTheLayoutPutsThem) {
   missing.replace(missing.find("kind: monitor, "), std::string("kind: monitor, ").size(), "");
   GB_EXPECT_ERROR(scenarios::ParseSceneYaml(missing, "missing.yaml"), "missing.yaml",
                   "clutter.fixed[1].kind", "missing");
+}
+
+TEST(Props, EveryProceduralKindStandsOnItsOriginWithOutwardFaces) {
+  // Each kind: faces outward (positive signed volume; boxes and prisms each closed), none
+  // degenerate, every face a material of its own list, standing on z = 0 over its origin.
+  ClutterOptions all;
+  all.kinds = ProceduralClutterKinds();
+  all.count_max = 1;
+  const std::vector<datasets::ObjectModel> models = MakePropModels(RoomOptions{}, all, 1);
+  ASSERT_EQ(models.size(), all.kinds.size());
+  for (const datasets::ObjectModel& m : models) {
+    SCOPED_TRACE(m.name);
+    const datasets::MeshTopologyReport t = datasets::AnalyzeTopology(m.mesh, 0.0);
+    EXPECT_EQ(t.degenerate_faces, 0);
+    EXPECT_GT(t.volume, 0.0);
+    ASSERT_EQ(m.mesh.face_materials.empty() ? m.mesh.faces.size() : m.mesh.face_materials.size(),
+              m.mesh.faces.size());
+    for (const int material : m.mesh.face_materials)
+      EXPECT_LT(material, static_cast<int>(m.materials.size()));
+    const datasets::Aabb box = datasets::ComputeBounds(m.mesh.vertices);
+    EXPECT_NEAR(box.min.z(), 0.0, 1e-12);
+    EXPECT_TRUE(box.min.x() < 0.0 && box.max.x() > 0.0 && box.min.y() < 0.0 && box.max.y() > 0.0);
+    if (m.name == "prop/monitor_v_foot") {
+      // Its boxes and two prongs (0.06 m wide, 0.012 m thick, from the neck to tips 0.13 m aside
+      // and 0.15 m forward): an inward-facing prong would take twice its volume off.
+      const double prong = 0.06 * std::hypot(0.13, 0.15) * 0.012;
+      const double boxes = 0.07 * 0.04 * 0.238 + 0.56 * 0.05 * 0.37 + 0.52 * 0.002 * 0.32 +
+                           0.52 * 0.0001 * 0.012 + 14 * 0.008 * 0.0001 * 0.008;
+      EXPECT_NEAR(t.volume, 2.0 * prong + boxes, 1e-9);
+    }
+  }
 }
 
 TEST(Props, BadKeysAreErrors) {
