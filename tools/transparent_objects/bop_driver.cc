@@ -4,7 +4,7 @@
 //
 //   bop_driver --dataset DATASET_ROOT --split test --models MODELS_DIR --out results.csv [--threads
 //   N]
-//              [--scenes 1,2] [--objects 4] [--first-images 20]
+//              [--scenes 1,2] [--objects 4] [--first-images 20] [--morphology sample]
 //
 // glassbench's adapter (not part of its build; docs/suites.md, "The authors' implementation of
 // papers/000", says how to build it against a user's build of that repository). --scenes keeps only
@@ -14,9 +14,10 @@
 //
 // Training: one detector holds every object of MODELS_DIR (models_info.json + obj_NNNNNN.ply, in
 // millimetres; ASCII or binary PLY; the vertices, with their normals when the file has them, are
-// the training point cloud, given to the detector in metres). Detector parameters: the authors'
-// sample (glass segmentation closingIterations 6, openingIterations 10), otherwise the library
-// defaults.
+// the training point cloud, given to the detector in metres). Detector parameters: the library's
+// defaults (glass segmentation closingIterations 12, openingIterations 6, the values glassbench's
+// lysenkov2012 takes), or with --morphology sample those of the authors' sample/sample.cpp
+// (closing 6, opening 10, set for its one frame).
 //
 // Test: for every scene SPLIT/NNNNNN and every image listed in its scene_camera.json, the driver
 // reads cam_K, depth_scale, rgb/NNNNNN.png, depth/NNNNNN.png (uint16 * depth_scale = mm; 0 = no
@@ -86,10 +87,11 @@ struct Options {
   std::string split = "test";
   fs::path models;
   fs::path out;
-  int threads = 0;           // 0: the libraries' defaults
-  std::vector<int> scenes;   // empty: every scene of the split
-  std::vector<int> objects;  // empty: every model of MODELS_DIR
-  int first_images = 0;      // > 0: only the first N images of each scene (by im_id)
+  int threads = 0;                 // 0: the libraries' defaults
+  std::vector<int> scenes;         // empty: every scene of the split
+  std::vector<int> objects;        // empty: every model of MODELS_DIR
+  int first_images = 0;            // > 0: only the first N images of each scene (by im_id)
+  bool sample_morphology = false;  // the sample's closing 6 / opening 10 instead of 12 / 6
 };
 
 constexpr const char* kUsage =
@@ -103,7 +105,9 @@ constexpr const char* kUsage =
     "  --threads  threads for the detector's OpenMP and OpenCV loops (default: the libraries')\n"
     "  --scenes   comma-separated scene ids to run (default: every scene of the split)\n"
     "  --objects  comma-separated obj_ids to train (default: every model of --models)\n"
-    "  --first-images N  only the first N images (by id) of each scene (default: all)\n";
+    "  --first-images N  only the first N images (by id) of each scene (default: all)\n"
+    "  --morphology defaults|sample  glass segmentation: the library's closing 12 / opening 6\n"
+    "             (default) or the authors' sample's closing 6 / opening 10\n";
 
 int ParseInt(const std::string& text, const std::string& what) {
   try {
@@ -155,6 +159,10 @@ Options ParseOptions(int argc, char** argv) {
       options.scenes = ParseIds(value, "--scenes");
     } else if (arg == "--objects") {
       options.objects = ParseIds(value, "--objects");
+    } else if (arg == "--morphology") {
+      if (value != "defaults" && value != "sample")
+        Fail("--morphology: expected defaults or sample (got '" + value + "')");
+      options.sample_morphology = value == "sample";
     } else if (arg == "--first-images") {
       options.first_images = ParseInt(value, "--first-images");
       if (options.first_images < 1) Fail("--first-images: expected 1 or more (got " + value + ")");
@@ -466,10 +474,12 @@ cv::Vec3d Mean(const std::vector<cv::Point3f>& points) {
 // ---------------------------------------------------------------------------------------------------
 // Detector
 
-transpod::DetectorParams SampleParams() {
-  transpod::DetectorParams params;                        // library defaults ...
-  params.glassSegmentationParams.closingIterations = 6;   // ... but for the morphology of
-  params.glassSegmentationParams.openingIterations = 10;  // sample/sample.cpp
+transpod::DetectorParams Params(bool sample_morphology) {
+  transpod::DetectorParams params;  // the library's defaults, or the morphology of sample.cpp
+  if (sample_morphology) {
+    params.glassSegmentationParams.closingIterations = 6;
+    params.glassSegmentationParams.openingIterations = 10;
+  }
   return params;
 }
 
@@ -482,9 +492,10 @@ struct Camera {
 };
 
 // Trains a detector for `camera` on every model and fills each model's centring offset.
-std::unique_ptr<transpod::Detector> Train(const Camera& camera, std::vector<Model>& models) {
+std::unique_ptr<transpod::Detector> Train(const Camera& camera, std::vector<Model>& models,
+                                          bool sample_morphology) {
   const PinholeCamera pinhole(cv::Mat(camera.K), cv::Mat(), PoseRT(), camera.size);
-  auto detector = std::make_unique<transpod::Detector>(pinhole, SampleParams());
+  auto detector = std::make_unique<transpod::Detector>(pinhole, Params(sample_morphology));
   for (Model& model : models) {
     const auto start = std::chrono::steady_clock::now();
     try {
@@ -724,7 +735,7 @@ int Run(const Options& options) {
       if (!trained_camera || !(*trained_camera == obs.camera)) {
         std::cerr << "bop_driver: training " << models.size() << " object(s) for a "
                   << obs.camera.size.width << "x" << obs.camera.size.height << " camera\n";
-        detector = Train(obs.camera, models);
+        detector = Train(obs.camera, models, options.sample_morphology);
         trained_camera = obs.camera;
       }
 
