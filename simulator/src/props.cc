@@ -212,7 +212,7 @@ ObjectModel KeyboardPalmRest() {
   for (int col = 0; col < 16; ++col) key(-0.145 + 0.0181 * col, 0.094, 0.015, 0.009, false);
   for (int row = 0; row < 6; ++row) {
     for (int col = 0; col < 15; ++col)
-      key(-0.139 + 0.0185 * col, 0.0755 - 0.0185 * (row + 1) + 0.0185, 0.015, 0.015, true);
+      key(-0.139 + 0.0185 * col, 0.0755 - 0.0185 * row, 0.015, 0.015, true);
   }
   AddBox(m.mesh, Eigen::Vector3d(-0.003, 0.0195, 0.018), Eigen::Vector3d(0.003, 0.0255, 0.022), 3);
   for (const double x : {-0.035, 0.005}) {
