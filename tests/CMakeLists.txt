@@ -80,6 +80,12 @@ if(GLASSBENCH_BUILD_TESTS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/full_disk_test.sh $<TARGET_FILE:glassbench>
                      ${PROJECT_SOURCE_DIR}/scenarios/suites/smoke.yaml ${PROJECT_BINARY_DIR}/full_disk)
     set_tests_properties(full_disk PROPERTIES LABELS e2e SKIP_RETURN_CODE 77)
+    # The authors' implementation's protocol scripts (subset_dataset.py, authors_fig8.sh) with a
+    # stand-in driver.
+    add_test(NAME authors_scripts
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e/authors_scripts_test.sh $<TARGET_FILE:glassbench>
+                     ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/authors_scripts)
+    set_tests_properties(authors_scripts PROPERTIES LABELS e2e)
     # glassbench's RGB light transport against Blender Cycles (docs/pathtrace.md), only where
     # blender is installed (optional: nothing else needs it).
     find_program(GLASSBENCH_BLENDER blender)
