@@ -19,6 +19,8 @@ endif()
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL REQUIRED COMPONENTS common)       # the library's public headers include PCL's
+# PCL's PLY reader; found as a library: PCL's io component drags in VTK's CMake (MPI) for nothing.
+find_library(PCL_IO_LIBRARY NAMES pcl_io pcl_io_ply REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
 
@@ -27,5 +29,5 @@ set_target_properties(bop_driver PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRE
                       BUILD_RPATH "${TRANSPARENT_OBJECTS_BUILD}/lib")
 target_include_directories(bop_driver SYSTEM PRIVATE "${TRANSPARENT_OBJECTS_SOURCE}/include" ${PCL_INCLUDE_DIRS})
 target_compile_options(bop_driver PRIVATE -Wall -Wextra)
-target_link_libraries(bop_driver PRIVATE ${EDGES_POSE_REFINER_LIBRARY} ${FDCM_LIBRARY} ${OpenCV_LIBS}
+target_link_libraries(bop_driver PRIVATE ${EDGES_POSE_REFINER_LIBRARY} ${FDCM_LIBRARY} ${OpenCV_LIBS} ${PCL_IO_LIBRARY} ${PCL_LIBRARIES}
                       nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

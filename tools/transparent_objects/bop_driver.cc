@@ -13,11 +13,11 @@
 // object (scripts/authors_fig8.sh).
 //
 // Training: one detector holds every object of MODELS_DIR (models_info.json + obj_NNNNNN.ply, in
-// millimetres; ASCII or binary PLY; the vertices, with their normals when the file has them, are
-// the training point cloud, given to the detector in metres). Detector parameters: the library's
-// defaults (glass segmentation closingIterations 12, openingIterations 6, the values glassbench's
-// lysenkov2012 takes), or with --morphology sample those of the authors' sample/sample.cpp
-// (closing 6, opening 10, set for its one frame).
+// millimetres; ASCII or binary PLY, read by PCL; the vertices, with their normals when the file has
+// them, are the training point cloud, given to the detector in metres). Detector parameters: the
+// library's defaults (glass segmentation closingIterations 12, openingIterations 6, the values
+// glassbench's lysenkov2012 takes), or with --morphology sample those of the authors'
+// sample/sample.cpp (closing 6, opening 10, set for its one frame).
 //
 // Test: for every scene SPLIT/NNNNNN and every image listed in its scene_camera.json, the driver
 // reads cam_K, depth_scale, rgb/NNNNNN.png, depth/NNNNNN.png (uint16 * depth_scale = mm; 0 = no
@@ -37,6 +37,10 @@
 #include "edges_pose_refiner/pinholeCamera.hpp"
 #include "edges_pose_refiner/poseRT.hpp"
 
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -218,211 +222,42 @@ std::vector<double> NumberList(const json& value, size_t count, const std::strin
 }
 
 // ---------------------------------------------------------------------------------------------------
-// PLY (vertices only): ascii, binary_little_endian and binary_big_endian
-
-struct PlyProperty {
-  std::string name;
-  std::string type;        // scalar type, or the item type of a list
-  std::string count_type;  // empty unless a list
-};
-
-struct PlyElement {
-  std::string name;
-  size_t count = 0;
-  std::vector<PlyProperty> properties;
-};
-
-size_t PlyTypeSize(const std::string& type, const std::string& where) {
-  static const std::map<std::string, size_t> sizes = {
-      {"char", 1},   {"int8", 1},    {"uchar", 1},  {"uint8", 1},  {"short", 2}, {"int16", 2},
-      {"ushort", 2}, {"uint16", 2},  {"int", 4},    {"int32", 4},  {"uint", 4},  {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
-  const auto it = sizes.find(type);
-  if (it == sizes.end()) Fail(where + ": unknown PLY property type '" + type + "'");
-  return it->second;
-}
-
-double PlyDecode(const unsigned char* bytes, const std::string& type, bool swap) {
-  unsigned char buffer[8];
-  const size_t size = PlyTypeSize(type, "PLY");
-  std::memcpy(buffer, bytes, size);
-  if (swap) std::reverse(buffer, buffer + size);
-  if (type == "char" || type == "int8") {
-    int8_t v;
-    std::memcpy(&v, buffer, 1);
-    return v;
-  }
-  if (type == "uchar" || type == "uint8") {
-    uint8_t v;
-    std::memcpy(&v, buffer, 1);
-    return v;
-  }
-  if (type == "short" || type == "int16") {
-    int16_t v;
-    std::memcpy(&v, buffer, 2);
-    return v;
-  }
-  if (type == "ushort" || type == "uint16") {
-    uint16_t v;
-    std::memcpy(&v, buffer, 2);
-    return v;
-  }
-  if (type == "int" || type == "int32") {
-    int32_t v;
-    std::memcpy(&v, buffer, 4);
-    return v;
-  }
-  if (type == "uint" || type == "uint32") {
-    uint32_t v;
-    std::memcpy(&v, buffer, 4);
-    return v;
-  }
-  if (type == "float" || type == "float32") {
-    float v;
-    std::memcpy(&v, buffer, 4);
-    return v;
-  }
-  double v;
-  std::memcpy(&v, buffer, 8);
-  return v;
-}
+// PLY (vertices only, by PCL's reader: ascii and binary)
 
 struct PointCloud {
   std::vector<cv::Point3f> points;   // metres
   std::vector<cv::Point3f> normals;  // unit vectors; empty when the file has none
 };
 
-// Reads the vertex element of a PLY file; positions are divided by 1000 (mm -> m).
+// The vertices of a PLY file (and their normals when it has nx, ny, nz), positions divided by
+// 1000 (mm -> m).
 PointCloud ReadPlyVertices(const fs::path& path) {
   const std::string where = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(where + ": cannot open");
-
-  std::string line;
-  if (!std::getline(in, line) || line.substr(0, 3) != "ply") Fail(where + ": not a PLY file");
-  std::string format;
-  std::vector<PlyElement> elements;
-  while (true) {
-    if (!std::getline(in, line)) Fail(where + ": PLY header has no end_header");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
-    if (keyword == "end_header") break;
-    if (keyword == "format") {
-      words >> format;
-    } else if (keyword == "element") {
-      PlyElement element;
-      long long count = -1;
-      words >> element.name >> count;
-      if (element.name.empty() || count < 0) Fail(where + ": bad PLY line '" + line + "'");
-      element.count = static_cast<size_t>(count);
-      elements.push_back(element);
-    } else if (keyword == "property") {
-      if (elements.empty()) Fail(where + ": PLY property before any element");
-      PlyProperty property;
-      std::string type;
-      words >> type;
-      if (type == "list") {
-        words >> property.count_type >> property.type >> property.name;
-        PlyTypeSize(property.count_type, where);
-      } else {
-        property.type = type;
-        words >> property.name;
-      }
-      PlyTypeSize(property.type, where);
-      if (property.name.empty()) Fail(where + ": bad PLY line '" + line + "'");
-      elements.back().properties.push_back(property);
-    }
-    // comment, obj_info: ignored
-  }
-  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
-    Fail(where + ": unsupported PLY format '" + format + "'");
-  }
-  const bool ascii = format == "ascii";
-  const bool swap = format == "binary_big_endian";  // this driver runs on little-endian machines
-
+  pcl::PCLPointCloud2 blob;
+  if (pcl::io::loadPLYFile(where, blob) < 0) Fail(where + ": cannot read as a PLY file");
+  const bool has_normals =
+      std::any_of(blob.fields.begin(), blob.fields.end(),
+                  [](const pcl::PCLPointField& f) { return f.name == "normal_x"; });
+  pcl::PointCloud<pcl::PointNormal> vertices;
+  pcl::fromPCLPointCloud2(blob, vertices);
+  if (vertices.empty()) Fail(where + ": PLY file has no vertices");
   PointCloud cloud;
-  for (const PlyElement& element : elements) {
-    const bool is_vertex = element.name == "vertex";
-    std::array<int, 6> column;  // x y z nx ny nz -> property index, -1 if absent
-    column.fill(-1);
-    const char* names[6] = {"x", "y", "z", "nx", "ny", "nz"};
-    for (size_t p = 0; p < element.properties.size(); ++p) {
-      for (int k = 0; k < 6; ++k) {
-        if (element.properties[p].name == names[k] && element.properties[p].count_type.empty()) {
-          column[k] = static_cast<int>(p);
-        }
-      }
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    const pcl::PointNormal& p = vertices[v];
+    const cv::Point3f point(p.x / 1000.0f, p.y / 1000.0f, p.z / 1000.0f);
+    if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z)) {
+      Fail(where + ": vertex " + std::to_string(v) + " is not finite");
     }
-    if (is_vertex && (column[0] < 0 || column[1] < 0 || column[2] < 0)) {
-      Fail(where + ": PLY vertex element lacks x, y or z");
-    }
-    const bool has_normals = is_vertex && column[3] >= 0 && column[4] >= 0 && column[5] >= 0;
-
-    std::vector<double> values(element.properties.size());
-    for (size_t v = 0; v < element.count; ++v) {
-      if (ascii) {
-        if (!std::getline(in, line))
-          Fail(where + ": PLY data ends early in element " + element.name);
-        std::istringstream numbers(line);
-        for (size_t p = 0; p < element.properties.size(); ++p) {
-          const PlyProperty& property = element.properties[p];
-          double number = 0;
-          if (!(numbers >> number)) Fail(where + ": bad PLY data line '" + line + "'");
-          if (!property.count_type.empty()) {
-            for (long long n = static_cast<long long>(number); n > 0; --n) {
-              double item;
-              if (!(numbers >> item)) Fail(where + ": bad PLY data line '" + line + "'");
-            }
-          }
-          values[p] = number;
-        }
-      } else {
-        unsigned char bytes[8];
-        for (size_t p = 0; p < element.properties.size(); ++p) {
-          const PlyProperty& property = element.properties[p];
-          if (property.count_type.empty()) {
-            const size_t size = PlyTypeSize(property.type, where);
-            if (!in.read(reinterpret_cast<char*>(bytes), size))
-              Fail(where + ": PLY data ends early");
-            values[p] = PlyDecode(bytes, property.type, swap);
-          } else {
-            const size_t count_size = PlyTypeSize(property.count_type, where);
-            if (!in.read(reinterpret_cast<char*>(bytes), count_size))
-              Fail(where + ": PLY data ends early");
-            const double count = PlyDecode(bytes, property.count_type, swap);
-            if (count < 0) Fail(where + ": negative PLY list length");
-            in.seekg(static_cast<std::streamoff>(count) * PlyTypeSize(property.type, where),
-                     std::ios::cur);
-            if (!in) Fail(where + ": PLY data ends early");
-            values[p] = count;
-          }
-        }
+    cloud.points.push_back(point);
+    if (has_normals) {
+      const cv::Point3f normal(p.normal_x, p.normal_y, p.normal_z);
+      const double length = cv::norm(normal);
+      if (!(length > 0) || !std::isfinite(length)) {
+        Fail(where + ": vertex " + std::to_string(v) + " has a zero or non-finite normal");
       }
-      if (is_vertex) {
-        const cv::Point3f point(static_cast<float>(values[column[0]] / 1000.0),
-                                static_cast<float>(values[column[1]] / 1000.0),
-                                static_cast<float>(values[column[2]] / 1000.0));
-        if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z)) {
-          Fail(where + ": vertex " + std::to_string(v) + " is not finite");
-        }
-        cloud.points.push_back(point);
-        if (has_normals) {
-          cv::Point3f normal(static_cast<float>(values[column[3]]),
-                             static_cast<float>(values[column[4]]),
-                             static_cast<float>(values[column[5]]));
-          const double length = cv::norm(normal);
-          if (!(length > 0) || !std::isfinite(length)) {
-            Fail(where + ": vertex " + std::to_string(v) + " has a zero or non-finite normal");
-          }
-          cloud.normals.push_back(normal * static_cast<float>(1.0 / length));
-        }
-      }
+      cloud.normals.push_back(normal * static_cast<float>(1.0 / length));
     }
-    if (is_vertex) break;  // nothing after the vertices is needed
   }
-  if (cloud.points.empty()) Fail(where + ": PLY file has no vertices");
   return cloud;
 }
 
