@@ -500,10 +500,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
       }
     }
     if (m.Has("at")) {
-      const YAML::Node list = m.Node("at");
-      if (!list.IsSequence() || list.size() == 0)
-        throw Error(m.Where("at"),
-                    "expected a list of [x, y], one per object (got " + Show(list) + ")");
+      const YAML::Node list = m.List("at", "[x, y] places, one per object");
       p.at.clear();
       const Eigen::Vector2d half = 0.5 * d.table.size;
       for (std::size_t i = 0; i < list.size(); ++i) {

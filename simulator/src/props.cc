@@ -265,16 +265,16 @@ ObjectModel PowerStrip() {
   return m;
 }
 
-ObjectModel Mouse() {
+// A mouse's 62 x 110 x 36 mm box of `plastic`.
+ObjectModel MouseOf(const Material& plastic) {
   return OneBox(Eigen::Vector3d(-0.031, -0.055, 0.0), Eigen::Vector3d(0.031, 0.055, 0.036),
-                Diffuse("black plastic", 0.03, 0.25, 0.3));
+                plastic);
 }
 
+ObjectModel Mouse() { return MouseOf(Diffuse("black plastic", 0.03, 0.25, 0.3)); }
+
 // Glossy black: the real frame's mouse returns depth on 8 % of its pixels.
-ObjectModel GlossyMouse() {
-  return OneBox(Eigen::Vector3d(-0.031, -0.055, 0.0), Eigen::Vector3d(0.031, 0.055, 0.036),
-                Diffuse("glossy black plastic", 0.03, 0.02, 0.5));
-}
+ObjectModel GlossyMouse() { return MouseOf(Diffuse("glossy black plastic", 0.03, 0.02, 0.5)); }
 
 // A yellow pad (216 x 297 x 6 mm), its red binding band along the far short side.
 ObjectModel LegalPad() {
@@ -503,8 +503,7 @@ std::vector<PlacedObject> PlaceClutter(const ClutterOptions& clutter,
       const Eigen::Vector3d own = upright * v;  // the rectangle's frame: upright, unplaced
       r.lo = r.lo.cwiseMin(own.head<2>());
       r.hi = r.hi.cwiseMax(own.head<2>());
-      before_wall =
-          before_wall && !(wall.enabled && (placed_from_upright * own).y() > wall.distance - 0.001);
+      before_wall = before_wall && !(wall.enabled && (pose * v).y() > wall.distance - 0.001);
     }
     if (!origin_on_table || !before_wall) {
       throw Error("clutter.fixed[" + std::to_string(k) + "]",

@@ -331,11 +331,8 @@ cv::Mat ApplyRgbRealism(const cv::Mat& bgr8, const datasets::CameraIntrinsics& k
   if (!options.IsValid(&error)) throw Error("sensor.rgb_realism", error);
   cv::Mat linear = SrgbToLinearDn(bgr8);
   if (options.HasDistortion()) linear = ApplyLensDistortion(linear, k, options.distortion);
-  if (options.exposure != 1.0 || options.exposure_jitter > 0.0 ||
-      options.white_balance_jitter > 0.0) {
-    const Eigen::Vector3d g = ExposureWhiteBalanceGains(options, seed);
-    cv::multiply(linear, cv::Scalar(g[0], g[1], g[2]), linear);
-  }
+  const Eigen::Vector3d g = ExposureWhiteBalanceGains(options, seed);
+  if (g != Eigen::Vector3d::Ones()) cv::multiply(linear, cv::Scalar(g[0], g[1], g[2]), linear);
   linear = BlurOptics(linear, options.blur_sigma_px, options.blur_halo_sigma_px,
                       options.blur_halo_weight);
   const bool noise = options.shot_gain_e_per_dn > 0.0 || options.read_noise_dn > 0.0;
