@@ -266,6 +266,23 @@ int main(int argc, char** argv) {
   inspect->add_flag("--all-images", inspect_options.all_images,
                     "List every annotated image, also those without image files");
   inspect->add_flag("--json", inspect_json, "Print the summary as JSON (machine-readable)");
+  inspect->add_flag("--frame-statistics", inspect_options.frame_statistics,
+                    "Measure each image as docs/realism.md calibrates the sensor presets: RGB "
+                    "flat-patch noise (DN), step-edge 10-90 % and 25-75 % rise (px) and largest "
+                    "one-pixel step, Canny 50/150 density; depth invalid fraction and hole-size "
+                    "histogram outside depth_ignore/; the registration mask's band widths. The "
+                    "same numbers on a real capture (`import`) and a render");
+  inspect
+      ->add_option("--edge-baselines", inspect_options.edge_baselines,
+                   "With --frame-statistics: also the holes beside depth jumps against the "
+                   "geometry's, for these baselines B_S,B_P in metres: the projector's and the "
+                   "depth camera's offsets from the image's camera along x (a Kinect v1's "
+                   "registered depth: 0.05,0.025; its IR image: 0.075,0). Prints, per image, the "
+                   "median px lost beyond the projector's shadow and beyond the registration's "
+                   "disocclusion")
+      ->expected(2)
+      ->delimiter(',')
+      ->needs("--frame-statistics");
   inspect
       ->add_option("--completed-depth", inspect_options.completed_depth,
                    "A folder of an external method's completed depth maps, named as the "

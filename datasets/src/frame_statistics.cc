@@ -157,6 +157,45 @@ DepthHoleStatistics MeasureDepthHoles(const cv::Mat& depth, const cv::Mat& ignor
   return s;
 }
 
+DepthEdgeRunStatistics MeasureDepthEdgeRuns(const cv::Mat& depth, double fx,
+                                            double shadow_baseline_m, double parallax_baseline_m,
+                                            const cv::Mat& ignore) {
+  GB_CHECK(depth.type() == CV_32FC1 && fx > 0.0);
+  GB_CHECK(ignore.empty() || (ignore.type() == CV_8UC1 && ignore.size() == depth.size()));
+  constexpr double kMinJumpM = 0.02;
+  constexpr int kMaxRunPx = 40;
+  std::vector<double> shadow, parallax;
+  auto ignored = [&](int x, int y) {
+    return !ignore.empty() && ignore.at<std::uint8_t>(y, x) != 0;
+  };
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* z = depth.ptr<float>(y);
+    int x = 1;
+    while (x < depth.cols) {
+      if (z[x] > 0.0f || !(z[x - 1] > 0.0f)) {
+        ++x;
+        continue;
+      }
+      const int start = x;  // first invalid pixel after a valid one
+      bool touches_ignored = ignored(start - 1, y);
+      while (x < depth.cols && !(z[x] > 0.0f)) touches_ignored |= ignored(x++, y);
+      if (x == depth.cols || touches_ignored || ignored(x, y) || x - start >= kMaxRunPx) continue;
+      const double left = z[start - 1], right = z[x], width = x - start;
+      if (left > right + kMinJumpM) {
+        shadow.push_back(width - fx * shadow_baseline_m * (1.0 / right - 1.0 / left));
+      } else if (right > left + kMinJumpM) {
+        parallax.push_back(width - fx * parallax_baseline_m * (1.0 / left - 1.0 / right));
+      }
+    }
+  }
+  DepthEdgeRunStatistics s;
+  s.shadow_runs = static_cast<int>(shadow.size());
+  s.shadow_excess_px = Percentile(shadow, 0.5);
+  s.parallax_runs = static_cast<int>(parallax.size());
+  s.parallax_excess_px = Percentile(parallax, 0.5);
+  return s;
+}
+
 RegistrationMaskStatistics MeasureRegistrationMask(const cv::Mat& mask) {
   GB_CHECK(mask.type() == CV_8UC1);
   RegistrationMaskStatistics s;

@@ -11,6 +11,7 @@
 #include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/depth_statistics.h"
 #include "glassbench/datasets/error.h"
+#include "glassbench/datasets/frame_statistics.h"
 #include "glassbench/datasets/ground_truth.h"
 #include "glassbench/scenarios/commands.h"
 
@@ -95,6 +96,22 @@ std::vector<DatasetSummary::Split> ListSplits(const std::filesystem::path& root,
   std::sort(splits.begin(), splits.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   return splits;
+}
+
+// datasets/frame_statistics.h on one image, as the realism calibration measures real and
+// simulated frames (docs/realism.md): the whole frame, the pixels of depth_ignore/ left out.
+void MeasureFrame(const datasets::Observation& obs, double fx,
+                  const std::vector<double>& edge_baselines, ImageSummary& im) {
+  if (!obs.rgb.empty()) im.rgb_statistics = datasets::MeasureRgbFrame(obs.rgb);
+  if (!obs.depth.empty()) {
+    im.depth_holes = datasets::MeasureDepthHoles(obs.depth, obs.depth_ignore_mask);
+    if (edge_baselines.size() == 2) {
+      im.depth_edges = datasets::MeasureDepthEdgeRuns(obs.depth, fx, edge_baselines[0],
+                                                      edge_baselines[1], obs.depth_ignore_mask);
+    }
+  }
+  if (!obs.depth_ignore_mask.empty())
+    im.registration = datasets::MeasureRegistrationMask(obs.depth_ignore_mask);
 }
 
 }  // namespace
@@ -183,6 +200,8 @@ DatasetSummary InspectDataset(const std::filesystem::path& root, const InspectOp
         }
         im.has_rgb = !obs.rgb.empty();
         im.has_depth = !obs.depth.empty();
+        if (options.frame_statistics)
+          MeasureFrame(obs, scene.camera.at(im_id).intrinsics.fx, options.edge_baselines, im);
         if (im.has_depth) {
           im.valid_depth_fraction =
               static_cast<double>(cv::countNonZero(obs.depth > 0.0f)) / obs.depth.total();
@@ -220,6 +239,67 @@ void PrintModelsTable(const DatasetSummary& s, std::ostream& out) {
 }
 
 }  // namespace
+
+bool HasEdges(const DatasetSummary& s) {
+  for (const SceneSummary& sc : s.scenes)
+    for (const ImageSummary& im : sc.image_summaries)
+      if (im.depth_edges) return true;
+  return false;
+}
+
+// The frame statistics of every image that has them (`--frame-statistics`), one row each.
+void PrintFrameStatisticsText(const DatasetSummary& s, std::ostream& out) {
+  bool header = false;
+  for (const SceneSummary& sc : s.scenes) {
+    for (const ImageSummary& im : sc.image_summaries) {
+      if (!im.rgb_statistics && !im.depth_holes) continue;
+      if (!header) {
+        out << "\nframe statistics (datasets/frame_statistics.h; docs/realism.md):\n"
+            << "  scene  im_id  noise_dn  edge_10_90  edge_25_75  peak_step  profiles  canny    "
+               "invalid  holes  share 1 / 2-4 / 5-16 / 17-64 / 65-256 / >256   "
+               "registration fraction, left right top bottom (right spread)"
+            << (s.scenes.empty() || !HasEdges(s) ? ""
+                                                 : "   edge runs: shadow n excess_px, parallax n "
+                                                   "excess_px")
+            << "\n";
+        header = true;
+      }
+      std::ostringstream row;
+      row << std::fixed << "  " << std::left << std::setw(7) << sc.scene_id << std::setw(7)
+          << im.im_id;
+      if (const auto& r = im.rgb_statistics) {
+        row << std::setprecision(2) << std::setw(10) << r->flat_noise_dn << std::setw(12)
+            << r->edge_width_px << std::setw(12) << r->edge_core_width_px << std::setprecision(3)
+            << std::setw(11) << r->edge_peak_step << std::setw(10) << r->edges
+            << std::setprecision(4) << std::setw(9) << r->canny_density;
+      } else {
+        row << std::setw(71) << "-";
+      }
+      if (const auto& h = im.depth_holes) {
+        row << std::setprecision(4) << std::setw(9) << h->invalid_fraction << std::setw(7)
+            << h->holes << std::setprecision(3);
+        std::ostringstream shares;
+        shares << std::fixed << std::setprecision(3);
+        for (int b = 0; b < datasets::kHoleSizeBins; ++b)
+          shares << (b ? " " : "") << h->hole_share[b];
+        row << std::setw(46) << shares.str();
+      } else {
+        row << std::setw(62) << "-";
+      }
+      if (const auto& g = im.registration) {
+        row << std::setprecision(4) << g->fraction << std::setprecision(0) << ", " << g->left << " "
+            << g->right << " " << g->top << " " << g->bottom << " (" << g->right_spread << ")";
+      } else {
+        row << "-";
+      }
+      if (const auto& e = im.depth_edges) {
+        row << std::setprecision(2) << "   " << e->shadow_runs << " " << e->shadow_excess_px << ", "
+            << e->parallax_runs << " " << e->parallax_excess_px;
+      }
+      out << row.str() << "\n";
+    }
+  }
+}
 
 void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
   if (s.models_only) {
@@ -342,6 +422,7 @@ void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
     line("raw      ", s.glass_pooled);
     if (s.has_completed) line("completed", s.completed_pooled);
   }
+  PrintFrameStatisticsText(s, out);
 }
 
 // The depth-completion metrics of one statistic as JSON; null metrics when no pixel has depth.
@@ -408,6 +489,40 @@ void PrintSummaryJson(const DatasetSummary& s, std::ostream& out) {
                                {"has_rgb", im.has_rgb},
                                {"has_depth", im.has_depth}};
       if (!im.role.empty()) e["role"] = im.role;
+      if (const auto& r = im.rgb_statistics) {
+        e["rgb_statistics"] = {{"flat_noise_dn", r->flat_noise_dn},
+                               {"edge_width_px", r->edge_width_px},
+                               {"edge_core_width_px", r->edge_core_width_px},
+                               {"edge_peak_step", r->edge_peak_step},
+                               {"edge_profiles", r->edges},
+                               {"canny_density", r->canny_density}};
+      }
+      if (const auto& h = im.depth_holes) {
+        nlohmann::ordered_json shares = nlohmann::ordered_json::object();
+        for (int b = 0; b < datasets::kHoleSizeBins; ++b)
+          shares[datasets::HoleSizeBinName(b)] = h->hole_share[b];
+        e["depth_holes"] = {{"pixels", h->pixels},
+                            {"invalid_fraction", h->invalid_fraction},
+                            {"holes", h->holes},
+                            {"hole_share", shares}};
+      }
+      if (const auto& g = im.depth_edges) {
+        e["depth_edge_runs"] = {{"shadow_runs", g->shadow_runs},
+                                {"shadow_excess_px", g->shadow_excess_px},
+                                {"parallax_runs", g->parallax_runs},
+                                {"parallax_excess_px", g->parallax_excess_px}};
+      }
+      if (const auto& g = im.registration) {
+        e["registration_mask"] = {{"fraction", g->fraction},
+                                  {"left", g->left},
+                                  {"right", g->right},
+                                  {"top", g->top},
+                                  {"bottom", g->bottom},
+                                  {"left_spread", g->left_spread},
+                                  {"right_spread", g->right_spread},
+                                  {"top_spread", g->top_spread},
+                                  {"bottom_spread", g->bottom_spread}};
+      }
       if (im.camera_in_world) {
         e["camera_in_world"] = {im.camera_in_world->x(), im.camera_in_world->y(),
                                 im.camera_in_world->z()};

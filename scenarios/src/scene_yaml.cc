@@ -633,6 +633,7 @@ sim::SceneDescription ParseSceneMap(const Context& ctx, const YAML::Node& root,
     s.z_max = m.Number("z_max", 0.0, 65.0, s.z_max);
     if (s.z_min >= s.z_max) throw Error(m.Where("z_max"), "must exceed z_min");
     s.window_px = m.Integer("window_px", 1, 63, s.window_px);
+    s.occlusion_band_px = m.Integer("occlusion_band_px", 0, 63, s.occlusion_band_px);
     s.noise = m.Bool("noise", s.noise);
     s.noise_subpixel_rms = m.Number("noise_subpixel_rms", 0.0, 10.0, s.noise_subpixel_rms);
     s.min_ir_signal = m.Number("min_ir_signal", 0.0, 10.0, s.min_ir_signal);
@@ -984,6 +985,7 @@ std::string SceneDescriptionToJson(const sim::SceneDescription& d, const sim::Sc
       {"z_min", s.depth.z_min},
       {"z_max", s.depth.z_max},
       {"window_px", s.depth.window_px},
+      {"occlusion_band_px", s.depth.OcclusionBandPx()},
       {"noise", s.depth.noise},
       {"noise_subpixel_rms", s.depth.noise_subpixel_rms},
       {"min_ir_signal", s.depth.min_ir_signal},

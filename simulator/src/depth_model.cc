@@ -904,7 +904,7 @@ SensorDepthImages RenderSensorDepth(const RayTracer& tracer, const Scene& scene,
     });
     MeasureRelief(tracer, rig, samples, width, height, sensor, options, records);
   }
-  MarkOcclusionBands(records, width, height, sensor.window_px / 2, options.jump_px);
+  MarkOcclusionBands(records, width, height, sensor.OcclusionBandPx(), options.jump_px);
 
   SensorDepthImages images;
   images.depth = cv::Mat(height, width, CV_32FC1, cv::Scalar(0.0));

@@ -54,44 +54,65 @@ SensorRig MakeKinectV1RealPreset() {
   // plain preset's nominal 0.8 m would drop it.
   rig.depth.z_min = 0.67;
   RgbRealismOptions& rgb = rig.rgb_realism;
+  // Set since session 18 on scenarios/scenes/kinect_wg_desk.yaml, the real frame's own view
+  // (frames 0-1; statistics by `glassbench inspect --frame-statistics` on the render and on the
+  // imported real frame, the same functions): before, on kinect_glasses_room.yaml's random views,
+  // whose flattest tiles were a bright wall and screen.
+  // The exposure: the real camera's auto-exposure brightens the dim room. 16 x 16 tiles at matched
+  // places of the real view, grey mean real against this preset: desk 64 / 62 DN against 68 / 80,
+  // the wall 135 against 144 at exposure 3 (37 / 45 and 86 at 1, 55 / 65 and 119 at 2); the pad
+  // stays darker (49 at 1, 86 at 3, real 128: its albedo, a guess).
+  rgb.exposure = 3.0;
   // The PSF from the shape of image.png's step edges (801 profiles): 10-90 % rise 4.40 px, 25-75 %
   // rise 1.83 px, largest one-pixel step 0.372 of the step. One Gaussian cannot give all three
-  // (sigma 1.5, set on the 10-90 % rise alone until session 16: 25-75 % 2.48, largest step 0.23,
-  // and thin lines such as glass rims washed out: Canny density a third of the sharp render's):
-  // a sharp core in a halo. Set on scenarios/scenes/kinect_glasses_room.yaml (the real desk's
-  // things; frames 0-1), a grid over core 0-0.7 px, halo 2.5-5 px, weight 0.25-0.6: core 0.4,
-  // halo 3.0, weight 0.3 gives 4.30-4.54 / 1.68-1.76 / 0.352-0.359 (the nearest to all three;
-  // a weaker core sharpens the middle further but shortens the 25-75 % rise below 1.7). Then the
-  // shot gain the flat-patch noise, 0.72 DN (sim 0.71-0.72); the read noise, 1 DN, is not
-  // separable from the shot noise on one frame (assumed). The Kinect v1's colour stream is a Bayer
-  // mosaic demosaiced by the driver (the demosaicing's own blur is in the figures above);
-  // image.png is lossless (no JPEG).
-  rgb.shot_gain_e_per_dn = 8.0;
+  // (sigma 1.5: 25-75 % 2.48, largest step 0.23, and thin lines such as glass rims washed out): a
+  // sharp core in a halo. A grid over core 0.3-0.45 px, halo 2.5-3.25 px, weight 0.2-0.33 at the
+  // exposure above: core 0.38, halo 3.0, weight 0.29 gives 4.46-4.48 / 1.66-1.69 / 0.361-0.364
+  // (the smallest largest deviation in units of the asserted tolerances; a weight of 0.2 sharpens
+  // the Canny density to 0.040 but drops the 10-90 % rise to 3.5 px, 0.33 gives 4.6-4.9 / 1.77 /
+  // 0.35). Then the shot gain the flat-patch noise, 0.72 DN: 12 e-/DN gives 0.72-0.73 (8: 0.79,
+  // 16: 0.69, 24: 0.65). The noise is added in linear DN before the sRGB curve, so the exposure
+  // and the gain are set together: at exposure 1 the dark desk's noise was 1.2-1.7 DN. The read
+  // noise, 1 DN, is not separable from the shot noise on one frame (assumed). The Kinect v1's
+  // colour stream is a Bayer mosaic demosaiced by the driver (the demosaicing's own blur is in the
+  // figures above); image.png is lossless (no JPEG). On kinect_glasses_room.yaml the same values
+  // stay inside the real ranges (docs/realism.md).
+  rgb.shot_gain_e_per_dn = 12.0;
   rgb.read_noise_dn = 1.0;
-  rgb.blur_sigma_px = 0.4;
+  rgb.blur_sigma_px = 0.38;
   rgb.blur_halo_sigma_px = 3.0;
-  rgb.blur_halo_weight = 0.3;
+  rgb.blur_halo_weight = 0.29;
   rgb.bayer = true;
   // Exposure and white-balance jitter need a sequence of frames of one scene: off.
+  // Depth, set on kinect_wg_desk.yaml since session 18 (kinect_glasses_room.yaml before: its
+  // random views mixed the scene's content into the whole-frame statistics the knobs were set on).
+  // The holes beside depth jumps (datasets::MeasureDepthEdgeRuns, `inspect --edge-baselines
+  // 0.05,0.025`): the real frame's are as wide as the geometry makes them, the projector's shadow
+  // (f 5 cm (1/z_near - 1/z_far) in the registered image) on the left of a foreground and the
+  // registration's disocclusion (f 2.5 cm (...)) on its right, their median excess -0.95 and -0.99
+  // px (277 and 180 runs: the foreground fattened by a pixel, not modelled); half a 9 px window
+  // lost beside every jump, and the 1 px edge holes, gave +3.2 and +6.6 px, and the invalid
+  // fraction 0.072 against the real 0.051. So no band and no edge holes: -0.2 and +0.2 px.
+  rig.depth.occlusion_band_px = 0;
   DepthRealismOptions& d = rig.depth_realism;
   // SENSORS.md's lateral noise (Nguyen et al. 2012) as published, its displacements correlated
-  // over 2 px (session 16): drawn per pixel they frayed every hole's rim into one- to four-pixel
-  // holes (kinect_glasses_room.yaml frame 0: 127 holes, 0.32 of them of 2-4 px, against the real
-  // frame's 98 and 0.19; without lateral noise 78 and 0.19); over 2 px: 74-96 holes, 2-4 px
-  // 0.18-0.25, the invalid fraction 0.041-0.051 (real 0.051); 4 px gives the same within the
-  // frames' spread.
+  // over 4 px: drawn per pixel they fray every hole's rim into one- to four-pixel holes; with the
+  // bands gone the rims of the shadows are what remains to fray: over 2 px 121-131 holes on the
+  // real view (real 98), over 4 px 98-111, over 8 px the same within the frames' spread.
   d.lateral_noise_scale = 1.0;
-  d.lateral_noise_correlation_px = 2.0;
-  // Holes: the count (98) and the small-hole shares (1-64 px) of the real frame's hole-size
-  // histogram; the speckles are cut into the registered image (renderer.cc). Set on
-  // kinect_glasses_room.yaml since session 16 (0.00025 on the bare desk of kinect_glasses.yaml
-  // before: the desk's things, their shadows and occlusion bands, bring holes of their own); with
-  // the correlated lateral noise above, 0.00012 gives 74-96 holes over frames 0-3, 0.00016 86-112
-  // (one-pixel share 0.21-0.37, real 0.28), 0.0002 94-121.
-  d.edge_hole_px = 1.0;
-  d.speckle_density = 0.00016;
-  d.speckle_exponent = 1.6;
-  d.speckle_max_px = 1000;
+  d.lateral_noise_correlation_px = 4.0;
+  // Holes: with the shadows' rims and the things the real view holds, the hole count (98-111) and
+  // the small-hole shares are the real frame's without speckles (0.00008 adds 10-20 holes, most of
+  // one pixel, against the real 98): the speckle and edge-hole stages are off.
+  d.edge_hole_px = 0.0;
+  d.speckle_density = 0.0;
+  // Glass: the real frame's depth inside the glasses (the simulated glasses' masks and ideal depth
+  // at the authors' estimated poses): none of the tall glass's or the cup's valid pixels lies
+  // within 1 cm of the glass surface (all behind it: the desk seen through), against 55-60 % and 36
+  // % under the scattering spots set on the D435 frames (depth model A's step 4b). The Kinect's
+  // frame shows no surface returns: the spots off (the tall glass then loses 0.80-0.81 of its
+  // pixels, real 0.86; the highlight lobe changes nothing on this frame and stays).
+  rig.depth.scatter_coverage = 0.0;
   // Window-correlated noise and low-albedo dropouts: the desk frame has no flat patch with known
   // depth or albedo to measure them on: off.
   return rig;

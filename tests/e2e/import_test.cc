@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -21,6 +22,7 @@
 #include "glassbench/datasets/bop_format.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/exr.h"
+#include "glassbench/datasets/frame_statistics.h"
 #include "glassbench/datasets/ground_truth.h"
 #include "test_support.h"
 
@@ -80,6 +82,55 @@ TEST(Import, TheWgKinectFrameGivesBothGlassesThroughTheCli) {
 // depth_gt/, the masks as material/. The sample's README measured, over the mask pixels with
 // ground-truth depth, the raw depth missing on 45 / 22 / 75 / 58 % and missing or more than 1 cm
 // wrong on 92 / 64 / 92 / 95 % of frames 80, 123, 130, 153: the imported dataset gives the same.
+// `inspect --frame-statistics` on the imported real frame: the statistics docs/realism.md
+// calibrates the sensor presets on, the same as the library's functions give on the sample's own
+// files, and the whole-frame invalid fraction the sample's README states (5.1 %).
+TEST(Import, InspectMeasuresTheRealFramesCalibrationStatistics) {
+  testing::ScratchDir dir("e2e-import-statistics");
+  const fs::path data = dir / "wg";
+  ASSERT_EQ(testing::RunGlassbench("import wg " + WgSample().string() + " --out " + data.string())
+                .exit_code,
+            0);
+  const auto r = testing::RunGlassbench(
+      "inspect --json --frame-statistics --edge-baselines "
+      "0.05,0.025 " +
+          data.string(),
+      dir / "inspect.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json image = nlohmann::json::parse(r.output)["scenes"][0]["image_summaries"][0];
+  const cv::Mat rgb = datasets::ReadColorImage(WgSample() / "image.png");
+  const cv::Mat mask = datasets::ReadGrayImage(WgSample() / "registrationMask.png");
+  const datasets::BopDataset ds = datasets::BopDataset::Open(data);
+  const cv::Mat depth = ds.LoadObservation(1, 0).depth;
+  const datasets::RgbFrameStatistics c = datasets::MeasureRgbFrame(rgb);
+  EXPECT_DOUBLE_EQ(image["rgb_statistics"]["flat_noise_dn"].get<double>(), c.flat_noise_dn);
+  EXPECT_DOUBLE_EQ(image["rgb_statistics"]["edge_width_px"].get<double>(), c.edge_width_px);
+  EXPECT_DOUBLE_EQ(image["rgb_statistics"]["canny_density"].get<double>(), c.canny_density);
+  EXPECT_EQ(image["rgb_statistics"]["edge_profiles"].get<int>(), c.edges);
+  const datasets::DepthHoleStatistics h = datasets::MeasureDepthHoles(depth, mask);
+  EXPECT_NEAR(image["depth_holes"]["invalid_fraction"].get<double>(), 0.051, 0.001);
+  EXPECT_EQ(image["depth_holes"]["holes"].get<int>(), h.holes);
+  EXPECT_DOUBLE_EQ(image["depth_holes"]["hole_share"]["1"].get<double>(), h.hole_share[0]);
+  const datasets::RegistrationMaskStatistics m = datasets::MeasureRegistrationMask(mask);
+  EXPECT_EQ(image["registration_mask"]["left"].get<double>(), m.left);
+  EXPECT_EQ(image["registration_mask"]["top"].get<double>(), m.top);
+  const datasets::DepthEdgeRunStatistics e =
+      datasets::MeasureDepthEdgeRuns(depth, 525.0, 0.05, 0.025, mask);
+  ASSERT_GT(e.shadow_runs, 100);
+  EXPECT_EQ(image["depth_edge_runs"]["shadow_runs"].get<int>(), e.shadow_runs);
+  EXPECT_DOUBLE_EQ(image["depth_edge_runs"]["parallax_excess_px"].get<double>(),
+                   e.parallax_excess_px);
+  // The text form prints one row per image; baselines need the statistics and two numbers.
+  const auto text = testing::RunGlassbench("inspect --frame-statistics " + data.string());
+  EXPECT_NE(text.output.find("frame statistics"), std::string::npos) << text.output;
+  EXPECT_EQ(
+      testing::RunGlassbench("inspect --edge-baselines 0.05,0.025 " + data.string()).exit_code, 2);
+  EXPECT_EQ(
+      testing::RunGlassbench("inspect --frame-statistics --edge-baselines 0.05 " + data.string())
+          .exit_code,
+      2);
+}
+
 TEST(Import, ClearGraspRealFramesKeepTheirDepthFailures) {
   testing::ScratchDir dir("e2e-import-cleargrasp");
   const fs::path source = testing::RealDataDir() / "cleargrasp_real_val_d435";

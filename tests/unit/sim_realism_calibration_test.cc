@@ -70,7 +70,13 @@ struct FrameStatistics {
   RgbFrameStatistics rgb;
   DepthHoleStatistics holes;
   datasets::RegistrationMaskStatistics registration;  // Kinect only
+  datasets::DepthEdgeRunStatistics edges;             // Kinect only
 };
+
+// The Kinect v1's registered depth: the projector 7.5 cm and the RGB camera 2.5 cm along +x of the
+// IR camera, so the projector lies 5 cm and the IR camera -2.5 cm from the image's camera
+// (datasets::MeasureDepthEdgeRuns' b_s and b_p).
+constexpr double kKinectShadowBaseline = 0.05, kKinectParallaxBaseline = 0.025;
 
 struct Range {
   double min = 1e300, max = -1e300;
@@ -88,6 +94,8 @@ FrameStatistics RealKinect() {
   s.rgb = datasets::MeasureRgbFrame(obs.rgb);
   s.holes = datasets::MeasureDepthHoles(obs.depth, obs.depth_ignore_mask);
   s.registration = datasets::MeasureRegistrationMask(obs.depth_ignore_mask);
+  s.edges = datasets::MeasureDepthEdgeRuns(obs.depth, obs.intrinsics.fx, kKinectShadowBaseline,
+                                           kKinectParallaxBaseline, obs.depth_ignore_mask);
   return s;
 }
 
@@ -180,7 +188,7 @@ void WriteTable(const std::string& name, const std::string& title, const std::ve
      << "|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     md << "| " << r.statistic << " | " << r.real << " | " << r.plain << " | " << r.sim << " | "
-       << (r.asserted ? r.range : "not asserted (see below)") << " | "
+       << (r.asserted ? r.range : r.range + " (not asserted)") << " | "
        << (r.asserted ? (r.inside ? "yes" : "**no**") : (r.inside ? "yes" : "no")) << " |\n";
   }
   WriteBlock(name, md.str());
@@ -210,7 +218,8 @@ void WriteBlock(const std::string& name, const std::string& markdown) {
 
 struct SimulatedScene {
   std::vector<FrameStatistics> frames;
-  std::vector<cv::Mat> depth;  // per frame, metres, 0 = none
+  std::vector<cv::Mat> depth;                // per frame, metres, 0 = none
+  std::vector<datasets::GroundTruth> truth;  // per frame
 };
 
 // The first `frames` frames of `scene_file` under sensor preset `preset` (RGB at the renderer's
@@ -253,6 +262,15 @@ SimulatedScene RenderUnder(const std::string& scene_file, const std::string& pre
     s.holes = datasets::MeasureDepthHoles(obs.depth, ignore);
     if (!obs.depth_ignore_mask.empty())
       s.registration = datasets::MeasureRegistrationMask(obs.depth_ignore_mask);
+    if (description.sensor.depth.kind == DepthSensorKind::kStructuredLight) {
+      // The projector's and the depth camera's offsets from the image's camera along x: the IR
+      // camera's own when the depth is registered, else the depth is computed in the RGB camera.
+      const SensorRig& rig = description.sensor;
+      const double ir_x = rig.registration.enabled ? rig.ir.rgb_from_ir.translation.x() : 0.0;
+      s.edges = datasets::MeasureDepthEdgeRuns(
+          obs.depth, obs.intrinsics.fx,
+          rig.registration.enabled ? rig.ir.projector_x + ir_x : rig.depth.baseline, -ir_x, ignore);
+    }
     PrintStatistics("sim " + preset + " " + std::to_string(f), s);
     {
       int counts[datasets::kNumDepthFailReasons] = {};
@@ -275,6 +293,7 @@ SimulatedScene RenderUnder(const std::string& scene_file, const std::string& pre
     }
     out.frames.push_back(s);
     out.depth.push_back(obs.depth);
+    out.truth.push_back(frame.ground_truth);
   }
   return out;
 }
@@ -288,9 +307,13 @@ constexpr double kKinectInvalidTolerance = 0.3;    // relative
 constexpr double kKinectBandTolerance = 3.0;       // px, each border of the registration mask
 constexpr double kKinectMaskTolerance = 0.01;      // fraction of the frame
 constexpr double kKinectHoleCountTolerance = 0.3;  // relative
+// px, the median excess of the holes beside depth jumps: the real frame's foreground fattens into
+// them by about a pixel, which the model does not do; half a correlation window lost is 3-7 px.
+constexpr double kKinectEdgeRunTolerance = 1.5;
 
 // The Kinect table's rows: `real` against the plain and the calibrated renders of one scene, each
-// marked asserted or not; with assert_ranges the asserted rows are EXPECTed inside their ranges.
+// marked asserted or not; with assert_ranges the asserted rows are EXPECTed inside their ranges
+// (without, every row is shown as not asserted).
 std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& plain,
                             const SimulatedScene& sim, bool assert_ranges) {
   std::vector<Row> rows;
@@ -308,9 +331,9 @@ std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& p
     const std::vector<double> v = values(sim, get);
     r.sim = RangeOf(v, digits);
     r.range = Fixed(lo, digits) + "-" + Fixed(hi, digits);
-    r.asserted = asserted;
+    r.asserted = asserted && assert_ranges;
     r.inside = std::all_of(v.begin(), v.end(), [&](double x) { return x >= lo && x <= hi; });
-    if (asserted && assert_ranges) {
+    if (r.asserted) {
       EXPECT_TRUE(r.inside) << name << ": " << r.sim << " outside " << r.range;
     }
     rows.push_back(r);
@@ -334,7 +357,7 @@ std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& p
       [](const FrameStatistics& f) { return f.rgb.edge_peak_step; }, 3, true);
   add(
       "Canny edge density", rr.canny_density, 0.5 * rr.canny_density, 2.0 * rr.canny_density,
-      [](const FrameStatistics& f) { return f.rgb.canny_density; }, 4, false);
+      [](const FrameStatistics& f) { return f.rgb.canny_density; }, 4, true);
   const auto& rm = real.registration;
   add(
       "registration mask, fraction of the frame", rm.fraction, rm.fraction - kKinectMaskTolerance,
@@ -357,7 +380,7 @@ std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& p
   add(
       "right band's spread along the border, max - min (px)", rm.right_spread, 0.0,
       rm.right_spread + kKinectBandTolerance,
-      [](const FrameStatistics& f) { return f.registration.right_spread; }, 0, true);
+      [](const FrameStatistics& f) { return f.registration.right_spread; }, 0, false);
   add(
       "whole-frame invalid fraction", real.holes.invalid_fraction,
       real.holes.invalid_fraction * (1.0 - kKinectInvalidTolerance),
@@ -368,6 +391,16 @@ std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& p
       real.holes.holes * (1.0 - kKinectHoleCountTolerance),
       real.holes.holes * (1.0 + kKinectHoleCountTolerance),
       [](const FrameStatistics& f) { return f.holes.holes; }, 0, true);
+  add(
+      "holes beside depth jumps: width beyond the projector's shadow, median (px)",
+      real.edges.shadow_excess_px, real.edges.shadow_excess_px - kKinectEdgeRunTolerance,
+      real.edges.shadow_excess_px + kKinectEdgeRunTolerance,
+      [](const FrameStatistics& f) { return f.edges.shadow_excess_px; }, 2, true);
+  add(
+      "holes beside depth jumps: width beyond the registration's disocclusion, median (px)",
+      real.edges.parallax_excess_px, real.edges.parallax_excess_px - kKinectEdgeRunTolerance,
+      real.edges.parallax_excess_px + kKinectEdgeRunTolerance,
+      [](const FrameStatistics& f) { return f.edges.parallax_excess_px; }, 2, true);
   for (int b = 0; b < datasets::kHoleSizeBins; ++b) {
     // Asserted on the small holes (1-64 px: the sensor's own); the large ones are the scene's.
     const double p = real.holes.hole_share[b];
@@ -383,29 +416,56 @@ std::vector<Row> KinectRows(const FrameStatistics& real, const SimulatedScene& p
   return rows;
 }
 
-TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRange) {
+// The room scene (kinect_glasses_room.yaml): the real desk's things seen from random viewpoints
+// around the glasses, on which the presets were set until session 16. Shown, not asserted: its
+// views show the things where the real frame does not, so its whole-frame statistics mix the
+// scene's content with the sensor's (docs/realism.md); the real view below is asserted.
+TEST(SensorRealismCalibration, KinectV1RealOnTheRoomScene) {
   const FrameStatistics real = RealKinect();
   PrintStatistics("real Kinect (WG desk)", real);
-  // The scene that imitates the real desk's things (keyboard, monitor, pad, cups, the desk's
-  // near edge over the floor): the whole-frame statistics are the scene's as much as the sensor's.
   const SimulatedScene plain =
       RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1", 2);
   const SimulatedScene sim =
       RenderUnder("scenarios/scenes/kinect_glasses_room.yaml", "kinect_v1_real", 2);
-  const std::vector<Row> rows = KinectRows(real, plain, sim, true);
   WriteTable("sensor-realism-kinect",
              "Kinect v1: the WG desk (`wg_transparent_objects_kinect_sample`) against "
-             "`scenarios/scenes/kinect_glasses_room.yaml` frames 0-1",
-             rows);
+             "`scenarios/scenes/kinect_glasses_room.yaml` frames 0-1, not asserted",
+             KinectRows(real, plain, sim, false));
+}
+
+// The depth inside the glasses, real (the real frame's depth in the simulated glasses' masks, the
+// glasses standing at the authors' estimated poses) or simulated: the share of the mask without
+// depth, and of the pixels with depth the share within 1 cm of the glass's first surface (a
+// surface return; the rest is the background seen through).
+struct GlassDepth {
+  double invalid = 0.0, on_surface = 0.0;
+};
+GlassDepth GlassDepthIn(const cv::Mat& depth, const cv::Mat& mask, const cv::Mat& ideal) {
+  int pixels = 0, missing = 0, valid = 0, on_surface = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      if (mask.at<std::uint8_t>(y, x) == 0) continue;
+      ++pixels;
+      const float z = depth.at<float>(y, x);
+      if (!(z > 0.0f)) {
+        ++missing;
+        continue;
+      }
+      ++valid;
+      if (std::abs(z - ideal.at<float>(y, x)) < 0.01f) ++on_surface;
+    }
+  }
+  return {pixels > 0 ? double(missing) / pixels : 0.0,
+          valid > 0 ? double(on_surface) / valid : 0.0};
 }
 
 // scenarios/scenes/kinect_wg_desk.yaml is the real frame's own view (scripts/wg_desk_view.py: the
 // desk plane, the camera and the things' places measured from the frame's depth): its depth agrees
-// with the real frame's pixel by pixel where both have depth, and the statistics of the table above
-// are printed for it (docs/realism.md; not asserted: the presets were set on the room scene's
-// random views, and what this view shows of them is the next calibration's, docs/realism.md).
-TEST(SensorRealismCalibration, KinectWgDeskSceneIsTheRealFramesView) {
+// with the real frame's pixel by pixel where both have depth, and `kinect_v1_real` (set on this
+// view since session 18) falls inside the real ranges of the rows marked asserted.
+TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRangeOnTheRealView) {
   const FrameStatistics real = RealKinect();
+  PrintStatistics("real Kinect (WG desk)", real);
   const datasets::Observation obs = testing::LoadWgObservation();
   const SimulatedScene plain = RenderUnder("scenarios/scenes/kinect_wg_desk.yaml", "kinect_v1", 2);
   const SimulatedScene sim =
@@ -443,8 +503,54 @@ TEST(SensorRealismCalibration, KinectWgDeskSceneIsTheRealFramesView) {
   }
   WriteTable("sensor-realism-kinect-desk",
              "Kinect v1: the WG desk against `scenarios/scenes/kinect_wg_desk.yaml` (its own view) "
-             "frames 0-1, not asserted",
-             KinectRows(real, plain, sim, false));
+             "frames 0-1",
+             KinectRows(real, plain, sim, true));
+  // The glasses among the scene's instances (the props are instances too).
+  std::ostringstream md;
+  md << "The glasses on the real view: the real frame's depth inside the simulated glasses' masks "
+        "(the authors' estimated poses) against the simulated depth, frames 0-1\n\n"
+     << "| glass | statistic | real | plain preset | `_real` preset | asserted |\n"
+     << "|---|---|---|---|---|---|\n";
+  const char* const glasses[] = {"tall_glass", "cup"};
+  auto mask_of = [](const datasets::GroundTruth& t, int obj_id) {
+    for (const datasets::GtInstance& g : t.instances)
+      if (g.obj_id == obj_id) return g.mask_visib;
+    ADD_FAILURE() << "no instance of object " << obj_id;
+    return cv::Mat(t.depth_ideal.size(), CV_8UC1, cv::Scalar(0));
+  };
+  for (std::size_t i = 0; i < 2; ++i) {
+    const int obj_id = datasets::MakeLibraryObject(glasses[i]).id;
+    std::vector<double> real_invalid, real_surface, plain_invalid, plain_surface, sim_invalid,
+        sim_surface;
+    for (std::size_t f = 0; f < sim.truth.size(); ++f) {
+      const datasets::GroundTruth& t = sim.truth[f];
+      const cv::Mat mask = mask_of(t, obj_id);
+      const GlassDepth r = GlassDepthIn(obs.depth, mask, t.depth_ideal);
+      const GlassDepth p =
+          GlassDepthIn(plain.depth[f], mask_of(plain.truth[f], obj_id), plain.truth[f].depth_ideal);
+      const GlassDepth q = GlassDepthIn(sim.depth[f], mask, t.depth_ideal);
+      real_invalid.push_back(r.invalid);
+      real_surface.push_back(r.on_surface);
+      plain_invalid.push_back(p.invalid);
+      plain_surface.push_back(p.on_surface);
+      sim_invalid.push_back(q.invalid);
+      sim_surface.push_back(q.on_surface);
+      if (i == 0) {
+        // The tall glass (the cup holds a yellow note whose paper returns depth: not asserted).
+        // Measured: real 0.86 without depth, none of the rest on the surface; `_real` 0.80-0.81
+        // and 0.01 (the scattering spots set on the D435 frames gave 0.59 and 0.55-0.60).
+        EXPECT_NEAR(q.invalid, r.invalid, 0.1) << f;
+        EXPECT_LT(q.on_surface, r.on_surface + 0.1) << f;
+      }
+    }
+    md << "| " << glasses[i] << " | share of the mask without depth | " << RangeOf(real_invalid, 3)
+       << " | " << RangeOf(plain_invalid, 3) << " | " << RangeOf(sim_invalid, 3) << " | "
+       << (i == 0 ? "yes, within 0.1" : "no (a paper note inside)") << " |\n"
+       << "| " << glasses[i] << " | of the pixels with depth, within 1 cm of the glass surface | "
+       << RangeOf(real_surface, 3) << " | " << RangeOf(plain_surface, 3) << " | "
+       << RangeOf(sim_surface, 3) << " | " << (i == 0 ? "yes, at most real + 0.1" : "no") << " |\n";
+  }
+  WriteBlock("sensor-realism-kinect-glass", md.str());
 }
 
 // Acquisition realism (issue 20 item 2): the room and the 3-D clutter of

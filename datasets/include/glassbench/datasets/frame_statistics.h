@@ -16,6 +16,18 @@
 //  - Depth: the invalid fraction (no depth, of the pixels not ignored) and the hole-size histogram
 //    (8-connected components of invalid pixels, share of holes per area bin 1, 2-4, 5-16, 17-64,
 //    65-256, > 256 px).
+//  - Depth edges: the holes beside depth jumps against the geometry that makes them. Along each
+//  row,
+//    a run of invalid pixels between two valid ones whose depths differ by more than 2 cm (and
+//    shorter than 40 px, touching no ignored pixel) is the projector's shadow when the far side is
+//    on the left (the projector lies along +x): its width minus the shadow's, f b_s (1/z_near -
+//    1/z_far), is what the sensor loses beyond the geometry; with the far side on the right it is
+//    the disocclusion of the registration (the image's camera sees past the depth camera's
+//    foreground), its width minus f b_p (1/z_near - 1/z_far). b_s: the projector's offset from the
+//    image's camera along x (a Kinect v1's registered depth: 7.5 - 2.5 = 5 cm; its IR image: 7.5),
+//    b_p: the depth camera's (2.5 cm; its IR image: 0). A matcher that loses half a correlation
+//    window beside each jump shows about that; the geometry alone, 0; filled pixels (a foreground
+//    fattened into the hole), less than 0.
 //  - A registration mask (a Kinect's registrationMask.png): its fraction of the frame and the
 //    median band width along each image border, with the spread (max - min) of each band's width
 //    (a band whose edge follows the scene's depth is wavy).
@@ -51,6 +63,18 @@ struct DepthHoleStatistics {
 // depth: CV_32FC1 metres (0 or NaN = none); ignore: optional CV_8UC1, non-zero = left out (holes
 // are cut where they meet ignored pixels).
 DepthHoleStatistics MeasureDepthHoles(const cv::Mat& depth, const cv::Mat& ignore = cv::Mat());
+
+struct DepthEdgeRunStatistics {
+  int shadow_runs = 0;              // far side on the left
+  double shadow_excess_px = 0.0;    // their median width minus the geometric shadow
+  int parallax_runs = 0;            // far side on the right
+  double parallax_excess_px = 0.0;  // their median width minus the disocclusion
+};
+// depth: CV_32FC1 metres (0 or NaN = none); fx px; shadow_baseline_m, parallax_baseline_m: b_s,
+// b_p above; ignore as MeasureDepthHoles'.
+DepthEdgeRunStatistics MeasureDepthEdgeRuns(const cv::Mat& depth, double fx,
+                                            double shadow_baseline_m, double parallax_baseline_m,
+                                            const cv::Mat& ignore = cv::Mat());
 
 struct RegistrationMaskStatistics {
   double fraction = 0.0;

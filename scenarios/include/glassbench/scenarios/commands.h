@@ -17,6 +17,7 @@
 #include "glassbench/datasets/bop_dataset.h"
 #include "glassbench/datasets/bop_results.h"
 #include "glassbench/datasets/depth_statistics.h"
+#include "glassbench/datasets/frame_statistics.h"
 #include "glassbench/datasets/ground_truth.h"
 #include "glassbench/engine/pose_estimator.h"
 #include "glassbench/engine/registry.h"
@@ -75,6 +76,14 @@ struct ImageSummary {
   datasets::DepthErrorStatistic completed_statistic;
   std::string role;                                // scene_meta.json image_roles ("" when none)
   std::optional<Eigen::Vector3d> camera_in_world;  // the camera centre, from cam_R_w2c / cam_t_w2c
+  // datasets/frame_statistics.h's statistics of the image (InspectOptions::frame_statistics): the
+  // same function measures a real capture and a render, so a sensor knob is set from the one and
+  // checked on the other (docs/realism.md). Absent when not asked for or the file is missing.
+  std::optional<datasets::RgbFrameStatistics> rgb_statistics;
+  std::optional<datasets::DepthHoleStatistics> depth_holes;          // outside depth_ignore/
+  std::optional<datasets::RegistrationMaskStatistics> registration;  // when depth_ignore/ exists
+  std::optional<datasets::DepthEdgeRunStatistics>
+      depth_edges;  // with InspectOptions::edge_baselines
 };
 struct SceneSummary {
   int scene_id = 0;
@@ -124,6 +133,13 @@ struct InspectOptions {
   // the depth-completion metrics beside the raw sensor depth on the transparent pixels with ideal
   // depth; empty: none. Every image with a depth file needs one (Error naming it otherwise).
   std::filesystem::path completed_depth;
+  // Measure each image's RGB and depth statistics (ImageSummary::rgb_statistics, depth_holes,
+  // registration).
+  bool frame_statistics = false;
+  // With frame_statistics: the depth-edge runs (datasets::MeasureDepthEdgeRuns) for these two
+  // baselines, metres: the projector's and the depth camera's offsets from the image's camera
+  // along x (a Kinect v1's registered depth: 0.05, 0.025). Empty: not measured.
+  std::vector<double> edge_baselines;
 };
 DatasetSummary InspectDataset(const std::filesystem::path& root,
                               const InspectOptions& options = {});

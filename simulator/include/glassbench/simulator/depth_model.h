@@ -35,7 +35,7 @@
 //     power thus acts through the distortion it causes, a thin shell's little, a ball lens's much.
 //     kWeakSignal (ir_albedo * transmittance * cos(projector incidence) / r^2 below
 //     min_ir_signal, r in metres from the projector along its path, so 1.0 = white card at 1 m),
-//     kOcclusionBand (half a window, window_px / 2, lost on the far side of a
+//     kOcclusionBand (OcclusionBandPx(), by default half a window, lost on the far side of a
 //     disparity jump larger than `jump_px`: horizontally on the side away from the projector (-x),
 //     also across a projector-shadow run; vertically on the farther surface), kOutOfRange (the
 //     measured Z outside [z_min, z_max]).

@@ -95,7 +95,12 @@ struct DepthSensorOptions {
   double baseline = 0.075;          // metres, projector (or second imager) along +x of the camera
   double subpixel = 1.0 / 8.0;      // disparity quantisation step, px
   double z_min = 0.8, z_max = 4.0;  // metres, valid range
-  int window_px = 9;  // correlation window; half of it is lost at depth discontinuities
+  int window_px = 9;                // correlation window
+  // Pixels lost beside a disparity jump (depth_model.h step 4, kOcclusionBand; model A), px of the
+  // depth camera; negative: half the window, window_px / 2 (the plain presets). The real WG Kinect
+  // frame loses none beyond the geometry (docs/realism.md): kinect_v1_real sets 0.
+  int occlusion_band_px = -1;
+  int OcclusionBandPx() const { return occlusion_band_px < 0 ? window_px / 2 : occlusion_band_px; }
   // Noise: Nguyen et al. 2012 (Kinect) or the Intel RMS model (D435), in disparity space.
   double noise_subpixel_rms = 0.08;  // px (D435 sigma_sub; Kinect uses the Nguyen model below)
   bool noise = true;
