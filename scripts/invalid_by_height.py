@@ -2,14 +2,16 @@
 """The sensor's missing depth on an object, by height above the object's base: which parts of it a
 depth-based segmentation can see.
 
-Usage: scripts/invalid_by_height.py SCENE_DIR EDGE_MM [EDGE_MM ...]
+Usage: scripts/invalid_by_height.py SCENE_DIR EDGE_MM [EDGE_MM ...] [--segments DIR]
 
 SCENE_DIR is a rendered BOP scene folder (test/000005: scene_gt.json, scene_camera.json, mask_visib/,
 depth/, depth_gt/); the edges cut the object's height (its model frame's z, mm, the base at 0) into bands,
 e.g. `0 12 100 200` for a wine glass's foot, stem and bowl. Every pixel of the object's visible mask goes
 to the band of its surface point's height (from the ideal depth, depth_gt/); the band's share of pixels
 without sensor depth (depth/ = 0) is printed as a Markdown table, over every image of the scene that holds
-exactly one object. Needs Debian's python3-numpy and python3-opencv.
+exactly one object. With --segments DIR (a method's segmentation per image, DIR/SSSSSS_IIIIII_glass.png,
+non-zero inside: what tools/transparent_objects/bop_driver --debug-dir writes) also, per image, the share
+of each band's pixels inside the segment. Needs Debian's python3-numpy and python3-opencv.
 """
 import json
 import os
@@ -21,10 +23,18 @@ import numpy as np  # noqa: E402
 
 
 def main():
-    if len(sys.argv) < 4:
+    args = sys.argv[1:]
+    segments = None
+    if "--segments" in args:
+        i = args.index("--segments")
+        if i + 1 >= len(args):
+            sys.exit("--segments: expected a folder")
+        segments = args[i + 1]
+        del args[i:i + 2]
+    if len(args) < 3:
         sys.exit(__doc__)
-    scene = sys.argv[1]
-    edges = [float(e) for e in sys.argv[2:]]
+    scene = args[0]
+    edges = [float(e) for e in args[1:]]
     if any(b <= a for a, b in zip(edges, edges[1:])):
         sys.exit(f"band edges must increase: {edges}")
     gt = json.load(open(f"{scene}/scene_gt.json", encoding="utf-8"))
@@ -32,6 +42,8 @@ def main():
     missing = np.zeros(len(edges) - 1)
     total = np.zeros(len(edges) - 1)
     images = 0
+    scene_id = int(os.path.basename(os.path.normpath(scene)))
+    segment_rows = []
     for key in sorted(gt, key=int):
         if len(gt[key]) != 1:
             continue
@@ -55,11 +67,28 @@ def main():
         inside = (band >= 0) & (band < len(edges) - 1) & np.isfinite(z_mm)
         np.add.at(total, band[inside], 1)
         np.add.at(missing, band[inside & (depth[v, u] == 0)], 1)
+        if segments is not None:
+            path = os.path.join(segments, f"{scene_id:06d}_{im:06d}_glass.png")
+            if not os.path.isfile(path):
+                continue  # the method ran on some images only
+            segment = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+            in_segment = segment[v, u] > 0
+            row = []
+            for b in range(len(edges) - 1):
+                n = np.count_nonzero(inside & (band == b))
+                row.append(np.count_nonzero(inside & (band == b) & in_segment) / n if n else float("nan"))
+            segment_rows.append((im, row))
     print(f"| height above the base (mm) | pixels ({images} images) | without depth |")
     print("| --- | ---: | ---: |")
     for i in range(len(edges) - 1):
         share = missing[i] / total[i] if total[i] else float("nan")
         print(f"| {edges[i]:g}-{edges[i + 1]:g} | {int(total[i])} | {100 * share:.1f} % |")
+    if segments is not None:
+        print()
+        print("| image | " + " | ".join(f"{a:g}-{b:g} mm in the segment" for a, b in zip(edges, edges[1:])) + " |")
+        print("| ---: |" + " ---: |" * (len(edges) - 1))
+        for im, row in segment_rows:
+            print(f"| {im} | " + " | ".join(f"{100 * r:.0f} %" for r in row) + " |")
 
 
 if __name__ == "__main__":

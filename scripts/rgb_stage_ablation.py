@@ -41,6 +41,11 @@ SENSORS = [
     ("kinect_v1_real, no RGB stage, no depth stage (registration and near limit only)",
      "{preset: kinect_v1_real, rgb_realism: {%s}, depth_realism: {%s}}" % (NO_RGB, NO_DEPTH)),
     ("kinect_v1 with kinect_v1_real's RGB chain", None),
+    # What session 18's depth calibration took out of the preset, put back one at a time.
+    ("kinect_v1_real with the occlusion band (half the 9 px window)",
+     "{preset: kinect_v1_real, occlusion_band_px: 4}"),
+    ("kinect_v1_real with the D435's scattering spots on glass (coverage 0.5)",
+     "{preset: kinect_v1_real, scatter_coverage: 0.5}"),
 ]
 REAL_ROW = 1
 PLAIN_LINE = "sensor: {preset: kinect_v1}"

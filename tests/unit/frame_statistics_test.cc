@@ -15,9 +15,9 @@ namespace {
 
 TEST(FrameStatistics, HoleHistogramCountsPaintedHolesInTheirBins) {
   cv::Mat depth(100, 100, CV_32FC1, cv::Scalar(1.0f));
-  depth.at<float>(10, 10) = 0.0f;                                      // 1 px
-  depth(cv::Rect(30, 30, 2, 2)).setTo(0.0f);                           // 4 px
-  depth(cv::Rect(50, 50, 10, 10)).setTo(std::nanf(""));                // 100 px, NaN = none
+  depth.at<float>(10, 10) = 0.0f;                        // 1 px
+  depth(cv::Rect(30, 30, 2, 2)).setTo(0.0f);             // 4 px
+  depth(cv::Rect(50, 50, 10, 10)).setTo(std::nanf(""));  // 100 px, NaN = none
   const DepthHoleStatistics s = MeasureDepthHoles(depth);
   EXPECT_EQ(s.pixels, 10000);
   EXPECT_EQ(s.holes, 3);
@@ -35,9 +35,9 @@ TEST(FrameStatistics, HoleHistogramCountsPaintedHolesInTheirBins) {
 
 TEST(FrameStatistics, RegistrationMaskBandsHaveTheirWidths) {
   cv::Mat mask(120, 160, CV_8UC1, cv::Scalar(0));
-  mask(cv::Rect(0, 0, 7, 120)).setTo(255);     // left 7
+  mask(cv::Rect(0, 0, 7, 120)).setTo(255);          // left 7
   mask(cv::Rect(160 - 20, 0, 20, 120)).setTo(255);  // right 20
-  mask(cv::Rect(0, 0, 160, 11)).setTo(255);    // top 11
+  mask(cv::Rect(0, 0, 160, 11)).setTo(255);         // top 11
   const RegistrationMaskStatistics s = MeasureRegistrationMask(mask);
   EXPECT_EQ(s.left, 7);
   EXPECT_EQ(s.right, 20);

@@ -267,6 +267,29 @@ TEST(RenderSensorDepth, ProjectorShadowLiesAwayFromTheProjectorWithThePredictedW
     CountRow(images.fail_reason, row, DepthFailReason::kOcclusionBand, &band_first, &band_last);
     ASSERT_GE(band_first, 0);
     EXPECT_EQ(band_first, first - scene.sensor.depth.window_px / 2);
+    // sensor.occlusion_band_px sets the band's width instead (0: none, the shadow alone), and
+    // nothing else: the same shadow. One band beside each jump, on its side away from the
+    // projector: left of the shadow on the table, and on the box top's right edge.
+    for (int band : {0, 2, 6}) {
+      Scene banded = scene;
+      banded.sensor.depth.occlusion_band_px = band;
+      rays.SetScene(banded);
+      const SensorDepthImages b_images = RenderSensorDepth(rays, 0);
+      int b_first = -1, b_last = -1, s_first = -1, s_last = -1;
+      EXPECT_EQ(
+          CountRow(b_images.fail_reason, row, DepthFailReason::kOcclusionBand, &b_first, &b_last),
+          2 * band)
+          << band;
+      EXPECT_EQ(
+          CountRow(b_images.fail_reason, row, DepthFailReason::kProjectorShadow, &s_first, &s_last),
+          shadow)
+          << band;
+      if (band > 0) {
+        EXPECT_EQ(b_first, first - band) << band;
+        EXPECT_NEAR(b_last, u_right, 1.5) << band;
+      }
+    }
+    rays.SetScene(scene);
     // The box top reads its depth, the table its own.
     const int on_box = static_cast<int>(std::round(0.5 * (u_left + u_right)));
     EXPECT_NEAR(images.depth.at<float>(row, on_box), c.r1,

@@ -200,6 +200,7 @@ camera:
 sensor:
   preset: realsense_d435
   z_max: 3.0
+  occlusion_band_px: 2
   glint_cos: 0.99
   surface_return_cos: 0.97
   max_window_warp_px: 3
@@ -234,6 +235,8 @@ TEST(SceneYaml, ParsesEveryKey) {
   EXPECT_DOUBLE_EQ(s.surface_return_cos, 0.97);
   EXPECT_DOUBLE_EQ(s.max_window_warp_px, 3.0);
   EXPECT_DOUBLE_EQ(s.max_layer_gap_px, 6.0);
+  EXPECT_EQ(s.OcclusionBandPx(), 2);
+  EXPECT_EQ(MakeSensorPreset("realsense_d435").depth.OcclusionBandPx(), 4);  // half the 9 px window
   EXPECT_EQ(s.max_glass_interfaces, 4);
   EXPECT_DOUBLE_EQ(s.scatter_coverage, 0.0);
   EXPECT_DOUBLE_EQ(s.scatter_albedo, 0.2);

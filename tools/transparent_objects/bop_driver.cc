@@ -56,6 +56,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -96,6 +97,8 @@ struct Options {
   std::vector<int> objects;        // empty: every model of MODELS_DIR
   int first_images = 0;            // > 0: only the first N images of each scene (by im_id)
   bool sample_morphology = false;  // the sample's closing 6 / opening 10 instead of 12 / 6
+  bool no_grabcut = false;         // the glass segmentation without its GrabCut refinement
+  fs::path debug_dir;              // non-empty: each image's glass mask and initial poses there
 };
 
 constexpr const char* kUsage =
@@ -111,7 +114,11 @@ constexpr const char* kUsage =
     "  --objects  comma-separated obj_ids to train (default: every model of --models)\n"
     "  --first-images N  only the first N images (by id) of each scene (default: all)\n"
     "  --morphology defaults|sample  glass segmentation: the library's closing 12 / opening 6\n"
-    "             (default) or the authors' sample's closing 6 / opening 10\n";
+    "             (default) or the authors' sample's closing 6 / opening 10\n"
+    "  --no-grabcut  the glass segmentation without its GrabCut refinement (an ablation)\n"
+    "  --debug-dir DIR  per image, the detector's glass segmentation as "
+    "DIR/SSSSSS_IIIIII_glass.png\n"
+    "             (255 inside its segments) and the count of its initial poses on the log line\n";
 
 int ParseInt(const std::string& text, const std::string& what) {
   try {
@@ -146,6 +153,10 @@ Options ParseOptions(int argc, char** argv) {
       std::cout << kUsage;
       std::exit(0);
     }
+    if (arg == "--no-grabcut") {  // the one flag without a value
+      options.no_grabcut = true;
+      continue;
+    }
     if (i + 1 >= argc) Fail("option " + arg + " needs a value (or is unknown)\n" + kUsage);
     const std::string value = argv[++i];
     if (arg == "--dataset") {
@@ -167,6 +178,8 @@ Options ParseOptions(int argc, char** argv) {
       if (value != "defaults" && value != "sample")
         Fail("--morphology: expected defaults or sample (got '" + value + "')");
       options.sample_morphology = value == "sample";
+    } else if (arg == "--debug-dir") {
+      options.debug_dir = value;
     } else if (arg == "--first-images") {
       options.first_images = ParseInt(value, "--first-images");
       if (options.first_images < 1) Fail("--first-images: expected 1 or more (got " + value + ")");
@@ -309,12 +322,13 @@ cv::Vec3d Mean(const std::vector<cv::Point3f>& points) {
 // ---------------------------------------------------------------------------------------------------
 // Detector
 
-transpod::DetectorParams Params(bool sample_morphology) {
+transpod::DetectorParams Params(const Options& options) {
   transpod::DetectorParams params;  // the library's defaults, or the morphology of sample.cpp
-  if (sample_morphology) {
+  if (options.sample_morphology) {
     params.glassSegmentationParams.closingIterations = 6;
     params.glassSegmentationParams.openingIterations = 10;
   }
+  if (options.no_grabcut) params.glassSegmentationParams.useGrabCut = false;
   return params;
 }
 
@@ -328,9 +342,9 @@ struct Camera {
 
 // Trains a detector for `camera` on every model and fills each model's centring offset.
 std::unique_ptr<transpod::Detector> Train(const Camera& camera, std::vector<Model>& models,
-                                          bool sample_morphology) {
+                                          const Options& options) {
   const PinholeCamera pinhole(cv::Mat(camera.K), cv::Mat(), PoseRT(), camera.size);
-  auto detector = std::make_unique<transpod::Detector>(pinhole, Params(sample_morphology));
+  auto detector = std::make_unique<transpod::Detector>(pinhole, Params(options));
   for (Model& model : models) {
     const auto start = std::chrono::steady_clock::now();
     try {
@@ -547,6 +561,7 @@ int Run(const Options& options) {
   }
 
   if (options.out.has_parent_path()) fs::create_directories(options.out.parent_path());
+  if (!options.debug_dir.empty()) fs::create_directories(options.debug_dir);
   std::ofstream csv(options.out);
   if (!csv) throw std::runtime_error(options.out.string() + ": cannot open for writing");
   csv << "scene_id,im_id,obj_id,score,R,t,time\n";
@@ -570,7 +585,7 @@ int Run(const Options& options) {
       if (!trained_camera || !(*trained_camera == obs.camera)) {
         std::cerr << "bop_driver: training " << models.size() << " object(s) for a "
                   << obs.camera.size.width << "x" << obs.camera.size.height << " camera\n";
-        detector = Train(obs.camera, models, options.sample_morphology);
+        detector = Train(obs.camera, models, options);
         trained_camera = obs.camera;
       }
 
@@ -579,10 +594,20 @@ int Run(const Options& options) {
       std::vector<std::string> names;
       const auto start = std::chrono::steady_clock::now();
       std::string failure;
+      transpod::Detector::DebugInfo debug;
+      transpod::Detector::DebugInfo* debug_ptr = options.debug_dir.empty() ? nullptr : &debug;
       try {
-        detector->detect(obs.bgr, obs.depth, obs.registration_mask, poses, errors, names);
+        detector->detect(obs.bgr, obs.depth, obs.registration_mask, poses, errors, names,
+                         debug_ptr);
       } catch (const std::exception& e) {
         failure = e.what();
+      }
+      if (debug_ptr != nullptr && !debug.glassMask.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof name, "%06d_%06d_glass.png", scene.scene_id, im_id);
+        cv::Mat mask = debug.glassMask != 0;
+        if (!cv::imwrite((options.debug_dir / name).string(), mask))
+          throw std::runtime_error((options.debug_dir / name).string() + ": write failed");
       }
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -622,6 +647,9 @@ int Run(const Options& options) {
       }
       std::cerr << progress.str() << poses.size() << " pose(s) in " << std::fixed
                 << std::setprecision(2) << seconds << " s" << std::defaultfloat;
+      if (debug_ptr != nullptr)
+        std::cerr << " [" << debug.initialPoses.size() << " initial pose(s), glass mask "
+                  << (debug.glassMask.empty() ? 0 : cv::countNonZero(debug.glassMask)) << " px]";
       for (size_t i = 0; i < poses.size(); ++i)
         std::cerr << (i ? ", " : " (") << names[i] << " error " << errors[i];
       std::cerr << (poses.empty() ? "" : ")") << "\n";
