@@ -287,7 +287,8 @@ BENCHMARK(BM_RealismFullFrame)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Each realism stage alone on the images of the plain frame (kinect_v1_real's values), on the
+// Each realism stage alone on the images of the plain frame (kinect_v1_real's values, the stages
+// it leaves off at a study's values below), on the
 // calling thread plus the stages' own parallel loops (datasets::ParallelFor, 2 threads here): 0
 // gains + blur, 1 Bayer mosaic + shot/read noise + demosaicing, 2 JPEG round trip (quality 95), 3
 // the whole RGB chain, 4 lateral noise, 5 window-correlated noise, 6 edge holes, 7 speckle holes, 8
@@ -306,8 +307,14 @@ void BM_RealismStage(benchmark::State& state) {
   rgb.white_balance_jitter = 0.05;
   rgb.jpeg_quality = 95;
   sim::DepthRealismOptions depth = rig.depth_realism;
+  // The stages the preset leaves off are measured at a study's values: window-correlated noise and
+  // dropouts, and (off since session 18) edge holes and speckles at session 16's preset values.
   depth.correlated_noise_px = 0.1;
   depth.dropout_ir_signal = 0.05;
+  depth.edge_hole_px = 1.0;
+  depth.speckle_density = 0.00016;
+  depth.speckle_exponent = 1.6;
+  depth.speckle_max_px = 1000;
   const cv::Mat& image = plain.observation.rgb;
   const cv::Mat& z = plain.observation.depth;
   const sim::CameraIntrinsics k = plain.observation.intrinsics;
