@@ -24,7 +24,8 @@ folder, left out). Everything else in the template is copied as it is.
 Each filled block stands between the comment lines `<!-- {{DIRECTIVE}} -->` and `<!-- end -->` (invisible
 in rendered Markdown): they say where each number came from, and they let a page be regenerated from some
 of its runs. With `--keep OLD_PAGE.md`, a directive whose run folder or file is missing from RUNS_DIR keeps
-the block the old page has under the same directive (each one kept is named on stderr); one missing from
+the block the old page has under the same directive (each one kept is named on stderr; a run folder
+that is there without the file a directive reads counts as missing for it); one missing from
 both is an error. So re-running one run and regenerating the page leaves the other runs' tables as they
 were measured.
 """
@@ -101,6 +102,18 @@ def metric_by_object(results_json, name):
 DIRECTIVE = re.compile(r"\{\{(table|expectations|verbatim|include|metrics|metric-by-object) (\S+)(?: \| (.+))?\}\}")
 
 
+def source_of(kind, name, arg, runs):
+    """The file a directive reads from RUNS_DIR."""
+    run = f"{runs}/{name}"
+    if kind in ("metrics", "metric-by-object", "expectations"):
+        return f"{run}/results.json"
+    if kind == "include" and arg:
+        return f"{run}/{arg.strip()}"
+    if kind == "table":
+        return f"{run}/report/report.md"
+    return run
+
+
 def expand(kind, name, arg, runs):
     """The block of one directive, from RUNS_DIR."""
     run = f"{runs}/{name}"
@@ -155,13 +168,13 @@ def main():
             continue
         kind, name, arg = d.groups()
         directive = line.strip()
-        if os.path.exists(f"{runs}/{name}"):
+        if os.path.exists(source_of(kind, name, arg, runs)):
             block = expand(kind, name, arg, runs)
         elif directive in old:
             block = old[directive]
             print(f"kept from {keep}: {directive}", file=sys.stderr)
         else:
-            sys.exit(f"{template}: {directive}: no {runs}/{name}"
+            sys.exit(f"{template}: {directive}: no {source_of(kind, name, arg, runs)}"
                      + (f", and {keep} has no such block" if keep else " (--keep OLD_PAGE keeps an old page's)"))
         print(f"<!-- {directive} -->")
         print(block)

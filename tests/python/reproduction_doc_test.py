@@ -89,6 +89,19 @@ class ReproductionDoc(unittest.TestCase):
         os.rename(f"{self.runs}/a", f"{self.root}/a_elsewhere")
         self.assertEqual(self.fill("--keep", again).stdout, out.stdout)
 
+    def test_keep_takes_a_block_whose_file_is_missing_from_a_run_that_is_there(self):
+        # Run b re-run in part: its folder is there, its results.json not (an analysis not re-made).
+        old = f"{self.root}/old.md"
+        with open(old, "w", encoding="utf-8") as f:
+            f.write(self.fill().stdout)
+        os.remove(f"{self.runs}/b/results.json")
+        out = self.fill("--keep", old)
+        self.assertIn("| m | 0.5 [0.4, 0.55] |", out.stdout)
+        self.assertEqual(out.stderr.strip(), f"kept from {old}: {{{{metrics b | success_rate}}}}")
+        out = run(self.template, self.runs)
+        self.assertNotEqual(out.returncode, 0)
+        self.assertIn("b/results.json", out.stderr)
+
     def test_a_missing_run_without_an_old_block_is_an_error_naming_the_directive(self):
         os.rename(f"{self.runs}/b", f"{self.root}/b_elsewhere")
         out = run(self.template, self.runs)
