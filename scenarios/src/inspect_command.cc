@@ -240,6 +240,8 @@ void PrintModelsTable(const DatasetSummary& s, std::ostream& out) {
 
 }  // namespace
 
+namespace {
+
 bool HasEdges(const DatasetSummary& s) {
   for (const SceneSummary& sc : s.scenes)
     for (const ImageSummary& im : sc.image_summaries)
@@ -258,9 +260,7 @@ void PrintFrameStatisticsText(const DatasetSummary& s, std::ostream& out) {
             << "  scene  im_id  noise_dn  edge_10_90  edge_25_75  peak_step  profiles  canny    "
                "invalid  holes  share 1 / 2-4 / 5-16 / 17-64 / 65-256 / >256   "
                "registration fraction, left right top bottom (right spread)"
-            << (s.scenes.empty() || !HasEdges(s) ? ""
-                                                 : "   edge runs: shadow n excess_px, parallax n "
-                                                   "excess_px")
+            << (HasEdges(s) ? "   edge runs: shadow n excess_px, parallax n excess_px" : "")
             << "\n";
         header = true;
       }
@@ -300,6 +300,8 @@ void PrintFrameStatisticsText(const DatasetSummary& s, std::ostream& out) {
     }
   }
 }
+
+}  // namespace
 
 void PrintSummaryText(const DatasetSummary& s, std::ostream& out) {
   if (s.models_only) {
