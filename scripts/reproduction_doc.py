@@ -116,20 +116,19 @@ def source_of(kind, name, arg, runs):
 
 def expand(kind, name, arg, runs):
     """The block of one directive, from RUNS_DIR."""
-    run = f"{runs}/{name}"
+    path = source_of(kind, name, arg, runs)
     if kind == "metrics":
-        return metrics_table(f"{run}/results.json", arg.split())
+        return metrics_table(path, arg.split())
     if kind == "metric-by-object":
-        return metric_by_object(f"{run}/results.json", arg.strip())
+        return metric_by_object(path, arg.strip())
     if kind == "verbatim":
-        text = open(run, encoding="utf-8").read().rstrip("\n")
+        text = open(path, encoding="utf-8").read().rstrip("\n")
         return "\n".join("    " + t for t in text.split("\n"))
     if kind == "include":
-        path = run + (f"/{arg.strip()}" if arg else "")
         return open(path, encoding="utf-8").read().strip()
     if kind == "table":
-        return section(f"{run}/report/report.md", arg.strip())
-    return expectations(f"{run}/results.json")
+        return section(path, arg.strip())
+    return expectations(path)
 
 
 def kept_blocks(page):

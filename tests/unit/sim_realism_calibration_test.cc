@@ -25,6 +25,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -518,37 +519,38 @@ TEST(SensorRealismCalibration, KinectV1RealFallsInTheRealRangeOnTheRealView) {
     ADD_FAILURE() << "no instance of object " << obj_id;
     return cv::Mat(t.depth_ideal.size(), CV_8UC1, cv::Scalar(0));
   };
+  // One column's range of a statistic over the frames.
+  auto range = [](const std::vector<GlassDepth>& v, double GlassDepth::*field) {
+    std::vector<double> values;
+    for (const GlassDepth& g : v) values.push_back(g.*field);
+    return RangeOf(values, 3);
+  };
   for (std::size_t i = 0; i < 2; ++i) {
     const int obj_id = datasets::MakeLibraryObject(glasses[i]).id;
-    std::vector<double> real_invalid, real_surface, plain_invalid, plain_surface, sim_invalid,
-        sim_surface;
+    std::vector<GlassDepth> in_real, in_plain, in_sim;
     for (std::size_t f = 0; f < sim.truth.size(); ++f) {
       const datasets::GroundTruth& t = sim.truth[f];
       const cv::Mat mask = mask_of(t, obj_id);
-      const GlassDepth r = GlassDepthIn(obs.depth, mask, t.depth_ideal);
-      const GlassDepth p =
-          GlassDepthIn(plain.depth[f], mask_of(plain.truth[f], obj_id), plain.truth[f].depth_ideal);
-      const GlassDepth q = GlassDepthIn(sim.depth[f], mask, t.depth_ideal);
-      real_invalid.push_back(r.invalid);
-      real_surface.push_back(r.on_surface);
-      plain_invalid.push_back(p.invalid);
-      plain_surface.push_back(p.on_surface);
-      sim_invalid.push_back(q.invalid);
-      sim_surface.push_back(q.on_surface);
+      in_real.push_back(GlassDepthIn(obs.depth, mask, t.depth_ideal));
+      in_plain.push_back(GlassDepthIn(plain.depth[f], mask_of(plain.truth[f], obj_id),
+                                      plain.truth[f].depth_ideal));
+      in_sim.push_back(GlassDepthIn(sim.depth[f], mask, t.depth_ideal));
       if (i == 0) {
         // The tall glass (the cup holds a yellow note whose paper returns depth: not asserted).
         // Measured: real 0.86 without depth, none of the rest on the surface; `_real` 0.80-0.81
         // and 0.01 (the scattering spots set on the D435 frames gave 0.59 and 0.55-0.60).
-        EXPECT_NEAR(q.invalid, r.invalid, 0.1) << f;
-        EXPECT_LT(q.on_surface, r.on_surface + 0.1) << f;
+        EXPECT_NEAR(in_sim.back().invalid, in_real.back().invalid, 0.1) << f;
+        EXPECT_LT(in_sim.back().on_surface, in_real.back().on_surface + 0.1) << f;
       }
     }
-    md << "| " << glasses[i] << " | share of the mask without depth | " << RangeOf(real_invalid, 3)
-       << " | " << RangeOf(plain_invalid, 3) << " | " << RangeOf(sim_invalid, 3) << " | "
-       << (i == 0 ? "yes, within 0.1" : "no (a paper note inside)") << " |\n"
-       << "| " << glasses[i] << " | of the pixels with depth, within 1 cm of the glass surface | "
-       << RangeOf(real_surface, 3) << " | " << RangeOf(plain_surface, 3) << " | "
-       << RangeOf(sim_surface, 3) << " | " << (i == 0 ? "yes, at most real + 0.1" : "no") << " |\n";
+    for (const auto& [statistic, field, asserted] :
+         {std::tuple{"share of the mask without depth", &GlassDepth::invalid,
+                     i == 0 ? "yes, within 0.1" : "no (a paper note inside)"},
+          std::tuple{"of the pixels with depth, within 1 cm of the glass surface",
+                     &GlassDepth::on_surface, i == 0 ? "yes, at most real + 0.1" : "no"}}) {
+      md << "| " << glasses[i] << " | " << statistic << " | " << range(in_real, field) << " | "
+         << range(in_plain, field) << " | " << range(in_sim, field) << " | " << asserted << " |\n";
+    }
   }
   WriteBlock("sensor-realism-kinect-glass", md.str());
 }

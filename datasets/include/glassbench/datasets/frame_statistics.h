@@ -17,8 +17,7 @@
 //    (8-connected components of invalid pixels, share of holes per area bin 1, 2-4, 5-16, 17-64,
 //    65-256, > 256 px).
 //  - Depth edges: the holes beside depth jumps against the geometry that makes them. Along each
-//  row,
-//    a run of invalid pixels between two valid ones whose depths differ by more than 2 cm (and
+//    row, a run of invalid pixels between two valid ones whose depths differ by more than 2 cm (and
 //    shorter than 40 px, touching no ignored pixel) is the projector's shadow when the far side is
 //    on the left (the projector lies along +x): its width minus the shadow's, f b_s (1/z_near -
 //    1/z_far), is what the sensor loses beyond the geometry; with the far side on the right it is
